@@ -1,0 +1,126 @@
+// `repose bench`: the rotating phase of fixed drums of 2.5 mm grains in R = 3.5 cm, the
+// drum length following from the grain count at half fill. Settled beds are cached, so
+// only the first run of a size pays for settling.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+#include "commands.hpp"
+#include "describe.hpp"
+#include "engine/contact_constants.hpp"
+#include "engine/engine.hpp"
+#include "engine/fill.hpp"
+#include "engine/run_phases.hpp"
+#include "engine/scene_json.hpp"
+#include "io/snapshot_vtp.hpp"
+#include "memory.hpp"
+#include "version.hpp"
+
+namespace fs = std::filesystem;
+
+namespace repose {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+Scene bench_scene(long grains) {
+    Scene s;
+    s.name = "bench-" + std::to_string(grains);
+    const double v_grain = kPi / 6.0 * std::pow(s.grains.diameter_m, 3);
+    const double area = kPi * s.drum.radius_m * s.drum.radius_m;
+    s.drum.length_m = double(grains) * v_grain / (s.fill.fraction * s.fill.packing_fraction * area);
+    s.output.snapshots = false;
+    return s;
+}
+
+std::string default_cache() {
+    if (const char* x = std::getenv("XDG_CACHE_HOME")) return std::string(x) + "/repose";
+    if (const char* h = std::getenv("HOME")) return std::string(h) + "/.cache/repose";
+    return "/tmp/repose-cache";
+}
+
+nlohmann::json bench_one(long grains, const BenchOptions& o) {
+    const std::size_t rss_empty = resident_bytes();
+    Scene scene = bench_scene(grains);
+    const std::string cache = o.cache_dir.empty() ? default_cache() : o.cache_dir;
+    const fs::path bed_path = fs::path(cache) / ("bench-bed-" + scene_hash(scene) + ".vtp");
+
+    std::unique_ptr<Engine> engine;
+    double setup_s = 0, settle_s = 0;
+    bool cached = fs::exists(bed_path);
+    if (cached) {
+        Snapshot bed = read_snapshot_vtp(bed_path.string());
+        std::vector<InitialGrain> start(bed.size());
+        for (std::size_t i = 0; i < bed.size(); ++i)
+            start[i] = {bed.id[i], bed.position_m[i], bed.velocity_m_s[i], bed.diameter_m[i]};
+        auto t0 = std::chrono::steady_clock::now();
+        engine = std::make_unique<Engine>(scene, &start);
+        setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    } else {
+        auto t0 = std::chrono::steady_clock::now();
+        engine = std::make_unique<Engine>(scene);
+        setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (!o.json) std::fprintf(stderr, "bench: settling a %ld-grain bed once (cached in %s)\n", grains, cache.c_str());
+        auto t1 = std::chrono::steady_clock::now();
+        settle_bed(*engine, 0.5, engine->scene().phases.settle_rms_speed_m_s, nullptr);
+        settle_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+        fs::create_directories(cache);
+        write_snapshot_vtp(engine->snapshot("settle"), bed_path.string());
+    }
+    engine->set_omega(scene.drum.omega_rpm * 2.0 * kPi / 60.0);
+    const std::uint64_t rebuilds0 = engine->neighbour_rebuilds();
+    auto t0 = std::chrono::steady_clock::now();
+    for (long k = 0; k < o.steps; ++k) engine->step();
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const std::size_t peak = peak_resident_bytes();
+    const double n = double(engine->size());
+    return {
+        {"particles", engine->size()},
+        {"steps", o.steps},
+        {"threads", o.threads},
+        {"particle_steps_per_second", n * double(o.steps) / wall},
+        {"ns_per_particle_step", 1e9 * wall / (n * double(o.steps))},
+        {"bytes_per_grain", double(peak > rss_empty ? peak - rss_empty : 0) / n},
+        {"engine_bytes_per_grain", double(engine->bytes()) / n},
+        {"wall_seconds", wall},
+        {"setup_seconds", setup_s},
+        {"settle_seconds", settle_s},
+        {"bed_from_cache", cached},
+        {"drum_length_m", scene.drum.length_m},
+        {"drum_radius_m", scene.drum.radius_m},
+        {"dt_s", engine->dt()},
+        {"neighbour_rebuilds", engine->neighbour_rebuilds() - rebuilds0},
+        {"git_revision", REPOSE_GIT_REVISION},
+    };
+}
+}  // namespace
+
+int bench_command(const BenchOptions& o) {
+    if (o.threads != 1) {
+        std::fprintf(stderr, "repose: bench: --threads %d: only 1 thread is implemented so far\n", o.threads);
+        return 2;
+    }
+    std::vector<long> sizes = o.grains ? std::vector<long>{o.grains} : std::vector<long>{3500, 29000};
+    std::vector<nlohmann::json> results;
+    for (long n : sizes) {
+        auto r = bench_one(n, o);
+        results.push_back(r);
+        if (o.json) {
+            std::printf("%s\n", r.dump().c_str());
+        } else {
+            std::printf("%8zu grains  L = %.4f m  %6ld steps  %.3e particle-steps/s  %.1f ns/particle-step  %.0f bytes/grain (RSS)  %.0f bytes/grain (arrays)\n",
+                        r["particles"].get<std::size_t>(), r["drum_length_m"].get<double>(), o.steps,
+                        r["particle_steps_per_second"].get<double>(), r["ns_per_particle_step"].get<double>(),
+                        r["bytes_per_grain"].get<double>(), r["engine_bytes_per_grain"].get<double>());
+        }
+    }
+    if (results.size() == 2 && !o.json) {
+        double a = results[0]["ns_per_particle_step"], b = results[1]["ns_per_particle_step"];
+        std::printf("cost per particle-step, large / small: %.2f (O(N) means near 1; the target is within 1.5x)\n", b / a);
+    }
+    return 0;
+}
+
+}  // namespace repose

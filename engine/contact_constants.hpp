@@ -1,0 +1,85 @@
+// From the scene's physical targets (stiffness or contact time, restitution, friction) to
+// the constants the step loop uses (spring, dashpots, dt), and the numbers the engine
+// prints about them. See contact_law.hpp for the law itself.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "scene.hpp"
+
+namespace repose {
+
+// The continuous linear spring-dashpot with the no-attraction clamp, for damping ratio
+// zeta = gamma_n / (2 sqrt(k_n m_eff)), in closed form (underdamped, zeta < 1):
+//   theta* = atan2(2 zeta sqrt(1 - zeta^2), 2 zeta^2 - 1)   (phase where F_n returns to zero)
+//   e = exp(-zeta theta* / sqrt(1 - zeta^2)),  t_c = theta* / (omega0 sqrt(1 - zeta^2)),
+//   delta_max = (v0 / omega0) exp(-zeta acos(zeta) / sqrt(1 - zeta^2)).
+struct ClampedOscillator {
+    double restitution;
+    double duration_omega0;      // t_c * omega0
+    double max_overlap_omega0;   // delta_max * omega0 / v0
+};
+ClampedOscillator clamped_oscillator(double zeta);
+// The smallest restitution the clamped linear model reaches (at zeta -> 1), about 0.135.
+double min_clamped_restitution();
+double zeta_for_restitution(double restitution);
+
+// The same collision integrated by the engine's velocity Verlet at h = omega0 dt, with
+// the contact starting at a fraction `phase` of a step. Returns the restitution.
+struct DiscreteCollision {
+    double restitution;
+    double duration_omega0;
+    double max_overlap_omega0;
+};
+DiscreteCollision discrete_collision(double zeta, double h, double phase);
+// zeta that makes the discrete collision's restitution, averaged over entry phases,
+// equal the target (corrects velocity Verlet's lag in the dashpot). <0 when impossible.
+double calibrate_zeta(double restitution, double h);
+// Largest h = omega0 dt for which the linear velocity-Verlet map with dashpot zeta
+// (and a tangential dashpot of ratio zeta_t) is stable.
+double stability_limit_h(double zeta, double zeta_t);
+
+// gamma_n and gamma_t as functions of the contact's reduced mass, tabulated over the
+// scene's range of masses (one entry for monodisperse grains).
+struct DampingTable {
+    double m_lo = 0, inv_step = 0;
+    std::vector<double> gamma_n, gamma_t;
+    double normal(double m_eff) const { return lookup(gamma_n, m_eff); }
+    double tangential(double m_eff) const { return lookup(gamma_t, m_eff); }
+
+private:
+    double lookup(const std::vector<double>& g, double m_eff) const {
+        if (g.size() == 1) return g[0];
+        double u = (m_eff - m_lo) * inv_step;
+        if (u <= 0) return g.front();
+        std::size_t i = static_cast<std::size_t>(u);
+        if (i + 1 >= g.size()) return g.back();
+        double f = u - double(i);
+        return g[i] + f * (g[i + 1] - g[i]);
+    }
+};
+
+struct ContactConstants {
+    double k_n = 0, k_s = 0;
+    double mu_pp = 0, mu_pw = 0;
+    double dt_s = 0;
+    double dt_over_contact_time = 0;
+    double stability_dt_s = 0;            // linear stability limit for the stiffest contact
+    // Contact durations of the continuous model: for the smallest pair (which sets dt),
+    // the mean grain's pair, and the mean grain on a wall.
+    double contact_time_min_pair_s = 0, contact_time_pair_s = 0, contact_time_wall_s = 0;
+    double zeta_pp = 0, zeta_pw = 0;                    // continuous-model damping ratios
+    double zeta_pp_discrete = 0, zeta_pw_discrete = 0;  // what the step loop uses (mean grain)
+    double impact_speed_m_s = 0;                        // the speed the overlap estimate assumes
+    double expected_max_overlap_pair = 0;               // delta_max / (r_i + r_j), largest grains
+    double expected_max_overlap_wall = 0;               // delta_max / r_i, largest grain on a wall
+    DampingTable pair, wall;
+    std::vector<std::string> notes;  // printed by the command
+};
+
+double grain_mass(double diameter_m, double density_kg_m3);
+
+// Throws ConfigError (naming the key) for targets the explicit integrator cannot honour.
+ContactConstants derive_contact_constants(const Scene& scene, double d_min_m, double d_mean_m, double d_max_m);
+
+}  // namespace repose

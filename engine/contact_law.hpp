@@ -1,0 +1,91 @@
+// The contact law of Dury et al., Eqs. 1-3, written once for grain pairs and grain-wall
+// contacts. A wall is a partner of infinite mass and radius, so a wall contact is a pair
+// contact whose partner never moves in response (its velocity at the contact point is the
+// rigid rotation of the drum).
+//
+// Symbols, as the code names them:
+//   overlap  delta = r_i + r_j - |x_i - x_j|       (pair)
+//            delta = r_i - (distance of x_i to the wall)  (wall)
+//   normal   n, unit vector from the partner towards grain i
+//   v_rel    v_i - v_partner(contact point)
+//   v_n      v_rel . n  (negative while approaching);  v_t = v_rel - v_n n
+//   k_n      normal spring (the paper's Y~, N/m)
+//   gamma_n  normal dashpot, 2 zeta sqrt(k_n m_eff), zeta from the restitution target
+//   gamma_t  pair tangential dashpot, ratio * 2 sqrt(k_n m_eff)
+//   k_s      wall tangential spring, k_n / 3.1
+//   xi       wall tangential spring elongation, kept per grain and per wall
+//
+// Normal force on i (Eq. 1):       F_n = max(0, k_n delta - gamma_n v_n)   (never attractive)
+// Pair tangential (Eq. 2):         F_t = -min(gamma_t |v_t|, mu F_n) v_t / |v_t|
+// Wall tangential (Eq. 3):         xi <- xi projected on the tangent plane (length kept) + v_t dt
+//                                  F_t = -k_s xi;  if |F_t| > mu_w F_n: xi <- xi mu_w F_n / (k_s |xi|)
+// Force on i: F_n n + F_t; the partner gets the opposite (walls absorb it).
+#pragma once
+#include <cmath>
+
+#include "vec3.hpp"
+
+namespace repose {
+
+inline double normal_force(double k_n, double gamma_n, double overlap, double v_n) {
+    double f = k_n * overlap - gamma_n * v_n;
+    return f > 0.0 ? f : 0.0;
+}
+
+// Eq. 2: viscous tangential force on i, capped by Coulomb.
+inline Vec3 viscous_tangential_force(Vec3 v_t, double gamma_t, double mu, double f_n) {
+    double speed2 = norm2(v_t);
+    if (speed2 == 0.0) return {};
+    double cap = mu * f_n;
+    double viscous = gamma_t * std::sqrt(speed2);
+    double scale = (viscous < cap ? viscous : cap) / std::sqrt(speed2);
+    return -scale * v_t;
+}
+
+// Eq. 3: static-friction spring on i; updates the stored elongation xi in place.
+inline Vec3 spring_tangential_force(Vec3& xi, Vec3 n, Vec3 v_t, double dt, double k_s, double mu, double f_n) {
+    // Keep xi in the tangent plane as the normal turns, preserving its length.
+    double before2 = norm2(xi);
+    if (before2 > 0.0) {
+        xi -= dot(xi, n) * n;
+        double after2 = norm2(xi);
+        if (after2 > 0.0) xi = std::sqrt(before2 / after2) * xi;
+    }
+    xi += dt * v_t;
+    Vec3 f = -k_s * xi;
+    double f2 = norm2(f), cap = mu * f_n;
+    if (f2 > cap * cap) {
+        double s = cap / std::sqrt(f2);
+        xi = s * xi;
+        f = s * f;
+    }
+    return f;
+}
+
+struct ContactGeometry {
+    double overlap;  // > 0 in contact
+    Vec3 normal;     // partner -> grain i
+    Vec3 v_rel;      // v_i - v_partner at the contact point
+};
+
+// Grain-grain contact (Eqs. 1 and 2). Returns the force on i.
+inline Vec3 pair_contact_force(const ContactGeometry& g, double k_n, double gamma_n, double gamma_t, double mu,
+                               double& f_n_out) {
+    double v_n = dot(g.v_rel, g.normal);
+    double f_n = normal_force(k_n, gamma_n, g.overlap, v_n);
+    f_n_out = f_n;
+    Vec3 v_t = g.v_rel - v_n * g.normal;
+    return f_n * g.normal + viscous_tangential_force(v_t, gamma_t, mu, f_n);
+}
+
+// Grain-wall contact (Eqs. 1 and 3). Returns the force on i; xi is the stored spring.
+inline Vec3 wall_contact_force(const ContactGeometry& g, double k_n, double gamma_n, double k_s, double mu_w,
+                               double dt, Vec3& xi, double& f_n_out) {
+    double v_n = dot(g.v_rel, g.normal);
+    double f_n = normal_force(k_n, gamma_n, g.overlap, v_n);
+    f_n_out = f_n;
+    Vec3 v_t = g.v_rel - v_n * g.normal;
+    return f_n * g.normal + spring_tangential_force(xi, g.normal, v_t, dt, k_s, mu_w, f_n);
+}
+
+}  // namespace repose

@@ -1,0 +1,225 @@
+#include "engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "contact_law.hpp"
+#include "fill.hpp"
+#include "json_reader.hpp"
+
+namespace repose {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+template <class T>
+void permute(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::vector<T>& scratch, std::size_t stride = 1) {
+    scratch.resize(v.size());
+    for (std::size_t k = 0; k < order.size(); ++k)
+        for (std::size_t s = 0; s < stride; ++s) scratch[k * stride + s] = v[order[k] * stride + s];
+    v.swap(scratch);
+}
+}  // namespace
+
+Engine::Engine(const Scene& scene, const std::vector<InitialGrain>* initial) : scene_(scene) {
+    std::vector<InitialGrain> start;
+    if (initial) {
+        start = *initial;
+    } else if (scene_.explicit_particles()) {
+        for (std::size_t i = 0; i < scene_.particles.size(); ++i) {
+            const auto& p = scene_.particles[i];
+            start.push_back({std::uint32_t(i), p.position_m, p.velocity_m_s, p.diameter_m});
+        }
+    } else {
+        start = lattice_fill(scene_);
+    }
+    if (start.empty()) throw ConfigError("the scene has no grains");
+
+    double d_min = start[0].diameter_m, d_max = d_min, d_sum = 0;
+    for (const auto& g : start) {
+        d_min = std::min(d_min, g.diameter_m);
+        d_max = std::max(d_max, g.diameter_m);
+        d_sum += g.diameter_m;
+    }
+    d_mean_ = d_sum / double(start.size());
+    constants_ = derive_contact_constants(scene_, d_min, d_mean_, d_max);
+
+    // Resolve the derived defaults so that result.json echoes concrete numbers.
+    const double g = norm(scene_.gravity_m_s2);
+    if (scene_.phases.settle_rms_speed_m_s == 0.0) scene_.phases.settle_rms_speed_m_s = 0.01 * std::sqrt(std::max(g, 1e-12) * d_mean_);
+    if (scene_.output.snapshot_interval_s == 0.0) {
+        double rev = scene_.drum.omega_rpm != 0.0 ? 60.0 / std::abs(scene_.drum.omega_rpm) : 1.0;
+        scene_.output.snapshot_interval_s = rev / 10.0;
+    }
+
+    walls_.radius_m = scene_.drum.radius_m;
+    walls_.length_m = scene_.drum.length_m;
+    walls_.omega_rad_s = 0.0;
+
+    grains_.resize(start.size());
+    for (std::size_t i = 0; i < start.size(); ++i) {
+        grains_.position[i] = start[i].position_m;
+        grains_.velocity[i] = start[i].velocity_m_s;
+        grains_.radius[i] = 0.5 * start[i].diameter_m;
+        grains_.inv_mass[i] = 1.0 / grain_mass(start[i].diameter_m, scene_.grains.density_kg_m3);
+        grains_.id[i] = start[i].id;
+    }
+    const double skin = 0.1 * d_max;
+    half_skin2_ = 0.25 * skin * skin;
+    const double R = scene_.drum.radius_m;
+    neighbours_.configure({-R, -R, 0.0}, {R, R, scene_.drum.length_m}, d_max, skin);
+    rebuild_neighbours();
+    compute_forces();
+    reset_overlap_record();
+}
+
+void Engine::reorder(const std::vector<std::uint32_t>& order) {
+    permute(grains_.position, order, vec_scratch_);
+    permute(grains_.velocity, order, vec_scratch_);
+    permute(grains_.force, order, vec_scratch_);
+    permute(grains_.wall_spring, order, vec_scratch_, kWallSlots);
+    permute(grains_.radius, order, real_scratch_);
+    permute(grains_.inv_mass, order, real_scratch_);
+    permute(grains_.id, order, id_scratch_);
+}
+
+void Engine::rebuild_neighbours() {
+    // Sort grains by cell first: pair partners then sit close in memory.
+    neighbours_.cell_order(grains_.position, order_scratch_);
+    reorder(order_scratch_);
+    neighbours_.build(grains_.position, grains_.radius);
+    std::copy(grains_.position.begin(), grains_.position.end(), grains_.position_at_build.begin());
+    ++rebuilds_;
+}
+
+void Engine::compute_forces() {
+    const std::size_t n = grains_.size();
+    Vec3* f = grains_.force.data();
+    const Vec3* x = grains_.position.data();
+    const Vec3* v = grains_.velocity.data();
+    const double* r = grains_.radius.data();
+    const double* inv_m = grains_.inv_mass.data();
+    const std::uint32_t* partner = neighbours_.partners().data();
+    const ContactConstants& c = constants_;
+    std::fill(grains_.force.begin(), grains_.force.end(), Vec3{});
+    double max_pair = max_pair_overlap_, max_wall = max_wall_overlap_;
+
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec3 xi = x[i], vi = v[i];
+        const double ri = r[i];
+        Vec3 fi{};
+        for (std::uint32_t k = neighbours_.begin(i), e = neighbours_.end(i); k < e; ++k) {
+            const std::uint32_t j = partner[k];
+            const Vec3 d = xi - x[j];
+            const double reach = ri + r[j];
+            const double dist2 = norm2(d);
+            if (dist2 >= reach * reach) continue;
+            const double dist = std::sqrt(dist2);
+            const double m_eff = 1.0 / (inv_m[i] + inv_m[j]);
+            ContactGeometry g{reach - dist, (1.0 / dist) * d, vi - v[j]};
+            double f_n;
+            Vec3 fij = pair_contact_force(g, c.k_n, c.pair.normal(m_eff), c.pair.tangential(m_eff), c.mu_pp, f_n);
+            fi += fij;
+            f[j] -= fij;
+            max_pair = std::max(max_pair, g.overlap / reach);
+        }
+        // Walls: partners of infinite mass; m_eff is the grain's own mass.
+        ContactGeometry g;
+        Vec3* spring = &grains_.wall_spring[i * kWallSlots];
+        const double m_i = 1.0 / inv_m[i];
+        double f_n;
+        if (walls_.cylinder(xi, ri, vi, g)) {
+            fi += wall_contact_force(g, c.k_n, c.wall.normal(m_i), c.k_s, c.mu_pw, c.dt_s, spring[kCylinderSlot], f_n);
+            max_wall = std::max(max_wall, g.overlap / ri);
+        } else {
+            spring[kCylinderSlot] = {};
+        }
+        if (walls_.cap(xi, ri, vi, g)) {
+            fi += wall_contact_force(g, c.k_n, c.wall.normal(m_i), c.k_s, c.mu_pw, c.dt_s, spring[kCapSlot], f_n);
+            max_wall = std::max(max_wall, g.overlap / ri);
+        } else {
+            spring[kCapSlot] = {};
+        }
+        f[i] += fi;
+    }
+    max_pair_overlap_ = max_pair;
+    max_wall_overlap_ = max_wall;
+}
+
+void Engine::step() {
+    // Velocity Verlet (kick-drift-kick). Forces depend on velocity through the dashpots;
+    // they see the half-step velocity, and the damping calibration accounts for that lag.
+    const std::size_t n = grains_.size();
+    const double dt = constants_.dt_s, half = 0.5 * dt;
+    const Vec3 g = scene_.gravity_m_s2;
+    Vec3* x = grains_.position.data();
+    Vec3* v = grains_.velocity.data();
+    const Vec3* f = grains_.force.data();
+    const Vec3* x0 = grains_.position_at_build.data();
+    const double* inv_m = grains_.inv_mass.data();
+    double max_disp2 = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        v[i] += half * (inv_m[i] * f[i] + g);
+        x[i] += dt * v[i];
+        max_disp2 = std::max(max_disp2, norm2(x[i] - x0[i]));
+    }
+    time_s_ += dt;
+    drum_angle_rad_ += walls_.omega_rad_s * dt;
+    ++steps_;
+    if (max_disp2 > half_skin2_) rebuild_neighbours();
+    compute_forces();
+    f = grains_.force.data();
+    x = grains_.position.data();
+    v = grains_.velocity.data();
+    inv_m = grains_.inv_mass.data();
+    for (std::size_t i = 0; i < n; ++i) v[i] += half * (inv_m[i] * f[i] + g);
+}
+
+void Engine::advance(double seconds) {
+    auto count = std::uint64_t(std::llround(seconds / constants_.dt_s));
+    if (seconds > 0 && count == 0) count = 1;
+    for (std::uint64_t k = 0; k < count; ++k) step();
+}
+
+Snapshot Engine::snapshot(const char* phase) const {
+    Snapshot s;
+    s.time_s = time_s_;
+    s.drum_radius_m = scene_.drum.radius_m;
+    s.drum_length_m = scene_.drum.length_m;
+    s.drum_angle_rad = drum_angle_rad_;
+    s.omega_rad_s = walls_.omega_rad_s;
+    s.gravity_m_s2 = scene_.gravity_m_s2;
+    s.phase = phase;
+    s.step = steps_;
+    const std::size_t n = grains_.size();
+    std::vector<std::uint32_t> order(n);
+    std::iota(order.begin(), order.end(), 0u);
+    std::sort(order.begin(), order.end(), [&](auto a, auto b) { return grains_.id[a] < grains_.id[b]; });
+    s.id.resize(n);
+    s.position_m.resize(n);
+    s.velocity_m_s.resize(n);
+    s.diameter_m.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+        auto i = order[k];
+        s.id[k] = grains_.id[i];
+        s.position_m[k] = grains_.position[i];
+        s.velocity_m_s[k] = grains_.velocity[i];
+        s.diameter_m[k] = 2.0 * grains_.radius[i];
+    }
+    return s;
+}
+
+double Engine::kinetic_energy_j() const {
+    double e = 0;
+    for (std::size_t i = 0; i < grains_.size(); ++i) e += 0.5 / grains_.inv_mass[i] * norm2(grains_.velocity[i]);
+    return e;
+}
+
+double Engine::rms_speed_m_s() const {
+    double s = 0;
+    for (const auto& v : grains_.velocity) s += norm2(v);
+    return grains_.size() ? std::sqrt(s / double(grains_.size())) : 0.0;
+}
+
+}  // namespace repose

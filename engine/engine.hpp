@@ -1,0 +1,75 @@
+// The step loop: velocity Verlet on contiguous arrays. It knows grains, walls and the
+// contact law; it knows nothing of files, VTK or analysis. Phases live in run_phases.hpp.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "contact_constants.hpp"
+#include "grains.hpp"
+#include "neighbour_list.hpp"
+#include "scene.hpp"
+#include "snapshot.hpp"
+
+namespace repose {
+
+struct InitialGrain {
+    std::uint32_t id;
+    Vec3 position_m, velocity_m_s;
+    double diameter_m;
+};
+
+class Engine {
+public:
+    // Grains come from the scene (explicit list or filling) unless `initial` is given (a
+    // saved bed). Throws ConfigError for scenes that cannot be simulated.
+    explicit Engine(const Scene& scene, const std::vector<InitialGrain>* initial = nullptr);
+
+    void step();
+    void advance(double seconds);  // whole steps, at least one per call when seconds > 0
+
+    void set_omega(double omega_rad_s) { walls_.omega_rad_s = omega_rad_s; }
+    double omega() const { return walls_.omega_rad_s; }
+    double time_s() const { return time_s_; }
+    std::uint64_t steps() const { return steps_; }
+    double drum_angle_rad() const { return drum_angle_rad_; }
+    double dt() const { return constants_.dt_s; }
+    std::size_t size() const { return grains_.size(); }
+
+    const Scene& scene() const { return scene_; }
+    const ContactConstants& constants() const { return constants_; }
+    const Grains& grains() const { return grains_; }
+
+    Snapshot snapshot(const char* phase) const;  // grains in id order
+    double kinetic_energy_j() const;
+    double rms_speed_m_s() const;
+    // Largest overlap seen since the last reset, relative to the sum of radii (pairs)
+    // or the grain radius (walls).
+    double max_pair_overlap() const { return max_pair_overlap_; }
+    double max_wall_overlap() const { return max_wall_overlap_; }
+    void reset_overlap_record() { max_pair_overlap_ = max_wall_overlap_ = 0.0; }
+    std::uint64_t neighbour_rebuilds() const { return rebuilds_; }
+    std::size_t bytes() const { return grains_.bytes() + neighbours_.bytes(); }
+    double mean_diameter_m() const { return d_mean_; }
+
+private:
+    void compute_forces();
+    void rebuild_neighbours();
+    void reorder(const std::vector<std::uint32_t>& order);
+
+    Scene scene_;
+    ContactConstants constants_;
+    DrumWalls walls_;
+    Grains grains_;
+    NeighbourList neighbours_;
+    std::vector<std::uint32_t> order_scratch_;
+    std::vector<Vec3> vec_scratch_;
+    std::vector<double> real_scratch_;
+    std::vector<std::uint32_t> id_scratch_;
+    double time_s_ = 0, drum_angle_rad_ = 0;
+    std::uint64_t steps_ = 0, rebuilds_ = 0;
+    double half_skin2_ = 0;
+    double max_pair_overlap_ = 0, max_wall_overlap_ = 0;
+    double d_mean_ = 0;
+};
+
+}  // namespace repose

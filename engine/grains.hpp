@@ -1,0 +1,39 @@
+// Grain state as contiguous arrays (structure of arrays of Vec3), in cell-sorted order
+// for cache locality; `id` keeps each grain's identity across reorderings.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "drum_walls.hpp"
+#include "vec3.hpp"
+
+namespace repose {
+
+struct Grains {
+    std::vector<Vec3> position;
+    std::vector<Vec3> velocity;
+    std::vector<Vec3> force;
+    std::vector<double> radius;
+    std::vector<double> inv_mass;
+    std::vector<std::uint32_t> id;
+    std::vector<Vec3> wall_spring;      // kWallSlots per grain: Eq. 3's xi for cylinder, cap
+    std::vector<Vec3> position_at_build;  // for the Verlet-list displacement check
+
+    std::size_t size() const { return position.size(); }
+    void resize(std::size_t n) {
+        position.resize(n);
+        velocity.resize(n);
+        force.resize(n);
+        radius.resize(n);
+        inv_mass.resize(n);
+        id.resize(n);
+        wall_spring.resize(n * kWallSlots);
+        position_at_build.resize(n);
+    }
+    std::size_t bytes() const {
+        return position.capacity() * sizeof(Vec3) * 4 + wall_spring.capacity() * sizeof(Vec3) +
+               (radius.capacity() + inv_mass.capacity()) * sizeof(double) + id.capacity() * sizeof(std::uint32_t);
+    }
+};
+
+}  // namespace repose

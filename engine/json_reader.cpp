@@ -1,0 +1,195 @@
+#include "json_reader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+namespace repose {
+
+namespace {
+const nlohmann::json& empty_object() {
+    static const nlohmann::json empty = nlohmann::json::object();
+    return empty;
+}
+}  // namespace
+
+nlohmann::json parse_json_text(const std::string& text, const std::string& source_name) {
+    try {
+        return nlohmann::json::parse(text);
+    } catch (const nlohmann::json::parse_error& e) {
+        // nlohmann gives a byte offset; users want line and column.
+        std::size_t offset = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
+        int line = 1, column = 1;
+        for (std::size_t i = 0; i < offset; ++i) {
+            if (text[i] == '\n') { ++line; column = 1; } else { ++column; }
+        }
+        std::string detail = e.what();
+        auto pos = detail.find("parse error");
+        if (pos != std::string::npos) detail = detail.substr(pos);
+        throw ConfigError(source_name + ":" + std::to_string(line) + ":" + std::to_string(column) +
+                          ": malformed JSON (" + detail + ")");
+    }
+}
+
+nlohmann::json read_json_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw ConfigError(path + ": cannot open file for reading");
+    std::stringstream buffer;
+    buffer << in.rdbuf();
+    return parse_json_text(buffer.str(), path);
+}
+
+int edit_distance(const std::string& a, const std::string& b) {
+    std::vector<int> prev(b.size() + 1), cur(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = int(j);
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        cur[0] = int(i);
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            int sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+            cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+        }
+        std::swap(prev, cur);
+    }
+    return prev[b.size()];
+}
+
+std::string describe_value(const nlohmann::json& value) {
+    std::string text = value.dump();
+    if (text.size() > 60) text = text.substr(0, 57) + "...";
+    return text;
+}
+
+JsonReader::JsonReader(const nlohmann::json& object, std::string path)
+    : object_(&object), path_(std::move(path)) {
+    if (!object.is_object()) {
+        throw ConfigError((path_.empty() ? std::string("the top level") : path_) + " = " +
+                          describe_value(object) + ": expected a JSON object {...}");
+    }
+}
+
+std::string JsonReader::path_of(const std::string& key) const {
+    return path_.empty() ? key : path_ + "." + key;
+}
+
+void JsonReader::fail(const std::string& key, const std::string& expected) const {
+    std::string message = path_of(key);
+    if (object_->contains(key)) message += " = " + describe_value((*object_)[key]);
+    throw ConfigError(message + ": expected " + expected);
+}
+
+bool JsonReader::has(const std::string& key) const {
+    seen_.insert(key);
+    return object_->contains(key);
+}
+
+const nlohmann::json& JsonReader::get(const std::string& key) const {
+    seen_.insert(key);
+    return (*object_)[key];
+}
+
+const nlohmann::json& JsonReader::raw(const std::string& key) const {
+    if (!has(key)) return empty_object();
+    return get(key);
+}
+
+double JsonReader::number(const std::string& key, double fallback) const {
+    if (!has(key)) return fallback;
+    const auto& v = get(key);
+    if (!v.is_number()) fail(key, "a number");
+    double x = v.get<double>();
+    if (!std::isfinite(x)) fail(key, "a finite number");
+    return x;
+}
+
+double JsonReader::positive(const std::string& key, double fallback) const {
+    double x = number(key, fallback);
+    if (!(x > 0)) fail(key, "a number > 0");
+    return x;
+}
+
+double JsonReader::non_negative(const std::string& key, double fallback) const {
+    double x = number(key, fallback);
+    if (!(x >= 0)) fail(key, "a number >= 0");
+    return x;
+}
+
+double JsonReader::in_range(const std::string& key, double fallback, double lo, double hi,
+                            const char* what) const {
+    double x = number(key, fallback);
+    if (!(x >= lo && x <= hi)) fail(key, what);
+    return x;
+}
+
+std::uint64_t JsonReader::unsigned_integer(const std::string& key, std::uint64_t fallback) const {
+    if (!has(key)) return fallback;
+    const auto& v = get(key);
+    if (!v.is_number_integer() || (v.is_number_integer() && !v.is_number_unsigned() && v.get<long long>() < 0))
+        fail(key, "a non-negative integer");
+    return v.get<std::uint64_t>();
+}
+
+bool JsonReader::boolean(const std::string& key, bool fallback) const {
+    if (!has(key)) return fallback;
+    const auto& v = get(key);
+    if (!v.is_boolean()) fail(key, "true or false");
+    return v.get<bool>();
+}
+
+std::string JsonReader::string(const std::string& key, const std::string& fallback) const {
+    if (!has(key)) return fallback;
+    const auto& v = get(key);
+    if (!v.is_string()) fail(key, "a string");
+    return v.get<std::string>();
+}
+
+std::string JsonReader::choice(const std::string& key, const std::string& fallback,
+                               const std::vector<std::string>& allowed) const {
+    std::string s = string(key, fallback);
+    if (std::find(allowed.begin(), allowed.end(), s) == allowed.end()) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "\"" : ", \"") + a + "\"";
+        fail(key, "one of " + list);
+    }
+    return s;
+}
+
+Vec3 JsonReader::vec3(const std::string& key, Vec3 fallback) const {
+    if (!has(key)) return fallback;
+    const auto& v = get(key);
+    if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
+        fail(key, "an array of 3 numbers [x, y, z]");
+    Vec3 r{v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};
+    if (!std::isfinite(r.x) || !std::isfinite(r.y) || !std::isfinite(r.z)) fail(key, "finite numbers");
+    return r;
+}
+
+JsonReader JsonReader::object(const std::string& key) const {
+    if (!has(key)) return JsonReader(empty_object(), path_of(key));
+    const auto& v = get(key);
+    if (!v.is_object()) fail(key, "a JSON object {...}");
+    return JsonReader(v, path_of(key));
+}
+
+void JsonReader::reject_unknown_keys() const {
+    for (auto it = object_->begin(); it != object_->end(); ++it) {
+        if (seen_.count(it.key())) continue;
+        std::string best;
+        int best_distance = 1 << 30;
+        for (const auto& known : seen_) {
+            int d = edit_distance(it.key(), known);
+            if (d < best_distance) { best_distance = d; best = known; }
+        }
+        std::string message = path_of(it.key()) + ": unknown key";
+        if (!best.empty() && best_distance <= std::max<int>(2, int(best.size()) / 3))
+            message += " (did you mean \"" + best + "\"?)";
+        else if (!seen_.empty()) {
+            std::string list;
+            for (const auto& k : seen_) list += (list.empty() ? "" : ", ") + k;
+            message += "; known keys here: " + list;
+        }
+        throw ConfigError(message);
+    }
+}
+
+}  // namespace repose

@@ -1,0 +1,50 @@
+// The phases of a drum run: settle (no rotation, until the bed is at rest), transient
+// (spinning, revolutions discarded) and measure (spinning, snapshots published to the
+// observers at the scene's interval).
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "engine.hpp"
+#include "snapshot.hpp"
+
+namespace repose {
+
+struct PhaseCost {
+    std::string name;
+    double wall_seconds = 0;
+    double simulated_s = 0;
+    std::uint64_t steps = 0;
+};
+
+struct RunReport {
+    std::vector<PhaseCost> phases;
+    bool settle_ran = false;
+    bool settled = false;            // rms speed fell below the threshold before settle_max_s
+    double settle_rms_speed_m_s = 0; // at the end of the settle phase
+    double fill_level = 0;           // measured after settling (or at the start)
+    Snapshot settled_bed;            // the bed as it stood when settling ended
+    std::size_t snapshots = 0;
+    double particle_steps_per_second = 0;  // over transient + measure (the rotating phases)
+};
+
+struct Progress {
+    const char* phase;
+    double phase_time_s, phase_duration_s;
+    double steps_per_second;
+    double eta_s;
+};
+
+// One revolution in seconds; a scene at omega = 0 counts a "revolution" as one second.
+double revolution_s(double omega_rpm);
+
+// Steps the drum at rest until the rms speed, having risen as the bed fell, drops below
+// the threshold again, or until max_s. Returns whether it came to rest.
+bool settle_bed(Engine& engine, double max_s, double rms_threshold_m_s,
+                const std::function<void(const Progress&)>& progress);
+
+RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& observers,
+                     const std::function<void(const Progress&)>& progress);
+
+}  // namespace repose

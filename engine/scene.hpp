@@ -1,0 +1,92 @@
+// The resolved scene: every number in SI units, every default filled in.
+// It is what a JSON scene becomes after scene_json.cpp has checked it, and what
+// result.json echoes. The engine reads nothing else.
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vec3.hpp"
+
+namespace repose {
+
+struct DrumSpec {
+    double radius_m = 0.035;   // inner radius R of the cylinder
+    double length_m = 0.206;   // axial length L, end caps at z = 0 and z = L
+    double omega_rpm = 20.0;   // rotation speed about +z during transient and measure
+};
+
+enum class SpreadType { none, uniform, normal };
+
+struct GrainSpec {
+    double diameter_m = 0.0025;      // mean diameter d
+    double density_kg_m3 = 1300.0;   // rho (mustard seeds)
+    SpreadType spread = SpreadType::none;
+    double half_width_m = 0.0;       // uniform: d in [d - w, d + w]
+    double std_m = 0.0;              // normal: standard deviation
+    double truncate_sigma = 2.0;     // normal: draws beyond this many sigma are redrawn
+    double min_diameter_m() const;
+    double max_diameter_m() const;
+};
+
+struct ContactSpec {
+    // Exactly one of the two stiffness targets is set by the user; the other is derived.
+    std::optional<double> stiffness_n_m = 6.0e4;   // k_n, the paper's Y~ read as N/m (Eq. 1)
+    std::optional<double> contact_time_s;          // pair contact duration for the mean grain
+    double restitution_pp = 0.56;
+    double restitution_pw = 0.77;
+    double friction_pp = 0.2;                      // mu   (Eq. 2 cap)
+    double friction_pw = 0.4;                      // mu_w (Eq. 3 cap)
+    // gamma_s = ratio * 2 sqrt(k_n m_eff): 1 is critical damping of the tangential motion.
+    double tangential_damping_ratio = 1.0;
+    double normal_to_wall_spring_ratio = 3.1;      // k_n / k_s (paper: Y~/k_s = 3.1)
+};
+
+struct TimeSpec {
+    std::optional<double> steps_per_contact = 20.0;  // dt = t_c / n
+    std::optional<double> dt_s;                       // or an explicit dt
+};
+
+struct FillSpec {
+    double fraction = 0.5;            // bed volume / drum volume ("half-filled")
+    double packing_fraction = 0.6;    // solid fraction assumed to turn fraction into a grain count
+    std::string from_bed;             // a settled bed (snapshot .vtp) to start from instead
+};
+
+struct ExplicitParticle {
+    Vec3 position_m;
+    Vec3 velocity_m_s;
+    double diameter_m = 0;
+};
+
+struct PhaseSpec {
+    double settle_max_s = 1.0;
+    double settle_rms_speed_m_s = 0.0;   // 0: derived, 1 % of sqrt(g d)
+    double transient_rev = 1.0;
+    double measure_rev = 1.0;
+};
+
+struct OutputSpec {
+    double snapshot_interval_s = 0.0;  // 0: derived, a tenth of a revolution
+    bool snapshots = true;
+    bool settled_bed = true;
+};
+
+struct Scene {
+    std::string name = "scene";
+    std::uint64_t seed = 1;
+    DrumSpec drum;
+    GrainSpec grains;
+    ContactSpec contact;
+    Vec3 gravity_m_s2{0.0, -9.81, 0.0};
+    TimeSpec time;
+    FillSpec fill;
+    std::vector<ExplicitParticle> particles;  // non-empty: no filling, used as given
+    PhaseSpec phases;
+    OutputSpec output;
+
+    bool explicit_particles() const { return !particles.empty(); }
+};
+
+}  // namespace repose

@@ -1,0 +1,244 @@
+#include "scene_json.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace repose {
+
+double GrainSpec::min_diameter_m() const {
+    switch (spread) {
+        case SpreadType::uniform: return diameter_m - half_width_m;
+        case SpreadType::normal: return std::max(diameter_m - truncate_sigma * std_m, 0.0);
+        default: return diameter_m;
+    }
+}
+
+double GrainSpec::max_diameter_m() const {
+    switch (spread) {
+        case SpreadType::uniform: return diameter_m + half_width_m;
+        case SpreadType::normal: return diameter_m + truncate_sigma * std_m;
+        default: return diameter_m;
+    }
+}
+
+namespace {
+
+nlohmann::json vec_json(Vec3 v) { return nlohmann::json::array({v.x, v.y, v.z}); }
+
+void parse_drum(const JsonReader& r, DrumSpec& d) {
+    d.radius_m = r.positive("radius_m", d.radius_m);
+    d.length_m = r.positive("length_m", d.length_m);
+    d.omega_rpm = r.number("omega_rpm", d.omega_rpm);
+    r.reject_unknown_keys();
+}
+
+void parse_grains(const JsonReader& r, GrainSpec& g) {
+    g.diameter_m = r.positive("diameter_m", g.diameter_m);
+    g.density_kg_m3 = r.positive("density_kg_m3", g.density_kg_m3);
+    if (r.has("spread")) {
+        JsonReader s = r.object("spread");
+        std::string type = s.choice("type", "none", {"none", "uniform", "normal"});
+        if (type == "uniform") {
+            g.spread = SpreadType::uniform;
+            if (!s.has("half_width_m")) s.fail("half_width_m", "a half width in metres for a uniform spread");
+            g.half_width_m = s.positive("half_width_m", 0.0);
+            if (g.half_width_m >= g.diameter_m)
+                s.fail("half_width_m", "a half width smaller than grains.diameter_m");
+        } else if (type == "normal") {
+            g.spread = SpreadType::normal;
+            if (!s.has("std_m")) s.fail("std_m", "a standard deviation in metres for a normal spread");
+            g.std_m = s.positive("std_m", 0.0);
+            g.truncate_sigma = s.in_range("truncate_sigma", g.truncate_sigma, 0.1, 5.0,
+                                          "a number of standard deviations in [0.1, 5]");
+            if (g.diameter_m - g.truncate_sigma * g.std_m <= 0.0)
+                s.fail("std_m", "a spread whose truncated range stays above zero diameter (diameter_m - truncate_sigma * std_m > 0)");
+        }
+        s.reject_unknown_keys();
+    }
+    r.reject_unknown_keys();
+}
+
+void parse_contact(const JsonReader& r, ContactSpec& c) {
+    bool has_k = r.has("stiffness_n_m"), has_t = r.has("contact_time_s");
+    if (has_k && has_t)
+        r.fail("contact_time_s", "either contact.stiffness_n_m or contact.contact_time_s, not both");
+    if (has_t) {
+        c.stiffness_n_m.reset();
+        c.contact_time_s = r.positive("contact_time_s", 1.0);
+    } else {
+        c.stiffness_n_m = r.positive("stiffness_n_m", *c.stiffness_n_m);
+    }
+    c.restitution_pp = r.in_range("restitution_pp", c.restitution_pp, 0.01, 1.0, "a restitution coefficient in [0.01, 1]");
+    c.restitution_pw = r.in_range("restitution_pw", c.restitution_pw, 0.01, 1.0, "a restitution coefficient in [0.01, 1]");
+    c.friction_pp = r.in_range("friction_pp", c.friction_pp, 0.0, 10.0, "a friction coefficient in [0, 10]");
+    c.friction_pw = r.in_range("friction_pw", c.friction_pw, 0.0, 10.0, "a friction coefficient in [0, 10]");
+    c.tangential_damping_ratio = r.in_range("tangential_damping_ratio", c.tangential_damping_ratio, 0.0, 10.0,
+                                            "a ratio to critical damping in [0, 10]");
+    c.normal_to_wall_spring_ratio = r.in_range("normal_to_wall_spring_ratio", c.normal_to_wall_spring_ratio, 0.5,
+                                               100.0, "a ratio k_n/k_s in [0.5, 100]");
+    r.reject_unknown_keys();
+}
+
+void parse_time(const JsonReader& r, TimeSpec& t) {
+    bool has_n = r.has("steps_per_contact"), has_dt = r.has("dt_s");
+    if (has_n && has_dt) r.fail("dt_s", "either time.steps_per_contact or time.dt_s, not both");
+    if (has_dt) {
+        t.steps_per_contact.reset();
+        t.dt_s = r.positive("dt_s", 1.0);
+    } else {
+        t.steps_per_contact = r.in_range("steps_per_contact", *t.steps_per_contact, 5.0, 10000.0,
+                                         "a number of steps per contact time in [5, 10000]");
+    }
+    r.reject_unknown_keys();
+}
+
+void parse_particles(const JsonReader& top, std::vector<ExplicitParticle>& out) {
+    const auto& list = top.raw("particles");
+    if (!list.is_array()) top.fail("particles", "an array of {\"position_m\", \"velocity_m_s\", \"diameter_m\"}");
+    if (list.empty()) top.fail("particles", "at least one particle (leave the key out to fill the drum)");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        JsonReader p(list[i], "particles[" + std::to_string(i) + "]");
+        ExplicitParticle e;
+        if (!p.has("position_m")) p.fail("position_m", "a position [x, y, z] in metres");
+        e.position_m = p.vec3("position_m", {});
+        e.velocity_m_s = p.vec3("velocity_m_s", {});
+        if (!p.has("diameter_m")) p.fail("diameter_m", "a diameter in metres");
+        e.diameter_m = p.positive("diameter_m", 0.0);
+        p.reject_unknown_keys();
+        out.push_back(e);
+    }
+}
+
+void check_geometry(const Scene& s) {
+    const double d_max = s.explicit_particles() ? 0.0 : s.grains.max_diameter_m();
+    double d_big = d_max;
+    for (const auto& p : s.particles) d_big = std::max(d_big, p.diameter_m);
+    if (s.drum.length_m < 2.0 * d_big)
+        throw ConfigError("drum.length_m = " + std::to_string(s.drum.length_m) +
+                          ": expected at least two of the largest grain diameters (" + std::to_string(2 * d_big) + " m)");
+    if (d_big > s.drum.radius_m)
+        throw ConfigError("drum.radius_m = " + std::to_string(s.drum.radius_m) +
+                          ": expected a radius larger than the largest grain diameter (" + std::to_string(d_big) + " m)");
+    for (std::size_t i = 0; i < s.particles.size(); ++i) {
+        const auto& p = s.particles[i];
+        double r = 0.5 * p.diameter_m;
+        double rxy = std::hypot(p.position_m.x, p.position_m.y);
+        if (rxy + r > s.drum.radius_m || p.position_m.z - r < 0 || p.position_m.z + r > s.drum.length_m)
+            throw ConfigError("particles[" + std::to_string(i) + "].position_m = " +
+                              describe_value(vec_json(p.position_m)) +
+                              ": expected a grain wholly inside the drum (0 <= z -/+ r <= L, sqrt(x^2+y^2) + r <= R)");
+    }
+}
+
+}  // namespace
+
+Scene parse_scene(const nlohmann::json& document) {
+    Scene s;
+    JsonReader top(document, "");
+    s.name = top.string("name", s.name);
+    s.seed = top.unsigned_integer("seed", s.seed);
+    parse_drum(top.object("drum"), s.drum);
+    parse_grains(top.object("grains"), s.grains);
+    parse_contact(top.object("contact"), s.contact);
+    s.gravity_m_s2 = top.vec3("gravity_m_s2", s.gravity_m_s2);
+    parse_time(top.object("time"), s.time);
+
+    bool has_particles = top.has("particles");
+    if (has_particles) {
+        if (top.has("fill")) top.fail("fill", "no fill settings in a scene that lists its particles");
+        parse_particles(top, s.particles);
+        s.phases.settle_max_s = 0.0;  // explicit scenes start as given
+    } else {
+        JsonReader f = top.object("fill");
+        s.fill.fraction = f.in_range("fraction", s.fill.fraction, 1e-6, 1.0, "a fill fraction in (0, 1]");
+        s.fill.packing_fraction = f.in_range("packing_fraction", s.fill.packing_fraction, 0.05, 0.74,
+                                             "a solid fraction in [0.05, 0.74]");
+        s.fill.from_bed = f.string("from_bed", "");
+        f.reject_unknown_keys();
+    }
+
+    JsonReader ph = top.object("phases");
+    s.phases.settle_max_s = ph.non_negative("settle_max_s", s.phases.settle_max_s);
+    s.phases.settle_rms_speed_m_s = ph.non_negative("settle_rms_speed_m_s", s.phases.settle_rms_speed_m_s);
+    s.phases.transient_rev = ph.non_negative("transient_rev", s.phases.transient_rev);
+    s.phases.measure_rev = ph.non_negative("measure_rev", s.phases.measure_rev);
+    ph.reject_unknown_keys();
+
+    JsonReader out = top.object("output");
+    s.output.snapshot_interval_s = out.non_negative("snapshot_interval_s", s.output.snapshot_interval_s);
+    s.output.snapshots = out.boolean("snapshots", s.output.snapshots);
+    s.output.settled_bed = out.boolean("settled_bed", s.output.settled_bed);
+    out.reject_unknown_keys();
+
+    top.reject_unknown_keys();
+
+    check_geometry(s);
+    return s;
+}
+
+Scene load_scene_file(const std::string& path) {
+    try {
+        return parse_scene(read_json_file(path));
+    } catch (const ConfigError& e) {
+        std::string what = e.what();
+        if (what.rfind(path, 0) == 0) throw;
+        throw ConfigError(path + ": " + what);
+    }
+}
+
+nlohmann::json scene_to_json(const Scene& s) {
+    nlohmann::json j;
+    j["name"] = s.name;
+    j["seed"] = s.seed;
+    j["drum"] = {{"radius_m", s.drum.radius_m}, {"length_m", s.drum.length_m}, {"omega_rpm", s.drum.omega_rpm}};
+    nlohmann::json spread = {{"type", "none"}};
+    if (s.grains.spread == SpreadType::uniform) spread = {{"type", "uniform"}, {"half_width_m", s.grains.half_width_m}};
+    if (s.grains.spread == SpreadType::normal)
+        spread = {{"type", "normal"}, {"std_m", s.grains.std_m}, {"truncate_sigma", s.grains.truncate_sigma}};
+    j["grains"] = {{"diameter_m", s.grains.diameter_m}, {"density_kg_m3", s.grains.density_kg_m3}, {"spread", spread}};
+    nlohmann::json c = {{"restitution_pp", s.contact.restitution_pp},
+                        {"restitution_pw", s.contact.restitution_pw},
+                        {"friction_pp", s.contact.friction_pp},
+                        {"friction_pw", s.contact.friction_pw},
+                        {"tangential_damping_ratio", s.contact.tangential_damping_ratio},
+                        {"normal_to_wall_spring_ratio", s.contact.normal_to_wall_spring_ratio}};
+    if (s.contact.stiffness_n_m) c["stiffness_n_m"] = *s.contact.stiffness_n_m;
+    if (s.contact.contact_time_s) c["contact_time_s"] = *s.contact.contact_time_s;
+    j["contact"] = c;
+    j["gravity_m_s2"] = vec_json(s.gravity_m_s2);
+    nlohmann::json t = nlohmann::json::object();
+    if (s.time.steps_per_contact) t["steps_per_contact"] = *s.time.steps_per_contact;
+    if (s.time.dt_s) t["dt_s"] = *s.time.dt_s;
+    j["time"] = t;
+    if (s.explicit_particles()) {
+        nlohmann::json list = nlohmann::json::array();
+        for (const auto& p : s.particles)
+            list.push_back({{"position_m", vec_json(p.position_m)},
+                            {"velocity_m_s", vec_json(p.velocity_m_s)},
+                            {"diameter_m", p.diameter_m}});
+        j["particles"] = list;
+    } else {
+        j["fill"] = {{"fraction", s.fill.fraction}, {"packing_fraction", s.fill.packing_fraction},
+                     {"from_bed", s.fill.from_bed}};
+    }
+    j["phases"] = {{"settle_max_s", s.phases.settle_max_s},
+                   {"settle_rms_speed_m_s", s.phases.settle_rms_speed_m_s},
+                   {"transient_rev", s.phases.transient_rev},
+                   {"measure_rev", s.phases.measure_rev}};
+    j["output"] = {{"snapshot_interval_s", s.output.snapshot_interval_s},
+                   {"snapshots", s.output.snapshots},
+                   {"settled_bed", s.output.settled_bed}};
+    return j;
+}
+
+std::string hash_hex(const std::string& text) {
+    std::uint64_t h = 1469598103934665603ULL;
+    for (unsigned char ch : text) { h ^= ch; h *= 1099511628211ULL; }
+    char buf[17];
+    std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+    return buf;
+}
+
+std::string scene_hash(const Scene& scene) { return hash_hex(scene_to_json(scene).dump()); }
+
+}  // namespace repose

@@ -1,0 +1,19 @@
+// JSON scene <-> Scene. Parsing checks everything before any work starts.
+#pragma once
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "json_reader.hpp"
+#include "scene.hpp"
+
+namespace repose {
+
+Scene parse_scene(const nlohmann::json& document);
+Scene load_scene_file(const std::string& path);
+// The fully resolved scene (every default filled in), as result.json echoes it.
+nlohmann::json scene_to_json(const Scene& scene);
+// A stable 64-bit hash (FNV-1a) of the canonical JSON text, as 16 hex digits.
+std::string hash_hex(const std::string& text);
+std::string scene_hash(const Scene& scene);
+
+}  // namespace repose

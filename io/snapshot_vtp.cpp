@@ -1,0 +1,203 @@
+#include "snapshot_vtp.hpp"
+
+#include <vtkCellArray.h>
+#include <vtkCommand.h>
+#include <vtkDoubleArray.h>
+#include <vtkExecutive.h>
+#include <vtkFieldData.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkStringArray.h>
+#include <vtkTypeUInt32Array.h>
+#include <vtkUnsignedLongLongArray.h>
+#include <vtkXMLPolyDataReader.h>
+#include <vtkXMLPolyDataWriter.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <sys/stat.h>
+
+#include "atomic_file.hpp"
+
+namespace repose {
+
+namespace {
+
+vtkSmartPointer<vtkDoubleArray> scalar_field(const char* name, double value) {
+    auto a = vtkSmartPointer<vtkDoubleArray>::New();
+    a->SetName(name);
+    a->SetNumberOfComponents(1);
+    a->InsertNextValue(value);
+    return a;
+}
+
+// Collects VTK's error messages instead of letting them go to stderr.
+class ErrorCatcher : public vtkCommand {
+public:
+    static ErrorCatcher* New() { return new ErrorCatcher; }
+    void Execute(vtkObject*, unsigned long, void* data) override {
+        if (data && message.empty()) message = static_cast<const char*>(data);
+    }
+    std::string message;
+};
+
+}  // namespace
+
+void write_snapshot_vtp(const Snapshot& s, const std::string& path) {
+    const vtkIdType n = vtkIdType(s.size());
+    vtkNew<vtkPoints> points;
+    points->SetDataTypeToDouble();
+    points->SetNumberOfPoints(n);
+    vtkNew<vtkCellArray> verts;  // vertex cells: renderers (sphere mappers) need them
+    verts->AllocateExact(n, n);
+    vtkNew<vtkTypeUInt32Array> id;
+    id->SetName("id");
+    id->SetNumberOfValues(n);
+    vtkNew<vtkDoubleArray> diameter;
+    diameter->SetName("diameter");
+    diameter->SetNumberOfValues(n);
+    vtkNew<vtkDoubleArray> velocity;
+    velocity->SetName("velocity");
+    velocity->SetNumberOfComponents(3);
+    velocity->SetNumberOfTuples(n);
+    for (vtkIdType i = 0; i < n; ++i) {
+        const Vec3 p = s.position_m[i], v = s.velocity_m_s[i];
+        points->SetPoint(i, p.x, p.y, p.z);
+        verts->InsertNextCell(1, &i);
+        id->SetValue(i, s.id[i]);
+        diameter->SetValue(i, s.diameter_m[i]);
+        double vv[3] = {v.x, v.y, v.z};
+        velocity->SetTypedTuple(i, vv);
+    }
+    vtkNew<vtkPolyData> poly;
+    poly->SetPoints(points);
+    poly->SetVerts(verts);
+    poly->GetPointData()->AddArray(id);
+    poly->GetPointData()->AddArray(diameter);
+    poly->GetPointData()->AddArray(velocity);
+    vtkFieldData* fd = poly->GetFieldData();
+    fd->AddArray(scalar_field("time_s", s.time_s));
+    fd->AddArray(scalar_field("drum_radius_m", s.drum_radius_m));
+    fd->AddArray(scalar_field("drum_length_m", s.drum_length_m));
+    fd->AddArray(scalar_field("drum_angle_rad", s.drum_angle_rad));
+    fd->AddArray(scalar_field("omega_rad_s", s.omega_rad_s));
+    vtkNew<vtkDoubleArray> g;
+    g->SetName("gravity_m_s2");
+    g->SetNumberOfComponents(3);
+    double gv[3] = {s.gravity_m_s2.x, s.gravity_m_s2.y, s.gravity_m_s2.z};
+    g->InsertNextTypedTuple(gv);
+    fd->AddArray(g);
+    vtkNew<vtkUnsignedLongLongArray> step;
+    step->SetName("step");
+    step->InsertNextValue(s.step);
+    fd->AddArray(step);
+    vtkNew<vtkStringArray> phase;
+    phase->SetName("phase");
+    phase->InsertNextValue(s.phase);
+    fd->AddArray(phase);
+
+    const std::string tmp = temporary_path_for(path);
+    vtkNew<vtkXMLPolyDataWriter> writer;
+    writer->SetFileName(tmp.c_str());
+    writer->SetInputData(poly);
+    writer->SetDataModeToAppended();
+    writer->EncodeAppendedDataOff();
+    vtkNew<ErrorCatcher> errors;
+    writer->AddObserver(vtkCommand::ErrorEvent, errors);
+    if (writer->Write() != 1 || !errors->message.empty()) {
+        std::remove(tmp.c_str());
+        throw std::runtime_error(path + ": cannot write snapshot" +
+                                 (errors->message.empty() ? std::string() : " (" + errors->message + ")"));
+    }
+    commit_temporary(tmp, path);
+}
+
+Snapshot read_snapshot_vtp(const std::string& path) {
+    struct stat st {};
+    if (::stat(path.c_str(), &st) != 0) throw std::runtime_error(path + ": no such snapshot file");
+    vtkNew<vtkXMLPolyDataReader> reader;
+    vtkNew<ErrorCatcher> errors;
+    reader->AddObserver(vtkCommand::ErrorEvent, errors);
+    reader->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, errors);
+    reader->SetFileName(path.c_str());
+    reader->Update();
+    vtkPolyData* poly = reader->GetOutput();
+    if (!errors->message.empty() || !poly || reader->GetErrorCode() != 0) {
+        std::string why = errors->message;
+        auto nl = why.find_last_of('\n', why.size() > 1 ? why.size() - 2 : 0);
+        if (nl != std::string::npos && nl + 1 < why.size()) why = why.substr(nl + 1);
+        while (!why.empty() && (why.back() == '\n' || why.back() == ' ')) why.pop_back();
+        throw std::runtime_error(path + ": not a readable VTK XML PolyData snapshot" +
+                                 (why.empty() ? std::string() : " (" + why + ")"));
+    }
+    const vtkIdType n = poly->GetNumberOfPoints();
+    auto need_points = [&](const char* name, int components) -> vtkDataArray* {
+        vtkDataArray* a = poly->GetPointData()->GetArray(name);
+        if (!a) throw std::runtime_error(path + ": snapshot has no point array \"" + name + "\"");
+        if (a->GetNumberOfComponents() != components)
+            throw std::runtime_error(path + ": point array \"" + name + "\" has " +
+                                     std::to_string(a->GetNumberOfComponents()) + " components, expected " +
+                                     std::to_string(components));
+        if (a->GetNumberOfTuples() != n)
+            throw std::runtime_error(path + ": point array \"" + name + "\" has " +
+                                     std::to_string(a->GetNumberOfTuples()) + " values for " + std::to_string(n) +
+                                     " points");
+        return a;
+    };
+    auto need_field = [&](const char* name, int components) -> vtkDataArray* {
+        vtkDataArray* a = poly->GetFieldData()->GetArray(name);
+        if (!a || a->GetNumberOfTuples() < 1 || a->GetNumberOfComponents() != components)
+            throw std::runtime_error(path + ": snapshot has no field data \"" + name + "\" (" +
+                                     std::to_string(components) + " component" + (components > 1 ? "s" : "") + ")");
+        return a;
+    };
+    vtkDataArray* id = need_points("id", 1);
+    vtkDataArray* diameter = need_points("diameter", 1);
+    vtkDataArray* velocity = need_points("velocity", 3);
+    Snapshot s;
+    s.time_s = need_field("time_s", 1)->GetTuple1(0);
+    s.drum_radius_m = need_field("drum_radius_m", 1)->GetTuple1(0);
+    s.drum_length_m = need_field("drum_length_m", 1)->GetTuple1(0);
+    s.drum_angle_rad = need_field("drum_angle_rad", 1)->GetTuple1(0);
+    s.omega_rad_s = need_field("omega_rad_s", 1)->GetTuple1(0);
+    double* g = need_field("gravity_m_s2", 3)->GetTuple3(0);
+    s.gravity_m_s2 = {g[0], g[1], g[2]};
+    if (auto* step = poly->GetFieldData()->GetArray("step")) s.step = std::uint64_t(step->GetTuple1(0));
+    if (auto* phase = vtkStringArray::SafeDownCast(poly->GetFieldData()->GetAbstractArray("phase")))
+        if (phase->GetNumberOfValues() > 0) s.phase = phase->GetValue(0);
+    if (!(s.drum_radius_m > 0) || !(s.drum_length_m > 0))
+        throw std::runtime_error(path + ": field data drum_radius_m and drum_length_m must be positive");
+    s.id.resize(n);
+    s.position_m.resize(n);
+    s.velocity_m_s.resize(n);
+    s.diameter_m.resize(n);
+    for (vtkIdType i = 0; i < n; ++i) {
+        double p[3];
+        poly->GetPoint(i, p);
+        s.position_m[i] = {p[0], p[1], p[2]};
+        double* v = velocity->GetTuple3(i);
+        s.velocity_m_s[i] = {v[0], v[1], v[2]};
+        s.diameter_m[i] = diameter->GetTuple1(i);
+        s.id[i] = std::uint32_t(id->GetTuple1(i));
+        if (!(s.diameter_m[i] > 0))
+            throw std::runtime_error(path + ": grain " + std::to_string(i) + " has diameter " +
+                                     std::to_string(s.diameter_m[i]) + ", expected > 0");
+    }
+    return s;
+}
+
+void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& entries) {
+    std::ostringstream out;
+    out.precision(17);
+    out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
+    for (const auto& [t, file] : entries)
+        out << "    <DataSet timestep=\"" << t << "\" part=\"0\" file=\"" << file << "\"/>\n";
+    out << "  </Collection>\n</VTKFile>\n";
+    write_file_atomic(path, out.str());
+}
+
+}  // namespace repose

@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Installs the packages, builds, and runs all CI test tiers (unit, physics, smoke).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake --build build -j"$(nproc)"
+ctest --test-dir build --output-on-failure -LE long

@@ -1,0 +1,1 @@
+find_package(Catch2 2 REQUIRED)
