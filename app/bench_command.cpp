@@ -32,7 +32,7 @@ Scene bench_scene(long grains) {
     const double area = kPi * s.drum.radius_m * s.drum.radius_m;
     s.drum.length_m = double(grains) * v_grain / (s.fill.fraction * s.fill.packing_fraction * area);
     s.output.snapshots = false;
-    return s;
+    return parse_scene(scene_to_json(s));  // the same checks as a user's scene
 }
 
 std::string default_cache() {

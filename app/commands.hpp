@@ -1,6 +1,7 @@
 // The subcommands of `repose`; each returns the process exit code.
 #pragma once
 #include <string>
+#include <vector>
 
 namespace repose {
 
@@ -9,6 +10,7 @@ struct RunOptions {
     std::string out_dir;
     bool quiet = false;
     bool force = false;
+    std::vector<std::string> overrides;  // "key.path=JSON value", applied before checking
 };
 int run_command(const RunOptions& options);
 

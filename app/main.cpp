@@ -17,12 +17,15 @@ int main(int argc, char** argv) {
     run_cmd->add_option("scene", run.scene_path, "Scene JSON file")->required()->check(CLI::ExistingFile);
     run_cmd->add_option("--out", run.out_dir, "Output directory")->required();
     run_cmd->add_flag("--quiet,-q", run.quiet, "No progress line and no summary on stderr");
+    run_cmd->add_option("--set", run.overrides,
+                        "Override a scene value before it is checked, e.g. --set phases.measure_rev=0.1 "
+                        "(the value is JSON; repeatable)");
     run_cmd->add_flag("--force", run.force, "Overwrite a directory that holds another scene's results");
 
     repose::BenchOptions bench;
     auto* bench_cmd = app.add_subcommand("bench", "Time the rotating phase of fixed drum scenes (2.5 mm grains, R = 3.5 cm)");
     bench_cmd->add_option("--grains", bench.grains, "Grain count (the drum length follows); default: 3,500 and 29,000")
-        ->check(CLI::Range(10L, 100000000L));
+        ->check(CLI::Range(1000L, 100000000L));
     bench_cmd->add_option("--threads", bench.threads, "Threads")->check(CLI::Range(1, 1024));
     bench_cmd->add_option("--steps", bench.steps, "Timed steps")->check(CLI::Range(1L, 100000000L));
     bench_cmd->add_flag("--json", bench.json, "Print one JSON object per scene");

@@ -82,7 +82,7 @@ int run_command(const RunOptions& options) {
     Scene scene;
     std::unique_ptr<Engine> engine;
     try {
-        scene = load_scene_file(options.scene_path);
+        scene = load_scene_file(options.scene_path, options.overrides);
         if (!scene.fill.from_bed.empty()) {
             auto bed = load_bed(scene);
             scene.phases.settle_max_s = 0.0;  // the bed is settled already

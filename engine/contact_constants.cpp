@@ -30,6 +30,7 @@ ClampedOscillator clamped_oscillator(double zeta) {
     ClampedOscillator c;
     c.restitution = std::exp(-zeta * theta / s);
     c.duration_omega0 = theta / s;
+    c.overlap_duration_omega0 = theta / s + 2.0 * zeta;
     c.max_overlap_omega0 = std::exp(-zeta * std::acos(zeta) / s);
     return c;
 }
@@ -49,28 +50,38 @@ double zeta_for_restitution(double restitution) {
 
 DiscreteCollision discrete_collision(double zeta, double h, double phase) {
     // Units: m_eff = 1, k_n = 1 (omega0 = 1), approach speed 1. The sequence is the
-    // engine's: half kick, drift, force from (x, half-step v), half kick.
+    // engine's: half kick, drift, force from (x, half-step v), half kick. The contact
+    // lasts from the overlap's zero crossing to the normal force's return to zero (the
+    // clamp), both interpolated within the step.
     const double gamma = 2.0 * zeta;
     double overlap = -phase * h, rate = 1.0, accel = 0.0;  // rate = d(overlap)/dt = -v_n
     double t = 0.0, t_start = -1.0, t_end = -1.0, max_overlap = 0.0;
-    bool touched = false;
+    double raw_before = 0.0;
     for (int step = 0; step < 100000; ++step) {
         double rate_half = rate + 0.5 * h * accel;
         double before = overlap;
         overlap += h * rate_half;
         t += h;
-        double f = overlap > 0.0 ? normal_force(1.0, gamma, overlap, -rate_half) : 0.0;
+        double f = overlap > 0.0 ? normal_force(1.0, gamma, overlap, -rate_half, h) : 0.0;
         accel = -f;
         rate = rate_half + 0.5 * h * accel;
-        if (overlap > 0.0 && !touched) {
-            touched = true;
-            t_start = t - h * overlap / (overlap - before);  // linear interpolation of the crossing
+        double raw = overlap + gamma * rate;  // the unclamped force at the full step
+        if (overlap > 0.0 && t_start < 0.0) {
+            t_start = t - h * overlap / (overlap - before);
+            raw_before = raw;
+        } else if (t_start >= 0.0) {
+            if (raw <= 0.0 || overlap <= 0.0) {
+                t_end = t - h * std::max(-raw, 0.0) / (raw_before - raw);
+                if (overlap <= 0.0 && raw > 0.0) t_end = t - h * overlap / (overlap - before);
+                // Coast until apart: the restitution is the separation speed.
+                while (overlap > 0.0) {
+                    overlap += h * rate;
+                }
+                break;
+            }
+            raw_before = raw;
         }
         max_overlap = std::max(max_overlap, overlap);
-        if (touched && overlap <= 0.0) {
-            t_end = t - h * overlap / (overlap - before);
-            break;
-        }
     }
     return {-rate, t_end - t_start, max_overlap};
 }

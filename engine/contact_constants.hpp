@@ -13,11 +13,13 @@ namespace repose {
 // zeta = gamma_n / (2 sqrt(k_n m_eff)), in closed form (underdamped, zeta < 1):
 //   theta* = atan2(2 zeta sqrt(1 - zeta^2), 2 zeta^2 - 1)   (phase where F_n returns to zero)
 //   e = exp(-zeta theta* / sqrt(1 - zeta^2)),  t_c = theta* / (omega0 sqrt(1 - zeta^2)),
+//   after t_c the grains coast apart at e v0 from delta(t_c), overlapping 2 zeta / omega0 longer;
 //   delta_max = (v0 / omega0) exp(-zeta acos(zeta) / sqrt(1 - zeta^2)).
 struct ClampedOscillator {
     double restitution;
-    double duration_omega0;      // t_c * omega0
-    double max_overlap_omega0;   // delta_max * omega0 / v0
+    double duration_omega0;          // t_c * omega0: while the force acts
+    double overlap_duration_omega0;  // while the grains overlap: t_c + coasting out, = (theta*/s + 2 zeta)/omega0
+    double max_overlap_omega0;       // delta_max * omega0 / v0
 };
 ClampedOscillator clamped_oscillator(double zeta);
 // The smallest restitution the clamped linear model reaches (at zeta -> 1), about 0.135.

@@ -15,7 +15,12 @@
 //   k_s      wall tangential spring, k_n / 3.1
 //   xi       wall tangential spring elongation, kept per grain and per wall
 //
-// Normal force on i (Eq. 1):       F_n = max(0, k_n delta - gamma_n v_n)   (never attractive)
+// Normal force on i (Eq. 1):       F_n = max(0, k_n delta - gamma_n v_n*)   (never attractive)
+//   v_n* = v_n, except in a step only partly in contact (delta < |v_n| dt) where the
+//   dashpot sees |v_n*| = delta / dt: it then acts for the fraction of the step the
+//   grains really overlapped. Without this the dashpot's jump at first touch is
+//   sampled with a first-order error, and restitution varies by +-2 % with the phase
+//   at which a contact starts (measured at dt = t_c/20).
 // Pair tangential (Eq. 2):         F_t = -min(gamma_t |v_t|, mu F_n) v_t / |v_t|
 // Wall tangential (Eq. 3):         xi <- xi projected on the tangent plane (length kept) + v_t dt
 //                                  F_t = -k_s xi;  if |F_t| > mu_w F_n: xi <- xi mu_w F_n / (k_s |xi|)
@@ -27,8 +32,10 @@
 
 namespace repose {
 
-inline double normal_force(double k_n, double gamma_n, double overlap, double v_n) {
-    double f = k_n * overlap - gamma_n * v_n;
+inline double normal_force(double k_n, double gamma_n, double overlap, double v_n, double dt) {
+    const double v_cap = overlap / dt;
+    const double v_seen = v_n > v_cap ? v_cap : (v_n < -v_cap ? -v_cap : v_n);
+    double f = k_n * overlap - gamma_n * v_seen;
     return f > 0.0 ? f : 0.0;
 }
 
@@ -70,9 +77,9 @@ struct ContactGeometry {
 
 // Grain-grain contact (Eqs. 1 and 2). Returns the force on i.
 inline Vec3 pair_contact_force(const ContactGeometry& g, double k_n, double gamma_n, double gamma_t, double mu,
-                               double& f_n_out) {
+                               double dt, double& f_n_out) {
     double v_n = dot(g.v_rel, g.normal);
-    double f_n = normal_force(k_n, gamma_n, g.overlap, v_n);
+    double f_n = normal_force(k_n, gamma_n, g.overlap, v_n, dt);
     f_n_out = f_n;
     Vec3 v_t = g.v_rel - v_n * g.normal;
     return f_n * g.normal + viscous_tangential_force(v_t, gamma_t, mu, f_n);
@@ -82,7 +89,7 @@ inline Vec3 pair_contact_force(const ContactGeometry& g, double k_n, double gamm
 inline Vec3 wall_contact_force(const ContactGeometry& g, double k_n, double gamma_n, double k_s, double mu_w,
                                double dt, Vec3& xi, double& f_n_out) {
     double v_n = dot(g.v_rel, g.normal);
-    double f_n = normal_force(k_n, gamma_n, g.overlap, v_n);
+    double f_n = normal_force(k_n, gamma_n, g.overlap, v_n, dt);
     f_n_out = f_n;
     Vec3 v_t = g.v_rel - v_n * g.normal;
     return f_n * g.normal + spring_tangential_force(xi, g.normal, v_t, dt, k_s, mu_w, f_n);

@@ -119,7 +119,7 @@ void Engine::compute_forces() {
             const double m_eff = 1.0 / (inv_m[i] + inv_m[j]);
             ContactGeometry g{reach - dist, (1.0 / dist) * d, vi - v[j]};
             double f_n;
-            Vec3 fij = pair_contact_force(g, c.k_n, c.pair.normal(m_eff), c.pair.tangential(m_eff), c.mu_pp, f_n);
+            Vec3 fij = pair_contact_force(g, c.k_n, c.pair.normal(m_eff), c.pair.tangential(m_eff), c.mu_pp, c.dt_s, f_n);
             fi += fij;
             f[j] -= fij;
             max_pair = std::max(max_pair, g.overlap / reach);

@@ -45,14 +45,40 @@ std::vector<double> draw_diameters(const Scene& scene) {
     return d;
 }
 
+namespace {
+std::vector<Vec3> lattice_sites(const Scene& scene, std::size_t wanted, double spacing_factor);
+}
+
 std::vector<InitialGrain> lattice_fill(const Scene& scene) {
     const auto diameters = draw_diameters(scene);
     if (diameters.empty())
         throw ConfigError("fill.fraction = " + std::to_string(scene.fill.fraction) +
                           ": expected a fraction that holds at least one grain in this drum");
+    // The loosest lattice that holds them (small drums need a tighter one).
+    std::vector<Vec3> sites;
+    for (double factor : {1.05, 1.02, 1.005}) {
+        sites = lattice_sites(scene, diameters.size(), factor);
+        if (sites.size() >= diameters.size()) break;
+    }
+    if (sites.size() < diameters.size()) {
+        char buf[320];
+        std::snprintf(buf, sizeof buf,
+                      "fill.fraction = %g: %zu grains are needed but an insertion lattice (spacing 1.005 d_max) "
+                      "holds only %zu in this drum; expected a smaller fill.fraction or fill.packing_fraction",
+                      scene.fill.fraction, diameters.size(), sites.size());
+        throw ConfigError(buf);
+    }
+    std::vector<InitialGrain> out(diameters.size());
+    for (std::size_t i = 0; i < out.size(); ++i)
+        out[i] = {std::uint32_t(i), sites[i], Vec3{}, diameters[i]};
+    return out;
+}
+
+namespace {
+std::vector<Vec3> lattice_sites(const Scene& scene, std::size_t wanted, double spacing_factor) {
     const double R = scene.drum.radius_m, L = scene.drum.length_m;
     const double d_max = scene.grains.max_diameter_m();
-    const double spacing = 1.05 * d_max;
+    const double spacing = spacing_factor * d_max;
     const double jitter = 0.45 * (spacing - d_max);
     const double r_max = 0.5 * d_max;
     Random rng(scene.seed ^ 0x5EEDF111ULL);
@@ -70,10 +96,10 @@ std::vector<InitialGrain> lattice_fill(const Scene& scene) {
     Vec3 side{up.y, -up.x, 0.0};
 
     std::vector<Vec3> sites;
-    sites.reserve(diameters.size());
+    sites.reserve(wanted);
     const int layers = int(std::floor((2 * R - d_max) / spacing)) + 1;
     std::size_t layer_start = 0;
-    for (int layer = 0; layer < layers && sites.size() < diameters.size(); ++layer) {
+    for (int layer = 0; layer < layers && sites.size() < wanted; ++layer) {
         layer_start = sites.size();
         double h = -R + r_max + layer * spacing;  // along up
         double off_s = rng.uniform(0, spacing), off_z = rng.uniform(0, spacing);
@@ -91,22 +117,14 @@ std::vector<InitialGrain> lattice_fill(const Scene& scene) {
             }
         }
     }
-    if (sites.size() < diameters.size()) {
-        char buf[320];
-        std::snprintf(buf, sizeof buf,
-                      "fill.fraction = %g: %zu grains are needed but the insertion lattice (spacing 1.05 d_max) "
-                      "holds %zu in this drum; expected a smaller fill.fraction or fill.packing_fraction",
-                      scene.fill.fraction, diameters.size(), sites.size());
-        throw ConfigError(buf);
-    }
+    if (sites.size() < wanted) return sites;
     // The top layer is partial: pick its sites at random so that it is level on average.
     for (std::size_t k = sites.size() - 1; k > layer_start; --k)
         std::swap(sites[k], sites[layer_start + rng.next() % (k - layer_start + 1)]);
-    std::vector<InitialGrain> out(diameters.size());
-    for (std::size_t i = 0; i < out.size(); ++i)
-        out[i] = {std::uint32_t(i), sites[i], Vec3{}, diameters[i]};
-    return out;
+    sites.resize(wanted);
+    return sites;
 }
+}  // namespace
 
 double measure_fill_level(const Snapshot& s, double mean_diameter_m) {
     const double R = s.drum_radius_m;
@@ -119,7 +137,7 @@ double measure_fill_level(const Snapshot& s, double mean_diameter_m) {
     double lowest = R;
     for (std::size_t i = 0; i < s.size(); ++i) {
         Vec3 p = s.position_m[i];
-        double h = dot(p, up) + 0.5 * s.diameter_m[i];
+        double h = dot(p, up);  // the surface runs through the top grains' centres
         double x = dot(p, side);
         auto key = std::make_pair(long(std::floor(x / w)), long(std::floor(p.z / w)));
         auto it = top.find(key);

@@ -13,7 +13,8 @@ std::vector<double> draw_diameters(const Scene& scene);  // for the fill fractio
 std::vector<InitialGrain> lattice_fill(const Scene& scene);  // throws ConfigError if it does not fit
 
 // The fraction of the drum's cross-section below the settled bed's surface, from the
-// top grain of each axial-horizontal column (columns 2 d wide, central 80 % of the chord).
+// centre of the top grain of each axial-horizontal column (columns 2 d wide, central 80 %
+// of the chord): the median of those heights is the surface.
 double measure_fill_level(const Snapshot& snapshot, double mean_diameter_m);
 
 }  // namespace repose

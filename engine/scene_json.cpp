@@ -176,9 +176,39 @@ Scene parse_scene(const nlohmann::json& document) {
     return s;
 }
 
-Scene load_scene_file(const std::string& path) {
+void apply_override(nlohmann::json& document, const std::string& assignment) {
+    auto eq = assignment.find('=');
+    if (eq == std::string::npos || eq == 0)
+        throw ConfigError("--set " + assignment + ": expected KEY.PATH=VALUE, e.g. phases.measure_rev=0.5");
+    const std::string path = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+    nlohmann::json value;
     try {
-        return parse_scene(read_json_file(path));
+        value = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::parse_error&) {
+        value = text;  // a bare word is a string
+    }
+    nlohmann::json* node = &document;
+    std::size_t start = 0;
+    for (;;) {
+        auto dot = path.find('.', start);
+        std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+        if (key.empty()) throw ConfigError("--set " + assignment + ": empty key in the path");
+        if (!node->is_object()) throw ConfigError("--set " + assignment + ": " + path.substr(0, start - 1) + " is not an object");
+        if (dot == std::string::npos) {
+            (*node)[key] = value;
+            return;
+        }
+        node = &(*node)[key];
+        if (node->is_null()) *node = nlohmann::json::object();
+        start = dot + 1;
+    }
+}
+
+Scene load_scene_file(const std::string& path, const std::vector<std::string>& overrides) {
+    try {
+        nlohmann::json document = read_json_file(path);
+        for (const auto& o : overrides) apply_override(document, o);
+        return parse_scene(document);
     } catch (const ConfigError& e) {
         std::string what = e.what();
         if (what.rfind(path, 0) == 0) throw;

@@ -2,6 +2,7 @@
 #pragma once
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "json_reader.hpp"
 #include "scene.hpp"
@@ -9,7 +10,9 @@
 namespace repose {
 
 Scene parse_scene(const nlohmann::json& document);
-Scene load_scene_file(const std::string& path);
+Scene load_scene_file(const std::string& path, const std::vector<std::string>& overrides = {});
+// Applies "a.b.c=VALUE" (VALUE is JSON, or a bare string) to a document; throws ConfigError.
+void apply_override(nlohmann::json& document, const std::string& assignment);
 // The fully resolved scene (every default filled in), as result.json echoes it.
 nlohmann::json scene_to_json(const Scene& scene);
 // A stable 64-bit hash (FNV-1a) of the canonical JSON text, as 16 hex digits.

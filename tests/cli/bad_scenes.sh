@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Bad scenes: a clear message naming the key, exit code 2, and no output directory that
+# looks complete.
+set -uo pipefail
+repose=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+check() {  # name, scene JSON, expected message fragment
+  local name=$1 json=$2 expect=$3
+  printf '%s' "$json" > "$work/$name.json"
+  "$repose" run "$work/$name.json" --out "$work/out-$name" --quiet 2> "$work/$name.err"
+  local rc=$?
+  if [ $rc -ne 2 ]; then echo "FAIL $name: exit code $rc, expected 2"; failures=$((failures+1)); return; fi
+  if ! grep -qF -- "$expect" "$work/$name.err"; then
+    echo "FAIL $name: message lacks '$expect': $(cat "$work/$name.err")"; failures=$((failures+1)); return
+  fi
+  if [ -e "$work/out-$name/result.json" ]; then echo "FAIL $name: left a result.json"; failures=$((failures+1)); return; fi
+  echo "ok: $name -> $(cat "$work/$name.err")"
+}
+check unknown_key '{"drum": {"radius_mm": 0.03}}' 'drum.radius_mm: unknown key (did you mean "radius_m"?)'
+check negative_radius '{"drum": {"radius_m": -0.035}}' 'drum.radius_m = -0.035: expected a number > 0'
+check dt_above_bound '{"drum": {"length_m": 0.01}, "time": {"dt_s": 0.001}}' 'time.dt_s = 0.001: expected at most'
+check malformed '{"drum": {"radius_m": 0.035,,}}' ':1:'
+check wrong_type '{"grains": {"diameter_m": "2.5 mm"}}' 'grains.diameter_m = "2.5 mm": expected a number'
+check fill_over_one '{"fill": {"fraction": 1.5}}' 'fill.fraction = 1.5'
+check length_below_d '{"drum": {"length_m": 0.001}}' 'drum.length_m'
+check both_dt '{"time": {"dt_s": 1e-6, "steps_per_contact": 20}}' 'not both'
+check grain_outside '{"particles": [{"position_m": [0.1, 0, 0.01], "diameter_m": 0.002}]}' 'particles[0].position_m'
+# A bad --set is an error too.
+"$repose" run "$work/unknown_key.json" --out "$work/o" --set 'drum' 2>"$work/set.err"; rc=$?
+if [ $rc -eq 0 ] || ! grep -q "KEY.PATH=VALUE" "$work/set.err"; then echo "FAIL bad --set ($rc): $(cat "$work/set.err")"; failures=$((failures+1)); else echo "ok: bad --set"; fi
+[ $failures -eq 0 ] && echo "10 passed, 0 failed" || { echo "$failures failed"; exit 1; }

@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# Smoke tier: every shipped scene config runs, shortened, through the real command and
+# leaves a complete output directory; the bench prints its JSON contract.
+set -euo pipefail
+repose=$1
+root=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+
+shopt -s nullglob
+configs=("$root"/configs/examples/*.json)
+[ ${#configs[@]} -gt 0 ] || fail "no shipped configs found"
+for scene in "${configs[@]}"; do
+  name=$(basename "$scene" .json)
+  out="$work/$name"
+  "$repose" run "$scene" --out "$out" --quiet \
+     --set phases.settle_max_s=0.05 --set phases.transient_rev=0.005 --set phases.measure_rev=0.01 \
+     --set output.snapshot_interval_s=0.01 \
+     || fail "$name: repose run exited $?"
+  [ -f "$out/result.json" ] || fail "$name: no result.json"
+  [ -f "$out/snapshots.pvd" ] || fail "$name: no snapshots.pvd"
+  n=$(ls "$out"/snapshots/*.vtp | wc -l)
+  [ "$n" -ge 2 ] || fail "$name: expected at least 2 snapshots, found $n"
+  python3 - "$out/result.json" <<'PY' || fail "$name: result.json contract"
+import json, sys
+r = json.load(open(sys.argv[1]))
+for key in ("scene", "derived", "cost", "git_revision", "scene_hash", "observed", "outputs"):
+    assert key in r, key
+d = r["derived"]
+for key in ("particles", "contact_time_s", "dt_s", "fill_level"):
+    assert key in d, key
+assert d["particles"] > 0
+assert 0 < d["dt_s"] < d["contact_time_s"]["pair"]
+assert r["outputs"]["snapshots"] >= 2
+for phase in ("transient", "measure"):
+    assert phase in r["cost"]["wall_seconds"], phase
+assert r["scene"]["phases"]["measure_rev"] == 0.01
+PY
+  # The snapshots are self-describing VTK XML PolyData.
+  head -c 400 "$out/snapshots/snapshot_00000.vtp" | grep -q 'type="PolyData"' || fail "$name: not a PolyData file"
+  grep -q 'snapshot_00001.vtp' "$out/snapshots.pvd" || fail "$name: pvd does not index the snapshots"
+  # The same output directory with another scene is refused.
+  if "$repose" run "$scene" --out "$out" --quiet --set seed=99 --set phases.measure_rev=0.001 2>"$work/err"; then
+    fail "$name: a different scene overwrote the results without --force"
+  fi
+  grep -q "another scene" "$work/err" || fail "$name: refusal message: $(cat "$work/err")"
+  echo "ok: $name"
+done
+
+# Reusing the settled bed skips settling.
+out="$work/reuse"
+"$repose" run "${configs[0]}" --out "$out" --quiet --set fill.from_bed="\"$work/$(basename "${configs[0]}" .json)/settled_bed.vtp\"" \
+   --set phases.transient_rev=0.002 --set phases.measure_rev=0.002 || fail "bed reuse run"
+python3 -c "
+import json,sys; r=json.load(open('$out/result.json'))
+assert 'settle' not in r['cost']['wall_seconds'], r['cost']
+assert r['derived']['particles'] > 0" || fail "bed reuse skipped no settling"
+echo "ok: settled bed reuse"
+
+# The bench's JSON contract (tiny drum; the bed is settled once into a private cache).
+"$repose" bench --grains 1000 --steps 50 --json --cache "$work/cache" > "$work/bench.json" || fail "bench"
+python3 - "$work/bench.json" <<'PY' || fail "bench JSON"
+import json, sys
+r = json.loads(open(sys.argv[1]).read().strip().splitlines()[-1])
+for key in ("particles", "steps", "threads", "particle_steps_per_second", "bytes_per_grain"):
+    assert key in r, key
+assert r["steps"] == 50 and r["threads"] == 1 and r["particle_steps_per_second"] > 0
+PY
+echo "ok: bench"
+echo "1 passed, 0 failed"

@@ -1,0 +1,75 @@
+// Unit: the Verlet list gives the same forces as a brute-force O(N^2) reference.
+#include <catch2/catch.hpp>
+
+#include "engine/contact_law.hpp"
+#include "engine/random.hpp"
+#include "helpers.hpp"
+
+using namespace repose;
+using namespace repose::test;
+
+namespace {
+
+// Brute force over all pairs and walls with the engine's own constants.
+std::vector<Vec3> reference_forces(const Engine& e) {
+    const Grains& g = e.grains();
+    const ContactConstants& c = e.constants();
+    DrumWalls walls{e.scene().drum.radius_m, e.scene().drum.length_m, e.omega()};
+    std::vector<Vec3> f(g.size());
+    for (std::size_t i = 0; i < g.size(); ++i) {
+        for (std::size_t j = i + 1; j < g.size(); ++j) {
+            Vec3 d = g.position[i] - g.position[j];
+            double reach = g.radius[i] + g.radius[j], dist = norm(d);
+            if (dist >= reach) continue;
+            double m_eff = 1.0 / (g.inv_mass[i] + g.inv_mass[j]), f_n;
+            ContactGeometry geo{reach - dist, (1.0 / dist) * d, g.velocity[i] - g.velocity[j]};
+            Vec3 fij = pair_contact_force(geo, c.k_n, c.pair.normal(m_eff), c.pair.tangential(m_eff), c.mu_pp, c.dt_s, f_n);
+            f[i] += fij;
+            f[j] -= fij;
+        }
+        ContactGeometry geo;
+        double f_n;
+        Vec3 spring{};
+        if (walls.cylinder(g.position[i], g.radius[i], g.velocity[i], geo))
+            f[i] += wall_contact_force(geo, c.k_n, c.wall.normal(1 / g.inv_mass[i]), c.k_s, c.mu_pw, c.dt_s, spring, f_n);
+        spring = {};
+        if (walls.cap(g.position[i], g.radius[i], g.velocity[i], geo))
+            f[i] += wall_contact_force(geo, c.k_n, c.wall.normal(1 / g.inv_mass[i]), c.k_s, c.mu_pw, c.dt_s, spring, f_n);
+    }
+    return f;
+}
+
+void compare_with_brute_force(double d_small, double d_large, int n, std::uint64_t seed) {
+    Random rng(seed);
+    nlohmann::json particles = nlohmann::json::array();
+    const double R = 0.02, L = 0.03;
+    for (int k = 0; k < n; ++k) {
+        double d = rng.uniform() < 0.5 ? d_small : d_large * rng.uniform(0.8, 1.0);
+        double r = 0.5 * d;
+        double rho = std::sqrt(rng.uniform()) * (R - r), phi = rng.uniform(0, 6.283185307179586);
+        Vec3 x{rho * std::cos(phi), rho * std::sin(phi), rng.uniform(r, L - r)};
+        Vec3 v{rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5)};
+        particles.push_back(grain(x, v, d));
+    }
+    Scene s = explicit_scene(particles, {{"drum", {{"radius_m", R}, {"length_m", L}}}});
+    Engine e(s);  // computes forces once on construction
+    std::vector<Vec3> ref = reference_forces(e);
+    std::size_t contacts = 0;
+    for (std::size_t i = 0; i < e.size(); ++i) {
+        Vec3 a = e.grains().force[i], b = ref[i];
+        double scale = std::max(norm(b), 1e-12);
+        if (norm(b) > 0) ++contacts;
+        REQUIRE(norm(a - b) <= 1e-9 * scale + 1e-15);
+    }
+    CHECK(contacts > std::size_t(n / 4));  // the packing really is in contact
+}
+
+}  // namespace
+
+TEST_CASE("Verlet list forces equal brute force, monodisperse", "[unit]") {
+    compare_with_brute_force(0.002, 0.002, 1500, 1);
+}
+
+TEST_CASE("Verlet list forces equal brute force, 10:1 polydisperse", "[unit]") {
+    compare_with_brute_force(0.0004, 0.004, 1500, 2);
+}
