@@ -48,6 +48,16 @@ PY
   echo "ok: $name"
 done
 
+# Same scene and seed: byte-identical snapshots.
+first=$(basename "${configs[0]}" .json)
+"$repose" run "${configs[0]}" --out "$work/again" --quiet \
+   --set phases.settle_max_s=0.05 --set phases.transient_rev=0.005 --set phases.measure_rev=0.01 \
+   --set output.snapshot_interval_s=0.01 || fail "rerun"
+for f in "$work/$first"/snapshots/*.vtp; do
+  cmp -s "$f" "$work/again/snapshots/$(basename "$f")" || fail "snapshot $(basename "$f") differs between identical runs"
+done
+echo "ok: identical runs give byte-identical snapshots"
+
 # Reusing the settled bed skips settling.
 out="$work/reuse"
 "$repose" run "${configs[0]}" --out "$out" --quiet --set fill.from_bed="\"$work/$(basename "${configs[0]}" .json)/settled_bed.vtp\"" \
