@@ -36,6 +36,10 @@ add_library(repose_engine STATIC
 target_include_directories(repose_engine PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/engine)
 target_link_libraries(repose_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 
+# analysis: angles and fits from snapshots (no VTK, no engine internals).
+add_library(repose_analysis STATIC analysis/slice_angle.cpp)
+target_include_directories(repose_analysis PUBLIC ${CMAKE_SOURCE_DIR})
+
 # io: snapshot files (VTK XML), atomic writes.
 add_library(repose_io STATIC io/atomic_file.cpp io/snapshot_vtp.cpp io/snapshot_writer.cpp)
 target_include_directories(repose_io PUBLIC ${CMAKE_SOURCE_DIR})
