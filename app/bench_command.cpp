@@ -42,39 +42,43 @@ std::string default_cache() {
 }
 
 nlohmann::json bench_one(long grains, const BenchOptions& o) {
-    const std::size_t rss_empty = resident_bytes();
     Scene scene = bench_scene(grains);
     const std::string cache = o.cache_dir.empty() ? default_cache() : o.cache_dir;
     const fs::path bed_path = fs::path(cache) / ("bench-bed-" + scene_hash(scene) + ".vtp");
 
-    std::unique_ptr<Engine> engine;
-    double setup_s = 0, settle_s = 0;
+    double settle_s = 0;
     bool cached = fs::exists(bed_path);
-    if (cached) {
-        Snapshot bed = read_snapshot_vtp(bed_path.string());
-        std::vector<InitialGrain> start(bed.size());
-        for (std::size_t i = 0; i < bed.size(); ++i)
-            start[i] = {bed.id[i], bed.position_m[i], bed.velocity_m_s[i], bed.diameter_m[i]};
-        auto t0 = std::chrono::steady_clock::now();
-        engine = std::make_unique<Engine>(scene, &start);
-        setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    } else {
-        auto t0 = std::chrono::steady_clock::now();
-        engine = std::make_unique<Engine>(scene);
-        setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!cached) {
         if (!o.json) std::fprintf(stderr, "bench: settling a %ld-grain bed once (cached in %s)\n", grains, cache.c_str());
+        Engine settling(scene);
         auto t1 = std::chrono::steady_clock::now();
-        settle_bed(*engine, 0.5, engine->scene().phases.settle_rms_speed_m_s, nullptr);
+        settle_bed(settling, 0.5, settling.scene().phases.settle_rms_speed_m_s, nullptr);
         settle_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
         fs::create_directories(cache);
-        write_snapshot_vtp(engine->snapshot("settle"), bed_path.string());
+        write_snapshot_vtp(settling.snapshot("settle"), bed_path.string());
     }
+    std::vector<InitialGrain> start;
+    {
+        Snapshot bed = read_snapshot_vtp(bed_path.string());
+        start.resize(bed.size());
+        for (std::size_t i = 0; i < bed.size(); ++i)
+            start[i] = {bed.id[i], bed.position_m[i], bed.velocity_m_s[i], bed.diameter_m[i]};
+    }
+    // Memory: the process before the engine exists (the bed's own list excluded) against
+    // the peak while it steps.
+    const std::size_t start_bytes = start.capacity() * sizeof(InitialGrain);
+    const std::size_t rss_before = resident_bytes() - std::min(resident_bytes(), start_bytes);
+    auto t0 = std::chrono::steady_clock::now();
+    auto engine = std::make_unique<Engine>(scene, &start);
+    const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::vector<InitialGrain>().swap(start);
+    const bool peak_reset = reset_peak_resident();
     engine->set_omega(scene.drum.omega_rpm * 2.0 * kPi / 60.0);
     const std::uint64_t rebuilds0 = engine->neighbour_rebuilds();
-    auto t0 = std::chrono::steady_clock::now();
+    auto t_run = std::chrono::steady_clock::now();
     for (long k = 0; k < o.steps; ++k) engine->step();
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const std::size_t peak = peak_resident_bytes();
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();
+    const std::size_t peak = peak_reset ? peak_resident_bytes() : resident_bytes();
     const double n = double(engine->size());
     return {
         {"particles", engine->size()},
@@ -82,7 +86,7 @@ nlohmann::json bench_one(long grains, const BenchOptions& o) {
         {"threads", o.threads},
         {"particle_steps_per_second", n * double(o.steps) / wall},
         {"ns_per_particle_step", 1e9 * wall / (n * double(o.steps))},
-        {"bytes_per_grain", double(peak > rss_empty ? peak - rss_empty : 0) / n},
+        {"bytes_per_grain", double(peak > rss_before ? peak - rss_before : 0) / n},
         {"engine_bytes_per_grain", double(engine->bytes()) / n},
         {"wall_seconds", wall},
         {"setup_seconds", setup_s},

@@ -16,4 +16,9 @@ std::size_t status_kb(const char* key) {
 }  // namespace
 std::size_t resident_bytes() { return status_kb("VmRSS:") * 1024; }
 std::size_t peak_resident_bytes() { return status_kb("VmHWM:") * 1024; }
+bool reset_peak_resident() {
+    std::ofstream out("/proc/self/clear_refs");
+    out << "5";
+    return bool(out);
+}
 }  // namespace repose

@@ -14,10 +14,9 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 template <class T>
-void permute(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::vector<T>& scratch, std::size_t stride = 1) {
+void permute(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::vector<T>& scratch) {
     scratch.resize(v.size());
-    for (std::size_t k = 0; k < order.size(); ++k)
-        for (std::size_t s = 0; s < stride; ++s) scratch[k * stride + s] = v[order[k] * stride + s];
+    for (std::size_t k = 0; k < order.size(); ++k) scratch[k] = v[order[k]];
     v.swap(scratch);
 }
 }  // namespace
@@ -78,7 +77,7 @@ void Engine::reorder(const std::vector<std::uint32_t>& order) {
     permute(grains_.position, order, vec_scratch_);
     permute(grains_.velocity, order, vec_scratch_);
     permute(grains_.force, order, vec_scratch_);
-    permute(grains_.wall_spring, order, vec_scratch_, kWallSlots);
+    for (auto& w : grains_.wall_spring) permute(w, order, vec_scratch_);
     permute(grains_.radius, order, real_scratch_);
     permute(grains_.inv_mass, order, real_scratch_);
     permute(grains_.id, order, id_scratch_);
@@ -126,20 +125,19 @@ void Engine::compute_forces() {
         }
         // Walls: partners of infinite mass; m_eff is the grain's own mass.
         ContactGeometry g;
-        Vec3* spring = &grains_.wall_spring[i * kWallSlots];
         const double m_i = 1.0 / inv_m[i];
         double f_n;
         if (walls_.cylinder(xi, ri, vi, g)) {
-            fi += wall_contact_force(g, c.k_n, c.wall.normal(m_i), c.k_s, c.mu_pw, c.dt_s, spring[kCylinderSlot], f_n);
+            fi += wall_contact_force(g, c.k_n, c.wall.normal(m_i), c.k_s, c.mu_pw, c.dt_s, grains_.wall_spring[kCylinderSlot][i], f_n);
             max_wall = std::max(max_wall, g.overlap / ri);
         } else {
-            spring[kCylinderSlot] = {};
+            grains_.wall_spring[kCylinderSlot][i] = {};
         }
         if (walls_.cap(xi, ri, vi, g)) {
-            fi += wall_contact_force(g, c.k_n, c.wall.normal(m_i), c.k_s, c.mu_pw, c.dt_s, spring[kCapSlot], f_n);
+            fi += wall_contact_force(g, c.k_n, c.wall.normal(m_i), c.k_s, c.mu_pw, c.dt_s, grains_.wall_spring[kCapSlot][i], f_n);
             max_wall = std::max(max_wall, g.overlap / ri);
         } else {
-            spring[kCapSlot] = {};
+            grains_.wall_spring[kCapSlot][i] = {};
         }
         f[i] += fi;
     }

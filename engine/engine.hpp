@@ -48,8 +48,12 @@ public:
     double max_wall_overlap() const { return max_wall_overlap_; }
     void reset_overlap_record() { max_pair_overlap_ = max_wall_overlap_ = 0.0; }
     std::uint64_t neighbour_rebuilds() const { return rebuilds_; }
-    std::size_t bytes() const { return grains_.bytes() + neighbours_.bytes(); }
+    std::size_t bytes() const {
+        return grains_.bytes() + neighbours_.bytes() + order_scratch_.capacity() * 4 + vec_scratch_.capacity() * 24 +
+               real_scratch_.capacity() * 8 + id_scratch_.capacity() * 4;
+    }
     double mean_diameter_m() const { return d_mean_; }
+    const NeighbourList& neighbours() const { return neighbours_; }
 
 private:
     void compute_forces();

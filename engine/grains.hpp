@@ -16,7 +16,7 @@ struct Grains {
     std::vector<double> radius;
     std::vector<double> inv_mass;
     std::vector<std::uint32_t> id;
-    std::vector<Vec3> wall_spring;      // kWallSlots per grain: Eq. 3's xi for cylinder, cap
+    std::vector<Vec3> wall_spring[kWallSlots];  // Eq. 3's xi, per grain: cylinder, nearer cap
     std::vector<Vec3> position_at_build;  // for the Verlet-list displacement check
 
     std::size_t size() const { return position.size(); }
@@ -27,11 +27,11 @@ struct Grains {
         radius.resize(n);
         inv_mass.resize(n);
         id.resize(n);
-        wall_spring.resize(n * kWallSlots);
+        for (auto& w : wall_spring) w.resize(n);
         position_at_build.resize(n);
     }
     std::size_t bytes() const {
-        return position.capacity() * sizeof(Vec3) * 4 + wall_spring.capacity() * sizeof(Vec3) +
+        return position.capacity() * sizeof(Vec3) * (4 + kWallSlots) +
                (radius.capacity() + inv_mass.capacity()) * sizeof(double) + id.capacity() * sizeof(std::uint32_t);
     }
 };

@@ -52,7 +52,11 @@ void NeighbourList::build(const std::vector<Vec3>& position, const std::vector<d
     const std::size_t n = position.size();
     bin(position);
     start_.resize(n + 1);
+    // Room for a quarter more pairs than last time, so that the list rarely grows (and
+    // never doubles) as the bed moves.
+    const std::size_t last = partner_.size();
     partner_.clear();
+    if (partner_.capacity() < last + last / 4) partner_.reserve(last + last / 4);
     for (std::size_t i = 0; i < n; ++i) {
         start_[i] = std::uint32_t(partner_.size());
         const Vec3 xi = position[i];
@@ -78,6 +82,13 @@ void NeighbourList::build(const std::vector<Vec3>& position, const std::vector<d
         }
     }
     start_[n] = std::uint32_t(partner_.size());
+    if (partner_.capacity() > partner_.size() + partner_.size() / 2 + 64) {
+        // Growth by doubling overshot: trim to the same headroom.
+        std::vector<std::uint32_t> trimmed;
+        trimmed.reserve(partner_.size() + partner_.size() / 4);
+        trimmed.assign(partner_.begin(), partner_.end());
+        partner_.swap(trimmed);
+    }
 }
 
 std::size_t NeighbourList::bytes() const {
