@@ -37,17 +37,20 @@ target_include_directories(repose_engine PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_SOUR
 target_link_libraries(repose_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 # analysis: angles and fits from snapshots (no VTK, no engine internals).
-add_library(repose_analysis STATIC analysis/slice_angle.cpp)
+add_library(repose_analysis STATIC
+  analysis/slice_angle.cpp analysis/statistics.cpp analysis/least_squares.cpp analysis/profile_fit.cpp
+  analysis/angle_meter.cpp analysis/theory.cpp analysis/curve_fits.cpp)
 target_include_directories(repose_analysis PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(repose_analysis PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 # io: snapshot files (VTK XML), atomic writes.
 add_library(repose_io STATIC io/atomic_file.cpp io/snapshot_vtp.cpp io/snapshot_writer.cpp)
 target_include_directories(repose_io PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(repose_io PUBLIC repose_engine VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 
-add_executable(repose app/main.cpp app/run_command.cpp app/bench_command.cpp app/describe.cpp app/memory.cpp)
+add_executable(repose app/main.cpp app/run_command.cpp app/bench_command.cpp app/describe.cpp app/memory.cpp app/analysis_commands.cpp)
 target_include_directories(repose PRIVATE ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(repose PRIVATE repose_io CLI11::CLI11)
+target_link_libraries(repose PRIVATE repose_io repose_analysis CLI11::CLI11)
 vtk_module_autoinit(TARGETS repose MODULES VTK::IOXML)
 
 enable_testing()

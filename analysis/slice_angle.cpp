@@ -1,17 +1,60 @@
 #include "slice_angle.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
 namespace repose {
 
-SliceAngle measure_slice(const Snapshot& s, double z_lo, double z_hi, double w, double chord_fraction) {
-    constexpr double kDeg = 180.0 / 3.14159265358979323846;
+namespace {
+constexpr double kDeg = 180.0 / 3.14159265358979323846;
+
+struct Line {
+    double slope = 0, intercept = 0, sse = 0, slope_err = 0;
+    int n = 0;
+};
+
+Line fit_line(const std::vector<std::pair<double, double>>& p, std::size_t from, std::size_t to) {
+    Line l;
+    double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (std::size_t i = from; i < to; ++i) {
+        n += 1;
+        sx += p[i].first;
+        sy += p[i].second;
+        sxx += p[i].first * p[i].first;
+        sxy += p[i].first * p[i].second;
+    }
+    l.n = int(n);
+    const double det = n * sxx - sx * sx;
+    if (n < 2 || det <= 0) return l;
+    l.slope = (n * sxy - sx * sy) / det;
+    l.intercept = (sy - l.slope * sx) / n;
+    for (std::size_t i = from; i < to; ++i) {
+        double r = p[i].second - l.intercept - l.slope * p[i].first;
+        l.sse += r * r;
+    }
+    if (n > 2) l.slope_err = std::sqrt(l.sse / (n - 2) * n / det);
+    return l;
+}
+
+std::vector<std::pair<double, double>> central(const std::vector<std::pair<double, double>>& surface, double fraction) {
+    if (surface.empty()) return {};
+    const double lo = surface.front().first, hi = surface.back().first;
+    const double mid = 0.5 * (lo + hi), half = 0.5 * fraction * (hi - lo);
+    std::vector<std::pair<double, double>> out;
+    for (const auto& p : surface)
+        if (std::abs(p.first - mid) <= half) out.push_back(p);
+    return out;
+}
+}  // namespace
+
+SliceAngle measure_slice(const Snapshot& s, double z_lo, double z_hi, const SliceSpec& spec) {
     SliceAngle out;
     const double gn = std::hypot(s.gravity_m_s2.x, s.gravity_m_s2.y);
     const Vec3 up = gn > 0 ? Vec3{-s.gravity_m_s2.x / gn, -s.gravity_m_s2.y / gn, 0} : Vec3{0, 1, 0};
     const Vec3 side{up.y, -up.x, 0};
     const double sense = s.omega_rad_s < 0 ? -1.0 : 1.0;
+    const double w = spec.column_width_m;
 
     std::map<long, std::pair<double, double>> top;  // column -> (across, height) of its top grain
     double cs = 0, cu = 0, mass = 0;
@@ -29,30 +72,45 @@ SliceAngle measure_slice(const Snapshot& s, double z_lo, double z_hi, double w, 
     }
     if (mass == 0) return out;
     out.theta_centroid_deg = sense * std::atan2(cs, -cu) * kDeg;
+    for (const auto& kv : top) out.surface.push_back(kv.second);  // sorted by column
 
-    // The surface chord runs between the outermost columns; keep its central part, away
-    // from the walls where the surface curves.
-    double lo = 1e300, hi = -1e300;
-    for (const auto& [c, point] : top) {
-        lo = std::min(lo, point.first);
-        hi = std::max(hi, point.first);
-    }
-    const double mid = 0.5 * (lo + hi), half = 0.5 * chord_fraction * (hi - lo);
-    double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
-    for (const auto& [c, point] : top) {
-        if (std::abs(point.first - mid) > half) continue;
-        n += 1;
-        sx += point.first;
-        sy += point.second;
-        sxx += point.first * point.first;
-        sxy += point.first * point.second;
-    }
-    out.surface_points = int(n);
-    const double denominator = n * sxx - sx * sx;
-    if (n < 5 || denominator <= 0) return out;
-    const double slope = (n * sxy - sx * sy) / denominator;
-    out.theta_deg = sense * std::atan(slope) * kDeg;
+    const auto pts = central(out.surface, spec.chord_fraction);
+    out.surface_points = int(pts.size());
+    if (pts.size() < 5) return out;
+    Line one = fit_line(pts, 0, pts.size());
+    out.theta_deg = sense * std::atan(one.slope) * kDeg;
+    out.theta_err_deg = one.slope_err / (1 + one.slope * one.slope) * kDeg;
     out.valid = true;
+
+    // Two lines over the wider chord.
+    const auto wide = central(out.surface, 0.9);
+    out.theta_lower_deg = out.theta_upper_deg = out.theta_steeper_deg = out.theta_deg;
+    if (wide.size() >= 8) {
+        Line single = fit_line(wide, 0, wide.size());
+        double best = 1e300;
+        Line a_best, b_best;
+        std::size_t k_best = 0;
+        for (std::size_t k = 4; k + 4 <= wide.size(); ++k) {
+            Line a = fit_line(wide, 0, k), b = fit_line(wide, k, wide.size());
+            if (a.sse + b.sse < best) {
+                best = a.sse + b.sse;
+                a_best = a;
+                b_best = b;
+                k_best = k;
+            }
+        }
+        if (k_best > 0) {
+            out.theta_lower_deg = sense * std::atan(a_best.slope) * kDeg;
+            out.theta_upper_deg = sense * std::atan(b_best.slope) * kDeg;
+            out.break_across_m = 0.5 * (wide[k_best - 1].first + wide[k_best].first);
+            out.s_shaped = std::abs(out.theta_lower_deg - out.theta_upper_deg) > spec.s_shape_threshold_deg &&
+                           best < 0.5 * single.sse;
+            out.theta_steeper_deg = out.s_shaped ? (std::abs(out.theta_lower_deg) > std::abs(out.theta_upper_deg)
+                                                        ? out.theta_lower_deg
+                                                        : out.theta_upper_deg)
+                                                 : out.theta_deg;
+        }
+    }
     return out;
 }
 

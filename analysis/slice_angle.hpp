@@ -5,23 +5,40 @@
 //    the surface chord gives Theta = atan(slope);
 //  - centroid: the bed's centroid lies on the perpendicular from the drum axis to a flat
 //    surface, whatever the fill level, so its direction from "down" is Theta too.
+// S-shaped surfaces: two lines are also fitted to the surface points of the central 90 %
+// of the chord, split at the break point that minimises the squared residuals. The
+// surface counts as S-shaped when the two slopes differ by more than
+// `s_shape_threshold_deg` and the two lines leave less than half the single line's
+// residual; the paper then took the steeper line (theta_steeper_deg).
 // Angles are in degrees, positive when the surface rises in the direction the drum's
 // bottom moves (Omega > 0 about +z moves the bottom towards +x).
 #pragma once
+#include <utility>
 #include <vector>
 
 #include "engine/snapshot.hpp"
 
 namespace repose {
 
+struct SliceSpec {
+    double column_width_m = 0;
+    double chord_fraction = 0.6;
+    double s_shape_threshold_deg = 5.0;
+};
+
 struct SliceAngle {
     double theta_deg = 0;           // surface-line estimate
+    double theta_err_deg = 0;       // its standard error from the line fit's residuals
     double theta_centroid_deg = 0;  // centroid estimate
     int surface_points = 0;         // columns used by the line fit
     bool valid = false;             // enough surface points for a line (>= 5)
+    double theta_lower_deg = 0, theta_upper_deg = 0, break_across_m = 0;  // two-line fit
+    double theta_steeper_deg = 0;
+    bool s_shaped = false;
+    std::vector<std::pair<double, double>> surface;  // (across, height) of every column's top grain
 };
 
 // Grains of `s` whose centres lie in [z_lo, z_hi).
-SliceAngle measure_slice(const Snapshot& s, double z_lo, double z_hi, double column_width_m, double chord_fraction);
+SliceAngle measure_slice(const Snapshot& s, double z_lo, double z_hi, const SliceSpec& spec);
 
 }  // namespace repose

@@ -23,4 +23,24 @@ struct BenchOptions {
 };
 int bench_command(const BenchOptions& options);
 
+struct MeasureOptions {
+    std::string path;      // a run directory or one snapshot .vtp
+    std::string out_dir;   // empty: JSON on stdout
+    double slice_width_m = 0, chord_fraction = 0;  // 0: from the run's scene, or derived
+};
+int measure_command(const MeasureOptions& options);
+
+struct FitOptions {
+    std::string csv_path;
+    double length_m = 0;
+};
+int fit_command(const FitOptions& options);
+
+struct TheoryOptions {
+    double omega_rpm = 20, radius_m = 0.035;
+    double c_s_m2 = 111.0, mu = 0.51;
+    bool profile = false;
+};
+int theory_command(const TheoryOptions& options);
+
 }  // namespace repose

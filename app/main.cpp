@@ -31,6 +31,30 @@ int main(int argc, char** argv) {
     bench_cmd->add_flag("--json", bench.json, "Print one JSON object per scene");
     bench_cmd->add_option("--cache", bench.cache_dir, "Directory for settled benchmark beds (default ~/.cache/repose)");
 
+    repose::MeasureOptions measure;
+    auto* measure_cmd = app.add_subcommand("measure", "Measure Theta(z), end-cap and middle angles, the profile fit and the regime from saved snapshots");
+    measure_cmd->add_option("path", measure.path, "Run directory (its snapshots/) or one snapshot .vtp")->required();
+    measure_cmd->add_option("--out", measure.out_dir, "Write angles.json and theta_profile.csv here (default: JSON on stdout)");
+    measure_cmd->add_option("--slice-width-m", measure.slice_width_m, "Axial slice width (default: the run's, or 2 d)")
+        ->check(CLI::PositiveNumber);
+    measure_cmd->add_option("--chord-fraction", measure.chord_fraction, "Central fraction of the surface chord for the line fit")
+        ->check(CLI::Range(0.1, 1.0));
+
+    repose::FitOptions fit;
+    auto* fit_cmd = app.add_subcommand("fit", "Fit Theta(z) = Theta_inf + dTheta (exp(-z/zeta) + exp(-(L-z)/zeta)) to a CSV (z_m, theta_deg, err_deg)");
+    fit_cmd->add_option("csv", fit.csv_path, "Profile CSV with a header naming z_m, theta_deg, err_deg")->required()->check(CLI::ExistingFile);
+    fit_cmd->add_option("--length-m", fit.length_m, "Drum length L (m)")->required()->check(CLI::PositiveNumber);
+
+    repose::TheoryOptions theory;
+    auto* theory_cmd = app.add_subcommand("theory", "Theory curves");
+    auto* zik_cmd = theory_cmd->add_subcommand("zik", "Zik et al.: Theta at the drum centre (degrees), or the surface with --profile");
+    theory_cmd->require_subcommand(1);
+    zik_cmd->add_option("--omega-rpm", theory.omega_rpm, "Rotation speed (rpm)")->required();
+    zik_cmd->add_option("--radius-m", theory.radius_m, "Drum radius (m)")->required()->check(CLI::PositiveNumber);
+    zik_cmd->add_option("--c", theory.c_s_m2, "c in s/m^2 (default 111 = the paper's 0.0111 s/cm^2)")->check(CLI::NonNegativeNumber);
+    zik_cmd->add_option("--mu", theory.mu, "tan(Theta0) (default 0.51)")->check(CLI::PositiveNumber);
+    zik_cmd->add_flag("--profile", theory.profile, "Print the surface y(x) as CSV instead");
+
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -39,6 +63,9 @@ int main(int argc, char** argv) {
     try {
         if (*run_cmd) return repose::run_command(run);
         if (*bench_cmd) return repose::bench_command(bench);
+        if (*measure_cmd) return repose::measure_command(measure);
+        if (*fit_cmd) return repose::fit_command(fit);
+        if (*theory_cmd) return repose::theory_command(theory);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "repose: error: %s\n", e.what());
         return 1;

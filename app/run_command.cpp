@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "describe.hpp"
+#include "analysis/angle_meter.hpp"
 #include "engine/engine.hpp"
 #include "engine/json_reader.hpp"
 #include "engine/run_phases.hpp"
@@ -101,8 +102,11 @@ int run_command(const RunOptions& options) {
     if (!options.quiet) print_constants(*engine, stderr);
 
     SnapshotWriter writer(options.out_dir);
+    const AnalysisSpec& an = engine->scene().analysis;
+    AngleMeter meter({an.slice_width_m, an.column_width_m, an.chord_fraction, an.s_shape_threshold_deg});
     std::vector<SnapshotObserver*> observers;
     if (engine->scene().output.snapshots) observers.push_back(&writer);
+    if (an.enabled) observers.push_back(&meter);
     const bool show_progress = !options.quiet && ::isatty(STDERR_FILENO);
     std::function<void(const Progress&)> progress;
     if (show_progress) progress = progress_line;
@@ -146,6 +150,12 @@ int run_command(const RunOptions& options) {
           {"particle_steps_per_second", report.particle_steps_per_second},
           {"neighbour_rebuilds", engine->neighbour_rebuilds()}}},
     };
+    if (an.enabled) {
+        nlohmann::json angles = meter.results();
+        for (auto it = angles.begin(); it != angles.end(); ++it) result[it.key()] = it.value();
+        write_file_atomic(options.out_dir + "/theta_profile.csv", meter.profile_csv());
+        result["outputs"]["theta_profile_csv"] = "theta_profile.csv";
+    }
     write_file_atomic(options.out_dir + "/result.json", result.dump(2) + "\n");
 
     if (!options.quiet) {
@@ -153,6 +163,18 @@ int run_command(const RunOptions& options) {
                      report.fill_level, report.settle_ran && !report.settled ? " (settle hit settle_max_s before rest)" : "",
                      writer.count(), report.particle_steps_per_second, 100 * engine->max_pair_overlap(),
                      100 * engine->max_wall_overlap());
+        if (an.enabled && result.contains("theta_middle_deg")) {
+            auto show = [](const nlohmann::json& e) {
+                char buf[64];
+                if (e["value"].is_null()) return std::string("n/a");
+                std::snprintf(buf, sizeof buf, "%.2f +- %.2f deg", e["value"].get<double>(),
+                              e["err"].is_null() ? 0.0 : e["err"].get<double>());
+                return std::string(buf);
+            };
+            std::fprintf(stderr, "repose: Theta end caps %s, middle %s, regime %s\n",
+                         show(result["theta_endcap_deg"]).c_str(), show(result["theta_middle_deg"]).c_str(),
+                         result["regime"].get<std::string>().c_str());
+        }
         std::fprintf(stderr, "repose: wrote %s/result.json\n", options.out_dir.c_str());
     }
     return 0;

@@ -52,6 +52,9 @@ Engine::Engine(const Scene& scene, const std::vector<InitialGrain>* initial) : s
         scene_.output.snapshot_interval_s = rev / 10.0;
     }
 
+    if (scene_.analysis.slice_width_m == 0.0) scene_.analysis.slice_width_m = 2.0 * d_mean_;
+    if (scene_.analysis.column_width_m == 0.0) scene_.analysis.column_width_m = d_mean_;
+
     walls_.radius_m = scene_.drum.radius_m;
     walls_.length_m = scene_.drum.length_m;
     walls_.omega_rad_s = 0.0;

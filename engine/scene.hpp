@@ -73,6 +73,15 @@ struct OutputSpec {
     bool settled_bed = true;
 };
 
+// How the angle meter reads the bed (analysis/angle_meter.hpp).
+struct AnalysisSpec {
+    double slice_width_m = 0.0;       // 0: derived, 2 mean diameters
+    double column_width_m = 0.0;      // 0: derived, 1 mean diameter
+    double chord_fraction = 0.6;      // central part of the surface chord used by the line fit
+    double s_shape_threshold_deg = 5.0;
+    bool enabled = true;
+};
+
 struct Scene {
     std::string name = "scene";
     std::uint64_t seed = 1;
@@ -85,6 +94,7 @@ struct Scene {
     std::vector<ExplicitParticle> particles;  // non-empty: no filling, used as given
     PhaseSpec phases;
     OutputSpec output;
+    AnalysisSpec analysis;
 
     bool explicit_particles() const { return !particles.empty(); }
 };

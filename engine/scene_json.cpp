@@ -170,6 +170,16 @@ Scene parse_scene(const nlohmann::json& document) {
     s.output.settled_bed = out.boolean("settled_bed", s.output.settled_bed);
     out.reject_unknown_keys();
 
+    JsonReader an = top.object("analysis");
+    s.analysis.slice_width_m = an.non_negative("slice_width_m", s.analysis.slice_width_m);
+    s.analysis.column_width_m = an.non_negative("column_width_m", s.analysis.column_width_m);
+    s.analysis.chord_fraction = an.in_range("chord_fraction", s.analysis.chord_fraction, 0.1, 1.0,
+                                            "a fraction of the surface chord in [0.1, 1]");
+    s.analysis.s_shape_threshold_deg = an.in_range("s_shape_threshold_deg", s.analysis.s_shape_threshold_deg, 0.1, 45.0,
+                                                   "a slope difference in degrees in [0.1, 45]");
+    s.analysis.enabled = an.boolean("enabled", s.analysis.enabled);
+    an.reject_unknown_keys();
+
     top.reject_unknown_keys();
 
     check_geometry(s);
@@ -255,6 +265,11 @@ nlohmann::json scene_to_json(const Scene& s) {
                    {"settle_rms_speed_m_s", s.phases.settle_rms_speed_m_s},
                    {"transient_rev", s.phases.transient_rev},
                    {"measure_rev", s.phases.measure_rev}};
+    j["analysis"] = {{"slice_width_m", s.analysis.slice_width_m},
+                     {"column_width_m", s.analysis.column_width_m},
+                     {"chord_fraction", s.analysis.chord_fraction},
+                     {"s_shape_threshold_deg", s.analysis.s_shape_threshold_deg},
+                     {"enabled", s.analysis.enabled}};
     j["output"] = {{"snapshot_interval_s", s.output.snapshot_interval_s},
                    {"snapshots", s.output.snapshots},
                    {"settled_bed", s.output.settled_bed}};

@@ -2,9 +2,10 @@ find_package(Catch2 2 REQUIRED)
 
 add_executable(repose_tests
   test_main.cpp test_scene.cpp test_contact_law.cpp test_neighbours.cpp
-  test_collisions.cpp test_friction.cpp test_settling.cpp test_slice_angle.cpp)
+  test_collisions.cpp test_friction.cpp test_settling.cpp test_slice_angle.cpp test_analysis.cpp)
 target_link_libraries(repose_tests PRIVATE repose_engine repose_analysis Catch2::Catch2)
 target_include_directories(repose_tests PRIVATE ${CMAKE_SOURCE_DIR})
+target_compile_definitions(repose_tests PRIVATE REPOSE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # Tiers by cost: unit (< 1 s each), physics (golden physics, < 10 s each), smoke (CLI
 # runs of every shipped config, shortened). Long validation runs carry the label "long".

@@ -57,7 +57,7 @@ Snapshot tilted_half_disk(double theta_deg, double R, double d, double thickness
 TEST_CASE("synthetic tilted beds: both estimates within 0.5 degrees", "[physics]") {
     for (double theta : {25.0, 33.0, 45.0}) {
         Snapshot s = tilted_half_disk(theta, 0.05, 0.002, 0.008, 11);
-        SliceAngle a = measure_slice(s, 0.0, 0.008, 0.002, 0.6);
+        SliceAngle a = measure_slice(s, 0.0, 0.008, {0.002, 0.6, 5.0});
         INFO("theta " << theta << ": surface line " << a.theta_deg << " (" << a.surface_points << " points), centroid "
                       << a.theta_centroid_deg << ", grains " << s.size());
         REQUIRE(a.valid);
@@ -68,6 +68,6 @@ TEST_CASE("synthetic tilted beds: both estimates within 0.5 degrees", "[physics]
 
 TEST_CASE("a slice with no grains is not valid", "[unit]") {
     Snapshot s = tilted_half_disk(30, 0.035, 0.0025, 0.005, 1);
-    SliceAngle a = measure_slice(s, 1.0, 2.0, 0.0025, 0.6);
+    SliceAngle a = measure_slice(s, 1.0, 2.0, {0.0025, 0.6, 5.0});
     CHECK_FALSE(a.valid);
 }

@@ -1,0 +1,233 @@
+#include "angle_meter.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "analysis/profile_fit.hpp"
+#include "analysis/statistics.hpp"
+
+namespace repose {
+
+void AngleMeter::ensure_slices(const Snapshot& s) {
+    if (slices_ > 0) return;
+    length_m_ = s.drum_length_m;
+    radius_m_ = s.drum_radius_m;
+    slices_ = std::max(1, int(std::floor(length_m_ / spec_.slice_width_m + 1e-9)));
+    series_.assign(slices_, {});
+    profile_bin_m_ = spec_.column_width_m;
+    profile_bins_ = int(std::ceil(2 * radius_m_ / profile_bin_m_));
+}
+
+void AngleMeter::on_snapshot(const Snapshot& s) {
+    ensure_slices(s);
+    times_.push_back(s.time_s);
+    const double width = length_m_ / slices_;
+    SliceSpec spec{spec_.column_width_m, spec_.chord_fraction, spec_.s_shape_threshold_deg};
+    for (int k = 0; k < slices_; ++k) {
+        // The last slice reaches the cap itself.
+        const double lo = k * width, hi = k + 1 == slices_ ? length_m_ + 1.0 : (k + 1) * width;
+        SliceAngle a = measure_slice(s, k == 0 ? -1.0 : lo, hi, spec);
+        SliceSeries& ser = series_[k];
+        ++ser.seen;
+        if (ser.surface_sum.empty()) ser.surface_sum.assign(profile_bins_, 0.0), ser.surface_count.assign(profile_bins_, 0.0);
+        for (const auto& [across, height] : a.surface) {
+            int bin = int(std::floor((across + radius_m_) / profile_bin_m_));
+            if (bin >= 0 && bin < profile_bins_) {
+                ser.surface_sum[bin] += height;
+                ser.surface_count[bin] += 1;
+            }
+        }
+        if (!a.valid) continue;
+        ++ser.valid;
+        ser.s_shaped += a.s_shaped;
+        ser.theta.push_back(a.theta_deg);
+        ser.theta_err.push_back(a.theta_err_deg);
+        ser.centroid.push_back(a.theta_centroid_deg);
+        ser.steeper.push_back(a.theta_steeper_deg);
+    }
+}
+
+namespace {
+
+struct Estimate {
+    double value = NAN, error = NAN;
+    int samples = 0;
+};
+
+// Mean over a group of slices per snapshot first (they are correlated), then blocking.
+Estimate group_average(const std::vector<std::vector<double>>& per_slice, const std::vector<std::vector<double>>& fit_err) {
+    std::size_t n = per_slice.empty() ? 0 : per_slice[0].size();
+    for (const auto& v : per_slice) n = std::min(n, v.size());
+    Estimate e;
+    if (n == 0) return e;
+    std::vector<double> combined(n, 0.0);
+    double fit_error = 0;
+    for (std::size_t k = 0; k < per_slice.size(); ++k)
+        for (std::size_t t = 0; t < n; ++t) {
+            combined[t] += per_slice[k][t] / double(per_slice.size());
+            fit_error += fit_err[k][t] * fit_err[k][t];
+        }
+    BlockAverage b = block_average(combined);
+    e.value = b.mean;
+    e.samples = int(n);
+    // One snapshot has no time spread: fall back to the line fits' own errors.
+    e.error = n >= 2 ? b.error : std::sqrt(fit_error) / double(per_slice.size());
+    return e;
+}
+
+nlohmann::json estimate_json(const Estimate& e) {
+    return {{"value", std::isfinite(e.value) ? nlohmann::json(e.value) : nlohmann::json(nullptr)},
+            {"err", std::isfinite(e.error) ? nlohmann::json(e.error) : nlohmann::json(nullptr)},
+            {"samples", e.samples}};
+}
+
+}  // namespace
+
+nlohmann::json AngleMeter::results() const {
+    nlohmann::json out;
+    out["snapshots"] = times_.size();
+    out["slices"] = slices_;
+    out["slice_width_m"] = slices_ ? length_m_ / slices_ : 0.0;
+    nlohmann::json warnings = nlohmann::json::array();
+    if (times_.empty()) {
+        out["regime"] = "no data";
+        warnings.push_back("no snapshots were measured");
+        out["warnings"] = warnings;
+        return out;
+    }
+    const double width = length_m_ / slices_;
+
+    std::vector<double> z, theta, err, centroid, centroid_err, valid_fraction;
+    std::vector<ProfilePoint> fit_points;
+    for (int k = 0; k < slices_; ++k) {
+        const SliceSeries& s = series_[k];
+        z.push_back((k + 0.5) * width);
+        valid_fraction.push_back(double(s.valid) / std::max(1, s.seen));
+        if (s.theta.empty()) {
+            theta.push_back(NAN), err.push_back(NAN), centroid.push_back(NAN), centroid_err.push_back(NAN);
+            continue;
+        }
+        Estimate t = group_average({s.theta}, {s.theta_err});
+        Estimate c = group_average({s.centroid}, {std::vector<double>(s.centroid.size(), 0.0)});
+        theta.push_back(t.value);
+        err.push_back(t.error);
+        centroid.push_back(c.value);
+        centroid_err.push_back(c.error);
+        if (valid_fraction.back() >= 0.5 && t.error > 0) fit_points.push_back({z.back(), t.value, t.error});
+    }
+    std::vector<double> smooth, smooth_err;
+    smooth_neighbours(theta, err, smooth, smooth_err);
+    nlohmann::json raw = nlohmann::json::array(), smoothed = nlohmann::json::array();
+    auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+    for (int k = 0; k < slices_; ++k) {
+        raw.push_back({{"z_m", z[k]}, {"theta_deg", num(theta[k])}, {"err_deg", num(err[k])},
+                       {"theta_centroid_deg", num(centroid[k])}, {"err_centroid_deg", num(centroid_err[k])},
+                       {"valid_fraction", valid_fraction[k]}});
+        smoothed.push_back({{"z_m", z[k]}, {"theta_deg", num(smooth[k])}, {"err_deg", num(smooth_err[k])}});
+    }
+    out["theta_profile"] = {{"raw", raw}, {"smoothed", smoothed}};
+
+    // End caps: the slice at each cap, and their per-snapshot mean.
+    const SliceSeries &first = series_.front(), &last = series_.back();
+    Estimate cap0 = group_average({first.theta}, {first.theta_err});
+    Estimate cap1 = group_average({last.theta}, {last.theta_err});
+    Estimate caps = slices_ > 1 ? group_average({first.theta, last.theta}, {first.theta_err, last.theta_err}) : cap0;
+    nlohmann::json endcap = estimate_json(caps);
+    endcap["cap_z0"] = estimate_json(cap0);
+    endcap["cap_zL"] = estimate_json(cap1);
+    out["theta_endcap_deg"] = endcap;
+
+    // Middle: the slices whose centres lie within 1.5 slice widths of L/2.
+    std::vector<std::vector<double>> mid, mid_err, mid_centroid, mid_zero;
+    int mid_s_shaped = 0, mid_seen = 0;
+    double mid_valid = 0;
+    for (int k = 0; k < slices_; ++k) {
+        if (std::abs(z[k] - 0.5 * length_m_) > 1.5 * width && slices_ > 2) continue;
+        mid.push_back(series_[k].theta);
+        mid_err.push_back(series_[k].theta_err);
+        mid_centroid.push_back(series_[k].centroid);
+        mid_zero.push_back(std::vector<double>(series_[k].centroid.size(), 0.0));
+        mid_s_shaped += series_[k].s_shaped;
+        mid_seen += series_[k].valid;
+        mid_valid += valid_fraction[k];
+    }
+    Estimate middle = group_average(mid, mid_err);
+    nlohmann::json middle_json = estimate_json(middle);
+    middle_json["slices"] = mid.size();
+    middle_json["centroid"] = estimate_json(group_average(mid_centroid, mid_zero));
+    out["theta_middle_deg"] = middle_json;
+
+    // Regime.
+    mid_valid /= std::max<std::size_t>(1, mid.size());
+    std::string regime = "flat";
+    if (mid_valid < 0.5) {
+        regime = "ill-defined";
+        warnings.push_back("fewer than half the middle-slice snapshots had 5 surface columns: the angle is ill-defined "
+                           "(too few grains across the drum, or no free surface)");
+    } else if (mid_seen > 0 && 2 * mid_s_shaped > mid_seen) {
+        regime = "S-shaped";
+    }
+    out["regime"] = regime;
+    if (regime == "S-shaped") {
+        std::vector<std::vector<double>> st;
+        for (int k = 0; k < slices_; ++k)
+            if (std::abs(z[k] - 0.5 * length_m_) <= 1.5 * width || slices_ <= 2) st.push_back(series_[k].steeper);
+        out["theta_middle_steeper_deg"] = estimate_json(group_average(st, mid_zero));
+    }
+    if (std::isfinite(middle.value) && std::isfinite(centroid[slices_ / 2]) &&
+        std::abs(middle.value - centroid[slices_ / 2]) > 3.0)
+        warnings.push_back("the surface-line and centroid estimates disagree by more than 3 degrees in the middle "
+                           "(a curved surface, or a fill level far from the surface line's assumptions)");
+
+    // The profile fit (raw points: smoothing would correlate them).
+    ProfileFit f = fit_profile(fit_points, length_m_);
+    nlohmann::json fit = {{"ok", f.ok}, {"points", f.points}, {"dof", f.dof}};
+    if (f.ok) {
+        fit["theta_inf_deg"] = f.theta_inf_deg;
+        fit["theta_inf_err_deg"] = f.theta_inf_err_deg;
+        fit["delta_theta_deg"] = f.delta_theta_deg;
+        fit["delta_theta_err_deg"] = f.delta_theta_err_deg;
+        fit["reduced_chi2"] = f.reduced_chi2;
+    }
+    fit["zeta_m"] = f.zeta_m ? nlohmann::json(*f.zeta_m) : nlohmann::json(nullptr);
+    fit["zeta_err_m"] = f.zeta_err_m ? nlohmann::json(*f.zeta_err_m) : nlohmann::json(nullptr);
+    if (f.zeta_m) fit["zeta_over_r"] = *f.zeta_m / radius_m_;
+    if (!f.zeta_note.empty()) fit["zeta_note"] = f.zeta_note;
+    out["fit"] = fit;
+
+    // Mean surface shape of the end and middle slices (lab frame: across, up; metres).
+    auto surface = [&](const SliceSeries& s) {
+        nlohmann::json pts = nlohmann::json::array();
+        for (int b = 0; b < profile_bins_; ++b)
+            if (s.surface_count.size() && s.surface_count[b] * 2 >= double(s.seen))
+                pts.push_back({-radius_m_ + (b + 0.5) * profile_bin_m_, s.surface_sum[b] / s.surface_count[b]});
+        return pts;
+    };
+    out["surface_profile"] = {{"endcap_z0", surface(first)},
+                              {"middle", surface(series_[slices_ / 2])},
+                              {"endcap_zL", surface(last)}};
+    out["warnings"] = warnings;
+    return out;
+}
+
+std::string AngleMeter::profile_csv() const {
+    nlohmann::json r = results();
+    std::ostringstream o;
+    o << "z_m,theta_deg,err_deg,theta_smoothed_deg,err_smoothed_deg,theta_centroid_deg,err_centroid_deg,valid_fraction\n";
+    if (!r.contains("theta_profile")) return o.str();
+    const auto &raw = r["theta_profile"]["raw"], &sm = r["theta_profile"]["smoothed"];
+    auto cell = [](const nlohmann::json& v) {
+        if (v.is_null()) return std::string();
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.6g", v.get<double>());
+        return std::string(buf);
+    };
+    for (std::size_t k = 0; k < raw.size(); ++k)
+        o << cell(raw[k]["z_m"]) << ',' << cell(raw[k]["theta_deg"]) << ',' << cell(raw[k]["err_deg"]) << ','
+          << cell(sm[k]["theta_deg"]) << ',' << cell(sm[k]["err_deg"]) << ',' << cell(raw[k]["theta_centroid_deg"]) << ','
+          << cell(raw[k]["err_centroid_deg"]) << ',' << cell(raw[k]["valid_fraction"]) << '\n';
+    return o.str();
+}
+
+}  // namespace repose

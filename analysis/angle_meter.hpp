@@ -1,0 +1,49 @@
+// The angle meter: an observer of the snapshot stream (or of saved snapshots) that turns
+// each snapshot into Theta per axial slice, and the series into time averages with block
+// errors, the smoothed profile, the end-cap and middle angles, the profile fit, the regime
+// and the mean surface shape of the end and middle slices.
+#pragma once
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "analysis/slice_angle.hpp"
+#include "engine/snapshot.hpp"
+
+namespace repose {
+
+struct AngleMeterSpec {
+    double slice_width_m = 0.005;
+    double column_width_m = 0.0025;
+    double chord_fraction = 0.6;
+    double s_shape_threshold_deg = 5.0;
+};
+
+class AngleMeter : public SnapshotObserver {
+public:
+    explicit AngleMeter(AngleMeterSpec spec) : spec_(spec) {}
+    void on_snapshot(const Snapshot& snapshot) override;
+    std::size_t snapshots() const { return times_.size(); }
+
+    // Everything the meter found, as result.json's observables.
+    nlohmann::json results() const;
+    // z_m, theta_deg, err_deg, theta_smoothed_deg, err_smoothed_deg, theta_centroid_deg, err_centroid_deg, valid_fraction
+    std::string profile_csv() const;
+
+private:
+    struct SliceSeries {
+        std::vector<double> theta, theta_err, centroid, steeper;
+        int valid = 0, s_shaped = 0, seen = 0;
+        std::vector<double> surface_sum, surface_count;  // mean height per column bin
+    };
+    void ensure_slices(const Snapshot& s);
+    AngleMeterSpec spec_;
+    double length_m_ = 0, radius_m_ = 0;
+    int slices_ = 0;
+    std::vector<double> times_;
+    std::vector<SliceSeries> series_;
+    double profile_bin_m_ = 0;
+    int profile_bins_ = 0;
+};
+
+}  // namespace repose

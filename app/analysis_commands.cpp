@@ -1,0 +1,156 @@
+// `repose measure`, `repose fit`, `repose theory`: the analysis on saved data.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "analysis/angle_meter.hpp"
+#include "analysis/profile_fit.hpp"
+#include "analysis/theory.hpp"
+#include "commands.hpp"
+#include "engine/json_reader.hpp"
+#include "io/atomic_file.hpp"
+#include "io/snapshot_vtp.hpp"
+
+namespace fs = std::filesystem;
+
+namespace repose {
+
+namespace {
+
+std::vector<std::string> snapshot_files(const std::string& path) {
+    if (fs::is_regular_file(path)) return {path};
+    if (!fs::is_directory(path)) throw std::runtime_error(path + ": no such run directory or snapshot file");
+    std::vector<std::string> files;
+    const fs::path dir = fs::path(path) / "snapshots";
+    if (fs::is_directory(dir))
+        for (const auto& e : fs::directory_iterator(dir))
+            if (e.path().extension() == ".vtp") files.push_back(e.path().string());
+    std::sort(files.begin(), files.end());
+    if (files.empty()) throw std::runtime_error(path + ": no snapshots/*.vtp in this run directory");
+    return files;
+}
+
+}  // namespace
+
+int measure_command(const MeasureOptions& o) {
+    const auto files = snapshot_files(o.path);
+    AngleMeterSpec spec;
+    // A run directory's scene says how it was measured; options override.
+    nlohmann::json scene_analysis;
+    const fs::path result = fs::path(o.path) / "result.json";
+    if (fs::is_directory(o.path) && fs::exists(result)) {
+        try {
+            scene_analysis = read_json_file(result.string())["scene"]["analysis"];
+        } catch (...) {
+        }
+    }
+    Snapshot first = read_snapshot_vtp(files.front());
+    double d_mean = 0;
+    for (double d : first.diameter_m) d_mean += d / double(first.size());
+    spec.slice_width_m = scene_analysis.value("slice_width_m", 2.0 * d_mean);
+    spec.column_width_m = scene_analysis.value("column_width_m", d_mean);
+    spec.chord_fraction = scene_analysis.value("chord_fraction", 0.6);
+    spec.s_shape_threshold_deg = scene_analysis.value("s_shape_threshold_deg", 5.0);
+    if (o.slice_width_m > 0) spec.slice_width_m = o.slice_width_m;
+    if (o.chord_fraction > 0) spec.chord_fraction = o.chord_fraction;
+    if (first.size() == 0) throw std::runtime_error(files.front() + ": the snapshot has no grains");
+
+    AngleMeter meter(spec);
+    meter.on_snapshot(first);
+    for (std::size_t i = 1; i < files.size(); ++i) meter.on_snapshot(read_snapshot_vtp(files[i]));
+    nlohmann::json r = meter.results();
+    r["source"] = o.path;
+    r["analysis"] = {{"slice_width_m", spec.slice_width_m}, {"column_width_m", spec.column_width_m},
+                     {"chord_fraction", spec.chord_fraction}, {"s_shape_threshold_deg", spec.s_shape_threshold_deg}};
+    if (!o.out_dir.empty()) {
+        std::error_code ec;
+        fs::create_directories(o.out_dir, ec);
+        if (ec) throw std::runtime_error("--out " + o.out_dir + ": cannot create the directory (" + ec.message() + ")");
+        write_file_atomic(o.out_dir + "/theta_profile.csv", meter.profile_csv());
+        write_file_atomic(o.out_dir + "/angles.json", r.dump(2) + "\n");
+        std::fprintf(stderr, "repose: wrote %s/angles.json and theta_profile.csv (%zu snapshots)\n", o.out_dir.c_str(),
+                     files.size());
+    } else {
+        std::printf("%s\n", r.dump(2).c_str());
+    }
+    return 0;
+}
+
+int fit_command(const FitOptions& o) {
+    std::ifstream in(o.csv_path);
+    if (!in) throw std::runtime_error(o.csv_path + ": cannot open");
+    std::string line;
+    std::vector<std::string> header;
+    std::vector<ProfilePoint> points;
+    int iz = -1, it = -1, ie = -1, line_no = 0;
+    while (std::getline(in, line)) {
+        ++line_no;
+        if (line.empty() || line[0] == '#') continue;
+        std::vector<std::string> cells;
+        std::stringstream ss(line);
+        std::string c;
+        while (std::getline(ss, c, ',')) cells.push_back(c);
+        if (header.empty()) {
+            header = cells;
+            for (std::size_t k = 0; k < cells.size(); ++k) {
+                if (cells[k] == "z_m") iz = int(k);
+                if (cells[k] == "theta_deg") it = int(k);
+                if (cells[k] == "err_deg") ie = int(k);
+            }
+            if (iz < 0 || it < 0 || ie < 0)
+                throw std::runtime_error(o.csv_path + ":" + std::to_string(line_no) +
+                                         ": expected a header with columns z_m, theta_deg, err_deg");
+            continue;
+        }
+        auto value = [&](int k, const char* name) -> double {
+            if (k >= int(cells.size()) || cells[k].empty()) return NAN;
+            try {
+                return std::stod(cells[k]);
+            } catch (...) {
+                throw std::runtime_error(o.csv_path + ":" + std::to_string(line_no) + ": " + name + " = \"" + cells[k] +
+                                         "\": expected a number");
+            }
+        };
+        double z = value(iz, "z_m"), t = value(it, "theta_deg"), e = value(ie, "err_deg");
+        if (!std::isfinite(z) || !std::isfinite(t)) continue;  // slices without a surface
+        if (!(e > 0))
+            throw std::runtime_error(o.csv_path + ":" + std::to_string(line_no) + ": err_deg must be > 0 (got " +
+                                     (std::isfinite(e) ? std::to_string(e) : std::string("nothing")) + ")");
+        if (z < 0 || z > o.length_m)
+            throw std::runtime_error(o.csv_path + ":" + std::to_string(line_no) + ": z_m = " + std::to_string(z) +
+                                     " lies outside [0, --length-m]");
+        points.push_back({z, t, e});
+    }
+    ProfileFit f = fit_profile(points, o.length_m);
+    nlohmann::json j = {{"points", f.points}, {"ok", f.ok}, {"length_m", o.length_m}};
+    if (f.ok) {
+        j["theta_inf_deg"] = f.theta_inf_deg;
+        j["theta_inf_err_deg"] = f.theta_inf_err_deg;
+        j["delta_theta_deg"] = f.delta_theta_deg;
+        j["delta_theta_err_deg"] = f.delta_theta_err_deg;
+        j["reduced_chi2"] = f.reduced_chi2;
+        j["dof"] = f.dof;
+    }
+    j["zeta_m"] = f.zeta_m ? nlohmann::json(*f.zeta_m) : nlohmann::json(nullptr);
+    j["zeta_err_m"] = f.zeta_err_m ? nlohmann::json(*f.zeta_err_m) : nlohmann::json(nullptr);
+    if (!f.zeta_note.empty()) j["zeta_note"] = f.zeta_note;
+    std::printf("%s\n", j.dump(2).c_str());
+    return f.ok ? 0 : 3;
+}
+
+int theory_command(const TheoryOptions& o) {
+    const double omega = rpm_to_rad_s(o.omega_rpm);
+    if (o.profile) {
+        std::printf("x_m,y_m\n");
+        for (auto [x, y] : zik_surface(omega, o.radius_m, o.c_s_m2, o.mu)) std::printf("%.6g,%.6g\n", x, y);
+    } else {
+        std::printf("%.4f\n", zik_theta_deg(omega, o.radius_m, o.c_s_m2, o.mu));
+    }
+    return 0;
+}
+
+}  // namespace repose
