@@ -182,18 +182,8 @@ nlohmann::json AngleMeter::results() const {
 
     // The profile fit (raw points: smoothing would correlate them).
     ProfileFit f = fit_profile(fit_points, length_m_);
-    nlohmann::json fit = {{"ok", f.ok}, {"points", f.points}, {"dof", f.dof}};
-    if (f.ok) {
-        fit["theta_inf_deg"] = f.theta_inf_deg;
-        fit["theta_inf_err_deg"] = f.theta_inf_err_deg;
-        fit["delta_theta_deg"] = f.delta_theta_deg;
-        fit["delta_theta_err_deg"] = f.delta_theta_err_deg;
-        fit["reduced_chi2"] = f.reduced_chi2;
-    }
-    fit["zeta_m"] = f.zeta_m ? nlohmann::json(*f.zeta_m) : nlohmann::json(nullptr);
-    fit["zeta_err_m"] = f.zeta_err_m ? nlohmann::json(*f.zeta_err_m) : nlohmann::json(nullptr);
+    nlohmann::json fit = profile_fit_json(f);
     if (f.zeta_m) fit["zeta_over_r"] = *f.zeta_m / radius_m_;
-    if (!f.zeta_note.empty()) fit["zeta_note"] = f.zeta_note;
     out["fit"] = fit;
 
     // Mean surface shape of the end and middle slices (lab frame: across, up; metres).

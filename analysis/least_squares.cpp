@@ -50,7 +50,9 @@ FitResult fit_least_squares(const Model& model, std::vector<double> start, const
     lm.parameters.ftol = 1e-12;
     Eigen::VectorXd p = Eigen::Map<Eigen::VectorXd>(start.data(), k);
     int status = lm.minimize(p);
-    out.converged = status > 0 && status < 5;
+    // 1-4: converged; 6-8: tolerances too small to improve further (also converged);
+    // 5: too many evaluations; 0 or below: bad input.
+    out.converged = status > 0 && status != 5;
 
     Eigen::VectorXd r(n);
     f(p, r);

@@ -2,6 +2,7 @@
 //   Theta(z) = Theta_inf + dTheta (exp(-z / zeta) + exp(-(L - z) / zeta))
 // fitted by weighted least squares. zeta is reported only when the data constrain it.
 #pragma once
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -20,9 +21,14 @@ struct ProfileFit {
     double reduced_chi2 = 0;
     int points = 0, dof = 0;
     std::string zeta_note;                 // why zeta is missing, if it is
+    // False when zeta runs beyond the drum: Theta_inf and dTheta then trade off against
+    // each other without bound and mean nothing on their own.
+    bool amplitudes_meaningful = true;
 };
 
 ProfileFit fit_profile(const std::vector<ProfilePoint>& points, double length_m);
+// The fit as result.json and `repose fit` print it (amplitudes null when meaningless).
+nlohmann::json profile_fit_json(const ProfileFit& fit);
 double profile_model(double z, double length_m, double theta_inf, double delta_theta, double zeta);
 
 }  // namespace repose

@@ -40,11 +40,12 @@ int measure_command(const MeasureOptions& o) {
     const auto files = snapshot_files(o.path);
     AngleMeterSpec spec;
     // A run directory's scene says how it was measured; options override.
-    nlohmann::json scene_analysis;
+    nlohmann::json scene_analysis = nlohmann::json::object();
     const fs::path result = fs::path(o.path) / "result.json";
     if (fs::is_directory(o.path) && fs::exists(result)) {
         try {
-            scene_analysis = read_json_file(result.string())["scene"]["analysis"];
+            auto a = read_json_file(result.string())["scene"]["analysis"];
+            if (a.is_object()) scene_analysis = a;
         } catch (...) {
         }
     }
@@ -126,18 +127,8 @@ int fit_command(const FitOptions& o) {
         points.push_back({z, t, e});
     }
     ProfileFit f = fit_profile(points, o.length_m);
-    nlohmann::json j = {{"points", f.points}, {"ok", f.ok}, {"length_m", o.length_m}};
-    if (f.ok) {
-        j["theta_inf_deg"] = f.theta_inf_deg;
-        j["theta_inf_err_deg"] = f.theta_inf_err_deg;
-        j["delta_theta_deg"] = f.delta_theta_deg;
-        j["delta_theta_err_deg"] = f.delta_theta_err_deg;
-        j["reduced_chi2"] = f.reduced_chi2;
-        j["dof"] = f.dof;
-    }
-    j["zeta_m"] = f.zeta_m ? nlohmann::json(*f.zeta_m) : nlohmann::json(nullptr);
-    j["zeta_err_m"] = f.zeta_err_m ? nlohmann::json(*f.zeta_err_m) : nlohmann::json(nullptr);
-    if (!f.zeta_note.empty()) j["zeta_note"] = f.zeta_note;
+    nlohmann::json j = profile_fit_json(f);
+    j["length_m"] = o.length_m;
     std::printf("%s\n", j.dump(2).c_str());
     return f.ok ? 0 : 3;
 }

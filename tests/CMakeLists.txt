@@ -18,3 +18,5 @@ add_test(NAME smoke_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/smoke.sh $<
 set_tests_properties(smoke_cli PROPERTIES LABELS smoke)
 add_test(NAME smoke_bad_scenes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_scenes.sh $<TARGET_FILE:repose> ${CMAKE_CURRENT_SOURCE_DIR}/cli)
 set_tests_properties(smoke_bad_scenes PROPERTIES LABELS smoke)
+add_test(NAME physics_quickstart_angles COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/quickstart_angles.sh $<TARGET_FILE:repose> ${CMAKE_SOURCE_DIR})
+set_tests_properties(physics_quickstart_angles PROPERTIES LABELS physics-run TIMEOUT 900)

@@ -36,7 +36,11 @@ assert r["outputs"]["snapshots"] >= 2
 for phase in ("transient", "measure"):
     assert phase in r["cost"]["wall_seconds"], phase
 assert r["scene"]["phases"]["measure_rev"] == 0.01
+for key in ("theta_profile", "theta_endcap_deg", "theta_middle_deg", "fit", "regime", "surface_profile"):
+    assert key in r, key
+assert len(r["theta_profile"]["raw"]) == r["slices"] and len(r["theta_profile"]["smoothed"]) == r["slices"]
 PY
+  [ -f "$out/theta_profile.csv" ] || fail "$name: no theta_profile.csv"
   # The snapshots are self-describing VTK XML PolyData.
   head -c 400 "$out/snapshots/snapshot_00000.vtp" | grep -q 'type="PolyData"' || fail "$name: not a PolyData file"
   grep -q 'snapshot_00001.vtp' "$out/snapshots.pvd" || fail "$name: pvd does not index the snapshots"
@@ -67,6 +71,46 @@ import json,sys; r=json.load(open('$out/result.json'))
 assert 'settle' not in r['cost']['wall_seconds'], r['cost']
 assert r['derived']['particles'] > 0" || fail "bed reuse skipped no settling"
 echo "ok: settled bed reuse"
+
+# Offline measurement of a run directory and of one snapshot.
+"$repose" measure "$work/$first" --out "$work/measured" || fail "measure run dir"
+python3 -c "
+import json; m=json.load(open('$work/measured/angles.json')); r=json.load(open('$work/$first/result.json'))
+assert m['snapshots'] == r['outputs']['snapshots'], (m['snapshots'], r['outputs'])
+# The same snapshots give the same angles offline as in-process.
+a, b = m['theta_middle_deg']['value'], r['theta_middle_deg']['value']
+assert (a is None and b is None) or abs(a - b) < 1e-9, (a, b)" || fail "offline measure differs from the in-process meter"
+"$repose" measure "$work/$first/snapshots/snapshot_00000.vtp" > "$work/one.json" || fail "measure one snapshot"
+python3 -c "import json; m=json.load(open('$work/one.json')); assert m['snapshots'] == 1" || fail "one-snapshot measure"
+if "$repose" measure "$work/nowhere" 2>"$work/err"; then fail "measure accepted a missing path"; fi
+grep -q "no such run directory" "$work/err" || fail "measure error: $(cat "$work/err")"
+echo "ok: measure"
+
+# The profile fit on a user's CSV.
+python3 - "$work/profile.csv" <<'PY'
+import math, sys
+L, zeta = 0.2, 0.01
+with open(sys.argv[1], "w") as f:
+    f.write("z_m,theta_deg,err_deg\n")
+    for k in range(40):
+        z = (k + 0.5) * L / 40
+        f.write(f"{z},{35 + 4 * (math.exp(-z / zeta) + math.exp(-(L - z) / zeta))},0.2\n")
+PY
+"$repose" fit "$work/profile.csv" --length-m 0.2 > "$work/fit.json" || fail "fit"
+python3 -c "
+import json; f=json.load(open('$work/fit.json'))
+assert abs(f['zeta_m'] - 0.01) < 1e-4 and abs(f['theta_inf_deg'] - 35) < 0.01, f" || fail "fit values"
+printf 'z_m,theta\n0.1,35\n' > "$work/bad.csv"
+if "$repose" fit "$work/bad.csv" --length-m 0.2 2>"$work/err"; then fail "fit accepted a CSV without err_deg"; fi
+grep -q "z_m, theta_deg, err_deg" "$work/err" || fail "fit error: $(cat "$work/err")"
+echo "ok: fit"
+
+# Theory: Theta0 = atan(0.51) at rest.
+t=$("$repose" theory zik --omega-rpm 0 --radius-m 0.035)
+python3 -c "import math; assert abs($t - math.degrees(math.atan(0.51))) < 1e-3" || fail "theory zik at rest: $t"
+"$repose" theory zik --omega-rpm 20 --radius-m 0.035 --profile > "$work/zik.csv" || fail "theory profile"
+head -1 "$work/zik.csv" | grep -q "x_m,y_m" || fail "theory profile header"
+echo "ok: theory"
 
 # The bench's JSON contract (tiny drum; the bed is settled once into a private cache).
 "$repose" bench --grains 1000 --steps 50 --json --cache "$work/cache" > "$work/bench.json" || fail "bench"
