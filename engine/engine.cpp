@@ -68,10 +68,11 @@ Engine::Engine(const Scene& scene, const std::vector<InitialGrain>* initial) : s
         grains_.id[i] = start[i].id;
     }
     const double skin = 0.1 * d_max;
-    half_skin2_ = 0.25 * skin * skin;
+    half_skin_ = 0.5 * skin;
     const double R = scene_.drum.radius_m;
     neighbours_.configure({-R, -R, 0.0}, {R, R, scene_.drum.length_m}, d_max, skin);
     rebuild_neighbours();
+    std::fill(grains_.force.begin(), grains_.force.end(), Vec3{});
     compute_forces();
     reset_overlap_record();
 }
@@ -91,7 +92,7 @@ void Engine::rebuild_neighbours() {
     neighbours_.cell_order(grains_.position, order_scratch_);
     reorder(order_scratch_);
     neighbours_.build(grains_.position, grains_.radius);
-    std::copy(grains_.position.begin(), grains_.position.end(), grains_.position_at_build.begin());
+    travel_since_build_ = 0.0;
     ++rebuilds_;
 }
 
@@ -104,7 +105,6 @@ void Engine::compute_forces() {
     const double* inv_m = grains_.inv_mass.data();
     const std::uint32_t* partner = neighbours_.partners().data();
     const ContactConstants& c = constants_;
-    std::fill(grains_.force.begin(), grains_.force.end(), Vec3{});
     double max_pair = max_pair_overlap_, max_wall = max_wall_overlap_;
 
     for (std::size_t i = 0; i < n; ++i) {
@@ -133,13 +133,13 @@ void Engine::compute_forces() {
         if (walls_.cylinder(xi, ri, vi, g)) {
             fi += wall_contact_force(g, c.k_n, c.wall.normal(m_i), c.k_s, c.mu_pw, c.dt_s, grains_.wall_spring[kCylinderSlot][i], f_n);
             max_wall = std::max(max_wall, g.overlap / ri);
-        } else {
-            grains_.wall_spring[kCylinderSlot][i] = {};
+        } else if (norm2(grains_.wall_spring[kCylinderSlot][i]) != 0.0) {
+            grains_.wall_spring[kCylinderSlot][i] = {};  // written only when a contact ends
         }
         if (walls_.cap(xi, ri, vi, g)) {
             fi += wall_contact_force(g, c.k_n, c.wall.normal(m_i), c.k_s, c.mu_pw, c.dt_s, grains_.wall_spring[kCapSlot][i], f_n);
             max_wall = std::max(max_wall, g.overlap / ri);
-        } else {
+        } else if (norm2(grains_.wall_spring[kCapSlot][i]) != 0.0) {
             grains_.wall_spring[kCapSlot][i] = {};
         }
         f[i] += fi;
@@ -156,19 +156,23 @@ void Engine::step() {
     const Vec3 g = scene_.gravity_m_s2;
     Vec3* x = grains_.position.data();
     Vec3* v = grains_.velocity.data();
-    const Vec3* f = grains_.force.data();
-    const Vec3* x0 = grains_.position_at_build.data();
+    Vec3* f = grains_.force.data();
     const double* inv_m = grains_.inv_mass.data();
-    double max_disp2 = 0.0;
+    double max_speed2 = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
         v[i] += half * (inv_m[i] * f[i] + g);
         x[i] += dt * v[i];
-        max_disp2 = std::max(max_disp2, norm2(x[i] - x0[i]));
+        f[i] = {};  // ready for this step's forces, while the line is in cache
+        max_speed2 = std::max(max_speed2, norm2(v[i]));
     }
     time_s_ += dt;
     drum_angle_rad_ += walls_.omega_rad_s * dt;
     ++steps_;
-    if (max_disp2 > half_skin2_) rebuild_neighbours();
+    // No grain has moved further than the fastest one could have: rebuild before that
+    // bound exceeds half the skin. (Cheaper than storing every grain's position at the
+    // last build; in a drum it rebuilds at most a little earlier.)
+    travel_since_build_ += dt * std::sqrt(max_speed2);
+    if (travel_since_build_ > half_skin_) rebuild_neighbours();
     compute_forces();
     f = grains_.force.data();
     x = grains_.position.data();

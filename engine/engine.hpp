@@ -56,7 +56,7 @@ public:
     const NeighbourList& neighbours() const { return neighbours_; }
 
 private:
-    void compute_forces();
+    void compute_forces();  // adds to grains_.force, which the caller has zeroed
     void rebuild_neighbours();
     void reorder(const std::vector<std::uint32_t>& order);
 
@@ -71,7 +71,8 @@ private:
     std::vector<std::uint32_t> id_scratch_;
     double time_s_ = 0, drum_angle_rad_ = 0;
     std::uint64_t steps_ = 0, rebuilds_ = 0;
-    double half_skin2_ = 0;
+    double half_skin_ = 0;
+    double travel_since_build_ = 0;  // bound on any grain's displacement since the last build
     double max_pair_overlap_ = 0, max_wall_overlap_ = 0;
     double d_mean_ = 0;
 };

@@ -17,7 +17,6 @@ struct Grains {
     std::vector<double> inv_mass;
     std::vector<std::uint32_t> id;
     std::vector<Vec3> wall_spring[kWallSlots];  // Eq. 3's xi, per grain: cylinder, nearer cap
-    std::vector<Vec3> position_at_build;  // for the Verlet-list displacement check
 
     std::size_t size() const { return position.size(); }
     void resize(std::size_t n) {
@@ -28,10 +27,9 @@ struct Grains {
         inv_mass.resize(n);
         id.resize(n);
         for (auto& w : wall_spring) w.resize(n);
-        position_at_build.resize(n);
     }
     std::size_t bytes() const {
-        return position.capacity() * sizeof(Vec3) * (4 + kWallSlots) +
+        return position.capacity() * sizeof(Vec3) * (3 + kWallSlots) +
                (radius.capacity() + inv_mass.capacity()) * sizeof(double) + id.capacity() * sizeof(std::uint32_t);
     }
 };

@@ -1,7 +1,7 @@
 // O(N) neighbour search: a cell grid over the drum's bounding box (cells no smaller than
 // the largest contact distance plus the skin) sorts grains into cells; a half Verlet list
-// (pairs i < j within r_i + r_j + skin) is built from it and reused until some grain has
-// moved more than half the skin. All buffers keep their capacity: no allocation per step.
+// (pairs i < j within r_i + r_j + skin) is built from it and reused until some grain may
+// have moved more than half the skin. All buffers keep their capacity: no allocation per step.
 #pragma once
 #include <cstdint>
 #include <vector>
