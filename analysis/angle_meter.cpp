@@ -1,5 +1,6 @@
 #include "angle_meter.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -15,19 +16,24 @@ void AngleMeter::ensure_slices(const Snapshot& s) {
     radius_m_ = s.drum_radius_m;
     slices_ = std::max(1, int(std::floor(length_m_ / spec_.slice_width_m + 1e-9)));
     series_.assign(slices_, {});
-    profile_bin_m_ = spec_.column_width_m;
+    members_.assign(slices_, {});
+    profile_bin_m_ = spec_.slice.column_width_m;
     profile_bins_ = int(std::ceil(2 * radius_m_ / profile_bin_m_));
 }
 
 void AngleMeter::on_snapshot(const Snapshot& s) {
     ensure_slices(s);
     times_.push_back(s.time_s);
-    const double width = length_m_ / slices_;
-    SliceSpec spec{spec_.column_width_m, spec_.chord_fraction, spec_.s_shape_threshold_deg};
+    // One pass sorts the grains into slices; grains touching (or pressed into) a cap
+    // belong to the end slice.
+    for (auto& m : members_) m.clear();
+    const double per_slice = slices_ / length_m_;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        int k = std::clamp(int(std::floor(s.position_m[i].z * per_slice)), 0, slices_ - 1);
+        members_[k].push_back(std::uint32_t(i));
+    }
     for (int k = 0; k < slices_; ++k) {
-        // The last slice reaches the cap itself.
-        const double lo = k * width, hi = k + 1 == slices_ ? length_m_ + 1.0 : (k + 1) * width;
-        SliceAngle a = measure_slice(s, k == 0 ? -1.0 : lo, hi, spec);
+        SliceAngle a = measure_slice(s, members_[k], spec_.slice);
         SliceSeries& ser = series_[k];
         ++ser.seen;
         if (ser.surface_sum.empty()) ser.surface_sum.assign(profile_bins_, 0.0), ser.surface_count.assign(profile_bins_, 0.0);
@@ -201,8 +207,7 @@ nlohmann::json AngleMeter::results() const {
     return out;
 }
 
-std::string AngleMeter::profile_csv() const {
-    nlohmann::json r = results();
+std::string AngleMeter::profile_csv(const nlohmann::json& r) {
     std::ostringstream o;
     o << "z_m,theta_deg,err_deg,theta_smoothed_deg,err_smoothed_deg,theta_centroid_deg,err_centroid_deg,valid_fraction\n";
     if (!r.contains("theta_profile")) return o.str();

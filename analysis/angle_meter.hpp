@@ -13,10 +13,8 @@
 namespace repose {
 
 struct AngleMeterSpec {
-    double slice_width_m = 0.005;
-    double column_width_m = 0.0025;
-    double chord_fraction = 0.6;
-    double s_shape_threshold_deg = 5.0;
+    double slice_width_m = 0.005;  // axial
+    SliceSpec slice;               // how each slice is read
 };
 
 class AngleMeter : public SnapshotObserver {
@@ -27,8 +25,9 @@ public:
 
     // Everything the meter found, as result.json's observables.
     nlohmann::json results() const;
-    // z_m, theta_deg, err_deg, theta_smoothed_deg, err_smoothed_deg, theta_centroid_deg, err_centroid_deg, valid_fraction
-    std::string profile_csv() const;
+    // results()'s profile as CSV: z_m, theta_deg, err_deg, theta_smoothed_deg,
+    // err_smoothed_deg, theta_centroid_deg, err_centroid_deg, valid_fraction
+    static std::string profile_csv(const nlohmann::json& results);
 
 private:
     struct SliceSeries {
@@ -42,6 +41,7 @@ private:
     int slices_ = 0;
     std::vector<double> times_;
     std::vector<SliceSeries> series_;
+    std::vector<std::vector<std::uint32_t>> members_;  // per slice, reused for every snapshot
     double profile_bin_m_ = 0;
     int profile_bins_ = 0;
 };

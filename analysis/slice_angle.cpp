@@ -49,6 +49,13 @@ std::vector<std::pair<double, double>> central(const std::vector<std::pair<doubl
 }  // namespace
 
 SliceAngle measure_slice(const Snapshot& s, double z_lo, double z_hi, const SliceSpec& spec) {
+    std::vector<std::uint32_t> members;
+    for (std::size_t i = 0; i < s.size(); ++i)
+        if (s.position_m[i].z >= z_lo && s.position_m[i].z < z_hi) members.push_back(std::uint32_t(i));
+    return measure_slice(s, members, spec);
+}
+
+SliceAngle measure_slice(const Snapshot& s, const std::vector<std::uint32_t>& members, const SliceSpec& spec) {
     SliceAngle out;
     const double gn = std::hypot(s.gravity_m_s2.x, s.gravity_m_s2.y);
     const Vec3 up = gn > 0 ? Vec3{-s.gravity_m_s2.x / gn, -s.gravity_m_s2.y / gn, 0} : Vec3{0, 1, 0};
@@ -58,9 +65,8 @@ SliceAngle measure_slice(const Snapshot& s, double z_lo, double z_hi, const Slic
 
     std::map<long, std::pair<double, double>> top;  // column -> (across, height) of its top grain
     double cs = 0, cu = 0, mass = 0;
-    for (std::size_t i = 0; i < s.size(); ++i) {
+    for (std::uint32_t i : members) {
         const Vec3 p = s.position_m[i];
-        if (p.z < z_lo || p.z >= z_hi) continue;
         const double across = dot(p, side), height = dot(p, up);
         const double m = s.diameter_m[i] * s.diameter_m[i] * s.diameter_m[i];
         cs += m * across;

@@ -13,6 +13,7 @@
 // Angles are in degrees, positive when the surface rises in the direction the drum's
 // bottom moves (Omega > 0 about +z moves the bottom towards +x).
 #pragma once
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -38,7 +39,9 @@ struct SliceAngle {
     std::vector<std::pair<double, double>> surface;  // (across, height) of every column's top grain
 };
 
-// Grains of `s` whose centres lie in [z_lo, z_hi).
+// The slice made of the grains `members` of `s`.
+SliceAngle measure_slice(const Snapshot& s, const std::vector<std::uint32_t>& members, const SliceSpec& spec);
+// The slice of the grains whose centres lie in [z_lo, z_hi).
 SliceAngle measure_slice(const Snapshot& s, double z_lo, double z_hi, const SliceSpec& spec);
 
 }  // namespace repose

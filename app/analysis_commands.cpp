@@ -53,11 +53,11 @@ int measure_command(const MeasureOptions& o) {
     double d_mean = 0;
     for (double d : first.diameter_m) d_mean += d / double(first.size());
     spec.slice_width_m = scene_analysis.value("slice_width_m", 2.0 * d_mean);
-    spec.column_width_m = scene_analysis.value("column_width_m", d_mean);
-    spec.chord_fraction = scene_analysis.value("chord_fraction", 0.6);
-    spec.s_shape_threshold_deg = scene_analysis.value("s_shape_threshold_deg", 5.0);
+    spec.slice.column_width_m = scene_analysis.value("column_width_m", d_mean);
+    spec.slice.chord_fraction = scene_analysis.value("chord_fraction", 0.6);
+    spec.slice.s_shape_threshold_deg = scene_analysis.value("s_shape_threshold_deg", 5.0);
     if (o.slice_width_m > 0) spec.slice_width_m = o.slice_width_m;
-    if (o.chord_fraction > 0) spec.chord_fraction = o.chord_fraction;
+    if (o.chord_fraction > 0) spec.slice.chord_fraction = o.chord_fraction;
     if (first.size() == 0) throw std::runtime_error(files.front() + ": the snapshot has no grains");
 
     AngleMeter meter(spec);
@@ -65,13 +65,14 @@ int measure_command(const MeasureOptions& o) {
     for (std::size_t i = 1; i < files.size(); ++i) meter.on_snapshot(read_snapshot_vtp(files[i]));
     nlohmann::json r = meter.results();
     r["source"] = o.path;
-    r["analysis"] = {{"slice_width_m", spec.slice_width_m}, {"column_width_m", spec.column_width_m},
-                     {"chord_fraction", spec.chord_fraction}, {"s_shape_threshold_deg", spec.s_shape_threshold_deg}};
+    r["analysis"] = {{"slice_width_m", spec.slice_width_m}, {"column_width_m", spec.slice.column_width_m},
+                     {"chord_fraction", spec.slice.chord_fraction},
+                     {"s_shape_threshold_deg", spec.slice.s_shape_threshold_deg}};
     if (!o.out_dir.empty()) {
         std::error_code ec;
         fs::create_directories(o.out_dir, ec);
         if (ec) throw std::runtime_error("--out " + o.out_dir + ": cannot create the directory (" + ec.message() + ")");
-        write_file_atomic(o.out_dir + "/theta_profile.csv", meter.profile_csv());
+        write_file_atomic(o.out_dir + "/theta_profile.csv", AngleMeter::profile_csv(r));
         write_file_atomic(o.out_dir + "/angles.json", r.dump(2) + "\n");
         std::fprintf(stderr, "repose: wrote %s/angles.json and theta_profile.csv (%zu snapshots)\n", o.out_dir.c_str(),
                      files.size());

@@ -103,7 +103,7 @@ int run_command(const RunOptions& options) {
 
     SnapshotWriter writer(options.out_dir);
     const AnalysisSpec& an = engine->scene().analysis;
-    AngleMeter meter({an.slice_width_m, an.column_width_m, an.chord_fraction, an.s_shape_threshold_deg});
+    AngleMeter meter({an.slice_width_m, {an.column_width_m, an.chord_fraction, an.s_shape_threshold_deg}});
     std::vector<SnapshotObserver*> observers;
     if (engine->scene().output.snapshots) observers.push_back(&writer);
     if (an.enabled) observers.push_back(&meter);
@@ -153,7 +153,7 @@ int run_command(const RunOptions& options) {
     if (an.enabled) {
         nlohmann::json angles = meter.results();
         for (auto it = angles.begin(); it != angles.end(); ++it) result[it.key()] = it.value();
-        write_file_atomic(options.out_dir + "/theta_profile.csv", meter.profile_csv());
+        write_file_atomic(options.out_dir + "/theta_profile.csv", AngleMeter::profile_csv(angles));
         result["outputs"]["theta_profile_csv"] = "theta_profile.csv";
     }
     write_file_atomic(options.out_dir + "/result.json", result.dump(2) + "\n");

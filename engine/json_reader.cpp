@@ -124,8 +124,7 @@ double JsonReader::in_range(const std::string& key, double fallback, double lo, 
 std::uint64_t JsonReader::unsigned_integer(const std::string& key, std::uint64_t fallback) const {
     if (!has(key)) return fallback;
     const auto& v = get(key);
-    if (!v.is_number_integer() || (v.is_number_integer() && !v.is_number_unsigned() && v.get<long long>() < 0))
-        fail(key, "a non-negative integer");
+    if (!v.is_number_unsigned()) fail(key, "a non-negative integer");  // nlohmann stores 0 and up as unsigned
     return v.get<std::uint64_t>();
 }
 

@@ -80,46 +80,35 @@ RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& obser
     const double omega = scene.drum.omega_rpm * 2.0 * kPi / 60.0;
     const double rev = revolution_s(scene.drum.omega_rpm);
     engine.set_omega(omega);
-    std::uint64_t rotating_steps = 0;
-    double rotating_wall = 0;
-
-    {
-        PhaseTimer timer("transient", engine);
-        const double duration = scene.phases.transient_rev * rev;
+    // Spins for `duration`, calling `before_step` ahead of each step and once at the end.
+    auto spin = [&](const char* name, double duration, const std::function<void()>& before_step) {
+        PhaseTimer timer(name, engine);
         const auto steps = std::uint64_t(std::llround(duration / dt));
-        for (std::uint64_t k = 0; k < steps; ++k) {
-            engine.step();
-            if ((k & 255) == 0) timer.report(engine, duration, progress);
-        }
-        report.phases.push_back(timer.finish(engine));
-        rotating_steps += report.phases.back().steps;
-        rotating_wall += report.phases.back().wall_seconds;
-    }
-    {
-        engine.reset_overlap_record();
-        PhaseTimer timer("measure", engine);
-        const double duration = scene.phases.measure_rev * rev;
-        const auto steps = std::uint64_t(std::llround(duration / dt));
-        const double interval = scene.output.snapshot_interval_s;
-        double next_snapshot = engine.time_s();
-        auto publish = [&] {
-            Snapshot s = engine.snapshot("measure");
-            for (auto* o : observers) o->on_snapshot(s);
-            ++report.snapshots;
-        };
         for (std::uint64_t k = 0; k <= steps; ++k) {
-            if (!observers.empty() && engine.time_s() >= next_snapshot - 0.5 * dt) {
-                publish();
-                next_snapshot += interval;
-            }
+            if (before_step) before_step();
             if (k == steps) break;
             engine.step();
             if ((k & 255) == 0) timer.report(engine, duration, progress);
         }
         report.phases.push_back(timer.finish(engine));
-        rotating_steps += report.phases.back().steps;
-        rotating_wall += report.phases.back().wall_seconds;
-    }
+    };
+    spin("transient", scene.phases.transient_rev * rev, nullptr);
+    engine.reset_overlap_record();
+    double next_snapshot = engine.time_s();
+    spin("measure", scene.phases.measure_rev * rev, [&] {
+        if (observers.empty() || engine.time_s() < next_snapshot - 0.5 * dt) return;
+        Snapshot s = engine.snapshot("measure");
+        for (auto* o : observers) o->on_snapshot(s);
+        ++report.snapshots;
+        next_snapshot += scene.output.snapshot_interval_s;
+    });
+    std::uint64_t rotating_steps = 0;
+    double rotating_wall = 0;
+    for (const auto& p : report.phases)
+        if (p.name != "settle") {
+            rotating_steps += p.steps;
+            rotating_wall += p.wall_seconds;
+        }
     for (auto* o : observers) o->on_finish();
     if (rotating_wall > 0)
         report.particle_steps_per_second = double(rotating_steps) * double(engine.size()) / rotating_wall;
