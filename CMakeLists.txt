@@ -13,7 +13,12 @@ add_compile_options(-Wall -Wextra)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
+find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOImage
+  RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation
+  ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2 IOExport IOExportGL2PS)
+find_package(GLEW REQUIRED)
+find_library(OSMESA_LIBRARY OSMesa REQUIRED)
+find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
 
 # The git revision and build time go into every output.
 execute_process(COMMAND git describe --always --dirty --abbrev=12
@@ -39,19 +44,37 @@ target_link_libraries(repose_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann
 # analysis: angles and fits from snapshots (no VTK, no engine internals).
 add_library(repose_analysis STATIC
   analysis/slice_angle.cpp analysis/statistics.cpp analysis/least_squares.cpp analysis/profile_fit.cpp
-  analysis/angle_meter.cpp analysis/theory.cpp analysis/curve_fits.cpp)
+  analysis/angle_meter.cpp analysis/theory.cpp analysis/curve_fits.cpp
+  analysis/concentration_map.cpp analysis/height_field.cpp)
 target_include_directories(repose_analysis PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(repose_analysis PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 # io: snapshot files (VTK XML), atomic writes.
-add_library(repose_io STATIC io/atomic_file.cpp io/snapshot_vtp.cpp io/snapshot_writer.cpp)
+add_library(repose_io STATIC io/atomic_file.cpp io/snapshot_vtp.cpp io/snapshot_writer.cpp io/run_directory.cpp)
 target_include_directories(repose_io PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(repose_io PUBLIC repose_engine VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 
-add_executable(repose app/main.cpp app/run_command.cpp app/bench_command.cpp app/describe.cpp app/memory.cpp app/analysis_commands.cpp)
+# render: images and videos from snapshots, off screen through OSMesa (no X, no GPU).
+# OSMesa is linked ahead of VTK so that the gl* symbols resolve to it.
+add_library(repose_render STATIC
+  render/image.cpp render/offscreen_canvas.cpp render/synthetic_snapshot.cpp render/props.cpp render/chart.cpp
+  render/views.cpp render/endcap_view.cpp render/middle_view.cpp render/surface_3d_view.cpp render/profile_view.cpp
+  render/video_encoder.cpp render/render_observer.cpp)
+target_include_directories(repose_render PUBLIC ${CMAKE_SOURCE_DIR} ${OSMESA_INCLUDE_DIR})
+target_link_libraries(repose_render PUBLIC ${OSMESA_LIBRARY} repose_io repose_analysis
+  VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::RenderingAnnotation VTK::IOImage
+  VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContext2D VTK::RenderingContextOpenGL2 VTK::IOExport
+  GLEW::GLEW ${CMAKE_DL_LIBS})
+# The GL shim must sit in each executable (see render/gl_shim.cpp).
+add_library(repose_gl_shim OBJECT render/gl_shim.cpp)
+target_include_directories(repose_gl_shim PRIVATE ${OSMESA_INCLUDE_DIR})
+
+add_executable(repose app/main.cpp app/run_command.cpp app/bench_command.cpp app/describe.cpp app/memory.cpp app/analysis_commands.cpp app/render_command.cpp)
 target_include_directories(repose PRIVATE ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(repose PRIVATE repose_io repose_analysis CLI11::CLI11)
+target_link_libraries(repose PRIVATE repose_gl_shim repose_render repose_io repose_analysis CLI11::CLI11)
+set_target_properties(repose PROPERTIES ENABLE_EXPORTS ON)
 vtk_module_autoinit(TARGETS repose MODULES VTK::IOXML)
+
 
 enable_testing()
 add_subdirectory(tests)

@@ -22,6 +22,7 @@ public:
     explicit AngleMeter(AngleMeterSpec spec) : spec_(spec) {}
     void on_snapshot(const Snapshot& snapshot) override;
     std::size_t snapshots() const { return times_.size(); }
+    double first_time_s() const { return times_.empty() ? 0.0 : times_.front(); }
 
     // Everything the meter found, as result.json's observables.
     nlohmann::json results() const;

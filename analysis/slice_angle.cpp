@@ -55,11 +55,15 @@ SliceAngle measure_slice(const Snapshot& s, double z_lo, double z_hi, const Slic
     return measure_slice(s, members, spec);
 }
 
-SliceAngle measure_slice(const Snapshot& s, const std::vector<std::uint32_t>& members, const SliceSpec& spec) {
-    SliceAngle out;
+SliceFrame slice_frame(const Snapshot& s) {
     const double gn = std::hypot(s.gravity_m_s2.x, s.gravity_m_s2.y);
     const Vec3 up = gn > 0 ? Vec3{-s.gravity_m_s2.x / gn, -s.gravity_m_s2.y / gn, 0} : Vec3{0, 1, 0};
-    const Vec3 side{up.y, -up.x, 0};
+    return {Vec3{up.y, -up.x, 0}, up};
+}
+
+SliceAngle measure_slice(const Snapshot& s, const std::vector<std::uint32_t>& members, const SliceSpec& spec) {
+    SliceAngle out;
+    const auto [side, up] = slice_frame(s);
     const double sense = s.omega_rad_s < 0 ? -1.0 : 1.0;
     const double w = spec.column_width_m;
 
@@ -87,6 +91,10 @@ SliceAngle measure_slice(const Snapshot& s, const std::vector<std::uint32_t>& me
     out.theta_deg = sense * std::atan(one.slope) * kDeg;
     out.theta_err_deg = one.slope_err / (1 + one.slope * one.slope) * kDeg;
     out.valid = true;
+    out.line_slope = one.slope;
+    out.line_intercept_m = one.intercept;
+    out.chord_lo_m = pts.front().first;
+    out.chord_hi_m = pts.back().first;
 
     // Two lines over the wider chord.
     const auto wide = central(out.surface, 0.9);

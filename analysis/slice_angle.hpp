@@ -36,8 +36,18 @@ struct SliceAngle {
     double theta_lower_deg = 0, theta_upper_deg = 0, break_across_m = 0;  // two-line fit
     double theta_steeper_deg = 0;
     bool s_shaped = false;
+    // The fitted line in (across, height): height = line_intercept_m + line_slope * across,
+    // over the central chord [chord_lo_m, chord_hi_m] (for drawing it).
+    double line_slope = 0, line_intercept_m = 0, chord_lo_m = 0, chord_hi_m = 0;
     std::vector<std::pair<double, double>> surface;  // (across, height) of every column's top grain
 };
+
+// The cross-section's axes: "up" against gravity, "side" the across direction (both in
+// the x-y plane); across = dot(p, side), height = dot(p, up).
+struct SliceFrame {
+    Vec3 side, up;
+};
+SliceFrame slice_frame(const Snapshot& s);
 
 // The slice made of the grains `members` of `s`.
 SliceAngle measure_slice(const Snapshot& s, const std::vector<std::uint32_t>& members, const SliceSpec& spec);

@@ -13,42 +13,19 @@
 #include "commands.hpp"
 #include "engine/json_reader.hpp"
 #include "io/atomic_file.hpp"
+#include "io/run_directory.hpp"
 #include "io/snapshot_vtp.hpp"
 
 namespace fs = std::filesystem;
 
 namespace repose {
 
-namespace {
-
-std::vector<std::string> snapshot_files(const std::string& path) {
-    if (fs::is_regular_file(path)) return {path};
-    if (!fs::is_directory(path)) throw std::runtime_error(path + ": no such run directory or snapshot file");
-    std::vector<std::string> files;
-    const fs::path dir = fs::path(path) / "snapshots";
-    if (fs::is_directory(dir))
-        for (const auto& e : fs::directory_iterator(dir))
-            if (e.path().extension() == ".vtp") files.push_back(e.path().string());
-    std::sort(files.begin(), files.end());
-    if (files.empty()) throw std::runtime_error(path + ": no snapshots/*.vtp in this run directory");
-    return files;
-}
-
-}  // namespace
 
 int measure_command(const MeasureOptions& o) {
     const auto files = snapshot_files(o.path);
     AngleMeterSpec spec;
     // A run directory's scene says how it was measured; options override.
-    nlohmann::json scene_analysis = nlohmann::json::object();
-    const fs::path result = fs::path(o.path) / "result.json";
-    if (fs::is_directory(o.path) && fs::exists(result)) {
-        try {
-            auto a = read_json_file(result.string())["scene"]["analysis"];
-            if (a.is_object()) scene_analysis = a;
-        } catch (...) {
-        }
-    }
+    nlohmann::json scene_analysis = run_scene(o.path).value("analysis", nlohmann::json::object());
     Snapshot first = read_snapshot_vtp(files.front());
     double d_mean = 0;
     for (double d : first.diameter_m) d_mean += d / double(first.size());

@@ -43,4 +43,25 @@ struct TheoryOptions {
 };
 int theory_command(const TheoryOptions& options);
 
+struct RenderOptions {
+    std::string path;          // a run directory or one snapshot .vtp
+    std::string view = "endcap";
+    std::string size = "1280x720";
+    std::string out_path;      // .png (render) or .mp4 (video)
+    bool no_caption = false;
+    long index = -1;           // render: which snapshot of a run (default the last)
+    double fps = 10;           // video
+    bool quiet = false;
+};
+int render_command(const RenderOptions& options);
+int video_command(const RenderOptions& options);
+
+struct RenderBenchOptions {
+    long grains = 30000;
+    std::string size = "1280x720";
+    int frames = 10;
+    bool json = false;
+};
+int render_bench_command(const RenderBenchOptions& options);
+
 }  // namespace repose

@@ -1,6 +1,8 @@
 // repose: rotating-drum DEM, from a JSON scene to snapshots and results.
 #include <CLI/CLI.hpp>
+#include <vtkLogger.h>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 
 #include "commands.hpp"
@@ -55,6 +57,36 @@ int main(int argc, char** argv) {
     zik_cmd->add_option("--mu", theory.mu, "tan(Theta0) (default 0.51)")->check(CLI::PositiveNumber);
     zik_cmd->add_flag("--profile", theory.profile, "Print the surface y(x) as CSV instead");
 
+    repose::RenderOptions render;
+    auto* render_cmd = app.add_subcommand("render", "Draw one view of a run (its last snapshot) or of one snapshot file as a PNG, off screen");
+    render_cmd->add_option("path", render.path, "Run directory or snapshot .vtp")->required();
+    render_cmd->add_option("--view", render.view, "endcap, middle, 3d or profile")->required();
+    render_cmd->add_option("--size", render.size, "WIDTHxHEIGHT in pixels (default 1280x720)");
+    render_cmd->add_option("--out", render.out_path, "Output .png")->required();
+    render_cmd->add_option("--index", render.index, "Which snapshot of a run (0-based; default the last; profile: the whole window)");
+    render_cmd->add_flag("--no-caption", render.no_caption, "Leave out the caption (scene, time, Omega)");
+    render_cmd->add_flag("--quiet,-q", render.quiet, "No summary line");
+
+    repose::RenderOptions video;
+    auto* video_cmd = app.add_subcommand("video", "Render every snapshot of a run and encode an H.264 MP4 (through ffmpeg)");
+    video_cmd->add_option("path", video.path, "Run directory")->required();
+    video_cmd->add_option("--view", video.view, "endcap, middle, 3d or profile")->required();
+    video_cmd->add_option("--fps", video.fps, "Frames per second (default 10)");
+    video_cmd->add_option("--size", video.size, "WIDTHxHEIGHT in pixels, both even (default 1280x720)");
+    video_cmd->add_option("--out", video.out_path, "Output .mp4")->required();
+    video_cmd->add_flag("--no-caption", video.no_caption, "Leave out the caption");
+    video_cmd->add_flag("--quiet,-q", video.quiet, "No progress line and no summary");
+
+    repose::RenderBenchOptions render_bench;
+    auto* render_bench_cmd = app.add_subcommand("bench-render", "Time each view and the video path on a synthetic bed");
+    render_bench_cmd->add_option("--grains", render_bench.grains, "Grains in the bed (default 30,000)")->check(CLI::Range(100L, 10000000L));
+    render_bench_cmd->add_option("--size", render_bench.size, "WIDTHxHEIGHT (default 1280x720)");
+    render_bench_cmd->add_option("--frames", render_bench.frames, "Frames per view (default 10)")->check(CLI::Range(2, 10000));
+    render_bench_cmd->add_flag("--json", render_bench.json, "Print one JSON object");
+
+    // VTK's own log lines would duplicate (in colour) the errors the commands report.
+    // REPOSE_VTK_LOG=1 keeps them, for debugging.
+    if (!std::getenv("REPOSE_VTK_LOG")) vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -66,6 +98,9 @@ int main(int argc, char** argv) {
         if (*measure_cmd) return repose::measure_command(measure);
         if (*fit_cmd) return repose::fit_command(fit);
         if (*theory_cmd) return repose::theory_command(theory);
+        if (*render_cmd) return repose::render_command(render);
+        if (*video_cmd) return repose::video_command(video);
+        if (*render_bench_cmd) return repose::render_bench_command(render_bench);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "repose: error: %s\n", e.what());
         return 1;

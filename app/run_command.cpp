@@ -17,6 +17,7 @@
 #include "io/atomic_file.hpp"
 #include "io/snapshot_vtp.hpp"
 #include "io/snapshot_writer.hpp"
+#include "render/render_observer.hpp"
 #include "version.hpp"
 
 namespace fs = std::filesystem;
@@ -68,6 +69,9 @@ void prepare_out_dir(const std::string& dir, const std::string& hash, bool force
     // Old snapshots of an earlier run of this scene would mix with the new ones.
     for (const auto& entry : fs::directory_iterator(fs::path(dir) / "snapshots"))
         if (entry.path().extension() == ".vtp") fs::remove(entry.path());
+    if (fs::is_directory(fs::path(dir) / "renders"))
+        for (const auto& entry : fs::directory_iterator(fs::path(dir) / "renders"))
+            if (entry.path().extension() == ".png" || entry.path().extension() == ".mp4") fs::remove(entry.path());
 }
 
 void progress_line(const Progress& p) {
@@ -103,10 +107,17 @@ int run_command(const RunOptions& options) {
 
     SnapshotWriter writer(options.out_dir);
     const AnalysisSpec& an = engine->scene().analysis;
-    AngleMeter meter({an.slice_width_m, {an.column_width_m, an.chord_fraction, an.s_shape_threshold_deg}});
+    const AngleMeterSpec meter_spec{an.slice_width_m, {an.column_width_m, an.chord_fraction, an.s_shape_threshold_deg}};
+    AngleMeter meter(meter_spec);
     std::vector<SnapshotObserver*> observers;
     if (engine->scene().output.snapshots) observers.push_back(&writer);
     if (an.enabled) observers.push_back(&meter);
+    std::unique_ptr<RenderObserver> renderer;
+    if (!engine->scene().output.renders.empty()) {
+        renderer = std::make_unique<RenderObserver>(render_jobs(engine->scene().output.renders, engine->scene().name),
+                                                    options.out_dir, meter_spec);
+        observers.push_back(renderer.get());
+    }
     const bool show_progress = !options.quiet && ::isatty(STDERR_FILENO);
     std::function<void(const Progress&)> progress;
     if (show_progress) progress = progress_line;
@@ -116,6 +127,12 @@ int run_command(const RunOptions& options) {
 
     nlohmann::json outputs = {{"snapshots", writer.count()}};
     if (writer.count()) outputs["snapshot_index"] = "snapshots.pvd";
+    nlohmann::json render_cost = nullptr;
+    if (renderer) {
+        nlohmann::json r = renderer->outputs();
+        outputs["renders"] = r["renders"];
+        render_cost = {{"render_seconds", r["render_seconds"]}, {"engine_wait_seconds", r["engine_wait_seconds"]}};
+    }
     if (report.settle_ran && engine->scene().output.settled_bed) {
         write_snapshot_vtp(report.settled_bed, options.out_dir + "/settled_bed.vtp");
         outputs["settled_bed"] = "settled_bed.vtp";
@@ -148,7 +165,8 @@ int run_command(const RunOptions& options) {
          {{"wall_seconds", wall},
           {"steps", steps},
           {"particle_steps_per_second", report.particle_steps_per_second},
-          {"neighbour_rebuilds", engine->neighbour_rebuilds()}}},
+          {"neighbour_rebuilds", engine->neighbour_rebuilds()},
+          {"rendering", render_cost}}},
     };
     if (an.enabled) {
         nlohmann::json angles = meter.results();

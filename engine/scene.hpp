@@ -67,10 +67,22 @@ struct PhaseSpec {
     double measure_rev = 1.0;
 };
 
+// An image series or video that the renderer makes from the snapshot stream during the
+// run (render/render_observer.hpp). Plain data: the engine never draws.
+struct RenderRequest {
+    std::string view = "endcap";   // endcap, middle, 3d, profile
+    int width_px = 1280, height_px = 720;
+    std::string images = "last";   // "every" snapshot, the "last" one, or "none"
+    bool video = false;            // an H.264 MP4 of every snapshot
+    double fps = 10;
+    bool caption = true;
+};
+
 struct OutputSpec {
     double snapshot_interval_s = 0.0;  // 0: derived, a tenth of a revolution
     bool snapshots = true;
     bool settled_bed = true;
+    std::vector<RenderRequest> renders;
 };
 
 // How the angle meter reads the bed (analysis/angle_meter.hpp).

@@ -92,6 +92,32 @@ void parse_time(const JsonReader& r, TimeSpec& t) {
     r.reject_unknown_keys();
 }
 
+void parse_renders(const JsonReader& out, std::vector<RenderRequest>& renders) {
+    const auto& list = out.raw("renders");
+    if (!list.is_array()) out.fail("renders", "an array of render requests, e.g. [{\"view\": \"endcap\", \"video\": true}]");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        JsonReader r(list[i], out.path_of("renders") + "[" + std::to_string(i) + "]");
+        RenderRequest q;
+        q.view = r.choice("view", q.view, {"endcap", "middle", "3d", "profile"});
+        for (const char* key : {"width_px", "height_px"}) {
+            const auto v = r.unsigned_integer(key, key[0] == 'w' ? q.width_px : q.height_px);
+            if (v < 16 || v > 8192) r.fail(key, "a whole number of pixels in [16, 8192]");
+            (key[0] == 'w' ? q.width_px : q.height_px) = int(v);
+        }
+        if (q.width_px % 2 || q.height_px % 2) {
+            if (r.boolean("video", false))
+                r.fail(q.width_px % 2 ? "width_px" : "height_px", "an even number of pixels (H.264 video needs even sizes)");
+        }
+        q.images = r.choice("images", q.images, {"every", "last", "none"});
+        q.video = r.boolean("video", q.video);
+        q.fps = r.in_range("fps", q.fps, 0.1, 240, "frames per second in [0.1, 240]");
+        q.caption = r.boolean("caption", q.caption);
+        if (q.images == "none" && !q.video) r.fail("images", "\"every\" or \"last\" when video is false (else nothing is made)");
+        r.reject_unknown_keys();
+        renders.push_back(q);
+    }
+}
+
 void parse_particles(const JsonReader& top, std::vector<ExplicitParticle>& out) {
     const auto& list = top.raw("particles");
     if (!list.is_array()) top.fail("particles", "an array of {\"position_m\", \"velocity_m_s\", \"diameter_m\"}");
@@ -168,6 +194,7 @@ Scene parse_scene(const nlohmann::json& document) {
     s.output.snapshot_interval_s = out.non_negative("snapshot_interval_s", s.output.snapshot_interval_s);
     s.output.snapshots = out.boolean("snapshots", s.output.snapshots);
     s.output.settled_bed = out.boolean("settled_bed", s.output.settled_bed);
+    if (out.has("renders")) parse_renders(out, s.output.renders);
     out.reject_unknown_keys();
 
     JsonReader an = top.object("analysis");
@@ -273,6 +300,13 @@ nlohmann::json scene_to_json(const Scene& s) {
     j["output"] = {{"snapshot_interval_s", s.output.snapshot_interval_s},
                    {"snapshots", s.output.snapshots},
                    {"settled_bed", s.output.settled_bed}};
+    if (!s.output.renders.empty()) {
+        nlohmann::json list = nlohmann::json::array();
+        for (const auto& q : s.output.renders)
+            list.push_back({{"view", q.view}, {"width_px", q.width_px}, {"height_px", q.height_px}, {"images", q.images},
+                            {"video", q.video}, {"fps", q.fps}, {"caption", q.caption}});
+        j["output"]["renders"] = list;
+    }
     return j;
 }
 

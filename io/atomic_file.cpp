@@ -1,5 +1,7 @@
 #include "atomic_file.hpp"
 
+#include <atomic>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -10,7 +12,7 @@
 namespace repose {
 
 std::string temporary_path_for(const std::string& path) {
-    static int counter = 0;
+    static std::atomic<int> counter{0};  // the renderer's thread writes files too
     return path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
 }
 

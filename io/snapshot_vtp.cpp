@@ -12,6 +12,7 @@
 #include <vtkStringArray.h>
 #include <vtkTypeUInt32Array.h>
 #include <vtkUnsignedLongLongArray.h>
+#include <vtkErrorCode.h>
 #include <vtkXMLPolyDataReader.h>
 #include <vtkXMLPolyDataWriter.h>
 
@@ -127,10 +128,16 @@ Snapshot read_snapshot_vtp(const std::string& path) {
     reader->Update();
     vtkPolyData* poly = reader->GetOutput();
     if (!errors->message.empty() || !poly || reader->GetErrorCode() != 0) {
+        // VTK's message is "ERROR: In file, line N\nclass (address): reason\n\n": keep the reason.
         std::string why = errors->message;
-        auto nl = why.find_last_of('\n', why.size() > 1 ? why.size() - 2 : 0);
-        if (nl != std::string::npos && nl + 1 < why.size()) why = why.substr(nl + 1);
         while (!why.empty() && (why.back() == '\n' || why.back() == ' ')) why.pop_back();
+        const auto nl = why.find_last_of('\n');
+        if (nl != std::string::npos) why = why.substr(nl + 1);
+        const auto colon = why.find("): ");
+        if (colon != std::string::npos) why = why.substr(colon + 3);
+        if (why.empty() && reader->GetErrorCode() != 0)
+            why = std::string(vtkErrorCode::GetStringFromErrorCode(reader->GetErrorCode())) +
+                  ": an array is shorter than its declared size, or the file is cut short";
         throw std::runtime_error(path + ": not a readable VTK XML PolyData snapshot" +
                                  (why.empty() ? std::string() : " (" + why + ")"));
     }

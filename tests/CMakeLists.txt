@@ -2,14 +2,19 @@ find_package(Catch2 2 REQUIRED)
 
 add_executable(repose_tests
   test_main.cpp test_scene.cpp test_contact_law.cpp test_neighbours.cpp
-  test_collisions.cpp test_friction.cpp test_settling.cpp test_slice_angle.cpp test_analysis.cpp)
-target_link_libraries(repose_tests PRIVATE repose_engine repose_analysis Catch2::Catch2)
+  test_collisions.cpp test_friction.cpp test_settling.cpp test_slice_angle.cpp test_analysis.cpp
+  test_surface_maps.cpp test_render_images.cpp)
+target_link_libraries(repose_tests PRIVATE repose_gl_shim repose_render repose_engine repose_analysis Catch2::Catch2)
+set_target_properties(repose_tests PROPERTIES ENABLE_EXPORTS ON)
 target_include_directories(repose_tests PRIVATE ${CMAKE_SOURCE_DIR})
-target_compile_definitions(repose_tests PRIVATE REPOSE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(repose_tests PRIVATE REPOSE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" REPOSE_BINARY_DIR="${CMAKE_BINARY_DIR}")
 
 # Tiers by cost: unit (< 1 s each), physics (golden physics, < 10 s each), smoke (CLI
 # runs of every shipped config, shortened). Long validation runs carry the label "long".
 add_test(NAME unit COMMAND repose_tests "[unit]")
+# Image-diff tests: views of fixed beds against tests/baselines/ (unit-tier cost).
+add_test(NAME render_images COMMAND repose_tests "[render]~[unit]")
+set_tests_properties(render_images PROPERTIES LABELS "render;unit")
 set_tests_properties(unit PROPERTIES LABELS unit)
 add_test(NAME physics COMMAND repose_tests "[physics]")
 set_tests_properties(physics PROPERTIES LABELS physics)
@@ -20,3 +25,5 @@ add_test(NAME smoke_bad_scenes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_
 set_tests_properties(smoke_bad_scenes PROPERTIES LABELS smoke)
 add_test(NAME physics_quickstart_angles COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/quickstart_angles.sh $<TARGET_FILE:repose> ${CMAKE_SOURCE_DIR})
 set_tests_properties(physics_quickstart_angles PROPERTIES LABELS physics-run TIMEOUT 900)
+add_test(NAME smoke_render_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_cli.sh $<TARGET_FILE:repose> ${CMAKE_SOURCE_DIR})
+set_tests_properties(smoke_render_cli PROPERTIES LABELS smoke)

@@ -1,0 +1,128 @@
+#include "chart.hpp"
+
+#include <vtkAxis.h>
+#include <vtkBrush.h>
+#include <vtkChartLegend.h>
+#include <vtkChartXY.h>
+#include <vtkContextActor.h>
+#include <vtkContextScene.h>
+#include <vtkDoubleArray.h>
+#include <vtkNew.h>
+#include <vtkPen.h>
+#include <vtkPlot.h>
+#include <vtkPlotLine.h>
+#include <vtkPlotPoints.h>
+#include <vtkRect.h>
+#include <vtkRenderer.h>
+#include <vtkTable.h>
+#include <vtkTextProperty.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace repose {
+
+namespace {
+
+vtkSmartPointer<vtkTable> table_of(const std::vector<double>& x, const std::vector<double>& y) {
+    auto table = vtkSmartPointer<vtkTable>::New();
+    vtkNew<vtkDoubleArray> xs, ys;
+    xs->SetName("x");
+    ys->SetName("y");
+    for (std::size_t k = 0; k < x.size(); ++k) {
+        xs->InsertNextValue(x[k]);
+        ys->InsertNextValue(y[k]);
+    }
+    table->AddColumn(xs);
+    table->AddColumn(ys);
+    return table;
+}
+
+void style_text(vtkTextProperty* t, int px) {
+    t->SetFontSize(px);
+    t->SetColor(0.1, 0.1, 0.1);
+    t->SetFontFamilyToArial();
+    t->BoldOff();
+}
+
+unsigned char byte(double v) { return static_cast<unsigned char>(std::lround(255 * std::clamp(v, 0.0, 1.0))); }
+
+}  // namespace
+
+void draw_chart(vtkRenderer* renderer, const ChartSpec& spec, int width_px, int height_px, int font_px,
+                int bottom_margin_px) {
+    vtkNew<vtkChartXY> chart;
+    chart->SetAutoSize(false);
+    chart->SetSize(vtkRectf(0, float(bottom_margin_px), float(width_px), float(height_px - bottom_margin_px)));
+    chart->SetTitle(spec.title);
+    style_text(chart->GetTitleProperties(), int(font_px * 1.1));
+    chart->SetShowLegend(true);
+    style_text(chart->GetLegend()->GetLabelProperties(), font_px);
+    chart->GetLegend()->SetHorizontalAlignment(vtkChartLegend::RIGHT);
+    chart->GetLegend()->SetVerticalAlignment(vtkChartLegend::TOP);
+    double y_lo = std::numeric_limits<double>::infinity(), y_hi = -y_lo;
+    double x_lo = y_lo, x_hi = -y_lo;
+    for (const ChartSeries& ser : spec.series) {
+        std::vector<double> x, y, bx, by;
+        for (std::size_t k = 0; k < ser.x.size(); ++k) {
+            if (!std::isfinite(ser.x[k]) || !std::isfinite(ser.y[k])) continue;
+            x.push_back(ser.x[k]);
+            y.push_back(ser.y[k]);
+            const double e = k < ser.err.size() && std::isfinite(ser.err[k]) ? ser.err[k] : 0.0;
+            x_lo = std::min(x_lo, ser.x[k]), x_hi = std::max(x_hi, ser.x[k]);
+            y_lo = std::min(y_lo, ser.y[k] - e), y_hi = std::max(y_hi, ser.y[k] + e);
+            if (e > 0) {
+                bx.insert(bx.end(), {ser.x[k], ser.x[k]});
+                by.insert(by.end(), {ser.y[k] - e, ser.y[k] + e});
+            }
+        }
+        if (x.empty()) continue;
+        if (!bx.empty()) {
+            vtkPlotLine* bars = vtkPlotLine::SafeDownCast(chart->AddPlot(vtkChart::LINE));
+            bars->SetInputData(table_of(bx, by), 0, 1);
+            bars->PolyLineOff();  // pairs of points: one segment each
+            bars->SetColor(byte(ser.colour[0]), byte(ser.colour[1]), byte(ser.colour[2]), 255);
+            bars->SetWidth(float(std::max(1.0, ser.width_px * 0.6)));
+            bars->SetLegendVisibility(false);
+            bars->SetMarkerStyle(vtkPlotPoints::NONE);
+        }
+        vtkPlot* plot = chart->AddPlot(ser.line ? vtkChart::LINE : vtkChart::POINTS);
+        plot->SetInputData(table_of(x, y), 0, 1);
+        plot->SetColor(byte(ser.colour[0]), byte(ser.colour[1]), byte(ser.colour[2]), 255);
+        plot->SetWidth(float(ser.width_px));
+        plot->SetLabel(ser.name);
+        plot->SetLegendVisibility(!ser.name.empty());
+        if (auto* points = vtkPlotPoints::SafeDownCast(plot)) {
+            if (ser.line)
+                points->SetMarkerStyle(vtkPlotPoints::NONE);
+            else {
+                points->SetMarkerStyle(vtkPlotPoints::CIRCLE);
+                points->SetMarkerSize(float(std::max(5.0, font_px * 0.45)));
+            }
+        }
+    }
+    // Room above the data for the legend.
+    auto set_axis = [&](vtkAxis* axis, const std::string& title, std::optional<std::pair<double, double>> range, double lo,
+                        double hi, double top_pad) {
+        axis->SetTitle(title);
+        style_text(axis->GetTitleProperties(), font_px);
+        style_text(axis->GetLabelProperties(), int(font_px * 0.9));
+        axis->GetGridPen()->SetColor(220, 220, 220, 255);
+        if (!range && std::isfinite(lo) && std::isfinite(hi)) {
+            const double span = hi > lo ? hi - lo : std::max(1.0, std::abs(lo) * 0.05);
+            range = std::make_pair(lo - 0.06 * span, hi + top_pad * span);
+        }
+        if (range) {
+            axis->SetBehavior(vtkAxis::FIXED);
+            axis->SetRange(range->first, range->second);
+        }
+    };
+    set_axis(chart->GetAxis(vtkAxis::BOTTOM), spec.x_title, spec.x_range, x_lo, x_hi, 0.06);
+    set_axis(chart->GetAxis(vtkAxis::LEFT), spec.y_title, spec.y_range, y_lo, y_hi, 0.25);
+    vtkNew<vtkContextActor> actor;
+    actor->GetScene()->AddItem(chart);
+    renderer->AddActor(actor);
+}
+
+}  // namespace repose

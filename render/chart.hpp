@@ -1,0 +1,35 @@
+// Scientific line and point charts drawn with VTK's chart module off screen: axis titles
+// with units, a legend, and error bars (VTK 9.1's plots have none, so each series' bars are
+// drawn as a second plot of vertical segments). The profile view uses it; so can reports.
+#pragma once
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "render/props.hpp"
+
+class vtkRenderer;
+
+namespace repose {
+
+struct ChartSeries {
+    std::string name;                // legend entry; empty: not in the legend
+    std::vector<double> x, y, err;   // err empty: no bars; NaN points are skipped
+    bool line = false;               // line through the points, else markers
+    Rgb colour{0, 0, 0};
+    double width_px = 2;
+};
+
+struct ChartSpec {
+    std::string title, x_title, y_title;
+    std::vector<ChartSeries> series;
+    std::optional<std::pair<double, double>> x_range, y_range;  // default: from the data
+};
+
+// Fills `renderer` (width x height px) with the chart, leaving `bottom_margin_px` free
+// below it; font sizes follow `font_px`.
+void draw_chart(vtkRenderer* renderer, const ChartSpec& spec, int width_px, int height_px, int font_px,
+                int bottom_margin_px = 0);
+
+}  // namespace repose
