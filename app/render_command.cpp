@@ -193,23 +193,25 @@ int render_bench_command(const RenderBenchOptions& o) {
         views[view_name(view)] = {{"frames_per_second", 1 / render_s}, {"seconds_per_frame", render_s},
                                   {"first_frame_seconds", warm_up}, {"png_encode_seconds", png_s}, {"png_bytes", png.size()}};
     }
-    // The whole video path: render, pipe, encode, finish.
+    // The whole video path: render, pipe, encode, finish; the lightest and the heaviest view.
     const fs::path dir = fs::temp_directory_path() / ("repose-bench-" + std::to_string(::getpid()));
     fs::create_directories(dir);
-    const std::string mp4 = (dir / "bench.mp4").string();
-    const auto v0 = std::chrono::steady_clock::now();
-    {
-        VideoEncoder encoder(mp4, size.width, size.height, 10);
-        for (int k = 0; k < o.frames; ++k)
-            encoder.add_frame(render_view(canvas, View::endcap, prepare_frame(View::endcap, snaps[std::size_t(k)], style), style));
-        encoder.finish();
+    nlohmann::json video = nlohmann::json::object();
+    for (View view : {View::endcap, View::surface_3d}) {
+        const std::string mp4 = (dir / (view_name(view) + ".mp4")).string();
+        const auto v0 = std::chrono::steady_clock::now();
+        {
+            VideoEncoder encoder(mp4, size.width, size.height, 10);
+            for (int k = 0; k < o.frames; ++k)
+                encoder.add_frame(render_view(canvas, view, prepare_frame(view, snaps[std::size_t(k)], style), style));
+            encoder.finish();
+        }
+        const double video_s = seconds_since(v0);
+        video[view_name(view)] = {{"frames_per_second", o.frames / video_s}, {"mp4_bytes", fs::file_size(mp4)}};
     }
-    const double video_s = seconds_since(v0);
-    const auto bytes = fs::file_size(mp4);
     fs::remove_all(dir);
     nlohmann::json out = {{"particles", base.size()}, {"width_px", size.width}, {"height_px", size.height}, {"frames", o.frames},
-                          {"views", views},
-                          {"video_path", {{"view", "endcap"}, {"frames_per_second", o.frames / video_s}, {"mp4_bytes", bytes}}}};
+                          {"views", views}, {"video_path", video}};
     if (o.json) {
         std::printf("%s\n", out.dump().c_str());
     } else {
@@ -218,7 +220,9 @@ int render_bench_command(const RenderBenchOptions& o) {
             std::printf("  %-8s %6.1f frames/s  (first frame %.2f s, PNG %.3f s)\n", it.key().c_str(),
                         it.value()["frames_per_second"].get<double>(), it.value()["first_frame_seconds"].get<double>(),
                         it.value()["png_encode_seconds"].get<double>());
-        std::printf("  video path (endcap, render + ffmpeg H.264 to the end): %.1f frames/s\n", o.frames / video_s);
+        for (auto it = video.begin(); it != video.end(); ++it)
+            std::printf("  video path, %-6s (render + ffmpeg H.264, start to finished file): %.1f frames/s\n", it.key().c_str(),
+                        it.value()["frames_per_second"].get<double>());
     }
     return 0;
 }
