@@ -1,5 +1,7 @@
 #include "snapshot_vtp.hpp"
 
+#include "io/vtk_lock.hpp"
+
 #include <vtkCellArray.h>
 #include <vtkCommand.h>
 #include <vtkDoubleArray.h>
@@ -49,6 +51,7 @@ public:
 }  // namespace
 
 void write_snapshot_vtp(const Snapshot& s, const std::string& path) {
+    std::lock_guard<std::mutex> vtk(vtk_mutex());
     const vtkIdType n = vtkIdType(s.size());
     vtkNew<vtkPoints> points;
     points->SetDataTypeToDouble();
@@ -118,6 +121,7 @@ void write_snapshot_vtp(const Snapshot& s, const std::string& path) {
 }
 
 Snapshot read_snapshot_vtp(const std::string& path) {
+    std::lock_guard<std::mutex> vtk(vtk_mutex());
     struct stat st {};
     if (::stat(path.c_str(), &st) != 0) throw std::runtime_error(path + ": no such snapshot file");
     vtkNew<vtkXMLPolyDataReader> reader;

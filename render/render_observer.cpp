@@ -6,6 +6,7 @@
 #include <map>
 
 #include "engine/scene.hpp"
+#include "io/vtk_lock.hpp"
 #include "render/offscreen_canvas.hpp"
 #include "render/video_encoder.hpp"
 
@@ -118,6 +119,7 @@ void RenderObserver::work() {
 
 void RenderObserver::draw(const Snapshot& s, std::size_t index) {
     const auto t0 = std::chrono::steady_clock::now();
+    std::lock_guard<std::mutex> vtk(vtk_mutex());
     if (needs_meter_) meter_.on_snapshot(s);
     const std::string dir = out_dir_ + "/renders/";
     for (std::size_t k = 0; k < jobs_.size(); ++k) {
@@ -155,6 +157,7 @@ void RenderObserver::draw(const Snapshot& s, std::size_t index) {
 }
 
 void RenderObserver::close_outputs() {
+    std::lock_guard<std::mutex> vtk(vtk_mutex());
     const std::string dir = out_dir_ + "/renders/";
     for (std::size_t k = 0; k < jobs_.size(); ++k) {
         Output& out = *outputs_[k];
