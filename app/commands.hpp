@@ -11,6 +11,9 @@ struct RunOptions {
     bool quiet = false;
     bool force = false;
     std::vector<std::string> overrides;  // "key.path=JSON value", applied before checking
+    std::string resume_dir;              // continue the run in this directory from its checkpoint
+    long checkpoint_every_steps = 0;     // 0: off
+    double checkpoint_every_minutes = 10;  // wall-clock; 0: off
 };
 int run_command(const RunOptions& options);
 

@@ -16,8 +16,17 @@ int main(int argc, char** argv) {
 
     repose::RunOptions run;
     auto* run_cmd = app.add_subcommand("run", "Fill, settle and spin a drum scene; write snapshots and result.json");
-    run_cmd->add_option("scene", run.scene_path, "Scene JSON file")->required()->check(CLI::ExistingFile);
-    run_cmd->add_option("--out", run.out_dir, "Output directory")->required();
+    auto* scene_opt = run_cmd->add_option("scene", run.scene_path, "Scene JSON file")->check(CLI::ExistingFile);
+    auto* out_opt = run_cmd->add_option("--out", run.out_dir, "Output directory");
+    auto* resume_opt = run_cmd->add_option("--resume", run.resume_dir,
+                                           "Continue the interrupted run in this directory from its checkpoint (no scene needed)")
+                           ->check(CLI::ExistingDirectory);
+    resume_opt->excludes(scene_opt)->excludes(out_opt);
+    run_cmd->add_option("--checkpoint-every-steps", run.checkpoint_every_steps, "Write a checkpoint every N steps (default off)")
+        ->check(CLI::NonNegativeNumber);
+    run_cmd->add_option("--checkpoint-every-minutes", run.checkpoint_every_minutes,
+                        "Write a checkpoint every M minutes of wall time (default 10; 0 = off)")
+        ->check(CLI::NonNegativeNumber);
     run_cmd->add_flag("--quiet,-q", run.quiet, "No progress line and no summary on stderr");
     run_cmd->add_option("--set", run.overrides,
                         "Override a scene value before it is checked, e.g. --set phases.measure_rev=0.1 "
@@ -93,7 +102,13 @@ int main(int argc, char** argv) {
         return app.exit(e);
     }
     try {
-        if (*run_cmd) return repose::run_command(run);
+        if (*run_cmd) {
+            if (run.resume_dir.empty() && (run.scene_path.empty() || run.out_dir.empty())) {
+                std::fprintf(stderr, "repose run: give a scene and --out DIR, or --resume DIR\n");
+                return 2;
+            }
+            return repose::run_command(run);
+        }
         if (*bench_cmd) return repose::bench_command(bench);
         if (*measure_cmd) return repose::measure_command(measure);
         if (*fit_cmd) return repose::fit_command(fit);

@@ -1,7 +1,11 @@
+// `repose run`: a scene (or a checkpoint, with --resume) through the phases, with the
+// observers, checkpoints, signals and the watchdog; result.json last.
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +19,7 @@
 #include "engine/run_phases.hpp"
 #include "engine/scene_json.hpp"
 #include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
 #include "io/snapshot_vtp.hpp"
 #include "io/snapshot_writer.hpp"
 #include "render/render_observer.hpp"
@@ -25,6 +30,9 @@ namespace fs = std::filesystem;
 namespace repose {
 
 namespace {
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void on_stop_signal(int sig) { g_stop_signal = sig; }
 
 std::vector<InitialGrain> load_bed(const Scene& scene) {
     Snapshot bed;
@@ -45,9 +53,11 @@ std::vector<InitialGrain> load_bed(const Scene& scene) {
     return grains;
 }
 
+std::string checkpoint_path(const std::string& dir) { return (fs::path(dir) / "checkpoint" / "state.ckpt").string(); }
+
 // Refuses to mix two runs in one directory; removes a stale result.json so that an
-// interrupted rerun never looks complete.
-void prepare_out_dir(const std::string& dir, const std::string& hash, bool force) {
+// interrupted rerun never looks complete. A resumed run keeps its first `keep` snapshots.
+void prepare_out_dir(const std::string& dir, const std::string& hash, bool force, bool resume, std::size_t keep) {
     const fs::path result = fs::path(dir) / "result.json";
     if (fs::exists(result)) {
         std::string old_hash;
@@ -66,9 +76,24 @@ void prepare_out_dir(const std::string& dir, const std::string& hash, bool force
     fs::create_directories(fs::path(dir) / "snapshots", ec);
     if (ec) throw std::runtime_error("--out " + dir + ": cannot create the directory (" + ec.message() + ")");
     if (::access(dir.c_str(), W_OK) != 0) throw std::runtime_error("--out " + dir + ": directory is not writable");
-    // Old snapshots of an earlier run of this scene would mix with the new ones.
-    for (const auto& entry : fs::directory_iterator(fs::path(dir) / "snapshots"))
-        if (entry.path().extension() == ".vtp") fs::remove(entry.path());
+    // Old snapshots (of an earlier run, or written after the checkpoint) would mix with the new ones.
+    for (const fs::path& sub : {fs::path(dir) / "snapshots", fs::path(dir) / "checkpoint" / "snapshots"}) {
+        if (!fs::is_directory(sub)) continue;
+        for (const auto& entry : fs::directory_iterator(sub)) {
+            if (entry.path().extension() != ".vtp") continue;
+            const std::string stem = entry.path().stem().string();  // snapshot_NNNNN
+            const auto index = std::strtoull(stem.c_str() + std::min<std::size_t>(stem.size(), 9), nullptr, 10);
+            if (!resume || index >= keep) fs::remove(entry.path());
+        }
+    }
+    if (!resume) fs::remove_all(fs::path(dir) / "checkpoint", ec);
+    // Temporaries of a killed run (files are written under name.tmp.PID.N, then renamed).
+    for (const fs::path& sub : {fs::path(dir), fs::path(dir) / "snapshots", fs::path(dir) / "renders", fs::path(dir) / "checkpoint",
+                                fs::path(dir) / "checkpoint" / "snapshots"}) {
+        if (!fs::is_directory(sub)) continue;
+        for (const auto& entry : fs::directory_iterator(sub))
+            if (entry.is_regular_file() && entry.path().filename().string().find(".tmp.") != std::string::npos) fs::remove(entry.path());
+    }
     if (fs::is_directory(fs::path(dir) / "renders"))
         for (const auto& entry : fs::directory_iterator(fs::path(dir) / "renders"))
             if (entry.path().extension() == ".png" || entry.path().extension() == ".mp4") fs::remove(entry.path());
@@ -81,62 +106,172 @@ void progress_line(const Progress& p) {
     std::fflush(stderr);
 }
 
+const char* phase_name(int phase) {
+    static const char* names[] = {"settle", "transient", "measure", "done"};
+    return names[std::clamp(phase, 0, 3)];
+}
+
 }  // namespace
 
 int run_command(const RunOptions& options) {
+    const bool resume = !options.resume_dir.empty();
+    const std::string dir = resume ? options.resume_dir : options.out_dir;
+    nlohmann::json document;
     Scene scene;
     std::unique_ptr<Engine> engine;
+    RunCursor cursor;
+    const std::string source = resume ? checkpoint_path(dir) : options.scene_path;
     try {
-        scene = load_scene_file(options.scene_path, options.overrides);
-        if (!scene.fill.from_bed.empty()) {
-            auto bed = load_bed(scene);
-            scene.phases.settle_max_s = 0.0;  // the bed is settled already
-            engine = std::make_unique<Engine>(scene, &bed);
+        if (resume) {
+            Checkpoint ck;
+            try {
+                ck = read_checkpoint(checkpoint_path(dir));
+            } catch (const std::exception& e) {
+                throw ConfigError(std::string("--resume ") + dir + ": " + e.what());
+            }
+            document = ck.header.at("scene");
+            scene = parse_scene(document);
+            if (!scene.fill.from_bed.empty()) scene.phases.settle_max_s = 0.0;
+            const Grains& g = ck.engine.grains;
+            std::vector<InitialGrain> grains(g.size());
+            for (std::size_t i = 0; i < g.size(); ++i) grains[i] = {g.id[i], g.position[i], g.velocity[i], 2.0 * g.radius[i]};
+            engine = std::make_unique<Engine>(scene, &grains);
+            if (scene_hash(engine->scene()) != ck.header.value("scene_hash", ""))
+                throw ConfigError("--resume " + dir + ": the checkpoint's scene resolves differently in this build of repose "
+                                  "(scene_hash " + scene_hash(engine->scene()) + ", checkpoint " + ck.header.value("scene_hash", "") + ")");
+            engine->restore(ck.engine);
+            cursor = cursor_from_json(ck.header.at("cursor"));
         } else {
-            engine = std::make_unique<Engine>(scene);
+            document = load_scene_document(options.scene_path, options.overrides);
+            scene = parse_scene(document);
+            if (!scene.fill.from_bed.empty()) {
+                auto bed = load_bed(scene);
+                scene.phases.settle_max_s = 0.0;  // the bed is settled already
+                engine = std::make_unique<Engine>(scene, &bed);
+            } else {
+                engine = std::make_unique<Engine>(scene);
+            }
         }
     } catch (const ConfigError& e) {
         std::string what = e.what();
-        if (what.rfind(options.scene_path, 0) != 0) what = options.scene_path + ": " + what;
+        if (what.rfind(source, 0) != 0 && what.rfind("--resume", 0) != 0) what = source + ": " + what;
         std::fprintf(stderr, "repose: scene error: %s\n", what.c_str());
         return 2;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "repose: error: --resume %s: %s\n", dir.c_str(), e.what());
+        return 2;
     }
-    const std::string hash = scene_hash(engine->scene());
-    prepare_out_dir(options.out_dir, hash, options.force);
+    const Scene& sc = engine->scene();
+    const std::string hash = scene_hash(sc);
+    prepare_out_dir(dir, hash, options.force, resume, cursor.report.snapshots);
     if (!options.quiet) print_constants(*engine, stderr);
+    if (resume && !options.quiet)
+        std::fprintf(stderr, "repose: resuming at step %llu (t = %.6g s, %s phase, %zu snapshots so far)\n",
+                     static_cast<unsigned long long>(engine->steps()), engine->time_s(), phase_name(cursor.phase),
+                     cursor.report.snapshots);
 
-    SnapshotWriter writer(options.out_dir);
-    const AnalysisSpec& an = engine->scene().analysis;
+    // Checkpoints need the snapshots published so far, to replay them into the observers on
+    // resume: a scene that keeps no snapshots keeps them in checkpoint/ until the run ends.
+    const bool checkpoints = options.checkpoint_every_steps > 0 || options.checkpoint_every_minutes > 0;
+    const AnalysisSpec& an = sc.analysis;
+    const bool keep_snapshots = sc.output.snapshots || (checkpoints && (an.enabled || !sc.output.renders.empty()));
+    const std::string snapshot_dir = sc.output.snapshots ? dir : dir + "/checkpoint";
+    if (keep_snapshots) fs::create_directories(fs::path(snapshot_dir) / "snapshots");
+    SnapshotWriter writer(snapshot_dir);
     const AngleMeterSpec meter_spec{an.slice_width_m, {an.column_width_m, an.chord_fraction, an.s_shape_threshold_deg}};
     AngleMeter meter(meter_spec);
-    std::vector<SnapshotObserver*> observers;
-    if (engine->scene().output.snapshots) observers.push_back(&writer);
-    if (an.enabled) observers.push_back(&meter);
     std::unique_ptr<RenderObserver> renderer;
-    if (!engine->scene().output.renders.empty()) {
-        renderer = std::make_unique<RenderObserver>(render_jobs(engine->scene().output.renders, engine->scene().name),
-                                                    options.out_dir, meter_spec);
-        observers.push_back(renderer.get());
+    if (!sc.output.renders.empty())
+        renderer = std::make_unique<RenderObserver>(render_jobs(sc.output.renders, sc.name), dir, meter_spec);
+    std::vector<SnapshotObserver*> replay;  // observers that rebuild their state from saved snapshots
+    if (an.enabled) replay.push_back(&meter);
+    if (renderer) replay.push_back(renderer.get());
+    std::vector<SnapshotObserver*> observers = replay;
+    if (keep_snapshots) observers.insert(observers.begin(), &writer);
+    for (std::size_t k = 0; resume && k < cursor.report.snapshots; ++k) {
+        const std::string file = snapshot_dir + "/" + SnapshotWriter::file_name(k);
+        const Snapshot s = read_snapshot_vtp(file);
+        writer.adopt(s.time_s);
+        for (auto* o : replay) o->on_snapshot(s);
     }
-    const bool show_progress = !options.quiet && ::isatty(STDERR_FILENO);
-    std::function<void(const Progress&)> progress;
-    if (show_progress) progress = progress_line;
 
-    RunReport report = run_phases(*engine, observers, progress);
-    if (show_progress) std::fprintf(stderr, "\r\033[K");
+    RunHooks hooks;
+    if (!options.quiet && ::isatty(STDERR_FILENO)) hooks.progress = progress_line;
+    hooks.on_settled = [&](const Snapshot& bed) {
+        if (sc.output.settled_bed) write_snapshot_vtp(bed, dir + "/settled_bed.vtp");
+    };
+    using Clock = std::chrono::steady_clock;
+    auto last_checkpoint = Clock::now();
+    std::uint64_t last_checkpoint_step = resume ? engine->steps() : ~0ull;
+    std::string last_good;  // "step N, t = ..." of the newest checkpoint
+    auto write_state = [&](const RunCursor& c) {
+        engine->check_finite();  // never replace a good checkpoint with a broken state
+        nlohmann::json header = {{"format", "repose checkpoint"},
+                                 {"repose_version", REPOSE_VERSION},
+                                 {"git_revision", REPOSE_GIT_REVISION},
+                                 {"scene_hash", hash},
+                                 {"scene", document},
+                                 {"cursor", cursor_to_json(c)},
+                                 {"step", engine->steps()},
+                                 {"time_s", engine->time_s()}};
+        fs::create_directories(fs::path(dir) / "checkpoint");
+        write_checkpoint(checkpoint_path(dir), header, engine->state());
+        last_checkpoint = Clock::now();
+        last_checkpoint_step = engine->steps();
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "step %llu, t = %.6g s", static_cast<unsigned long long>(engine->steps()), engine->time_s());
+        last_good = buf;
+    };
+    hooks.at_boundary = [&](const RunCursor& c) {
+        const bool stop = g_stop_signal != 0;
+        bool due = stop;
+        const std::uint64_t step = engine->steps();
+        if (!due && options.checkpoint_every_steps > 0 && step % std::uint64_t(options.checkpoint_every_steps) == 0) due = true;
+        if (!due && options.checkpoint_every_minutes > 0 && (step & 63) == 0 &&
+            std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >= 60.0 * options.checkpoint_every_minutes)
+            due = true;
+        if (due && step != last_checkpoint_step) write_state(c);
+        return stop;
+    };
+    g_stop_signal = 0;
+    struct sigaction action {};
+    action.sa_handler = on_stop_signal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, nullptr);
+    sigaction(SIGTERM, &action, nullptr);
 
-    nlohmann::json outputs = {{"snapshots", writer.count()}};
-    if (writer.count()) outputs["snapshot_index"] = "snapshots.pvd";
+    RunReport report;
+    try {
+        report = run_phases(*engine, observers, hooks, cursor);
+    } catch (const SimulationError& e) {
+        if (hooks.progress) std::fprintf(stderr, "\r\033[K");
+        std::fprintf(stderr, "repose: simulation stopped: %s\n", e.what());
+        if (!last_good.empty())
+            std::fprintf(stderr, "repose: the last good checkpoint (%s) is %s\n", last_good.c_str(), checkpoint_path(dir).c_str());
+        else if (fs::exists(checkpoint_path(dir)))
+            std::fprintf(stderr, "repose: the last good checkpoint is %s (from before this session)\n", checkpoint_path(dir).c_str());
+        return 3;
+    }
+    if (hooks.progress) std::fprintf(stderr, "\r\033[K");
+    if (report.interrupted) {
+        const int sig = g_stop_signal;
+        std::fprintf(stderr,
+                     "repose: stopped by %s at step %llu (t = %.6g s, %s phase); checkpoint %s\n"
+                     "repose: continue with: repose run --resume %s\n",
+                     sig == SIGTERM ? "SIGTERM" : "SIGINT", static_cast<unsigned long long>(engine->steps()), engine->time_s(),
+                     phase_name(cursor.phase), checkpoint_path(dir).c_str(), dir.c_str());
+        return 128 + sig;
+    }
+
+    nlohmann::json outputs = {{"snapshots", sc.output.snapshots ? writer.count() : 0}};
+    if (sc.output.snapshots && writer.count()) outputs["snapshot_index"] = "snapshots.pvd";
     nlohmann::json render_cost = nullptr;
     if (renderer) {
         nlohmann::json r = renderer->outputs();
         outputs["renders"] = r["renders"];
         render_cost = {{"render_seconds", r["render_seconds"]}, {"engine_wait_seconds", r["engine_wait_seconds"]}};
     }
-    if (report.settle_ran && engine->scene().output.settled_bed) {
-        write_snapshot_vtp(report.settled_bed, options.out_dir + "/settled_bed.vtp");
-        outputs["settled_bed"] = "settled_bed.vtp";
-    }
+    if (report.settle_ran && sc.output.settled_bed && fs::exists(dir + "/settled_bed.vtp")) outputs["settled_bed"] = "settled_bed.vtp";
 
     nlohmann::json derived = derived_json(*engine);
     derived["fill_level"] = report.fill_level;
@@ -152,7 +287,7 @@ int run_command(const RunOptions& options) {
         {"repose_version", REPOSE_VERSION},
         {"git_revision", REPOSE_GIT_REVISION},
         {"scene_hash", hash},
-        {"scene", scene_to_json(engine->scene())},
+        {"scene", scene_to_json(sc)},
         {"derived", derived},
         {"observed",
          {{"max_overlap_pair_fraction", engine->max_pair_overlap()},
@@ -160,21 +295,25 @@ int run_command(const RunOptions& options) {
           {"simulated_s", engine->time_s()},
           {"steps", engine->steps()}}},
         {"outputs", outputs},
-        // Everything that depends on the machine's speed lives here, apart from the physics.
+        // Everything that depends on the machine's speed (or on how the run was split into
+        // sessions) lives here, apart from the physics.
         {"cost",
          {{"wall_seconds", wall},
           {"steps", steps},
           {"particle_steps_per_second", report.particle_steps_per_second},
           {"neighbour_rebuilds", engine->neighbour_rebuilds()},
+          {"resumed", resume},
           {"rendering", render_cost}}},
     };
     if (an.enabled) {
         nlohmann::json angles = meter.results();
         for (auto it = angles.begin(); it != angles.end(); ++it) result[it.key()] = it.value();
-        write_file_atomic(options.out_dir + "/theta_profile.csv", AngleMeter::profile_csv(angles));
+        write_file_atomic(dir + "/theta_profile.csv", AngleMeter::profile_csv(angles));
         result["outputs"]["theta_profile_csv"] = "theta_profile.csv";
     }
-    write_file_atomic(options.out_dir + "/result.json", result.dump(2) + "\n");
+    write_file_atomic(dir + "/result.json", result.dump(2) + "\n");
+    std::error_code ec;
+    fs::remove_all(fs::path(dir) / "checkpoint", ec);  // a complete run needs none
 
     if (!options.quiet) {
         std::fprintf(stderr, "repose: fill level %.3f%s; %zu snapshots; %.3g particle-steps/s; max overlap %.3g %% (pairs), %.3g %% (walls)\n",
@@ -193,7 +332,7 @@ int run_command(const RunOptions& options) {
                          show(result["theta_endcap_deg"]).c_str(), show(result["theta_middle_deg"]).c_str(),
                          result["regime"].get<std::string>().c_str());
         }
-        std::fprintf(stderr, "repose: wrote %s/result.json\n", options.out_dir.c_str());
+        std::fprintf(stderr, "repose: wrote %s/result.json\n", dir.c_str());
     }
     return 0;
 }

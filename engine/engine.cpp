@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 
 #include "contact_law.hpp"
@@ -88,6 +89,7 @@ void Engine::reorder(const std::vector<std::uint32_t>& order) {
 }
 
 void Engine::rebuild_neighbours() {
+    check_inside();
     // Sort grains by cell first: pair partners then sit close in memory.
     neighbours_.cell_order(grains_.position, order_scratch_);
     reorder(order_scratch_);
@@ -171,6 +173,8 @@ void Engine::step() {
     // No grain has moved further than the fastest one could have: rebuild before that
     // bound exceeds half the skin. (Cheaper than storing every grain's position at the
     // last build; in a drum it rebuilds at most a little earlier.)
+    // NaN compares false: the watchdog costs one test per step.
+    if (!(max_speed2 <= 1e12)) fail_unstable();
     travel_since_build_ += dt * std::sqrt(max_speed2);
     if (travel_since_build_ > half_skin_) rebuild_neighbours();
     compute_forces();
@@ -179,6 +183,96 @@ void Engine::step() {
     v = grains_.velocity.data();
     inv_m = grains_.inv_mass.data();
     for (std::size_t i = 0; i < n; ++i) v[i] += half * (inv_m[i] * f[i] + g);
+}
+
+namespace {
+std::string grain_text(std::uint32_t id, std::uint64_t step, double t) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "grain %u at step %llu (t = %.6g s)", id, static_cast<unsigned long long>(step), t);
+    return buf;
+}
+}  // namespace
+
+void Engine::fail_unstable() const {
+    for (std::size_t i = 0; i < grains_.size(); ++i) {
+        const double v2 = norm2(grains_.velocity[i]);
+        if (v2 <= 1e12) continue;
+        char cause[320];
+        std::snprintf(cause, sizeof cause,
+                      ": the integration became unstable; likely cause: dt = %.3g s is too large for the contacts "
+                      "(pair contact time %.3g s, dt/t_c = %.3g, stability bound %.3g s), or a constant out of range",
+                      constants_.dt_s, constants_.contact_time_min_pair_s, constants_.dt_s / constants_.contact_time_min_pair_s,
+                      constants_.stability_dt_s);
+        throw SimulationError(grain_text(grains_.id[i], steps_, time_s_) + (std::isfinite(v2) ? " moves faster than 1e6 m/s" : " has a non-finite velocity") + cause,
+                              grains_.id[i], steps_);
+    }
+    throw SimulationError("a non-finite speed at step " + std::to_string(steps_), 0, steps_);
+}
+
+void Engine::check_finite() const {
+    for (std::size_t i = 0; i < grains_.size(); ++i) {
+        const Vec3 p = grains_.position[i], v = grains_.velocity[i];
+        if (!std::isfinite(p.x + p.y + p.z + v.x + v.y + v.z))
+            throw SimulationError(grain_text(grains_.id[i], steps_, time_s_) + " has a non-finite position or velocity", grains_.id[i], steps_);
+    }
+}
+
+// A grain pressed through a wall by more than its own radius cannot come back: stop with
+// the reason rather than simulate a bed with a grain outside it.
+void Engine::check_inside() const {
+    const double R = scene_.drum.radius_m, L = scene_.drum.length_m;
+    for (std::size_t i = 0; i < grains_.size(); ++i) {
+        const Vec3 p = grains_.position[i];
+        const double rxy = std::hypot(p.x, p.y);
+        if (rxy <= R && p.z >= 0 && p.z <= L) continue;
+        if (!std::isfinite(rxy + p.z)) check_finite();
+        char buf[400];
+        std::snprintf(buf, sizeof buf,
+                      " left the drum (centre at r = %.4g m of R = %.4g m, z = %.4g m of L = %.4g m); likely cause: "
+                      "contacts too soft for the load (k_n = %.3g N/m, g = %.3g m/s^2, expected maximum overlap %.2g %% of "
+                      "a diameter) or dt too large (dt/t_c = %.3g)",
+                      rxy, R, p.z, L, constants_.k_n, norm(scene_.gravity_m_s2), 100 * constants_.expected_max_overlap_pair,
+                      constants_.dt_s / constants_.contact_time_min_pair_s);
+        throw SimulationError(grain_text(grains_.id[i], steps_, time_s_) + buf, grains_.id[i], steps_);
+    }
+}
+
+EngineState Engine::state() const {
+    EngineState s;
+    s.time_s = time_s_;
+    s.drum_angle_rad = drum_angle_rad_;
+    s.omega_rad_s = walls_.omega_rad_s;
+    s.travel_since_build_m = travel_since_build_;
+    s.max_pair_overlap = max_pair_overlap_;
+    s.max_wall_overlap = max_wall_overlap_;
+    s.steps = steps_;
+    s.rebuilds = rebuilds_;
+    s.grains = grains_;
+    s.list_start = neighbours_.starts();
+    s.list_partner = neighbours_.partners();
+    return s;
+}
+
+void Engine::restore(const EngineState& s) {
+    const std::size_t n = s.grains.size();
+    auto fits = [&](std::size_t size) { return size == n; };
+    if (n != grains_.size() || !fits(s.grains.velocity.size()) || !fits(s.grains.force.size()) || !fits(s.grains.radius.size()) ||
+        !fits(s.grains.inv_mass.size()) || !fits(s.grains.id.size()) || !fits(s.grains.wall_spring[0].size()) ||
+        !fits(s.grains.wall_spring[1].size()) || s.list_start.size() != n + 1 ||
+        (n > 0 && s.list_start.back() != s.list_partner.size()))
+        throw ConfigError("checkpoint: its grain arrays or neighbour list do not fit the scene's " + std::to_string(grains_.size()) + " grains");
+    for (std::uint32_t j : s.list_partner)
+        if (j >= n) throw ConfigError("checkpoint: the neighbour list names a grain beyond the bed");
+    grains_ = s.grains;
+    neighbours_.restore(s.list_start, s.list_partner);
+    time_s_ = s.time_s;
+    drum_angle_rad_ = s.drum_angle_rad;
+    walls_.omega_rad_s = s.omega_rad_s;
+    travel_since_build_ = s.travel_since_build_m;
+    max_pair_overlap_ = s.max_pair_overlap;
+    max_wall_overlap_ = s.max_wall_overlap;
+    steps_ = s.steps;
+    rebuilds_ = s.rebuilds;
 }
 
 void Engine::advance(double seconds) {

@@ -2,6 +2,8 @@
 // contact law; it knows nothing of files, VTK or analysis. Phases live in run_phases.hpp.
 #pragma once
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "contact_constants.hpp"
@@ -18,12 +20,33 @@ struct InitialGrain {
     double diameter_m;
 };
 
+// Everything the engine needs to continue a run bit-identically: the grains in their
+// current (cell-sorted) order, the Verlet list as built, and the counters.
+struct EngineState {
+    double time_s = 0, drum_angle_rad = 0, omega_rad_s = 0, travel_since_build_m = 0;
+    double max_pair_overlap = 0, max_wall_overlap = 0;
+    std::uint64_t steps = 0, rebuilds = 0;
+    Grains grains;
+    std::vector<std::uint32_t> list_start, list_partner;
+};
+
+// The watchdog's finding: a grain whose state cannot be physical. what() names the grain,
+// the step and the likely cause.
+struct SimulationError : std::runtime_error {
+    SimulationError(const std::string& what, std::uint32_t grain_id, std::uint64_t step)
+        : std::runtime_error(what), grain_id(grain_id), step(step) {}
+    std::uint32_t grain_id;
+    std::uint64_t step;
+};
+
 class Engine {
 public:
     // Grains come from the scene (explicit list or filling) unless `initial` is given (a
     // saved bed). Throws ConfigError for scenes that cannot be simulated.
     explicit Engine(const Scene& scene, const std::vector<InitialGrain>* initial = nullptr);
 
+    // One velocity-Verlet step. Throws SimulationError when a grain's velocity is not
+    // finite, or (checked at each neighbour rebuild) a grain's centre has left the drum.
     void step();
     void advance(double seconds);  // whole steps, at least one per call when seconds > 0
 
@@ -53,12 +76,20 @@ public:
                real_scratch_.capacity() * 8 + id_scratch_.capacity() * 4;
     }
     double mean_diameter_m() const { return d_mean_; }
+    EngineState state() const;
+    // Continues from `state` (taken from an engine of the same scene); throws ConfigError
+    // when it does not fit.
+    void restore(const EngineState& state);
+    // Throws SimulationError for the first grain with a non-finite position or velocity.
+    void check_finite() const;
     const NeighbourList& neighbours() const { return neighbours_; }
 
 private:
     void compute_forces();  // adds to grains_.force, which the caller has zeroed
     void rebuild_neighbours();
     void reorder(const std::vector<std::uint32_t>& order);
+    [[noreturn]] void fail_unstable() const;
+    void check_inside() const;
 
     Scene scene_;
     ContactConstants constants_;

@@ -26,6 +26,13 @@ public:
     std::uint32_t end(std::size_t i) const { return start_[i + 1]; }
     const std::vector<std::uint32_t>& partners() const { return partner_; }
 
+    // The list as built, to save and to restore (a restored list is used as it is).
+    const std::vector<std::uint32_t>& starts() const { return start_; }
+    void restore(std::vector<std::uint32_t> start, std::vector<std::uint32_t> partner) {
+        start_ = std::move(start);
+        partner_ = std::move(partner);
+    }
+
     double skin() const { return skin_; }
     std::size_t bytes() const;
     std::size_t pair_count() const { return partner_.size(); }

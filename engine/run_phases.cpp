@@ -59,22 +59,62 @@ bool settle_bed(Engine& engine, double max_s, double threshold, const std::funct
 
 double revolution_s(double omega_rpm) { return omega_rpm != 0.0 ? 60.0 / std::abs(omega_rpm) : 1.0; }
 
-RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& observers,
-                     const std::function<void(const Progress&)>& progress) {
+RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& observers, const RunHooks& hooks,
+                     RunCursor& cur) {
     const Scene& scene = engine.scene();
-    RunReport report;
+    RunReport& report = cur.report;
     const double dt = engine.dt();
+    auto stop_here = [&] { return hooks.at_boundary && hooks.at_boundary(cur); };
+    auto enter = [&](int phase) {
+        cur.phase = phase;
+        cur.phase_step = 0;
+        cur.phase_start_s = engine.time_s();
+        cur.phase_wall_s = 0;
+    };
+    auto finish = [&](PhaseTimer& timer) {
+        PhaseCost c = timer.finish(engine);
+        c.wall_seconds += cur.phase_wall_s;
+        c.steps = cur.phase_step;
+        c.simulated_s = engine.time_s() - cur.phase_start_s;
+        report.phases.push_back(c);
+    };
+    // A stop keeps the wall time spent so far with the cursor.
+    auto interrupted = [&](PhaseTimer& timer) {
+        cur.phase_wall_s += timer.finish(engine).wall_seconds;
+        report.interrupted = true;
+        return report;
+    };
 
-    if (scene.phases.settle_max_s > 0.0 && norm(scene.gravity_m_s2) > 0.0) {
-        report.settle_ran = true;
-        PhaseTimer timer("settle", engine);
-        report.settled = settle_bed(engine, scene.phases.settle_max_s, scene.phases.settle_rms_speed_m_s, progress);
-        report.settle_rms_speed_m_s = engine.rms_speed_m_s();
-        report.phases.push_back(timer.finish(engine));
-        report.settled_bed = engine.snapshot("settle");
-        report.fill_level = measure_fill_level(report.settled_bed, engine.mean_diameter_m());
-    } else if (!scene.explicit_particles()) {
-        report.fill_level = measure_fill_level(engine.snapshot("start"), engine.mean_diameter_m());
+    if (cur.phase == RunCursor::settle) {
+        const bool settle = scene.phases.settle_max_s > 0.0 && norm(scene.gravity_m_s2) > 0.0;
+        if (settle) {
+            report.settle_ran = true;
+            engine.set_omega(0.0);
+            PhaseTimer timer("settle", engine);
+            const auto check_every = std::uint64_t(std::max(1.0, std::round(1e-3 / dt)));  // every simulated ms
+            const double threshold = scene.phases.settle_rms_speed_m_s;
+            while (engine.time_s() - cur.phase_start_s < scene.phases.settle_max_s) {
+                if (stop_here()) return interrupted(timer);
+                engine.step();
+                ++cur.phase_step;
+                if (cur.phase_step % check_every != 0) continue;
+                const double rms = engine.rms_speed_m_s();
+                cur.settle_peak_rms_m_s = std::max(cur.settle_peak_rms_m_s, rms);
+                if (cur.settle_peak_rms_m_s > 2.0 * threshold && rms < threshold) {
+                    report.settled = true;
+                    break;
+                }
+                timer.report(engine, scene.phases.settle_max_s, hooks.progress);
+            }
+            report.settle_rms_speed_m_s = engine.rms_speed_m_s();
+            finish(timer);
+            const Snapshot bed = engine.snapshot("settle");
+            report.fill_level = measure_fill_level(bed, engine.mean_diameter_m());
+            if (hooks.on_settled) hooks.on_settled(bed);
+        } else if (!scene.explicit_particles()) {
+            report.fill_level = measure_fill_level(engine.snapshot("start"), engine.mean_diameter_m());
+        }
+        enter(RunCursor::transient);
     }
 
     const double omega = scene.drum.omega_rpm * 2.0 * kPi / 60.0;
@@ -84,24 +124,36 @@ RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& obser
     auto spin = [&](const char* name, double duration, const std::function<void()>& before_step) {
         PhaseTimer timer(name, engine);
         const auto steps = std::uint64_t(std::llround(duration / dt));
-        for (std::uint64_t k = 0; k <= steps; ++k) {
+        for (; cur.phase_step <= steps; ++cur.phase_step) {
+            if (cur.phase_step < steps && stop_here()) {
+                interrupted(timer);
+                return false;
+            }
             if (before_step) before_step();
-            if (k == steps) break;
+            if (cur.phase_step == steps) break;
             engine.step();
-            if ((k & 255) == 0) timer.report(engine, duration, progress);
+            if ((cur.phase_step & 255) == 0) timer.report(engine, duration, hooks.progress);
         }
-        report.phases.push_back(timer.finish(engine));
+        finish(timer);
+        return true;
     };
-    spin("transient", scene.phases.transient_rev * rev, nullptr);
-    engine.reset_overlap_record();
-    double next_snapshot = engine.time_s();
-    spin("measure", scene.phases.measure_rev * rev, [&] {
-        if (observers.empty() || engine.time_s() < next_snapshot - 0.5 * dt) return;
-        Snapshot s = engine.snapshot("measure");
-        for (auto* o : observers) o->on_snapshot(s);
-        ++report.snapshots;
-        next_snapshot += scene.output.snapshot_interval_s;
-    });
+    if (cur.phase == RunCursor::transient) {
+        if (!spin("transient", scene.phases.transient_rev * rev, nullptr)) return report;
+        engine.reset_overlap_record();
+        enter(RunCursor::measure);
+        cur.next_snapshot_s = engine.time_s();
+    }
+    if (cur.phase == RunCursor::measure) {
+        const bool done = spin("measure", scene.phases.measure_rev * rev, [&] {
+            if (observers.empty() || engine.time_s() < cur.next_snapshot_s - 0.5 * dt) return;
+            Snapshot s = engine.snapshot("measure");
+            for (auto* o : observers) o->on_snapshot(s);
+            ++report.snapshots;
+            cur.next_snapshot_s += scene.output.snapshot_interval_s;
+        });
+        if (!done) return report;
+        enter(RunCursor::done);
+    }
     std::uint64_t rotating_steps = 0;
     double rotating_wall = 0;
     for (const auto& p : report.phases)
@@ -113,6 +165,14 @@ RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& obser
     if (rotating_wall > 0)
         report.particle_steps_per_second = double(rotating_steps) * double(engine.size()) / rotating_wall;
     return report;
+}
+
+RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& observers,
+                     const std::function<void(const Progress&)>& progress) {
+    RunCursor cursor;
+    RunHooks hooks;
+    hooks.progress = progress;
+    return run_phases(engine, observers, hooks, cursor);
 }
 
 }  // namespace repose

@@ -19,14 +19,27 @@ struct PhaseCost {
 };
 
 struct RunReport {
-    std::vector<PhaseCost> phases;
+    std::vector<PhaseCost> phases;   // the phases finished
     bool settle_ran = false;
     bool settled = false;            // rms speed fell below the threshold before settle_max_s
     double settle_rms_speed_m_s = 0; // at the end of the settle phase
     double fill_level = 0;           // measured after settling (or at the start)
-    Snapshot settled_bed;            // the bed as it stood when settling ended
     std::size_t snapshots = 0;
     double particle_steps_per_second = 0;  // over transient + measure (the rotating phases)
+    bool interrupted = false;        // stopped between two steps by RunHooks::at_boundary
+};
+
+// Where a run stands between two steps. With the engine's state it is all a checkpoint
+// needs: a run continued from both takes exactly the steps the uninterrupted run takes.
+struct RunCursor {
+    enum Phase { settle = 0, transient = 1, measure = 2, done = 3 };
+    int phase = settle;
+    std::uint64_t phase_step = 0;   // steps taken in the current phase
+    double phase_start_s = 0;       // simulated time when it began
+    double phase_wall_s = 0;        // wall seconds it used before a resume
+    double settle_peak_rms_m_s = 0;
+    double next_snapshot_s = 0;
+    RunReport report;
 };
 
 struct Progress {
@@ -44,6 +57,17 @@ double revolution_s(double omega_rpm);
 bool settle_bed(Engine& engine, double max_s, double rms_threshold_m_s,
                 const std::function<void(const Progress&)>& progress);
 
+struct RunHooks {
+    std::function<void(const Progress&)> progress;
+    std::function<void(const Snapshot&)> on_settled;  // the bed as it stood when settling ended
+    // Called between steps, before the step is taken; true stops the run there.
+    std::function<bool(const RunCursor&)> at_boundary;
+};
+
+// Runs (or continues, from `cursor`) the phases; on_finish goes to the observers only when
+// the run completes.
+RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& observers, const RunHooks& hooks,
+                     RunCursor& cursor);
 RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& observers,
                      const std::function<void(const Progress&)>& progress);
 

@@ -6,9 +6,14 @@
 
 namespace repose {
 
-void SnapshotWriter::on_snapshot(const Snapshot& snapshot) {
+std::string SnapshotWriter::file_name(std::size_t index) {
     char name[64];
-    std::snprintf(name, sizeof name, "snapshots/snapshot_%05zu.vtp", entries_.size());
+    std::snprintf(name, sizeof name, "snapshots/snapshot_%05zu.vtp", index);
+    return name;
+}
+
+void SnapshotWriter::on_snapshot(const Snapshot& snapshot) {
+    const std::string name = file_name(entries_.size());
     write_snapshot_vtp(snapshot, out_dir_ + "/" + name);
     entries_.emplace_back(snapshot.time_s, name);
 }

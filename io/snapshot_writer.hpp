@@ -14,6 +14,10 @@ public:
     void on_snapshot(const Snapshot& snapshot) override;
     void on_finish() override;  // writes the .pvd index
     std::size_t count() const { return entries_.size(); }
+    // Takes a snapshot already on disk (a resumed run) into the index without writing it.
+    void adopt(double time_s) { entries_.emplace_back(time_s, file_name(entries_.size())); }
+    static std::string file_name(std::size_t index);  // "snapshots/snapshot_00042.vtp"
+    const std::string& directory() const { return out_dir_; }
 
 private:
     std::string out_dir_;

@@ -27,3 +27,5 @@ add_test(NAME physics_quickstart_angles COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}
 set_tests_properties(physics_quickstart_angles PROPERTIES LABELS physics-run TIMEOUT 900)
 add_test(NAME smoke_render_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/render_cli.sh $<TARGET_FILE:repose> ${CMAKE_SOURCE_DIR})
 set_tests_properties(smoke_render_cli PROPERTIES LABELS smoke)
+add_test(NAME smoke_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.sh $<TARGET_FILE:repose> ${CMAKE_SOURCE_DIR})
+set_tests_properties(smoke_resume PROPERTIES LABELS "smoke;resume" TIMEOUT 600)

@@ -1,0 +1,95 @@
+#!/usr/bin/env bash
+# Checkpoints and resume: a run stopped by SIGINT, and one killed by SIGKILL, then resumed
+# with `repose run --resume DIR`, give byte-identical snapshots and the same result.json
+# (apart from the "cost" object) as the same run uninterrupted.
+set -euo pipefail
+repose=$1
+root=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+scene="$root/configs/examples/quickstart.json"
+short=(--set phases.settle_max_s=0.2 --set phases.transient_rev=0.02 --set phases.measure_rev=0.08
+       --set output.snapshot_interval_s=0.02)
+
+"$repose" run "$scene" --out "$work/whole" --quiet "${short[@]}" || fail "uninterrupted run"
+[ ! -e "$work/whole/checkpoint" ] || fail "a finished run kept its checkpoint"
+
+same_run() {  # dir: compare with the uninterrupted run
+  local d=$1
+  [ -f "$d/result.json" ] || fail "$d: no result.json after resume"
+  [ ! -e "$d/checkpoint" ] || fail "$d: the finished run kept its checkpoint"
+  local a b
+  a=$(ls "$work/whole/snapshots" | wc -l); b=$(ls "$d/snapshots" | wc -l)
+  [ "$a" = "$b" ] || fail "$d: $b snapshots, uninterrupted $a"
+  for f in "$work/whole"/snapshots/*.vtp; do
+    cmp -s "$f" "$d/snapshots/$(basename "$f")" || fail "$d: $(basename "$f") differs from the uninterrupted run"
+  done
+  cmp -s "$work/whole/settled_bed.vtp" "$d/settled_bed.vtp" || fail "$d: settled_bed.vtp differs"
+  cmp -s "$work/whole/theta_profile.csv" "$d/theta_profile.csv" || fail "$d: theta_profile.csv differs"
+  python3 - "$work/whole/result.json" "$d/result.json" <<'PY' || fail "$d: result.json differs outside cost"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+assert b["cost"]["resumed"] is True
+for r in (a, b):
+    del r["cost"]
+    for x in r["outputs"].get("renders", []):
+        x.pop("render_seconds", None)
+assert a == b, [k for k in a if a[k] != b.get(k)]
+PY
+  cmp -s "$work/whole/renders/profile.png" "$d/renders/profile.png" || fail "$d: the replayed profile image differs"
+}
+
+wait_for_checkpoint() {  # dir pid [phase]: until a checkpoint (of that phase: 0 settle, 2 measure) exists
+  for _ in $(seq 1 1200); do
+    if [ -f "$1/checkpoint/state.ckpt" ]; then
+      [ -z "${3:-}" ] && return 0
+      head -c 100000 "$1/checkpoint/state.ckpt" | grep -aq "\"phase\":$3" && return 0
+    fi
+    kill -0 "$2" 2>/dev/null || return 1
+    sleep 0.05
+  done
+  return 1
+}
+
+interrupt_and_resume() {  # name phase delay: SIGINT once a checkpoint of that phase exists
+  local d="$work/$1"
+  "$repose" run "$scene" --out "$d" --quiet "${short[@]}" --checkpoint-every-steps 2000 2>"$d.err" &
+  local pid=$!
+  wait_for_checkpoint "$d" $pid "$2" || fail "$1: no checkpoint of phase $2 appeared"
+  sleep "$3"
+  kill -INT $pid
+  local rc=0; wait $pid || rc=$?
+  [ $rc = 130 ] || fail "$1: SIGINT gave exit code $rc, expected 130 ($(cat "$d.err"))"
+  grep -q "continue with: repose run --resume" "$d.err" || fail "$1: SIGINT message: $(cat "$d.err")"
+  [ ! -e "$d/result.json" ] || fail "$1: an interrupted run left a result.json"
+  "$repose" run --resume "$d" --quiet || fail "$1: resume after SIGINT"
+  same_run "$d"
+  echo "ok: SIGINT $(grep -o 'at step [0-9]* (t = [^)]*, [a-z]* phase' "$d.err"), resumed: identical"
+}
+
+# SIGINT: the run finishes its step, writes a checkpoint, says how to continue, exits 130;
+# once while settling, once while measuring (snapshots and renders replayed on resume).
+interrupt_and_resume int_settle 0 0.3
+interrupt_and_resume int_measure 2 0.3
+
+# SIGKILL: nothing runs at the end; the last periodic checkpoint is the one resumed.
+"$repose" run "$scene" --out "$work/kill" --quiet "${short[@]}" --checkpoint-every-steps 3000 &
+pid=$!
+wait_for_checkpoint "$work/kill" $pid 2 || fail "no checkpoint of the measure phase appeared"
+sleep 0.7
+kill -KILL $pid
+wait $pid 2>/dev/null || true
+[ ! -e "$work/kill/result.json" ] || fail "a killed run left a result.json"
+ls "$work/kill/checkpoint" | grep -q '\.tmp\.' && echo "note: a half-written temporary checkpoint was left (ignored)"
+"$repose" run --resume "$work/kill" --quiet || fail "resume after SIGKILL"
+same_run "$work/kill"
+echo "ok: SIGKILL and resume"
+
+# Resuming what cannot be resumed: a clear message.
+if "$repose" run --resume "$work/whole" 2>"$work/err"; then fail "resumed a finished run"; fi
+grep -q "no checkpoint here" "$work/err" || fail "message: $(cat "$work/err")"
+mkdir -p "$work/bad/checkpoint" && head -c 100 /dev/urandom > "$work/bad/checkpoint/state.ckpt"
+if "$repose" run --resume "$work/bad" 2>"$work/err"; then fail "resumed garbage"; fi
+grep -q "not a repose checkpoint\|cut short" "$work/err" || fail "message: $(cat "$work/err")"
+echo "ok: bad resumes refused"
