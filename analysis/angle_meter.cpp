@@ -28,10 +28,14 @@ void AngleMeter::on_snapshot(const Snapshot& s) {
     // belong to the end slice.
     for (auto& m : members_) m.clear();
     const double per_slice = slices_ / length_m_;
+    double cx = 0, cy = 0, mass = 0;
     for (std::size_t i = 0; i < s.size(); ++i) {
         int k = std::clamp(int(std::floor(s.position_m[i].z * per_slice)), 0, slices_ - 1);
         members_[k].push_back(std::uint32_t(i));
+        const double m = s.diameter_m[i] * s.diameter_m[i] * s.diameter_m[i];
+        cx += m * s.position_m[i].x, cy += m * s.position_m[i].y, mass += m;
     }
+    bed_centroid_over_r_.push_back(mass > 0 ? std::hypot(cx, cy) / mass / radius_m_ : 0.0);
     for (int k = 0; k < slices_; ++k) {
         SliceAngle a = measure_slice(s, members_[k], spec_.slice);
         SliceSeries& ser = series_[k];
@@ -164,13 +168,38 @@ nlohmann::json AngleMeter::results() const {
     middle_json["centroid"] = estimate_json(group_average(mid_centroid, mid_zero));
     out["theta_middle_deg"] = middle_json;
 
-    // Regime.
+    // Regime. A bed carried round the wall by the drum (the centrifugal regime) has its
+    // centroid near the axis; a half-filled bed that avalanches has it near 4R/(3 pi) = 0.42 R.
     mid_valid /= std::max<std::size_t>(1, mid.size());
+    double centroid_r = 0;
+    for (double c : bed_centroid_over_r_) centroid_r += c / double(bed_centroid_over_r_.size());
+    out["bed_centroid_over_r"] = centroid_r;
+    std::vector<double> mid_fit_err;
+    for (const auto& v : mid_err) mid_fit_err.insert(mid_fit_err.end(), v.begin(), v.end());
+    double median_fit_err = NAN;
+    if (!mid_fit_err.empty()) {
+        std::nth_element(mid_fit_err.begin(), mid_fit_err.begin() + mid_fit_err.size() / 2, mid_fit_err.end());
+        median_fit_err = mid_fit_err[mid_fit_err.size() / 2];
+    }
+    out["middle_line_fit_err_deg"] = num(median_fit_err);
     std::string regime = "flat";
-    if (mid_valid < 0.5) {
+    if (centroid_r < 0.2) {
+        regime = "centrifugal";
+        char buf[240];
+        std::snprintf(buf, sizeof buf, "the bed is carried round the wall (its centroid is %.2f R from the axis): there is no "
+                      "free surface, and the angles mean nothing", centroid_r);
+        warnings.push_back(buf);
+    } else if (mid_valid < 0.5) {
         regime = "ill-defined";
         warnings.push_back("fewer than half the middle-slice snapshots had 5 surface columns: the angle is ill-defined "
                            "(too few grains across the drum, or no free surface)");
+    } else if (median_fit_err > 5.0) {
+        // A line through a handful of columns of big grains: its own error says it is noise.
+        regime = "ill-defined";
+        char buf[240];
+        std::snprintf(buf, sizeof buf, "the middle slices' surface lines have a median error of %.1f degrees (> 5): too few "
+                      "grains across the drum to define an angle", median_fit_err);
+        warnings.push_back(buf);
     } else if (mid_seen > 0 && 2 * mid_s_shaped > mid_seen) {
         regime = "S-shaped";
     }

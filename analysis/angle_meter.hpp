@@ -41,6 +41,7 @@ private:
     double length_m_ = 0, radius_m_ = 0;
     int slices_ = 0;
     std::vector<double> times_;
+    std::vector<double> bed_centroid_over_r_;  // per snapshot: the whole bed's centroid, distance from the axis / R
     std::vector<SliceSeries> series_;
     std::vector<std::vector<std::uint32_t>> members_;  // per slice, reused for every snapshot
     double profile_bin_m_ = 0;

@@ -160,12 +160,14 @@ void Engine::step() {
     Vec3* v = grains_.velocity.data();
     Vec3* f = grains_.force.data();
     const double* inv_m = grains_.inv_mass.data();
-    double max_speed2 = 0.0;
+    double max_speed2 = 0.0, sum_speed2 = 0.0;  // the sum carries any NaN to the watchdog
     for (std::size_t i = 0; i < n; ++i) {
         v[i] += half * (inv_m[i] * f[i] + g);
         x[i] += dt * v[i];
         f[i] = {};  // ready for this step's forces, while the line is in cache
-        max_speed2 = std::max(max_speed2, norm2(v[i]));
+        const double v2 = norm2(v[i]);
+        max_speed2 = std::max(max_speed2, v2);
+        sum_speed2 += v2;
     }
     time_s_ += dt;
     drum_angle_rad_ += walls_.omega_rad_s * dt;
@@ -174,7 +176,7 @@ void Engine::step() {
     // bound exceeds half the skin. (Cheaper than storing every grain's position at the
     // last build; in a drum it rebuilds at most a little earlier.)
     // NaN compares false: the watchdog costs one test per step.
-    if (!(max_speed2 <= 1e12)) fail_unstable();
+    if (!(max_speed2 <= 1e12) || !(sum_speed2 <= 1e12 * double(n))) fail_unstable();
     travel_since_build_ += dt * std::sqrt(max_speed2);
     if (travel_since_build_ > half_skin_) rebuild_neighbours();
     compute_forces();
@@ -196,13 +198,20 @@ std::string grain_text(std::uint32_t id, std::uint64_t step, double t) {
 void Engine::fail_unstable() const {
     for (std::size_t i = 0; i < grains_.size(); ++i) {
         const double v2 = norm2(grains_.velocity[i]);
-        if (v2 <= 1e12) continue;
-        char cause[320];
-        std::snprintf(cause, sizeof cause,
-                      ": the integration became unstable; likely cause: dt = %.3g s is too large for the contacts "
-                      "(pair contact time %.3g s, dt/t_c = %.3g, stability bound %.3g s), or a constant out of range",
-                      constants_.dt_s, constants_.contact_time_min_pair_s, constants_.dt_s / constants_.contact_time_min_pair_s,
-                      constants_.stability_dt_s);
+        if (v2 <= 1e12) continue;  // NaN fails this test too
+        char cause[400];
+        if (constants_.dt_s > 0.5 * constants_.stability_dt_s)
+            std::snprintf(cause, sizeof cause,
+                          ": the integration became unstable; likely cause: dt = %.3g s is close to the stability bound %.3g s "
+                          "(pair contact time %.3g s, dt/t_c = %.3g): use a smaller dt",
+                          constants_.dt_s, constants_.stability_dt_s, constants_.contact_time_min_pair_s,
+                          constants_.dt_s / constants_.contact_time_min_pair_s);
+        else
+            std::snprintf(cause, sizeof cause,
+                          ": the integration became unstable; dt = %.3g s is well inside the stability bound %.3g s, so the "
+                          "likely cause is a grain given a velocity or position far out of range (an explicit particle, a "
+                          "bed file), or overlaps so deep that the contact forces run away",
+                          constants_.dt_s, constants_.stability_dt_s);
         throw SimulationError(grain_text(grains_.id[i], steps_, time_s_) + (std::isfinite(v2) ? " moves faster than 1e6 m/s" : " has a non-finite velocity") + cause,
                               grains_.id[i], steps_);
     }

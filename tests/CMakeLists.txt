@@ -3,7 +3,7 @@ find_package(Catch2 2 REQUIRED)
 add_executable(repose_tests
   test_main.cpp test_scene.cpp test_contact_law.cpp test_neighbours.cpp
   test_collisions.cpp test_friction.cpp test_settling.cpp test_slice_angle.cpp test_analysis.cpp
-  test_surface_maps.cpp test_render_images.cpp)
+  test_surface_maps.cpp test_render_images.cpp test_extremes.cpp)
 target_link_libraries(repose_tests PRIVATE repose_gl_shim repose_render repose_engine repose_analysis Catch2::Catch2)
 set_target_properties(repose_tests PROPERTIES ENABLE_EXPORTS ON)
 target_include_directories(repose_tests PRIVATE ${CMAKE_SOURCE_DIR})
@@ -17,6 +17,12 @@ add_test(NAME render_images COMMAND repose_tests "[render]~[unit]")
 set_tests_properties(render_images PROPERTIES LABELS "render;unit")
 set_tests_properties(unit PROPERTIES LABELS unit)
 add_test(NAME physics COMMAND repose_tests "[physics]")
+set_tests_properties(physics PROPERTIES LABELS physics)
+# Scenes at the edges (high and low g, big grains, extreme restitution and stiffness, ...).
+add_test(NAME extremes COMMAND repose_tests "[extremes]~[unit]")
+set_tests_properties(extremes PROPERTIES LABELS extremes TIMEOUT 600)
+add_test(NAME extremes_unit COMMAND repose_tests "[extremes][unit]")
+set_tests_properties(extremes_unit PROPERTIES LABELS "extremes;unit")
 set_tests_properties(physics PROPERTIES LABELS physics)
 
 add_test(NAME smoke_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/smoke.sh $<TARGET_FILE:repose> ${CMAKE_SOURCE_DIR})

@@ -30,4 +30,21 @@ check grain_outside '{"particles": [{"position_m": [0.1, 0, 0.01], "diameter_m":
 # A bad --set is an error too.
 "$repose" run "$work/unknown_key.json" --out "$work/o" --set 'drum' 2>"$work/set.err"; rc=$?
 if [ $rc -eq 0 ] || ! grep -q "KEY.PATH=VALUE" "$work/set.err"; then echo "FAIL bad --set ($rc): $(cat "$work/set.err")"; failures=$((failures+1)); else echo "ok: bad --set"; fi
-[ $failures -eq 0 ] && echo "10 passed, 0 failed" || { echo "$failures failed"; exit 1; }
+# The watchdog: a grain that cannot be physical stops the run at once (exit 3), naming the
+# grain, the step and the likely cause; no result.json.
+printf '%s' '{"drum": {"radius_m": 0.05, "length_m": 0.1}, "gravity_m_s2": [0, 0, 0],
+  "particles": [{"position_m": [0, 0, 0.05], "velocity_m_s": [2e6, 0, 0], "diameter_m": 0.002}]}' > "$work/runaway.json"
+"$repose" run "$work/runaway.json" --out "$work/out-runaway" --quiet 2>"$work/runaway.err"; rc=$?
+if [ $rc -ne 3 ] || ! grep -q "grain 0 at step 1" "$work/runaway.err" || ! grep -q "likely cause" "$work/runaway.err" \
+   || [ -e "$work/out-runaway/result.json" ]; then
+  echo "FAIL watchdog ($rc): $(cat "$work/runaway.err")"; failures=$((failures+1))
+else echo "ok: watchdog -> $(cat "$work/runaway.err")"; fi
+# A scene name cannot steer output outside --out (names never become paths).
+printf '%s' '{"name": "../../escaped", "drum": {"length_m": 0.01}, "fill": {"fraction": 0.05},
+  "phases": {"settle_max_s": 0.01, "transient_rev": 0.001, "measure_rev": 0.002}, "output": {"snapshot_interval_s": 0.001}}' > "$work/escape.json"
+mkdir -p "$work/deep/a/b"
+(cd "$work/deep/a/b" && "$repose" run "$work/escape.json" --out run --quiet) 2>"$work/escape.err"; rc=$?
+if [ $rc -ne 0 ] || [ -n "$(ls "$work/deep" | grep -v '^a$')" ] || [ -n "$(ls "$work/deep/a" | grep -v '^b$')" ] || [ "$(ls "$work/deep/a/b")" != run ]; then
+  echo "FAIL output confined to --out ($rc): $(cat "$work/escape.err"); $(find "$work/deep")"; failures=$((failures+1))
+else echo "ok: a scene named ../../escaped wrote only inside --out"; fi
+[ $failures -eq 0 ] && echo "12 passed, 0 failed" || { echo "$failures failed"; exit 1; }
