@@ -187,7 +187,7 @@ TEST_CASE("extremes: the watchdog names the grain and the step", "[extremes][uni
         } catch (const SimulationError& err) {
             CHECK(err.grain_id == s.grains.id[1]);
             CHECK(err.step == 1);
-            CHECK_THAT(err.what(), Catch::Contains("non-finite velocity") && Catch::Contains("dt/t_c"));
+            CHECK_THAT(err.what(), Catch::Contains("non-finite velocity") && Catch::Contains("stability bound"));
         }
     }
     SECTION("a grain outside the drum") {
