@@ -6,6 +6,12 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
+option(REPOSE_FUZZ "Build the libFuzzer targets (clang) with sanitizers instead of the program" OFF)
+if(REPOSE_FUZZ)
+  # Everything is instrumented for coverage and checked by AddressSanitizer and UBSan.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 # -ffp-contract=off keeps results independent of FMA contraction choices.
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG -ffp-contract=off")
 add_compile_options(-Wall -Wextra)
@@ -13,7 +19,7 @@ add_compile_options(-Wall -Wextra)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOImage
+find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel CommonMisc IOXML IOImage
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation
   ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2 IOExport IOExportGL2PS)
 find_package(GLEW REQUIRED)
@@ -52,7 +58,7 @@ target_link_libraries(repose_analysis PUBLIC Eigen3::Eigen nlohmann_json::nlohma
 # io: snapshot files (VTK XML), atomic writes.
 add_library(repose_io STATIC io/atomic_file.cpp io/snapshot_vtp.cpp io/snapshot_writer.cpp io/run_directory.cpp io/checkpoint.cpp)
 target_include_directories(repose_io PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(repose_io PUBLIC repose_engine VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+target_link_libraries(repose_io PUBLIC repose_engine VTK::CommonCore VTK::CommonDataModel VTK::CommonMisc VTK::IOXML)
 
 # render: images and videos from snapshots, off screen through OSMesa (no X, no GPU).
 # OSMesa is linked ahead of VTK so that the gl* symbols resolve to it.
@@ -76,5 +82,9 @@ set_target_properties(repose PROPERTIES ENABLE_EXPORTS ON)
 vtk_module_autoinit(TARGETS repose MODULES VTK::IOXML)
 
 
-enable_testing()
-add_subdirectory(tests)
+if(REPOSE_FUZZ)
+  add_subdirectory(fuzz)
+else()
+  enable_testing()
+  add_subdirectory(tests)
+endif()

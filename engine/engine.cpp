@@ -12,7 +12,6 @@
 namespace repose {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 template <class T>
 void permute(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::vector<T>& scratch) {

@@ -29,6 +29,12 @@ nlohmann::json parse_json_text(const std::string& text, const std::string& sourc
         if (pos != std::string::npos) detail = detail.substr(pos);
         throw ConfigError(source_name + ":" + std::to_string(line) + ":" + std::to_string(column) +
                           ": malformed JSON (" + detail + ")");
+    } catch (const nlohmann::json::exception& e) {
+        // A number too large for a double, for instance (found by fuzzing).
+        std::string detail = e.what();
+        auto pos = detail.find("] ");
+        if (pos != std::string::npos) detail = detail.substr(pos + 2);
+        throw ConfigError(source_name + ": malformed JSON (" + detail + ")");
     }
 }
 
@@ -124,8 +130,11 @@ double JsonReader::in_range(const std::string& key, double fallback, double lo, 
 std::uint64_t JsonReader::unsigned_integer(const std::string& key, std::uint64_t fallback) const {
     if (!has(key)) return fallback;
     const auto& v = get(key);
-    if (!v.is_number_unsigned()) fail(key, "a non-negative integer");  // nlohmann stores 0 and up as unsigned
-    return v.get<std::uint64_t>();
+    // Parsed text stores 0 and up as unsigned, but a document built in code (an echo, an
+    // override) may hold a signed integer: accept both when not negative. (Found by fuzzing.)
+    if (v.is_number_unsigned()) return v.get<std::uint64_t>();
+    if (v.is_number_integer() && v.get<std::int64_t>() >= 0) return std::uint64_t(v.get<std::int64_t>());
+    fail(key, "a non-negative integer");
 }
 
 bool JsonReader::boolean(const std::string& key, bool fallback) const {

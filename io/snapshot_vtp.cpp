@@ -2,6 +2,9 @@
 
 #include "io/vtk_lock.hpp"
 
+#include <fstream>
+#include <optional>
+
 #include <vtkCellArray.h>
 #include <vtkCommand.h>
 #include <vtkDoubleArray.h>
@@ -120,10 +123,51 @@ void write_snapshot_vtp(const Snapshot& s, const std::string& path) {
     commit_temporary(tmp, path);
 }
 
+namespace {
+
+// VTK 9.1's XML reader trusts the <VTKFile> element: an unknown version, for one, crashes it
+// (found by fuzzing). The element's attributes are checked here before VTK sees the file.
+void check_vtk_header(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::string head(4096, '\0');
+    in.read(head.data(), std::streamsize(head.size()));
+    head.resize(std::size_t(in.gcount()));
+    const auto start = head.find("<VTKFile");
+    const auto end = start == std::string::npos ? std::string::npos : head.find('>', start);
+    if (end == std::string::npos) throw std::runtime_error(path + ": not a VTK XML file (no <VTKFile ...> element at its start)");
+    const std::string tag = head.substr(start, end - start);
+    auto attribute = [&](const char* name) -> std::optional<std::string> {
+        const std::string key = std::string(" ") + name + "=\"";
+        const auto at = tag.find(key);
+        if (at == std::string::npos) return std::nullopt;
+        const auto close = tag.find('"', at + key.size());
+        if (close == std::string::npos) return std::string("\x01");  // unterminated: never allowed
+        return tag.substr(at + key.size(), close - at - key.size());
+    };
+    auto require = [&](const char* name, std::initializer_list<const char*> allowed, bool needed) {
+        const auto value = attribute(name);
+        if (!value) {
+            if (needed) throw std::runtime_error(path + ": the <VTKFile> element has no " + name + " attribute");
+            return;
+        }
+        for (const char* a : allowed)
+            if (*value == a) return;
+        throw std::runtime_error(path + ": <VTKFile " + name + "=\"" + *value + "\"> is not supported");
+    };
+    require("type", {"PolyData"}, true);
+    require("version", {"0.1", "1.0", "2.0", "2.1", "2.2"}, true);
+    require("byte_order", {"LittleEndian", "BigEndian"}, true);
+    require("header_type", {"UInt32", "UInt64"}, false);
+    require("compressor", {"vtkZLibDataCompressor", "vtkLZ4DataCompressor", "vtkLZMADataCompressor"}, false);
+}
+
+}  // namespace
+
 Snapshot read_snapshot_vtp(const std::string& path) {
     std::lock_guard<std::mutex> vtk(vtk_mutex());
     struct stat st {};
     if (::stat(path.c_str(), &st) != 0) throw std::runtime_error(path + ": no such snapshot file");
+    check_vtk_header(path);
     vtkNew<vtkXMLPolyDataReader> reader;
     vtkNew<ErrorCatcher> errors;
     reader->AddObserver(vtkCommand::ErrorEvent, errors);

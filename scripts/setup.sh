@@ -8,6 +8,7 @@ PACKAGES=(
   libeigen3-dev nlohmann-json3-dev catch2 libcli11-dev libspdlog-dev
   libvtk9-dev mpi-default-dev libosmesa6-dev libglew-dev
   ffmpeg
+  clang libclang-rt-14-dev   # libFuzzer, for scripts/fuzz.sh
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

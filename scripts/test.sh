@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Installs the packages, builds, and runs all CI test tiers (unit, physics, smoke).
+# Installs the packages, builds, and runs all CI test tiers (unit, physics, render, smoke,
+# extremes, physics-run), then a short fuzz run of the parsers (clang, sanitizers).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)"
 ctest --test-dir build --output-on-failure -LE long
+bash scripts/fuzz.sh 20

@@ -26,6 +26,8 @@ check wrong_type '{"grains": {"diameter_m": "2.5 mm"}}' 'grains.diameter_m = "2.
 check fill_over_one '{"fill": {"fraction": 1.5}}' 'fill.fraction = 1.5'
 check length_below_d '{"drum": {"length_m": 0.001}}' 'drum.length_m'
 check both_dt '{"time": {"dt_s": 1e-6, "steps_per_contact": 20}}' 'not both'
+check negative_dt '{"time": {"dt_s": -1e-6}}' 'time.dt_s = -1e-06'
+check renders_not_list '{"output": {"renders": {"view": "endcap"}}}' 'output.renders = {'
 check grain_outside '{"particles": [{"position_m": [0.1, 0, 0.01], "diameter_m": 0.002}]}' 'particles[0].position_m'
 # A bad --set is an error too.
 "$repose" run "$work/unknown_key.json" --out "$work/o" --set 'drum' 2>"$work/set.err"; rc=$?
@@ -47,4 +49,4 @@ mkdir -p "$work/deep/a/b"
 if [ $rc -ne 0 ] || [ -n "$(ls "$work/deep" | grep -v '^a$')" ] || [ -n "$(ls "$work/deep/a" | grep -v '^b$')" ] || [ "$(ls "$work/deep/a/b")" != run ]; then
   echo "FAIL output confined to --out ($rc): $(cat "$work/escape.err"); $(find "$work/deep")"; failures=$((failures+1))
 else echo "ok: a scene named ../../escaped wrote only inside --out"; fi
-[ $failures -eq 0 ] && echo "12 passed, 0 failed" || { echo "$failures failed"; exit 1; }
+[ $failures -eq 0 ] && echo "14 passed, 0 failed" || { echo "$failures failed"; exit 1; }

@@ -60,7 +60,14 @@ first=$(basename "${configs[0]}" .json)
 for f in "$work/$first"/snapshots/*.vtp; do
   cmp -s "$f" "$work/again/snapshots/$(basename "$f")" || fail "snapshot $(basename "$f") differs between identical runs"
 done
-echo "ok: identical runs give byte-identical snapshots"
+# ... and the same result.json once the machine-dependent "cost" object is set aside.
+python3 - "$work/$first/result.json" "$work/again/result.json" <<'PY' || fail "result.json differs between identical runs"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+a.pop("cost"); b.pop("cost")
+assert json.dumps(a, sort_keys=True) == json.dumps(b, sort_keys=True), [k for k in a if a[k] != b.get(k)]
+PY
+echo "ok: identical runs give byte-identical snapshots and result.json (outside cost)"
 
 # Reusing the settled bed skips settling.
 out="$work/reuse"

@@ -1,0 +1,10 @@
+# libFuzzer targets (configure with -DREPOSE_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++; see
+# scripts/fuzz.sh). Each links libFuzzer's main.
+foreach(target fuzz_scene fuzz_snapshot)
+  add_executable(${target} ${target}.cpp)
+  target_include_directories(${target} PRIVATE ${CMAKE_SOURCE_DIR})
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+endforeach()
+target_link_libraries(fuzz_scene PRIVATE repose_engine)
+target_link_libraries(fuzz_snapshot PRIVATE repose_io)
+vtk_module_autoinit(TARGETS fuzz_snapshot MODULES VTK::IOXML)

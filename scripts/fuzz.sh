@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets with clang, AddressSanitizer and UBSan, and runs each over
+# its corpus in fuzz/corpus/ for SECONDS (default 30; CI runs the default). New inputs
+# that add coverage are kept in the corpus directory; a crash leaves crash-* files in
+# build-fuzz/ and fails the script.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${1:-30}
+command -v clang++ >/dev/null || { echo "clang++ is missing (Debian package clang)"; exit 1; }
+cmake -S . -B build-fuzz -DREPOSE_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+cmake --build build-fuzz -j"$(nproc)" --target fuzz_scene fuzz_snapshot
+export ASAN_OPTIONS=detect_leaks=0  # VTK keeps singletons alive until exit
+export UBSAN_OPTIONS=print_stacktrace=1
+cd build-fuzz
+for target in scene snapshot; do
+  mkdir -p "corpus-$target"
+  echo "fuzz_$target: ${seconds} s"
+  # New inputs go to a scratch corpus; the committed seeds in fuzz/corpus are read only.
+  "./fuzz/fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
+      -print_final_stats=1 "corpus-$target" "../fuzz/corpus/$target" 2>&1 | tail -n 12
+done
