@@ -2,6 +2,7 @@
 
 #include "io/vtk_lock.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <optional>
 
@@ -159,6 +160,27 @@ void check_vtk_header(const std::string& path) {
     require("byte_order", {"LittleEndian", "BigEndian"}, true);
     require("header_type", {"UInt32", "UInt64"}, false);
     require("compressor", {"vtkZLibDataCompressor", "vtkLZ4DataCompressor", "vtkLZMADataCompressor"}, false);
+
+    // Every <DataArray> must name a type VTK knows: an unknown one makes the reader
+    // dereference a null array (found by fuzzing). The XML part ends where appended raw
+    // data begins.
+    in.clear();
+    in.seekg(0);
+    std::string xml((std::istreambuf_iterator<char>(in)), {});
+    const auto appended = xml.find("<AppendedData");
+    if (appended != std::string::npos) xml.resize(appended);
+    static const char* const known[] = {"Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32", "Int64", "UInt64",
+                                        "Float32", "Float64", "String", "Char", "UChar", "Bit", "IdType"};
+    for (std::size_t at = xml.find("<DataArray"); at != std::string::npos; at = xml.find("<DataArray", at + 1)) {
+        const auto close = xml.find('>', at);
+        const std::string element = xml.substr(at, close == std::string::npos ? std::string::npos : close - at);
+        const auto t = element.find(" type=\"");
+        const auto t_end = t == std::string::npos ? std::string::npos : element.find('"', t + 7);
+        if (t_end == std::string::npos) throw std::runtime_error(path + ": a <DataArray> element has no type attribute");
+        const std::string type = element.substr(t + 7, t_end - t - 7);
+        if (std::none_of(std::begin(known), std::end(known), [&](const char* k) { return type == k; }))
+            throw std::runtime_error(path + ": a <DataArray> element has type=\"" + type + "\", which is not a VTK data type");
+    }
 }
 
 }  // namespace
