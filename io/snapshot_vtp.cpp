@@ -3,6 +3,7 @@
 #include "io/vtk_lock.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <fstream>
 #include <optional>
 
@@ -166,20 +167,71 @@ void check_vtk_header(const std::string& path) {
     // data begins.
     in.clear();
     in.seekg(0);
-    std::string xml((std::istreambuf_iterator<char>(in)), {});
-    const auto appended = xml.find("<AppendedData");
-    if (appended != std::string::npos) xml.resize(appended);
+    const std::string file((std::istreambuf_iterator<char>(in)), {});
+    const auto appended = file.find("<AppendedData");
+    const std::string xml = file.substr(0, appended);
+    // Appended binary blocks: the sizes in their headers must fit the file, or VTK
+    // allocates and inflates whatever they claim (gigabytes; found by fuzzing).
+    std::size_t data_start = std::string::npos;
+    if (appended != std::string::npos) {
+        const auto marker = file.find('_', file.find('>', appended));
+        if (marker == std::string::npos) throw std::runtime_error(path + ": <AppendedData> without its '_' marker");
+        data_start = marker + 1;
+    }
+    const bool wide = attribute("header_type").value_or("UInt32") == "UInt64";
+    const bool compressed = attribute("compressor").has_value();
+    auto header_word = [&](std::size_t at) -> std::uint64_t {
+        const std::size_t size = wide ? 8 : 4;
+        if (at + size > file.size()) throw std::runtime_error(path + ": appended data cut short");
+        std::uint64_t v = 0;
+        std::memcpy(&v, file.data() + at, size);  // little-endian files from little-endian machines
+        return v;
+    };
+    auto check_block = [&](std::size_t offset) {
+        if (data_start == std::string::npos) throw std::runtime_error(path + ": an array is appended but there is no <AppendedData>");
+        const std::size_t word = wide ? 8 : 4;
+        if (offset >= file.size()) throw std::runtime_error(path + ": an appended array's offset lies beyond the file");
+        const std::size_t at = data_start + offset;
+        if (!compressed) {
+            const auto bytes = header_word(at);
+            if (bytes > file.size() - std::min(file.size(), at + word)) throw std::runtime_error(path + ": an appended array runs past the end of the file");
+            return;
+        }
+        const auto blocks = header_word(at), block_size = header_word(at + word), last = header_word(at + 2 * word);
+        if (blocks > file.size() / word) throw std::runtime_error(path + ": an appended array claims " + std::to_string(blocks) + " blocks");
+        std::uint64_t stored = 0;
+        for (std::uint64_t b = 0; b < blocks; ++b) stored += header_word(at + (3 + b) * word);
+        const std::uint64_t end = at + (3 + blocks) * word + stored;
+        if (end > file.size()) throw std::runtime_error(path + ": an appended array runs past the end of the file");
+        const std::uint64_t inflated = blocks ? (blocks - 1) * block_size + (last ? last : block_size) : 0;
+        // zlib never inflates beyond 1032:1 (LZ4 255:1); LZMA can go further.
+        const std::uint64_t ratio = attribute("compressor") == std::optional<std::string>("vtkLZMADataCompressor") ? 100000 : 1032;
+        if (inflated > ratio * stored + 64 || block_size > (1u << 30))
+            throw std::runtime_error(path + ": an appended array claims " + std::to_string(inflated) + " bytes from " +
+                                     std::to_string(stored) + " compressed ones");
+    };
     static const char* const known[] = {"Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32", "Int64", "UInt64",
                                         "Float32", "Float64", "String", "Char", "UChar", "Bit", "IdType"};
-    for (std::size_t at = xml.find("<DataArray"); at != std::string::npos; at = xml.find("<DataArray", at + 1)) {
+    for (std::size_t at = xml.find("Array "); at != std::string::npos; at = xml.find("Array ", at + 1)) {
+        // "<DataArray " or "<Array " (string arrays)
+        const bool element_start = (at >= 5 && xml.compare(at - 5, 5, "<Data") == 0) || (at >= 1 && xml[at - 1] == '<');
+        if (!element_start) continue;
         const auto close = xml.find('>', at);
         const std::string element = xml.substr(at, close == std::string::npos ? std::string::npos : close - at);
         const auto t = element.find(" type=\"");
         const auto t_end = t == std::string::npos ? std::string::npos : element.find('"', t + 7);
-        if (t_end == std::string::npos) throw std::runtime_error(path + ": a <DataArray> element has no type attribute");
+        if (t_end == std::string::npos) throw std::runtime_error(path + ": an array element has no type attribute");
         const std::string type = element.substr(t + 7, t_end - t - 7);
         if (std::none_of(std::begin(known), std::end(known), [&](const char* k) { return type == k; }))
             throw std::runtime_error(path + ": a <DataArray> element has type=\"" + type + "\", which is not a VTK data type");
+        if (element.find(" format=\"appended\"") != std::string::npos) {
+            const auto o = element.find(" offset=\"");
+            if (o == std::string::npos) throw std::runtime_error(path + ": an appended <DataArray> has no offset");
+            char* stop = nullptr;
+            const unsigned long long offset = std::strtoull(element.c_str() + o + 9, &stop, 10);
+            if (stop == element.c_str() + o + 9 || *stop != '"') throw std::runtime_error(path + ": an appended <DataArray> has a bad offset");
+            check_block(std::size_t(offset));
+        }
     }
 }
 
