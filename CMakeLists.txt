@@ -19,6 +19,7 @@ add_compile_options(-Wall -Wextra)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(OpenMP REQUIRED)
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel CommonMisc IOXML IOImage
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation
   ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2 IOExport IOExportGL2PS)
@@ -45,7 +46,7 @@ add_library(repose_engine STATIC
   engine/engine.cpp
   engine/run_phases.cpp)
 target_include_directories(repose_engine PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/engine)
-target_link_libraries(repose_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_libraries(repose_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 
 # analysis: angles and fits from snapshots (no VTK, no engine internals).
 add_library(repose_analysis STATIC

@@ -72,6 +72,7 @@ nlohmann::json bench_one(long grains, const BenchOptions& o) {
     auto engine = std::make_unique<Engine>(scene, &start);
     const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::vector<InitialGrain>().swap(start);
+    engine->set_threads(o.threads);
     const bool peak_reset = reset_peak_resident();
     engine->set_omega(scene.drum.omega_rpm * 2.0 * kPi / 60.0);
     const std::uint64_t rebuilds0 = engine->neighbour_rebuilds();
@@ -102,10 +103,6 @@ nlohmann::json bench_one(long grains, const BenchOptions& o) {
 }  // namespace
 
 int bench_command(const BenchOptions& o) {
-    if (o.threads != 1) {
-        std::fprintf(stderr, "repose: bench: --threads %d: only 1 thread is implemented so far\n", o.threads);
-        return 2;
-    }
     std::vector<long> sizes = o.grains ? std::vector<long>{o.grains} : std::vector<long>{3500, 29000};
     std::vector<nlohmann::json> results;
     for (long n : sizes) {

@@ -31,6 +31,8 @@ int main(int argc, char** argv) {
     run_cmd->add_option("--set", run.overrides,
                         "Override a scene value before it is checked, e.g. --set phases.measure_rev=0.1 "
                         "(the value is JSON; repeatable)");
+    run_cmd->add_option("--threads", run.threads, "Threads for the step loop (OpenMP; results are bit-identical for a given count)")
+        ->check(CLI::Range(1, 256));
     run_cmd->add_flag("--force", run.force, "Overwrite a directory that holds another scene's results");
 
     repose::BenchOptions bench;

@@ -161,6 +161,7 @@ int run_command(const RunOptions& options) {
         std::fprintf(stderr, "repose: error: --resume %s: %s\n", dir.c_str(), e.what());
         return 2;
     }
+    engine->set_threads(options.threads);
     const Scene& sc = engine->scene();
     const std::string hash = scene_hash(sc);
     prepare_out_dir(dir, hash, options.force, resume, cursor.report.snapshots);
@@ -303,6 +304,7 @@ int run_command(const RunOptions& options) {
           {"particle_steps_per_second", report.particle_steps_per_second},
           {"neighbour_rebuilds", engine->neighbour_rebuilds()},
           {"resumed", resume},
+          {"threads", options.threads},
           {"rendering", render_cost}}},
     };
     if (an.enabled) {

@@ -9,6 +9,8 @@
 #include "fill.hpp"
 #include "json_reader.hpp"
 
+#include <omp.h>
+
 namespace repose {
 
 namespace {
@@ -97,18 +99,16 @@ void Engine::rebuild_neighbours() {
     ++rebuilds_;
 }
 
-void Engine::compute_forces() {
-    const std::size_t n = grains_.size();
-    Vec3* f = grains_.force.data();
+// The forces on grains [lo, hi) and their pair partners, added into `f`.
+void Engine::force_range(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair, double& max_wall) {
     const Vec3* x = grains_.position.data();
     const Vec3* v = grains_.velocity.data();
     const double* r = grains_.radius.data();
     const double* inv_m = grains_.inv_mass.data();
     const std::uint32_t* partner = neighbours_.partners().data();
     const ContactConstants& c = constants_;
-    double max_pair = max_pair_overlap_, max_wall = max_wall_overlap_;
 
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = lo; i < hi; ++i) {
         const Vec3 xi = x[i], vi = v[i];
         const double ri = r[i];
         Vec3 fi{};
@@ -145,8 +145,56 @@ void Engine::compute_forces() {
         }
         f[i] += fi;
     }
+}
+
+// With T threads, thread t takes the t-th contiguous block of grains and adds its forces
+// (its grains' own and their partners' reactions) into a buffer of its own: thread 0 into
+// grains_.force, the others into thread_force_. The buffers are then summed in a fixed
+// order, so a run is bit-identical for a given thread count; different counts differ in
+// the last bits of the sums (and a chaotic flow amplifies that).
+void Engine::compute_forces() {
+    const std::size_t n = grains_.size();
+    double max_pair = max_pair_overlap_, max_wall = max_wall_overlap_;
+    if (threads_ <= 1) {
+        force_range(0, n, grains_.force.data(), max_pair, max_wall);
+        max_pair_overlap_ = max_pair;
+        max_wall_overlap_ = max_wall;
+        return;
+    }
+    const int T = threads_;
+    std::vector<double>& maxima = thread_max_;  // 2 per thread, reused
+    maxima.assign(2 * std::size_t(T), 0.0);
+#pragma omp parallel num_threads(T)
+    {
+        const int t = omp_get_thread_num();
+        const std::size_t lo = n * std::size_t(t) / std::size_t(T), hi = n * std::size_t(t + 1) / std::size_t(T);
+        Vec3* f = t == 0 ? grains_.force.data() : thread_force_[std::size_t(t - 1)].data();
+        double mp = 0, mw = 0;
+        force_range(lo, hi, f, mp, mw);
+        maxima[2 * std::size_t(t)] = mp;
+        maxima[2 * std::size_t(t) + 1] = mw;
+#pragma omp barrier
+        Vec3* total = grains_.force.data();
+#pragma omp for schedule(static)
+        for (std::size_t i = 0; i < n; ++i)
+            for (int b = 0; b + 1 < T; ++b) {
+                Vec3& part = thread_force_[std::size_t(b)][i];
+                total[i] += part;
+                part = {};  // zeroed for the next step while it is in cache
+            }
+    }
+    for (int t = 0; t < T; ++t) {
+        max_pair = std::max(max_pair, maxima[2 * std::size_t(t)]);
+        max_wall = std::max(max_wall, maxima[2 * std::size_t(t) + 1]);
+    }
     max_pair_overlap_ = max_pair;
     max_wall_overlap_ = max_wall;
+}
+
+void Engine::set_threads(int threads) {
+    if (threads < 1 || threads > 256) throw ConfigError("--threads " + std::to_string(threads) + ": expected 1-256");
+    threads_ = threads;
+    thread_force_.assign(std::size_t(threads - 1), std::vector<Vec3>(grains_.size()));
 }
 
 void Engine::step() {
@@ -160,6 +208,7 @@ void Engine::step() {
     Vec3* f = grains_.force.data();
     const double* inv_m = grains_.inv_mass.data();
     double max_speed2 = 0.0, sum_speed2 = 0.0;  // the sum carries any NaN to the watchdog
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : max_speed2) reduction(+ : sum_speed2) if (threads_ > 1)
     for (std::size_t i = 0; i < n; ++i) {
         v[i] += half * (inv_m[i] * f[i] + g);
         x[i] += dt * v[i];
@@ -183,6 +232,7 @@ void Engine::step() {
     x = grains_.position.data();
     v = grains_.velocity.data();
     inv_m = grains_.inv_mass.data();
+#pragma omp parallel for num_threads(threads_) schedule(static) if (threads_ > 1)
     for (std::size_t i = 0; i < n; ++i) v[i] += half * (inv_m[i] * f[i] + g);
 }
 

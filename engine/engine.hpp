@@ -72,10 +72,15 @@ public:
     void reset_overlap_record() { max_pair_overlap_ = max_wall_overlap_ = 0.0; }
     std::uint64_t neighbour_rebuilds() const { return rebuilds_; }
     std::size_t bytes() const {
+        std::size_t per_thread = 0;
+        for (const auto& b : thread_force_) per_thread += b.capacity() * sizeof(Vec3);
         return grains_.bytes() + neighbours_.bytes() + order_scratch_.capacity() * 4 + vec_scratch_.capacity() * 24 +
-               real_scratch_.capacity() * 8 + id_scratch_.capacity() * 4;
+               real_scratch_.capacity() * 8 + id_scratch_.capacity() * 4 + per_thread;
     }
     double mean_diameter_m() const { return d_mean_; }
+    // Threads for the step loop (OpenMP). Results are bit-identical for a given count.
+    void set_threads(int threads);
+    int threads() const { return threads_; }
     EngineState state() const;
     // Continues from `state` (taken from an engine of the same scene); throws ConfigError
     // when it does not fit.
@@ -86,6 +91,7 @@ public:
 
 private:
     void compute_forces();  // adds to grains_.force, which the caller has zeroed
+    void force_range(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair, double& max_wall);
     void rebuild_neighbours();
     void reorder(const std::vector<std::uint32_t>& order);
     [[noreturn]] void fail_unstable() const;
@@ -106,6 +112,9 @@ private:
     double travel_since_build_ = 0;  // bound on any grain's displacement since the last build
     double max_pair_overlap_ = 0, max_wall_overlap_ = 0;
     double d_mean_ = 0;
+    int threads_ = 1;
+    std::vector<std::vector<Vec3>> thread_force_;  // one force buffer per thread beyond the first
+    std::vector<double> thread_max_;
 };
 
 }  // namespace repose
