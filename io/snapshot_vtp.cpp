@@ -187,7 +187,7 @@ void check_vtk_header(const std::string& path) {
         std::memcpy(&v, file.data() + at, size);  // little-endian files from little-endian machines
         return v;
     };
-    auto check_block = [&](std::size_t offset) {
+    auto check_block = [&](std::size_t offset, bool may_be_empty) {
         if (data_start == std::string::npos) throw std::runtime_error(path + ": an array is appended but there is no <AppendedData>");
         const std::size_t word = wide ? 8 : 4;
         if (offset >= file.size()) throw std::runtime_error(path + ": an appended array's offset lies beyond the file");
@@ -199,8 +199,18 @@ void check_vtk_header(const std::string& path) {
         }
         const auto blocks = header_word(at), block_size = header_word(at + word), last = header_word(at + 2 * word);
         if (blocks > file.size() / word) throw std::runtime_error(path + ": an appended array claims " + std::to_string(blocks) + " blocks");
+        // VTK writes 32 KiB blocks; a block table that VTK would index past, or blocks of
+        // hundreds of megabytes, are refused (found by fuzzing).
+        if (block_size == 0 || block_size > (1u << 24) || last > block_size)
+            throw std::runtime_error(path + ": an appended array has a block size of " + std::to_string(block_size) + " bytes");
+        if (blocks == 0 && !may_be_empty) throw std::runtime_error(path + ": an appended array that should hold data has no blocks");
         std::uint64_t stored = 0;
-        for (std::uint64_t b = 0; b < blocks; ++b) stored += header_word(at + (3 + b) * word);
+        for (std::uint64_t b = 0; b < blocks; ++b) {
+            const auto size = header_word(at + (3 + b) * word);
+            if (size > block_size + block_size / 100 + 64)  // compressors never grow a block by more
+                throw std::runtime_error(path + ": an appended block claims " + std::to_string(size) + " compressed bytes");
+            stored += size;
+        }
         const std::uint64_t end = at + (3 + blocks) * word + stored;
         if (end > file.size()) throw std::runtime_error(path + ": an appended array runs past the end of the file");
         const std::uint64_t inflated = blocks ? (blocks - 1) * block_size + (last ? last : block_size) : 0;
@@ -230,7 +240,10 @@ void check_vtk_header(const std::string& path) {
             char* stop = nullptr;
             const unsigned long long offset = std::strtoull(element.c_str() + o + 9, &stop, 10);
             if (stop == element.c_str() + o + 9 || *stop != '"') throw std::runtime_error(path + ": an appended <DataArray> has a bad offset");
-            check_block(std::size_t(offset));
+            // Cell arrays of kinds a snapshot does not use (lines, strips, polygons) are empty.
+            const bool cell_array = element.find("Name=\"connectivity\"") != std::string::npos ||
+                                    element.find("Name=\"offsets\"") != std::string::npos;
+            check_block(std::size_t(offset), cell_array || element.find("NumberOfTuples=\"0\"") != std::string::npos);
         }
     }
 }
