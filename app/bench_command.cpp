@@ -14,6 +14,7 @@
 #include "engine/fill.hpp"
 #include "engine/run_phases.hpp"
 #include "engine/scene_json.hpp"
+#include "io/atomic_file.hpp"
 #include "io/snapshot_vtp.hpp"
 #include "memory.hpp"
 #include "version.hpp"
@@ -39,6 +40,54 @@ std::string default_cache() {
     if (const char* x = std::getenv("XDG_CACHE_HOME")) return std::string(x) + "/repose";
     if (const char* h = std::getenv("HOME")) return std::string(h) + "/.cache/repose";
     return "/tmp/repose-cache";
+}
+
+// The bed and the constants in LAMMPS's terms (bench/peers/drum.lmp reads them): atom_style
+// sphere data, and `variable` lines. LAMMPS's gran dashpots are per unit effective mass
+// (1/s); ours are N s/m, so they are divided by the pair's and the wall contact's m_eff.
+void export_lammps(const Engine& e, const std::string& dir) {
+    fs::create_directories(dir);
+    const Scene& s = e.scene();
+    const Snapshot bed = e.snapshot("bench");
+    std::string data = "repose settled bed (" + s.name + ")\n\n" + std::to_string(bed.size()) + " atoms\n1 atom types\n\n";
+    char line[256];
+    const double R = s.drum.radius_m, L = s.drum.length_m;
+    std::snprintf(line, sizeof line, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\nAtoms # sphere\n\n",
+                  -1.01 * R, 1.01 * R, -1.01 * R, 1.01 * R, -0.01 * L, 1.01 * L);
+    data += line;
+    for (std::size_t i = 0; i < bed.size(); ++i) {
+        std::snprintf(line, sizeof line, "%u 1 %.17g %.17g %.17g %.17g %.17g\n", bed.id[i] + 1, bed.diameter_m[i],
+                      s.grains.density_kg_m3, bed.position_m[i].x, bed.position_m[i].y, bed.position_m[i].z);
+        data += line;
+    }
+    data += "\nVelocities\n\n";
+    for (std::size_t i = 0; i < bed.size(); ++i) {
+        std::snprintf(line, sizeof line, "%u %.17g %.17g %.17g 0 0 0\n", bed.id[i] + 1, bed.velocity_m_s[i].x,
+                      bed.velocity_m_s[i].y, bed.velocity_m_s[i].z);
+        data += line;
+    }
+    write_file_atomic(dir + "/bed.data", data);
+    const ContactConstants& c = e.constants();
+    const double m = grain_mass(s.grains.diameter_m, s.grains.density_kg_m3);
+    std::string params;
+    auto var = [&](const char* name, double value) {
+        std::snprintf(line, sizeof line, "variable %s equal %.17g\n", name, value);
+        params += line;
+    };
+    var("kn", c.k_n);
+    var("kt_wall", c.k_s);
+    var("gamman_pair", c.pair.normal(0.5 * m) / (0.5 * m));
+    var("gammat_pair", c.pair.tangential(0.5 * m) / (0.5 * m));
+    var("gamman_wall", c.wall.normal(m) / m);
+    var("mu_pair", c.mu_pp);
+    var("mu_wall", c.mu_pw);
+    var("dt", c.dt_s);
+    var("radius", R);
+    var("length", L);
+    var("omega", s.drum.omega_rpm * 2 * kPi / 60);
+    var("g", norm(s.gravity_m_s2));
+    var("skin", e.neighbours().skin());
+    write_file_atomic(dir + "/params.lmp", params);
 }
 
 nlohmann::json bench_one(long grains, const BenchOptions& o) {
@@ -71,6 +120,8 @@ nlohmann::json bench_one(long grains, const BenchOptions& o) {
     auto t0 = std::chrono::steady_clock::now();
     auto engine = std::make_unique<Engine>(scene, &start);
     const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::vector<InitialGrain> start_copy;
+    if (!o.export_lammps.empty()) start_copy = start;
     std::vector<InitialGrain>().swap(start);
     engine->set_threads(o.threads);
     const bool peak_reset = reset_peak_resident();
@@ -81,6 +132,10 @@ nlohmann::json bench_one(long grains, const BenchOptions& o) {
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();
     const std::size_t peak = peak_reset ? peak_resident_bytes() : resident_bytes();
     const double n = double(engine->size());
+    if (!o.export_lammps.empty()) {  // the bed as it was before the timed steps
+        Engine fresh(scene, &start_copy);
+        export_lammps(fresh, o.export_lammps);
+    }
     return {
         {"particles", engine->size()},
         {"steps", o.steps},

@@ -24,6 +24,7 @@ struct BenchOptions {
     long steps = 2000;
     bool json = false;
     std::string cache_dir;
+    std::string export_lammps;  // write the bed and the contact constants for LAMMPS here
 };
 int bench_command(const BenchOptions& options);
 

@@ -3,6 +3,7 @@
 #include "io/vtk_lock.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cstring>
 #include <fstream>
 #include <optional>
@@ -220,6 +221,21 @@ void check_vtk_header(const std::string& path) {
             throw std::runtime_error(path + ": an appended array claims " + std::to_string(inflated) + " bytes from " +
                                      std::to_string(stored) + " compressed ones");
     };
+    // Only the elements of a PolyData file: VTK turns any element inside <FieldData> into an
+    // array and dereferences what it could not create (found by fuzzing: "<DataAr ...>").
+    static const char* const elements[] = {"?xml", "!--", "VTKFile", "PolyData", "FieldData", "Piece", "PointData",
+                                           "CellData", "Points", "Verts", "Lines", "Strips", "Polys", "DataArray",
+                                           "Array", "InformationKey", "Value", "AppendedData"};
+    for (std::size_t lt = xml.find('<'); lt != std::string::npos; lt = xml.find('<', lt + 1)) {
+        std::size_t b = lt + 1;
+        if (b < xml.size() && xml[b] == '/') ++b;
+        std::size_t e = b;
+        while (e < xml.size() && !std::isspace(static_cast<unsigned char>(xml[e])) && xml[e] != '>' && xml[e] != '/') ++e;
+        const std::string name = xml.substr(b, e - b);
+        if (name.rfind("!--", 0) == 0) continue;
+        if (std::none_of(std::begin(elements), std::end(elements), [&](const char* k) { return name == k; }))
+            throw std::runtime_error(path + ": unexpected XML element <" + name.substr(0, 40) + "> in a PolyData snapshot");
+    }
     static const char* const known[] = {"Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32", "Int64", "UInt64",
                                         "Float32", "Float64", "String", "Char", "UChar", "Bit", "IdType"};
     for (std::size_t at = xml.find("Array "); at != std::string::npos; at = xml.find("Array ", at + 1)) {
