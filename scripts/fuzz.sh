@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang, AddressSanitizer and UBSan, and runs each over
-# its corpus in fuzz/corpus/ for SECONDS (default 30; CI runs the default). New inputs
-# that add coverage are kept in the corpus directory; a crash leaves crash-* files in
-# build-fuzz/ and fails the script.
+# its corpus in fuzz/corpus/ for SECONDS (default 30), or with `ci`: a fixed seed and a
+# fixed number of inputs (about 20 s each here), so that CI is repeatable. New inputs that
+# add coverage go to build-fuzz/corpus-*; a crash leaves crash-* files in build-fuzz/ and
+# fails the script.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-30}
+limits=(-max_total_time="$seconds")
+if [ "$seconds" = ci ]; then limits=(-seed=1); fi
 command -v clang++ >/dev/null || { echo "clang++ is missing (Debian package clang)"; exit 1; }
 cmake -S . -B build-fuzz -DREPOSE_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_C_COMPILER=clang -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build build-fuzz -j"$(nproc)" --target fuzz_scene fuzz_snapshot
@@ -14,8 +17,10 @@ export UBSAN_OPTIONS=print_stacktrace=1
 cd build-fuzz
 for target in scene snapshot; do
   mkdir -p "corpus-$target"
-  echo "fuzz_$target: ${seconds} s"
+  echo "fuzz_$target: ${seconds}"
+  runs=()
+  if [ "$seconds" = ci ]; then runs=(-runs=$([ $target = scene ] && echo 150000 || echo 20000)); fi
   # New inputs go to a scratch corpus; the committed seeds in fuzz/corpus are read only.
-  "./fuzz/fuzz_$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
+  "./fuzz/fuzz_$target" "${limits[@]}" "${runs[@]}" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
       -print_final_stats=1 "corpus-$target" "../fuzz/corpus/$target" 2>&1 | tail -n 12
 done

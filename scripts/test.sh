@@ -7,4 +7,4 @@ bash scripts/setup.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)"
 ctest --test-dir build --output-on-failure -LE long
-bash scripts/fuzz.sh 20
+bash scripts/fuzz.sh ci
