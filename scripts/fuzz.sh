@@ -17,6 +17,10 @@ export UBSAN_OPTIONS=print_stacktrace=1
 cd build-fuzz
 for target in scene snapshot; do
   mkdir -p "corpus-$target"
+  # Inputs earlier long runs found (kept as one archive rather than thousands of files).
+  if [ -f "../fuzz/corpus/$target-found.tar.gz" ] && [ -z "$(ls -A "corpus-$target")" ]; then
+    tar xzf "../fuzz/corpus/$target-found.tar.gz" -C "corpus-$target"
+  fi
   echo "fuzz_$target: ${seconds}"
   runs=()
   if [ "$seconds" = ci ]; then runs=(-runs=$([ $target = scene ] && echo 150000 || echo 20000)); fi
