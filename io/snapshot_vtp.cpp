@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cstring>
 #include <fstream>
+#include <map>
 #include <optional>
 
 #include <vtkCellArray.h>
@@ -188,7 +189,7 @@ void check_vtk_header(const std::string& path) {
         std::memcpy(&v, file.data() + at, size);  // little-endian files from little-endian machines
         return v;
     };
-    auto check_block = [&](std::size_t offset, bool may_be_empty) {
+    auto check_block = [&](std::size_t offset, bool may_be_empty) -> std::uint64_t {
         if (data_start == std::string::npos) throw std::runtime_error(path + ": an array is appended but there is no <AppendedData>");
         const std::size_t word = wide ? 8 : 4;
         if (offset >= file.size()) throw std::runtime_error(path + ": an appended array's offset lies beyond the file");
@@ -196,7 +197,7 @@ void check_vtk_header(const std::string& path) {
         if (!compressed) {
             const auto bytes = header_word(at);
             if (bytes > file.size() - std::min(file.size(), at + word)) throw std::runtime_error(path + ": an appended array runs past the end of the file");
-            return;
+            return bytes;
         }
         const auto blocks = header_word(at), block_size = header_word(at + word), last = header_word(at + 2 * word);
         if (blocks > file.size() / word) throw std::runtime_error(path + ": an appended array claims " + std::to_string(blocks) + " blocks");
@@ -220,47 +221,91 @@ void check_vtk_header(const std::string& path) {
         if (inflated > ratio * stored + 64 || block_size > (1u << 30))
             throw std::runtime_error(path + ": an appended array claims " + std::to_string(inflated) + " bytes from " +
                                      std::to_string(stored) + " compressed ones");
+        return inflated;
     };
     // Only the elements of a PolyData file: VTK turns any element inside <FieldData> into an
     // array and dereferences what it could not create (found by fuzzing: "<DataAr ...>").
-    static const char* const elements[] = {"?xml", "!--", "VTKFile", "PolyData", "FieldData", "Piece", "PointData",
+    // In the same pass every array's type is checked, and an appended array's stored size must
+    // be what its element and its section declare (tuples x components x type size): VTK reads
+    // past block tables that disagree (found by fuzzing).
+    static const char* const elements[] = {"?xml", "VTKFile", "PolyData", "FieldData", "Piece", "PointData",
                                            "CellData", "Points", "Verts", "Lines", "Strips", "Polys", "DataArray",
                                            "Array", "InformationKey", "Value", "AppendedData"};
+    static const std::pair<const char*, int> types[] = {
+        {"Int8", 1}, {"UInt8", 1}, {"Char", 1}, {"UChar", 1}, {"Int16", 2}, {"UInt16", 2}, {"Int32", 4}, {"UInt32", 4},
+        {"Float32", 4}, {"Int64", 8}, {"UInt64", 8}, {"Float64", 8}, {"IdType", 8}, {"String", 0}, {"Bit", 0}};
+    auto attr_of = [](const std::string& element, const char* name) -> std::optional<std::string> {
+        const std::string key = std::string(" ") + name + "=\"";
+        const auto at = element.find(key);
+        if (at == std::string::npos) return std::nullopt;
+        const auto close = element.find('"', at + key.size());
+        if (close == std::string::npos) return std::nullopt;
+        return element.substr(at + key.size(), close - at - key.size());
+    };
+    auto count_of = [&](const std::string& element, const char* name, long long fallback) -> long long {
+        const auto v = attr_of(element, name);
+        if (!v) return fallback;
+        char* stop = nullptr;
+        const long long n = std::strtoll(v->c_str(), &stop, 10);
+        // Digits, perhaps padded with spaces as VTK writes them.
+        while (stop && *stop == ' ') ++stop;
+        if (v->empty() || !stop || *stop != '\0' || n < 0 || n > (1ll << 40))
+            throw std::runtime_error(path + ": " + name + "=\"" + v->substr(0, 40) + "\" is not a count");
+        return n;
+    };
+    std::string section;
+    std::map<std::string, long long> piece;  // NumberOfPoints, NumberOfVerts, ...
     for (std::size_t lt = xml.find('<'); lt != std::string::npos; lt = xml.find('<', lt + 1)) {
         std::size_t b = lt + 1;
-        if (b < xml.size() && xml[b] == '/') ++b;
+        const bool closing = b < xml.size() && xml[b] == '/';
+        if (closing) ++b;
         std::size_t e = b;
         while (e < xml.size() && !std::isspace(static_cast<unsigned char>(xml[e])) && xml[e] != '>' && xml[e] != '/') ++e;
         const std::string name = xml.substr(b, e - b);
         if (name.rfind("!--", 0) == 0) continue;
         if (std::none_of(std::begin(elements), std::end(elements), [&](const char* k) { return name == k; }))
             throw std::runtime_error(path + ": unexpected XML element <" + name.substr(0, 40) + "> in a PolyData snapshot");
-    }
-    static const char* const known[] = {"Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32", "Int64", "UInt64",
-                                        "Float32", "Float64", "String", "Char", "UChar", "Bit", "IdType"};
-    for (std::size_t at = xml.find("Array "); at != std::string::npos; at = xml.find("Array ", at + 1)) {
-        // "<DataArray " or "<Array " (string arrays)
-        const bool element_start = (at >= 5 && xml.compare(at - 5, 5, "<Data") == 0) || (at >= 1 && xml[at - 1] == '<');
-        if (!element_start) continue;
-        const auto close = xml.find('>', at);
-        const std::string element = xml.substr(at, close == std::string::npos ? std::string::npos : close - at);
-        const auto t = element.find(" type=\"");
-        const auto t_end = t == std::string::npos ? std::string::npos : element.find('"', t + 7);
-        if (t_end == std::string::npos) throw std::runtime_error(path + ": an array element has no type attribute");
-        const std::string type = element.substr(t + 7, t_end - t - 7);
-        if (std::none_of(std::begin(known), std::end(known), [&](const char* k) { return type == k; }))
-            throw std::runtime_error(path + ": a <DataArray> element has type=\"" + type + "\", which is not a VTK data type");
-        if (element.find(" format=\"appended\"") != std::string::npos) {
-            const auto o = element.find(" offset=\"");
-            if (o == std::string::npos) throw std::runtime_error(path + ": an appended <DataArray> has no offset");
-            char* stop = nullptr;
-            const unsigned long long offset = std::strtoull(element.c_str() + o + 9, &stop, 10);
-            if (stop == element.c_str() + o + 9 || *stop != '"') throw std::runtime_error(path + ": an appended <DataArray> has a bad offset");
-            // Cell arrays of kinds a snapshot does not use (lines, strips, polygons) are empty.
-            const bool cell_array = element.find("Name=\"connectivity\"") != std::string::npos ||
-                                    element.find("Name=\"offsets\"") != std::string::npos;
-            check_block(std::size_t(offset), cell_array || element.find("NumberOfTuples=\"0\"") != std::string::npos);
+        const auto close = xml.find('>', lt);
+        const std::string element = xml.substr(lt, close == std::string::npos ? std::string::npos : close - lt);
+        if (name != "DataArray" && name != "Array") {
+            if (closing) {
+                if (name == section) section.clear();
+            } else if (name == "Piece") {
+                for (const char* k : {"NumberOfPoints", "NumberOfVerts", "NumberOfLines", "NumberOfStrips", "NumberOfPolys"})
+                    piece[k] = count_of(element, k, 0);
+            } else if (name == "FieldData" || name == "PointData" || name == "CellData" || name == "Points" ||
+                       name == "Verts" || name == "Lines" || name == "Strips" || name == "Polys") {
+                section = name;
+            }
+            continue;
         }
+        if (closing) continue;
+        const auto type = attr_of(element, "type");
+        if (!type) throw std::runtime_error(path + ": an array element has no type attribute");
+        const auto known = std::find_if(std::begin(types), std::end(types), [&](const auto& t) { return *type == t.first; });
+        if (known == std::end(types))
+            throw std::runtime_error(path + ": a <DataArray> element has type=\"" + type->substr(0, 40) + "\", which is not a VTK data type");
+        if (attr_of(element, "format").value_or("") != "appended") continue;
+        const auto o = attr_of(element, "offset");
+        if (!o) throw std::runtime_error(path + ": an appended <DataArray> has no offset");
+        char* stop = nullptr;
+        const unsigned long long offset = std::strtoull(o->c_str(), &stop, 10);
+        while (stop && *stop == ' ') ++stop;
+        if (o->empty() || !stop || *stop != '\0') throw std::runtime_error(path + ": an appended <DataArray> has a bad offset");
+        // What the array must hold, where that is known.
+        const long long components = count_of(element, "NumberOfComponents", 1);
+        long long tuples = -1;
+        const std::string array_name = attr_of(element, "Name").value_or("");
+        if (section == "FieldData") tuples = count_of(element, "NumberOfTuples", -1);
+        if (section == "PointData" || section == "Points") tuples = piece["NumberOfPoints"];
+        if ((section == "Verts" || section == "Lines" || section == "Strips" || section == "Polys") && array_name == "offsets")
+            tuples = piece["NumberOf" + section];
+        const bool cells_empty = (section == "Verts" || section == "Lines" || section == "Strips" || section == "Polys") &&
+                                 piece["NumberOf" + section] == 0;
+        const std::uint64_t stored = check_block(std::size_t(offset), tuples == 0 || cells_empty);
+        if (known->second > 0 && tuples >= 0 && stored != std::uint64_t(tuples * components * known->second))
+            throw std::runtime_error(path + ": array \"" + array_name.substr(0, 40) + "\" holds " + std::to_string(stored) +
+                                     " bytes, its element declares " + std::to_string(tuples * components * known->second));
     }
 }
 
@@ -324,7 +369,8 @@ Snapshot read_snapshot_vtp(const std::string& path) {
     s.omega_rad_s = need_field("omega_rad_s", 1)->GetTuple1(0);
     double* g = need_field("gravity_m_s2", 3)->GetTuple3(0);
     s.gravity_m_s2 = {g[0], g[1], g[2]};
-    if (auto* step = poly->GetFieldData()->GetArray("step")) s.step = std::uint64_t(step->GetTuple1(0));
+    if (auto* step = poly->GetFieldData()->GetArray("step"))
+        if (step->GetNumberOfTuples() > 0 && step->GetNumberOfComponents() > 0) s.step = std::uint64_t(step->GetTuple1(0));
     if (auto* phase = vtkStringArray::SafeDownCast(poly->GetFieldData()->GetAbstractArray("phase")))
         if (phase->GetNumberOfValues() > 0) s.phase = phase->GetValue(0);
     if (!(s.drum_radius_m > 0) || !(s.drum_length_m > 0))
