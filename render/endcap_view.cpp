@@ -29,17 +29,11 @@ Image render_endcap(OffscreenCanvas& canvas, const FrameInput& input, const View
         }
     auto lut = ramp_lookup_table(0, st.speed_max_m_s);
     if (!members.empty()) renderer->AddActor(grains_actor(s, members, speed, lut, {}));
-    renderer->AddActor(polyline_actor(circle_points(s.drum_radius_m, -1e-4 * s.drum_radius_m), ink, 2, true));
-    char label[96];
+    char label[96], depth[64];
     std::snprintf(label, sizeof label, "Theta end cap = %.1f deg", input.line.theta_deg);
-    add_surface_line(renderer, input.line, -2e-4 * s.drum_radius_m, s.drum_radius_m, label, line_colour, font);
-    renderer->AddActor2D(colour_bar(lut, "speed (m/s)", font, ink));
-    if (st.caption) {
-        char depth[64];
-        std::snprintf(depth, sizeof depth, "   cap z = 0, depth %.3g mm", 1e3 * st.endcap_depth_m);
-        renderer->AddActor2D(caption_actor(caption_text(st.scene_name, s) + depth, font, ink));
-    }
-    look_through_cap(renderer, s.drum_radius_m, slice_frame(s).up);
+    std::snprintf(depth, sizeof depth, "   cap z = 0, depth %.3g mm", 1e3 * st.endcap_depth_m);
+    add_cross_section_overlay(renderer, s, lut,
+                              {&input.line, label, "speed (m/s)", st.scene_name, st.caption ? depth : nullptr, font, ink, line_colour});
     return canvas.capture();
 }
 

@@ -53,17 +53,11 @@ Image render_middle(OffscreenCanvas& canvas, const FrameInput& input, const View
     actor->InterpolateOff();
     renderer->AddActor(actor);
 
-    renderer->AddActor(polyline_actor(circle_points(s.drum_radius_m, -1e-4 * s.drum_radius_m), ink, 2, true));
-    char label[96];
+    char label[96], slab[80];
     std::snprintf(label, sizeof label, "Theta middle = %.1f deg", input.line.theta_deg);
-    add_surface_line(renderer, input.line, -2e-4 * s.drum_radius_m, s.drum_radius_m, label, line_colour, font);
-    renderer->AddActor2D(colour_bar(lut, "solid fraction", font, ink));
-    if (st.caption) {
-        char slab[80];
-        std::snprintf(slab, sizeof slab, "   slice z = L/2, %.3g mm thick", 1e3 * st.middle_thickness_m);
-        renderer->AddActor2D(caption_actor(caption_text(st.scene_name, s) + slab, font, ink));
-    }
-    look_through_cap(renderer, s.drum_radius_m, slice_frame(s).up);
+    std::snprintf(slab, sizeof slab, "   slice z = L/2, %.3g mm thick", 1e3 * st.middle_thickness_m);
+    add_cross_section_overlay(renderer, s, lut,
+                              {&input.line, label, "solid fraction", st.scene_name, st.caption ? slab : nullptr, font, ink, line_colour});
     return canvas.capture();
 }
 

@@ -24,6 +24,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "analysis/slice_angle.hpp"
 #include "render/views.hpp"
 
 namespace repose {
@@ -206,6 +207,14 @@ vtkSmartPointer<vtkTextActor> screen_text(const std::string& text, int x_px, int
     actor->GetTextProperty()->SetBold(bold);
     actor->SetDisplayPosition(x_px, y_px);
     return actor;
+}
+
+void add_cross_section_overlay(vtkRenderer* renderer, const Snapshot& s, vtkLookupTable* lut, const CrossSectionOverlay& o) {
+    renderer->AddActor(polyline_actor(circle_points(s.drum_radius_m, -1e-4 * s.drum_radius_m), o.ink, 2, true));
+    add_surface_line(renderer, *o.line, -2e-4 * s.drum_radius_m, s.drum_radius_m, o.angle_label, o.line_colour, o.font_px);
+    renderer->AddActor2D(colour_bar(lut, o.bar_title, o.font_px, o.ink));
+    if (o.caption_suffix) renderer->AddActor2D(caption_actor(caption_text(o.scene_name, s) + o.caption_suffix, o.font_px, o.ink));
+    look_through_cap(renderer, s.drum_radius_m, slice_frame(s).up);
 }
 
 std::string caption_text(const std::string& scene_name, const Snapshot& s) {

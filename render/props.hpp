@@ -48,6 +48,18 @@ void look_through_cap(vtkRenderer* renderer, double radius_m, Vec3 up);
 void add_surface_line(vtkRenderer* renderer, const SurfaceLine& line, double z_m, double radius_m, const std::string& label,
                       Rgb colour, int font_px);
 
+// What the end-cap and middle views draw over their cross-section: the drum outline, the
+// surface line with its angle, the colour bar, the caption (when `caption_suffix` is not
+// null) and the camera through the cap.
+struct CrossSectionOverlay {
+    const SurfaceLine* line;
+    std::string angle_label, bar_title, scene_name;
+    const char* caption_suffix;  // null: no caption
+    int font_px;
+    Rgb ink, line_colour;
+};
+void add_cross_section_overlay(vtkRenderer* renderer, const Snapshot& s, vtkLookupTable* lut, const CrossSectionOverlay& o);
+
 // "name  t = 1.234 s  Omega = 20 rpm"
 std::string caption_text(const std::string& scene_name, const Snapshot& s);
 // A font size that scales with the image (14 px at 720 rows).
