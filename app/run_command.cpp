@@ -309,6 +309,11 @@ int run_command(const RunOptions& options) {
     };
     if (an.enabled) {
         nlohmann::json angles = meter.results();
+        if (sc.drum.periodic_axis) {  // a slab of an endless drum has no end caps to measure
+            angles["theta_endcap_deg"] = nullptr;
+            angles["fit"] = {{"ok", false}, {"zeta_note", "a periodic axis has no end caps: no end-cap profile to fit"}};
+            angles["warnings"].push_back("periodic axis: theta_endcap_deg and the profile fit do not apply");
+        }
         for (auto it = angles.begin(); it != angles.end(); ++it) result[it.key()] = it.value();
         write_file_atomic(dir + "/theta_profile.csv", AngleMeter::profile_csv(angles));
         result["outputs"]["theta_profile_csv"] = "theta_profile.csv";
@@ -325,7 +330,7 @@ int run_command(const RunOptions& options) {
         if (an.enabled && result.contains("theta_middle_deg")) {
             auto show = [](const nlohmann::json& e) {
                 char buf[64];
-                if (e["value"].is_null()) return std::string("n/a");
+                if (e.is_null() || e["value"].is_null()) return std::string("n/a");
                 std::snprintf(buf, sizeof buf, "%.2f +- %.2f deg", e["value"].get<double>(),
                               e["err"].is_null() ? 0.0 : e["err"].get<double>());
                 return std::string(buf);

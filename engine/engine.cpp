@@ -72,7 +72,12 @@ Engine::Engine(const Scene& scene, const std::vector<InitialGrain>* initial) : s
     const double skin = 0.1 * d_max;
     half_skin_ = 0.5 * skin;
     const double R = scene_.drum.radius_m;
-    neighbours_.configure({-R, -R, 0.0}, {R, R, scene_.drum.length_m}, d_max, skin);
+    period_m_ = scene_.drum.periodic_axis ? scene_.drum.length_m : 0.0;
+    inv_period_ = period_m_ > 0 ? 1.0 / period_m_ : 0.0;
+    if (period_m_ > 0 && scene_.drum.length_m < 3 * (d_max + skin))
+        throw ConfigError("drum.length_m = " + std::to_string(scene_.drum.length_m) +
+                          ": a periodic axis needs at least 3 neighbour cells, L >= " + std::to_string(3 * (d_max + skin)) + " m");
+    neighbours_.configure({-R, -R, 0.0}, {R, R, scene_.drum.length_m}, d_max, skin, period_m_);
     rebuild_neighbours();
     std::fill(grains_.force.begin(), grains_.force.end(), Vec3{});
     compute_forces();
@@ -114,7 +119,8 @@ void Engine::force_range(std::size_t lo, std::size_t hi, Vec3* f, double& max_pa
         Vec3 fi{};
         for (std::uint32_t k = neighbours_.begin(i), e = neighbours_.end(i); k < e; ++k) {
             const std::uint32_t j = partner[k];
-            const Vec3 d = xi - x[j];
+            Vec3 d = xi - x[j];
+            if (period_m_ > 0) d.z -= period_m_ * std::nearbyint(d.z * inv_period_);  // nearest image across the seam
             const double reach = ri + r[j];
             const double dist2 = norm2(d);
             if (dist2 >= reach * reach) continue;
@@ -137,7 +143,7 @@ void Engine::force_range(std::size_t lo, std::size_t hi, Vec3* f, double& max_pa
         } else if (norm2(grains_.wall_spring[kCylinderSlot][i]) != 0.0) {
             grains_.wall_spring[kCylinderSlot][i] = {};  // written only when a contact ends
         }
-        if (walls_.cap(xi, ri, vi, g)) {
+        if (period_m_ == 0 && walls_.cap(xi, ri, vi, g)) {
             fi += wall_contact_force(g, c.k_n, c.wall.normal(m_i), c.k_s, c.mu_pw, c.dt_s, grains_.wall_spring[kCapSlot][i], f_n);
             max_wall = std::max(max_wall, g.overlap / ri);
         } else if (norm2(grains_.wall_spring[kCapSlot][i]) != 0.0) {
@@ -208,10 +214,12 @@ void Engine::step() {
     Vec3* f = grains_.force.data();
     const double* inv_m = grains_.inv_mass.data();
     double max_speed2 = 0.0, sum_speed2 = 0.0;  // the sum carries any NaN to the watchdog
+    const double period = period_m_, inv_period = inv_period_;
 #pragma omp parallel for num_threads(threads_) schedule(static) reduction(max : max_speed2) reduction(+ : sum_speed2) if (threads_ > 1)
     for (std::size_t i = 0; i < n; ++i) {
         v[i] += half * (inv_m[i] * f[i] + g);
         x[i] += dt * v[i];
+        if (period > 0) x[i].z -= period * std::floor(x[i].z * inv_period);  // back into [0, L)
         f[i] = {};  // ready for this step's forces, while the line is in cache
         const double v2 = norm2(v[i]);
         max_speed2 = std::max(max_speed2, v2);

@@ -5,10 +5,11 @@
 
 namespace repose {
 
-void NeighbourList::configure(Vec3 box_lo, Vec3 box_hi, double max_diameter_m, double skin_m) {
+void NeighbourList::configure(Vec3 box_lo, Vec3 box_hi, double max_diameter_m, double skin_m, double period_z_m) {
     skin_ = skin_m;
     cell_size_ = max_diameter_m + skin_m;
     inv_cell_ = 1.0 / cell_size_;
+    period_ = period_z_m;
     // One spare cell on each side: grains slightly outside the box (overlapping a wall)
     // still land in a valid cell.
     lo_ = box_lo - Vec3{cell_size_, cell_size_, cell_size_};
@@ -16,13 +17,19 @@ void NeighbourList::configure(Vec3 box_lo, Vec3 box_hi, double max_diameter_m, d
     nx_ = std::max(1, int(std::ceil(span.x * inv_cell_)) + 1);
     ny_ = std::max(1, int(std::ceil(span.y * inv_cell_)) + 1);
     nz_ = std::max(1, int(std::ceil(span.z * inv_cell_)) + 1);
+    inv_cell_z_ = inv_cell_;
+    if (period_ > 0) {  // whole cells, no less than the contact reach, tiling the period
+        lo_.z = 0;
+        nz_ = int(std::floor(period_ * inv_cell_));
+        inv_cell_z_ = nz_ / period_;
+    }
     cell_start_.assign(std::size_t(nx_) * ny_ * nz_ + 1, 0);
 }
 
 int NeighbourList::cell_of(Vec3 p) const {
     int ix = std::clamp(int((p.x - lo_.x) * inv_cell_), 0, nx_ - 1);
     int iy = std::clamp(int((p.y - lo_.y) * inv_cell_), 0, ny_ - 1);
-    int iz = std::clamp(int((p.z - lo_.z) * inv_cell_), 0, nz_ - 1);
+    int iz = std::clamp(int((p.z - lo_.z) * inv_cell_z_), 0, nz_ - 1);
     // z slowest: a drum is long in z, so neighbouring cells in x and y stay close in memory.
     return (iz * ny_ + iy) * nx_ + ix;
 }
@@ -65,7 +72,8 @@ void NeighbourList::build(const std::vector<Vec3>& position, const std::vector<d
         const int ix = c % nx_, iy = (c / nx_) % ny_, iz = c / (nx_ * ny_);
         for (int dz = -1; dz <= 1; ++dz) {
             int z = iz + dz;
-            if (z < 0 || z >= nz_) continue;
+            if (period_ > 0) z = (z + nz_) % nz_;  // nz >= 3: the three rows are distinct
+            else if (z < 0 || z >= nz_) continue;
             for (int dy = -1; dy <= 1; ++dy) {
                 int y = iy + dy;
                 if (y < 0 || y >= ny_) continue;
@@ -76,7 +84,9 @@ void NeighbourList::build(const std::vector<Vec3>& position, const std::vector<d
                     std::uint32_t j = cell_grain_[k];
                     if (j <= i) continue;
                     double reach = ri + radius[j];
-                    if (norm2(position[j] - xi) < reach * reach) partner_.push_back(j);
+                    Vec3 d = position[j] - xi;
+                    if (period_ > 0) d.z -= period_ * std::nearbyint(d.z / period_);  // nearest image
+                    if (norm2(d) < reach * reach) partner_.push_back(j);
                 }
             }
         }

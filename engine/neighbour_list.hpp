@@ -12,7 +12,9 @@ namespace repose {
 
 class NeighbourList {
 public:
-    void configure(Vec3 box_lo, Vec3 box_hi, double max_diameter_m, double skin_m);
+    // period_z_m > 0: z wraps round with that period (positions must lie in [0, period));
+    // cells then tile the period exactly, and at least 3 of them must fit.
+    void configure(Vec3 box_lo, Vec3 box_hi, double max_diameter_m, double skin_m, double period_z_m = 0);
 
     // Cell-sorting order for the current positions (grains in the same cell are adjacent).
     // order[k] = index of the grain that should come k-th.
@@ -44,7 +46,7 @@ private:
     void bin(const std::vector<Vec3>& position);
 
     Vec3 lo_{};
-    double cell_size_ = 1, inv_cell_ = 1, skin_ = 0;
+    double cell_size_ = 1, inv_cell_ = 1, inv_cell_z_ = 1, skin_ = 0, period_ = 0;
     int nx_ = 1, ny_ = 1, nz_ = 1;
     std::vector<std::uint32_t> cell_start_;  // nx*ny*nz + 1
     std::vector<std::uint32_t> cell_grain_;  // grains sorted by cell

@@ -15,6 +15,9 @@ struct DrumSpec {
     double radius_m = 0.035;   // inner radius R of the cylinder
     double length_m = 0.206;   // axial length L, end caps at z = 0 and z = L
     double omega_rpm = 20.0;   // rotation speed about +z during transient and measure
+    // "caps": end caps at z = 0 and L (the paper's drum). "periodic": no caps, the axis wraps
+    // round, a slab of an infinitely long drum: for scenes that need only the middle angle.
+    bool periodic_axis = false;
 };
 
 enum class SpreadType { none, uniform, normal };

@@ -29,6 +29,7 @@ void parse_drum(const JsonReader& r, DrumSpec& d) {
     d.radius_m = r.positive("radius_m", d.radius_m);
     d.length_m = r.positive("length_m", d.length_m);
     d.omega_rpm = r.number("omega_rpm", d.omega_rpm);
+    d.periodic_axis = r.choice("axial_boundary", "caps", {"caps", "periodic"}) == "periodic";
     r.reject_unknown_keys();
 }
 
@@ -149,10 +150,13 @@ void check_geometry(const Scene& s) {
         const auto& p = s.particles[i];
         double r = 0.5 * p.diameter_m;
         double rxy = std::hypot(p.position_m.x, p.position_m.y);
-        if (rxy + r > s.drum.radius_m || p.position_m.z - r < 0 || p.position_m.z + r > s.drum.length_m)
+        const bool z_out = s.drum.periodic_axis ? (p.position_m.z < 0 || p.position_m.z >= s.drum.length_m)
+                                                : (p.position_m.z - r < 0 || p.position_m.z + r > s.drum.length_m);
+        if (rxy + r > s.drum.radius_m || z_out)
             throw ConfigError("particles[" + std::to_string(i) + "].position_m = " +
                               describe_value(vec_json(p.position_m)) +
-                              ": expected a grain wholly inside the drum (0 <= z -/+ r <= L, sqrt(x^2+y^2) + r <= R)");
+                              ": expected a grain wholly inside the drum (0 <= z -/+ r <= L, or 0 <= z < L on a periodic axis; "
+                              "sqrt(x^2+y^2) + r <= R)");
     }
 }
 
@@ -263,6 +267,8 @@ nlohmann::json scene_to_json(const Scene& s) {
     j["name"] = s.name;
     j["seed"] = s.seed;
     j["drum"] = {{"radius_m", s.drum.radius_m}, {"length_m", s.drum.length_m}, {"omega_rpm", s.drum.omega_rpm}};
+    // Only when set, so that the hashes of scenes with caps (and cached beds) stay as they were.
+    if (s.drum.periodic_axis) j["drum"]["axial_boundary"] = "periodic";
     nlohmann::json spread = {{"type", "none"}};
     if (s.grains.spread == SpreadType::uniform) spread = {{"type", "uniform"}, {"half_width_m", s.grains.half_width_m}};
     if (s.grains.spread == SpreadType::normal)

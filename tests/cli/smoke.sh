@@ -79,6 +79,18 @@ assert 'settle' not in r['cost']['wall_seconds'], r['cost']
 assert r['derived']['particles'] > 0" || fail "bed reuse skipped no settling"
 echo "ok: settled bed reuse"
 
+# A periodic slab: no end caps, so no end-cap angle and no profile fit, and it says so.
+"$repose" run "${configs[0]}" --out "$work/periodic" --quiet --set drum.axial_boundary=periodic \
+   --set phases.settle_max_s=0.05 --set phases.transient_rev=0.005 --set phases.measure_rev=0.01 \
+   --set output.snapshot_interval_s=0.01 --set 'output.renders=[]' || fail "periodic run"
+python3 -c "
+import json; r=json.load(open('$work/periodic/result.json'))
+assert r['scene']['drum']['axial_boundary'] == 'periodic'
+assert r['theta_endcap_deg'] is None and r['fit']['ok'] is False, r['fit']
+assert r['theta_middle_deg']['value'] is not None
+assert any('periodic' in w for w in r['warnings'])" || fail "periodic result"
+echo "ok: periodic axis"
+
 # Offline measurement of a run directory and of one snapshot.
 "$repose" measure "$work/$first" --out "$work/measured" || fail "measure run dir"
 python3 -c "
