@@ -142,18 +142,20 @@ nlohmann::json AngleMeter::results() const {
     const SliceSeries &first = series_.front(), &last = series_.back();
     Estimate cap0 = group_average({first.theta}, {first.theta_err});
     Estimate cap1 = group_average({last.theta}, {last.theta_err});
-    Estimate caps = slices_ > 1 ? group_average({first.theta, last.theta}, {first.theta_err, last.theta_err}) : cap0;
+    Estimate caps = slices_ > 1 && !spec_.mirror ? group_average({first.theta, last.theta}, {first.theta_err, last.theta_err}) : cap0;
     nlohmann::json endcap = estimate_json(caps);
     endcap["cap_z0"] = estimate_json(cap0);
-    endcap["cap_zL"] = estimate_json(cap1);
+    endcap["cap_zL"] = spec_.mirror ? nlohmann::json(nullptr) : estimate_json(cap1);
     out["theta_endcap_deg"] = endcap;
 
-    // Middle: the slices whose centres lie within 1.5 slice widths of L/2.
+    // Middle: the slices whose centres lie within 1.5 slice widths of L/2 (of the mirror
+    // plane at L for a half drum).
+    const double middle_z = spec_.mirror ? length_m_ : 0.5 * length_m_;
     std::vector<std::vector<double>> mid, mid_err, mid_centroid, mid_zero;
     int mid_s_shaped = 0, mid_seen = 0;
     double mid_valid = 0;
     for (int k = 0; k < slices_; ++k) {
-        if (std::abs(z[k] - 0.5 * length_m_) > 1.5 * width && slices_ > 2) continue;
+        if (std::abs(z[k] - middle_z) > 1.5 * width && slices_ > 2) continue;
         mid.push_back(series_[k].theta);
         mid_err.push_back(series_[k].theta_err);
         mid_centroid.push_back(series_[k].centroid);
@@ -207,7 +209,7 @@ nlohmann::json AngleMeter::results() const {
     if (regime == "S-shaped") {
         std::vector<std::vector<double>> st;
         for (int k = 0; k < slices_; ++k)
-            if (std::abs(z[k] - 0.5 * length_m_) <= 1.5 * width || slices_ <= 2) st.push_back(series_[k].steeper);
+            if (std::abs(z[k] - middle_z) <= 1.5 * width || slices_ <= 2) st.push_back(series_[k].steeper);
         out["theta_middle_steeper_deg"] = estimate_json(group_average(st, mid_zero));
     }
     if (std::isfinite(middle.value) && std::isfinite(centroid[slices_ / 2]) &&
@@ -216,8 +218,11 @@ nlohmann::json AngleMeter::results() const {
                            "(a curved surface, or a fill level far from the surface line's assumptions)");
 
     // The profile fit (raw points: smoothing would correlate them).
-    ProfileFit f = fit_profile(fit_points, length_m_);
+    const double fit_length = spec_.mirror ? 2 * length_m_ : length_m_;
+    ProfileFit f = fit_profile(fit_points, fit_length);
     nlohmann::json fit = profile_fit_json(f);
+    fit["length_m"] = fit_length;  // of the whole drum the law describes
+    if (spec_.mirror) fit["mirror"] = true;
     if (f.zeta_m) fit["zeta_over_r"] = *f.zeta_m / radius_m_;
     out["fit"] = fit;
 

@@ -15,6 +15,9 @@ namespace repose {
 struct AngleMeterSpec {
     double slice_width_m = 0.005;  // axial
     SliceSpec slice;               // how each slice is read
+    // Half a drum with the symmetry plane at z = L: one end cap (z = 0), the middle next to
+    // the mirror, and the profile fitted over the whole drum's length 2L.
+    bool mirror = false;
 };
 
 class AngleMeter : public SnapshotObserver {

@@ -25,7 +25,9 @@ int measure_command(const MeasureOptions& o) {
     const auto files = snapshot_files(o.path);
     AngleMeterSpec spec;
     // A run directory's scene says how it was measured; options override.
-    nlohmann::json scene_analysis = run_scene(o.path).value("analysis", nlohmann::json::object());
+    const nlohmann::json scene = run_scene(o.path);
+    nlohmann::json scene_analysis = scene.value("analysis", nlohmann::json::object());
+    spec.mirror = scene.value("drum", nlohmann::json::object()).value("axial_boundary", "caps") == "mirror";
     Snapshot first = read_snapshot_vtp(files.front());
     double d_mean = 0;
     for (double d : first.diameter_m) d_mean += d / double(first.size());

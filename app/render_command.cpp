@@ -56,6 +56,7 @@ ViewStyle style_for(const RenderOptions& o, Size size) {
     st.caption = !o.no_caption;
     const nlohmann::json scene = run_scene(o.path);
     st.scene_name = scene.value("name", fs::path(o.path).stem().string());
+    st.mirror_axis = scene.value("drum", nlohmann::json::object()).value("axial_boundary", "caps") == "mirror";
     if (scene.contains("analysis")) {
         const auto& a = scene["analysis"];
         st.slice_width_m = a.value("slice_width_m", 0.0);
@@ -98,7 +99,7 @@ int render_command(const RenderOptions& o) {
     if (view == View::profile && o.index < 0) {  // the whole window of a run
         Snapshot first = read_checked(files.front());
         style = resolved_style(style, first);
-        AngleMeter meter({style.slice_width_m, style.slice});
+        AngleMeter meter({style.slice_width_m, style.slice, style.mirror_axis});
         meter.on_snapshot(first);
         double last_time = first.time_s;
         for (std::size_t i = 1; i < files.size(); ++i) {
@@ -136,7 +137,7 @@ int video_command(const RenderOptions& o) {
         if (i == 0) style = resolved_style(style, s);  // colour ranges fixed for the whole video
         FrameInput in;
         if (view == View::profile) {  // the profile over the window so far
-            if (!meter) meter = std::make_unique<AngleMeter>(AngleMeterSpec{style.slice_width_m, style.slice});
+            if (!meter) meter = std::make_unique<AngleMeter>(AngleMeterSpec{style.slice_width_m, style.slice, style.mirror_axis});
             meter->on_snapshot(s);
             in.profile = meter->results();
             in.window_text = window_text(*meter, s.time_s);

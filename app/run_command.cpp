@@ -179,7 +179,8 @@ int run_command(const RunOptions& options) {
     const std::string snapshot_dir = sc.output.snapshots ? dir : dir + "/checkpoint";
     if (keep_snapshots) fs::create_directories(fs::path(snapshot_dir) / "snapshots");
     SnapshotWriter writer(snapshot_dir);
-    const AngleMeterSpec meter_spec{an.slice_width_m, {an.column_width_m, an.chord_fraction, an.s_shape_threshold_deg}};
+    AngleMeterSpec meter_spec{an.slice_width_m, {an.column_width_m, an.chord_fraction, an.s_shape_threshold_deg}};
+    meter_spec.mirror = sc.drum.mirror_axis;
     AngleMeter meter(meter_spec);
     std::unique_ptr<RenderObserver> renderer;
     if (!sc.output.renders.empty())

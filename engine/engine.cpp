@@ -74,6 +74,7 @@ Engine::Engine(const Scene& scene, const std::vector<InitialGrain>* initial) : s
     const double R = scene_.drum.radius_m;
     period_m_ = scene_.drum.periodic_axis ? scene_.drum.length_m : 0.0;
     inv_period_ = period_m_ > 0 ? 1.0 / period_m_ : 0.0;
+    mirror_ = scene_.drum.mirror_axis;
     if (period_m_ > 0 && scene_.drum.length_m < 3 * (d_max + skin))
         throw ConfigError("drum.length_m = " + std::to_string(scene_.drum.length_m) +
                           ": a periodic axis needs at least 3 neighbour cells, L >= " + std::to_string(3 * (d_max + skin)) + " m");
@@ -144,7 +145,10 @@ void Engine::force_range(std::size_t lo, std::size_t hi, Vec3* f, double& max_pa
             grains_.wall_spring[kCylinderSlot][i] = {};  // written only when a contact ends
         }
         if (period_m_ == 0 && walls_.cap(xi, ri, vi, g)) {
-            fi += wall_contact_force(g, c.k_n, c.wall.normal(m_i), c.k_s, c.mu_pw, c.dt_s, grains_.wall_spring[kCapSlot][i], f_n);
+            // The mirror cap (z = L of a half drum) is frictionless: grains slide along the
+            // symmetry plane as they would past their mirror images.
+            const double mu_cap = mirror_ && g.normal.z < 0 ? 0.0 : c.mu_pw;
+            fi += wall_contact_force(g, c.k_n, c.wall.normal(m_i), c.k_s, mu_cap, c.dt_s, grains_.wall_spring[kCapSlot][i], f_n);
             max_wall = std::max(max_wall, g.overlap / ri);
         } else if (norm2(grains_.wall_spring[kCapSlot][i]) != 0.0) {
             grains_.wall_spring[kCapSlot][i] = {};

@@ -17,7 +17,10 @@ struct DrumSpec {
     double omega_rpm = 20.0;   // rotation speed about +z during transient and measure
     // "caps": end caps at z = 0 and L (the paper's drum). "periodic": no caps, the axis wraps
     // round, a slab of an infinitely long drum: for scenes that need only the middle angle.
+    // "mirror": the cap at z = L is frictionless and stands for the symmetry plane of a drum
+    // 2L long: half the drum for a symmetric end-cap profile.
     bool periodic_axis = false;
+    bool mirror_axis = false;
 };
 
 enum class SpreadType { none, uniform, normal };

@@ -29,7 +29,9 @@ void parse_drum(const JsonReader& r, DrumSpec& d) {
     d.radius_m = r.positive("radius_m", d.radius_m);
     d.length_m = r.positive("length_m", d.length_m);
     d.omega_rpm = r.number("omega_rpm", d.omega_rpm);
-    d.periodic_axis = r.choice("axial_boundary", "caps", {"caps", "periodic"}) == "periodic";
+    const std::string axis = r.choice("axial_boundary", "caps", {"caps", "periodic", "mirror"});
+    d.periodic_axis = axis == "periodic";
+    d.mirror_axis = axis == "mirror";
     r.reject_unknown_keys();
 }
 
@@ -269,6 +271,7 @@ nlohmann::json scene_to_json(const Scene& s) {
     j["drum"] = {{"radius_m", s.drum.radius_m}, {"length_m", s.drum.length_m}, {"omega_rpm", s.drum.omega_rpm}};
     // Only when set, so that the hashes of scenes with caps (and cached beds) stay as they were.
     if (s.drum.periodic_axis) j["drum"]["axial_boundary"] = "periodic";
+    if (s.drum.mirror_axis) j["drum"]["axial_boundary"] = "mirror";
     nlohmann::json spread = {{"type", "none"}};
     if (s.grains.spread == SpreadType::uniform) spread = {{"type", "uniform"}, {"half_width_m", s.grains.half_width_m}};
     if (s.grains.spread == SpreadType::normal)

@@ -38,12 +38,14 @@ Image render_profile(OffscreenCanvas& canvas, const FrameInput& input, const Vie
     if (r.contains("fit")) {
         const auto& f = r["fit"];
         const double ti = number(f, "theta_inf_deg"), dt = number(f, "delta_theta_deg"), zeta = number(f, "zeta_m");
+        // The law's length: the drum's, or twice the half drum's when the far cap is a mirror.
+        const double law_length_m = std::isfinite(number(f, "length_m")) ? number(f, "length_m") : length_m;
         if (std::isfinite(ti) && std::isfinite(dt) && std::isfinite(zeta) && length_m > 0) {
             ChartSeries curve{"fit Theta_inf + dTheta (e^-z/zeta + e^-(L-z)/zeta)", {}, {}, {}, true, {0.85, 0.2, 0.1}, 2.5};
             for (int k = 0; k <= 200; ++k) {
                 const double z = length_m * k / 200;
                 curve.x.push_back(100 * z);
-                curve.y.push_back(profile_model(z, length_m, ti, dt, zeta));
+                curve.y.push_back(profile_model(z, law_length_m, ti, dt, zeta));
             }
             spec.series.push_back(curve);
             std::snprintf(title, sizeof title, "Theta_inf = %.2f +- %.2f deg,  dTheta = %.2f +- %.2f deg,  zeta = %.3g +- %.2g cm", ti,

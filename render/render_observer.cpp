@@ -52,6 +52,7 @@ RenderObserver::RenderObserver(std::vector<RenderJob> jobs, std::string out_dir,
     for (auto& j : jobs_) {  // the profile view reads slices as the angle meter does
         j.style.slice_width_m = profile_meter.slice_width_m;
         j.style.slice = profile_meter.slice;
+        j.style.mirror_axis = profile_meter.mirror;
     }
     std::error_code ec;
     std::filesystem::create_directories(std::filesystem::path(out_dir_) / "renders", ec);

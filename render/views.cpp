@@ -99,7 +99,7 @@ FrameInput prepare_frame(View view, const Snapshot& s, const ViewStyle& style) {
     if (view == View::middle)
         in.line = surface_line(s, 0.5 * (s.drum_length_m - st.middle_thickness_m), 0.5 * (s.drum_length_m + st.middle_thickness_m), st.slice);
     if (view == View::profile) {
-        AngleMeter meter({st.slice_width_m, st.slice});
+        AngleMeter meter({st.slice_width_m, st.slice, st.mirror_axis});
         meter.on_snapshot(s);
         in.profile = meter.results();
         char buf[64];

@@ -36,6 +36,7 @@ struct ViewStyle {
     double speed_max_m_s = 0;       // top of the speed colour bar; 0: from the frame
     double slice_width_m = 0;       // axial slice of the angle meter; 0: 2 mean diameters
     SliceSpec slice;                // column width 0: one mean diameter
+    bool mirror_axis = false;       // a half drum: the profile is measured as the angle meter does for it
 };
 
 struct SurfaceLine {

@@ -6,6 +6,7 @@
 #include "analysis/angle_meter.hpp"
 #include "engine/run_phases.hpp"
 #include "helpers.hpp"
+#include "render/synthetic_snapshot.hpp"
 
 using namespace repose;
 using namespace repose::test;
@@ -84,4 +85,47 @@ TEST_CASE("periodic axis: a slab settles, turns and measures a middle angle with
         REQUIRE(e.grains().position[i].z >= 0.0);
         REQUIRE(e.grains().position[i].z < 0.01);
     }
+}
+
+TEST_CASE("mirror axis: the cap at z = L is frictionless, the one at z = 0 is not", "[unit]") {
+    auto slide = [](double g_z, double z0) {
+        json particles = {grain({0, 0, z0}, {0.1, 0, 0}, 0.002)};
+        Engine e(explicit_scene(particles, {{"drum", {{"axial_boundary", "mirror"}}}, {"gravity_m_s2", {0, 0, g_z}}}));
+        for (int k = 0; k < 40000; ++k) e.step();
+        return e.grains().velocity[0].x;
+    };
+    CHECK(slide(9.81, 0.0985) == Approx(0.1).epsilon(1e-9));  // pressed on the mirror at z = L = 0.1
+    CHECK(slide(-9.81, 0.0015) < 0.05);                          // pressed on the real cap at z = 0
+}
+
+TEST_CASE("mirror axis: the meter reads one cap, the middle at the mirror, and fits over 2L", "[unit]") {
+    // A synthetic 12 cm drum's profile, of which the half drum holds z in [0, 6 cm).
+    SyntheticBed bed;
+    bed.length_m = 0.12;
+    bed.theta_inf_deg = 38;
+    bed.delta_theta_deg = 8;
+    bed.zeta_m = 0.015;
+    Snapshot full = synthetic_snapshot(bed), half = full;
+    half.id.clear(), half.position_m.clear(), half.velocity_m_s.clear(), half.diameter_m.clear();
+    for (std::size_t i = 0; i < full.size(); ++i)
+        if (full.position_m[i].z < 0.06) {
+            half.id.push_back(full.id[i]);
+            half.position_m.push_back(full.position_m[i]);
+            half.velocity_m_s.push_back(full.velocity_m_s[i]);
+            half.diameter_m.push_back(full.diameter_m[i]);
+        }
+    half.drum_length_m = 0.06;
+    AngleMeterSpec spec{2 * bed.diameter_m, {bed.diameter_m, 0.6, 5.0}};
+    spec.mirror = true;
+    AngleMeter meter(spec);
+    meter.on_snapshot(half);
+    const json r = meter.results();
+    INFO(r["fit"] << " endcap " << r["theta_endcap_deg"] << " middle " << r["theta_middle_deg"]);
+    CHECK(r["fit"]["length_m"].get<double>() == Approx(0.12));
+    CHECK(r["theta_endcap_deg"]["cap_zL"].is_null());
+    CHECK(r["theta_middle_deg"]["value"].get<double>() == Approx(38).margin(1.5));
+    CHECK(r["theta_endcap_deg"]["value"].get<double>() > 40);
+    REQUIRE(r["fit"]["zeta_m"].is_number());
+    CHECK(r["fit"]["zeta_m"].get<double>() == Approx(0.015).epsilon(0.4));
+    CHECK(r["fit"]["theta_inf_deg"].get<double>() == Approx(38).margin(1.5));
 }

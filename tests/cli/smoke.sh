@@ -90,6 +90,18 @@ assert r['theta_endcap_deg'] is None and r['fit']['ok'] is False, r['fit']
 assert r['theta_middle_deg']['value'] is not None
 assert any('periodic' in w for w in r['warnings'])" || fail "periodic result"
 echo "ok: periodic axis"
+# Half a drum with a mirror cap: one end cap, the profile law over twice the length.
+"$repose" run "${configs[0]}" --out "$work/mirror" --quiet --set drum.axial_boundary=mirror \
+   --set phases.settle_max_s=0.05 --set phases.transient_rev=0.005 --set phases.measure_rev=0.01 \
+   --set output.snapshot_interval_s=0.01 --set 'output.renders=[{"view": "profile", "width_px": 320, "height_px": 180}]' \
+   || fail "mirror run"
+python3 -c "
+import json; r=json.load(open('$work/mirror/result.json'))
+assert r['theta_endcap_deg']['cap_zL'] is None
+assert abs(r['fit']['length_m'] - 2 * r['scene']['drum']['length_m']) < 1e-12, r['fit']
+assert r['fit']['mirror'] is True" || fail "mirror result"
+[ -f "$work/mirror/renders/profile.png" ] || fail "mirror profile image"
+echo "ok: mirror axis"
 
 # Offline measurement of a run directory and of one snapshot.
 "$repose" measure "$work/$first" --out "$work/measured" || fail "measure run dir"
