@@ -97,17 +97,20 @@ nlohmann::json bench_one(long grains, const BenchOptions& o) {
 
     double settle_s = 0;
     bool cached = fs::exists(bed_path);
-    if (!cached) {
-        if (!o.json) std::fprintf(stderr, "bench: settling a %ld-grain bed once (cached in %s)\n", grains, cache.c_str());
-        Engine settling(scene);
-        auto t1 = std::chrono::steady_clock::now();
-        settle_bed(settling, 0.5, settling.scene().phases.settle_rms_speed_m_s, nullptr);
-        settle_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-        fs::create_directories(cache);
-        write_snapshot_vtp(settling.snapshot("settle"), bed_path.string());
-    }
     std::vector<InitialGrain> start;
-    {
+    if (o.unsettled) {
+        start = lattice_fill(scene);
+        cached = false;
+    } else {
+        if (!cached) {
+            if (!o.json) std::fprintf(stderr, "bench: settling a %ld-grain bed once (cached in %s)\n", grains, cache.c_str());
+            Engine settling(scene);
+            auto t1 = std::chrono::steady_clock::now();
+            settle_bed(settling, 0.5, settling.scene().phases.settle_rms_speed_m_s, nullptr);
+            settle_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+            fs::create_directories(cache);
+            write_snapshot_vtp(settling.snapshot("settle"), bed_path.string());
+        }
         Snapshot bed = read_snapshot_vtp(bed_path.string());
         start.resize(bed.size());
         for (std::size_t i = 0; i < bed.size(); ++i)
@@ -148,6 +151,7 @@ nlohmann::json bench_one(long grains, const BenchOptions& o) {
         {"setup_seconds", setup_s},
         {"settle_seconds", settle_s},
         {"bed_from_cache", cached},
+        {"bed", o.unsettled ? "unsettled lattice" : "settled"},
         {"drum_length_m", scene.drum.length_m},
         {"drum_radius_m", scene.drum.radius_m},
         {"dt_s", engine->dt()},

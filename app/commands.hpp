@@ -25,6 +25,7 @@ struct BenchOptions {
     bool json = false;
     std::string cache_dir;
     std::string export_lammps;  // write the bed and the contact constants for LAMMPS here
+    bool unsettled = false;     // time the freshly filled lattice (no settling, no cache): for memory at scale
 };
 int bench_command(const BenchOptions& options);
 

@@ -42,6 +42,8 @@ int main(int argc, char** argv) {
     bench_cmd->add_option("--threads", bench.threads, "Threads")->check(CLI::Range(1, 1024));
     bench_cmd->add_option("--steps", bench.steps, "Timed steps")->check(CLI::Range(1L, 100000000L));
     bench_cmd->add_flag("--json", bench.json, "Print one JSON object per scene");
+    bench_cmd->add_flag("--unsettled", bench.unsettled,
+                        "Skip settling: step the freshly filled lattice (memory at scale; its speed is not a flowing bed's)");
     bench_cmd->add_option("--export-lammps", bench.export_lammps,
                           "Also write the settled bed (bed.data) and the same contact constants (params.lmp) for LAMMPS into DIR");
     bench_cmd->add_option("--cache", bench.cache_dir, "Directory for settled benchmark beds (default ~/.cache/repose)");
