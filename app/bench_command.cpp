@@ -104,9 +104,13 @@ nlohmann::json bench_one(long grains, const BenchOptions& o) {
     } else {
         if (!cached) {
             if (!o.json) std::fprintf(stderr, "bench: settling a %ld-grain bed once (cached in %s)\n", grains, cache.c_str());
-            Engine settling(scene);
+            // The run's own settle phase (at most 0.5 s simulated), nothing after it.
+            Scene settle_scene = scene;
+            settle_scene.phases.settle_max_s = 0.5;
+            settle_scene.phases.transient_rev = settle_scene.phases.measure_rev = 0.0;
+            Engine settling(settle_scene);
             auto t1 = std::chrono::steady_clock::now();
-            settle_bed(settling, 0.5, settling.scene().phases.settle_rms_speed_m_s, nullptr);
+            run_phases(settling, {}, nullptr);
             settle_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
             fs::create_directories(cache);
             write_snapshot_vtp(settling.snapshot("settle"), bed_path.string());

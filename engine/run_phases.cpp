@@ -41,22 +41,6 @@ struct PhaseTimer {
 };
 }  // namespace
 
-bool settle_bed(Engine& engine, double max_s, double threshold, const std::function<void(const Progress&)>& progress) {
-    engine.set_omega(0.0);
-    PhaseTimer timer("settle", engine);
-    const auto check_every = std::uint64_t(std::max(1.0, std::round(1e-3 / engine.dt())));  // every simulated ms
-    double peak = 0.0;
-    while (engine.time_s() - timer.sim0 < max_s) {
-        engine.step();
-        if ((engine.steps() - timer.step0) % check_every != 0) continue;
-        double rms = engine.rms_speed_m_s();
-        peak = std::max(peak, rms);
-        if (peak > 2.0 * threshold && rms < threshold) return true;
-        timer.report(engine, max_s, progress);
-    }
-    return false;
-}
-
 double revolution_s(double omega_rpm) { return omega_rpm != 0.0 ? 60.0 / std::abs(omega_rpm) : 1.0; }
 
 RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& observers, const RunHooks& hooks,

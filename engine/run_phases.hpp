@@ -52,11 +52,6 @@ struct Progress {
 // One revolution in seconds; a scene at omega = 0 counts a "revolution" as one second.
 double revolution_s(double omega_rpm);
 
-// Steps the drum at rest until the rms speed, having risen as the bed fell, drops below
-// the threshold again, or until max_s. Returns whether it came to rest.
-bool settle_bed(Engine& engine, double max_s, double rms_threshold_m_s,
-                const std::function<void(const Progress&)>& progress);
-
 struct RunHooks {
     std::function<void(const Progress&)> progress;
     std::function<void(const Snapshot&)> on_settled;  // the bed as it stood when settling ended

@@ -131,23 +131,26 @@ namespace {
 
 // VTK 9.1's XML reader trusts the <VTKFile> element: an unknown version, for one, crashes it
 // (found by fuzzing). The element's attributes are checked here before VTK sees the file.
+// The value of attribute `name` in an XML start tag; "\x01" (allowed nowhere) when its
+// closing quote is missing.
+std::optional<std::string> attribute_of(const std::string& element, const char* name) {
+    const std::string key = std::string(" ") + name + "=\"";
+    const auto at = element.find(key);
+    if (at == std::string::npos) return std::nullopt;
+    const auto close = element.find('"', at + key.size());
+    if (close == std::string::npos) return std::string("\x01");
+    return element.substr(at + key.size(), close - at - key.size());
+}
+
 void check_vtk_header(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
-    std::string head(4096, '\0');
-    in.read(head.data(), std::streamsize(head.size()));
-    head.resize(std::size_t(in.gcount()));
+    const std::string file((std::istreambuf_iterator<char>(in)), {});
+    const std::string head = file.substr(0, 4096);
     const auto start = head.find("<VTKFile");
     const auto end = start == std::string::npos ? std::string::npos : head.find('>', start);
     if (end == std::string::npos) throw std::runtime_error(path + ": not a VTK XML file (no <VTKFile ...> element at its start)");
     const std::string tag = head.substr(start, end - start);
-    auto attribute = [&](const char* name) -> std::optional<std::string> {
-        const std::string key = std::string(" ") + name + "=\"";
-        const auto at = tag.find(key);
-        if (at == std::string::npos) return std::nullopt;
-        const auto close = tag.find('"', at + key.size());
-        if (close == std::string::npos) return std::string("\x01");  // unterminated: never allowed
-        return tag.substr(at + key.size(), close - at - key.size());
-    };
+    auto attribute = [&](const char* name) { return attribute_of(tag, name); };
     auto require = [&](const char* name, std::initializer_list<const char*> allowed, bool needed) {
         const auto value = attribute(name);
         if (!value) {
@@ -167,9 +170,6 @@ void check_vtk_header(const std::string& path) {
     // Every <DataArray> must name a type VTK knows: an unknown one makes the reader
     // dereference a null array (found by fuzzing). The XML part ends where appended raw
     // data begins.
-    in.clear();
-    in.seekg(0);
-    const std::string file((std::istreambuf_iterator<char>(in)), {});
     const auto appended = file.find("<AppendedData");
     const std::string xml = file.substr(0, appended);
     // Appended binary blocks: the sizes in their headers must fit the file, or VTK
@@ -234,16 +234,8 @@ void check_vtk_header(const std::string& path) {
     static const std::pair<const char*, int> types[] = {
         {"Int8", 1}, {"UInt8", 1}, {"Char", 1}, {"UChar", 1}, {"Int16", 2}, {"UInt16", 2}, {"Int32", 4}, {"UInt32", 4},
         {"Float32", 4}, {"Int64", 8}, {"UInt64", 8}, {"Float64", 8}, {"IdType", 8}, {"String", 0}, {"Bit", 0}};
-    auto attr_of = [](const std::string& element, const char* name) -> std::optional<std::string> {
-        const std::string key = std::string(" ") + name + "=\"";
-        const auto at = element.find(key);
-        if (at == std::string::npos) return std::nullopt;
-        const auto close = element.find('"', at + key.size());
-        if (close == std::string::npos) return std::nullopt;
-        return element.substr(at + key.size(), close - at - key.size());
-    };
     auto count_of = [&](const std::string& element, const char* name, long long fallback) -> long long {
-        const auto v = attr_of(element, name);
+        const auto v = attribute_of(element, name);
         if (!v) return fallback;
         char* stop = nullptr;
         const long long n = std::strtoll(v->c_str(), &stop, 10);
@@ -280,13 +272,13 @@ void check_vtk_header(const std::string& path) {
             continue;
         }
         if (closing) continue;
-        const auto type = attr_of(element, "type");
+        const auto type = attribute_of(element, "type");
         if (!type) throw std::runtime_error(path + ": an array element has no type attribute");
         const auto known = std::find_if(std::begin(types), std::end(types), [&](const auto& t) { return *type == t.first; });
         if (known == std::end(types))
             throw std::runtime_error(path + ": a <DataArray> element has type=\"" + type->substr(0, 40) + "\", which is not a VTK data type");
-        if (attr_of(element, "format").value_or("") != "appended") continue;
-        const auto o = attr_of(element, "offset");
+        if (attribute_of(element, "format").value_or("") != "appended") continue;
+        const auto o = attribute_of(element, "offset");
         if (!o) throw std::runtime_error(path + ": an appended <DataArray> has no offset");
         char* stop = nullptr;
         const unsigned long long offset = std::strtoull(o->c_str(), &stop, 10);
@@ -295,7 +287,7 @@ void check_vtk_header(const std::string& path) {
         // What the array must hold, where that is known.
         const long long components = count_of(element, "NumberOfComponents", 1);
         long long tuples = -1;
-        const std::string array_name = attr_of(element, "Name").value_or("");
+        const std::string array_name = attribute_of(element, "Name").value_or("");
         if (section == "FieldData") tuples = count_of(element, "NumberOfTuples", -1);
         if (section == "PointData" || section == "Points") tuples = piece["NumberOfPoints"];
         if ((section == "Verts" || section == "Lines" || section == "Strips" || section == "Polys") && array_name == "offsets")

@@ -45,11 +45,10 @@ std::vector<RenderJob> render_jobs(const std::vector<RenderRequest>& requests, c
 RenderObserver::RenderObserver(std::vector<RenderJob> jobs, std::string out_dir, AngleMeterSpec profile_meter,
                                std::size_t queue_capacity)
     : jobs_(std::move(jobs)), out_dir_(std::move(out_dir)), meter_(profile_meter), capacity_(std::max<std::size_t>(1, queue_capacity)) {
-    for (const auto& j : jobs_) {
+    for (auto& j : jobs_) {
         outputs_.push_back(std::make_unique<Output>());
         needs_meter_ = needs_meter_ || j.view == View::profile;
-    }
-    for (auto& j : jobs_) {  // the profile view reads slices as the angle meter does
+        // Every view reads slices as the run's angle meter does.
         j.style.slice_width_m = profile_meter.slice_width_m;
         j.style.slice = profile_meter.slice;
         j.style.mirror_axis = profile_meter.mirror;

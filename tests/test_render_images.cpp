@@ -108,6 +108,18 @@ ImageDifference check_against_baseline(const std::string& name, const Image& ima
     return diff;
 }
 
+// The fixed bed at the test size, with the end-cap overlay it was built with.
+struct TestFrame {
+    SyntheticBed bed = test_bed();
+    Snapshot s = synthetic_snapshot(bed);
+    OffscreenCanvas canvas{kWidth, kHeight};
+    FrameInput in;
+    TestFrame() {
+        in.snapshot = &s;
+        in.line = known_line(bed, bed.diameter_m);
+    }
+};
+
 }  // namespace
 
 TEST_CASE("image comparison: identical images match, a changed pixel is counted", "[unit][render]") {
@@ -135,13 +147,8 @@ TEST_CASE("PNG round trip is lossless", "[unit][render]") {
 }
 
 TEST_CASE("views match their baselines", "[render]") {
-    const SyntheticBed bed = test_bed();
-    const Snapshot s = synthetic_snapshot(bed);
-    OffscreenCanvas canvas(kWidth, kHeight);
-    FrameInput in;
-    in.snapshot = &s;
-
-    in.line = known_line(bed, bed.diameter_m);
+    TestFrame frame;
+    auto& [bed, s, canvas, in] = frame;
     check_against_baseline("endcap", render_view(canvas, View::endcap, in, test_style()));
     check_against_baseline("endcap_caption", render_view(canvas, View::endcap, in, test_style(true)));
     in.line = known_line(bed, 0.5 * bed.length_m);
@@ -153,24 +160,16 @@ TEST_CASE("views match their baselines", "[render]") {
 }
 
 TEST_CASE("renders are deterministic: the same frame twice is the same image", "[render]") {
-    const SyntheticBed bed = test_bed();
-    const Snapshot s = synthetic_snapshot(bed);
-    OffscreenCanvas canvas(kWidth, kHeight);
-    FrameInput in;
-    in.snapshot = &s;
-    in.line = known_line(bed, bed.diameter_m);
+    TestFrame frame;
+    auto& [bed, s, canvas, in] = frame;
     const Image a = render_view(canvas, View::endcap, in, test_style());
     const Image b = render_view(canvas, View::endcap, in, test_style());
     CHECK(compare_images(a, b, 0).bad_pixels == 0);
 }
 
 TEST_CASE("the comparison fails for a slightly changed scene", "[render]") {
-    const SyntheticBed bed = test_bed();
-    Snapshot s = synthetic_snapshot(bed);
-    OffscreenCanvas canvas(kWidth, kHeight);
-    FrameInput in;
-    in.snapshot = &s;
-    in.line = known_line(bed, bed.diameter_m);
+    TestFrame frame;
+    auto& [bed, s, canvas, in] = frame;
     const Image reference = render_view(canvas, View::endcap, in, test_style());
 
     SECTION("one grain moved by one diameter") {
