@@ -105,8 +105,18 @@ void Engine::rebuild_neighbours() {
     ++rebuilds_;
 }
 
-// The forces on grains [lo, hi) and their pair partners, added into `f`.
+// The forces on grains [lo, hi) and their pair partners, added into `f`. The axial
+// boundary is a template parameter so that the drum with caps pays nothing per pair for
+// the periodic one's nearest image (2.5 % of the step when it was a run-time test).
 void Engine::force_range(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair, double& max_wall) {
+    if (period_m_ > 0)
+        force_range_for<true>(lo, hi, f, max_pair, max_wall);
+    else
+        force_range_for<false>(lo, hi, f, max_pair, max_wall);
+}
+
+template <bool periodic>
+void Engine::force_range_for(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair, double& max_wall) {
     const Vec3* x = grains_.position.data();
     const Vec3* v = grains_.velocity.data();
     const double* r = grains_.radius.data();
@@ -121,7 +131,7 @@ void Engine::force_range(std::size_t lo, std::size_t hi, Vec3* f, double& max_pa
         for (std::uint32_t k = neighbours_.begin(i), e = neighbours_.end(i); k < e; ++k) {
             const std::uint32_t j = partner[k];
             Vec3 d = xi - x[j];
-            if (period_m_ > 0) d.z -= period_m_ * std::nearbyint(d.z * inv_period_);  // nearest image across the seam
+            if constexpr (periodic) d.z -= period_m_ * std::nearbyint(d.z * inv_period_);  // nearest image across the seam
             const double reach = ri + r[j];
             const double dist2 = norm2(d);
             if (dist2 >= reach * reach) continue;
@@ -144,7 +154,7 @@ void Engine::force_range(std::size_t lo, std::size_t hi, Vec3* f, double& max_pa
         } else if (norm2(grains_.wall_spring[kCylinderSlot][i]) != 0.0) {
             grains_.wall_spring[kCylinderSlot][i] = {};  // written only when a contact ends
         }
-        if (period_m_ == 0 && walls_.cap(xi, ri, vi, g)) {
+        if (!periodic && walls_.cap(xi, ri, vi, g)) {
             // The mirror cap (z = L of a half drum) is frictionless: grains slide along the
             // symmetry plane as they would past their mirror images.
             const double mu_cap = mirror_ && g.normal.z < 0 ? 0.0 : c.mu_pw;

@@ -92,6 +92,8 @@ public:
 private:
     void compute_forces();  // adds to grains_.force, which the caller has zeroed
     void force_range(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair, double& max_wall);
+    template <bool periodic>
+    void force_range_for(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair, double& max_wall);
     void rebuild_neighbours();
     void reorder(const std::vector<std::uint32_t>& order);
     [[noreturn]] void fail_unstable() const;
