@@ -24,6 +24,7 @@ find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel CommonMisc IOX
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation
   ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2 IOExport IOExportGL2PS)
 find_package(GLEW REQUIRED)
+find_package(MPI REQUIRED COMPONENTS C)
 find_library(OSMESA_LIBRARY OSMesa REQUIRED)
 find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
 
@@ -66,19 +67,37 @@ target_link_libraries(repose_io PUBLIC repose_engine VTK::CommonCore VTK::Common
 add_library(repose_render STATIC
   render/image.cpp render/offscreen_canvas.cpp render/synthetic_snapshot.cpp render/props.cpp render/chart.cpp
   render/views.cpp render/endcap_view.cpp render/middle_view.cpp render/surface_3d_view.cpp render/profile_view.cpp
-  render/video_encoder.cpp render/render_observer.cpp)
+  render/video_encoder.cpp render/render_observer.cpp render/chart_file.cpp)
 target_include_directories(repose_render PUBLIC ${CMAKE_SOURCE_DIR} ${OSMESA_INCLUDE_DIR})
 target_link_libraries(repose_render PUBLIC ${OSMESA_LIBRARY} repose_io repose_analysis
   VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::RenderingAnnotation VTK::IOImage
   VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContext2D VTK::RenderingContextOpenGL2 VTK::IOExport
   GLEW::GLEW ${CMAKE_DL_LIBS})
+# report: figure sets (sweeps, cached runs, MPI), their figures and the report.
+# The paper's digitized data is built in, so a report needs no data files at run time.
+set(PAPER_EMBEDDED "")
+file(GLOB PAPER_CSVS ${CMAKE_SOURCE_DIR}/data/paper/*.csv)
+foreach(csv ${PAPER_CSVS})
+  get_filename_component(stem ${csv} NAME_WE)
+  file(READ ${csv} content)
+  string(APPEND PAPER_EMBEDDED "        {\"${stem}\", R\"csv(${content})csv\"},\n")
+endforeach()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PAPER_CSVS})
+configure_file(report/paper_data_embedded.cpp.in ${CMAKE_BINARY_DIR}/generated/paper_data_embedded.cpp @ONLY)
+add_library(repose_report STATIC
+  report/figure_set.cpp report/point_plan.cpp report/point_runner.cpp report/paper_data.cpp
+  ${CMAKE_BINARY_DIR}/generated/paper_data_embedded.cpp report/figure_data.cpp report/figure_plot.cpp
+  report/report_writer.cpp report/mpi_world.cpp)
+target_include_directories(repose_report PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(repose_report PUBLIC repose_render repose_io repose_analysis repose_engine MPI::MPI_C)
+
 # The GL shim must sit in each executable (see render/gl_shim.cpp).
 add_library(repose_gl_shim OBJECT render/gl_shim.cpp)
 target_include_directories(repose_gl_shim PRIVATE ${OSMESA_INCLUDE_DIR})
 
-add_executable(repose app/main.cpp app/run_command.cpp app/bench_command.cpp app/describe.cpp app/memory.cpp app/analysis_commands.cpp app/render_command.cpp)
+add_executable(repose app/main.cpp app/run_command.cpp app/bench_command.cpp app/describe.cpp app/memory.cpp app/analysis_commands.cpp app/render_command.cpp app/figures_command.cpp)
 target_include_directories(repose PRIVATE ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(repose PRIVATE repose_gl_shim repose_render repose_io repose_analysis CLI11::CLI11)
+target_link_libraries(repose PRIVATE repose_gl_shim repose_report repose_render repose_io repose_analysis CLI11::CLI11)
 set_target_properties(repose PROPERTIES ENABLE_EXPORTS ON)
 vtk_module_autoinit(TARGETS repose MODULES VTK::IOXML)
 

@@ -5,6 +5,10 @@
 
 namespace repose {
 
+double quadratic_model(double omega, const std::vector<double>& p) { return p[0] + p[1] * omega * omega; }
+double arctan_model(double d, const std::vector<double>& p) { return p[0] + p[1] * std::atan(d / p[2]); }
+double zeta_piecewise_model(double x, const std::vector<double>& p) { return p[0] + p[1] * std::max(0.0, x - p[2]); }
+
 FitResult fit_rajchenbach(const Series& s, double theta_c) {
     std::vector<double> dy;
     for (double y : s.y) dy.push_back(y - theta_c);
@@ -25,24 +29,21 @@ FitResult fit_rajchenbach_loglog(const Series& s, double theta_c) {
 }
 
 FitResult fit_quadratic(const Series& s) {
-    Model m = [](double omega, const std::vector<double>& p) { return p[0] + p[1] * omega * omega; };
-    return fit_least_squares(m, {s.y.empty() ? 30.0 : s.y.front(), 0.01}, s.x, s.y, s.err);
+    return fit_least_squares(quadratic_model, {s.y.empty() ? 30.0 : s.y.front(), 0.01}, s.x, s.y, s.err);
 }
 
 FitResult fit_arctan(const Series& s) {
-    Model m = [](double d, const std::vector<double>& p) { return p[0] + p[1] * std::atan(d / p[2]); };
     double lo = *std::min_element(s.y.begin(), s.y.end()), hi = *std::max_element(s.y.begin(), s.y.end());
     double dmid = 0.5 * (s.x.front() + s.x.back());
-    return fit_least_squares(m, {lo, (hi - lo) / 1.2, dmid}, s.x, s.y, s.err);
+    return fit_least_squares(arctan_model, {lo, (hi - lo) / 1.2, dmid}, s.x, s.y, s.err);
 }
 
 FitResult fit_zeta_piecewise(const Series& s) {
-    Model m = [](double x, const std::vector<double>& p) { return p[0] + p[1] * std::max(0.0, x - p[2]); };
     FitResult best;
     bool have = false;
     // The kink makes the surface non-smooth in dc: start from several kinks, keep the best.
     for (double dc : {0.05, 0.1, 0.14, 0.18}) {
-        FitResult r = fit_least_squares(m, {s.y.front(), 3.0, dc}, s.x, s.y, s.err);
+        FitResult r = fit_least_squares(zeta_piecewise_model, {s.y.front(), 3.0, dc}, s.x, s.y, s.err);
         if (!r.value.empty() && (!have || r.chi2 < best.chi2)) {
             best = r;
             have = true;

@@ -24,4 +24,9 @@ FitResult fit_arctan(const Series& d_theta);
 // zeta/R = alpha + beta max(0, d/R - dc/R); params {alpha, beta, dc_over_R}.
 FitResult fit_zeta_piecewise(const Series& d_over_r_zeta_over_r);
 
+// The models the fits above use, for drawing their curves.
+double quadratic_model(double omega, const std::vector<double>& p);
+double arctan_model(double d, const std::vector<double>& p);
+double zeta_piecewise_model(double d_over_r, const std::vector<double>& p);
+
 }  // namespace repose

@@ -99,6 +99,22 @@ int main(int argc, char** argv) {
     render_bench_cmd->add_option("--frames", render_bench.frames, "Frames per view (default 10)")->check(CLI::Range(2, 10000));
     render_bench_cmd->add_flag("--json", render_bench.json, "Print one JSON object");
 
+    repose::FiguresOptions figures;
+    auto* figures_cmd = app.add_subcommand("figures",
+        "Run a figure set (sweeps of scenes, cached by scene hash, in parallel; under mpirun over the ranks) "
+        "and draw its figures and report");
+    figures_cmd->add_option("figure_set", figures.path, "Figure-set JSON (see configs/figures/)")->required()->check(CLI::ExistingFile);
+    figures_cmd->add_option("--out", figures.out_dir, "Output directory: report.html, report.md, values.json, figures/")->required();
+    figures_cmd->add_option("--cache", figures.cache_dir, "Run cache, shared between figure sets (default OUT/cache)");
+    figures_cmd->add_option("--jobs,-j", figures.jobs, "Runs at once (per MPI rank); default: the CPUs this process may use")
+        ->check(CLI::Range(1, 4096));
+    figures_cmd->add_option("--checkpoint-every-minutes", figures.checkpoint_every_minutes,
+                            "Checkpoint each run every M minutes of wall time (default 2; 0 = only when stopped)")
+        ->check(CLI::NonNegativeNumber);
+    figures_cmd->add_flag("--retry-failed", figures.retry_failed, "Run again the points that failed in an earlier session");
+    figures_cmd->add_flag("--dry-run", figures.dry_run, "Check the set and print its points and what the cache holds; run nothing");
+    figures_cmd->add_flag("--quiet,-q", figures.quiet, "Only errors and the report's path");
+
     // VTK's own log lines would duplicate (in colour) the errors the commands report.
     // REPOSE_VTK_LOG=1 keeps them, for debugging.
     if (!std::getenv("REPOSE_VTK_LOG")) vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
@@ -121,6 +137,7 @@ int main(int argc, char** argv) {
         if (*theory_cmd) return repose::theory_command(theory);
         if (*render_cmd) return repose::render_command(render);
         if (*video_cmd) return repose::video_command(video);
+        if (*figures_cmd) return repose::figures_command(figures, &argc, &argv);
         if (*render_bench_cmd) return repose::render_bench_command(render_bench);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "repose: error: %s\n", e.what());

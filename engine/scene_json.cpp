@@ -172,7 +172,11 @@ Scene parse_scene(const nlohmann::json& document) {
     parse_drum(top.object("drum"), s.drum);
     parse_grains(top.object("grains"), s.grains);
     parse_contact(top.object("contact"), s.contact);
-    s.gravity_m_s2 = top.vec3("gravity_m_s2", s.gravity_m_s2);
+    // A vector, or a magnitude pointing down (-y): what a sweep over g wants to say.
+    if (top.has("gravity_m_s2") && top.raw("gravity_m_s2").is_number())
+        s.gravity_m_s2 = {0.0, -top.non_negative("gravity_m_s2", 0.0), 0.0};
+    else
+        s.gravity_m_s2 = top.vec3("gravity_m_s2", s.gravity_m_s2);
     parse_time(top.object("time"), s.time);
 
     bool has_particles = top.has("particles");
@@ -219,6 +223,24 @@ Scene parse_scene(const nlohmann::json& document) {
     return s;
 }
 
+void set_path(nlohmann::json& document, const std::string& path, const nlohmann::json& value) {
+    nlohmann::json* node = &document;
+    std::size_t start = 0;
+    for (;;) {
+        auto dot = path.find('.', start);
+        std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+        if (key.empty()) throw ConfigError(path + ": empty key in the path");
+        if (!node->is_object()) throw ConfigError(path + ": " + path.substr(0, start - 1) + " is not an object");
+        if (dot == std::string::npos) {
+            (*node)[key] = value;
+            return;
+        }
+        node = &(*node)[key];
+        if (node->is_null()) *node = nlohmann::json::object();
+        start = dot + 1;
+    }
+}
+
 void apply_override(nlohmann::json& document, const std::string& assignment) {
     auto eq = assignment.find('=');
     if (eq == std::string::npos || eq == 0)
@@ -230,20 +252,10 @@ void apply_override(nlohmann::json& document, const std::string& assignment) {
     } catch (const nlohmann::json::parse_error&) {
         value = text;  // a bare word is a string
     }
-    nlohmann::json* node = &document;
-    std::size_t start = 0;
-    for (;;) {
-        auto dot = path.find('.', start);
-        std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-        if (key.empty()) throw ConfigError("--set " + assignment + ": empty key in the path");
-        if (!node->is_object()) throw ConfigError("--set " + assignment + ": " + path.substr(0, start - 1) + " is not an object");
-        if (dot == std::string::npos) {
-            (*node)[key] = value;
-            return;
-        }
-        node = &(*node)[key];
-        if (node->is_null()) *node = nlohmann::json::object();
-        start = dot + 1;
+    try {
+        set_path(document, path, value);
+    } catch (const ConfigError& e) {
+        throw ConfigError("--set " + assignment + ": " + e.what());
     }
 }
 

@@ -13,6 +13,9 @@ Scene parse_scene(const nlohmann::json& document);
 Scene load_scene_file(const std::string& path, const std::vector<std::string>& overrides = {});
 // The scene document as written plus the overrides (what a checkpoint keeps), checked.
 nlohmann::json load_scene_document(const std::string& path, const std::vector<std::string>& overrides = {});
+// Sets document["a"]["b"]["c"] = value for path "a.b.c", making objects on the way; throws
+// ConfigError when a step is not an object.
+void set_path(nlohmann::json& document, const std::string& path, const nlohmann::json& value);
 // Applies "a.b.c=VALUE" (VALUE is JSON, or a bare string) to a document; throws ConfigError.
 void apply_override(nlohmann::json& document, const std::string& assignment);
 // The fully resolved scene (every default filled in), as result.json echoes it.

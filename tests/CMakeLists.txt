@@ -35,3 +35,6 @@ add_test(NAME smoke_render_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/rend
 set_tests_properties(smoke_render_cli PROPERTIES LABELS smoke)
 add_test(NAME smoke_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/resume.sh $<TARGET_FILE:repose> ${CMAKE_SOURCE_DIR})
 set_tests_properties(smoke_resume PROPERTIES LABELS "smoke;resume" TIMEOUT 600)
+# Figure sets: end to end, cache hits and misses, resume after SIGTERM/SIGKILL, 2 MPI ranks, bad sets.
+add_test(NAME smoke_figures COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/figures.sh $<TARGET_FILE:repose> ${CMAKE_SOURCE_DIR})
+set_tests_properties(smoke_figures PROPERTIES LABELS "smoke;figures" TIMEOUT 600)

@@ -1,0 +1,42 @@
+#include "chart_file.hpp"
+
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkNew.h>
+#include <vtkRenderer.h>
+#include <vtkSVGExporter.h>
+
+#include <filesystem>
+#include <unistd.h>
+
+#include "render/offscreen_canvas.hpp"
+#include "render/props.hpp"
+
+namespace repose {
+
+Image render_chart(OffscreenCanvas& canvas, const ChartSpec& spec) {
+    vtkRenderer* renderer = canvas.new_renderer(1, 1, 1);
+    draw_chart(renderer, spec, canvas.width(), canvas.height(), font_px_for(canvas.height()));
+    return canvas.capture();
+}
+
+void write_chart_svg(OffscreenCanvas& canvas, const ChartSpec& spec, const std::string& path) {
+    vtkRenderer* renderer = canvas.new_renderer(1, 1, 1);
+    draw_chart(renderer, spec, canvas.width(), canvas.height(), font_px_for(canvas.height()));
+    canvas.window()->Render();
+    const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+    vtkNew<vtkSVGExporter> exporter;
+    exporter->SetRenderWindow(canvas.window());
+    exporter->SetFileName(tmp.c_str());
+    exporter->SetTitle(spec.title.c_str());
+    exporter->SetDrawBackground(true);
+    exporter->TextAsPathOn();  // browsers draw SVG text objects at odd sizes (see vtkSVGExporter.h)
+    exporter->Write();
+    std::error_code ec;
+    if (!std::filesystem::exists(tmp) || std::filesystem::file_size(tmp, ec) == 0) {
+        std::filesystem::remove(tmp, ec);
+        throw RenderError("cannot write the SVG " + path);
+    }
+    std::filesystem::rename(tmp, path);
+}
+
+}  // namespace repose

@@ -1,0 +1,18 @@
+// A chart as files: PNG through the off-screen canvas and SVG (vector) from the same VTK
+// context scene, for the figures of a report.
+#pragma once
+#include <string>
+
+#include "render/chart.hpp"
+#include "render/image.hpp"
+
+namespace repose {
+
+class OffscreenCanvas;
+
+// Draws `spec` on the canvas (its size) and returns the pixels.
+Image render_chart(OffscreenCanvas& canvas, const ChartSpec& spec);
+// Draws `spec` and writes it as SVG to `path` (atomic: a temporary, then a rename).
+void write_chart_svg(OffscreenCanvas& canvas, const ChartSpec& spec, const std::string& path);
+
+}  // namespace repose

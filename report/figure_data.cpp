@@ -1,0 +1,454 @@
+#include "figure_data.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "analysis/curve_fits.hpp"
+#include "analysis/profile_fit.hpp"
+#include "analysis/theory.hpp"
+#include "engine/json_reader.hpp"
+#include "report/paper_data.hpp"
+
+namespace repose {
+
+namespace {
+
+using Colour = std::array<double, 3>;
+constexpr Colour kEndcap{0.80, 0.20, 0.12}, kMiddle{0.12, 0.35, 0.75};
+constexpr Colour kPalette[] = {{0.12, 0.35, 0.75}, {0.80, 0.20, 0.12}, {0.15, 0.60, 0.25}, {0.55, 0.25, 0.65},
+                               {0.90, 0.55, 0.05}, {0.30, 0.30, 0.30}};
+constexpr Colour kPaper[] = {{0.45, 0.45, 0.45}, {0.65, 0.55, 0.40}, {0.35, 0.55, 0.55}, {0.60, 0.60, 0.60}};
+constexpr Colour kTheory{0.1, 0.1, 0.1};
+
+Colour lighter(Colour c) { return {0.5 + 0.5 * c[0], 0.5 + 0.5 * c[1], 0.5 + 0.5 * c[2]}; }
+
+struct ValueErr {
+    double value = NAN, err = NAN;
+};
+
+ValueErr value_of(const nlohmann::json& r, const char* key) {
+    ValueErr v;
+    if (!r.is_object() || !r.contains(key) || !r[key].is_object()) return v;
+    const auto& e = r[key];
+    if (e.contains("value") && e["value"].is_number()) v.value = e["value"].get<double>();
+    if (e.contains("err") && e["err"].is_number()) v.err = e["err"].get<double>();
+    return v;
+}
+
+// zeta of the end-cap fit, metres, with its reason when there is none.
+ValueErr zeta_of(const nlohmann::json& r, std::string* why) {
+    ValueErr v;
+    if (!r.is_object() || !r.contains("fit") || !r["fit"].is_object()) {
+        if (why) *why = "no profile fit";
+        return v;
+    }
+    const auto& f = r["fit"];
+    if (f.contains("zeta_m") && f["zeta_m"].is_number()) {
+        v.value = f["zeta_m"].get<double>();
+        if (f.contains("zeta_err_m") && f["zeta_err_m"].is_number()) v.err = f["zeta_err_m"].get<double>();
+    } else if (why) {
+        *why = f.value("zeta_note", std::string("zeta not fitted"));
+    }
+    return v;
+}
+
+double fit_number(const nlohmann::json& r, const char* key) {
+    if (!r.is_object() || !r.contains("fit") || !r["fit"].contains(key) || !r["fit"][key].is_number()) return NAN;
+    return r["fit"][key].get<double>();
+}
+
+const char* x_title_of(FigureKind k) {
+    switch (k) {
+        case FigureKind::theta_omega: return "Omega (rpm)";
+        case FigureKind::theta_d: return "d, grain diameter (mm)";
+        case FigureKind::zeta_r_vs_d_r:
+        case FigureKind::zeta_d_vs_d_r: return "d / R";
+        case FigureKind::theta_g:
+        case FigureKind::zeta_r_vs_g: return "g (m/s^2)";
+        case FigureKind::profiles: return "z, distance from the end cap at z = 0 (cm)";
+        default: return "";
+    }
+}
+
+const char* y_title_of(FigureKind k) {
+    switch (k) {
+        case FigureKind::theta_omega:
+        case FigureKind::theta_d:
+        case FigureKind::theta_g:
+        case FigureKind::profiles: return "Theta, dynamic angle of repose (deg)";
+        case FigureKind::zeta_r_vs_d_r:
+        case FigureKind::zeta_r_vs_g: return "zeta / R";
+        case FigureKind::zeta_d_vs_d_r: return "zeta / d";
+        default: return "";
+    }
+}
+
+const char* default_title(FigureKind k) {
+    switch (k) {
+        case FigureKind::theta_omega: return "Dynamic angle of repose against rotation speed";
+        case FigureKind::theta_d: return "Dynamic angle of repose against grain diameter";
+        case FigureKind::zeta_r_vs_d_r: return "Boundary range zeta / R against d / R";
+        case FigureKind::zeta_d_vs_d_r: return "Boundary range zeta / d against d / R";
+        case FigureKind::theta_g: return "Angle of repose against gravity";
+        case FigureKind::zeta_r_vs_g: return "Boundary range zeta / R against gravity";
+        case FigureKind::profiles: return "Theta(z) along the drum axis, with the fitted law";
+        case FigureKind::images: return "Surface images";
+    }
+    return "";
+}
+
+double x_of(FigureKind k, const PlannedPoint& p) {
+    switch (k) {
+        case FigureKind::theta_omega: return p.scene.drum.omega_rpm;
+        case FigureKind::theta_d: return 1000 * p.scene.grains.diameter_m;
+        case FigureKind::zeta_r_vs_d_r:
+        case FigureKind::zeta_d_vs_d_r: return p.scene.grains.diameter_m / p.scene.drum.radius_m;
+        case FigureKind::theta_g:
+        case FigureKind::zeta_r_vs_g: return norm(p.scene.gravity_m_s2);
+        default: return NAN;
+    }
+}
+
+bool needs_zeta(FigureKind k) {
+    return k == FigureKind::zeta_r_vs_d_r || k == FigureKind::zeta_d_vs_d_r || k == FigureKind::zeta_r_vs_g;
+}
+
+nlohmann::json fit_json(const std::string& name, const std::string& model, const std::vector<std::string>& params, const FitResult& f,
+                        std::size_t points) {
+    nlohmann::json p = nlohmann::json::object();
+    for (std::size_t k = 0; k < params.size() && k < f.value.size(); ++k)
+        p[params[k]] = {{"value", f.value[k]}, {"err", k < f.error.size() && std::isfinite(f.error[k]) ? nlohmann::json(f.error[k]) : nlohmann::json(nullptr)}};
+    return {{"name", name},       {"model", model},   {"params", p}, {"converged", f.converged},
+            {"reduced_chi2", std::isfinite(f.reduced_chi2) ? nlohmann::json(f.reduced_chi2) : nlohmann::json(nullptr)},
+            {"dof", f.dof}, {"points", points}};
+}
+
+// A series' finite points, sorted by x, as a curve-fit Series (errors only when all are known).
+Series fit_input(const FigureSeries& s) {
+    std::vector<std::size_t> order;
+    for (std::size_t k = 0; k < s.x.size(); ++k)
+        if (std::isfinite(s.x[k]) && std::isfinite(s.y[k])) order.push_back(k);
+    std::sort(order.begin(), order.end(), [&](auto a, auto b) { return s.x[a] < s.x[b]; });
+    Series out;
+    bool errors = !s.err.empty();
+    for (auto k : order) {
+        out.x.push_back(s.x[k]);
+        out.y.push_back(s.y[k]);
+        const double e = k < s.err.size() ? s.err[k] : NAN;
+        if (!(std::isfinite(e) && e > 0)) errors = false;
+        out.err.push_back(e);
+    }
+    if (!errors) out.err.clear();
+    return out;
+}
+
+FigureSeries curve(const std::string& name, const std::string& role, double x0, double x1, Colour c,
+                   const std::function<double(double)>& f) {
+    FigureSeries s{name, role, {}, {}, {}, true, c};
+    for (int k = 0; k <= 120; ++k) {
+        const double x = x0 + (x1 - x0) * k / 120.0;
+        s.x.push_back(x);
+        s.y.push_back(f(x));
+    }
+    return s;
+}
+
+void add_paper(FigureData& d, const std::string& file, const std::map<std::string, std::string>& names, double y_scale = 1.0) {
+    int k = 0;
+    for (const PaperSeries& ps : paper_series(file)) {
+        auto it = names.find(ps.name);
+        if (it == names.end()) continue;
+        const bool is_curve = ps.name.rfind("line", 0) == 0 || ps.name.rfind("fit", 0) == 0 || ps.name.rfind("theory", 0) == 0;
+        FigureSeries s{it->second, "paper", ps.x, ps.y, is_curve ? std::vector<double>{} : ps.err, is_curve, kPaper[k++ % 4]};
+        for (auto& y : s.y) y *= y_scale;
+        for (auto& e : s.err) e *= y_scale;
+        d.series.push_back(std::move(s));
+    }
+}
+
+std::pair<double, double> x_span(const FigureData& d) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (const auto& s : d.series)
+        if (s.role == "simulation")
+            for (double x : s.x)
+                if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
+    return {lo, hi};
+}
+
+std::string fmt(double v, int digits = 3) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    return buf;
+}
+
+}  // namespace
+
+std::vector<std::string> check_figure_needs(const FigureSet& set, const Plan& plan) {
+    std::vector<std::string> warnings;
+    for (std::size_t fi = 0; fi < set.figures.size(); ++fi) {
+        const FigureSpec& f = set.figures[fi];
+        const std::string where = "figures[" + std::to_string(fi) + "] (\"" + f.id + "\", " + figure_kind_name(f.kind) + ")";
+        const auto pts = figure_points(f, plan);
+        if (pts.empty())
+            throw ConfigError(where + ": no point matches" + (f.sweeps.empty() ? std::string() : " sweep \"" + f.sweeps.front() + "\"") +
+                              (f.at.empty() ? std::string() : " at " + f.at.dump()) + ": expected a selection that names at least one point");
+        if (f.kind == FigureKind::images) continue;
+        std::size_t measured = 0, with_caps = 0;
+        std::set<double> xs;
+        for (auto i : pts) {
+            const Scene& s = plan.points[i].scene;
+            if (!s.analysis.enabled) continue;
+            ++measured;
+            if (!s.drum.periodic_axis) ++with_caps;
+            xs.insert(x_of(f.kind, plan.points[i]));
+        }
+        if (measured == 0)
+            throw ConfigError(where + ": needs the angle meter, which none of its " + std::to_string(pts.size()) +
+                              " points runs (analysis.enabled = false): expected points that measure Theta");
+        if (needs_zeta(f.kind) && with_caps == 0)
+            throw ConfigError(where + ": needs zeta from the end-cap profile, which none of its points measures "
+                              "(drum.axial_boundary = \"periodic\" has no end caps): expected points with end caps (\"caps\" or \"mirror\")");
+        if (f.kind != FigureKind::profiles && xs.size() < 2)
+            warnings.push_back(where + ": its points share one value of " + figure_kind_x(f.kind) + ", so it shows one x");
+    }
+    return warnings;
+}
+
+nlohmann::json point_values(const PlannedPoint& point, const PointOutcome& o) {
+    nlohmann::json v = {{"key", point.key}, {"label", point.label}, {"sweeps", point.sweeps}, {"parameters", point.parameters},
+                        {"ok", o.ok}};
+    if (!o.ok) {
+        v["error"] = o.message;
+        return v;
+    }
+    const auto& r = o.result;
+    auto pick = [&](const char* key) {
+        const ValueErr e = value_of(r, key);
+        return nlohmann::json{{"value", std::isfinite(e.value) ? nlohmann::json(e.value) : nlohmann::json(nullptr)},
+                              {"err", std::isfinite(e.err) ? nlohmann::json(e.err) : nlohmann::json(nullptr)}};
+    };
+    v["theta_endcap_deg"] = pick("theta_endcap_deg");
+    v["theta_middle_deg"] = pick("theta_middle_deg");
+    v["fit"] = r.value("fit", nlohmann::json(nullptr));
+    v["regime"] = r.value("regime", nlohmann::json(nullptr));
+    v["warnings"] = r.value("warnings", nlohmann::json::array());
+    if (r.contains("derived")) v["particles"] = r["derived"].value("particles", nlohmann::json(nullptr));
+    if (r.contains("observed")) v["simulated_s"] = r["observed"].value("simulated_s", nlohmann::json(nullptr));
+    if (r.contains("observed")) v["steps"] = r["observed"].value("steps", nlohmann::json(nullptr));
+    return v;
+}
+
+FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<PointOutcome>& outcomes) {
+    FigureData d;
+    d.id = f.id;
+    d.kind = figure_kind_name(f.kind);
+    d.title = f.title.empty() ? default_title(f.kind) : f.title;
+    d.x_title = x_title_of(f.kind);
+    d.y_title = y_title_of(f.kind);
+    const auto pts = figure_points(f, plan);
+    d.points = int(pts.size());
+    std::vector<std::size_t> good;
+    for (auto i : pts) {
+        if (outcomes[i].ok)
+            good.push_back(i);
+        else {
+            ++d.points_failed;
+            d.notes.push_back("point failed, not drawn: " + plan.points[i].label + ": " + outcomes[i].message);
+        }
+    }
+    if (good.empty()) {
+        d.notes.insert(d.notes.begin(), "every point of this figure failed: nothing simulated to draw");
+        return d;
+    }
+
+    if (f.kind == FigureKind::images) {
+        for (auto i : good) {
+            const auto& r = outcomes[i].result;
+            if (!r.contains("outputs") || !r["outputs"].contains("renders")) continue;
+            for (const auto& rr : r["outputs"]["renders"]) {
+                const std::string view = rr.value("view", "");
+                if (std::find(f.views.begin(), f.views.end(), view) == f.views.end()) continue;
+                for (const auto& file : rr["files"])
+                    if (file.get<std::string>().size() > 4 && file.get<std::string>().compare(file.get<std::string>().size() - 4, 4, ".png") == 0 &&
+                        file.get<std::string>().find('*') == std::string::npos)
+                        d.images.push_back({plan.points[i].label, view, outcomes[i].dir + "/" + file.get<std::string>()});
+            }
+        }
+        d.empty = d.images.empty();
+        if (d.empty) d.notes.push_back("no point rendered an image (no snapshots in the measurement?)");
+        return d;
+    }
+
+    if (f.kind == FigureKind::profiles) {
+        int c = 0;
+        for (auto i : good) {
+            const auto& r = outcomes[i].result;
+            if (!r.contains("theta_profile")) {
+                d.notes.push_back(plan.points[i].label + ": no Theta(z) profile in its result");
+                continue;
+            }
+            const Colour col = kPalette[c++ % 6];
+            FigureSeries s{plan.points[i].label, "simulation", {}, {}, {}, false, col};
+            for (const auto& p : r["theta_profile"]["raw"]) {
+                s.x.push_back(100 * p.value("z_m", NAN));
+                s.y.push_back(p["theta_deg"].is_number() ? p["theta_deg"].get<double>() : NAN);
+                s.err.push_back(p["err_deg"].is_number() ? p["err_deg"].get<double>() : NAN);
+            }
+            d.series.push_back(s);
+            const double ti = fit_number(r, "theta_inf_deg"), dt = fit_number(r, "delta_theta_deg"), zeta = fit_number(r, "zeta_m");
+            const double law_l = fit_number(r, "length_m");
+            const double length = plan.points[i].scene.drum.length_m;
+            if (f.theory && std::isfinite(ti) && std::isfinite(dt) && std::isfinite(zeta) && std::isfinite(law_l)) {
+                d.series.push_back(curve("fit: Theta_inf " + fmt(ti) + ", dTheta " + fmt(dt) + " deg, zeta " + fmt(100 * zeta) + " cm", "fit",
+                                         0, 100 * length, col, [&](double zc) { return profile_model(zc / 100, law_l, ti, dt, zeta); }));
+            } else if (r.contains("fit")) {
+                d.notes.push_back(plan.points[i].label + ": no profile law drawn: " + r["fit"].value("zeta_note", std::string("fit failed")));
+            }
+        }
+        d.empty = d.series.empty();
+        return d;
+    }
+
+    // Curves against x: the measured series.
+    const bool theta_kind = f.kind == FigureKind::theta_omega || f.kind == FigureKind::theta_d || f.kind == FigureKind::theta_g;
+    if (theta_kind) {
+        FigureSeries endcap{"simulation: end caps", "simulation", {}, {}, {}, false, kEndcap};
+        FigureSeries middle{"simulation: middle", "simulation", {}, {}, {}, false, kMiddle};
+        for (auto i : good) {
+            const double x = x_of(f.kind, plan.points[i]);
+            const auto& r = outcomes[i].result;
+            const ValueErr e = value_of(r, "theta_endcap_deg"), m = value_of(r, "theta_middle_deg");
+            if (std::isfinite(e.value)) endcap.x.push_back(x), endcap.y.push_back(e.value), endcap.err.push_back(e.err);
+            if (std::isfinite(m.value)) middle.x.push_back(x), middle.y.push_back(m.value), middle.err.push_back(m.err);
+            const std::string regime = r.value("regime", std::string());
+            if (!regime.empty() && regime != "rolling" && regime != "S-shaped")
+                d.notes.push_back(plan.points[i].label + ": regime \"" + regime + "\": its angle is not a dynamic angle of repose");
+        }
+        if (endcap.x.empty()) d.notes.push_back("no end-cap angle: its points have no end caps (periodic axis) or none was measured");
+        for (auto* s : {&endcap, &middle})
+            if (!s->x.empty()) d.series.push_back(*s);
+    } else {
+        // zeta: one series per drum radius (d/R figures) or one series (g).
+        std::map<double, FigureSeries> by_r;
+        for (auto i : good) {
+            const PlannedPoint& p = plan.points[i];
+            std::string why;
+            const ValueErr z = zeta_of(outcomes[i].result, &why);
+            if (!std::isfinite(z.value)) {
+                d.notes.push_back(p.label + ": zeta not drawn: " + why);
+                continue;
+            }
+            const double scale = f.kind == FigureKind::zeta_d_vs_d_r ? p.scene.grains.diameter_m : p.scene.drum.radius_m;
+            const double r_key = f.kind == FigureKind::zeta_r_vs_g ? 0.0 : p.scene.drum.radius_m;
+            auto it = by_r.find(r_key);
+            if (it == by_r.end()) {
+                const std::string name = f.kind == FigureKind::zeta_r_vs_g ? "simulation" : "simulation: R = " + fmt(100 * r_key) + " cm";
+                it = by_r.emplace(r_key, FigureSeries{name, "simulation", {}, {}, {}, false, kPalette[by_r.size() % 6]}).first;
+            }
+            it->second.x.push_back(x_of(f.kind, p));
+            it->second.y.push_back(z.value / scale);
+            it->second.err.push_back(std::isfinite(z.err) ? z.err / scale : NAN);
+        }
+        for (auto& [r, s] : by_r) d.series.push_back(s);
+    }
+    d.empty = d.series.empty();
+    if (d.empty) d.notes.insert(d.notes.begin(), "none of the points measured what this figure shows");
+
+    // Fits and theory over the simulated x range.
+    const auto [x0, x1] = x_span(d);
+    const std::vector<FigureSeries> measured = d.series;
+    if (f.theory && !d.empty) {
+        if (f.kind == FigureKind::theta_omega) {
+            for (const auto& s : measured) {
+                const Series in = fit_input(s);
+                if (in.x.size() < 3) {
+                    d.notes.push_back("quadratic fit of \"" + s.name + "\" needs 3 speeds, has " + std::to_string(in.x.size()));
+                    continue;
+                }
+                const FitResult fr = fit_quadratic(in);
+                if (!fr.converged && fr.value.empty()) continue;
+                const std::string where = s.name.substr(s.name.find(':') + 2);
+                d.fits.push_back(fit_json("quadratic, " + where, "Theta = Theta_c + alpha Omega^2 (Omega in rpm)", {"Theta_c_deg", "alpha_deg_per_rpm2"}, fr, in.x.size()));
+                d.series.push_back(curve("fit: Theta_c + alpha Omega^2, " + where, "fit", x0, x1, lighter(s.colour),
+                                         [&](double x) { return quadratic_model(x, fr.value); }));
+            }
+            std::set<double> radii;
+            for (auto i : good) radii.insert(plan.points[i].scene.drum.radius_m);
+            if (radii.size() == 1) {
+                const double r = *radii.begin();
+                d.series.push_back(curve("theory: Zik et al., the paper's c and mu, R = " + fmt(100 * r) + " cm", "theory", std::min(x0, 0.0), x1,
+                                         kTheory, [&](double x) { return zik_theta_deg(rpm_to_rad_s(x), r); }));
+            } else {
+                d.notes.push_back("Zik theory not drawn: its points have " + std::to_string(radii.size()) + " drum radii");
+            }
+        } else if (f.kind == FigureKind::theta_d) {
+            for (const auto& s : measured) {
+                const Series in = fit_input(s);
+                if (in.x.size() < 4) {
+                    d.notes.push_back("arctan fit of \"" + s.name + "\" needs 4 diameters, has " + std::to_string(in.x.size()));
+                    continue;
+                }
+                const FitResult fr = fit_arctan(in);
+                if (fr.value.size() != 3) continue;
+                const std::string where = s.name.substr(s.name.find(':') + 2);
+                d.fits.push_back(fit_json("arctan, " + where, "Theta = a + b atan(d / d0) (d in mm)", {"a_deg", "b_deg", "d0_mm"}, fr, in.x.size()));
+                d.series.push_back(curve("fit: a + b atan(d/d0), " + where, "fit", x0, x1, lighter(s.colour),
+                                         [&](double x) { return arctan_model(x, fr.value); }));
+            }
+        } else if (f.kind == FigureKind::zeta_r_vs_d_r) {
+            FigureSeries all{"all", "simulation", {}, {}, {}, false, {}};
+            for (const auto& s : measured) {
+                all.x.insert(all.x.end(), s.x.begin(), s.x.end());
+                all.y.insert(all.y.end(), s.y.begin(), s.y.end());
+                all.err.insert(all.err.end(), s.err.begin(), s.err.end());
+            }
+            const Series in = fit_input(all);
+            if (in.x.size() < 4) {
+                d.notes.push_back("piecewise fit needs 4 points with zeta, has " + std::to_string(in.x.size()));
+            } else {
+                const FitResult fr = fit_zeta_piecewise(in);
+                if (fr.value.size() == 3) {
+                    d.fits.push_back(fit_json("piecewise", "zeta/R = alpha + beta max(0, d/R - d_c/R)", {"alpha", "beta", "dc_over_R"}, fr, in.x.size()));
+                    d.series.push_back(curve("fit: alpha + beta max(0, d/R - d_c/R)", "fit", x0, x1, kTheory,
+                                             [&](double x) { return zeta_piecewise_model(x, fr.value); }));
+                }
+            }
+        }
+    }
+    if (f.paper) {
+        switch (f.kind) {
+            case FigureKind::theta_omega:
+                add_paper(d, "fig_fit", {{"simulation", "paper: simulation (fig. fit)"}, {"experiment_MRI", "paper: MRI experiment (fig. fit)"}});
+                break;
+            case FigureKind::theta_d:
+                add_paper(d, "fig_angle", {{"end_cap", "paper: simulation, end cap (fig. angle)"}, {"middle", "paper: simulation, middle (fig. angle)"}});
+                break;
+            case FigureKind::zeta_r_vs_d_r:
+                add_paper(d, "fig_range", {{"R_3.5cm", "paper: R = 3.5 cm"}, {"R_7cm", "paper: R = 7 cm"}, {"R_10.5cm", "paper: R = 10.5 cm"},
+                                           {"line_zeta_0.28R", "paper: zeta = 0.28 R"}});
+                break;
+            case FigureKind::zeta_d_vs_d_r:
+                // The paper's axis is labelled 10x too small (see data/paper/README.md): drawn x 10.
+                add_paper(d, "fig_range3", {{"R_3.5cm", "paper x 10: R = 3.5 cm"}, {"R_7cm", "paper x 10: R = 7 cm"},
+                                            {"R_10.5cm", "paper x 10: R = 10.5 cm"}, {"fit_exp", "paper x 10: its fit"}}, 10.0);
+                d.notes.push_back("the paper's zeta/d points are drawn x 10: its axis label is 10x too small (data/paper/README.md)");
+                break;
+            case FigureKind::theta_g:
+            case FigureKind::zeta_r_vs_g: {
+                FigureSeries s{"paper: simulation, middle (table gravity)", "paper", {}, {}, {}, false, kPaper[0]};
+                for (const auto& row : paper_gravity_table()) {
+                    s.x.push_back(row.g_m_s2);
+                    s.y.push_back(f.kind == FigureKind::theta_g ? row.theta_deg : row.zeta_over_r);
+                }
+                d.series.push_back(s);
+                break;
+            }
+            default: break;
+        }
+    }
+    return d;
+}
+
+}  // namespace repose

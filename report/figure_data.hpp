@@ -1,0 +1,56 @@
+// What each figure shows, as numbers: the points' measured series, the fits and theory
+// curves, and the paper's data, each labelled by role. Pure data (no VTK): the plots are
+// drawn from it (figure_plot.hpp) and values.json is written from it.
+#pragma once
+#include <array>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "report/figure_set.hpp"
+#include "report/point_plan.hpp"
+
+namespace repose {
+
+struct PointOutcome {
+    bool ok = false;
+    bool cached = false;      // the result was in the cache before this session
+    std::string message;      // why it failed
+    double wall_s = 0;        // wall seconds of the run that made the result
+    nlohmann::json result;    // the run's result.json (null when it failed)
+    std::string dir;          // where the run lies (its renders, its log)
+};
+
+struct FigureSeries {
+    std::string name;               // legend entry
+    std::string role;               // "simulation", "fit", "theory" or "paper"
+    std::vector<double> x, y, err;  // err empty: no bars
+    bool line = false;
+    std::array<double, 3> colour{0, 0, 0};
+};
+
+struct FigureImage {
+    std::string point, view, source;  // source: the PNG in the point's run directory
+};
+
+struct FigureData {
+    std::string id, kind, title, x_title, y_title;
+    std::vector<FigureSeries> series;
+    nlohmann::json fits = nlohmann::json::array();  // [{name, model, params: {p: {value, err}}, reduced_chi2, dof}]
+    std::vector<std::string> notes;                 // what is missing and why
+    std::vector<FigureImage> images;                // "images" figures
+    int points = 0, points_failed = 0;
+    bool empty = true;  // nothing simulated to show
+};
+
+// Refuses, before anything runs, figures that would measure nothing: no matching points, or
+// a quantity none of their points measures (throws ConfigError naming the figure).
+// Returns warnings (for example a figure whose points share one x value).
+std::vector<std::string> check_figure_needs(const FigureSet& set, const Plan& plan);
+
+FigureData figure_data(const FigureSpec& figure, const Plan& plan, const std::vector<PointOutcome>& outcomes);
+
+// The numbers of one point's result that the report shows.
+nlohmann::json point_values(const PlannedPoint& point, const PointOutcome& outcome);
+
+}  // namespace repose

@@ -1,0 +1,35 @@
+#include "figure_plot.hpp"
+
+#include "render/chart_file.hpp"
+#include "render/offscreen_canvas.hpp"
+
+namespace repose {
+
+ChartSpec figure_chart(const FigureData& f) {
+    ChartSpec spec;
+    spec.title = f.empty ? "NO SIMULATED DATA (see the report): " + f.title : f.title;
+    spec.x_title = f.x_title;
+    spec.y_title = f.y_title;
+    for (const FigureSeries& s : f.series) {
+        ChartSeries c;
+        c.name = s.name;
+        c.x = s.x;
+        c.y = s.y;
+        c.err = s.err;
+        c.line = s.line;
+        c.colour = {s.colour[0], s.colour[1], s.colour[2]};
+        c.width_px = s.role == "paper" ? 1.5 : s.role == "simulation" ? 2.5 : 2.0;
+        spec.series.push_back(std::move(c));
+    }
+    return spec;
+}
+
+std::vector<std::string> write_figure_files(const FigureData& f, int width_px, int height_px, const std::string& dir) {
+    const ChartSpec spec = figure_chart(f);
+    OffscreenCanvas canvas(width_px, height_px);
+    write_png(render_chart(canvas, spec), dir + "/" + f.id + ".png");
+    write_chart_svg(canvas, spec, dir + "/" + f.id + ".svg");
+    return {f.id + ".png", f.id + ".svg"};
+}
+
+}  // namespace repose

@@ -1,0 +1,16 @@
+// A figure's numbers as a chart: PNG and SVG, drawn off screen by VTK (render/chart.hpp).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "render/chart.hpp"
+#include "report/figure_data.hpp"
+
+namespace repose {
+
+// The chart of a figure. A figure with nothing simulated says so in its title.
+ChartSpec figure_chart(const FigureData& figure);
+// Writes DIR/ID.png and DIR/ID.svg; returns their file names.
+std::vector<std::string> write_figure_files(const FigureData& figure, int width_px, int height_px, const std::string& dir);
+
+}  // namespace repose

@@ -1,0 +1,205 @@
+#include "figure_set.hpp"
+
+#include <filesystem>
+#include <set>
+
+#include "engine/json_reader.hpp"
+
+namespace repose {
+
+namespace {
+
+struct KindInfo {
+    FigureKind kind;
+    const char* name;
+    const char* x;
+};
+constexpr KindInfo kKinds[] = {
+    {FigureKind::theta_omega, "theta_omega", "drum.omega_rpm"},
+    {FigureKind::theta_d, "theta_d", "grains.diameter_m"},
+    {FigureKind::zeta_r_vs_d_r, "zeta_r_vs_d_r", "d/R"},
+    {FigureKind::zeta_d_vs_d_r, "zeta_d_vs_d_r", "d/R"},
+    {FigureKind::theta_g, "theta_g", "|g|"},
+    {FigureKind::zeta_r_vs_g, "zeta_r_vs_g", "|g|"},
+    {FigureKind::profiles, "profiles", ""},
+    {FigureKind::images, "images", ""},
+};
+
+std::vector<std::string> kind_names() {
+    std::vector<std::string> names;
+    for (const auto& k : kKinds) names.push_back(k.name);
+    return names;
+}
+
+std::vector<std::string> string_list(const JsonReader& r, const std::string& key) {
+    std::vector<std::string> out;
+    if (!r.has(key)) return out;
+    const nlohmann::json& v = r.raw(key);
+    if (v.is_string()) return {v.get<std::string>()};
+    if (!v.is_array()) r.fail(key, "a name or a list of names");
+    for (const auto& e : v) {
+        if (!e.is_string()) r.fail(key, "a list of names (strings)");
+        out.push_back(e.get<std::string>());
+    }
+    return out;
+}
+
+// A figure-set "set" object: dotted scene key paths to values.
+nlohmann::json overrides(const JsonReader& r, const std::string& key) {
+    if (!r.has(key)) return nlohmann::json::object();
+    const nlohmann::json& v = r.raw(key);
+    if (!v.is_object()) r.fail(key, "an object of scene key paths and values, e.g. {\"phases.measure_rev\": 2}");
+    return v;
+}
+
+SweepSpec parse_sweep(const nlohmann::json& doc, const std::string& path, std::size_t index) {
+    if (!doc.is_object()) throw ConfigError(path + " = " + describe_value(doc) + ": expected a sweep object {\"name\": ..., \"vary\": {...}}");
+    JsonReader r(doc, path);
+    SweepSpec s;
+    s.name = r.string("name", "sweep" + std::to_string(index));
+    if (s.name.empty()) r.fail("name", "a non-empty name");
+    s.set = overrides(r, "set");
+    if (!r.has("vary")) r.fail("vary", "an object of scene key paths and lists of values, e.g. {\"drum.omega_rpm\": [10, 20]}");
+    const nlohmann::json& vary = r.raw("vary");
+    if (!vary.is_object() || vary.empty())
+        r.fail("vary", "a non-empty object of scene key paths and lists of values, e.g. {\"drum.omega_rpm\": [10, 20]}");
+    JsonReader v(vary, r.path_of("vary"));
+    for (auto it = vary.begin(); it != vary.end(); ++it) {
+        const nlohmann::json& values = it.value();
+        if (!values.is_array())
+            v.fail(it.key(), "a list of values, e.g. [10, 20, 30]");
+        if (values.empty()) v.fail(it.key(), "a non-empty list of values (an empty sweep runs nothing)");
+        s.vary.emplace_back(it.key(), std::vector<nlohmann::json>(values.begin(), values.end()));
+        v.raw(it.key());  // mark as seen
+    }
+    const std::string combine = r.choice("combine", "product", {"product", "zip"});
+    s.zip = combine == "zip";
+    if (s.zip)
+        for (const auto& [key, values] : s.vary)
+            if (values.size() != s.vary.front().second.size())
+                r.fail("combine", "lists of equal length for \"zip\" (" + s.vary.front().first + " has " +
+                                      std::to_string(s.vary.front().second.size()) + " values, " + key + " has " +
+                                      std::to_string(values.size()) + ")");
+    r.reject_unknown_keys();
+    return s;
+}
+
+FigureSpec parse_figure(const nlohmann::json& doc, const std::string& path) {
+    if (!doc.is_object()) throw ConfigError(path + " = " + describe_value(doc) + ": expected a figure object {\"kind\": ...}");
+    JsonReader r(doc, path);
+    FigureSpec f;
+    if (!r.has("kind")) r.fail("kind", "one of the figure kinds");
+    const std::string kind = r.choice("kind", "", kind_names());
+    for (const auto& k : kKinds)
+        if (kind == k.name) f.kind = k.kind;
+    f.id = r.string("id", kind);
+    if (f.id.empty() || f.id.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") != std::string::npos)
+        r.fail("id", "a file-name-safe id (letters, digits, _ and -)");
+    f.title = r.string("title", "");
+    f.sweeps = string_list(r, "sweep");
+    if (r.has("at")) {
+        f.at = r.raw("at");
+        if (!f.at.is_object()) r.fail("at", "an object of scene key paths and values that selects points");
+    }
+    f.paper = r.boolean("paper", f.paper);
+    f.theory = r.boolean("theory", f.theory);
+    f.views = string_list(r, "views");
+    if (f.kind == FigureKind::images) {
+        if (f.views.empty()) f.views = {"endcap", "middle"};
+        for (std::size_t k = 0; k < f.views.size(); ++k)
+            if (f.views[k] != "endcap" && f.views[k] != "middle" && f.views[k] != "3d" && f.views[k] != "profile")
+                r.fail("views", "views among endcap, middle, 3d, profile (got \"" + f.views[k] + "\")");
+    } else if (!f.views.empty()) {
+        r.fail("views", "no views: only an \"images\" figure has views");
+    }
+    r.reject_unknown_keys();
+    return f;
+}
+
+}  // namespace
+
+const char* figure_kind_name(FigureKind kind) {
+    for (const auto& k : kKinds)
+        if (k.kind == kind) return k.name;
+    return "?";
+}
+
+const char* figure_kind_x(FigureKind kind) {
+    for (const auto& k : kKinds)
+        if (k.kind == kind) return k.x;
+    return "";
+}
+
+FigureSet parse_figure_set(const nlohmann::json& document, const std::string& source, const std::string& base_dir) {
+    if (!document.is_object()) throw ConfigError("the figure set = " + describe_value(document) + ": expected a JSON object");
+    JsonReader r(document, "");
+    FigureSet fs;
+    fs.source = source;
+    fs.name = r.string("name", "figures");
+    if (r.has("base_scene") == r.has("scene"))
+        r.fail(r.has("scene") ? "scene" : "base_scene",
+               "exactly one of \"base_scene\" (a scene file, relative to the figure set) and \"scene\" (an inline scene object)");
+    if (r.has("scene")) {
+        fs.base = r.raw("scene");
+        if (!fs.base.is_object()) r.fail("scene", "a scene object");
+    } else {
+        std::string path = r.string("base_scene", "");
+        if (path.empty()) r.fail("base_scene", "a scene file path");
+        std::filesystem::path p(path);
+        if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
+        try {
+            fs.base = read_json_file(p.string());
+        } catch (const ConfigError& e) {
+            throw ConfigError("base_scene = \"" + path + "\": " + e.what());
+        }
+    }
+    fs.set = overrides(r, "set");
+    if (!r.has("sweeps") || !r.raw("sweeps").is_array() || r.raw("sweeps").empty())
+        r.fail("sweeps", "a non-empty list of sweeps, e.g. [{\"name\": \"omega\", \"vary\": {\"drum.omega_rpm\": [10, 20]}}]");
+    std::set<std::string> sweep_names;
+    const auto& sweeps = r.raw("sweeps");
+    for (std::size_t k = 0; k < sweeps.size(); ++k) {
+        fs.sweeps.push_back(parse_sweep(sweeps[k], "sweeps[" + std::to_string(k) + "]", k));
+        if (!sweep_names.insert(fs.sweeps.back().name).second)
+            throw ConfigError("sweeps[" + std::to_string(k) + "].name = \"" + fs.sweeps.back().name + "\": expected a name no other sweep has");
+    }
+    if (!r.has("figures") || !r.raw("figures").is_array() || r.raw("figures").empty())
+        r.fail("figures", "a non-empty list of figures, e.g. [{\"kind\": \"theta_omega\", \"sweep\": \"omega\"}]");
+    std::set<std::string> ids;
+    const auto explicit_id = [](const nlohmann::json& doc) { return doc.is_object() && doc.contains("id"); };
+    const auto& figures = r.raw("figures");
+    for (std::size_t k = 0; k < figures.size(); ++k) {
+        const std::string path = "figures[" + std::to_string(k) + "]";
+        fs.figures.push_back(parse_figure(figures[k], path));
+        FigureSpec& f = fs.figures.back();
+        // A figure without an id is named after its kind, numbered when the kind repeats.
+        if (!explicit_id(figures[k]) && ids.count(f.id)) f.id += "_" + std::to_string(k);
+        if (!ids.insert(f.id).second) throw ConfigError(path + ".id = \"" + f.id + "\": expected an id no other figure has");
+        for (const auto& s : f.sweeps)
+            if (!sweep_names.count(s)) {
+                std::string names;
+                for (const auto& n : sweep_names) names += (names.empty() ? "" : ", ") + n;
+                throw ConfigError(path + ".sweep = \"" + s + "\": expected the name of a sweep (" + names + ")");
+            }
+    }
+    auto size = [&](const char* key, int fallback) {
+        return int(r.in_range(key, fallback, 64, 8192, "a size in pixels in [64, 8192]"));
+    };
+    fs.chart_width_px = size("chart_width_px", fs.chart_width_px);
+    fs.chart_height_px = size("chart_height_px", fs.chart_height_px);
+    fs.image_width_px = size("image_width_px", fs.image_width_px) / 2 * 2;
+    fs.image_height_px = size("image_height_px", fs.image_height_px) / 2 * 2;
+    r.reject_unknown_keys();
+    return fs;
+}
+
+FigureSet load_figure_set(const std::string& path) {
+    nlohmann::json doc = read_json_file(path);
+    try {
+        return parse_figure_set(doc, path, std::filesystem::path(path).parent_path().string());
+    } catch (const ConfigError& e) {
+        throw ConfigError(path + ": " + e.what());
+    }
+}
+
+}  // namespace repose

@@ -1,0 +1,68 @@
+// A figure set: one JSON file that names a base scene, sweeps over scene parameters and
+// the figures to draw from the results. Parsing checks all of it, every point's scene
+// included, before anything runs; every error names the key, the value and what was
+// expected (ConfigError).
+//
+//   {
+//     "name": "quick",
+//     "base_scene": "../examples/quickstart.json",      or "scene": { ...inline scene... }
+//     "set": {"phases.measure_rev": 2},                  overrides for every point
+//     "sweeps": [
+//       {"name": "omega", "vary": {"drum.omega_rpm": [10, 20, 30]}},
+//       {"name": "size", "vary": {"grains.diameter_m": [0.002, 0.003], "drum.radius_m": [0.015, 0.02]},
+//        "combine": "product", "set": {"drum.omega_rpm": 20}}
+//     ],
+//     "figures": [
+//       {"id": "theta_omega", "kind": "theta_omega", "sweep": "omega"},
+//       {"id": "images", "kind": "images", "sweep": "omega", "at": {"drum.omega_rpm": 20}, "views": ["endcap"]}
+//     ]
+//   }
+#pragma once
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace repose {
+
+struct SweepSpec {
+    std::string name;
+    nlohmann::json set = nlohmann::json::object();  // "key.path" -> value, for this sweep's points
+    std::vector<std::pair<std::string, std::vector<nlohmann::json>>> vary;  // "key.path" -> values
+    bool zip = false;  // "combine": "zip" pairs the lists element by element; "product" (default) crosses them
+};
+
+enum class FigureKind { theta_omega, theta_d, zeta_r_vs_d_r, zeta_d_vs_d_r, theta_g, zeta_r_vs_g, profiles, images };
+
+struct FigureSpec {
+    std::string id;                    // file stem of the figure
+    FigureKind kind = FigureKind::theta_omega;
+    std::string title;                 // empty: the kind's title
+    std::vector<std::string> sweeps;   // the points it draws; empty: every point
+    nlohmann::json at = nlohmann::json::object();  // keep only points whose parameters match
+    bool paper = true;                 // overlay the paper's points (data/paper/)
+    bool theory = true;                // overlay theory and fit curves
+    std::vector<std::string> views;    // images: which views (endcap, middle, 3d, profile)
+};
+
+struct FigureSet {
+    std::string name;
+    std::string source;                // the file it was read from ("" when built in code)
+    nlohmann::json base;               // the base scene document
+    nlohmann::json set = nlohmann::json::object();
+    std::vector<SweepSpec> sweeps;
+    std::vector<FigureSpec> figures;
+    int chart_width_px = 960, chart_height_px = 640;
+    int image_width_px = 960, image_height_px = 540;
+};
+
+const char* figure_kind_name(FigureKind kind);
+// What a kind draws against: a scene key path, or "d/R" and "|g|" for derived ones.
+const char* figure_kind_x(FigureKind kind);
+
+// Reads and checks the document's own keys (the sweeps' scenes are checked by plan_points).
+// `base_dir` resolves a relative base_scene path.
+FigureSet parse_figure_set(const nlohmann::json& document, const std::string& source, const std::string& base_dir);
+FigureSet load_figure_set(const std::string& path);
+
+}  // namespace repose

@@ -1,0 +1,268 @@
+#include "point_runner.hpp"
+
+#include <fcntl.h>
+#include <sched.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include "io/atomic_file.hpp"
+
+namespace fs = std::filesystem;
+
+namespace repose {
+
+namespace {
+
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void on_signal(int sig) { g_signal = sig; }
+
+std::string log_tail(const std::string& path, std::size_t lines) {
+    std::ifstream in(path);
+    std::deque<std::string> tail;
+    std::string line;
+    while (std::getline(in, line)) {
+        // The progress line of a tty never reaches the log; keep only what a reader needs.
+        tail.push_back(line);
+        if (tail.size() > lines) tail.pop_front();
+    }
+    std::string out;
+    for (const auto& l : tail) out += l + "\n";
+    return out;
+}
+
+// The last line of the child's log that says what went wrong.
+std::string failure_line(const std::string& tail) {
+    std::istringstream in(tail);
+    std::string line, best;
+    while (std::getline(in, line))
+        if (line.find("error") != std::string::npos || line.find("stopped") != std::string::npos) best = line;
+    if (best.empty()) {
+        std::istringstream again(tail);
+        while (std::getline(again, line))
+            if (!line.empty()) best = line;
+    }
+    return best;
+}
+
+struct Running {
+    std::size_t job;
+    int lock_fd;
+    std::chrono::steady_clock::time_point start;
+};
+
+pid_t start_child(const RunJob& job, const RunnerOptions& o) {
+    const std::string ckpt = job.dir + "/checkpoint/state.ckpt";
+    std::vector<std::string> args = {o.program, "run"};
+    if (fs::exists(ckpt)) {
+        args.insert(args.end(), {"--resume", job.dir});
+    } else {
+        args.insert(args.end(), {job.dir + "/scene.json", "--out", job.dir});
+    }
+    char minutes[32];
+    std::snprintf(minutes, sizeof minutes, "%g", o.checkpoint_every_minutes);
+    args.insert(args.end(), {"--threads", "1", "--checkpoint-every-minutes", minutes});
+    const pid_t parent = ::getpid();
+    const pid_t pid = ::fork();
+    if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+    if (pid > 0) return pid;
+    // The child: die (with a checkpoint) when the figure process dies, log to the run directory.
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != parent) ::_exit(143);
+    const int log = ::open((job.dir + "/log.txt").c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    if (log >= 0) {
+        ::dup2(log, STDOUT_FILENO);
+        ::dup2(log, STDERR_FILENO);
+        ::close(log);
+    }
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(o.program.c_str(), argv.data());
+    std::fprintf(stderr, "repose figures: cannot start %s: %s\n", o.program.c_str(), std::strerror(errno));
+    ::_exit(127);
+}
+
+}  // namespace
+
+int default_jobs(int local_ranks) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    int usable = int(std::thread::hardware_concurrency());
+    if (::sched_getaffinity(0, sizeof set, &set) == 0) usable = CPU_COUNT(&set);
+    const int all = int(std::thread::hardware_concurrency());
+    // A rank bound to its own cores uses them all; unbound ranks on one node share.
+    if (usable >= all && local_ranks > 1) usable = all / local_ranks;
+    return std::max(1, usable);
+}
+
+JobOutcome outcome_on_disk(const std::string& dir, bool retry_failed) {
+    JobOutcome o;
+    if (fs::exists(dir + "/result.json")) {
+        o.status = JobOutcome::cached;
+        return o;
+    }
+    if (!retry_failed && fs::exists(dir + "/failed.json")) {
+        o.status = JobOutcome::failed;
+        try {
+            std::ifstream in(dir + "/failed.json");
+            o.message = nlohmann::json::parse(in).value("message", "failed before");
+        } catch (...) {
+            o.message = "failed before (failed.json unreadable)";
+        }
+        o.message += " (an earlier session; --retry-failed runs it again)";
+    }
+    return o;
+}
+
+std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOptions& o, int& stop_signal) {
+    std::vector<JobOutcome> out(jobs.size());
+    std::vector<bool> pending(jobs.size(), false);
+    std::size_t done = 0, total = jobs.size();
+    for (std::size_t k = 0; k < jobs.size(); ++k) {
+        out[k] = outcome_on_disk(jobs[k].dir, o.retry_failed);
+        if (out[k].status == JobOutcome::not_run)
+            pending[k] = true;
+        else
+            ++done;
+    }
+    auto say = [&](const char* fmt, auto... args) {
+        if (o.quiet) return;
+        char line[1024];
+        std::snprintf(line, sizeof line, fmt, args...);
+        std::fprintf(stderr, "%s%s", o.prefix.c_str(), line);  // one write: ranks' lines do not interleave
+        std::fflush(stderr);
+    };
+    if (done && !o.quiet) say("repose figures: %zu of %zu runs done before this session (cache)\n", done, total);
+
+    g_signal = 0;
+    struct sigaction action {}, old_int {}, old_term {};
+    action.sa_handler = on_signal;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &old_int);  // no SA_RESTART: waitpid returns on a signal
+    sigaction(SIGTERM, &action, &old_term);
+
+    std::map<pid_t, Running> running;
+    bool told_children = false;
+    for (;;) {
+        if (g_signal && !told_children) {
+            for (auto& [pid, r] : running) ::kill(pid, SIGTERM);
+            told_children = true;
+            say("repose figures: stopping: %zu running runs write a checkpoint\n", running.size());
+        }
+        bool waiting_for_lock = false;
+        std::vector<bool> busy(jobs.size(), false);  // locked by another session this round
+        while (!g_signal && int(running.size()) < o.jobs) {
+            std::size_t next = jobs.size();
+            for (std::size_t k = 0; k < jobs.size() && next == jobs.size(); ++k) {
+                if (!pending[k] || busy[k]) continue;
+                const int dep = jobs[k].depends;
+                if (dep >= 0 && (out[dep].status == JobOutcome::failed)) {
+                    pending[k] = false;
+                    out[k].status = JobOutcome::failed;
+                    out[k].message = "its settled bed failed: " + out[dep].message;
+                    ++done;
+                    say("repose figures: [%zu/%zu] FAILED %s: %s\n", done, total, jobs[k].label.c_str(), out[k].message.c_str());
+                    continue;
+                }
+                if (dep >= 0 && out[dep].status != JobOutcome::ran && out[dep].status != JobOutcome::cached) continue;
+                if (!jobs[k].needs_file.empty() && !fs::exists(jobs[k].needs_file)) {
+                    pending[k] = false;
+                    out[k].status = JobOutcome::failed;
+                    out[k].message = "its settled bed is missing: " + jobs[k].needs_file;
+                    ++done;
+                    continue;
+                }
+                next = k;
+            }
+            if (next == jobs.size()) break;
+            const RunJob& job = jobs[next];
+            fs::create_directories(job.dir);
+            const int fd = ::open((job.dir + "/.lock").c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+            if (fd < 0 || ::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+                // Another figure session runs it now: leave it and look again later.
+                if (fd >= 0) ::close(fd);
+                waiting_for_lock = true;
+                busy[next] = true;
+                continue;
+            }
+            // Under the lock: it may have finished in another session meanwhile.
+            out[next] = outcome_on_disk(job.dir, o.retry_failed);
+            if (out[next].status != JobOutcome::not_run) {
+                ::close(fd);
+                pending[next] = false;
+                ++done;
+                continue;
+            }
+            std::error_code ec;
+            fs::remove(job.dir + "/failed.json", ec);
+            write_file_atomic(job.dir + "/scene.json", job.document.dump(2) + "\n");
+            const bool resume = fs::exists(job.dir + "/checkpoint/state.ckpt");
+            const pid_t pid = start_child(job, o);
+            pending[next] = false;
+            running[pid] = {next, fd, std::chrono::steady_clock::now()};
+            say("repose figures: %s %s\n", resume ? "resuming" : "started", job.label.c_str());
+        }
+        if (running.empty()) {
+            bool any = false;
+            for (bool p : pending) any = any || p;
+            if (!any || g_signal) break;
+            if (waiting_for_lock) {
+                std::this_thread::sleep_for(std::chrono::milliseconds(500));
+                continue;
+            }
+            break;  // nothing can start (cannot happen: dependencies run first)
+        }
+        int status = 0;
+        const pid_t pid = ::waitpid(-1, &status, 0);
+        if (pid < 0) {
+            if (errno == EINTR) continue;
+            throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+        }
+        auto it = running.find(pid);
+        if (it == running.end()) continue;
+        const std::size_t k = it->second.job;
+        const RunJob& job = jobs[k];
+        out[k].wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second.start).count();
+        ::close(it->second.lock_fd);
+        running.erase(it);
+        const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+        if (code == 0 && fs::exists(job.dir + "/result.json")) {
+            out[k].status = JobOutcome::ran;
+            ++done;
+            say("repose figures: [%zu/%zu] done in %.0f s: %s\n", done, total, out[k].wall_s, job.label.c_str());
+        } else if (g_signal && (code == 130 || code == 143 || code == 128 + SIGTERM || code == 128 + SIGINT)) {
+            out[k].status = JobOutcome::interrupted;
+        } else {
+            out[k].status = JobOutcome::failed;
+            const std::string tail = log_tail(job.dir + "/log.txt", 30);
+            out[k].message = failure_line(tail);
+            if (out[k].message.empty()) out[k].message = "exit status " + std::to_string(code);
+            write_file_atomic(job.dir + "/failed.json",
+                              nlohmann::json{{"exit_status", code}, {"message", out[k].message}, {"log_tail", tail}}.dump(2) + "\n");
+            ++done;
+            say("repose figures: [%zu/%zu] FAILED (exit %d) %s: %s (log: %s/log.txt)\n", done, total, code, job.label.c_str(),
+                out[k].message.c_str(), job.dir.c_str());
+        }
+    }
+    stop_signal = g_signal;
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+    return out;
+}
+
+}  // namespace repose

@@ -1,0 +1,47 @@
+// Runs a figure set's jobs (settled beds and points), each as a `repose run` child process
+// in its own cache directory, several at once. A directory with result.json is done and is
+// never run again; one with a checkpoint resumes from it; one with failed.json failed
+// before (not retried unless asked). Children get SIGTERM when this process dies, so they
+// leave a checkpoint; SIGINT/SIGTERM to this process stops them the same way.
+#pragma once
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace repose {
+
+struct RunJob {
+    std::string dir;          // the cache directory of this run
+    nlohmann::json document;  // its scene
+    std::string label;        // for progress lines
+    double cost_estimate = 0;
+    int depends = -1;         // index of a job that must succeed first (its settled bed)
+    std::string needs_file;   // a file that must exist before it starts (a bed made elsewhere)
+};
+
+struct JobOutcome {
+    enum Status { cached, ran, failed, interrupted, not_run } status = not_run;
+    double wall_s = 0;        // this session's wall time for the run
+    std::string message;      // why it failed
+};
+
+struct RunnerOptions {
+    std::string program;              // the repose executable
+    int jobs = 1;                     // runs at once
+    double checkpoint_every_minutes = 2;
+    bool retry_failed = false;
+    bool quiet = false;
+    std::string prefix;               // for progress lines (the MPI rank)
+};
+
+// Returns one outcome per job; `interrupted` is set when a signal stopped the session.
+std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOptions& options, int& stop_signal);
+
+// How many runs this process should keep going at once: the CPUs it may use, shared with
+// the other ranks on the node when it is not bound to a subset.
+int default_jobs(int local_ranks);
+
+// The outcome of a finished earlier run in `dir`, from its files (cached, failed, or not_run).
+JobOutcome outcome_on_disk(const std::string& dir, bool retry_failed);
+
+}  // namespace repose

@@ -1,0 +1,304 @@
+#include "report_writer.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <sstream>
+
+#include "io/atomic_file.hpp"
+#include "version.hpp"
+
+namespace repose {
+
+namespace {
+
+nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+double get(const nlohmann::json& j, std::initializer_list<const char*> path) {
+    const nlohmann::json* n = &j;
+    for (const char* k : path) {
+        if (!n->is_object() || !n->contains(k)) return NAN;
+        n = &(*n)[k];
+    }
+    return n->is_number() ? n->get<double>() : NAN;
+}
+
+std::string fmt(double v, const char* f = "%.3g") {
+    if (!std::isfinite(v)) return "-";
+    char buf[48];
+    std::snprintf(buf, sizeof buf, f, v);
+    return buf;
+}
+
+std::string pm(double v, double e, const char* f = "%.2f") {
+    if (!std::isfinite(v)) return "-";
+    return fmt(v, f) + (std::isfinite(e) ? " ± " + fmt(e, f) : std::string());
+}
+
+std::string html(const std::string& s) {
+    std::string o;
+    for (char c : s) {
+        switch (c) {
+            case '&': o += "&amp;"; break;
+            case '<': o += "&lt;"; break;
+            case '>': o += "&gt;"; break;
+            case '"': o += "&quot;"; break;
+            default: o += c;
+        }
+    }
+    return o;
+}
+
+std::string md(const std::string& s) {
+    std::string o;
+    for (char c : s) {
+        if (c == '|') o += "\\|";
+        else if (c == '\n') o += ' ';
+        else o += c;
+    }
+    return o;
+}
+
+// One row per point of what the report's tables show.
+struct Row {
+    std::string label, status;
+    double endcap, endcap_err, middle, middle_err, dtheta, dtheta_err, zeta_cm, zeta_err_cm, inf, inf_err;
+    std::string regime;
+    double particles, steps, wall_s, k_n, dt_over_tc, transient_rev, measure_rev, slice_mm, length_cm;
+    std::string boundary;
+    bool cached, shared_bed;
+};
+
+Row row_of(const PlannedPoint& p, const PointOutcome& o) {
+    const auto& r = o.result;
+    Row w{};
+    w.label = p.label;
+    w.status = o.ok ? (o.cached ? "ok (cached)" : "ok") : "FAILED: " + o.message;
+    w.endcap = get(r, {"theta_endcap_deg", "value"}), w.endcap_err = get(r, {"theta_endcap_deg", "err"});
+    w.middle = get(r, {"theta_middle_deg", "value"}), w.middle_err = get(r, {"theta_middle_deg", "err"});
+    w.dtheta = get(r, {"fit", "delta_theta_deg"}), w.dtheta_err = get(r, {"fit", "delta_theta_err_deg"});
+    w.zeta_cm = 100 * get(r, {"fit", "zeta_m"}), w.zeta_err_cm = 100 * get(r, {"fit", "zeta_err_m"});
+    w.inf = get(r, {"fit", "theta_inf_deg"}), w.inf_err = get(r, {"fit", "theta_inf_err_deg"});
+    w.regime = r.is_object() ? r.value("regime", std::string("-")) : "-";
+    w.particles = get(r, {"derived", "particles"});
+    w.steps = get(r, {"observed", "steps"});
+    w.wall_s = o.wall_s;
+    w.k_n = get(r, {"derived", "stiffness_n_m"});
+    w.dt_over_tc = get(r, {"derived", "dt_over_contact_time"});
+    w.transient_rev = p.scene.phases.transient_rev;
+    w.measure_rev = p.scene.phases.measure_rev;
+    w.slice_mm = 1000 * get(r, {"slice_width_m"});
+    w.length_cm = 100 * p.scene.drum.length_m;
+    w.boundary = p.scene.drum.periodic_axis ? "periodic" : p.scene.drum.mirror_axis ? "mirror (half drum)" : "caps";
+    w.cached = o.cached;
+    w.shared_bed = p.bed >= 0;
+    return w;
+}
+
+std::string now_utc() {
+    std::time_t t = std::time(nullptr);
+    char buf[64];
+    std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&t));
+    return buf;
+}
+
+std::string fit_params_text(const nlohmann::json& fit) {
+    std::string s;
+    for (auto it = fit["params"].begin(); it != fit["params"].end(); ++it) {
+        const double v = it.value()["value"].is_number() ? it.value()["value"].get<double>() : NAN;
+        const double e = it.value()["err"].is_number() ? it.value()["err"].get<double>() : NAN;
+        s += (s.empty() ? "" : ", ") + it.key() + " = " + pm(v, e, "%.4g");
+    }
+    return s;
+}
+
+}  // namespace
+
+nlohmann::json report_values(const ReportInput& in) {
+    const Plan& plan = *in.plan;
+    nlohmann::json points = nlohmann::json::array(), cost_points = nlohmann::json::array(), cost_beds = nlohmann::json::array();
+    for (std::size_t i = 0; i < plan.points.size(); ++i) {
+        const PointOutcome& o = in.points[i];
+        points.push_back(point_values(plan.points[i], o));
+        const auto& r = o.result;
+        cost_points.push_back({{"key", plan.points[i].key},
+                               {"label", plan.points[i].label},
+                               {"cached", o.cached},
+                               {"wall_seconds", o.wall_s},
+                               {"particles", num(get(r, {"derived", "particles"}))},
+                               {"steps", num(get(r, {"observed", "steps"}))},
+                               {"particle_steps_per_second", num(get(r, {"cost", "particle_steps_per_second"}))},
+                               {"run_wall_seconds", r.is_object() && r.contains("cost") ? r["cost"]["wall_seconds"] : nlohmann::json(nullptr)}});
+    }
+    for (std::size_t b = 0; b < plan.beds.size(); ++b)
+        cost_beds.push_back({{"key", plan.beds[b].key}, {"cached", in.beds[b].cached}, {"ok", in.beds[b].ok}, {"wall_seconds", in.beds[b].wall_s}});
+    nlohmann::json figures = nlohmann::json::array();
+    for (std::size_t k = 0; k < in.figures.size(); ++k) {
+        const FigureData& f = in.figures[k];
+        nlohmann::json series = nlohmann::json::array();
+        for (const auto& s : f.series) {
+            nlohmann::json x = nlohmann::json::array(), y = nlohmann::json::array(), e = nlohmann::json::array();
+            for (double v : s.x) x.push_back(num(v));
+            for (double v : s.y) y.push_back(num(v));
+            for (double v : s.err) e.push_back(num(v));
+            series.push_back({{"name", s.name}, {"role", s.role}, {"x", x}, {"y", y}, {"err", e}});
+        }
+        nlohmann::json images = nlohmann::json::array();
+        for (const auto& im : in.files[k].images) images.push_back({{"caption", im.first}, {"file", im.second}});
+        figures.push_back({{"id", f.id},
+                           {"kind", f.kind},
+                           {"title", f.title},
+                           {"x_title", f.x_title},
+                           {"y_title", f.y_title},
+                           {"points", f.points},
+                           {"points_failed", f.points_failed},
+                           {"empty", f.empty},
+                           {"notes", f.notes},
+                           {"fits", f.fits},
+                           {"series", series},
+                           {"files", in.files[k].charts},
+                           {"images", images}});
+    }
+    return {{"format", "repose figure-set values"},
+            {"figure_set", in.set->name},
+            {"repose_version", REPOSE_VERSION},
+            {"git_revision", REPOSE_GIT_REVISION},
+            {"warnings", in.warnings},
+            {"points", points},
+            {"figures", figures},
+            {"cost",
+             {{"session_wall_seconds", in.session_wall_s},
+              {"ranks", in.ranks},
+              {"jobs_per_rank", in.jobs},
+              {"points", cost_points},
+              {"beds", cost_beds}}}};
+}
+
+void write_report(const ReportInput& in, const std::string& dir) {
+    const Plan& plan = *in.plan;
+    const nlohmann::json values = report_values(in);
+    std::vector<Row> rows;
+    std::size_t failed = 0, cached = 0;
+    for (std::size_t i = 0; i < plan.points.size(); ++i) {
+        rows.push_back(row_of(plan.points[i], in.points[i]));
+        failed += !in.points[i].ok;
+        cached += in.points[i].cached;
+    }
+    const std::string title = "repose figure set: " + in.set->name;
+    char summary[512];
+    std::snprintf(summary, sizeof summary,
+                  "%zu points (%zu from the cache, %zu failed), %zu shared settled beds; %d rank(s) x %d runs at once; "
+                  "this session %.0f s wall",
+                  plan.points.size(), cached, failed, plan.beds.size(), in.ranks, in.jobs, in.session_wall_s);
+    const std::string provenance = std::string("repose ") + REPOSE_VERSION + ", git " + REPOSE_GIT_REVISION + ", " + now_utc() +
+                                   (in.set->source.empty() ? std::string() : ", from " + in.set->source);
+
+    // ---- Markdown
+    std::ostringstream m;
+    m << "# " << title << "\n\n" << provenance << "\n\n" << summary << "\n\n";
+    if (!in.warnings.empty()) {
+        m << "## Warnings\n\n";
+        for (const auto& w : in.warnings) m << "- " << md(w) << "\n";
+        m << "\n";
+    }
+    m << "## Figures\n\n";
+    for (std::size_t k = 0; k < in.figures.size(); ++k) {
+        const FigureData& f = in.figures[k];
+        m << "### " << md(f.title) << " (`" << f.id << "`)\n\n";
+        if (f.empty) m << "**No simulated data in this figure.**\n\n";
+        if (!in.files[k].charts.empty()) m << "![" << md(f.title) << "](" << in.files[k].charts[0] << ")  \nVector: [" << in.files[k].charts[1] << "](" << in.files[k].charts[1] << ")\n\n";
+        for (const auto& im : in.files[k].images) m << "![" << md(im.first) << "](" << im.second << ")  \n" << md(im.first) << "\n\n";
+        for (const auto& n : f.notes) m << "- " << md(n) << "\n";
+        if (!f.notes.empty()) m << "\n";
+        if (!f.fits.empty()) {
+            m << "| fit | model | parameters | reduced chi^2 | points |\n|---|---|---|---|---|\n";
+            for (const auto& fit : f.fits)
+                m << "| " << md(fit["name"].get<std::string>()) << " | " << md(fit["model"].get<std::string>()) << " | " << md(fit_params_text(fit))
+                  << " | " << fmt(fit["reduced_chi2"].is_number() ? fit["reduced_chi2"].get<double>() : NAN) << " | " << fit["points"] << " |\n";
+            m << "\n";
+        }
+    }
+    m << "## Points: measured values\n\n| point | Theta end caps (deg) | Theta middle (deg) | dTheta (deg) | zeta (cm) | Theta_inf (deg) | regime | status |\n|---|---|---|---|---|---|---|---|\n";
+    for (const Row& w : rows)
+        m << "| " << md(w.label) << " | " << pm(w.endcap, w.endcap_err) << " | " << pm(w.middle, w.middle_err) << " | " << pm(w.dtheta, w.dtheta_err)
+          << " | " << pm(w.zeta_cm, w.zeta_err_cm, "%.3g") << " | " << pm(w.inf, w.inf_err) << " | " << w.regime << " | " << md(w.status) << " |\n";
+    m << "\n## Speed and accuracy settings\n\n| point | k_n (N/m) | dt / t_c | transient (rev) | measured (rev) | slice (mm) | L (cm) | axial boundary | shared bed |\n|---|---|---|---|---|---|---|---|---|\n";
+    for (const Row& w : rows)
+        m << "| " << md(w.label) << " | " << fmt(w.k_n) << " | " << fmt(w.dt_over_tc) << " | " << fmt(w.transient_rev) << " | " << fmt(w.measure_rev)
+          << " | " << fmt(w.slice_mm) << " | " << fmt(w.length_cm) << " | " << w.boundary << " | " << (w.shared_bed ? "yes" : "no") << " |\n";
+    m << "\n## Cost\n\n| point | grains | steps | wall (s) | cached |\n|---|---|---|---|---|\n";
+    for (const Row& w : rows)
+        m << "| " << md(w.label) << " | " << fmt(w.particles, "%.0f") << " | " << fmt(w.steps, "%.0f") << " | " << fmt(w.wall_s, "%.1f") << " | "
+          << (w.cached ? "yes" : "no") << " |\n";
+    m << "\n## Resolved scenes\n\n";
+    for (std::size_t i = 0; i < plan.points.size(); ++i)
+        m << "### " << md(plan.points[i].label) << "\n\nkey `" << plan.points[i].key << "`, run directory `" << in.points[i].dir << "`\n\n```json\n"
+          << plan.points[i].resolved.dump(2) << "\n```\n\n";
+    m << "Every number above is in values.json.\n";
+
+    // ---- HTML
+    std::ostringstream h;
+    h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << html(title) << "</title>\n"
+      << "<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}"
+         "table{border-collapse:collapse;margin:1em 0;font-size:90%}td,th{border:1px solid #ccc;padding:3px 6px;text-align:left}"
+         "th{background:#f0f0f0}img{max-width:100%;border:1px solid #ddd}.warn{color:#a40}.empty{color:#b00;font-weight:bold}"
+         "pre{background:#f7f7f7;padding:8px;overflow:auto;font-size:85%}figure{margin:1.5em 0}</style></head><body>\n";
+    h << "<h1>" << html(title) << "</h1>\n<p>" << html(provenance) << "</p>\n<p>" << html(summary) << "</p>\n";
+    if (!in.warnings.empty()) {
+        h << "<h2>Warnings</h2><ul>";
+        for (const auto& w : in.warnings) h << "<li class=\"warn\">" << html(w) << "</li>";
+        h << "</ul>\n";
+    }
+    h << "<h2>Figures</h2>\n";
+    for (std::size_t k = 0; k < in.figures.size(); ++k) {
+        const FigureData& f = in.figures[k];
+        h << "<figure id=\"" << f.id << "\"><h3>" << html(f.title) << "</h3>\n";
+        if (f.empty) h << "<p class=\"empty\">No simulated data in this figure.</p>\n";
+        if (!in.files[k].charts.empty())
+            h << "<img src=\"" << in.files[k].charts[0] << "\" alt=\"" << html(f.title) << "\"><br><a href=\"" << in.files[k].charts[1]
+              << "\">SVG</a> &middot; <a href=\"" << in.files[k].charts[0] << "\">PNG</a>\n";
+        for (const auto& im : in.files[k].images)
+            h << "<figure><img src=\"" << im.second << "\" alt=\"" << html(im.first) << "\"><figcaption>" << html(im.first) << "</figcaption></figure>\n";
+        if (!f.notes.empty()) {
+            h << "<ul>";
+            for (const auto& n : f.notes) h << "<li class=\"warn\">" << html(n) << "</li>";
+            h << "</ul>\n";
+        }
+        if (!f.fits.empty()) {
+            h << "<table><tr><th>fit</th><th>model</th><th>parameters</th><th>reduced &chi;&sup2;</th><th>points</th></tr>\n";
+            for (const auto& fit : f.fits)
+                h << "<tr><td>" << html(fit["name"].get<std::string>()) << "</td><td>" << html(fit["model"].get<std::string>()) << "</td><td>"
+                  << html(fit_params_text(fit)) << "</td><td>" << fmt(fit["reduced_chi2"].is_number() ? fit["reduced_chi2"].get<double>() : NAN)
+                  << "</td><td>" << fit["points"] << "</td></tr>\n";
+            h << "</table>\n";
+        }
+        h << "</figure>\n";
+    }
+    h << "<h2>Points: measured values</h2>\n<table><tr><th>point</th><th>&Theta; end caps (deg)</th><th>&Theta; middle (deg)</th>"
+         "<th>&Delta;&Theta; (deg)</th><th>&zeta; (cm)</th><th>&Theta;<sub>&infin;</sub> (deg)</th><th>regime</th><th>status</th></tr>\n";
+    for (const Row& w : rows)
+        h << "<tr><td>" << html(w.label) << "</td><td>" << pm(w.endcap, w.endcap_err) << "</td><td>" << pm(w.middle, w.middle_err) << "</td><td>"
+          << pm(w.dtheta, w.dtheta_err) << "</td><td>" << pm(w.zeta_cm, w.zeta_err_cm, "%.3g") << "</td><td>" << pm(w.inf, w.inf_err) << "</td><td>"
+          << html(w.regime) << "</td><td" << (w.status.rfind("FAILED", 0) == 0 ? " class=\"empty\"" : "") << ">" << html(w.status) << "</td></tr>\n";
+    h << "</table>\n<h2>Speed and accuracy settings</h2>\n<table><tr><th>point</th><th>k<sub>n</sub> (N/m)</th><th>dt / t<sub>c</sub></th>"
+         "<th>transient (rev)</th><th>measured (rev)</th><th>slice (mm)</th><th>L (cm)</th><th>axial boundary</th><th>shared bed</th></tr>\n";
+    for (const Row& w : rows)
+        h << "<tr><td>" << html(w.label) << "</td><td>" << fmt(w.k_n) << "</td><td>" << fmt(w.dt_over_tc) << "</td><td>" << fmt(w.transient_rev)
+          << "</td><td>" << fmt(w.measure_rev) << "</td><td>" << fmt(w.slice_mm) << "</td><td>" << fmt(w.length_cm) << "</td><td>" << w.boundary
+          << "</td><td>" << (w.shared_bed ? "yes" : "no") << "</td></tr>\n";
+    h << "</table>\n<h2>Cost</h2>\n<table><tr><th>point</th><th>grains</th><th>steps</th><th>wall (s)</th><th>cached</th></tr>\n";
+    for (const Row& w : rows)
+        h << "<tr><td>" << html(w.label) << "</td><td>" << fmt(w.particles, "%.0f") << "</td><td>" << fmt(w.steps, "%.0f") << "</td><td>"
+          << fmt(w.wall_s, "%.1f") << "</td><td>" << (w.cached ? "yes" : "no") << "</td></tr>\n";
+    h << "</table>\n<h2>Resolved scenes</h2>\n";
+    for (std::size_t i = 0; i < plan.points.size(); ++i)
+        h << "<details><summary>" << html(plan.points[i].label) << " &mdash; key " << plan.points[i].key << "</summary><p>run directory "
+          << html(in.points[i].dir) << "</p><pre>" << html(plan.points[i].resolved.dump(2)) << "</pre></details>\n";
+    h << "<p>Every number in this report is in <a href=\"values.json\">values.json</a>; also as <a href=\"report.md\">Markdown</a>.</p>\n</body></html>\n";
+
+    write_file_atomic(dir + "/values.json", values.dump(2) + "\n");
+    write_file_atomic(dir + "/report.md", m.str());
+    write_file_atomic(dir + "/report.html", h.str());  // last: its presence means the report is complete
+}
+
+}  // namespace repose

@@ -1,0 +1,37 @@
+// The report of a figure set: DIR/values.json (every number in the report; what depends on
+// the machine's speed or on the cache sits under "cost"), DIR/report.md and DIR/report.html
+// (self-contained apart from the figures beside it in DIR/figures/; opens with no server).
+#pragma once
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "report/figure_data.hpp"
+#include "report/figure_set.hpp"
+#include "report/point_plan.hpp"
+
+namespace repose {
+
+struct FigureFiles {
+    std::vector<std::string> charts;  // relative to DIR: figures/ID.png, figures/ID.svg
+    std::vector<std::pair<std::string, std::string>> images;  // (caption, figures/...png)
+};
+
+struct ReportInput {
+    const FigureSet* set = nullptr;
+    const Plan* plan = nullptr;
+    std::vector<PointOutcome> points;
+    std::vector<PointOutcome> beds;
+    std::vector<FigureData> figures;
+    std::vector<FigureFiles> files;
+    std::vector<std::string> warnings;
+    double session_wall_s = 0;
+    int ranks = 1, jobs = 1;
+    std::string cache_dir;
+};
+
+nlohmann::json report_values(const ReportInput& in);
+// Writes values.json, report.md and report.html into dir (each atomically).
+void write_report(const ReportInput& in, const std::string& dir);
+
+}  // namespace repose

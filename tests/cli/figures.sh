@@ -1,0 +1,147 @@
+#!/usr/bin/env bash
+# Figure sets end to end (tests/figures/tiny.json: 3 points of 1.2 cm drums, ~10 s):
+# the set runs, draws and reports; a second session runs nothing; one changed sweep value
+# runs one point; a session stopped by SIGTERM, or killed by SIGKILL, resumes from the
+# runs' checkpoints; 2 MPI ranks give the same values.json as 1 process; bad sets fail
+# before anything runs.
+set -euo pipefail
+repose=$1
+root=$2
+work=$(mktemp -d)
+trap 'pkill -f "$work" 2>/dev/null || true; rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+tiny=$root/tests/figures/tiny.json
+
+# Writes a variant of tiny.json: $1 = output file, $2 = Python statements on the document d.
+variant() {
+  python3 - "$tiny" "$1" "$2" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+exec(sys.argv[3])
+json.dump(d, open(sys.argv[2], "w"), indent=1)
+PY
+}
+# values.json of two sessions agree on everything outside "cost".
+same_values() {
+  python3 - "$1" "$2" <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+a.pop("cost"); b.pop("cost")
+if a != b:
+    for k in a:
+        if a[k] != b.get(k): print("differs:", k)
+    sys.exit(1)
+PY
+}
+
+# ---- 1. End to end.
+"$repose" figures "$tiny" --out "$work/a" 2>"$work/a.err" || fail "first session exited $?: $(cat "$work/a.err")"
+for f in report.html report.md values.json figures/theta_omega.png figures/theta_omega.svg figures/theta_d.png \
+         figures/theta_d.svg figures/profiles.png figures/images_0_endcap.png figures/images_1_middle.png; do
+  [ -s "$work/a/$f" ] || fail "missing $f"
+done
+python3 - "$work/a/values.json" <<'PY' || fail "values.json contract"
+import json, math, sys
+v = json.load(open(sys.argv[1]))
+assert len(v["points"]) == 3, len(v["points"])
+for p in v["points"]:
+    assert p["ok"], p
+    t = p["theta_middle_deg"]["value"]
+    assert t is not None and 25 < t < 65, p
+figs = {f["id"]: f for f in v["figures"]}
+assert set(figs) == {"theta_omega", "theta_d", "profiles", "images"}, set(figs)
+for f in figs.values():
+    assert not f["empty"], f
+sim = [s for s in figs["theta_omega"]["series"] if s["role"] == "simulation"]
+assert len(sim) == 2 and all(len(s["x"]) == 2 for s in sim), sim
+roles = {s["role"] for s in figs["theta_omega"]["series"]}
+assert {"simulation", "paper", "theory"} <= roles, roles
+assert len(figs["images"]["images"]) == 2
+assert len(v["cost"]["beds"]) == 2          # the omega points share one bed, the size point has its own
+assert not any(p["cached"] for p in v["cost"]["points"])
+PY
+grep -q '<img src="figures/theta_omega.png"' "$work/a/report.html" || fail "report.html does not show the figure"
+grep -q 'Resolved scenes' "$work/a/report.md" || fail "report.md has no scenes"
+python3 -c "import sys, xml.dom.minidom as m; d = m.parse(sys.argv[1]); assert len(d.getElementsByTagName('path')) > 10" \
+  "$work/a/figures/theta_omega.svg" || fail "the SVG is not a drawing"
+echo "ok: end to end"
+
+# ---- 2. Again: everything from the cache, the same values.
+"$repose" figures "$tiny" --out "$work/a" 2>"$work/a2.err" || fail "second session exited $?"
+if grep -q "started" "$work/a2.err"; then fail "the second session ran something: $(cat "$work/a2.err")"; fi
+python3 -c "import json, sys; assert all(p['cached'] for p in json.load(open(sys.argv[1]))['cost']['points'])" "$work/a/values.json" \
+  || fail "points not marked cached"
+cp "$work/a/values.json" "$work/a_values.json"
+echo "ok: cache hit"
+
+# ---- 3. One sweep value changed: one point runs (its bed is shared with the other speed).
+variant "$work/changed.json" 'd["sweeps"][0]["vary"]["drum.omega_rpm"] = [35, 50]; d["figures"][2]["at"] = {"drum.omega_rpm": 35}'
+"$repose" figures "$work/changed.json" --out "$work/b" --cache "$work/a/cache" 2>"$work/b.err" || fail "changed set exited $?"
+n=$(grep -c "started" "$work/b.err" || true)
+[ "$n" = 1 ] || fail "expected 1 run for one changed value, saw $n: $(cat "$work/b.err")"
+grep -q "started omega: drum.omega_rpm = 35" "$work/b.err" || fail "the wrong point ran"
+echo "ok: one changed value runs one point"
+
+# ---- 4. Stopped sessions resume. A longer single point (~25 s) is stopped a few seconds in.
+variant "$work/long.json" 'd["sweeps"] = [{"name": "omega", "vary": {"drum.omega_rpm": [40]}}]; d["scene"]["phases"]["measure_rev"] = 2.5; d["figures"] = [{"kind": "profiles"}]'
+stop_and_resume() {  # $1 = signal, $2 = out dir
+  local out=$2
+  "$repose" figures "$work/long.json" --out "$out" 2>"$out.err" &
+  local pid=$!
+  for _ in $(seq 100); do grep -q "started omega" "$out.err" 2>/dev/null && break; sleep 0.2; done
+  sleep 4
+  kill -"$1" "$pid"
+  local rc=0
+  wait "$pid" || rc=$?
+  # The run itself gets SIGTERM from the figure process, or from the kernel when that dies.
+  for _ in $(seq 100); do pgrep -f "$out/cache" >/dev/null || break; sleep 0.2; done
+  [ -f "$out/report.html" ] && fail "$1: a stopped session left a report"
+  ls "$out"/cache/points/*/checkpoint/state.ckpt >/dev/null 2>&1 || fail "$1: no checkpoint after the stop: $(cat "$out.err")"
+  "$repose" figures "$work/long.json" --out "$out" 2>"$out.err2" || fail "$1: the resumed session exited $?: $(cat "$out.err2")"
+  grep -q "resuming omega" "$out.err2" || fail "$1: the point did not resume: $(cat "$out.err2")"
+  python3 -c "import json, glob, sys; r = json.load(open(glob.glob(sys.argv[1] + '/cache/points/*/result.json')[0])); assert r['cost']['resumed']" "$out" \
+    || fail "$1: result not from a resumed run"
+  [ -s "$out/report.html" ] || fail "$1: no report after resuming"
+  echo "$rc"
+}
+rc=$(stop_and_resume TERM "$work/t")
+[ "$rc" = 143 ] || fail "SIGTERM: exit status $rc, expected 143"
+grep -q "continue with the same command" "$work/t.err" || fail "SIGTERM: no resume hint: $(cat "$work/t.err")"
+echo "ok: SIGTERM, then resume"
+stop_and_resume KILL "$work/k" >/dev/null
+same_values "$work/t/values.json" "$work/k/values.json" || fail "SIGTERM- and SIGKILL-interrupted sessions disagree"
+echo "ok: SIGKILL, then resume (same values as after SIGTERM)"
+
+# ---- 5. Two MPI ranks: the same values.json as one process.
+if command -v mpirun >/dev/null; then
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+  mpirun -np 2 "$repose" figures "$tiny" --out "$work/m" 2>"$work/m.err" || fail "mpirun -np 2 exited $?: $(cat "$work/m.err")"
+  grep -q "\[rank 1\]" "$work/m.err" || fail "rank 1 ran nothing: $(cat "$work/m.err")"
+  same_values "$work/a_values.json" "$work/m/values.json" || fail "2 ranks and 1 process disagree"
+  python3 -c "import json, sys; assert json.load(open(sys.argv[1]))['cost']['ranks'] == 2" "$work/m/values.json" || fail "ranks not recorded"
+  echo "ok: 2 MPI ranks = 1 process"
+else
+  fail "mpirun not found (scripts/setup.sh installs OpenMPI)"
+fi
+
+# ---- 6. Bad sets fail before anything runs, naming the key.
+bad() {  # $1 = Python edit, $2 = text the message must hold
+  variant "$work/bad.json" "$1"
+  local rc=0
+  "$repose" figures "$work/bad.json" --out "$work/bad" 2>"$work/bad.err" || rc=$?
+  [ "$rc" = 2 ] || fail "bad set ($1): exit $rc, expected 2"
+  grep -qF -- "$2" "$work/bad.err" || fail "bad set ($1): message lacks '$2': $(cat "$work/bad.err")"
+  [ -e "$work/bad" ] && fail "bad set ($1): output written"
+  return 0
+}
+bad 'd["sweeps"][0]["vary"] = {"drum.omega_rmp": [10]}' 'drum.omega_rmp: unknown key (did you mean "omega_rpm"?)'
+bad 'd["sweeps"][0]["vary"]["drum.omega_rpm"] = []' 'expected a non-empty list of values'
+bad 'd["sweeps"][0]["vary"] = {}' 'sweeps[0].vary'
+bad 'd["scene"]["drum"]["axial_boundary"] = "periodic"; d["figures"].append({"kind": "zeta_r_vs_d_r"})' 'needs zeta from the end-cap profile'
+bad 'd["scene"]["analysis"] = {"enabled": False}' 'needs the angle meter'
+bad 'd["figures"][0]["sweep"] = "omegaa"' 'figures[0].sweep = "omegaa"'
+bad 'd["figures"][0]["kind"] = "theta_omegaa"' 'figures[0].kind = "theta_omegaa"'
+bad 'd["sweeps"][1]["vary"] = {"time.dt_s": [1e-3]}' 'stability bound'
+bad 'd["figures"][2]["at"] = {"drum.omega_rpm": 31}' 'no point matches'
+bad 'd["sweeps"][1]["name"] = "omega"' 'expected a name no other sweep has'
+echo "ok: bad sets"
