@@ -79,6 +79,7 @@ struct FiguresOptions {
     bool retry_failed = false;
     bool dry_run = false;
     bool quiet = false;
+    std::vector<std::string> overrides;  // "key.path=JSON value" for every point (after the set's own "set")
 };
 // argc/argv: for MPI_Init when a launcher (mpirun, srun) started the process.
 int figures_command(const FiguresOptions& options, int* argc, char*** argv);

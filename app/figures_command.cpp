@@ -84,6 +84,9 @@ void print_plan(const Plan& plan, const std::vector<RunJob>& jobs, std::size_t b
                         p.particles_estimate, p.simulated_s, p.cost_estimate, p.label.c_str());
         }
     }
+    double total = 0;
+    for (const auto& j : jobs) total += j.cost_estimate;
+    std::printf("estimated total: %.3g particle-steps, about %.2g core-hours at 1e7 particle-steps/s per core\n", total, total / 1e7 / 3600);
     for (const auto& w : warnings) std::printf("warning: %s\n", w.c_str());
 }
 
@@ -104,11 +107,23 @@ int figures_command(const FiguresOptions& o, int* argc, char*** argv) {
     std::vector<std::string> warnings;
     try {
         set = load_figure_set(o.path);
+        for (const auto& assignment : o.overrides) {
+            const auto eq = assignment.find('=');
+            if (eq == std::string::npos || eq == 0)
+                throw ConfigError("--set " + assignment + ": expected KEY.PATH=VALUE, e.g. phases.measure_rev=0.5");
+            nlohmann::json value;
+            try {
+                value = nlohmann::json::parse(assignment.substr(eq + 1));
+            } catch (const nlohmann::json::parse_error&) {
+                value = assignment.substr(eq + 1);
+            }
+            set.set[assignment.substr(0, eq)] = value;
+        }
         plan = plan_points(set, REPOSE_GIT_REVISION);
         warnings = check_figure_needs(set, plan);
     } catch (const ConfigError& e) {
         std::string what = e.what();
-        if (what.rfind(o.path, 0) != 0) what = o.path + ": " + what;
+        if (what.rfind(o.path, 0) != 0 && what.rfind("--set", 0) != 0) what = o.path + ": " + what;
         if (root) std::fprintf(stderr, "repose: figure-set error: %s\n", what.c_str());
         return 2;
     }

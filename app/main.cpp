@@ -114,6 +114,9 @@ int main(int argc, char** argv) {
     figures_cmd->add_flag("--retry-failed", figures.retry_failed, "Run again the points that failed in an earlier session");
     figures_cmd->add_flag("--dry-run", figures.dry_run, "Check the set and print its points and what the cache holds; run nothing");
     figures_cmd->add_flag("--quiet,-q", figures.quiet, "Only errors and the report's path");
+    figures_cmd->add_option("--set", figures.overrides,
+                            "Override a scene value of every point, e.g. --set phases.measure_rev=0.5 (JSON value; repeatable; "
+                            "a sweep's own values win)");
 
     // VTK's own log lines would duplicate (in colour) the errors the commands report.
     // REPOSE_VTK_LOG=1 keeps them, for debugging.

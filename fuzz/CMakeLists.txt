@@ -1,6 +1,6 @@
 # libFuzzer targets (configure with -DREPOSE_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++; see
 # scripts/fuzz.sh). Each links libFuzzer's main.
-foreach(target fuzz_scene fuzz_snapshot)
+foreach(target fuzz_scene fuzz_snapshot fuzz_figure_set)
   add_executable(${target} ${target}.cpp)
   target_include_directories(${target} PRIVATE ${CMAKE_SOURCE_DIR})
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
@@ -8,3 +8,5 @@ endforeach()
 target_link_libraries(fuzz_scene PRIVATE repose_engine)
 target_link_libraries(fuzz_snapshot PRIVATE repose_io)
 vtk_module_autoinit(TARGETS fuzz_snapshot MODULES VTK::IOXML)
+# The planner only: the report library without the renderer would do, but it is one library.
+target_link_libraries(fuzz_figure_set PRIVATE repose_report)

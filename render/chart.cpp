@@ -59,7 +59,7 @@ void draw_chart(vtkRenderer* renderer, const ChartSpec& spec, int width_px, int 
     style_text(chart->GetTitleProperties(), int(font_px * 1.1));
     chart->SetShowLegend(true);
     style_text(chart->GetLegend()->GetLabelProperties(), font_px);
-    chart->GetLegend()->SetHorizontalAlignment(vtkChartLegend::RIGHT);
+    chart->GetLegend()->SetHorizontalAlignment(spec.legend_left ? vtkChartLegend::LEFT : vtkChartLegend::RIGHT);
     chart->GetLegend()->SetVerticalAlignment(vtkChartLegend::TOP);
     double y_lo = std::numeric_limits<double>::infinity(), y_hi = -y_lo;
     double x_lo = y_lo, x_hi = -y_lo;
@@ -97,8 +97,8 @@ void draw_chart(vtkRenderer* renderer, const ChartSpec& spec, int width_px, int 
             if (ser.line)
                 points->SetMarkerStyle(vtkPlotPoints::NONE);
             else {
-                points->SetMarkerStyle(vtkPlotPoints::CIRCLE);
-                points->SetMarkerSize(float(std::max(5.0, font_px * 0.45)));
+                points->SetMarkerStyle(ser.diamond ? vtkPlotPoints::DIAMOND : vtkPlotPoints::CIRCLE);
+                points->SetMarkerSize(float(std::max(5.0, font_px * spec.marker_scale)));
             }
         }
     }
@@ -119,7 +119,7 @@ void draw_chart(vtkRenderer* renderer, const ChartSpec& spec, int width_px, int 
         }
     };
     set_axis(chart->GetAxis(vtkAxis::BOTTOM), spec.x_title, spec.x_range, x_lo, x_hi, 0.06);
-    set_axis(chart->GetAxis(vtkAxis::LEFT), spec.y_title, spec.y_range, y_lo, y_hi, 0.25);
+    set_axis(chart->GetAxis(vtkAxis::LEFT), spec.y_title, spec.y_range, y_lo, y_hi, spec.legend_room);
     vtkNew<vtkContextActor> actor;
     actor->GetScene()->AddItem(chart);
     renderer->AddActor(actor);

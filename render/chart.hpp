@@ -19,12 +19,16 @@ struct ChartSeries {
     bool line = false;               // line through the points, else markers
     Rgb colour{0, 0, 0};
     double width_px = 2;
+    bool diamond = false;            // diamond markers (e.g. for reference data), else circles
 };
 
 struct ChartSpec {
     std::string title, x_title, y_title;
     std::vector<ChartSeries> series;
     std::optional<std::pair<double, double>> x_range, y_range;  // default: from the data
+    double legend_room = 0.25;   // free space above the data for the legend, as a fraction of the y span
+    bool legend_left = false;    // legend in the top-left corner (else top-right)
+    double marker_scale = 0.45;  // marker size in units of the font size
 };
 
 // Fills `renderer` (width x height px) with the chart, leaving `bottom_margin_px` free

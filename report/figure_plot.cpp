@@ -9,6 +9,14 @@ ChartSpec figure_chart(const FigureData& f) {
     ChartSpec spec;
     spec.title = f.empty ? "NO SIMULATED DATA (see the report): " + f.title : f.title;
     spec.x_title = f.x_title;
+    // Angles and ranges mostly rise with x: the legend goes top left, with room above the
+    // data that grows with its entries (about 8 % of the plot per line).
+    spec.legend_left = true;
+    spec.marker_scale = 0.7;
+    std::size_t entries = 0;
+    for (const FigureSeries& s : f.series) entries += !s.name.empty();
+    const double legend = std::min(0.6, 0.085 * double(entries + 1));
+    spec.legend_room = legend / (1.0 - legend);
     spec.y_title = f.y_title;
     for (const FigureSeries& s : f.series) {
         ChartSeries c;
@@ -19,6 +27,7 @@ ChartSpec figure_chart(const FigureData& f) {
         c.line = s.line;
         c.colour = {s.colour[0], s.colour[1], s.colour[2]};
         c.width_px = s.role == "paper" ? 1.5 : s.role == "simulation" ? 2.5 : 2.0;
+        c.diamond = s.role == "paper";  // the paper's points differ from ours in shape, not only colour
         spec.series.push_back(std::move(c));
     }
     return spec;

@@ -34,14 +34,16 @@ Scene parse_point(const nlohmann::json& doc, const std::string& where) {
 
 // Fails here, not hours later in a run: the contact constants (dt against the stability
 // bound, restitution in reach) and whether the grains fit the drum.
-void check_runnable(const Scene& scene, const std::string& where, double& particles) {
+void check_runnable(const Scene& scene, const std::string& where, double& particles, bool check_fill) {
     try {
         if (scene.explicit_particles()) {
             particles = double(scene.particles.size());
             derive_contact_constants(scene, scene.grains.min_diameter_m(), scene.grains.diameter_m, scene.grains.max_diameter_m());
             return;
         }
-        if (!scene.fill.from_bed.empty()) {
+        if (!scene.fill.from_bed.empty() || !check_fill) {
+            if (scene.fill.from_bed.empty())
+                derive_contact_constants(scene, scene.grains.min_diameter_m(), scene.grains.diameter_m, scene.grains.max_diameter_m());
             particles = scene.fill.fraction * scene.fill.packing_fraction * kPi * scene.drum.radius_m * scene.drum.radius_m *
                         scene.drum.length_m / (kPi / 6 * std::pow(scene.grains.diameter_m, 3));
             return;
@@ -111,7 +113,7 @@ std::vector<std::size_t> figure_points(const FigureSpec& figure, const Plan& pla
     return out;
 }
 
-Plan plan_points(const FigureSet& set, const std::string& revision) {
+Plan plan_points(const FigureSet& set, const std::string& revision, bool check_fill) {
     // What a figure set's point keeps unless the set asks for more: no snapshot files, no
     // renders, no settled bed of its own (the shared bed is a run of its own).
     nlohmann::json base = set.base;
@@ -133,6 +135,14 @@ Plan plan_points(const FigureSet& set, const std::string& revision) {
                 throw ConfigError(where + ".set: " + e.what());
             }
         }
+        std::size_t count = 1;
+        for (const auto& kv : sweep.vary) {
+            count = sweep.zip ? kv.second.size() : count * kv.second.size();
+            if (count > kMaxPoints) break;
+        }
+        if (count + plan.points.size() > kMaxPoints)
+            throw ConfigError(where + ": the sweeps make more than " + std::to_string(kMaxPoints) +
+                              " points: expected fewer values (or \"combine\": \"zip\" instead of the product)");
         // Index vectors over the value lists: zipped, or the cartesian product.
         std::vector<std::vector<std::size_t>> combos;
         if (sweep.zip) {
@@ -195,7 +205,7 @@ Plan plan_points(const FigureSet& set, const std::string& revision) {
     std::map<std::string, std::size_t> by_key, bed_by_key;
     std::vector<PlannedPoint> unique;
     for (PlannedPoint& p : plan.points) {
-        check_runnable(p.scene, p.origin, p.particles_estimate);
+        check_runnable(p.scene, p.origin, p.particles_estimate, check_fill);
         const double dt = dt_of(p.scene);
         const double rev = revolution_s(p.scene.drum.omega_rpm);
         p.simulated_s = (p.scene.phases.transient_rev + p.scene.phases.measure_rev) * rev;

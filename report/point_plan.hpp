@@ -37,7 +37,10 @@ struct Plan {
 };
 
 // `revision` goes into every key, so a new build of the code never reuses old results.
-Plan plan_points(const FigureSet& set, const std::string& revision);
+// check_fill: also fill each drum once to refuse grains that do not fit (the fuzz target
+// turns it off; a fuzzed diameter can ask for billions of grains).
+constexpr std::size_t kMaxPoints = 10000;
+Plan plan_points(const FigureSet& set, const std::string& revision, bool check_fill = true);
 
 // The points a figure draws (its sweeps, then its "at" filter), as indices into plan.points.
 std::vector<std::size_t> figure_points(const FigureSpec& figure, const Plan& plan);

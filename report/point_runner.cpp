@@ -156,6 +156,9 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
     sigaction(SIGINT, &action, &old_int);  // no SA_RESTART: waitpid returns on a signal
     sigaction(SIGTERM, &action, &old_term);
 
+    std::vector<bool> awaited(jobs.size(), false);  // some other job depends on it
+    for (const auto& j : jobs)
+        if (j.depends >= 0) awaited[std::size_t(j.depends)] = true;
     std::map<pid_t, Running> running;
     bool told_children = false;
     for (;;) {
@@ -167,8 +170,10 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
         bool waiting_for_lock = false;
         std::vector<bool> busy(jobs.size(), false);  // locked by another session this round
         while (!g_signal && int(running.size()) < o.jobs) {
+            // Of the jobs that can start: first those others wait for (beds), then the costliest,
+            // so that the longest run does not start last.
             std::size_t next = jobs.size();
-            for (std::size_t k = 0; k < jobs.size() && next == jobs.size(); ++k) {
+            for (std::size_t k = 0; k < jobs.size(); ++k) {
                 if (!pending[k] || busy[k]) continue;
                 const int dep = jobs[k].depends;
                 if (dep >= 0 && (out[dep].status == JobOutcome::failed)) {
@@ -187,7 +192,8 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
                     ++done;
                     continue;
                 }
-                next = k;
+                if (next == jobs.size() || std::make_pair(awaited[k], jobs[k].cost_estimate) > std::make_pair(awaited[next], jobs[next].cost_estimate))
+                    next = k;
             }
             if (next == jobs.size()) break;
             const RunJob& job = jobs[next];

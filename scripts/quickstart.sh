@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# Installs the packages, builds, and runs the bundled default example.
+# Installs the packages, builds, and runs the main job: the quick figure set (the paper's three
+# main plots at a small scale, about 7 minutes on 2 cores).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)"
-./build/repose run configs/examples/quickstart.json --out runs/quickstart
-echo "results: runs/quickstart/result.json; images and an end-cap video: runs/quickstart/renders/;"
-echo "snapshots: runs/quickstart/snapshots.pvd (open in ParaView)"
+./build/repose figures configs/figures/quick.json --out runs/quick
+echo "report: runs/quick/report.html (open it in a browser; also report.md and values.json)"
+echo "one scene on its own: ./build/repose run configs/examples/quickstart.json --out runs/quickstart"

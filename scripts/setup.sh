@@ -6,7 +6,8 @@ if [ "$(id -u)" != 0 ]; then SUDO=sudo; fi
 PACKAGES=(
   build-essential cmake git pkg-config
   libeigen3-dev nlohmann-json3-dev catch2 libcli11-dev libspdlog-dev
-  libvtk9-dev mpi-default-dev libosmesa6-dev libglew-dev
+  libvtk9-dev libosmesa6-dev libglew-dev
+  mpi-default-dev mpi-default-bin   # OpenMPI: figure sets over ranks (mpirun)
   ffmpeg
   clang libclang-rt-14-dev   # libFuzzer, for scripts/fuzz.sh
 )

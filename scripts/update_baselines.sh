@@ -5,4 +5,5 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake --build build -j"$(nproc)" --target repose_tests
 REPOSE_UPDATE_BASELINES=1 ./build/tests/repose_tests "views match their baselines"
+REPOSE_UPDATE_BASELINES=1 ./build/tests/repose_tests "figure charts match their baselines"
 ls -l tests/baselines/

@@ -15,14 +15,15 @@
 #include "render/offscreen_canvas.hpp"
 #include "render/synthetic_snapshot.hpp"
 #include "render/views.hpp"
+#include "image_baseline.hpp"
 
 using namespace repose;
+using namespace repose::test;
 namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int kWidth = 480, kHeight = 270, kPixelThreshold = 32;
-constexpr double kMaxBadFraction = 2e-4;
+constexpr int kWidth = 480, kHeight = 270;
 
 SyntheticBed test_bed() {
     SyntheticBed bed;
@@ -72,40 +73,6 @@ nlohmann::json known_profile(const SyntheticBed& bed) {
             {"fit",
              {{"theta_inf_deg", bed.theta_inf_deg}, {"theta_inf_err_deg", 0.2}, {"delta_theta_deg", bed.delta_theta_deg},
               {"delta_theta_err_deg", 0.3}, {"zeta_m", bed.zeta_m}, {"zeta_err_m", 0.001}}}};
-}
-
-fs::path output_dir() {
-    fs::path dir = fs::path(REPOSE_BINARY_DIR) / "tests" / "render_output";
-    fs::create_directories(dir);
-    return dir;
-}
-
-// Compares with the baseline `name`; returns the difference for further checks.
-ImageDifference check_against_baseline(const std::string& name, const Image& image) {
-    const fs::path baseline = fs::path(REPOSE_SOURCE_DIR) / "tests" / "baselines" / (name + ".png");
-    const char* update = std::getenv("REPOSE_UPDATE_BASELINES");
-    if (update && std::string(update) == "1") {
-        write_png(image, baseline.string());
-        WARN("baseline rewritten: " << baseline.string());
-        return compare_images(image, image, kPixelThreshold);
-    }
-    const fs::path candidate = output_dir() / (name + ".png");
-    if (!fs::exists(baseline)) {
-        write_png(image, candidate.string());
-        FAIL("no baseline " << baseline.string() << "; candidate written to " << candidate.string()
-                            << " (accept it with scripts/update_baselines.sh)");
-    }
-    const Image expected = read_png(baseline.string());
-    ImageDifference diff = compare_images(image, expected, kPixelThreshold);
-    if (!diff.same_size || diff.bad_fraction > kMaxBadFraction) {
-        write_png(image, candidate.string());
-        const fs::path diff_path = output_dir() / (name + ".diff.png");
-        if (diff.same_size) write_png(diff.amplified, diff_path.string());
-        FAIL(name << ": " << diff.bad_pixels << " pixels (" << 100 * diff.bad_fraction << " %) differ by more than "
-                  << kPixelThreshold << "; tolerance " << 100 * kMaxBadFraction << " %. New image: " << candidate.string()
-                  << (diff.same_size ? ", amplified difference: " + diff_path.string() : std::string(", sizes differ")));
-    }
-    return diff;
 }
 
 // The fixed bed at the test size, with the end-cap overlay it was built with.

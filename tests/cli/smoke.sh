@@ -153,4 +153,19 @@ for key in ("particles", "steps", "threads", "particle_steps_per_second", "bytes
 assert r["steps"] == 50 and r["threads"] == 1 and r["particle_steps_per_second"] > 0
 PY
 echo "ok: bench"
+
+# Every shipped figure set plans (each point's scene, contact constants and fill are checked,
+# nothing runs); quick.json, the main job, runs end to end with its phases shortened.
+for set in "$root"/configs/figures/*.json; do
+  name=$(basename "$set" .json)
+  "$repose" figures "$set" --out "$work/fs-$name" --dry-run > "$work/dry-$name.txt" || fail "figure set $name: --dry-run exited $?"
+  grep -q "points" "$work/dry-$name.txt" || fail "figure set $name: no plan printed"
+done
+"$repose" figures "$root/configs/figures/quick.json" --out "$work/quick" --quiet \
+   --set phases.settle_max_s=0.05 --set phases.transient_rev=0.01 --set phases.measure_rev=0.03 \
+   --set output.snapshot_interval_s=0.01 || fail "quick.json (shortened) exited $?"
+for f in report.html report.md values.json figures/theta_omega.png figures/theta_d.png figures/zeta_r_vs_d_r.png; do
+  [ -s "$work/quick/$f" ] || fail "quick.json: missing $f"
+done
+echo "ok: figure sets"
 echo "1 passed, 0 failed"

@@ -1,0 +1,265 @@
+// Figure sets without running anything: parsing and its errors, the plan (points, keys,
+// shared beds), the figures' fits on synthetic results with known answers, the paper's
+// built-in data, and the charts against committed baselines.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "analysis/curve_fits.hpp"
+#include "engine/json_reader.hpp"
+#include "image_baseline.hpp"
+#include "render/chart_file.hpp"
+#include "render/offscreen_canvas.hpp"
+#include "report/figure_data.hpp"
+#include "report/figure_plot.hpp"
+#include "report/figure_set.hpp"
+#include "report/paper_data.hpp"
+#include "report/point_plan.hpp"
+
+using namespace repose;
+using Catch::Matchers::Contains;
+
+namespace {
+
+// A small drum that plans in milliseconds.
+nlohmann::json tiny_set(const nlohmann::json& sweeps, const nlohmann::json& figures) {
+    return {{"name", "t"},
+            {"scene",
+             {{"drum", {{"radius_m", 0.012}, {"length_m", 0.016}, {"omega_rpm", 40}}},
+              {"grains", {{"diameter_m", 0.002}}},
+              {"contact", {{"stiffness_n_m", 1000}}},
+              {"phases", {{"settle_max_s", 0.2}, {"transient_rev", 0.1}, {"measure_rev", 0.2}}}}},
+            {"sweeps", sweeps},
+            {"figures", figures}};
+}
+
+FigureSet parse(const nlohmann::json& doc) { return parse_figure_set(doc, "", ""); }
+
+std::string error_of(const nlohmann::json& doc) {
+    try {
+        const FigureSet fs = parse(doc);
+        const Plan plan = plan_points(fs, "test");
+        check_figure_needs(fs, plan);
+    } catch (const ConfigError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+// A result.json as the angle meter writes it, with chosen angles and zeta.
+nlohmann::json result_with(double endcap, double middle, double err, double zeta_m = NAN, double zeta_err_m = NAN) {
+    nlohmann::json fit = {{"ok", std::isfinite(zeta_m)}};
+    if (std::isfinite(zeta_m)) fit["zeta_m"] = zeta_m, fit["zeta_err_m"] = zeta_err_m;
+    else fit["zeta_note"] = "flat profile";
+    return {{"theta_endcap_deg", {{"value", endcap}, {"err", err}}},
+            {"theta_middle_deg", {{"value", middle}, {"err", err}}},
+            {"regime", "rolling"},
+            {"fit", fit}};
+}
+
+const nlohmann::json kFit = nlohmann::json::array({{{"kind", "theta_omega"}}});
+
+}  // namespace
+
+TEST_CASE("figure set: sweeps become points, product and zip", "[unit][figures]") {
+    const FigureSet product = parse(tiny_set({{{"name", "a"}, {"vary", {{"drum.omega_rpm", {20, 30}}, {"grains.diameter_m", {0.002, 0.0025, 0.003}}}}}}, kFit));
+    const Plan p = plan_points(product, "r");
+    CHECK(p.points.size() == 6);
+    const FigureSet zip = parse(tiny_set(
+        {{{"name", "a"}, {"combine", "zip"}, {"vary", {{"drum.omega_rpm", {20, 30, 40}}, {"grains.diameter_m", {0.002, 0.0025, 0.003}}}}}}, kFit));
+    const Plan z = plan_points(zip, "r");
+    REQUIRE(z.points.size() == 3);
+    CHECK(z.points[2].scene.drum.omega_rpm == 40);
+    CHECK(z.points[2].scene.grains.diameter_m == 0.003);
+}
+
+TEST_CASE("figure set: keys follow the physics and the code, not the names", "[unit][figures]") {
+    auto plan_of = [](const nlohmann::json& omegas, const std::string& rev, const std::string& name = "a") {
+        return plan_points(parse(tiny_set({{{"name", name}, {"vary", {{"drum.omega_rpm", omegas}}}}}, kFit)), rev);
+    };
+    const Plan a = plan_of({20, 30}, "r1");
+    const Plan b = plan_of({20, 35}, "r1");
+    const Plan renamed = plan_of({20, 30}, "r1", "b");
+    const Plan rebuilt = plan_of({20, 30}, "r2");
+    CHECK(a.points[0].key == b.points[0].key);  // the unchanged value keeps its key: its run is reused
+    CHECK(a.points[1].key != b.points[1].key);
+    CHECK(a.points[0].key == renamed.points[0].key);
+    CHECK(a.points[0].key != rebuilt.points[0].key);
+    CHECK(a.points[0].key != a.points[1].key);
+    // Omega does not change the settled bed: one bed for the sweep.
+    CHECK(a.beds.size() == 1);
+    CHECK(a.points[0].bed == 0);
+    CHECK(a.points[1].bed == 0);
+    // The diameter does.
+    const Plan d = plan_points(parse(tiny_set({{{"name", "d"}, {"vary", {{"grains.diameter_m", {0.002, 0.0025}}}}}}, kFit)), "r1");
+    CHECK(d.beds.size() == 2);
+}
+
+TEST_CASE("figure set: the same scene asked by two sweeps runs once", "[unit][figures]") {
+    const FigureSet fs = parse(tiny_set({{{"name", "a"}, {"vary", {{"drum.omega_rpm", {30, 40}}}}},
+                                         {{"name", "b"}, {"vary", {{"grains.diameter_m", {0.002, 0.0025}}}}}},
+                                        kFit));
+    const Plan p = plan_points(fs, "r");
+    CHECK(p.points.size() == 3);  // b at d = 2 mm is a at 40 rpm
+    bool shared = false;
+    for (const auto& pt : p.points) shared = shared || pt.sweeps.size() == 2;
+    CHECK(shared);
+}
+
+TEST_CASE("figure set: bad sets are refused with the key, before any run", "[unit][figures]") {
+    const nlohmann::json omega = {{{"name", "a"}, {"vary", {{"drum.omega_rpm", {30, 40}}}}}};
+    CHECK_THAT(error_of(tiny_set({{{"name", "a"}, {"vary", {{"drum.omega_rmp", {30}}}}}}, kFit)), Contains("drum.omega_rmp: unknown key"));
+    CHECK_THAT(error_of(tiny_set({{{"name", "a"}, {"vary", {{"drum.omega_rpm", nlohmann::json::array()}}}}}, kFit)),
+               Contains("expected a non-empty list of values"));
+    CHECK_THAT(error_of(tiny_set(nlohmann::json::array(), kFit)), Contains("sweeps"));
+    CHECK_THAT(error_of(tiny_set(omega, {{{"kind", "theta_omegaa"}}})), Contains("figures[0].kind"));
+    CHECK_THAT(error_of(tiny_set(omega, {{{"kind", "theta_omega"}, {"sweep", "b"}}})), Contains("figures[0].sweep = \"b\""));
+    CHECK_THAT(error_of(tiny_set(omega, {{{"kind", "theta_omega"}, {"views", {"endcap"}}}})), Contains("only an \"images\" figure"));
+    CHECK_THAT(error_of(tiny_set(omega, {{{"kind", "images"}, {"views", {"top"}}}})), Contains("views"));
+    CHECK_THAT(error_of(tiny_set(omega, {{{"kind", "theta_omega"}, {"at", {{"drum.omega_rpm", 31}}}}})), Contains("no point matches"));
+    nlohmann::json periodic = tiny_set(omega, {{{"kind", "zeta_r_vs_d_r"}}});
+    periodic["scene"]["drum"]["axial_boundary"] = "periodic";
+    CHECK_THAT(error_of(periodic), Contains("needs zeta from the end-cap profile"));
+    nlohmann::json off = tiny_set(omega, kFit);
+    off["scene"]["analysis"] = {{"enabled", false}};
+    CHECK_THAT(error_of(off), Contains("needs the angle meter"));
+    nlohmann::json both = tiny_set(omega, kFit);
+    both["base_scene"] = "x.json";
+    CHECK_THAT(error_of(both), Contains("exactly one of"));
+    CHECK_THAT(error_of(tiny_set({{{"name", "a"}, {"combine", "zip"}, {"vary", {{"drum.omega_rpm", {30, 40}}, {"grains.diameter_m", {0.002}}}}}}, kFit)),
+               Contains("lists of equal length"));
+    CHECK(error_of(tiny_set(omega, kFit)).empty());
+}
+
+TEST_CASE("figure data: the quadratic fit of Theta(Omega) recovers a known law", "[unit][figures]") {
+    const FigureSet fs = parse(tiny_set({{{"name", "a"}, {"vary", {{"drum.omega_rpm", {10, 20, 30, 40, 50}}}}}}, kFit));
+    const Plan plan = plan_points(fs, "r");
+    std::vector<PointOutcome> out(plan.points.size());
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        const double w = plan.points[i].scene.drum.omega_rpm;
+        out[i].ok = true;
+        out[i].result = result_with(34 + 0.004 * w * w, 30 + 0.003 * w * w, 0.2);
+    }
+    const FigureData d = figure_data(fs.figures[0], plan, out);
+    CHECK_FALSE(d.empty);
+    REQUIRE(d.fits.size() == 2);
+    const auto& middle = d.fits[1];
+    CHECK_THAT(middle["name"].get<std::string>(), Contains("middle"));
+    CHECK(middle["params"]["Theta_c_deg"]["value"].get<double>() == Approx(30).margin(1e-6));
+    CHECK(middle["params"]["alpha_deg_per_rpm2"]["value"].get<double>() == Approx(0.003).margin(1e-9));
+    bool paper = false, theory = false;
+    for (const auto& s : d.series) {
+        paper = paper || (s.role == "paper" && s.name.rfind("paper", 0) == 0);
+        theory = theory || s.role == "theory";
+    }
+    CHECK(paper);
+    CHECK(theory);
+}
+
+TEST_CASE("figure data: arctan fit of Theta(d) and zeta/R per radius with the piecewise fit", "[unit][figures]") {
+    nlohmann::json doc = tiny_set({{{"name", "a"}, {"vary", {{"grains.diameter_m", {0.001, 0.0015, 0.002, 0.0025, 0.003}}}}},
+                                         {{"name", "b"}, {"vary", {{"drum.radius_m", {0.012, 0.016}}, {"grains.diameter_m", {0.001, 0.0015, 0.002, 0.0025}}}}}},
+                                        {{{"kind", "theta_d"}, {"sweep", "a"}}, {{"kind", "zeta_r_vs_d_r"}, {"sweep", "b"}}});
+    doc["set"] = {{"drum.length_m", 0.02}};
+    const FigureSet fs = parse(doc);
+    const Plan plan = plan_points(fs, "r");
+    std::vector<PointOutcome> out(plan.points.size());
+    const std::vector<double> law = {0.25, 3.0, 0.12};  // zeta/R = 0.25 + 3 max(0, d/R - 0.12)
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        const double dmm = 1000 * plan.points[i].scene.grains.diameter_m, r = plan.points[i].scene.drum.radius_m;
+        const double theta = arctan_model(dmm, {20, 12, 1.5});
+        const double zeta_over_r = zeta_piecewise_model(plan.points[i].scene.grains.diameter_m / r, law);
+        out[i].ok = true;
+        out[i].result = result_with(theta + 4, theta, 0.1, zeta_over_r * r, 0.01 * r);
+    }
+    const FigureData td = figure_data(fs.figures[0], plan, out);
+    REQUIRE(td.fits.size() == 2);
+    CHECK(td.fits[1]["params"]["a_deg"]["value"].get<double>() == Approx(20).margin(1e-4));
+    CHECK(td.fits[1]["params"]["b_deg"]["value"].get<double>() == Approx(12).margin(1e-4));
+    CHECK(td.fits[1]["params"]["d0_mm"]["value"].get<double>() == Approx(1.5).margin(1e-4));
+    const FigureData zd = figure_data(fs.figures[1], plan, out);
+    int per_radius = 0;
+    for (const auto& s : zd.series) per_radius += s.role == "simulation";
+    CHECK(per_radius == 2);
+    REQUIRE(zd.fits.size() == 1);
+    CHECK(zd.fits[0]["params"]["alpha"]["value"].get<double>() == Approx(0.25).margin(1e-4));
+    CHECK(zd.fits[0]["params"]["beta"]["value"].get<double>() == Approx(3.0).margin(1e-3));
+    CHECK(zd.fits[0]["params"]["dc_over_R"]["value"].get<double>() == Approx(0.12).margin(1e-4));
+}
+
+TEST_CASE("figure data: a figure whose points all failed says so", "[unit][figures]") {
+    const FigureSet fs = parse(tiny_set({{{"name", "a"}, {"vary", {{"drum.omega_rpm", {30, 40}}}}}}, kFit));
+    const Plan plan = plan_points(fs, "r");
+    std::vector<PointOutcome> out(plan.points.size());
+    for (auto& o : out) o.message = "simulation stopped: grain 3 left the drum";
+    const FigureData d = figure_data(fs.figures[0], plan, out);
+    CHECK(d.empty);
+    CHECK(d.points_failed == 2);
+    REQUIRE_FALSE(d.notes.empty());
+    CHECK_THAT(d.notes[0], Contains("every point of this figure failed"));
+    CHECK_THAT(figure_chart(d).title, Contains("NO SIMULATED DATA"));
+    // One good point: drawn, the failure noted.
+    out[1].ok = true;
+    out[1].result = result_with(40, 36, 0.5);
+    const FigureData half = figure_data(fs.figures[0], plan, out);
+    CHECK_FALSE(half.empty);
+    CHECK(half.points_failed == 1);
+}
+
+TEST_CASE("paper data: the built-in CSVs hold the paper's series", "[unit][figures]") {
+    const auto fit = paper_series("fig_fit");
+    std::size_t sim = 0;
+    for (const auto& s : fit)
+        if (s.name == "simulation") sim = s.x.size();
+    CHECK(sim == 7);
+    const auto g = paper_gravity_table();
+    REQUIRE(g.size() == 6);
+    CHECK(g[2].g_m_s2 == 9.81);
+    CHECK(g[2].theta_deg == 35.0);
+    CHECK_THAT(paper_provenance("fig_range"), Contains("zeta/R"));
+    CHECK_THROWS(paper_series("fig_nothing"));
+}
+
+TEST_CASE("figure charts match their baselines", "[render][figures]") {
+    // Fixed numbers (no runs, no fits): a Theta(Omega) figure with error bars, a fit curve and
+    // the paper's points, and a zeta/R figure with two radii.
+    FigureData t;
+    t.id = "figure_theta_omega";
+    t.title = "Dynamic angle of repose against rotation speed";
+    t.x_title = "Omega (rpm)";
+    t.y_title = "Theta (deg)";
+    t.empty = false;
+    t.series.push_back({"simulation: end caps", "simulation", {10, 20, 30, 40}, {36.5, 38.2, 40.9, 44.0}, {0.4, 0.5, 0.6, 0.9}, false, {0.8, 0.2, 0.12}});
+    t.series.push_back({"simulation: middle", "simulation", {10, 20, 30, 40}, {32.1, 34.0, 36.8, 40.2}, {0.3, 0.3, 0.4, 0.5}, false, {0.12, 0.35, 0.75}});
+    FigureSeries fit{"fit: Theta_c + alpha Omega^2, middle", "fit", {}, {}, {}, true, {0.56, 0.67, 0.87}};
+    for (int k = 0; k <= 40; ++k) fit.x.push_back(10 + 0.75 * k), fit.y.push_back(31.5 + 0.0053 * std::pow(10 + 0.75 * k, 2));
+    t.series.push_back(fit);
+    for (const auto& ps : paper_series("fig_fit"))
+        if (ps.name == "simulation") t.series.push_back({"paper: simulation (fig. fit)", "paper", ps.x, ps.y, ps.err, false, {0.45, 0.45, 0.45}});
+    FigureData z;
+    z.id = "figure_zeta";
+    z.title = "Boundary range zeta / R against d / R";
+    z.x_title = "d / R";
+    z.y_title = "zeta / R";
+    z.empty = false;
+    z.series.push_back({"simulation: R = 1.5 cm", "simulation", {0.1, 0.133, 0.167, 0.2}, {0.27, 0.3, 0.36, 0.45}, {0.03, 0.04, 0.05, 0.07}, false, {0.12, 0.35, 0.75}});
+    z.series.push_back({"simulation: R = 2 cm", "simulation", {0.1, 0.125, 0.15}, {0.26, 0.29, 0.33}, {0.02, 0.03, 0.04}, false, {0.8, 0.2, 0.12}});
+    for (const auto& ps : paper_series("fig_range"))
+        if (ps.name == "R_3.5cm") z.series.push_back({"paper: R = 3.5 cm", "paper", ps.x, ps.y, ps.err, false, {0.45, 0.45, 0.45}});
+    OffscreenCanvas canvas(640, 420);
+    for (const FigureData* f : {&t, &z}) {
+        const Image image = render_chart(canvas, figure_chart(*f));
+        test::check_against_baseline(f->id, image);
+        // The same chart twice: the same pixels.
+        CHECK(test::compare_images_equal(image, render_chart(canvas, figure_chart(*f))));
+    }
+    // A moved point changes the image beyond the tolerance: the comparison can fail.
+    FigureData moved = t;
+    moved.series[1].y[2] += 1.0;
+    const Image a = render_chart(canvas, figure_chart(t)), b = render_chart(canvas, figure_chart(moved));
+    const auto diff = compare_images(a, b, test::kPixelThreshold);
+    CHECK(diff.bad_fraction > test::kMaxBadFraction);
+    // The SVG is written, and holds the drawing.
+    const auto svg = test::output_dir() / "figure_theta_omega.svg";
+    write_chart_svg(canvas, figure_chart(t), svg.string());
+    CHECK(std::filesystem::file_size(svg) > 10000);
+}
