@@ -394,6 +394,16 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
                 if (fr.value.size() != 3) continue;
                 const std::string where = s.name.substr(s.name.find(':') + 2);
                 d.fits.push_back(fit_json("arctan, " + where, "Theta = a + b atan(d / d0) (d in mm)", {"a_deg", "b_deg", "d0_mm"}, fr, in.x.size()));
+                // An arctan whose knee lies far outside the data is a straight line in disguise:
+                // its parameters trade off against each other and mean nothing.
+                const double d0 = std::abs(fr.value[2]);
+                if (!(d0 >= in.x.front() / 3 && d0 <= 3 * in.x.back())) {
+                    d.fits.back()["degenerate"] = true;
+                    d.notes.push_back("arctan fit of \"" + s.name + "\" is degenerate (d0 = " + fmt(fr.value[2]) + " mm, outside " +
+                                      fmt(in.x.front() / 3) + "-" + fmt(3 * in.x.back()) +
+                                      " mm): the points show no saturation in d; its parameters mean nothing, its curve is not drawn");
+                    continue;
+                }
                 d.series.push_back(curve("fit: a + b atan(d/d0), " + where, "fit", x0, x1, lighter(s.colour),
                                          [&](double x) { return arctan_model(x, fr.value); }));
             }
@@ -411,6 +421,9 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
                 const FitResult fr = fit_zeta_piecewise(in);
                 if (fr.value.size() == 3) {
                     d.fits.push_back(fit_json("piecewise", "zeta/R = alpha + beta max(0, d/R - d_c/R)", {"alpha", "beta", "dc_over_R"}, fr, in.x.size()));
+                    if (fr.value[2] < in.x.front() || fr.value[2] > in.x.back())
+                        d.notes.push_back("the piecewise fit's d_c/R = " + fmt(fr.value[2]) + " lies outside the points' d/R (" + fmt(in.x.front()) +
+                                          "-" + fmt(in.x.back()) + "): the data do not locate the kink");
                     d.series.push_back(curve("fit: alpha + beta max(0, d/R - d_c/R)", "fit", x0, x1, kTheory,
                                              [&](double x) { return zeta_piecewise_model(x, fr.value); }));
                 }
