@@ -86,7 +86,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PAPER_CSVS})
 configure_file(report/paper_data_embedded.cpp.in ${CMAKE_BINARY_DIR}/generated/paper_data_embedded.cpp @ONLY)
 add_library(repose_report STATIC
   report/figure_set.cpp report/point_plan.cpp report/point_runner.cpp report/paper_data.cpp
-  ${CMAKE_BINARY_DIR}/generated/paper_data_embedded.cpp report/figure_data.cpp report/figure_plot.cpp
+  ${CMAKE_BINARY_DIR}/generated/paper_data_embedded.cpp report/figure_data.cpp report/tradeoff_figure.cpp report/figure_plot.cpp
   report/report_writer.cpp report/mpi_world.cpp)
 target_include_directories(repose_report PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(repose_report PUBLIC repose_render repose_io repose_analysis repose_engine MPI::MPI_C)

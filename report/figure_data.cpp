@@ -9,6 +9,7 @@
 #include "analysis/profile_fit.hpp"
 #include "analysis/theory.hpp"
 #include "engine/json_reader.hpp"
+#include "report/json_numbers.hpp"
 #include "report/paper_data.hpp"
 
 namespace repose {
@@ -28,36 +29,18 @@ struct ValueErr {
     double value = NAN, err = NAN;
 };
 
-ValueErr value_of(const nlohmann::json& r, const char* key) {
-    ValueErr v;
-    if (!r.is_object() || !r.contains(key) || !r[key].is_object()) return v;
-    const auto& e = r[key];
-    if (e.contains("value") && e["value"].is_number()) v.value = e["value"].get<double>();
-    if (e.contains("err") && e["err"].is_number()) v.err = e["err"].get<double>();
-    return v;
-}
+ValueErr value_of(const nlohmann::json& r, const char* key) { return {number_at(r, {key, "value"}), number_at(r, {key, "err"})}; }
 
 // zeta of the end-cap fit, metres, with its reason when there is none.
 ValueErr zeta_of(const nlohmann::json& r, std::string* why) {
-    ValueErr v;
-    if (!r.is_object() || !r.contains("fit") || !r["fit"].is_object()) {
-        if (why) *why = "no profile fit";
-        return v;
-    }
-    const auto& f = r["fit"];
-    if (f.contains("zeta_m") && f["zeta_m"].is_number()) {
-        v.value = f["zeta_m"].get<double>();
-        if (f.contains("zeta_err_m") && f["zeta_err_m"].is_number()) v.err = f["zeta_err_m"].get<double>();
-    } else if (why) {
-        *why = f.value("zeta_note", std::string("zeta not fitted"));
-    }
+    const ValueErr v{number_at(r, {"fit", "zeta_m"}), number_at(r, {"fit", "zeta_err_m"})};
+    if (!std::isfinite(v.value) && why)
+        *why = r.is_object() && r.contains("fit") && r["fit"].is_object() ? r["fit"].value("zeta_note", std::string("zeta not fitted"))
+                                                                           : std::string("no profile fit");
     return v;
 }
 
-double fit_number(const nlohmann::json& r, const char* key) {
-    if (!r.is_object() || !r.contains("fit") || !r["fit"].contains(key) || !r["fit"][key].is_number()) return NAN;
-    return r["fit"][key].get<double>();
-}
+double fit_number(const nlohmann::json& r, const char* key) { return number_at(r, {"fit", key}); }
 
 const char* x_title_of(FigureKind k) {
     switch (k) {
@@ -95,6 +78,7 @@ const char* default_title(FigureKind k) {
         case FigureKind::zeta_r_vs_g: return "Boundary range zeta / R against gravity";
         case FigureKind::profiles: return "Theta(z) along the drum axis, with the fitted law";
         case FigureKind::images: return "Surface images";
+        case FigureKind::tradeoff: return "Speed against accuracy";
     }
     return "";
 }
@@ -195,6 +179,19 @@ std::vector<std::string> check_figure_needs(const FigureSet& set, const Plan& pl
             throw ConfigError(where + ": no point matches" + (f.sweeps.empty() ? std::string() : " sweep \"" + f.sweeps.front() + "\"") +
                               (f.at.empty() ? std::string() : " at " + f.at.dump()) + ": expected a selection that names at least one point");
         if (f.kind == FigureKind::images) continue;
+        if (f.kind == FigureKind::tradeoff) {
+            FigureSpec ref = f;
+            ref.sweeps = {f.reference};
+            const auto refs = figure_points(ref, plan);
+            if (refs.size() != 1)
+                throw ConfigError(where + ".reference = \"" + f.reference + "\": expected a sweep of exactly one point (the reference run), it has " +
+                                  std::to_string(refs.size()));
+            const Scene& s = plan.points[refs[0]].scene;
+            if (!s.analysis.enabled) throw ConfigError(where + ": its reference point does not run the angle meter (analysis.enabled = false)");
+            if ((f.quantity != "theta_middle") && s.drum.periodic_axis)
+                throw ConfigError(where + ".quantity = \"" + f.quantity + "\": the reference point has a periodic axis, which has no end caps to measure it");
+            continue;
+        }
         std::size_t measured = 0, with_caps = 0;
         std::set<double> xs;
         for (auto i : pts) {
@@ -226,8 +223,7 @@ nlohmann::json point_values(const PlannedPoint& point, const PointOutcome& o) {
     const auto& r = o.result;
     auto pick = [&](const char* key) {
         const ValueErr e = value_of(r, key);
-        return nlohmann::json{{"value", std::isfinite(e.value) ? nlohmann::json(e.value) : nlohmann::json(nullptr)},
-                              {"err", std::isfinite(e.err) ? nlohmann::json(e.err) : nlohmann::json(nullptr)}};
+        return nlohmann::json{{"value", json_number(e.value)}, {"err", json_number(e.err)}};
     };
     v["theta_endcap_deg"] = pick("theta_endcap_deg");
     v["theta_middle_deg"] = pick("theta_middle_deg");
@@ -263,6 +259,7 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
         return d;
     }
 
+    if (f.kind == FigureKind::tradeoff) return tradeoff_figure(f, plan, outcomes);
     if (f.kind == FigureKind::images) {
         for (auto i : good) {
             const auto& r = outcomes[i].result;

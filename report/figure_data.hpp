@@ -39,6 +39,7 @@ struct FigureData {
     nlohmann::json fits = nlohmann::json::array();  // [{name, model, params: {p: {value, err}}, reduced_chi2, dof}]
     std::vector<std::string> notes;                 // what is missing and why
     std::vector<FigureImage> images;                // "images" figures
+    nlohmann::json table = nlohmann::json::array(); // rows of a figure that also tabulates (tradeoff)
     int points = 0, points_failed = 0;
     bool empty = true;  // nothing simulated to show
 };
@@ -49,6 +50,9 @@ struct FigureData {
 std::vector<std::string> check_figure_needs(const FigureSet& set, const Plan& plan);
 
 FigureData figure_data(const FigureSpec& figure, const Plan& plan, const std::vector<PointOutcome>& outcomes);
+
+// The speed-accuracy figure (report/tradeoff_figure.cpp).
+FigureData tradeoff_figure(const FigureSpec& figure, const Plan& plan, const std::vector<PointOutcome>& outcomes);
 
 // The numbers of one point's result that the report shows.
 nlohmann::json point_values(const PlannedPoint& point, const PointOutcome& outcome);

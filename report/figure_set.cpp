@@ -23,6 +23,7 @@ constexpr KindInfo kKinds[] = {
     {FigureKind::zeta_r_vs_g, "zeta_r_vs_g", "|g|"},
     {FigureKind::profiles, "profiles", ""},
     {FigureKind::images, "images", ""},
+    {FigureKind::tradeoff, "tradeoff", ""},
 };
 
 std::vector<std::string> kind_names() {
@@ -112,6 +113,13 @@ FigureSpec parse_figure(const nlohmann::json& doc, const std::string& path) {
     } else if (!f.views.empty()) {
         r.fail("views", "no views: only an \"images\" figure has views");
     }
+    if (f.kind == FigureKind::tradeoff) {
+        if (!r.has("reference")) r.fail("reference", "the name of the sweep whose one point is the accurate reference run");
+        f.reference = r.string("reference", "");
+        f.quantity = r.choice("quantity", "theta_middle", {"theta_middle", "theta_endcap", "delta_theta", "zeta"});
+    } else if (r.has("reference") || r.has("quantity")) {
+        r.fail(r.has("reference") ? "reference" : "quantity", "no such key: only a \"tradeoff\" figure has a reference and a quantity");
+    }
     r.reject_unknown_keys();
     return f;
 }
@@ -175,11 +183,13 @@ FigureSet parse_figure_set(const nlohmann::json& document, const std::string& so
         // A figure without an id is named after its kind, numbered when the kind repeats.
         if (!explicit_id(figures[k]) && ids.count(f.id)) f.id += "_" + std::to_string(k);
         if (!ids.insert(f.id).second) throw ConfigError(path + ".id = \"" + f.id + "\": expected an id no other figure has");
-        for (const auto& s : f.sweeps)
+        std::vector<std::string> named = f.sweeps;
+        if (!f.reference.empty()) named.push_back(f.reference);
+        for (const auto& s : named)
             if (!sweep_names.count(s)) {
                 std::string names;
                 for (const auto& n : sweep_names) names += (names.empty() ? "" : ", ") + n;
-                throw ConfigError(path + ".sweep = \"" + s + "\": expected the name of a sweep (" + names + ")");
+                throw ConfigError(path + (s == f.reference ? ".reference" : ".sweep") + " = \"" + s + "\": expected the name of a sweep (" + names + ")");
             }
     }
     auto size = [&](const char* key, int fallback) {

@@ -32,7 +32,7 @@ struct SweepSpec {
     bool zip = false;  // "combine": "zip" pairs the lists element by element; "product" (default) crosses them
 };
 
-enum class FigureKind { theta_omega, theta_d, zeta_r_vs_d_r, zeta_d_vs_d_r, theta_g, zeta_r_vs_g, profiles, images };
+enum class FigureKind { theta_omega, theta_d, zeta_r_vs_d_r, zeta_d_vs_d_r, theta_g, zeta_r_vs_g, profiles, images, tradeoff };
 
 struct FigureSpec {
     std::string id;                    // file stem of the figure
@@ -43,6 +43,8 @@ struct FigureSpec {
     bool paper = true;                 // overlay the paper's points (data/paper/)
     bool theory = true;                // overlay theory and fit curves
     std::vector<std::string> views;    // images: which views (endcap, middle, 3d, profile)
+    std::string reference;             // tradeoff: the sweep whose one point is the accurate reference
+    std::string quantity;              // tradeoff: theta_middle, theta_endcap, delta_theta or zeta
 };
 
 struct FigureSet {

@@ -1,27 +1,19 @@
 #include "report_writer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <sstream>
 
 #include "io/atomic_file.hpp"
+#include "report/json_numbers.hpp"
 #include "version.hpp"
 
 namespace repose {
 
 namespace {
 
-nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
-double get(const nlohmann::json& j, std::initializer_list<const char*> path) {
-    const nlohmann::json* n = &j;
-    for (const char* k : path) {
-        if (!n->is_object() || !n->contains(k)) return NAN;
-        n = &(*n)[k];
-    }
-    return n->is_number() ? n->get<double>() : NAN;
-}
 
 std::string fmt(double v, const char* f = "%.3g") {
     if (!std::isfinite(v)) return "-";
@@ -74,20 +66,20 @@ Row row_of(const PlannedPoint& p, const PointOutcome& o) {
     Row w{};
     w.label = p.label;
     w.status = o.ok ? (o.cached ? "ok (cached)" : "ok") : "FAILED: " + o.message;
-    w.endcap = get(r, {"theta_endcap_deg", "value"}), w.endcap_err = get(r, {"theta_endcap_deg", "err"});
-    w.middle = get(r, {"theta_middle_deg", "value"}), w.middle_err = get(r, {"theta_middle_deg", "err"});
-    w.dtheta = get(r, {"fit", "delta_theta_deg"}), w.dtheta_err = get(r, {"fit", "delta_theta_err_deg"});
-    w.zeta_cm = 100 * get(r, {"fit", "zeta_m"}), w.zeta_err_cm = 100 * get(r, {"fit", "zeta_err_m"});
-    w.inf = get(r, {"fit", "theta_inf_deg"}), w.inf_err = get(r, {"fit", "theta_inf_err_deg"});
+    w.endcap = number_at(r, {"theta_endcap_deg", "value"}), w.endcap_err = number_at(r, {"theta_endcap_deg", "err"});
+    w.middle = number_at(r, {"theta_middle_deg", "value"}), w.middle_err = number_at(r, {"theta_middle_deg", "err"});
+    w.dtheta = number_at(r, {"fit", "delta_theta_deg"}), w.dtheta_err = number_at(r, {"fit", "delta_theta_err_deg"});
+    w.zeta_cm = 100 * number_at(r, {"fit", "zeta_m"}), w.zeta_err_cm = 100 * number_at(r, {"fit", "zeta_err_m"});
+    w.inf = number_at(r, {"fit", "theta_inf_deg"}), w.inf_err = number_at(r, {"fit", "theta_inf_err_deg"});
     w.regime = r.is_object() ? r.value("regime", std::string("-")) : "-";
-    w.particles = get(r, {"derived", "particles"});
-    w.steps = get(r, {"observed", "steps"});
+    w.particles = number_at(r, {"derived", "particles"});
+    w.steps = number_at(r, {"observed", "steps"});
     w.wall_s = o.wall_s;
-    w.k_n = get(r, {"derived", "stiffness_n_m"});
-    w.dt_over_tc = get(r, {"derived", "dt_over_contact_time"});
+    w.k_n = number_at(r, {"derived", "stiffness_n_m"});
+    w.dt_over_tc = number_at(r, {"derived", "dt_over_contact_time"});
     w.transient_rev = p.scene.phases.transient_rev;
     w.measure_rev = p.scene.phases.measure_rev;
-    w.slice_mm = 1000 * get(r, {"slice_width_m"});
+    w.slice_mm = 1000 * number_at(r, {"slice_width_m"});
     w.length_cm = 100 * p.scene.drum.length_m;
     w.boundary = p.scene.drum.periodic_axis ? "periodic" : p.scene.drum.mirror_axis ? "mirror (half drum)" : "caps";
     w.cached = o.cached;
@@ -100,6 +92,23 @@ std::string now_utc() {
     char buf[64];
     std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&t));
     return buf;
+}
+
+// A figure's own table (rows of one object each): the columns in the order of first use.
+std::vector<std::string> table_columns(const nlohmann::json& rows) {
+    std::vector<std::string> cols;
+    for (const auto& row : rows)
+        for (auto it = row.begin(); it != row.end(); ++it)
+            if (std::find(cols.begin(), cols.end(), it.key()) == cols.end()) cols.push_back(it.key());
+    return cols;
+}
+
+std::string cell_text(const nlohmann::json& v) {
+    if (v.is_null()) return "-";
+    if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";
+    if (v.is_number()) return fmt(v.get<double>(), "%.4g");
+    if (v.is_string()) return v.get<std::string>();
+    return v.dump();
 }
 
 std::string fit_params_text(const nlohmann::json& fit) {
@@ -125,9 +134,9 @@ nlohmann::json report_values(const ReportInput& in) {
                                {"label", plan.points[i].label},
                                {"cached", o.cached},
                                {"wall_seconds", o.wall_s},
-                               {"particles", num(get(r, {"derived", "particles"}))},
-                               {"steps", num(get(r, {"observed", "steps"}))},
-                               {"particle_steps_per_second", num(get(r, {"cost", "particle_steps_per_second"}))},
+                               {"particles", json_number(number_at(r, {"derived", "particles"}))},
+                               {"steps", json_number(number_at(r, {"observed", "steps"}))},
+                               {"particle_steps_per_second", json_number(number_at(r, {"cost", "particle_steps_per_second"}))},
                                {"run_wall_seconds", r.is_object() && r.contains("cost") ? r["cost"]["wall_seconds"] : nlohmann::json(nullptr)}});
     }
     for (std::size_t b = 0; b < plan.beds.size(); ++b)
@@ -138,9 +147,9 @@ nlohmann::json report_values(const ReportInput& in) {
         nlohmann::json series = nlohmann::json::array();
         for (const auto& s : f.series) {
             nlohmann::json x = nlohmann::json::array(), y = nlohmann::json::array(), e = nlohmann::json::array();
-            for (double v : s.x) x.push_back(num(v));
-            for (double v : s.y) y.push_back(num(v));
-            for (double v : s.err) e.push_back(num(v));
+            for (double v : s.x) x.push_back(json_number(v));
+            for (double v : s.y) y.push_back(json_number(v));
+            for (double v : s.err) e.push_back(json_number(v));
             series.push_back({{"name", s.name}, {"role", s.role}, {"x", x}, {"y", y}, {"err", e}});
         }
         nlohmann::json images = nlohmann::json::array();
@@ -155,6 +164,7 @@ nlohmann::json report_values(const ReportInput& in) {
                            {"empty", f.empty},
                            {"notes", f.notes},
                            {"fits", f.fits},
+                           {"table", f.table},
                            {"series", series},
                            {"files", in.files[k].charts},
                            {"images", images}});
@@ -217,6 +227,18 @@ void write_report(const ReportInput& in, const std::string& dir) {
                   << " | " << fmt(fit["reduced_chi2"].is_number() ? fit["reduced_chi2"].get<double>() : NAN) << " | " << fit["points"] << " |\n";
             m << "\n";
         }
+        if (!f.table.empty()) {
+            const auto cols = table_columns(f.table);
+            for (const auto& c : cols) m << "| " << c << " ";
+            m << "|\n";
+            for (std::size_t c = 0; c < cols.size(); ++c) m << "|---";
+            m << "|\n";
+            for (const auto& row : f.table) {
+                for (const auto& c : cols) m << "| " << md(cell_text(row.value(c, nlohmann::json(nullptr)))) << " ";
+                m << "|\n";
+            }
+            m << "\n";
+        }
     }
     m << "## Points: measured values\n\n| point | Theta end caps (deg) | Theta middle (deg) | dTheta (deg) | zeta (cm) | Theta_inf (deg) | regime | status |\n|---|---|---|---|---|---|---|---|\n";
     for (const Row& w : rows)
@@ -270,6 +292,18 @@ void write_report(const ReportInput& in, const std::string& dir) {
                 h << "<tr><td>" << html(fit["name"].get<std::string>()) << "</td><td>" << html(fit["model"].get<std::string>()) << "</td><td>"
                   << html(fit_params_text(fit)) << "</td><td>" << fmt(fit["reduced_chi2"].is_number() ? fit["reduced_chi2"].get<double>() : NAN)
                   << "</td><td>" << fit["points"] << "</td></tr>\n";
+            h << "</table>\n";
+        }
+        if (!f.table.empty()) {
+            const auto cols = table_columns(f.table);
+            h << "<table><tr>";
+            for (const auto& c : cols) h << "<th>" << html(c) << "</th>";
+            h << "</tr>\n";
+            for (const auto& row : f.table) {
+                h << "<tr>";
+                for (const auto& c : cols) h << "<td>" << html(cell_text(row.value(c, nlohmann::json(nullptr)))) << "</td>";
+                h << "</tr>\n";
+            }
             h << "</table>\n";
         }
         h << "</figure>\n";

@@ -3,6 +3,7 @@
 // built-in data, and the charts against committed baselines.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <map>
 
 #include "analysis/curve_fits.hpp"
 #include "engine/json_reader.hpp"
@@ -262,4 +263,39 @@ TEST_CASE("figure charts match their baselines", "[render][figures]") {
     const auto svg = test::output_dir() / "figure_theta_omega.svg";
     write_chart_svg(canvas, figure_chart(t), svg.string());
     CHECK(std::filesystem::file_size(svg) > 10000);
+}
+
+TEST_CASE("tradeoff figure: errors against the reference and the Pareto front", "[unit][figures]") {
+    nlohmann::json doc = tiny_set({{{"name", "reference"}, {"set", {{"phases.measure_rev", 2}}}, {"vary", {{"seed", {1}}}}},
+                                   {{"name", "measure"}, {"vary", {{"phases.measure_rev", {0.1, 0.2, 0.4}}}}}},
+                                  {{{"kind", "tradeoff"}, {"reference", "reference"}, {"sweep", "measure"}}});
+    const FigureSet fs = parse(doc);
+    const Plan plan = plan_points(fs, "r");
+    REQUIRE(plan.points.size() == 4);
+    // Cost grows with the measurement; the error falls, except for the middle point, which
+    // costs more than the first and is no better: off the front.
+    const std::map<double, std::pair<double, double>> by_rev = {{2, {40.0, 0.1}}, {0.1, {42.0, 0.5}}, {0.2, {42.5, 0.4}}, {0.4, {40.5, 0.2}}};
+    std::vector<PointOutcome> out(plan.points.size());
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        const double rev = plan.points[i].scene.phases.measure_rev;
+        out[i].ok = true;
+        out[i].result = result_with(45, by_rev.at(rev).first, by_rev.at(rev).second);
+        out[i].result["derived"] = {{"particles", 1000}};
+        out[i].result["observed"] = {{"steps", 1e6 * rev}};
+    }
+    const FigureData d = figure_data(fs.figures[0], plan, out);
+    CHECK_FALSE(d.empty);
+    REQUIRE(d.table.size() == 4);
+    std::map<std::string, nlohmann::json> rows;
+    for (const auto& row : d.table) rows[row["point"].get<std::string>()] = row;
+    const auto& cheap = rows.at("measure: phases.measure_rev = 0.1");
+    CHECK(cheap["error_vs_reference"].get<double>() == Approx(2.0));
+    CHECK(cheap["error_err"].get<double>() == Approx(std::sqrt(0.25 + 0.01)));
+    CHECK(cheap["particle_steps"].get<double>() == Approx(1e8));
+    CHECK(cheap["pareto"].get<bool>());
+    CHECK_FALSE(rows.at("measure: phases.measure_rev = 0.2")["pareto"].get<bool>());
+    CHECK(rows.at("measure: phases.measure_rev = 0.4")["pareto"].get<bool>());
+    // A reference sweep of two points is refused before anything runs.
+    doc["sweeps"][0]["vary"]["seed"] = {1, 2};
+    CHECK_THAT(error_of(doc), Contains("expected a sweep of exactly one point"));
 }
