@@ -14,7 +14,8 @@ if(REPOSE_FUZZ)
 endif()
 # -ffp-contract=off keeps results independent of FMA contraction choices.
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG -ffp-contract=off")
-add_compile_options(-Wall -Wextra)
+# Plain structs are built by aggregate initialisation that leaves trailing defaulted members out.
+add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)

@@ -42,6 +42,13 @@ ValueErr zeta_of(const nlohmann::json& r, std::string* why) {
 
 double fit_number(const nlohmann::json& r, const char* key) { return number_at(r, {"fit", key}); }
 
+// The angle meter's regimes: "flat" and "S-shaped" surfaces have a dynamic angle of repose;
+// "ill-defined" (too few grains across) and "centrifugal" (no free surface) do not.
+bool usable_regime(const nlohmann::json& r) {
+    const std::string regime = r.is_object() ? r.value("regime", std::string()) : std::string();
+    return regime != "ill-defined" && regime != "centrifugal";
+}
+
 const char* x_title_of(FigureKind k) {
     switch (k) {
         case FigureKind::theta_omega: return "Omega (rpm)";
@@ -113,7 +120,7 @@ nlohmann::json fit_json(const std::string& name, const std::string& model, const
 Series fit_input(const FigureSeries& s) {
     std::vector<std::size_t> order;
     for (std::size_t k = 0; k < s.x.size(); ++k)
-        if (std::isfinite(s.x[k]) && std::isfinite(s.y[k])) order.push_back(k);
+        if (std::isfinite(s.x[k]) && std::isfinite(s.y[k]) && (s.in_fit.empty() || s.in_fit[k])) order.push_back(k);
     std::sort(order.begin(), order.end(), [&](auto a, auto b) { return s.x[a] < s.x[b]; });
     Series out;
     bool errors = !s.err.empty();
@@ -317,11 +324,12 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
             const double x = x_of(f.kind, plan.points[i]);
             const auto& r = outcomes[i].result;
             const ValueErr e = value_of(r, "theta_endcap_deg"), m = value_of(r, "theta_middle_deg");
-            if (std::isfinite(e.value)) endcap.x.push_back(x), endcap.y.push_back(e.value), endcap.err.push_back(e.err);
-            if (std::isfinite(m.value)) middle.x.push_back(x), middle.y.push_back(m.value), middle.err.push_back(m.err);
-            const std::string regime = r.value("regime", std::string());
-            if (!regime.empty() && regime != "rolling" && regime != "S-shaped")
-                d.notes.push_back(plan.points[i].label + ": regime \"" + regime + "\": its angle is not a dynamic angle of repose");
+            const bool fit_ok = usable_regime(r);
+            if (std::isfinite(e.value)) endcap.x.push_back(x), endcap.y.push_back(e.value), endcap.err.push_back(e.err), endcap.in_fit.push_back(fit_ok);
+            if (std::isfinite(m.value)) middle.x.push_back(x), middle.y.push_back(m.value), middle.err.push_back(m.err), middle.in_fit.push_back(fit_ok);
+            if (!fit_ok)
+                d.notes.push_back(plan.points[i].label + ": regime \"" + r.value("regime", std::string()) +
+                                  "\": its angle is not a dynamic angle of repose; drawn, left out of the fits");
         }
         if (endcap.x.empty()) d.notes.push_back("no end-cap angle: its points have no end caps (periodic axis) or none was measured");
         for (auto* s : {&endcap, &middle})
@@ -347,6 +355,9 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
             it->second.x.push_back(x_of(f.kind, p));
             it->second.y.push_back(z.value / scale);
             it->second.err.push_back(std::isfinite(z.err) ? z.err / scale : NAN);
+            it->second.in_fit.push_back(usable_regime(outcomes[i].result));
+            if (!usable_regime(outcomes[i].result))
+                d.notes.push_back(p.label + ": regime \"" + outcomes[i].result.value("regime", std::string()) + "\": drawn, left out of the fits");
         }
         for (auto& [r, s] : by_r) d.series.push_back(s);
     }
@@ -410,6 +421,7 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
                 all.x.insert(all.x.end(), s.x.begin(), s.x.end());
                 all.y.insert(all.y.end(), s.y.begin(), s.y.end());
                 all.err.insert(all.err.end(), s.err.begin(), s.err.end());
+                all.in_fit.insert(all.in_fit.end(), s.in_fit.begin(), s.in_fit.end());
             }
             const Series in = fit_input(all);
             if (in.x.size() < 4) {

@@ -27,6 +27,7 @@ struct FigureSeries {
     std::vector<double> x, y, err;  // err empty: no bars
     bool line = false;
     std::array<double, 3> colour{0, 0, 0};
+    std::vector<bool> in_fit;       // per point: used by the figure's fits (empty: all)
 };
 
 struct FigureImage {

@@ -76,6 +76,12 @@ pid_t start_child(const RunJob& job, const RunnerOptions& o) {
     char minutes[32];
     std::snprintf(minutes, sizeof minutes, "%g", o.checkpoint_every_minutes);
     args.insert(args.end(), {"--threads", "1", "--checkpoint-every-minutes", minutes});
+    // Everything the child needs is built before fork: between fork and exec only
+    // async-signal-safe calls (the parent may have other threads).
+    const std::string log_path = job.dir + "/log.txt";
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
     const pid_t parent = ::getpid();
     const pid_t pid = ::fork();
     if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
@@ -83,17 +89,15 @@ pid_t start_child(const RunJob& job, const RunnerOptions& o) {
     // The child: die (with a checkpoint) when the figure process dies, log to the run directory.
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (::getppid() != parent) ::_exit(143);
-    const int log = ::open((job.dir + "/log.txt").c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    const int log = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
     if (log >= 0) {
         ::dup2(log, STDOUT_FILENO);
         ::dup2(log, STDERR_FILENO);
         ::close(log);
     }
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
     ::execv(o.program.c_str(), argv.data());
-    std::fprintf(stderr, "repose figures: cannot start %s: %s\n", o.program.c_str(), std::strerror(errno));
+    static const char msg[] = "repose figures: cannot start the repose program (execv failed)\n";
+    [[maybe_unused]] auto n = ::write(STDERR_FILENO, msg, sizeof msg - 1);
     ::_exit(127);
 }
 

@@ -53,7 +53,7 @@ nlohmann::json result_with(double endcap, double middle, double err, double zeta
     else fit["zeta_note"] = "flat profile";
     return {{"theta_endcap_deg", {{"value", endcap}, {"err", err}}},
             {"theta_middle_deg", {{"value", middle}, {"err", err}}},
-            {"regime", "rolling"},
+            {"regime", "flat"},
             {"fit", fit}};
 }
 
