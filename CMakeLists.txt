@@ -29,14 +29,14 @@ find_package(MPI REQUIRED COMPONENTS C)
 find_library(OSMESA_LIBRARY OSMesa REQUIRED)
 find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
 
-# The git revision and build time go into every output.
-execute_process(COMMAND git describe --always --dirty --abbrev=12
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE REPOSE_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT REPOSE_GIT_REVISION)
-  set(REPOSE_GIT_REVISION "unknown")
-endif()
-configure_file(app/version.hpp.in ${CMAKE_BINARY_DIR}/generated/version.hpp @ONLY)
+# The git revision goes into every output; cmake/revision.cmake writes it at every build
+# (and once now, so that the header exists before the first build).
+set(REPOSE_VERSION_HEADER ${CMAKE_BINARY_DIR}/generated/version.hpp)
+set(REPOSE_REVISION_COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${REPOSE_VERSION_HEADER}
+    -DREPOSE_VERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/cmake/revision.cmake)
+execute_process(COMMAND ${REPOSE_REVISION_COMMAND})
+add_custom_target(repose_version ALL COMMAND ${REPOSE_REVISION_COMMAND} BYPRODUCTS ${REPOSE_VERSION_HEADER}
+                  COMMENT "git revision -> version.hpp")
 
 # engine: physics only (no VTK, no files).
 add_library(repose_engine STATIC
@@ -91,6 +91,7 @@ add_library(repose_report STATIC
   report/report_writer.cpp report/mpi_world.cpp)
 target_include_directories(repose_report PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(repose_report PUBLIC repose_render repose_io repose_analysis repose_engine MPI::MPI_C)
+add_dependencies(repose_report repose_version)
 
 # The GL shim must sit in each executable (see render/gl_shim.cpp).
 add_library(repose_gl_shim OBJECT render/gl_shim.cpp)
@@ -100,6 +101,7 @@ add_executable(repose app/main.cpp app/run_command.cpp app/bench_command.cpp app
 target_include_directories(repose PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(repose PRIVATE repose_gl_shim repose_report repose_render repose_io repose_analysis CLI11::CLI11)
 set_target_properties(repose PROPERTIES ENABLE_EXPORTS ON)
+add_dependencies(repose repose_version)
 vtk_module_autoinit(TARGETS repose MODULES VTK::IOXML)
 
 

@@ -119,7 +119,7 @@ int figures_command(const FiguresOptions& o, int* argc, char*** argv) {
             }
             set.set[assignment.substr(0, eq)] = value;
         }
-        plan = plan_points(set, REPOSE_GIT_REVISION);
+        plan = plan_points(set, REPOSE_RESULTS_REVISION);  // the code that decides results, not the docs
         warnings = check_figure_needs(set, plan);
     } catch (const ConfigError& e) {
         std::string what = e.what();

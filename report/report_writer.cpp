@@ -173,6 +173,7 @@ nlohmann::json report_values(const ReportInput& in) {
             {"figure_set", in.set->name},
             {"repose_version", REPOSE_VERSION},
             {"git_revision", REPOSE_GIT_REVISION},
+            {"results_revision", REPOSE_RESULTS_REVISION},
             {"warnings", in.warnings},
             {"points", points},
             {"figures", figures},
