@@ -10,6 +10,7 @@
 
 #include "commands.hpp"
 #include "engine/json_reader.hpp"
+#include "engine/scene_json.hpp"
 #include "io/atomic_file.hpp"
 #include "render/offscreen_canvas.hpp"
 #include "report/figure_data.hpp"
@@ -108,16 +109,8 @@ int figures_command(const FiguresOptions& o, int* argc, char*** argv) {
     try {
         set = load_figure_set(o.path);
         for (const auto& assignment : o.overrides) {
-            const auto eq = assignment.find('=');
-            if (eq == std::string::npos || eq == 0)
-                throw ConfigError("--set " + assignment + ": expected KEY.PATH=VALUE, e.g. phases.measure_rev=0.5");
-            nlohmann::json value;
-            try {
-                value = nlohmann::json::parse(assignment.substr(eq + 1));
-            } catch (const nlohmann::json::parse_error&) {
-                value = assignment.substr(eq + 1);
-            }
-            set.set[assignment.substr(0, eq)] = value;
+            const auto [path, value] = parse_assignment(assignment);
+            set.set[path] = value;  // after the set's own "set": the command line wins
         }
         plan = plan_points(set, REPOSE_RESULTS_REVISION);  // the code that decides results, not the docs
         warnings = check_figure_needs(set, plan);

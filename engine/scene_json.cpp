@@ -241,17 +241,22 @@ void set_path(nlohmann::json& document, const std::string& path, const nlohmann:
     }
 }
 
-void apply_override(nlohmann::json& document, const std::string& assignment) {
+std::pair<std::string, nlohmann::json> parse_assignment(const std::string& assignment) {
     auto eq = assignment.find('=');
     if (eq == std::string::npos || eq == 0)
         throw ConfigError("--set " + assignment + ": expected KEY.PATH=VALUE, e.g. phases.measure_rev=0.5");
-    const std::string path = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+    const std::string text = assignment.substr(eq + 1);
     nlohmann::json value;
     try {
         value = nlohmann::json::parse(text);
     } catch (const nlohmann::json::parse_error&) {
         value = text;  // a bare word is a string
     }
+    return {assignment.substr(0, eq), value};
+}
+
+void apply_override(nlohmann::json& document, const std::string& assignment) {
+    const auto [path, value] = parse_assignment(assignment);
     try {
         set_path(document, path, value);
     } catch (const ConfigError& e) {

@@ -13,17 +13,13 @@
 
 namespace repose {
 
-Image render_chart(OffscreenCanvas& canvas, const ChartSpec& spec) {
+Image render_chart(OffscreenCanvas& canvas, const ChartSpec& spec, const std::string& svg_path) {
     vtkRenderer* renderer = canvas.new_renderer(1, 1, 1);
     draw_chart(renderer, spec, canvas.width(), canvas.height(), font_px_for(canvas.height()));
-    return canvas.capture();
-}
-
-void write_chart_svg(OffscreenCanvas& canvas, const ChartSpec& spec, const std::string& path) {
-    vtkRenderer* renderer = canvas.new_renderer(1, 1, 1);
-    draw_chart(renderer, spec, canvas.width(), canvas.height(), font_px_for(canvas.height()));
-    canvas.window()->Render();
-    const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+    Image image = canvas.capture();
+    if (svg_path.empty()) return image;
+    // The same scene, as drawn, exported as vectors.
+    const std::string tmp = svg_path + ".tmp." + std::to_string(::getpid());
     vtkNew<vtkSVGExporter> exporter;
     exporter->SetRenderWindow(canvas.window());
     exporter->SetFileName(tmp.c_str());
@@ -34,9 +30,10 @@ void write_chart_svg(OffscreenCanvas& canvas, const ChartSpec& spec, const std::
     std::error_code ec;
     if (!std::filesystem::exists(tmp) || std::filesystem::file_size(tmp, ec) == 0) {
         std::filesystem::remove(tmp, ec);
-        throw RenderError("cannot write the SVG " + path);
+        throw RenderError("cannot write the SVG " + svg_path);
     }
-    std::filesystem::rename(tmp, path);
+    std::filesystem::rename(tmp, svg_path);
+    return image;
 }
 
 }  // namespace repose

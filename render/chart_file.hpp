@@ -10,9 +10,8 @@ namespace repose {
 
 class OffscreenCanvas;
 
-// Draws `spec` on the canvas (its size) and returns the pixels.
-Image render_chart(OffscreenCanvas& canvas, const ChartSpec& spec);
-// Draws `spec` and writes it as SVG to `path` (atomic: a temporary, then a rename).
-void write_chart_svg(OffscreenCanvas& canvas, const ChartSpec& spec, const std::string& path);
+// Draws `spec` on the canvas (its size) and returns the pixels; with svg_path, also writes
+// the same drawing as SVG there (atomic: a temporary, then a rename).
+Image render_chart(OffscreenCanvas& canvas, const ChartSpec& spec, const std::string& svg_path = "");
 
 }  // namespace repose

@@ -221,13 +221,21 @@ std::vector<std::string> check_figure_needs(const FigureSet& set, const Plan& pl
 }
 
 nlohmann::json point_values(const PlannedPoint& point, const PointOutcome& o) {
+    const auto& r = o.result;  // null when the run failed: its numbers come out null
     nlohmann::json v = {{"key", point.key}, {"label", point.label}, {"sweeps", point.sweeps}, {"parameters", point.parameters},
                         {"ok", o.ok}, {"scene", point.resolved}, {"shared_bed", point.bed >= 0}};
+    // The speed-accuracy settings the report tabulates.
+    v["settings"] = {{"stiffness_n_m", json_number(number_at(r, {"derived", "stiffness_n_m"}))},
+                     {"dt_over_contact_time", json_number(number_at(r, {"derived", "dt_over_contact_time"}))},
+                     {"transient_rev", point.scene.phases.transient_rev},
+                     {"measure_rev", point.scene.phases.measure_rev},
+                     {"slice_width_m", json_number(number_at(r, {"slice_width_m"}))},
+                     {"length_m", point.scene.drum.length_m},
+                     {"axial_boundary", point.scene.drum.periodic_axis ? "periodic" : point.scene.drum.mirror_axis ? "mirror" : "caps"}};
     if (!o.ok) {
         v["error"] = o.message;
         return v;
     }
-    const auto& r = o.result;
     auto pick = [&](const char* key) {
         const ValueErr e = value_of(r, key);
         return nlohmann::json{{"value", json_number(e.value)}, {"err", json_number(e.err)}};
@@ -237,17 +245,10 @@ nlohmann::json point_values(const PlannedPoint& point, const PointOutcome& o) {
     v["fit"] = r.value("fit", nlohmann::json(nullptr));
     v["regime"] = r.value("regime", nlohmann::json(nullptr));
     v["warnings"] = r.value("warnings", nlohmann::json::array());
-    // The speed-accuracy settings the report tabulates.
-    v["settings"] = {{"stiffness_n_m", json_number(number_at(r, {"derived", "stiffness_n_m"}))},
-                     {"dt_over_contact_time", json_number(number_at(r, {"derived", "dt_over_contact_time"}))},
-                     {"transient_rev", point.scene.phases.transient_rev},
-                     {"measure_rev", point.scene.phases.measure_rev},
-                     {"slice_width_m", json_number(number_at(r, {"slice_width_m"}))},
-                     {"length_m", point.scene.drum.length_m},
-                     {"axial_boundary", point.scene.drum.periodic_axis ? "periodic" : point.scene.drum.mirror_axis ? "mirror" : "caps"}};
-    if (r.contains("derived")) v["particles"] = r["derived"].value("particles", nlohmann::json(nullptr));
-    if (r.contains("observed")) v["simulated_s"] = r["observed"].value("simulated_s", nlohmann::json(nullptr));
-    if (r.contains("observed")) v["steps"] = r["observed"].value("steps", nlohmann::json(nullptr));
+    const nlohmann::json none = nullptr;
+    v["particles"] = r.contains("derived") ? r["derived"].value("particles", none) : none;
+    v["simulated_s"] = r.contains("observed") ? r["observed"].value("simulated_s", none) : none;
+    v["steps"] = r.contains("observed") ? r["observed"].value("steps", none) : none;
     return v;
 }
 

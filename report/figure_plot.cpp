@@ -36,8 +36,7 @@ ChartSpec figure_chart(const FigureData& f) {
 std::vector<std::string> write_figure_files(const FigureData& f, int width_px, int height_px, const std::string& dir) {
     const ChartSpec spec = figure_chart(f);
     OffscreenCanvas canvas(width_px, height_px);
-    write_png(render_chart(canvas, spec), dir + "/" + f.id + ".png");
-    write_chart_svg(canvas, spec, dir + "/" + f.id + ".svg");
+    write_png(render_chart(canvas, spec, dir + "/" + f.id + ".svg"), dir + "/" + f.id + ".png");
     return {f.id + ".png", f.id + ".svg"};
 }
 

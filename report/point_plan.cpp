@@ -7,6 +7,7 @@
 #include "engine/contact_constants.hpp"
 #include "engine/fill.hpp"
 #include "engine/json_reader.hpp"
+#include "engine/run_phases.hpp"
 #include "engine/scene_json.hpp"
 
 namespace repose {
@@ -33,33 +34,23 @@ Scene parse_point(const nlohmann::json& doc, const std::string& where) {
 }
 
 // Fails here, not hours later in a run: the contact constants (dt against the stability
-// bound, restitution in reach) and whether the grains fit the drum.
-void check_runnable(const Scene& scene, const std::string& where, double& particles, bool check_fill) {
+// bound, restitution in reach) and whether the grains fit the drum. Returns dt and the
+// grain count (estimated from the fill where the drum is not filled here).
+struct Runnable {
+    double dt_s, particles;
+};
+Runnable check_runnable(const Scene& scene, const std::string& where, bool check_fill) {
     try {
-        if (scene.explicit_particles()) {
-            particles = double(scene.particles.size());
-            derive_contact_constants(scene, scene.grains.min_diameter_m(), scene.grains.diameter_m, scene.grains.max_diameter_m());
-            return;
-        }
-        if (!scene.fill.from_bed.empty() || !check_fill) {
-            if (scene.fill.from_bed.empty())
-                derive_contact_constants(scene, scene.grains.min_diameter_m(), scene.grains.diameter_m, scene.grains.max_diameter_m());
-            particles = scene.fill.fraction * scene.fill.packing_fraction * kPi * scene.drum.radius_m * scene.drum.radius_m *
-                        scene.drum.length_m / (kPi / 6 * std::pow(scene.grains.diameter_m, 3));
-            return;
-        }
-        particles = double(lattice_fill(scene).size());
-        derive_contact_constants(scene, scene.grains.min_diameter_m(), scene.grains.diameter_m, scene.grains.max_diameter_m());
+        const double dt =
+            derive_contact_constants(scene, scene.grains.min_diameter_m(), scene.grains.diameter_m, scene.grains.max_diameter_m()).dt_s;
+        if (scene.explicit_particles()) return {dt, double(scene.particles.size())};
+        if (check_fill && scene.fill.from_bed.empty()) return {dt, double(lattice_fill(scene).size())};
+        return {dt, scene.fill.fraction * scene.fill.packing_fraction * kPi * scene.drum.radius_m * scene.drum.radius_m *
+                        scene.drum.length_m / (kPi / 6 * std::pow(scene.grains.diameter_m, 3))};
     } catch (const ConfigError& e) {
         throw ConfigError(where + ": " + e.what());
     }
 }
-
-double dt_of(const Scene& scene) {
-    return derive_contact_constants(scene, scene.grains.min_diameter_m(), scene.grains.diameter_m, scene.grains.max_diameter_m()).dt_s;
-}
-
-double revolution_s(double omega_rpm) { return omega_rpm != 0.0 ? 60.0 / std::abs(omega_rpm) : 1.0; }
 
 // The settle-only scene whose bed the point starts from: what the settling depends on
 // (drum, grains, contact, gravity, time step, fill, seed, the settle phase) and nothing else.
@@ -205,8 +196,9 @@ Plan plan_points(const FigureSet& set, const std::string& revision, bool check_f
     std::map<std::string, std::size_t> by_key, bed_by_key;
     std::vector<PlannedPoint> unique;
     for (PlannedPoint& p : plan.points) {
-        check_runnable(p.scene, p.origin, p.particles_estimate, check_fill);
-        const double dt = dt_of(p.scene);
+        const Runnable run = check_runnable(p.scene, p.origin, check_fill);
+        const double dt = run.dt_s;
+        p.particles_estimate = run.particles;
         const double rev = revolution_s(p.scene.drum.omega_rpm);
         p.simulated_s = (p.scene.phases.transient_rev + p.scene.phases.measure_rev) * rev;
         p.cost_estimate = p.particles_estimate * p.simulated_s / dt;

@@ -61,29 +61,32 @@ struct Row {
     bool cached, shared_bed;
 };
 
-Row row_of(const PlannedPoint& p, const PointOutcome& o) {
-    const auto& r = o.result;
+// From the point's entry in values.json, so that the tables show exactly what values.json
+// holds; only the status and the wall time come from the outcome.
+Row row_of(const nlohmann::json& v, const PointOutcome& o) {
     Row w{};
-    w.label = p.label;
+    w.label = v["label"].get<std::string>();
     w.status = o.ok ? (o.cached ? "ok (cached)" : "ok") : "FAILED: " + o.message;
-    w.endcap = number_at(r, {"theta_endcap_deg", "value"}), w.endcap_err = number_at(r, {"theta_endcap_deg", "err"});
-    w.middle = number_at(r, {"theta_middle_deg", "value"}), w.middle_err = number_at(r, {"theta_middle_deg", "err"});
-    w.dtheta = number_at(r, {"fit", "delta_theta_deg"}), w.dtheta_err = number_at(r, {"fit", "delta_theta_err_deg"});
-    w.zeta_cm = 100 * number_at(r, {"fit", "zeta_m"}), w.zeta_err_cm = 100 * number_at(r, {"fit", "zeta_err_m"});
-    w.inf = number_at(r, {"fit", "theta_inf_deg"}), w.inf_err = number_at(r, {"fit", "theta_inf_err_deg"});
-    w.regime = r.is_object() ? r.value("regime", std::string("-")) : "-";
-    w.particles = number_at(r, {"derived", "particles"});
-    w.steps = number_at(r, {"observed", "steps"});
+    w.endcap = number_at(v, {"theta_endcap_deg", "value"}), w.endcap_err = number_at(v, {"theta_endcap_deg", "err"});
+    w.middle = number_at(v, {"theta_middle_deg", "value"}), w.middle_err = number_at(v, {"theta_middle_deg", "err"});
+    w.dtheta = number_at(v, {"fit", "delta_theta_deg"}), w.dtheta_err = number_at(v, {"fit", "delta_theta_err_deg"});
+    w.zeta_cm = 100 * number_at(v, {"fit", "zeta_m"}), w.zeta_err_cm = 100 * number_at(v, {"fit", "zeta_err_m"});
+    w.inf = number_at(v, {"fit", "theta_inf_deg"}), w.inf_err = number_at(v, {"fit", "theta_inf_err_deg"});
+    w.regime = v.contains("regime") && v["regime"].is_string() ? v["regime"].get<std::string>() : "-";
+    w.particles = number_at(v, {"particles"});
+    w.steps = number_at(v, {"steps"});
     w.wall_s = o.wall_s;
-    w.k_n = number_at(r, {"derived", "stiffness_n_m"});
-    w.dt_over_tc = number_at(r, {"derived", "dt_over_contact_time"});
-    w.transient_rev = p.scene.phases.transient_rev;
-    w.measure_rev = p.scene.phases.measure_rev;
-    w.slice_mm = 1000 * number_at(r, {"slice_width_m"});
-    w.length_cm = 100 * p.scene.drum.length_m;
-    w.boundary = p.scene.drum.periodic_axis ? "periodic" : p.scene.drum.mirror_axis ? "mirror (half drum)" : "caps";
+    const nlohmann::json& st = v["settings"];
+    w.k_n = number_at(st, {"stiffness_n_m"});
+    w.dt_over_tc = number_at(st, {"dt_over_contact_time"});
+    w.transient_rev = number_at(st, {"transient_rev"});
+    w.measure_rev = number_at(st, {"measure_rev"});
+    w.slice_mm = 1000 * number_at(st, {"slice_width_m"});
+    w.length_cm = 100 * number_at(st, {"length_m"});
+    w.boundary = st["axial_boundary"].get<std::string>();
+    if (w.boundary == "mirror") w.boundary = "mirror (half drum)";
     w.cached = o.cached;
-    w.shared_bed = p.bed >= 0;
+    w.shared_bed = v["shared_bed"].get<bool>();
     return w;
 }
 
@@ -191,7 +194,7 @@ void write_report(const ReportInput& in, const std::string& dir) {
     std::vector<Row> rows;
     std::size_t failed = 0, cached = 0;
     for (std::size_t i = 0; i < plan.points.size(); ++i) {
-        rows.push_back(row_of(plan.points[i], in.points[i]));
+        rows.push_back(row_of(values["points"][i], in.points[i]));
         failed += !in.points[i].ok;
         cached += in.points[i].cached;
     }

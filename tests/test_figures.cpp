@@ -261,7 +261,7 @@ TEST_CASE("figure charts match their baselines", "[render][figures]") {
     CHECK(diff.bad_fraction > test::kMaxBadFraction);
     // The SVG is written, and holds the drawing.
     const auto svg = test::output_dir() / "figure_theta_omega.svg";
-    write_chart_svg(canvas, figure_chart(t), svg.string());
+    render_chart(canvas, figure_chart(t), svg.string());
     CHECK(std::filesystem::file_size(svg) > 10000);
 }
 
