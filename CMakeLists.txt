@@ -42,6 +42,7 @@ add_custom_target(repose_version ALL COMMAND ${REPOSE_REVISION_COMMAND} BYPRODUC
 add_library(repose_engine STATIC
   engine/json_reader.cpp
   engine/scene_json.cpp
+  engine/presets.cpp
   engine/contact_constants.cpp
   engine/neighbour_list.cpp
   engine/fill.cpp
@@ -87,7 +88,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PAPER_CSVS})
 configure_file(report/paper_data_embedded.cpp.in ${CMAKE_BINARY_DIR}/generated/paper_data_embedded.cpp @ONLY)
 add_library(repose_report STATIC
   report/figure_set.cpp report/point_plan.cpp report/point_runner.cpp report/paper_data.cpp
-  ${CMAKE_BINARY_DIR}/generated/paper_data_embedded.cpp report/figure_data.cpp report/tradeoff_figure.cpp report/figure_plot.cpp
+  ${CMAKE_BINARY_DIR}/generated/paper_data_embedded.cpp report/figure_data.cpp report/tradeoff_figure.cpp report/measured_presets.cpp report/figure_plot.cpp
   report/report_writer.cpp report/mpi_world.cpp)
 target_include_directories(repose_report PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(repose_report PUBLIC repose_render repose_io repose_analysis repose_engine MPI::MPI_C)
@@ -97,7 +98,16 @@ add_dependencies(repose_report repose_version)
 add_library(repose_gl_shim OBJECT render/gl_shim.cpp)
 target_include_directories(repose_gl_shim PRIVATE ${OSMESA_INCLUDE_DIR})
 
-add_executable(repose app/main.cpp app/run_command.cpp app/bench_command.cpp app/describe.cpp app/memory.cpp app/analysis_commands.cpp app/render_command.cpp app/figures_command.cpp)
+# The preset study's measurements, built in so that result.json can quote them.
+set(PRESETS_MEASURED_JSON ${CMAKE_SOURCE_DIR}/data/presets/measured.json)
+set(PRESETS_MEASURED "")
+if(EXISTS ${PRESETS_MEASURED_JSON})
+  file(READ ${PRESETS_MEASURED_JSON} PRESETS_MEASURED)
+endif()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PRESETS_MEASURED_JSON})
+configure_file(app/presets_measured.cpp.in ${CMAKE_BINARY_DIR}/generated/presets_measured.cpp @ONLY)
+
+add_executable(repose app/main.cpp app/run_command.cpp app/preset_report.cpp ${CMAKE_BINARY_DIR}/generated/presets_measured.cpp app/bench_command.cpp app/describe.cpp app/memory.cpp app/analysis_commands.cpp app/render_command.cpp app/figures_command.cpp)
 target_include_directories(repose PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(repose PRIVATE repose_gl_shim repose_report repose_render repose_io repose_analysis CLI11::CLI11)
 set_target_properties(repose PROPERTIES ENABLE_EXPORTS ON)

@@ -149,7 +149,7 @@ int figures_command(const FiguresOptions& o, int* argc, char*** argv) {
             return 1;
         }
         // An interrupted session must not leave an earlier report that looks complete.
-        for (const char* f : {"report.html", "report.md", "values.json"}) fs::remove(out + "/" + f, ec);
+        for (const char* f : {"report.html", "report.md", "values.json", "measured_presets.json"}) fs::remove(out + "/" + f, ec);
         if (!o.quiet)
             std::fprintf(stderr, "repose figures: %s: %zu points, %zu shared beds; cache %s\n", set.name.c_str(), plan.points.size(),
                          plan.beds.size(), cache.c_str());

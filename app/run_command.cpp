@@ -13,6 +13,7 @@
 
 #include "commands.hpp"
 #include "describe.hpp"
+#include "preset_report.hpp"
 #include "analysis/angle_meter.hpp"
 #include "engine/engine.hpp"
 #include "engine/json_reader.hpp"
@@ -165,7 +166,11 @@ int run_command(const RunOptions& options) {
     const Scene& sc = engine->scene();
     const std::string hash = scene_hash(sc);
     prepare_out_dir(dir, hash, options.force, resume, cursor.report.snapshots);
-    if (!options.quiet) print_constants(*engine, stderr);
+    const nlohmann::json preset = preset_json(sc), model = model_json(sc);
+    if (!options.quiet) {
+        print_constants(*engine, stderr);
+        print_preset_and_model(preset, model, stderr);
+    }
     if (resume && !options.quiet)
         std::fprintf(stderr, "repose: resuming at step %llu (t = %.6g s, %s phase, %zu snapshots so far)\n",
                      static_cast<unsigned long long>(engine->steps()), engine->time_s(), phase_name(cursor.phase),
@@ -290,6 +295,8 @@ int run_command(const RunOptions& options) {
         {"git_revision", REPOSE_GIT_REVISION},
         {"scene_hash", hash},
         {"scene", scene_to_json(sc)},
+        {"preset", preset},
+        {"model", model},
         {"derived", derived},
         {"observed",
          {{"max_overlap_pair_fraction", engine->max_pair_overlap()},

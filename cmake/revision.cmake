@@ -8,7 +8,7 @@
 #                            report code does not throw away finished runs, and an uncommitted
 #                            edit of the physics does.
 # configure_file rewrites the header only when its text changes: no needless rebuilds.
-set(results_paths engine analysis io render app/run_command.cpp app/describe.cpp CMakeLists.txt)
+set(results_paths engine analysis io render app/run_command.cpp app/describe.cpp app/preset_report.cpp CMakeLists.txt)
 execute_process(COMMAND git describe --always --dirty --abbrev=12 WORKING_DIRECTORY ${SRC}
                 OUTPUT_VARIABLE REPOSE_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE git_failed)
 if(git_failed OR NOT REPOSE_GIT_REVISION)

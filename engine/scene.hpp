@@ -19,8 +19,15 @@ struct DrumSpec {
     // round, a slab of an infinitely long drum: for scenes that need only the middle angle.
     // "mirror": the cap at z = L is frictionless and stands for the symmetry plane of a drum
     // 2L long: half the drum for a symmetric end-cap profile.
+    // "auto" (the default) picks the cheapest of the three that gives what analysis.needs asks
+    // for: a periodic slab of 8 grain diameters when only the middle angle is needed, half the
+    // drum when the profile need not tell the two caps apart, else the whole drum.
     bool periodic_axis = false;
     bool mirror_axis = false;
+    // How the boundary was chosen ("" when the scene named it) and the length of the drum the
+    // modelled one stands for (the scene's L before "auto" shortened it).
+    std::string auto_choice;
+    double requested_length_m = 0.0;
 };
 
 enum class SpreadType { none, uniform, normal };
@@ -69,8 +76,8 @@ struct ExplicitParticle {
 struct PhaseSpec {
     double settle_max_s = 1.0;
     double settle_rms_speed_m_s = 0.0;   // 0: derived, 1 % of sqrt(g d)
-    double transient_rev = 1.0;
-    double measure_rev = 1.0;
+    double transient_rev = 1.0;   // the defaults are the "balanced" preset's (presets.cpp)
+    double measure_rev = 2.0;
 };
 
 // An image series or video that the renderer makes from the snapshot stream during the
@@ -98,10 +105,16 @@ struct AnalysisSpec {
     double chord_fraction = 0.6;      // central part of the surface chord used by the line fit
     double s_shape_threshold_deg = 5.0;
     bool enabled = true;
+    // What the scene needs measured; drum.axial_boundary "auto" models only that.
+    bool needs_theta_middle = true;
+    bool needs_theta_endcap = true;
+    bool needs_profile = true;     // Theta(z) and its fit (zeta)
+    bool needs_both_caps = true;   // each end cap on its own (else a symmetric profile will do)
 };
 
 struct Scene {
     std::string name = "scene";
+    std::string preset = "balanced";  // engine/presets.hpp: fast, balanced, accurate
     std::uint64_t seed = 1;
     DrumSpec drum;
     GrainSpec grains;

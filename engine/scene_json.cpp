@@ -1,7 +1,10 @@
 #include "scene_json.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+
+#include "presets.hpp"
 
 namespace repose {
 
@@ -25,14 +28,85 @@ namespace {
 
 nlohmann::json vec_json(Vec3 v) { return nlohmann::json::array({v.x, v.y, v.z}); }
 
-void parse_drum(const JsonReader& r, DrumSpec& d) {
+// Returns the axial boundary as asked ("auto" until resolve_axial_boundary decides).
+std::string parse_drum(const JsonReader& r, DrumSpec& d) {
     d.radius_m = r.positive("radius_m", d.radius_m);
     d.length_m = r.positive("length_m", d.length_m);
     d.omega_rpm = r.number("omega_rpm", d.omega_rpm);
-    const std::string axis = r.choice("axial_boundary", "caps", {"caps", "periodic", "mirror"});
+    const std::string axis = r.choice("axial_boundary", "auto", {"auto", "caps", "periodic", "mirror"});
     d.periodic_axis = axis == "periodic";
     d.mirror_axis = axis == "mirror";
+    d.requested_length_m = d.length_m;
     r.reject_unknown_keys();
+    return axis;
+}
+
+const std::vector<std::string> kNeeds = {"theta_middle", "theta_endcap", "profile", "both_caps"};
+
+// Returns whether the scene listed its needs.
+bool parse_needs(const JsonReader& an, AnalysisSpec& a) {
+    if (!an.has("needs")) return false;
+    const auto& list = an.raw("needs");
+    std::string names;
+    for (const auto& n : kNeeds) names += (names.empty() ? "\"" : ", \"") + n + "\"";
+    if (!list.is_array() || list.empty()) an.fail("needs", "a non-empty array of " + names);
+    a.needs_theta_middle = a.needs_theta_endcap = a.needs_profile = a.needs_both_caps = false;
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        const std::string n = list[i].is_string() ? list[i].get<std::string>() : "";
+        if (std::find(kNeeds.begin(), kNeeds.end(), n) == kNeeds.end())
+            throw ConfigError(an.path_of("needs") + "[" + std::to_string(i) + "] = " + describe_value(list[i]) +
+                              ": expected one of " + names);
+        a.needs_theta_middle |= n == "theta_middle";
+        a.needs_theta_endcap |= n == "theta_endcap";
+        a.needs_profile |= n == "profile";
+        a.needs_both_caps |= n == "both_caps";
+    }
+    return true;
+}
+
+// Models only what the analysis needs (the speed issue's "model only what a scene requires").
+// The slab length, 8 largest diameters, is 2.4 times the 3.3 d_max the periodic neighbour grid
+// needs; the speed-accuracy study measured a slab of 5 d against a 25 d drum (README).
+void resolve_axial_boundary(Scene& s, const std::string& asked, bool needs_given) {
+    DrumSpec& d = s.drum;
+    AnalysisSpec& a = s.analysis;
+    const bool caps_needed = a.needs_theta_endcap || a.needs_profile || a.needs_both_caps;
+    if (asked == "periodic") {
+        if (needs_given && caps_needed)
+            throw ConfigError("analysis.needs: a periodic drum (drum.axial_boundary = \"periodic\") has no end caps, so "
+                              "\"theta_endcap\" and \"profile\" cannot be measured; expected only \"theta_middle\", or "
+                              "drum.axial_boundary \"auto\"");
+        a.needs_theta_endcap = a.needs_profile = a.needs_both_caps = false;
+        a.needs_theta_middle = true;
+        return;
+    }
+    if (asked == "mirror") {
+        if (needs_given && a.needs_both_caps)
+            throw ConfigError("analysis.needs: half a drum (drum.axial_boundary = \"mirror\") has one end cap, so "
+                              "\"both_caps\" cannot be measured; leave it out, or use drum.axial_boundary \"auto\"");
+        a.needs_both_caps = false;
+        return;
+    }
+    if (asked == "caps") return;
+    if (s.explicit_particles() || !a.enabled) {
+        d.auto_choice = s.explicit_particles() ? "the whole drum: the scene lists its particles"
+                                               : "the whole drum: the analysis is off, so it asks for nothing to shorten";
+        return;
+    }
+    if (!caps_needed) {
+        d.periodic_axis = true;
+        d.length_m = std::min(d.length_m, 8.0 * s.grains.max_diameter_m());
+        a.needs_both_caps = false;
+        d.auto_choice = "a periodic slab of 8 grain diameters: analysis.needs asks only for theta_middle";
+        return;
+    }
+    if (!a.needs_both_caps) {
+        d.mirror_axis = true;
+        d.length_m = 0.5 * d.length_m;
+        d.auto_choice = "half the drum with a mirror cap at L/2: analysis.needs asks for no more than a symmetric profile";
+        return;
+    }
+    d.auto_choice = "the whole drum: analysis.needs asks for both end caps";
 }
 
 void parse_grains(const JsonReader& r, GrainSpec& g) {
@@ -164,12 +238,15 @@ void check_geometry(const Scene& s) {
 
 }  // namespace
 
-Scene parse_scene(const nlohmann::json& document) {
+Scene parse_scene(const nlohmann::json& given) {
     Scene s;
+    nlohmann::json document = given;
+    s.preset = apply_preset(document);
     JsonReader top(document, "");
+    top.string("preset", s.preset);
     s.name = top.string("name", s.name);
     s.seed = top.unsigned_integer("seed", s.seed);
-    parse_drum(top.object("drum"), s.drum);
+    const std::string axial_boundary = parse_drum(top.object("drum"), s.drum);
     parse_grains(top.object("grains"), s.grains);
     parse_contact(top.object("contact"), s.contact);
     // A vector, or a magnitude pointing down (-y): what a sweep over g wants to say.
@@ -215,9 +292,12 @@ Scene parse_scene(const nlohmann::json& document) {
     s.analysis.s_shape_threshold_deg = an.in_range("s_shape_threshold_deg", s.analysis.s_shape_threshold_deg, 0.1, 45.0,
                                                    "a slope difference in degrees in [0.1, 45]");
     s.analysis.enabled = an.boolean("enabled", s.analysis.enabled);
+    const bool needs_given = parse_needs(an, s.analysis);
     an.reject_unknown_keys();
 
     top.reject_unknown_keys();
+
+    resolve_axial_boundary(s, axial_boundary, needs_given);
 
     check_geometry(s);
     return s;
@@ -284,11 +364,13 @@ nlohmann::json load_scene_document(const std::string& path, const std::vector<st
 nlohmann::json scene_to_json(const Scene& s) {
     nlohmann::json j;
     j["name"] = s.name;
+    j["preset"] = s.preset;
     j["seed"] = s.seed;
-    j["drum"] = {{"radius_m", s.drum.radius_m}, {"length_m", s.drum.length_m}, {"omega_rpm", s.drum.omega_rpm}};
-    // Only when set, so that the hashes of scenes with caps (and cached beds) stay as they were.
-    if (s.drum.periodic_axis) j["drum"]["axial_boundary"] = "periodic";
-    if (s.drum.mirror_axis) j["drum"]["axial_boundary"] = "mirror";
+    // The boundary as modelled ("auto" resolved), so that the resolved scene reads back the same.
+    j["drum"] = {{"radius_m", s.drum.radius_m},
+                 {"length_m", s.drum.length_m},
+                 {"omega_rpm", s.drum.omega_rpm},
+                 {"axial_boundary", s.drum.periodic_axis ? "periodic" : s.drum.mirror_axis ? "mirror" : "caps"}};
     nlohmann::json spread = {{"type", "none"}};
     if (s.grains.spread == SpreadType::uniform) spread = {{"type", "uniform"}, {"half_width_m", s.grains.half_width_m}};
     if (s.grains.spread == SpreadType::normal)
@@ -328,6 +410,12 @@ nlohmann::json scene_to_json(const Scene& s) {
                      {"chord_fraction", s.analysis.chord_fraction},
                      {"s_shape_threshold_deg", s.analysis.s_shape_threshold_deg},
                      {"enabled", s.analysis.enabled}};
+    nlohmann::json needs = nlohmann::json::array();
+    if (s.analysis.needs_theta_middle) needs.push_back("theta_middle");
+    if (s.analysis.needs_theta_endcap) needs.push_back("theta_endcap");
+    if (s.analysis.needs_profile) needs.push_back("profile");
+    if (s.analysis.needs_both_caps) needs.push_back("both_caps");
+    if (!needs.empty()) j["analysis"]["needs"] = needs;
     j["output"] = {{"snapshot_interval_s", s.output.snapshot_interval_s},
                    {"snapshots", s.output.snapshots},
                    {"settled_bed", s.output.settled_bed}};

@@ -190,9 +190,9 @@ std::vector<std::string> check_figure_needs(const FigureSet& set, const Plan& pl
             FigureSpec ref = f;
             ref.sweeps = {f.reference};
             const auto refs = figure_points(ref, plan);
-            if (refs.size() != 1)
-                throw ConfigError(where + ".reference = \"" + f.reference + "\": expected a sweep of exactly one point (the reference run), it has " +
-                                  std::to_string(refs.size()));
+            if (refs.size() != 1 && !(f.average_each_sweep && !refs.empty()))
+                throw ConfigError(where + ".reference = \"" + f.reference + "\": expected a sweep of exactly one point (the reference run; "
+                                  "several seeds need \"average_each_sweep\": true), it has " + std::to_string(refs.size()));
             const Scene& s = plan.points[refs[0]].scene;
             if (!s.analysis.enabled) throw ConfigError(where + ": its reference point does not run the angle meter (analysis.enabled = false)");
             if ((f.quantity != "theta_middle") && s.drum.periodic_axis)

@@ -117,8 +117,10 @@ FigureSpec parse_figure(const nlohmann::json& doc, const std::string& path) {
         if (!r.has("reference")) r.fail("reference", "the name of the sweep whose one point is the accurate reference run");
         f.reference = r.string("reference", "");
         f.quantity = r.choice("quantity", "theta_middle", {"theta_middle", "theta_endcap", "delta_theta", "zeta"});
-    } else if (r.has("reference") || r.has("quantity")) {
-        r.fail(r.has("reference") ? "reference" : "quantity", "no such key: only a \"tradeoff\" figure has a reference and a quantity");
+        f.average_each_sweep = r.boolean("average_each_sweep", false);
+    } else {
+        for (const char* key : {"reference", "quantity", "average_each_sweep"})
+            if (r.has(key)) r.fail(key, "no such key: only a \"tradeoff\" figure has a reference, a quantity and average_each_sweep");
     }
     r.reject_unknown_keys();
     return f;

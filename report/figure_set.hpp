@@ -45,6 +45,7 @@ struct FigureSpec {
     std::vector<std::string> views;    // images: which views (endcap, middle, 3d, profile)
     std::string reference;             // tradeoff: the sweep whose one point is the accurate reference
     std::string quantity;              // tradeoff: theta_middle, theta_endcap, delta_theta or zeta
+    bool average_each_sweep = false;   // tradeoff: one entry per sweep, the mean over its runs (seeds)
 };
 
 struct FigureSet {

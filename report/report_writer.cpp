@@ -8,6 +8,7 @@
 
 #include "io/atomic_file.hpp"
 #include "report/json_numbers.hpp"
+#include "report/measured_presets.hpp"
 #include "version.hpp"
 
 namespace repose {
@@ -336,6 +337,8 @@ void write_report(const ReportInput& in, const std::string& dir) {
 
     write_file_atomic(dir + "/values.json", values.dump(2) + "\n");
     write_file_atomic(dir + "/report.md", m.str());
+    const nlohmann::json presets = measured_presets(in);
+    if (!presets.is_null()) write_file_atomic(dir + "/measured_presets.json", presets.dump(2) + "\n");
     write_file_atomic(dir + "/report.html", h.str());  // last: its presence means the report is complete
 }
 

@@ -38,6 +38,45 @@ double cost_of(const nlohmann::json& r) { return number_at(r, {"derived", "parti
 
 constexpr std::array<double, 3> kColours[] = {{0.12, 0.35, 0.75}, {0.80, 0.20, 0.12}, {0.15, 0.60, 0.25}, {0.55, 0.25, 0.65},
                                               {0.90, 0.55, 0.05}, {0.30, 0.30, 0.30}, {0.10, 0.60, 0.65}, {0.65, 0.45, 0.20}};
+// One entry of the figure: a point, or (average_each_sweep) the points of one sweep, which
+// differ only in their seed. Its value is the mean; its error the larger of the scatter's
+// standard error and the propagated block errors, so that three seeds that happen to agree
+// do not claim more than their blocks allow.
+struct Group {
+    std::string name;        // sweep name (averaged) or point label
+    std::string knob;        // the series it is drawn in
+    std::vector<std::size_t> points;
+    Measured value;
+    double cost = NAN;
+    std::size_t measured = 0;
+};
+
+void summarise(Group& g, const std::string& quantity, const std::vector<PointOutcome>& outcomes) {
+    double sum = 0, sum_sq = 0, err_sq = 0, cost = 0;
+    std::size_t n = 0, with_err = 0;
+    for (std::size_t i : g.points) {
+        cost += cost_of(outcomes[i].result);
+        const Measured m = quantity_of(outcomes[i].result, quantity);
+        if (!std::isfinite(m.value)) continue;
+        ++n;
+        sum += m.value;
+        sum_sq += m.value * m.value;
+        if (std::isfinite(m.err)) {
+            err_sq += m.err * m.err;
+            ++with_err;
+        }
+    }
+    g.cost = cost / double(g.points.size());
+    g.measured = n;
+    if (n == 0) return;
+    const double mean = sum / double(n);
+    double err = with_err ? std::sqrt(err_sq) / double(with_err) : NAN;
+    if (n >= 2) {
+        const double sd = std::sqrt(std::max(0.0, (sum_sq - double(n) * mean * mean) / double(n - 1)));
+        err = std::isfinite(err) ? std::max(err, sd / std::sqrt(double(n))) : sd / std::sqrt(double(n));
+    }
+    g.value = {mean, err};
+}
 
 }  // namespace
 
@@ -50,30 +89,29 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
     d.y_title = quantity_title(f.quantity);
     FigureSpec ref_spec = f;
     ref_spec.sweeps = {f.reference};
-    const auto refs = figure_points(ref_spec, plan);
-    if (refs.size() != 1 || !outcomes[refs[0]].ok) {
-        d.notes.push_back("the reference run failed or is missing: no errors to show" +
-                          (refs.size() == 1 ? ": " + outcomes[refs[0]].message : std::string()));
+    Group ref{f.reference, "reference", figure_points(ref_spec, plan)};
+    for (std::size_t i : ref.points)
+        if (!outcomes[i].ok) {
+            d.notes.push_back("a reference run failed: no errors to show: " + outcomes[i].message);
+            return d;
+        }
+    if (ref.points.empty()) {
+        d.notes.push_back("the reference run is missing: no errors to show");
         return d;
     }
-    const std::size_t ref = refs[0];
-    const Measured r = quantity_of(outcomes[ref].result, f.quantity);
+    summarise(ref, f.quantity, outcomes);
+    const Measured r = ref.value;
     if (!std::isfinite(r.value)) {
         d.notes.push_back("the reference run did not measure " + f.quantity + ": no errors to show");
         return d;
     }
     const double ref_err = std::isfinite(r.err) ? r.err : 0.0;
 
-    // Points by the first of the figure's sweeps they belong to: one series per knob.
-    std::map<std::string, FigureSeries> by_knob;
-    std::vector<std::string> knob_order;
-    struct Pt {
-        double cost, error;
-        std::size_t index;
-    };
-    std::vector<Pt> all;
+    // Entries by the first of the figure's sweeps they belong to: one series per knob.
+    std::vector<Group> groups;
+    std::map<std::string, std::size_t> group_of_sweep;
     for (std::size_t i : figure_points(f, plan)) {
-        if (i == ref) continue;
+        if (std::find(ref.points.begin(), ref.points.end(), i) != ref.points.end()) continue;
         const PlannedPoint& p = plan.points[i];
         std::string knob = p.sweeps.front();
         for (const auto& s : f.sweeps)
@@ -87,41 +125,75 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
             continue;
         }
         ++d.points;
-        const Measured m = quantity_of(outcomes[i].result, f.quantity);
-        const double cost = cost_of(outcomes[i].result);
-        nlohmann::json row = {{"point", p.label}, {"particle_steps", cost}};
-        if (!std::isfinite(m.value) || !std::isfinite(cost)) {
+        if (f.average_each_sweep) {
+            auto [it, fresh] = group_of_sweep.emplace(knob, groups.size());
+            if (fresh) groups.push_back({knob, knob, {}});
+            groups[it->second].points.push_back(i);
+        } else {
+            groups.push_back({p.label, knob, {i}});
+        }
+    }
+
+    std::map<std::string, FigureSeries> by_knob;
+    std::vector<std::string> knob_order;
+    struct Pt {
+        double cost, error;
+        std::size_t index;
+    };
+    std::vector<Pt> all;
+    auto describe = [&](const Group& g, nlohmann::json& row) {
+        const Scene& s = plan.points[g.points.front()].scene;
+        row["particle_steps"] = g.cost;
+        if (f.average_each_sweep) {
+            row["sweep"] = g.name;
+            row["runs"] = g.points.size();
+            row["preset"] = s.preset;
+            row["axial_boundary"] = s.drum.periodic_axis ? "periodic" : s.drum.mirror_axis ? "mirror" : "caps";
+        }
+    };
+    for (Group& g : groups) {
+        summarise(g, f.quantity, outcomes);
+        nlohmann::json row = {{"point", f.average_each_sweep ? g.name + " (mean of " + std::to_string(g.points.size()) + ")" : g.name}};
+        describe(g, row);
+        if (g.measured == 0 || !std::isfinite(g.cost)) {
             row["note"] = f.quantity + " not measured";
             d.table.push_back(row);
-            d.notes.push_back(p.label + ": " + f.quantity + " not measured, not drawn");
+            d.notes.push_back(g.name + ": " + f.quantity + " not measured, not drawn");
             continue;
         }
-        const double error = std::abs(m.value - r.value);
+        const Measured& m = g.value;
+        const double bias = m.value - r.value;
         const double err = std::sqrt((std::isfinite(m.err) ? m.err * m.err : 0.0) + ref_err * ref_err);
-        if (!by_knob.count(knob)) {
-            knob_order.push_back(knob);
-            by_knob[knob] = FigureSeries{"knob: " + knob, "simulation", {}, {}, {}, false, kColours[(knob_order.size() - 1) % 8]};
+        if (!by_knob.count(g.knob)) {
+            knob_order.push_back(g.knob);
+            by_knob[g.knob] = FigureSeries{"knob: " + g.knob, "simulation", {}, {}, {}, false, kColours[(knob_order.size() - 1) % 8]};
         }
-        FigureSeries& s = by_knob[knob];
-        s.x.push_back(cost / 1e9);
-        s.y.push_back(error);
+        FigureSeries& s = by_knob[g.knob];
+        s.x.push_back(g.cost / 1e9);
+        s.y.push_back(std::abs(bias));
         s.err.push_back(err);
         row["value"] = m.value;
         row["err"] = json_number(m.err);
-        row["error_vs_reference"] = error;
+        row["bias"] = bias;
+        row["error_vs_reference"] = std::abs(bias);
         row["error_err"] = err;
+        row["relative_cost"] = g.cost / ref.cost;
         d.table.push_back(row);
-        all.push_back({cost, error, d.table.size() - 1});
+        all.push_back({g.cost, std::abs(bias), d.table.size() - 1});
     }
     for (const auto& k : knob_order) d.series.push_back(by_knob[k]);
-    d.series.push_back({"reference (its own error bar)", "simulation", {cost_of(outcomes[ref].result) / 1e9}, {0.0}, {ref_err}, false, {0, 0, 0}});
-    d.table.push_back({{"point", "reference: " + plan.points[ref].label},
-                       {"particle_steps", cost_of(outcomes[ref].result)},
-                       {"value", r.value},
-                       {"err", ref_err},
-                       {"error_vs_reference", 0.0},
-                       {"pareto", nullptr}});
-    // The Pareto front: by cost, each point that is more accurate than every cheaper one.
+    d.series.push_back({"reference (its own error bar)", "simulation", {ref.cost / 1e9}, {0.0}, {ref_err}, false, {0, 0, 0}});
+    nlohmann::json ref_row = {{"point", "reference: " + (f.average_each_sweep ? ref.name + " (mean of " + std::to_string(ref.points.size()) + ")"
+                                                                              : plan.points[ref.points.front()].label)},
+                              {"value", r.value},
+                              {"err", ref_err},
+                              {"error_vs_reference", 0.0},
+                              {"relative_cost", 1.0},
+                              {"pareto", nullptr}};
+    describe(ref, ref_row);
+    ref_row["reference"] = true;
+    d.table.push_back(ref_row);
+    // The Pareto front: by cost, each entry that is more accurate than every cheaper one.
     std::sort(all.begin(), all.end(), [](const Pt& a, const Pt& b) { return a.cost < b.cost || (a.cost == b.cost && a.error < b.error); });
     FigureSeries front{"Pareto front", "fit", {}, {}, {}, true, {0.2, 0.2, 0.2}};
     double best = INFINITY;
@@ -138,6 +210,9 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
     if (d.empty) d.notes.insert(d.notes.begin(), "no point measured " + f.quantity + ": nothing to compare with the reference");
     d.notes.push_back("errors are |value - reference|; their bars combine the point's and the reference's block errors, so an "
                       "error inside its bar is not distinguishable from zero");
+    if (f.average_each_sweep)
+        d.notes.push_back("each entry is the mean over its sweep's runs (seeds); its error is the larger of the seeds' standard "
+                          "error and the runs' block errors combined");
     return d;
 }
 

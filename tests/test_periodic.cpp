@@ -54,7 +54,8 @@ TEST_CASE("periodic axis: a grain crosses the seam freely and stays in [0, L)", 
     CHECK(z_min < 0.001);  // it did wrap
     const Scene s = parse_scene(kPeriodic);
     CHECK(scene_to_json(s)["drum"]["axial_boundary"] == "periodic");
-    CHECK_FALSE(scene_to_json(parse_scene(json::object()))["drum"].contains("axial_boundary"));
+    // The default, "auto", resolves to the whole drum when the analysis needs both caps.
+    CHECK(scene_to_json(parse_scene(json::object()))["drum"]["axial_boundary"] == "caps");
 }
 
 TEST_CASE("periodic axis: a short periodic drum is refused with the length it needs", "[unit]") {

@@ -1,0 +1,85 @@
+#include "presets.hpp"
+
+#include "json_reader.hpp"
+
+namespace repose {
+
+// A ladder of cost, about 1 : 4 : 10 in steps per grain (steps per contact x revolutions
+// simulated); what each costs and how far each lands from a long reference is measured, not
+// assumed: data/presets/measured.json, made by configs/figures/presets_small.json.
+const std::vector<Preset>& presets() {
+    static const std::vector<Preset> list = {
+        {"fast", "t_c/10, 0.5 revolution of transient, 1 revolution averaged: a first look",
+         {{"time.steps_per_contact", 10, "time.dt_s"}, {"phases.transient_rev", 0.5, ""}, {"phases.measure_rev", 1, ""}}},
+        {"balanced", "t_c/20, 1 revolution of transient, 2 revolutions averaged: the default",
+         {{"time.steps_per_contact", 20, "time.dt_s"}, {"phases.transient_rev", 1, ""}, {"phases.measure_rev", 2, ""}}},
+        {"accurate", "t_c/30, 1 revolution of transient, 4 revolutions averaged: figures for a paper",
+         {{"time.steps_per_contact", 30, "time.dt_s"}, {"phases.transient_rev", 1, ""}, {"phases.measure_rev", 4, ""}}},
+    };
+    return list;
+}
+
+const Preset& find_preset(const std::string& name) {
+    std::string names;
+    for (const auto& p : presets()) {
+        if (p.name == name) return p;
+        names += (names.empty() ? "\"" : ", \"") + p.name + "\"";
+    }
+    throw ConfigError("preset = \"" + name + "\": expected one of " + names);
+}
+
+namespace {
+
+bool has_path(const nlohmann::json& document, const std::string& path) {
+    const nlohmann::json* node = &document;
+    std::size_t start = 0;
+    for (;;) {
+        const auto dot = path.find('.', start);
+        const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+        if (!node->is_object() || !node->contains(key)) return false;
+        node = &(*node)[key];
+        if (dot == std::string::npos) return true;
+        start = dot + 1;
+    }
+}
+
+void set_value(nlohmann::json& document, const std::string& path, const nlohmann::json& value) {
+    nlohmann::json* node = &document;
+    std::size_t start = 0;
+    for (;;) {
+        const auto dot = path.find('.', start);
+        const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+        if (dot == std::string::npos) {
+            (*node)[key] = value;
+            return;
+        }
+        node = &(*node)[key];
+        if (node->is_null()) *node = nlohmann::json::object();
+        if (!node->is_object()) return;  // the scene parser names the bad key
+        start = dot + 1;
+    }
+}
+
+}  // namespace
+
+std::string apply_preset(nlohmann::json& document) {
+    if (!document.is_object()) return kDefaultPreset;
+    std::string name = kDefaultPreset;
+    if (document.contains("preset")) {
+        if (!document["preset"].is_string())
+            throw ConfigError("preset = " + describe_value(document["preset"]) + ": expected a preset name (a string)");
+        name = document["preset"].get<std::string>();
+    }
+    const Preset& preset = find_preset(name);
+    for (const auto& s : preset.settings)
+        if (!has_path(document, s.path) && (s.unless.empty() || !has_path(document, s.unless))) set_value(document, s.path, s.value);
+    return preset.name;
+}
+
+nlohmann::json preset_settings_json(const Preset& preset) {
+    nlohmann::json j = nlohmann::json::object();
+    for (const auto& s : preset.settings) j[s.path] = s.value;
+    return j;
+}
+
+}  // namespace repose
