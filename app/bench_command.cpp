@@ -36,6 +36,54 @@ Scene bench_scene(long grains) {
     return parse_scene(scene_to_json(s));  // the same checks as a user's scene
 }
 
+// A settled bed, from the cache or settled now (the run's own settle phase, at most 0.5 s
+// simulated, nothing after it). Returns the seconds spent settling (0 from the cache).
+double settled_bed(const Scene& scene, const fs::path& path, const BenchOptions& o, std::vector<InitialGrain>& out) {
+    double settle_s = 0;
+    if (!fs::exists(path)) {
+        if (!o.json) std::fprintf(stderr, "bench: settling a bed once (%s, cached in %s)\n", scene.name.c_str(), path.parent_path().c_str());
+        Scene settle_scene = scene;
+        settle_scene.phases.settle_max_s = 0.5;
+        settle_scene.phases.transient_rev = settle_scene.phases.measure_rev = 0.0;
+        Engine settling(settle_scene);
+        auto t1 = std::chrono::steady_clock::now();
+        run_phases(settling, {}, nullptr);
+        settle_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+        fs::create_directories(path.parent_path());
+        write_snapshot_vtp(settling.snapshot("settle"), path.string());
+    }
+    Snapshot bed = read_snapshot_vtp(path.string());
+    out.resize(bed.size());
+    for (std::size_t i = 0; i < bed.size(); ++i) out[i] = {bed.id[i], bed.position_m[i], bed.velocity_m_s[i], bed.diameter_m[i]};
+    return settle_s;
+}
+
+// A settled bed of any length from one settled periodic slab: its copies laid end to end
+// (the slab is periodic, so the copies join without a seam), cut at the caps.
+constexpr double kTileLength_m = 0.025;
+double tiled_bed(const Scene& scene, const std::string& cache, const BenchOptions& o, std::vector<InitialGrain>& out) {
+    Scene tile = scene;
+    tile.name = "bench-tile";
+    tile.drum.length_m = kTileLength_m;
+    tile.drum.periodic_axis = true;
+    tile.analysis.needs_theta_endcap = tile.analysis.needs_profile = tile.analysis.needs_both_caps = false;
+    tile = parse_scene(scene_to_json(tile));
+    std::vector<InitialGrain> slab;
+    const double settle_s = settled_bed(tile, fs::path(cache) / ("bench-tile-" + scene_hash(tile) + ".vtp"), o, slab);
+    const double L = scene.drum.length_m;
+    out.clear();
+    for (int k = 0; k * kTileLength_m < L; ++k)
+        for (const InitialGrain& g : slab) {
+            InitialGrain c = g;
+            c.position_m.z += k * kTileLength_m;
+            const double r = 0.5 * c.diameter_m;
+            if (c.position_m.z - r < 0 || c.position_m.z + r > L) continue;  // through a cap
+            c.id = std::uint32_t(out.size());
+            out.push_back(c);
+        }
+    return settle_s;
+}
+
 std::string default_cache() {
     if (const char* x = std::getenv("XDG_CACHE_HOME")) return std::string(x) + "/repose";
     if (const char* h = std::getenv("HOME")) return std::string(h) + "/.cache/repose";
@@ -101,24 +149,11 @@ nlohmann::json bench_one(long grains, const BenchOptions& o) {
     if (o.unsettled) {
         start = lattice_fill(scene);
         cached = false;
+    } else if (o.tiled) {
+        settle_s = tiled_bed(scene, cache, o, start);
+        cached = settle_s == 0;
     } else {
-        if (!cached) {
-            if (!o.json) std::fprintf(stderr, "bench: settling a %ld-grain bed once (cached in %s)\n", grains, cache.c_str());
-            // The run's own settle phase (at most 0.5 s simulated), nothing after it.
-            Scene settle_scene = scene;
-            settle_scene.phases.settle_max_s = 0.5;
-            settle_scene.phases.transient_rev = settle_scene.phases.measure_rev = 0.0;
-            Engine settling(settle_scene);
-            auto t1 = std::chrono::steady_clock::now();
-            run_phases(settling, {}, nullptr);
-            settle_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-            fs::create_directories(cache);
-            write_snapshot_vtp(settling.snapshot("settle"), bed_path.string());
-        }
-        Snapshot bed = read_snapshot_vtp(bed_path.string());
-        start.resize(bed.size());
-        for (std::size_t i = 0; i < bed.size(); ++i)
-            start[i] = {bed.id[i], bed.position_m[i], bed.velocity_m_s[i], bed.diameter_m[i]};
+        settle_s = settled_bed(scene, bed_path, o, start);
     }
     // Memory: the process before the engine exists (the bed's own list excluded) against
     // the peak while it steps.
@@ -155,7 +190,7 @@ nlohmann::json bench_one(long grains, const BenchOptions& o) {
         {"setup_seconds", setup_s},
         {"settle_seconds", settle_s},
         {"bed_from_cache", cached},
-        {"bed", o.unsettled ? "unsettled lattice" : "settled"},
+        {"bed", o.unsettled ? "unsettled lattice" : o.tiled ? "settled periodic slab, tiled" : "settled"},
         {"drum_length_m", scene.drum.length_m},
         {"drum_radius_m", scene.drum.radius_m},
         {"dt_s", engine->dt()},

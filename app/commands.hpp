@@ -26,6 +26,7 @@ struct BenchOptions {
     std::string cache_dir;
     std::string export_lammps;  // write the bed and the contact constants for LAMMPS here
     bool unsettled = false;     // time the freshly filled lattice (no settling, no cache): for memory at scale
+    bool tiled = false;         // the bed: copies of one settled periodic slab along the axis (any size, settled once)
 };
 int bench_command(const BenchOptions& options);
 

@@ -44,6 +44,10 @@ int main(int argc, char** argv) {
     bench_cmd->add_flag("--json", bench.json, "Print one JSON object per scene");
     bench_cmd->add_flag("--unsettled", bench.unsettled,
                         "Skip settling: step the freshly filled lattice (memory at scale; its speed is not a flowing bed's)");
+    bench_cmd->add_flag("--tiled-bed", bench.tiled,
+                        "Build the bed from copies of one settled periodic slab (2.5 cm, settled once and cached) laid along "
+                        "the axis: a settled bed of any size in seconds, the same packing at every size")
+        ->excludes("--unsettled");
     bench_cmd->add_option("--export-lammps", bench.export_lammps,
                           "Also write the settled bed (bed.data) and the same contact constants (params.lmp) for LAMMPS into DIR");
     bench_cmd->add_option("--cache", bench.cache_dir, "Directory for settled benchmark beds (default ~/.cache/repose)");

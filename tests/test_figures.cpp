@@ -13,6 +13,7 @@
 #include "report/figure_data.hpp"
 #include "report/figure_plot.hpp"
 #include "report/figure_set.hpp"
+#include "report/measured_presets.hpp"
 #include "report/paper_data.hpp"
 #include "report/point_plan.hpp"
 
@@ -298,4 +299,55 @@ TEST_CASE("tradeoff figure: errors against the reference and the Pareto front", 
     // A reference sweep of two points is refused before anything runs.
     doc["sweeps"][0]["vary"]["seed"] = {1, 2};
     CHECK_THAT(error_of(doc), Contains("expected a sweep of exactly one point"));
+}
+
+TEST_CASE("tradeoff figure averaged over seeds: means, their errors, and the preset table", "[unit][figures]") {
+    nlohmann::json doc = tiny_set({{{"name", "reference"}, {"set", {{"phases.measure_rev", 2}}}, {"vary", {{"seed", {1, 2}}}}},
+                                   {{"name", "fast"}, {"set", {{"preset", "fast"}, {"phases.measure_rev", 0.1}}}, {"vary", {{"seed", {1, 2, 3}}}}}},
+                                  {{{"kind", "tradeoff"}, {"reference", "reference"}, {"sweep", "fast"}, {"average_each_sweep", true}}});
+    const FigureSet fs = parse(doc);
+    const Plan plan = plan_points(fs, "r");
+    REQUIRE(plan.points.size() == 5);
+    std::vector<PointOutcome> out(plan.points.size());
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        const Scene& s = plan.points[i].scene;
+        const bool ref = s.phases.measure_rev == 2;
+        // Reference seeds 40.0 and 40.2 (block errors 0.05); fast seeds 41, 42, 43 (block errors 0.1).
+        const double middle = ref ? 40.0 + 0.2 * double(s.seed - 1) : 40.0 + double(s.seed);
+        out[i].ok = true;
+        out[i].result = result_with(45, middle, ref ? 0.05 : 0.1);
+        out[i].result["derived"] = {{"particles", 1000}};
+        out[i].result["observed"] = {{"steps", ref ? 2e6 : 1e5}};
+    }
+    const FigureData d = figure_data(fs.figures[0], plan, out);
+    REQUIRE(d.table.size() == 2);
+    const auto& fast = d.table[0];
+    CHECK(fast["sweep"] == "fast");
+    CHECK(fast["runs"] == 3);
+    CHECK(fast["preset"] == "fast");
+    CHECK(fast["value"].get<double>() == Approx(42.0));
+    // The seeds' scatter (sd 1, standard error 1/sqrt(3)) beats the blocks' sqrt(3 * 0.01)/3.
+    CHECK(fast["err"].get<double>() == Approx(1.0 / std::sqrt(3.0)));
+    CHECK(fast["bias"].get<double>() == Approx(42.0 - 40.1));
+    // Reference: scatter sd 0.1414, standard error 0.1; blocks sqrt(2 * 0.0025)/2 = 0.035.
+    CHECK(fast["error_err"].get<double>() == Approx(std::sqrt(1.0 / 3.0 + 0.01)));
+    CHECK(fast["relative_cost"].get<double>() == Approx(1e5 / 2e6));
+    CHECK(d.table[1]["reference"].get<bool>());
+    CHECK(d.table[1]["runs"] == 2);
+
+    // The report side turns the table into what result.json quotes.
+    ReportInput in;
+    in.set = &fs;
+    in.plan = &plan;
+    in.points = out;
+    in.figures = {d};
+    const nlohmann::json m = measured_presets(in);
+    REQUIRE(m["entries"].contains("fast"));
+    const auto& e = m["entries"]["fast"];
+    CHECK(e["preset"] == "fast");
+    CHECK(e["axial_boundary"] == "caps");
+    CHECK(e["settings"]["time.steps_per_contact"] == 10);
+    CHECK(e["errors"]["theta_middle_deg"]["bias"].get<double>() == Approx(1.9));
+    CHECK(m["reference"]["runs"] == 2);
+    CHECK(m["reference"]["values"]["theta_middle_deg"]["value"].get<double>() == Approx(40.1));
 }

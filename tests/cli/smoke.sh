@@ -152,6 +152,16 @@ for key in ("particles", "steps", "threads", "particle_steps_per_second", "bytes
     assert key in r, key
 assert r["steps"] == 50 and r["threads"] == 1 and r["particle_steps_per_second"] > 0
 PY
+# A tiled bed: copies of one settled 2.5 cm periodic slab, cut at the caps (about 3,500 grains a
+# copy, a tenth of them lost at the two cuts), so 4 copies' length holds about 4 copies' grains.
+"$repose" bench --tiled-bed --grains 14000 --steps 20 --json --cache "$work/cache" > "$work/tiled.json" || fail "bench --tiled-bed"
+python3 - "$work/tiled.json" <<'PY' || fail "bench --tiled-bed JSON"
+import json, sys
+r = json.loads(open(sys.argv[1]).read().strip().splitlines()[-1])
+assert r["bed"] == "settled periodic slab, tiled", r["bed"]
+assert 0.8 * 14000 < r["particles"] <= 14000, r["particles"]
+assert r["particle_steps_per_second"] > 0
+PY
 echo "ok: bench"
 
 # Every shipped figure set plans (each point's scene, contact constants and fill are checked,
