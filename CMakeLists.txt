@@ -107,7 +107,7 @@ endif()
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PRESETS_MEASURED_JSON})
 configure_file(app/presets_measured.cpp.in ${CMAKE_BINARY_DIR}/generated/presets_measured.cpp @ONLY)
 
-add_executable(repose app/main.cpp app/run_command.cpp app/preset_report.cpp ${CMAKE_BINARY_DIR}/generated/presets_measured.cpp app/bench_command.cpp app/describe.cpp app/memory.cpp app/analysis_commands.cpp app/render_command.cpp app/figures_command.cpp)
+add_executable(repose app/main.cpp app/run_command.cpp app/preset_report.cpp ${CMAKE_BINARY_DIR}/generated/presets_measured.cpp app/bench_command.cpp app/presets_command.cpp app/describe.cpp app/memory.cpp app/analysis_commands.cpp app/render_command.cpp app/figures_command.cpp)
 target_include_directories(repose PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(repose PRIVATE repose_gl_shim repose_report repose_render repose_io repose_analysis CLI11::CLI11)
 set_target_properties(repose PROPERTIES ENABLE_EXPORTS ON)

@@ -170,7 +170,8 @@ nlohmann::json bench_one(long grains, const BenchOptions& o) {
     engine->set_omega(scene.drum.omega_rpm * 2.0 * kPi / 60.0);
     const std::uint64_t rebuilds0 = engine->neighbour_rebuilds();
     auto t_run = std::chrono::steady_clock::now();
-    for (long k = 0; k < o.steps; ++k) engine->step();
+    const long steps = o.particle_steps > 0 ? std::max(10L, long(std::ceil(o.particle_steps / double(engine->size())))) : o.steps;
+    for (long k = 0; k < steps; ++k) engine->step();
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();
     const std::size_t peak = peak_reset ? peak_resident_bytes() : resident_bytes();
     const double n = double(engine->size());
@@ -180,10 +181,10 @@ nlohmann::json bench_one(long grains, const BenchOptions& o) {
     }
     return {
         {"particles", engine->size()},
-        {"steps", o.steps},
+        {"steps", steps},
         {"threads", o.threads},
-        {"particle_steps_per_second", n * double(o.steps) / wall},
-        {"ns_per_particle_step", 1e9 * wall / (n * double(o.steps))},
+        {"particle_steps_per_second", n * double(steps) / wall},
+        {"ns_per_particle_step", 1e9 * wall / (n * double(steps))},
         {"bytes_per_grain", double(peak > rss_before ? peak - rss_before : 0) / n},
         {"engine_bytes_per_grain", double(engine->bytes()) / n},
         {"wall_seconds", wall},
@@ -201,7 +202,7 @@ nlohmann::json bench_one(long grains, const BenchOptions& o) {
 }  // namespace
 
 int bench_command(const BenchOptions& o) {
-    std::vector<long> sizes = o.grains ? std::vector<long>{o.grains} : std::vector<long>{3500, 29000};
+    const std::vector<long> sizes = !o.grains.empty() ? o.grains : std::vector<long>{3500, 29000};
     std::vector<nlohmann::json> results;
     for (long n : sizes) {
         auto r = bench_one(n, o);
@@ -210,14 +211,17 @@ int bench_command(const BenchOptions& o) {
             std::printf("%s\n", r.dump().c_str());
         } else {
             std::printf("%8zu grains  L = %.4f m  %6ld steps  %.3e particle-steps/s  %.1f ns/particle-step  %.0f bytes/grain (RSS)  %.0f bytes/grain (arrays)\n",
-                        r["particles"].get<std::size_t>(), r["drum_length_m"].get<double>(), o.steps,
+                        r["particles"].get<std::size_t>(), r["drum_length_m"].get<double>(), r["steps"].get<long>(),
                         r["particle_steps_per_second"].get<double>(), r["ns_per_particle_step"].get<double>(),
                         r["bytes_per_grain"].get<double>(), r["engine_bytes_per_grain"].get<double>());
         }
     }
-    if (results.size() == 2 && !o.json) {
-        double a = results[0]["ns_per_particle_step"], b = results[1]["ns_per_particle_step"];
-        std::printf("cost per particle-step, large / small: %.2f (O(N) means near 1; the target is within 1.5x)\n", b / a);
+    if (results.size() >= 2 && !o.json) {
+        const double first = results[0]["ns_per_particle_step"];
+        for (std::size_t k = 1; k < results.size(); ++k)
+            std::printf("cost per particle-step, %zu / %zu grains: %.2f (O(N) means near 1; the target is within 1.5x)\n",
+                        results[k]["particles"].get<std::size_t>(), results[0]["particles"].get<std::size_t>(),
+                        results[k]["ns_per_particle_step"].get<double>() / first);
     }
     return 0;
 }

@@ -19,7 +19,8 @@ struct RunOptions {
 int run_command(const RunOptions& options);
 
 struct BenchOptions {
-    long grains = 0;  // 0: the two fixed scenes
+    std::vector<long> grains;  // empty: the two fixed scenes, 3,500 and 29,000
+    double particle_steps = 0; // > 0: each size runs this many particle-steps (steps = this / grains), not `steps`
     int threads = 1;
     long steps = 2000;
     bool json = false;
@@ -29,6 +30,11 @@ struct BenchOptions {
     bool tiled = false;         // the bed: copies of one settled periodic slab along the axis (any size, settled once)
 };
 int bench_command(const BenchOptions& options);
+
+struct PresetsOptions {
+    bool json = false;
+};
+int presets_command(const PresetsOptions& options);
 
 struct MeasureOptions {
     std::string path;      // a run directory or one snapshot .vtp

@@ -37,8 +37,14 @@ int main(int argc, char** argv) {
 
     repose::BenchOptions bench;
     auto* bench_cmd = app.add_subcommand("bench", "Time the rotating phase of fixed drum scenes (2.5 mm grains, R = 3.5 cm)");
-    bench_cmd->add_option("--grains", bench.grains, "Grain count (the drum length follows); default: 3,500 and 29,000")
+    bench_cmd->add_option("--grains", bench.grains,
+                          "Grain counts, comma-separated (the drum length follows); default: 3,500 and 29,000; the cost per "
+                          "particle-step of each is printed as a ratio to the first's")
+        ->delimiter(',')
         ->check(CLI::Range(1000L, 100000000L));
+    bench_cmd->add_option("--particle-steps", bench.particle_steps,
+                          "Time each size for this many particle-steps (its steps = this / its grains) instead of --steps")
+        ->check(CLI::Range(1e4, 1e13));
     bench_cmd->add_option("--threads", bench.threads, "Threads")->check(CLI::Range(1, 1024));
     bench_cmd->add_option("--steps", bench.steps, "Timed steps")->check(CLI::Range(1L, 100000000L));
     bench_cmd->add_flag("--json", bench.json, "Print one JSON object per scene");
@@ -53,6 +59,10 @@ int main(int argc, char** argv) {
     bench_cmd->add_option("--cache", bench.cache_dir, "Directory for settled benchmark beds (default ~/.cache/repose)");
 
     repose::MeasureOptions measure;
+    repose::PresetsOptions presets;
+    auto* presets_cmd = app.add_subcommand("presets", "List the presets a scene can pick (\"preset\": NAME), their settings and their measured error and cost");
+    presets_cmd->add_flag("--json", presets.json, "Print JSON");
+
     auto* measure_cmd = app.add_subcommand("measure", "Measure Theta(z), end-cap and middle angles, the profile fit and the regime from saved snapshots");
     measure_cmd->add_option("path", measure.path, "Run directory (its snapshots/) or one snapshot .vtp")->required();
     measure_cmd->add_option("--out", measure.out_dir, "Write angles.json and theta_profile.csv here (default: JSON on stdout)");
@@ -139,6 +149,7 @@ int main(int argc, char** argv) {
             return repose::run_command(run);
         }
         if (*bench_cmd) return repose::bench_command(bench);
+        if (*presets_cmd) return repose::presets_command(presets);
         if (*measure_cmd) return repose::measure_command(measure);
         if (*fit_cmd) return repose::fit_command(fit);
         if (*theory_cmd) return repose::theory_command(theory);

@@ -108,7 +108,8 @@ void print_preset_and_model(const nlohmann::json& preset, const nlohmann::json& 
                           it.value()["bias"].get<double>(), it.value()["err"].get<double>());
             line += buf;
         }
-        std::fprintf(out, "repose:   measured (%s, %s runs) against its reference: %s; cost %.2f x the reference's\n",
+        std::fprintf(out, "repose:   measured%s (%s, %s runs, its small drum) against its reference: %s; cost %.2f x the reference's\n",
+                     preset["overridden_by_scene"].empty() ? "" : " for the preset's own values",
                      m["study"].get<std::string>().c_str(), m["runs"].dump().c_str(), line.c_str(),
                      m["relative_cost"].is_number() ? m["relative_cost"].get<double>() : NAN);
     } else if (preset.contains("measured_note")) {

@@ -39,6 +39,13 @@ assert r["scene"]["phases"]["measure_rev"] == 0.01
 for key in ("theta_profile", "theta_endcap_deg", "theta_middle_deg", "fit", "regime", "surface_profile"):
     assert key in r, key
 assert len(r["theta_profile"]["raw"]) == r["slices"] and len(r["theta_profile"]["smoothed"]) == r["slices"]
+# The preset it ran with (the default), the keys the run overrode, and the built-in study's numbers.
+p = r["preset"]
+assert p["name"] == "balanced" and r["scene"]["preset"] == "balanced"
+assert {o["key"] for o in p["overridden_by_scene"]} >= {"phases.measure_rev", "phases.transient_rev"}
+assert p["measured"] is not None and p["measured"]["entry"] == "balanced", p.get("measured_note")
+assert "theta_middle_deg" in p["measured"]["errors"]
+assert r["model"]["axial_boundary"] in ("caps", "periodic", "mirror")
 PY
   [ -f "$out/theta_profile.csv" ] || fail "$name: no theta_profile.csv"
   # The snapshots are self-describing VTK XML PolyData.
@@ -142,6 +149,25 @@ python3 -c "import math; assert abs($t - math.degrees(math.atan(0.51))) < 1e-3" 
 "$repose" theory zik --omega-rpm 20 --radius-m 0.035 --profile > "$work/zik.csv" || fail "theory profile"
 head -1 "$work/zik.csv" | grep -q "x_m,y_m" || fail "theory profile header"
 echo "ok: theory"
+
+# A scene that needs only the middle angle runs a periodic slab of 8 diameters, and says so.
+"$repose" run "${configs[0]}" --out "$work/middle_only" --quiet --set 'analysis.needs=["theta_middle"]' \
+   --set phases.settle_max_s=0.05 --set phases.transient_rev=0.005 --set phases.measure_rev=0.01 --set 'output.renders=[]' \
+   || fail "middle-only run"
+python3 - "$work/middle_only/result.json" <<'PY' || fail "middle-only run: model"
+import json, sys
+r = json.load(open(sys.argv[1]))
+m = r["model"]
+assert m["axial_boundary"] == "periodic" and "only for theta_middle" in m["chosen_by"], m
+assert abs(m["length_m"] - 8 * r["scene"]["grains"]["diameter_m"]) < 1e-12 and m["stands_for_length_m"] > m["length_m"], m
+assert r["theta_endcap_deg"] is None and r["theta_middle_deg"]["value"] is not None
+assert r["preset"]["measured"]["entry"] == "balanced_slab", r["preset"]
+PY
+"$repose" presets > "$work/presets.txt" || fail "repose presets"
+grep -q "^balanced (default)" "$work/presets.txt" || fail "repose presets: no default"
+"$repose" presets --json | python3 -c "import json,sys; d=json.load(sys.stdin); assert [p['name'] for p in d['presets']] == ['fast', 'balanced', 'accurate']" \
+   || fail "repose presets --json"
+echo "ok: presets and the automatic boundary"
 
 # The bench's JSON contract (tiny drum; the bed is settled once into a private cache).
 "$repose" bench --grains 1000 --steps 50 --json --cache "$work/cache" > "$work/bench.json" || fail "bench"
