@@ -81,8 +81,10 @@ void print_plan(const Plan& plan, const std::vector<RunJob>& jobs, std::size_t b
             std::printf("  bed   %-16s %-20s ~%.3g particle-steps\n", fs::path(jobs[k].dir).filename().c_str(), state, jobs[k].cost_estimate);
         else {
             const PlannedPoint& p = plan.points[k - bed_jobs];
-            std::printf("  point %-16s %-20s ~%.0f grains, %.3g s simulated, ~%.3g particle-steps  %s\n", p.key.c_str(), state,
-                        p.particles_estimate, p.simulated_s, p.cost_estimate, p.label.c_str());
+            const DrumSpec& d = p.scene.drum;
+            std::printf("  point %-16s %-20s ~%.0f grains, %.3g s simulated, ~%.3g particle-steps, %s, %s  %s\n", p.key.c_str(), state,
+                        p.particles_estimate, p.simulated_s, p.cost_estimate, p.scene.preset.c_str(),
+                        d.periodic_axis ? "periodic slab" : d.mirror_axis ? "half drum" : "whole drum", p.label.c_str());
         }
     }
     double total = 0;

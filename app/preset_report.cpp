@@ -10,19 +10,6 @@ namespace repose {
 
 namespace {
 
-const nlohmann::json* at_path(const nlohmann::json& j, const std::string& path) {
-    const nlohmann::json* node = &j;
-    std::size_t start = 0;
-    for (;;) {
-        const auto dot = path.find('.', start);
-        const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-        if (!node->is_object() || !node->contains(key)) return nullptr;
-        node = &(*node)[key];
-        if (dot == std::string::npos) return node;
-        start = dot + 1;
-    }
-}
-
 bool same_value(const nlohmann::json& a, const nlohmann::json& b) {
     if (a.is_number() && b.is_number()) return std::abs(a.get<double>() - b.get<double>()) <= 1e-12 * std::abs(b.get<double>());
     return a == b;
@@ -38,7 +25,7 @@ nlohmann::json preset_json(const Scene& scene) {
     const nlohmann::json settings = preset_settings_json(preset);
     nlohmann::json overridden = nlohmann::json::array();
     for (auto it = settings.begin(); it != settings.end(); ++it) {
-        const nlohmann::json* v = at_path(resolved, it.key());
+        const nlohmann::json* v = find_path(resolved, it.key());
         if (!v || !same_value(*v, it.value()))
             overridden.push_back({{"key", it.key()}, {"preset_value", it.value()}, {"scene_value", v ? *v : nlohmann::json(nullptr)}});
     }

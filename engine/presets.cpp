@@ -1,6 +1,7 @@
 #include "presets.hpp"
 
 #include "json_reader.hpp"
+#include "scene_json.hpp"
 
 namespace repose {
 
@@ -28,40 +29,6 @@ const Preset& find_preset(const std::string& name) {
     throw ConfigError("preset = \"" + name + "\": expected one of " + names);
 }
 
-namespace {
-
-bool has_path(const nlohmann::json& document, const std::string& path) {
-    const nlohmann::json* node = &document;
-    std::size_t start = 0;
-    for (;;) {
-        const auto dot = path.find('.', start);
-        const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-        if (!node->is_object() || !node->contains(key)) return false;
-        node = &(*node)[key];
-        if (dot == std::string::npos) return true;
-        start = dot + 1;
-    }
-}
-
-void set_value(nlohmann::json& document, const std::string& path, const nlohmann::json& value) {
-    nlohmann::json* node = &document;
-    std::size_t start = 0;
-    for (;;) {
-        const auto dot = path.find('.', start);
-        const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-        if (dot == std::string::npos) {
-            (*node)[key] = value;
-            return;
-        }
-        node = &(*node)[key];
-        if (node->is_null()) *node = nlohmann::json::object();
-        if (!node->is_object()) return;  // the scene parser names the bad key
-        start = dot + 1;
-    }
-}
-
-}  // namespace
-
 std::string apply_preset(nlohmann::json& document) {
     if (!document.is_object()) return kDefaultPreset;
     std::string name = kDefaultPreset;
@@ -72,7 +39,7 @@ std::string apply_preset(nlohmann::json& document) {
     }
     const Preset& preset = find_preset(name);
     for (const auto& s : preset.settings)
-        if (!has_path(document, s.path) && (s.unless.empty() || !has_path(document, s.unless))) set_value(document, s.path, s.value);
+        if (!find_path(document, s.path) && (s.unless.empty() || !find_path(document, s.unless))) set_path(document, s.path, s.value);
     return preset.name;
 }
 

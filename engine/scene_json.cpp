@@ -321,6 +321,19 @@ void set_path(nlohmann::json& document, const std::string& path, const nlohmann:
     }
 }
 
+const nlohmann::json* find_path(const nlohmann::json& document, const std::string& path) {
+    const nlohmann::json* node = &document;
+    std::size_t start = 0;
+    for (;;) {
+        const auto dot = path.find('.', start);
+        const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+        if (!node->is_object() || !node->contains(key)) return nullptr;
+        node = &(*node)[key];
+        if (dot == std::string::npos) return node;
+        start = dot + 1;
+    }
+}
+
 std::pair<std::string, nlohmann::json> parse_assignment(const std::string& assignment) {
     auto eq = assignment.find('=');
     if (eq == std::string::npos || eq == 0)

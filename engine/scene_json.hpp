@@ -17,6 +17,8 @@ nlohmann::json load_scene_document(const std::string& path, const std::vector<st
 // Sets document["a"]["b"]["c"] = value for path "a.b.c", making objects on the way; throws
 // ConfigError when a step is not an object.
 void set_path(nlohmann::json& document, const std::string& path, const nlohmann::json& value);
+// The value at path "a.b.c", or nullptr when a step is missing or not an object.
+const nlohmann::json* find_path(const nlohmann::json& document, const std::string& path);
 // "a.b.c=VALUE" -> ("a.b.c", VALUE as JSON, or a bare string); throws ConfigError.
 std::pair<std::string, nlohmann::json> parse_assignment(const std::string& assignment);
 // Applies "a.b.c=VALUE" (VALUE is JSON, or a bare string) to a document; throws ConfigError.

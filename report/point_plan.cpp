@@ -80,16 +80,8 @@ nlohmann::json scene_value(const PlannedPoint& point, const std::string& path) {
     if (path == "d/R") return s.grains.diameter_m / s.drum.radius_m;
     if (path == "|g|") return norm(s.gravity_m_s2);
     if (path == "gravity_m_s2") return norm(s.gravity_m_s2);
-    const nlohmann::json* node = &point.resolved;
-    std::size_t start = 0;
-    for (;;) {
-        const auto dot = path.find('.', start);
-        const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-        if (!node->is_object() || !node->contains(key)) return nullptr;
-        node = &(*node)[key];
-        if (dot == std::string::npos) return *node;
-        start = dot + 1;
-    }
+    const nlohmann::json* value = find_path(point.resolved, path);
+    return value ? *value : nlohmann::json(nullptr);
 }
 
 std::vector<std::size_t> figure_points(const FigureSpec& figure, const Plan& plan) {

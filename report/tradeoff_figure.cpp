@@ -1,6 +1,7 @@
 // The speed-accuracy figure: each point's error in one quantity against one accurate
 // reference run of the same set, plotted against its cost, with the Pareto front (the
-// points that no other point beats on both). Cost is in particle-steps (grains x steps of
+// points that no other point beats on both). With average_each_sweep, each sweep (its runs
+// differing only in the seed) is one entry, compared with the reference sweep's mean. Cost is in particle-steps (grains x steps of
 // the rotating phases), which the machine does not change; wall seconds are in the report's
 // cost table.
 #include <algorithm>
