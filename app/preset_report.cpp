@@ -10,14 +10,14 @@ namespace repose {
 
 namespace {
 
-bool same_value(const nlohmann::json& a, const nlohmann::json& b) {
-    if (a.is_number() && b.is_number()) return std::abs(a.get<double>() - b.get<double>()) <= 1e-12 * std::abs(b.get<double>());
-    return a == b;
-}
-
-const char* boundary_of(const Scene& s) { return s.drum.periodic_axis ? "periodic" : s.drum.mirror_axis ? "mirror" : "caps"; }
+const char* boundary_of(const Scene& s) { return axial_boundary_name(s.drum); }
 
 }  // namespace
+
+const nlohmann::json& measured_presets_study() {
+    static const nlohmann::json study = *measured_presets_text() ? nlohmann::json::parse(measured_presets_text()) : nlohmann::json();
+    return study;
+}
 
 nlohmann::json preset_json(const Scene& scene) {
     const Preset& preset = find_preset(scene.preset);
@@ -26,24 +26,23 @@ nlohmann::json preset_json(const Scene& scene) {
     nlohmann::json overridden = nlohmann::json::array();
     for (auto it = settings.begin(); it != settings.end(); ++it) {
         const nlohmann::json* v = find_path(resolved, it.key());
-        if (!v || !same_value(*v, it.value()))
+        if (!v || !json_values_match(*v, it.value()))
             overridden.push_back({{"key", it.key()}, {"preset_value", it.value()}, {"scene_value", v ? *v : nlohmann::json(nullptr)}});
     }
     nlohmann::json out = {{"name", preset.name}, {"summary", preset.summary}, {"settings", settings}, {"overridden_by_scene", overridden}};
 
     nlohmann::json measured = nullptr;
     std::string note;
-    const std::string text = measured_presets_text();
-    if (text.empty()) {
+    nlohmann::json study = measured_presets_study();  // a copy: a key missing from a hand-edited file reads as null
+    if (study.is_null()) {
         note = "no preset study is built into this program (data/presets/measured.json was missing at build time)";
     } else {
-        const nlohmann::json study = nlohmann::json::parse(text);
         for (auto it = study["entries"].begin(); it != study["entries"].end(); ++it) {
             const nlohmann::json& e = it.value();
             if (e.value("preset", "") != preset.name || e.value("axial_boundary", "") != boundary_of(scene)) continue;
             bool same = true;
             for (auto s = settings.begin(); s != settings.end(); ++s)
-                same = same && e["settings"].contains(s.key()) && same_value(e["settings"][s.key()], s.value());
+                same = same && e["settings"].contains(s.key()) && json_values_match(e["settings"][s.key()], s.value());
             if (!same) {
                 note = "data/presets/measured.json measured other settings for \"" + preset.name +
                        "\" than this build's preset: rerun configs/figures/presets_small.json";

@@ -16,5 +16,7 @@ void print_preset_and_model(const nlohmann::json& preset, const nlohmann::json& 
 // The built-in copy of data/presets/measured.json (generated/presets_measured.cpp); "" when the
 // repository had none at build time.
 const char* measured_presets_text();
+// That copy parsed (once); null when there is none.
+const nlohmann::json& measured_presets_study();
 
 }  // namespace repose

@@ -11,8 +11,7 @@
 namespace repose {
 
 int presets_command(const PresetsOptions& o) {
-    const std::string text = measured_presets_text();
-    const nlohmann::json study = text.empty() ? nlohmann::json(nullptr) : nlohmann::json::parse(text);
+    nlohmann::json study = measured_presets_study();  // a copy: a key missing from a hand-edited file reads as null
     nlohmann::json out = nlohmann::json::array();
     for (const auto& p : presets()) {
         nlohmann::json entry = {{"name", p.name}, {"summary", p.summary}, {"settings", preset_settings_json(p)},

@@ -74,7 +74,7 @@ void resolve_axial_boundary(Scene& s, const std::string& asked, bool needs_given
     if (asked == "periodic") {
         if (needs_given && caps_needed)
             throw ConfigError("analysis.needs: a periodic drum (drum.axial_boundary = \"periodic\") has no end caps, so "
-                              "\"theta_endcap\" and \"profile\" cannot be measured; expected only \"theta_middle\", or "
+                              "\"theta_endcap\", \"profile\" and \"both_caps\" cannot be measured; expected only \"theta_middle\", or "
                               "drum.axial_boundary \"auto\"");
         a.needs_theta_endcap = a.needs_profile = a.needs_both_caps = false;
         a.needs_theta_middle = true;
@@ -374,6 +374,18 @@ nlohmann::json load_scene_document(const std::string& path, const std::vector<st
     }
 }
 
+const char* axial_boundary_name(const DrumSpec& drum) {
+    return drum.periodic_axis ? "periodic" : drum.mirror_axis ? "mirror" : "caps";
+}
+
+bool json_values_match(const nlohmann::json& a, const nlohmann::json& b) {
+    if (a.is_number() && b.is_number()) {
+        const double x = a.get<double>(), y = b.get<double>();
+        return std::abs(x - y) <= 1e-9 * std::max(std::abs(x), std::abs(y));
+    }
+    return a == b;
+}
+
 nlohmann::json scene_to_json(const Scene& s) {
     nlohmann::json j;
     j["name"] = s.name;
@@ -383,7 +395,7 @@ nlohmann::json scene_to_json(const Scene& s) {
     j["drum"] = {{"radius_m", s.drum.radius_m},
                  {"length_m", s.drum.length_m},
                  {"omega_rpm", s.drum.omega_rpm},
-                 {"axial_boundary", s.drum.periodic_axis ? "periodic" : s.drum.mirror_axis ? "mirror" : "caps"}};
+                 {"axial_boundary", axial_boundary_name(s.drum)}};
     nlohmann::json spread = {{"type", "none"}};
     if (s.grains.spread == SpreadType::uniform) spread = {{"type", "uniform"}, {"half_width_m", s.grains.half_width_m}};
     if (s.grains.spread == SpreadType::normal)

@@ -23,6 +23,10 @@ const nlohmann::json* find_path(const nlohmann::json& document, const std::strin
 std::pair<std::string, nlohmann::json> parse_assignment(const std::string& assignment);
 // Applies "a.b.c=VALUE" (VALUE is JSON, or a bare string) to a document; throws ConfigError.
 void apply_override(nlohmann::json& document, const std::string& assignment);
+// "caps", "periodic" or "mirror": the axial boundary as modelled.
+const char* axial_boundary_name(const DrumSpec& drum);
+// Equal JSON values, numbers within a relative 1e-9 (20 and 20.0, or a value read back from text).
+bool json_values_match(const nlohmann::json& a, const nlohmann::json& b);
 // The fully resolved scene (every default filled in), as result.json echoes it.
 nlohmann::json scene_to_json(const Scene& scene);
 // A stable 64-bit hash (FNV-1a) of the canonical JSON text, as 16 hex digits.

@@ -9,6 +9,7 @@
 #include "analysis/profile_fit.hpp"
 #include "analysis/theory.hpp"
 #include "engine/json_reader.hpp"
+#include "engine/scene_json.hpp"
 #include "report/json_numbers.hpp"
 #include "report/paper_data.hpp"
 
@@ -231,7 +232,7 @@ nlohmann::json point_values(const PlannedPoint& point, const PointOutcome& o) {
                      {"measure_rev", point.scene.phases.measure_rev},
                      {"slice_width_m", json_number(number_at(r, {"slice_width_m"}))},
                      {"length_m", point.scene.drum.length_m},
-                     {"axial_boundary", point.scene.drum.periodic_axis ? "periodic" : point.scene.drum.mirror_axis ? "mirror" : "caps"}};
+                     {"axial_boundary", axial_boundary_name(point.scene.drum)}};
     if (!o.ok) {
         v["error"] = o.message;
         return v;

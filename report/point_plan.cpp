@@ -65,14 +65,6 @@ nlohmann::json bed_document(const nlohmann::json& resolved) {
     return bed;
 }
 
-bool numbers_match(const nlohmann::json& a, const nlohmann::json& b) {
-    if (a.is_number() && b.is_number()) {
-        const double x = a.get<double>(), y = b.get<double>();
-        return std::abs(x - y) <= 1e-9 * std::max(std::abs(x), std::abs(y));
-    }
-    return a == b;
-}
-
 }  // namespace
 
 nlohmann::json scene_value(const PlannedPoint& point, const std::string& path) {
@@ -90,7 +82,7 @@ std::vector<std::size_t> figure_points(const FigureSpec& figure, const Plan& pla
         const PlannedPoint& p = plan.points[i];
         bool in = figure.sweeps.empty();
         for (const auto& s : figure.sweeps) in = in || std::count(p.sweeps.begin(), p.sweeps.end(), s) > 0;
-        for (auto it = figure.at.begin(); in && it != figure.at.end(); ++it) in = numbers_match(scene_value(p, it.key()), it.value());
+        for (auto it = figure.at.begin(); in && it != figure.at.end(); ++it) in = json_values_match(scene_value(p, it.key()), it.value());
         if (in) out.push_back(i);
     }
     return out;

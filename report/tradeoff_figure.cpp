@@ -8,6 +8,7 @@
 #include <cmath>
 #include <map>
 
+#include "engine/scene_json.hpp"
 #include "report/figure_data.hpp"
 #include "report/json_numbers.hpp"
 
@@ -149,7 +150,7 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
             row["sweep"] = g.name;
             row["runs"] = g.points.size();
             row["preset"] = s.preset;
-            row["axial_boundary"] = s.drum.periodic_axis ? "periodic" : s.drum.mirror_axis ? "mirror" : "caps";
+            row["axial_boundary"] = axial_boundary_name(s.drum);
         }
     };
     for (Group& g : groups) {
