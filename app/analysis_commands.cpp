@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "analysis/angle_meter.hpp"
+#include "analysis/measure_window.hpp"
 #include "analysis/profile_fit.hpp"
 #include "analysis/theory.hpp"
 #include "commands.hpp"
@@ -39,11 +40,43 @@ int measure_command(const MeasureOptions& o) {
     if (o.chord_fraction > 0) spec.slice.chord_fraction = o.chord_fraction;
     if (first.size() == 0) throw std::runtime_error(files.front() + ": the snapshot has no grains");
 
+    // A window reads every snapshot's time first (a second read of the files it keeps is
+    // cheaper than holding a long run's snapshots in memory).
+    std::vector<std::size_t> kept;
+    if (o.window.whole()) {
+        for (std::size_t i = 0; i < files.size(); ++i) kept.push_back(i);
+    } else {
+        std::vector<double> times;
+        for (const auto& f : files) times.push_back(f == files.front() ? first.time_s : read_snapshot_vtp(f).time_s);
+        const double period = first.omega_rad_s != 0 ? 2 * M_PI / std::abs(first.omega_rad_s) : 0.0;
+        try {
+            kept = window_snapshots(times, period, o.window);
+        } catch (const std::invalid_argument& e) {
+            throw std::runtime_error("--skip-rev " + std::to_string(o.window.skip_rev) + " --window-rev " +
+                                     std::to_string(o.window.length_rev) + ": " + e.what());
+        }
+    }
     AngleMeter meter(spec);
-    meter.on_snapshot(first);
-    for (std::size_t i = 1; i < files.size(); ++i) meter.on_snapshot(read_snapshot_vtp(files[i]));
+    Snapshot last;
+    double first_time_s = 0;
+    for (std::size_t i : kept) {
+        last = i == 0 ? first : read_snapshot_vtp(files[i]);
+        if (i == kept.front()) first_time_s = last.time_s;
+        meter.on_snapshot(last);
+    }
     nlohmann::json r = meter.results();
     r["source"] = o.path;
+    // What a run that ended at the window's last snapshot would have cost (the engine counts
+    // steps from the filling, settling included), so that a window is a point of a tradeoff.
+    r["derived"] = {{"particles", first.size()}};
+    r["observed"] = {{"steps", last.step}, {"simulated_s", last.time_s}};
+    r["window"] = {{"skip_rev", o.window.skip_rev},
+                   {"length_rev", o.window.length_rev == 0 ? nlohmann::json("to the last snapshot") : nlohmann::json(o.window.length_rev)},
+                   {"snapshots", kept.size()},
+                   {"of_snapshots", files.size()},
+                   {"first_time_s", first_time_s},
+                   {"last_time_s", last.time_s}};
+    if (!scene.empty()) r["scene"] = scene;
     r["analysis"] = {{"slice_width_m", spec.slice_width_m}, {"column_width_m", spec.slice.column_width_m},
                      {"chord_fraction", spec.slice.chord_fraction},
                      {"s_shape_threshold_deg", spec.slice.s_shape_threshold_deg}};
@@ -53,8 +86,8 @@ int measure_command(const MeasureOptions& o) {
         if (ec) throw std::runtime_error("--out " + o.out_dir + ": cannot create the directory (" + ec.message() + ")");
         write_file_atomic(o.out_dir + "/theta_profile.csv", AngleMeter::profile_csv(r));
         write_file_atomic(o.out_dir + "/angles.json", r.dump(2) + "\n");
-        std::fprintf(stderr, "repose: wrote %s/angles.json and theta_profile.csv (%zu snapshots)\n", o.out_dir.c_str(),
-                     files.size());
+        std::fprintf(stderr, "repose: wrote %s/angles.json and theta_profile.csv (%zu of %zu snapshots)\n", o.out_dir.c_str(),
+                     kept.size(), files.size());
     } else {
         std::printf("%s\n", r.dump(2).c_str());
     }

@@ -3,6 +3,8 @@
 #include <string>
 #include <vector>
 
+#include "analysis/measure_window.hpp"
+
 namespace repose {
 
 struct RunOptions {
@@ -40,6 +42,7 @@ struct MeasureOptions {
     std::string path;      // a run directory or one snapshot .vtp
     std::string out_dir;   // empty: JSON on stdout
     double slice_width_m = 0, chord_fraction = 0;  // 0: from the run's scene, or derived
+    RevolutionWindow window;                       // which snapshots (default: all)
 };
 int measure_command(const MeasureOptions& options);
 

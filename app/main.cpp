@@ -70,6 +70,12 @@ int main(int argc, char** argv) {
         ->check(CLI::PositiveNumber);
     measure_cmd->add_option("--chord-fraction", measure.chord_fraction, "Central fraction of the surface chord for the line fit")
         ->check(CLI::Range(0.1, 1.0));
+    measure_cmd->add_option("--skip-rev", measure.window.skip_rev,
+                            "Leave out the first REV revolutions of snapshots (stands for a longer transient)")
+        ->check(CLI::NonNegativeNumber);
+    measure_cmd->add_option("--window-rev", measure.window.length_rev,
+                            "Average over REV revolutions of snapshots from there (what a run measuring that long sees; default: to the last)")
+        ->check(CLI::PositiveNumber);
 
     repose::FitOptions fit;
     auto* fit_cmd = app.add_subcommand("fit", "Fit Theta(z) = Theta_inf + dTheta (exp(-z/zeta) + exp(-(L-z)/zeta)) to a CSV (z_m, theta_deg, err_deg)");

@@ -179,6 +179,7 @@ std::string fmt(double v, int digits = 3) {
 
 std::vector<std::string> check_figure_needs(const FigureSet& set, const Plan& plan) {
     std::vector<std::string> warnings;
+    std::set<std::string> missing_files;  // kept results not there yet, each warned once
     for (std::size_t fi = 0; fi < set.figures.size(); ++fi) {
         const FigureSpec& f = set.figures[fi];
         const std::string where = "figures[" + std::to_string(fi) + "] (\"" + f.id + "\", " + figure_kind_name(f.kind) + ")";
@@ -188,6 +189,8 @@ std::vector<std::string> check_figure_needs(const FigureSet& set, const Plan& pl
                               (f.at.empty() ? std::string() : " at " + f.at.dump()) + ": expected a selection that names at least one point");
         if (f.kind == FigureKind::images) continue;
         if (f.kind == FigureKind::tradeoff) {
+            for (auto& w : check_reference_result(f, plan, where, missing_files)) warnings.push_back(std::move(w));
+            if (!f.reference_result.empty()) continue;
             FigureSpec ref = f;
             ref.sweeps = {f.reference};
             const auto refs = figure_points(ref, plan);

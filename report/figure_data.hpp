@@ -3,6 +3,7 @@
 // drawn from it (figure_plot.hpp) and values.json is written from it.
 #pragma once
 #include <array>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -54,6 +55,13 @@ FigureData figure_data(const FigureSpec& figure, const Plan& plan, const std::ve
 
 // The speed-accuracy figure (report/tradeoff_figure.cpp).
 FigureData tradeoff_figure(const FigureSpec& figure, const Plan& plan, const std::vector<PointOutcome>& outcomes);
+// A tradeoff figure's kept files (reference_result, kept_results): refuses a file that is
+// there but is not a usable result (ConfigError naming `where`); warns when one is not there
+// yet (the figure then says so) or when the reference's drum, grains or contacts differ from
+// the figure's points.
+// `missing`: the files already reported missing (each is reported once per set).
+std::vector<std::string> check_reference_result(const FigureSpec& figure, const Plan& plan, const std::string& where,
+                                                std::set<std::string>& missing);
 
 // The numbers of one point's result that the report shows.
 nlohmann::json point_values(const PlannedPoint& point, const PointOutcome& outcome);

@@ -85,7 +85,7 @@ SweepSpec parse_sweep(const nlohmann::json& doc, const std::string& path, std::s
     return s;
 }
 
-FigureSpec parse_figure(const nlohmann::json& doc, const std::string& path) {
+FigureSpec parse_figure(const nlohmann::json& doc, const std::string& path, const std::string& base_dir) {
     if (!doc.is_object()) throw ConfigError(path + " = " + describe_value(doc) + ": expected a figure object {\"kind\": ...}");
     JsonReader r(doc, path);
     FigureSpec f;
@@ -114,12 +114,38 @@ FigureSpec parse_figure(const nlohmann::json& doc, const std::string& path) {
         r.fail("views", "no views: only an \"images\" figure has views");
     }
     if (f.kind == FigureKind::tradeoff) {
-        if (!r.has("reference")) r.fail("reference", "the name of the sweep whose one point is the accurate reference run");
+        if (r.has("reference") == r.has("reference_result"))
+            r.fail(r.has("reference") ? "reference" : "reference_result",
+                   "exactly one of \"reference\" (the name of the sweep whose point is the accurate reference run) and "
+                   "\"reference_result\" (the result.json of a reference run kept in the repository, relative to the figure set)");
         f.reference = r.string("reference", "");
+        if (r.has("reference_result")) {
+            const std::string written = r.string("reference_result", "");
+            if (written.empty()) r.fail("reference_result", "a result.json path");
+            std::filesystem::path p(written);
+            if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
+            f.reference_result = p.lexically_normal().string();
+        }
+        if (r.has("kept_results")) {
+            const nlohmann::json& kept = r.raw("kept_results");
+            const char* expected = "an object of knob names and lists of result files, e.g. {\"measure_rev\": [\"windows/1rev.json\"]}";
+            if (!kept.is_object() || kept.empty()) r.fail("kept_results", expected);
+            for (auto it = kept.begin(); it != kept.end(); ++it) {
+                if (!it.value().is_array() || it.value().empty()) r.fail("kept_results", expected);
+                std::vector<std::string> files;
+                for (const auto& v : it.value()) {
+                    if (!v.is_string() || v.get<std::string>().empty()) r.fail("kept_results", expected);
+                    std::filesystem::path p(v.get<std::string>());
+                    if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
+                    files.push_back(p.lexically_normal().string());
+                }
+                f.kept_results.emplace_back(it.key(), files);
+            }
+        }
         f.quantity = r.choice("quantity", "theta_middle", {"theta_middle", "theta_endcap", "delta_theta", "zeta"});
         f.average_each_sweep = r.boolean("average_each_sweep", false);
     } else {
-        for (const char* key : {"reference", "quantity", "average_each_sweep"})
+        for (const char* key : {"reference", "reference_result", "kept_results", "quantity", "average_each_sweep"})
             if (r.has(key)) r.fail(key, "no such key: only a \"tradeoff\" figure has a reference, a quantity and average_each_sweep");
     }
     r.reject_unknown_keys();
@@ -180,7 +206,7 @@ FigureSet parse_figure_set(const nlohmann::json& document, const std::string& so
     const auto& figures = r.raw("figures");
     for (std::size_t k = 0; k < figures.size(); ++k) {
         const std::string path = "figures[" + std::to_string(k) + "]";
-        fs.figures.push_back(parse_figure(figures[k], path));
+        fs.figures.push_back(parse_figure(figures[k], path, base_dir));
         FigureSpec& f = fs.figures.back();
         // A figure without an id is named after its kind, numbered when the kind repeats.
         if (!explicit_id(figures[k]) && ids.count(f.id)) f.id += "_" + std::to_string(k);

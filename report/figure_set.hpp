@@ -44,6 +44,10 @@ struct FigureSpec {
     bool theory = true;                // overlay theory and fit curves
     std::vector<std::string> views;    // images: which views (endcap, middle, 3d, profile)
     std::string reference;             // tradeoff: the sweep whose one point is the accurate reference
+    std::string reference_result;      // tradeoff, instead: a kept reference run's result.json (path as resolved)
+    // tradeoff: entries measured outside the set (repose measure --window-rev on a kept run's
+    // snapshots), knob -> result files (paths as resolved)
+    std::vector<std::pair<std::string, std::vector<std::string>>> kept_results;
     std::string quantity;              // tradeoff: theta_middle, theta_endcap, delta_theta or zeta
     bool average_each_sweep = false;   // tradeoff: one entry per sweep, the mean over its runs (seeds)
 };

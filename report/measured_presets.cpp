@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/json_reader.hpp"
 #include "report/json_numbers.hpp"
 #include "version.hpp"
 
@@ -26,6 +27,16 @@ nlohmann::json knobs(const nlohmann::json& resolved) {
             {"drum.length_m", resolved["drum"]["length_m"]}};
 }
 
+// The study's scene in a line of numbers.
+nlohmann::json scene_summary(const nlohmann::json& r, double particles) {
+    return {{"radius_m", r["drum"]["radius_m"]},
+            {"length_m", r["drum"]["length_m"]},
+            {"omega_rpm", r["drum"]["omega_rpm"]},
+            {"diameter_m", r["grains"]["diameter_m"]},
+            {"stiffness_n_m", r["contact"].value("stiffness_n_m", nlohmann::json(nullptr))},
+            {"particles", json_number(particles)}};
+}
+
 }  // namespace
 
 nlohmann::json measured_presets(const ReportInput& in) {
@@ -36,6 +47,21 @@ nlohmann::json measured_presets(const ReportInput& in) {
         if (spec.kind != FigureKind::tradeoff || !spec.average_each_sweep) continue;
         const std::string q = quantity_key(spec.quantity);
         for (const auto& row : in.figures[k].table) {
+            if (row.value("reference", false) && row.contains("reference_result")) {
+                // A kept reference run: its own result.json gives its knobs and scene.
+                if (reference.is_null()) {
+                    const nlohmann::json kept = read_json_file(spec.reference_result);
+                    const nlohmann::json& r = kept["scene"];
+                    reference = {{"result", spec.reference_result},
+                                 {"runs", 1},
+                                 {"settings", knobs(r)},
+                                 {"particle_steps", row["particle_steps"]},
+                                 {"scene", scene_summary(r, number_at(kept, {"derived", "particles"}))},
+                                 {"values", nlohmann::json::object()}};
+                }
+                reference["values"][q] = {{"value", row["value"]}, {"err", row["err"]}};
+                continue;
+            }
             if (!row.contains("sweep")) continue;
             const std::string sweep = row["sweep"];
             // The sweep's first point gives its knobs and the study's scene.
@@ -57,13 +83,7 @@ nlohmann::json measured_presets(const ReportInput& in) {
                                  {"runs", row["runs"]},
                                  {"settings", knobs(r)},
                                  {"particle_steps", row["particle_steps"]},
-                                 {"scene",
-                                  {{"radius_m", r["drum"]["radius_m"]},
-                                   {"length_m", r["drum"]["length_m"]},
-                                   {"omega_rpm", r["drum"]["omega_rpm"]},
-                                   {"diameter_m", r["grains"]["diameter_m"]},
-                                   {"stiffness_n_m", r["contact"].value("stiffness_n_m", nlohmann::json(nullptr))},
-                                   {"particles", json_number(first->particles_estimate)}}},
+                                 {"scene", scene_summary(r, first->particles_estimate)},
                                  {"values", nlohmann::json::object()}};
                 }
                 reference["values"][q] = {{"value", row["value"]}, {"err", row["err"]}};

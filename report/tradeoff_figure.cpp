@@ -1,13 +1,16 @@
 // The speed-accuracy figure: each point's error in one quantity against one accurate
-// reference run of the same set, plotted against its cost, with the Pareto front (the
+// reference run of the same set (or a kept one: reference_result), plotted against its cost, with the Pareto front (the
 // points that no other point beats on both). With average_each_sweep, each sweep (its runs
 // differing only in the seed) is one entry, compared with the reference sweep's mean. Cost is in particle-steps (grains x steps of
 // the rotating phases), which the machine does not change; wall seconds are in the report's
 // cost table.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <map>
+#include <set>
 
+#include "engine/json_reader.hpp"
 #include "engine/scene_json.hpp"
 #include "report/figure_data.hpp"
 #include "report/json_numbers.hpp"
@@ -48,17 +51,19 @@ struct Group {
     std::string name;        // sweep name (averaged) or point label
     std::string knob;        // the series it is drawn in
     std::vector<std::size_t> points;
+    const nlohmann::json* kept = nullptr;  // an entry measured outside the set (kept_results)
+    std::string kept_path;
     Measured value;
     double cost = NAN;
     std::size_t measured = 0;
 };
 
-void summarise(Group& g, const std::string& quantity, const std::vector<PointOutcome>& outcomes) {
+void summarise(Group& g, const std::string& quantity, const std::vector<const nlohmann::json*>& results) {
     double sum = 0, sum_sq = 0, err_sq = 0, cost = 0;
     std::size_t n = 0, with_err = 0;
-    for (std::size_t i : g.points) {
-        cost += cost_of(outcomes[i].result);
-        const Measured m = quantity_of(outcomes[i].result, quantity);
+    for (const nlohmann::json* result : results) {
+        cost += cost_of(*result);
+        const Measured m = quantity_of(*result, quantity);
         if (!std::isfinite(m.value)) continue;
         ++n;
         sum += m.value;
@@ -68,7 +73,7 @@ void summarise(Group& g, const std::string& quantity, const std::vector<PointOut
             ++with_err;
         }
     }
-    g.cost = cost / double(g.points.size());
+    g.cost = cost / double(results.size());
     g.measured = n;
     if (n == 0) return;
     const double mean = sum / double(n);
@@ -80,7 +85,108 @@ void summarise(Group& g, const std::string& quantity, const std::vector<PointOut
     g.value = {mean, err};
 }
 
+void summarise(Group& g, const std::string& quantity, const std::vector<PointOutcome>& outcomes) {
+    std::vector<const nlohmann::json*> results;
+    for (std::size_t i : g.points) results.push_back(&outcomes[i].result);
+    summarise(g, quantity, results);
+}
+
+// A kept reference run's result.json; null, with why, when it is not there or not a result.
+nlohmann::json load_reference(const std::string& path, std::string& why, bool need_scene = true) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) {
+        why = "not there yet";
+        return nullptr;
+    }
+    nlohmann::json r;
+    try {
+        r = read_json_file(path);
+    } catch (const ConfigError& e) {
+        why = e.what();
+        return nullptr;
+    }
+    const bool scene_ok = r.is_object() && r.contains("scene") && r["scene"].is_object();
+    if (!r.is_object() || (need_scene && !scene_ok) || !r.contains("derived") || !r.contains("observed")) {
+        why = need_scene ? "expected a repose result.json (with scene, derived and observed)"
+                         : "expected a repose result.json or angles.json (with derived and observed)";
+        return nullptr;
+    }
+    return r;
+}
+
+// A kept entry's label: the window of snapshots it averaged (repose measure), else its file.
+std::string kept_label(const nlohmann::json& r, const std::string& path) {
+    if (!r.contains("window") || !r["window"].is_object()) return path;
+    const nlohmann::json& w = r["window"];
+    char buf[160];
+    const double skip = w.value("skip_rev", 0.0);
+    if (w.contains("length_rev") && w["length_rev"].is_number())
+        std::snprintf(buf, sizeof buf, "%g rev averaged after %g more of transient", w["length_rev"].get<double>(), skip);
+    else
+        std::snprintf(buf, sizeof buf, "to the end after %g more rev of transient", skip);
+    std::string label = buf;
+    if (r.contains("analysis") && r["analysis"].is_object() && r["analysis"].contains("slice_width_m")) {
+        std::snprintf(buf, sizeof buf, ", slices %g mm", 1000 * number_at(r, {"analysis", "slice_width_m"}));
+        label += buf;
+    }
+    return label;
+}
+
+// The physics a reference must share with the runs it judges (the numerical knobs, the
+// length and the axial boundary are what a tradeoff varies).
+constexpr const char* kSharedPhysics[] = {"drum.radius_m",          "drum.omega_rpm",          "grains.diameter_m",
+                                          "grains.density_kg_m3",   "contact.stiffness_n_m",   "contact.restitution_pp",
+                                          "contact.restitution_pw", "contact.friction_pp",     "contact.friction_pw",
+                                          "gravity_m_s2"};
+
 }  // namespace
+
+std::vector<std::string> check_reference_result(const FigureSpec& f, const Plan& plan, const std::string& where,
+                                                std::set<std::string>& missing) {
+    std::vector<std::string> warnings;
+    for (const auto& [knob, files] : f.kept_results)
+        for (const auto& path : files) {
+            std::string why;
+            if (!load_reference(path, why, false).is_null()) continue;
+            const std::string key = where + ".kept_results." + knob + ": \"" + path + "\"";
+            if (why != "not there yet") throw ConfigError(key + ": " + why);
+            if (missing.insert(path).second) warnings.push_back(key + ": not there yet: not drawn until it is measured");
+        }
+    if (f.reference_result.empty()) return warnings;
+    const std::string key = where + ".reference_result = \"" + f.reference_result + "\"";
+    std::string why;
+    const nlohmann::json r = load_reference(f.reference_result, why);
+    if (r.is_null()) {
+        if (why != "not there yet") throw ConfigError(key + ": " + why);
+        if (missing.insert(f.reference_result).second)
+            warnings.push_back(key + ": not there yet: the figure shows no errors until the reference run has finished and its "
+                                     "result.json is there");
+        return warnings;
+    }
+    const nlohmann::json& scene = r["scene"];
+    const nlohmann::json* enabled = find_path(scene, "analysis.enabled");
+    if (enabled && enabled->is_boolean() && !enabled->get<bool>())
+        throw ConfigError(key + ": its run did not run the angle meter (analysis.enabled = false)");
+    const nlohmann::json* boundary = find_path(scene, "drum.axial_boundary");
+    if (f.quantity != "theta_middle" && boundary && *boundary == "periodic")
+        throw ConfigError(where + ".quantity = \"" + f.quantity + "\": the reference run has a periodic axis, which has no end caps to measure it");
+    // Warn for physics no point of the figure shares with the reference.
+    const auto points = figure_points(f, plan);
+    for (const char* path : kSharedPhysics) {
+        const nlohmann::json* mine = find_path(scene, path);
+        if (!mine) continue;
+        bool shared = false;
+        for (std::size_t i : points) {
+            const nlohmann::json* theirs = find_path(plan.points[i].resolved, path);
+            if (theirs && json_values_match(*mine, *theirs)) shared = true;
+        }
+        if (!shared && !points.empty())
+            warnings.push_back(key + ": its " + std::string(path) + " = " + mine->dump() + " is not that of any of the figure's points (" +
+                               (find_path(plan.points[points.front()].resolved, path) ? find_path(plan.points[points.front()].resolved, path)->dump() : "unset") +
+                               " in the first): its errors compare different physics");
+    }
+    return warnings;
+}
 
 FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vector<PointOutcome>& outcomes) {
     FigureData d;
@@ -89,19 +195,34 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
     d.title = f.title.empty() ? "Speed against accuracy: " + f.quantity + " against the reference" : f.title;
     d.x_title = "cost (10^9 particle-steps)";
     d.y_title = quantity_title(f.quantity);
-    FigureSpec ref_spec = f;
-    ref_spec.sweeps = {f.reference};
-    Group ref{f.reference, "reference", figure_points(ref_spec, plan)};
-    for (std::size_t i : ref.points)
-        if (!outcomes[i].ok) {
-            d.notes.push_back("a reference run failed: no errors to show: " + outcomes[i].message);
+    Group ref{f.reference, "reference", {}};
+    nlohmann::json kept;  // the kept reference's result.json (reference_result)
+    if (!f.reference_result.empty()) {
+        std::string why;
+        kept = load_reference(f.reference_result, why);
+        if (kept.is_null()) {
+            d.notes.push_back("the reference result " + f.reference_result + " is " + why + ": no errors to show");
             return d;
         }
-    if (ref.points.empty()) {
-        d.notes.push_back("the reference run is missing: no errors to show");
-        return d;
+        ref.name = f.reference_result;
+        summarise(ref, f.quantity, std::vector<const nlohmann::json*>{&kept});
+        d.notes.push_back("reference: the kept run " + f.reference_result + " (revision " + kept.value("git_revision", "?") +
+                          ", scene hash " + kept.value("scene_hash", "?") + ")");
+    } else {
+        FigureSpec ref_spec = f;
+        ref_spec.sweeps = {f.reference};
+        ref.points = figure_points(ref_spec, plan);
+        for (std::size_t i : ref.points)
+            if (!outcomes[i].ok) {
+                d.notes.push_back("a reference run failed: no errors to show: " + outcomes[i].message);
+                return d;
+            }
+        if (ref.points.empty()) {
+            d.notes.push_back("the reference run is missing: no errors to show");
+            return d;
+        }
+        summarise(ref, f.quantity, outcomes);
     }
-    summarise(ref, f.quantity, outcomes);
     const Measured r = ref.value;
     if (!std::isfinite(r.value)) {
         d.notes.push_back("the reference run did not measure " + f.quantity + ": no errors to show");
@@ -135,6 +256,28 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
             groups.push_back({p.label, knob, {i}});
         }
     }
+    // Entries measured outside the set: windows of a kept run's snapshots, one each.
+    std::vector<nlohmann::json> kept_entries;
+    kept_entries.reserve(64);
+    for (const auto& [knob, files] : f.kept_results)
+        for (const auto& path : files) {
+            std::string why;
+            nlohmann::json r = load_reference(path, why, false);
+            if (r.is_null()) {
+                d.notes.push_back("kept result " + path + " is " + why + ": not drawn");
+                continue;
+            }
+            if (kept_entries.size() == kept_entries.capacity()) {
+                d.notes.push_back("more than 64 kept results: " + path + " not drawn");
+                continue;
+            }
+            kept_entries.push_back(std::move(r));
+            Group g{knob + ": " + kept_label(kept_entries.back(), path), knob, {}};
+            g.kept = &kept_entries.back();
+            g.kept_path = path;
+            groups.push_back(g);
+            ++d.points;
+        }
 
     std::map<std::string, FigureSeries> by_knob;
     std::vector<std::string> knob_order;
@@ -144,8 +287,13 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
     };
     std::vector<Pt> all;
     auto describe = [&](const Group& g, nlohmann::json& row) {
-        const Scene& s = plan.points[g.points.front()].scene;
         row["particle_steps"] = g.cost;
+        if (g.kept) {
+            row["kept_result"] = g.kept_path;
+            if (f.average_each_sweep) row["runs"] = 1;
+            return;
+        }
+        const Scene& s = plan.points[g.points.front()].scene;
         if (f.average_each_sweep) {
             row["sweep"] = g.name;
             row["runs"] = g.points.size();
@@ -154,8 +302,11 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
         }
     };
     for (Group& g : groups) {
-        summarise(g, f.quantity, outcomes);
-        nlohmann::json row = {{"point", f.average_each_sweep ? g.name + " (mean of " + std::to_string(g.points.size()) + ")" : g.name}};
+        if (g.kept)
+            summarise(g, f.quantity, std::vector<const nlohmann::json*>{g.kept});
+        else
+            summarise(g, f.quantity, outcomes);
+        nlohmann::json row = {{"point", f.average_each_sweep && !g.kept ? g.name + " (mean of " + std::to_string(g.points.size()) + ")" : g.name}};
         describe(g, row);
         if (g.measured == 0 || !std::isfinite(g.cost)) {
             row["note"] = f.quantity + " not measured";
@@ -185,14 +336,26 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
     }
     for (const auto& k : knob_order) d.series.push_back(by_knob[k]);
     d.series.push_back({"reference (its own error bar)", "simulation", {ref.cost / 1e9}, {0.0}, {ref_err}, false, {0, 0, 0}});
-    nlohmann::json ref_row = {{"point", "reference: " + (f.average_each_sweep ? ref.name + " (mean of " + std::to_string(ref.points.size()) + ")"
-                                                                              : plan.points[ref.points.front()].label)},
+    const std::string ref_label = !kept.is_null()          ? ref.name
+                                  : f.average_each_sweep ? ref.name + " (mean of " + std::to_string(ref.points.size()) + ")"
+                                                         : plan.points[ref.points.front()].label;
+    nlohmann::json ref_row = {{"point", "reference: " + ref_label},
                               {"value", r.value},
                               {"err", ref_err},
                               {"error_vs_reference", 0.0},
                               {"relative_cost", 1.0},
                               {"pareto", nullptr}};
-    describe(ref, ref_row);
+    if (kept.is_null()) {
+        describe(ref, ref_row);
+    } else {
+        ref_row["particle_steps"] = ref.cost;
+        ref_row["reference_result"] = f.reference_result;
+        ref_row["runs"] = 1;
+        const nlohmann::json* preset = find_path(kept["scene"], "preset");
+        const nlohmann::json* boundary = find_path(kept["scene"], "drum.axial_boundary");
+        ref_row["preset"] = preset ? *preset : nlohmann::json(nullptr);
+        ref_row["axial_boundary"] = boundary ? *boundary : nlohmann::json(nullptr);
+    }
     ref_row["reference"] = true;
     d.table.push_back(ref_row);
     // The Pareto front: by cost, each entry that is more accurate than every cheaper one.

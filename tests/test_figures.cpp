@@ -8,6 +8,7 @@
 #include "analysis/curve_fits.hpp"
 #include "engine/json_reader.hpp"
 #include "image_baseline.hpp"
+#include "io/atomic_file.hpp"
 #include "render/chart_file.hpp"
 #include "render/offscreen_canvas.hpp"
 #include "report/figure_data.hpp"
@@ -299,6 +300,94 @@ TEST_CASE("tradeoff figure: errors against the reference and the Pareto front", 
     // A reference sweep of two points is refused before anything runs.
     doc["sweeps"][0]["vary"]["seed"] = {1, 2};
     CHECK_THAT(error_of(doc), Contains("expected a sweep of exactly one point"));
+}
+
+TEST_CASE("tradeoff figure against a kept reference run's result.json", "[unit][figures]") {
+    const auto path = test::output_dir() / "kept_reference_result.json";
+    std::filesystem::remove(path);
+    nlohmann::json doc = tiny_set({{{"name", "measure"}, {"vary", {{"phases.measure_rev", {0.1, 0.2, 0.4}}}}}},
+                                  {{{"kind", "tradeoff"}, {"reference_result", path.string()}, {"sweep", "measure"}}});
+    const FigureSet fs = parse(doc);
+    const Plan plan = plan_points(fs, "r");
+    REQUIRE(plan.points.size() == 3);
+    std::vector<PointOutcome> out(plan.points.size());
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        const double rev = plan.points[i].scene.phases.measure_rev;
+        out[i].ok = true;
+        out[i].result = result_with(45, 40.0 + 1.0 / rev / 10, 0.2);
+        out[i].result["derived"] = {{"particles", 1000}};
+        out[i].result["observed"] = {{"steps", 1e6 * rev}};
+    }
+    // Not run yet: a warning before the set runs, and a figure that says so.
+    auto warnings = check_figure_needs(fs, plan);
+    REQUIRE(warnings.size() == 1);
+    CHECK_THAT(warnings[0], Contains("not there yet"));
+    FigureData d = figure_data(fs.figures[0], plan, out);
+    CHECK(d.empty);
+    REQUIRE_FALSE(d.notes.empty());
+    CHECK_THAT(d.notes[0], Contains("not there yet"));
+    // A file that is not a result is refused, naming the key.
+    write_file_atomic(path.string(), "{\"theta_middle_deg\": 1}");
+    CHECK_THAT(error_of(doc), Contains("reference_result") && Contains("expected a repose result.json"));
+    // The kept reference: the points' own physics at t_c/40 and longer, 40.0 +- 0.1 deg.
+    nlohmann::json kept = result_with(45, 40.0, 0.1);
+    kept["scene"] = plan.points[0].resolved;
+    kept["scene"]["time"]["steps_per_contact"] = 40;
+    kept["derived"] = {{"particles", 1000}};
+    kept["observed"] = {{"steps", 8e6}};
+    kept["git_revision"] = "abc";
+    kept["scene_hash"] = "123";
+    write_file_atomic(path.string(), kept.dump());
+    CHECK(check_figure_needs(fs, plan).empty());
+    d = figure_data(fs.figures[0], plan, out);
+    CHECK_FALSE(d.empty);
+    REQUIRE(d.table.size() == 4);
+    std::map<std::string, nlohmann::json> rows;
+    for (const auto& row : d.table) rows[row["point"].get<std::string>()] = row;
+    const auto& cheap = rows.at("measure: phases.measure_rev = 0.1");
+    CHECK(cheap["error_vs_reference"].get<double>() == Approx(1.0));
+    CHECK(cheap["error_err"].get<double>() == Approx(std::sqrt(0.04 + 0.01)));
+    CHECK(cheap["relative_cost"].get<double>() == Approx(1e5 / 8e6));
+    const auto& ref = rows.at("reference: " + path.lexically_normal().string());
+    CHECK(ref["reference"].get<bool>());
+    CHECK(ref["particle_steps"].get<double>() == Approx(8e9));
+    // Windows of the kept run's snapshots (repose measure --window-rev) are entries too; a
+    // missing one is a warning and a note, a malformed one an error.
+    const auto window = test::output_dir() / "kept_window_1rev.json", missing = test::output_dir() / "kept_window_none.json";
+    std::filesystem::remove(missing);
+    nlohmann::json w = result_with(45, 41.5, 0.3);
+    w["derived"] = {{"particles", 1000}};
+    w["observed"] = {{"steps", 2e6}};
+    w["window"] = {{"skip_rev", 0}, {"length_rev", 1}};
+    write_file_atomic(window.string(), w.dump());
+    nlohmann::json with_windows = doc;
+    with_windows["figures"][0]["kept_results"] = {{"measure_rev", {window.string(), missing.string()}}};
+    const FigureSet fw = parse(with_windows);
+    warnings = check_figure_needs(fw, plan);
+    REQUIRE(warnings.size() == 1);
+    CHECK_THAT(warnings[0], Contains("kept_results.measure_rev") && Contains("not there yet"));
+    d = figure_data(fw.figures[0], plan, out);
+    REQUIRE(d.table.size() == 5);
+    rows.clear();
+    for (const auto& row : d.table) rows[row["point"].get<std::string>()] = row;
+    const auto& win = rows.at("measure_rev: 1 rev averaged after 0 more of transient");
+    CHECK(win["error_vs_reference"].get<double>() == Approx(1.5));
+    CHECK(win["relative_cost"].get<double>() == Approx(0.25));
+    CHECK(win["kept_result"] == window.lexically_normal().string());
+    bool noted = false;
+    for (const auto& n : d.notes) noted = noted || n.find("kept_window_none.json is not there yet") != std::string::npos;
+    CHECK(noted);
+    write_file_atomic(missing.string(), "[1, 2]");
+    CHECK_THAT(error_of(with_windows), Contains("kept_results.measure_rev") && Contains("expected a repose result.json or angles.json"));
+    // A reference of other physics is flagged.
+    kept["scene"]["drum"]["radius_m"] = 0.02;
+    write_file_atomic(path.string(), kept.dump());
+    warnings = check_figure_needs(fs, plan);
+    REQUIRE(warnings.size() == 1);
+    CHECK_THAT(warnings[0], Contains("drum.radius_m = 0.02") && Contains("different physics"));
+    // A reference sweep and a kept reference at once are refused.
+    doc["figures"][0]["reference"] = "measure";
+    CHECK_THAT(error_of(doc), Contains("exactly one of \"reference\""));
 }
 
 TEST_CASE("tradeoff figure averaged over seeds: means, their errors, and the preset table", "[unit][figures]") {

@@ -169,6 +169,34 @@ grep -q "^balanced (default)" "$work/presets.txt" || fail "repose presets: no de
    || fail "repose presets --json"
 echo "ok: presets and the automatic boundary"
 
+# A window of a longer run's snapshots measures what a shorter run measures: the same
+# trajectory, snapshot for snapshot (repose measure --window-rev).
+win=(--quiet --set phases.settle_max_s=0.05 --set phases.transient_rev=0.005 --set output.snapshot_interval_s=0.01 --set 'output.renders=[]')
+"$repose" run "${configs[0]}" --out "$work/win_long" "${win[@]}" --set phases.measure_rev=0.04 || fail "window: long run"
+"$repose" run "${configs[0]}" --out "$work/win_short" "${win[@]}" --set phases.measure_rev=0.02 || fail "window: short run"
+"$repose" measure "$work/win_long" --window-rev 0.02 > "$work/win_long.json" || fail "measure --window-rev"
+"$repose" measure "$work/win_short" > "$work/win_short.json" || fail "measure (short run)"
+"$repose" measure "$work/win_long" --skip-rev 0.01 --window-rev 0.02 > "$work/win_skip.json" || fail "measure --skip-rev"
+python3 - "$work/win_long.json" "$work/win_short.json" "$work/win_short/result.json" "$work/win_skip.json" <<'PY' || fail "window equals the shorter run"
+import json, sys
+w, s, run, k = (json.load(open(p)) for p in sys.argv[1:5])
+assert w["window"]["snapshots"] == s["window"]["snapshots"] < w["window"]["of_snapshots"], (w["window"], s["window"])
+for key in ("theta_middle_deg", "theta_endcap_deg", "fit", "theta_profile"):
+    assert w[key] == s[key], key
+assert w["observed"]["steps"] == s["observed"]["steps"] and w["derived"] == s["derived"]
+# The short run's own result measured the same snapshots in flight.
+assert abs(s["theta_middle_deg"]["value"] - run["theta_middle_deg"]["value"]) < 1e-9, (s["theta_middle_deg"], run["theta_middle_deg"])
+assert k["window"]["snapshots"] == w["window"]["snapshots"] and k["window"]["first_time_s"] > w["window"]["first_time_s"]
+assert k["observed"]["steps"] > w["observed"]["steps"]
+PY
+expect_fail() {  # message, command...: exits non-zero and says message
+  local msg=$1; shift
+  if "$@" > "$work/out" 2> "$work/err"; then fail "$* succeeded"; fi
+  grep -q -- "$msg" "$work/err" || { cat "$work/err"; fail "$*: no '$msg'"; }
+}
+expect_fail "does not fit the snapshots" "$repose" measure "$work/win_short" --window-rev 0.5
+echo "ok: measure windows"
+
 # The bench's JSON contract (tiny drum; the bed is settled once into a private cache).
 "$repose" bench --grains 1000 --steps 50 --json --cache "$work/cache" > "$work/bench.json" || fail "bench"
 python3 - "$work/bench.json" <<'PY' || fail "bench JSON"
