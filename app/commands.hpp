@@ -16,6 +16,7 @@ struct RunOptions {
     std::string resume_dir;              // continue the run in this directory from its checkpoint
     long checkpoint_every_steps = 0;     // 0: off
     double checkpoint_every_minutes = 10;  // wall-clock; 0: off
+    double progress_every_minutes = 10;    // without a terminal: a progress line this often
     int threads = 1;
 };
 int run_command(const RunOptions& options);

@@ -24,6 +24,9 @@ int main(int argc, char** argv) {
     resume_opt->excludes(scene_opt)->excludes(out_opt);
     run_cmd->add_option("--checkpoint-every-steps", run.checkpoint_every_steps, "Write a checkpoint every N steps (default off)")
         ->check(CLI::NonNegativeNumber);
+    run_cmd->add_option("--progress-every-minutes", run.progress_every_minutes,
+                        "Without a terminal (a log, a batch job), print a progress line this often (default 10)")
+        ->check(CLI::PositiveNumber);
     run_cmd->add_option("--checkpoint-every-minutes", run.checkpoint_every_minutes,
                         "Write a checkpoint every M minutes of wall time (default 10; 0 = off)")
         ->check(CLI::NonNegativeNumber);

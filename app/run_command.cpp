@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <functional>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -100,11 +101,39 @@ void prepare_out_dir(const std::string& dir, const std::string& hash, bool force
             if (entry.path().extension() == ".png" || entry.path().extension() == ".mp4") fs::remove(entry.path());
 }
 
+// "h:mm:ss" (or "m:ss" under an hour): a paper-scale phase runs for hours.
+std::string duration_text(double seconds) {
+    const long t = long(seconds + 0.5);
+    char buf[48];
+    if (t >= 3600)
+        std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+    else
+        std::snprintf(buf, sizeof buf, "%ld:%02ld", t / 60, t % 60);
+    return buf;
+}
+
+std::string progress_text(const Progress& p) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "[%s] %.4g / %.4g s simulated (%.1f %%), %.0f steps/s, phase ETA %s", p.phase, p.phase_time_s,
+                  p.phase_duration_s, p.phase_duration_s > 0 ? 100 * p.phase_time_s / p.phase_duration_s : 0.0, p.steps_per_second,
+                  duration_text(p.eta_s).c_str());
+    return buf;
+}
+
 void progress_line(const Progress& p) {
-    int eta = int(p.eta_s + 0.5);
-    std::fprintf(stderr, "\r\033[K[%s] %.3f / %.3f s simulated, %.0f steps/s, ETA %d:%02d", p.phase, p.phase_time_s,
-                 p.phase_duration_s, p.steps_per_second, eta / 60, eta % 60);
+    std::fprintf(stderr, "\r\033[K%s", progress_text(p).c_str());
     std::fflush(stderr);
+}
+
+// Without a terminal (a log file, a batch job): a plain line every `every_minutes` instead.
+std::function<void(const Progress&)> progress_log(double every_minutes) {
+    using Clock = std::chrono::steady_clock;
+    return [every_minutes, last = Clock::now()](const Progress& p) mutable {
+        if (std::chrono::duration<double>(Clock::now() - last).count() < 60.0 * every_minutes) return;
+        last = Clock::now();
+        std::fprintf(stderr, "repose: %s\n", progress_text(p).c_str());
+        std::fflush(stderr);
+    };
 }
 
 const char* phase_name(int phase) {
@@ -203,7 +232,11 @@ int run_command(const RunOptions& options) {
     }
 
     RunHooks hooks;
-    if (!options.quiet && ::isatty(STDERR_FILENO)) hooks.progress = progress_line;
+    const bool tty_progress = !options.quiet && ::isatty(STDERR_FILENO);
+    if (tty_progress)
+        hooks.progress = progress_line;
+    else if (!options.quiet)
+        hooks.progress = progress_log(options.progress_every_minutes);
     hooks.on_settled = [&](const Snapshot& bed) {
         if (sc.output.settled_bed) write_snapshot_vtp(bed, dir + "/settled_bed.vtp");
     };
@@ -251,7 +284,7 @@ int run_command(const RunOptions& options) {
     try {
         report = run_phases(*engine, observers, hooks, cursor);
     } catch (const SimulationError& e) {
-        if (hooks.progress) std::fprintf(stderr, "\r\033[K");
+        if (tty_progress) std::fprintf(stderr, "\r\033[K");
         std::fprintf(stderr, "repose: simulation stopped: %s\n", e.what());
         if (!last_good.empty())
             std::fprintf(stderr, "repose: the last good checkpoint (%s) is %s\n", last_good.c_str(), checkpoint_path(dir).c_str());
@@ -259,7 +292,7 @@ int run_command(const RunOptions& options) {
             std::fprintf(stderr, "repose: the last good checkpoint is %s (from before this session)\n", checkpoint_path(dir).c_str());
         return 3;
     }
-    if (hooks.progress) std::fprintf(stderr, "\r\033[K");
+    if (tty_progress) std::fprintf(stderr, "\r\033[K");
     if (report.interrupted) {
         const int sig = g_stop_signal;
         std::fprintf(stderr,

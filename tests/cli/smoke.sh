@@ -197,6 +197,13 @@ expect_fail() {  # message, command...: exits non-zero and says message
 expect_fail "does not fit the snapshots" "$repose" measure "$work/win_short" --window-rev 0.5
 echo "ok: measure windows"
 
+# Without a terminal a run prints plain progress lines (a log of a long run shows how far it is).
+"$repose" run "${configs[0]}" --out "$work/progress" --set phases.settle_max_s=0.05 --set phases.transient_rev=0.005 \
+   --set phases.measure_rev=0.01 --set 'output.renders=[]' --progress-every-minutes 0.0001 2> "$work/progress.err" || fail "progress run"
+grep -q '^repose: \[measure\] .* s simulated (.* %), .* steps/s, phase ETA ' "$work/progress.err" || { cat "$work/progress.err"; fail "no progress line"; }
+if grep -q $'\033' "$work/progress.err"; then fail "terminal escapes in a log"; fi
+echo "ok: progress lines"
+
 # The bench's JSON contract (tiny drum; the bed is settled once into a private cache).
 "$repose" bench --grains 1000 --steps 50 --json --cache "$work/cache" > "$work/bench.json" || fail "bench"
 python3 - "$work/bench.json" <<'PY' || fail "bench JSON"
