@@ -1,9 +1,11 @@
 // The speed-accuracy figure: each point's error in one quantity against one accurate
-// reference run of the same set (or a kept one: reference_result), plotted against its cost, with the Pareto front (the
-// points that no other point beats on both). With average_each_sweep, each sweep (its runs
-// differing only in the seed) is one entry, compared with the reference sweep's mean. Cost is in particle-steps (grains x steps of
-// the rotating phases), which the machine does not change; wall seconds are in the report's
-// cost table.
+// reference run, of the same set or kept in the repository (reference_result), plotted
+// against its cost, with the Pareto front (the points that no other point beats on both).
+// With average_each_sweep, each sweep (its runs differing only in the seed) is one entry,
+// compared with the reference sweep's mean. Entries measured outside the set (kept_results:
+// windows of a kept run's snapshots) join as single points. Cost is in particle-steps
+// (grains x steps of the rotating phases), which the machine does not change; wall seconds
+// are in the report's cost table.
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -51,7 +53,7 @@ struct Group {
     std::string name;        // sweep name (averaged) or point label
     std::string knob;        // the series it is drawn in
     std::vector<std::size_t> points;
-    const nlohmann::json* kept = nullptr;  // an entry measured outside the set (kept_results)
+    nlohmann::json kept;     // an entry measured outside the set (kept_results); null otherwise
     std::string kept_path;
     Measured value;
     double cost = NAN;
@@ -180,10 +182,10 @@ std::vector<std::string> check_reference_result(const FigureSpec& f, const Plan&
             const nlohmann::json* theirs = find_path(plan.points[i].resolved, path);
             if (theirs && json_values_match(*mine, *theirs)) shared = true;
         }
-        if (!shared && !points.empty())
-            warnings.push_back(key + ": its " + std::string(path) + " = " + mine->dump() + " is not that of any of the figure's points (" +
-                               (find_path(plan.points[points.front()].resolved, path) ? find_path(plan.points[points.front()].resolved, path)->dump() : "unset") +
-                               " in the first): its errors compare different physics");
+        if (shared || points.empty()) continue;
+        const nlohmann::json* first = find_path(plan.points[points.front()].resolved, path);
+        warnings.push_back(key + ": its " + std::string(path) + " = " + mine->dump() + " is not that of any of the figure's points (" +
+                           (first ? first->dump() : "unset") + " in the first): its errors compare different physics");
     }
     return warnings;
 }
@@ -257,8 +259,6 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
         }
     }
     // Entries measured outside the set: windows of a kept run's snapshots, one each.
-    std::vector<nlohmann::json> kept_entries;
-    kept_entries.reserve(64);
     for (const auto& [knob, files] : f.kept_results)
         for (const auto& path : files) {
             std::string why;
@@ -267,15 +267,10 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
                 d.notes.push_back("kept result " + path + " is " + why + ": not drawn");
                 continue;
             }
-            if (kept_entries.size() == kept_entries.capacity()) {
-                d.notes.push_back("more than 64 kept results: " + path + " not drawn");
-                continue;
-            }
-            kept_entries.push_back(std::move(r));
-            Group g{knob + ": " + kept_label(kept_entries.back(), path), knob, {}};
-            g.kept = &kept_entries.back();
+            Group g{knob + ": " + kept_label(r, path), knob, {}};
+            g.kept = std::move(r);
             g.kept_path = path;
-            groups.push_back(g);
+            groups.push_back(std::move(g));
             ++d.points;
         }
 
@@ -288,7 +283,7 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
     std::vector<Pt> all;
     auto describe = [&](const Group& g, nlohmann::json& row) {
         row["particle_steps"] = g.cost;
-        if (g.kept) {
+        if (!g.kept.is_null()) {
             row["kept_result"] = g.kept_path;
             if (f.average_each_sweep) row["runs"] = 1;
             return;
@@ -302,11 +297,11 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
         }
     };
     for (Group& g : groups) {
-        if (g.kept)
-            summarise(g, f.quantity, std::vector<const nlohmann::json*>{g.kept});
+        if (!g.kept.is_null())
+            summarise(g, f.quantity, std::vector<const nlohmann::json*>{&g.kept});
         else
             summarise(g, f.quantity, outcomes);
-        nlohmann::json row = {{"point", f.average_each_sweep && !g.kept ? g.name + " (mean of " + std::to_string(g.points.size()) + ")" : g.name}};
+        nlohmann::json row = {{"point", f.average_each_sweep && g.kept.is_null() ? g.name + " (mean of " + std::to_string(g.points.size()) + ")" : g.name}};
         describe(g, row);
         if (g.measured == 0 || !std::isfinite(g.cost)) {
             row["note"] = f.quantity + " not measured";
