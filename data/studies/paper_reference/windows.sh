@@ -10,7 +10,7 @@ out="$(cd "$(dirname "$0")" && pwd)/windows"
 mkdir -p "$out"
 window() {  # name, repose measure options: written whole or not at all
   local name=$1; shift
-  "$repose" measure "$run" "$@" > "$out/$name.json.part"
+  "$repose" measure "$run" "$@" > "$out/$name.json.part" || { rm -f "$out/$name.json.part"; exit 1; }
   mv "$out/$name.json.part" "$out/$name.json"
   echo "wrote $out/$name.json"
 }
