@@ -21,15 +21,16 @@ struct PhaseTimer {
     std::uint64_t step0;
     double sim0;
     PhaseTimer(const char* name, const Engine& e) : step0(e.steps()), sim0(e.time_s()) { cost.name = name; }
-    void report(const Engine& e, double duration, const std::function<void(const Progress&)>& progress) {
+    // `phase_start_s`: when the phase began, before any resume; the rate is this session's.
+    void report(const Engine& e, double phase_start_s, double duration, const std::function<void(const Progress&)>& progress) {
         if (!progress) return;
         auto now = Clock::now();
         if (std::chrono::duration<double>(now - last_report).count() < 0.5) return;
         last_report = now;
-        double wall = seconds_since(t0);
-        double done = e.time_s() - sim0;
-        double sps = wall > 0 ? double(e.steps() - step0) / wall : 0.0;
-        double eta = done > 0 ? wall * (duration - done) / done : 0.0;
+        const double wall = seconds_since(t0);
+        const double done = e.time_s() - phase_start_s, done_here = e.time_s() - sim0;
+        const double sps = wall > 0 ? double(e.steps() - step0) / wall : 0.0;
+        const double eta = done_here > 0 ? wall * (duration - done) / done_here : 0.0;
         progress({cost.name.c_str(), done, duration, sps, eta});
     }
     PhaseCost finish(const Engine& e) {
@@ -88,7 +89,7 @@ RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& obser
                     report.settled = true;
                     break;
                 }
-                timer.report(engine, scene.phases.settle_max_s, hooks.progress);
+                timer.report(engine, cur.phase_start_s, scene.phases.settle_max_s, hooks.progress);
             }
             report.settle_rms_speed_m_s = engine.rms_speed_m_s();
             finish(timer);
@@ -116,7 +117,7 @@ RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& obser
             if (before_step) before_step();
             if (cur.phase_step == steps) break;
             engine.step();
-            if ((cur.phase_step & 255) == 0) timer.report(engine, duration, hooks.progress);
+            if ((cur.phase_step & 255) == 0) timer.report(engine, cur.phase_start_s, duration, hooks.progress);
         }
         finish(timer);
         return true;

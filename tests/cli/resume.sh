@@ -73,6 +73,33 @@ interrupt_and_resume() {  # name phase delay: SIGINT once a checkpoint of that p
 interrupt_and_resume int_settle 0 0.3
 interrupt_and_resume int_measure 2 0.3
 
+# A resumed run's progress lines count the phase from its start, not from the resume.
+d="$work/int_progress"
+"$repose" run "$scene" --out "$d" --quiet "${short[@]}" --checkpoint-every-steps 2000 2>"$d.err" &
+pid=$!
+wait_for_checkpoint "$d" $pid 2 || fail "progress: no checkpoint of the measure phase appeared"
+sleep 1.5
+kill -INT $pid
+wait $pid || true
+python3 - "$d/checkpoint/state.ckpt" > "$d.done" <<'PY' || fail "progress: checkpoint header"
+import json, sys
+raw = open(sys.argv[1], "rb").read(1 << 20)
+h, _ = json.JSONDecoder().raw_decode(raw[raw.index(b"{"):].decode("latin-1"))
+assert h["cursor"]["phase"] == 2
+print(h["time_s"] - h["cursor"]["phase_start_s"])
+PY
+"$repose" run --resume "$d" --progress-every-minutes 0.00001 2>"$d.resume.err" || fail "progress: resume"
+python3 - "$(cat "$d.done")" "$d.resume.err" <<'PY' || fail "progress after resume: $(grep '\[measure\]' "$d.resume.err" | head -2)"
+import re, sys
+done_at_stop = float(sys.argv[1])
+lines = re.findall(r"\[measure\] ([0-9.e+-]+) / ([0-9.e+-]+) s simulated", open(sys.argv[2]).read())
+assert lines and done_at_stop > 0.02, (lines, done_at_stop)
+done, duration = float(lines[0][0]), float(lines[0][1])
+assert done > done_at_stop, (done, done_at_stop)
+assert abs(duration - 0.24) < 1e-9, duration
+PY
+echo "ok: progress after resume counts from the phase's start"
+
 # SIGKILL: nothing runs at the end; the last periodic checkpoint is the one resumed.
 "$repose" run "$scene" --out "$work/kill" --quiet "${short[@]}" --checkpoint-every-steps 3000 &
 pid=$!
