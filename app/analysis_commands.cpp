@@ -47,7 +47,7 @@ int measure_command(const MeasureOptions& o) {
         for (std::size_t i = 0; i < files.size(); ++i) kept.push_back(i);
     } else {
         std::vector<double> times;
-        for (const auto& f : files) times.push_back(f == files.front() ? first.time_s : read_snapshot_vtp(f).time_s);
+        for (std::size_t i = 0; i < files.size(); ++i) times.push_back(i == 0 ? first.time_s : read_snapshot_vtp(files[i]).time_s);
         const double period = first.omega_rad_s != 0 ? 2 * M_PI / std::abs(first.omega_rad_s) : 0.0;
         try {
             kept = window_snapshots(times, period, o.window);

@@ -32,6 +32,13 @@ std::vector<std::string> kind_names() {
     return names;
 }
 
+// A path as written in the figure set, resolved against the set's own directory.
+std::string relative_to(const std::string& base_dir, const std::string& written) {
+    std::filesystem::path p(written);
+    if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
+    return p.lexically_normal().string();
+}
+
 std::vector<std::string> string_list(const JsonReader& r, const std::string& key) {
     std::vector<std::string> out;
     if (!r.has(key)) return out;
@@ -122,9 +129,7 @@ FigureSpec parse_figure(const nlohmann::json& doc, const std::string& path, cons
         if (r.has("reference_result")) {
             const std::string written = r.string("reference_result", "");
             if (written.empty()) r.fail("reference_result", "a result.json path");
-            std::filesystem::path p(written);
-            if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
-            f.reference_result = p.lexically_normal().string();
+            f.reference_result = relative_to(base_dir, written);
         }
         if (r.has("kept_results")) {
             const nlohmann::json& kept = r.raw("kept_results");
@@ -135,9 +140,7 @@ FigureSpec parse_figure(const nlohmann::json& doc, const std::string& path, cons
                 std::vector<std::string> files;
                 for (const auto& v : it.value()) {
                     if (!v.is_string() || v.get<std::string>().empty()) r.fail("kept_results", expected);
-                    std::filesystem::path p(v.get<std::string>());
-                    if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
-                    files.push_back(p.lexically_normal().string());
+                    files.push_back(relative_to(base_dir, v.get<std::string>()));
                 }
                 f.kept_results.emplace_back(it.key(), files);
             }
@@ -181,10 +184,8 @@ FigureSet parse_figure_set(const nlohmann::json& document, const std::string& so
     } else {
         std::string path = r.string("base_scene", "");
         if (path.empty()) r.fail("base_scene", "a scene file path");
-        std::filesystem::path p(path);
-        if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
         try {
-            fs.base = read_json_file(p.string());
+            fs.base = read_json_file(relative_to(base_dir, path));
         } catch (const ConfigError& e) {
             throw ConfigError("base_scene = \"" + path + "\": " + e.what());
         }

@@ -61,6 +61,13 @@ nlohmann::json result_with(double endcap, double middle, double err, double zeta
 
 const nlohmann::json kFit = nlohmann::json::array({{{"kind", "theta_omega"}}});
 
+// A tradeoff figure's table rows by their "point" label.
+std::map<std::string, nlohmann::json> rows_by_point(const nlohmann::json& table) {
+    std::map<std::string, nlohmann::json> rows;
+    for (const auto& row : table) rows[row["point"].get<std::string>()] = row;
+    return rows;
+}
+
 }  // namespace
 
 TEST_CASE("figure set: sweeps become points, product and zip", "[unit][figures]") {
@@ -288,8 +295,7 @@ TEST_CASE("tradeoff figure: errors against the reference and the Pareto front", 
     const FigureData d = figure_data(fs.figures[0], plan, out);
     CHECK_FALSE(d.empty);
     REQUIRE(d.table.size() == 4);
-    std::map<std::string, nlohmann::json> rows;
-    for (const auto& row : d.table) rows[row["point"].get<std::string>()] = row;
+    std::map<std::string, nlohmann::json> rows = rows_by_point(d.table);
     const auto& cheap = rows.at("measure: phases.measure_rev = 0.1");
     CHECK(cheap["error_vs_reference"].get<double>() == Approx(2.0));
     CHECK(cheap["error_err"].get<double>() == Approx(std::sqrt(0.25 + 0.01)));
@@ -342,8 +348,7 @@ TEST_CASE("tradeoff figure against a kept reference run's result.json", "[unit][
     d = figure_data(fs.figures[0], plan, out);
     CHECK_FALSE(d.empty);
     REQUIRE(d.table.size() == 4);
-    std::map<std::string, nlohmann::json> rows;
-    for (const auto& row : d.table) rows[row["point"].get<std::string>()] = row;
+    std::map<std::string, nlohmann::json> rows = rows_by_point(d.table);
     const auto& cheap = rows.at("measure: phases.measure_rev = 0.1");
     CHECK(cheap["error_vs_reference"].get<double>() == Approx(1.0));
     CHECK(cheap["error_err"].get<double>() == Approx(std::sqrt(0.04 + 0.01)));
@@ -368,8 +373,7 @@ TEST_CASE("tradeoff figure against a kept reference run's result.json", "[unit][
     CHECK_THAT(warnings[0], Contains("kept_results.measure_rev") && Contains("not there yet"));
     d = figure_data(fw.figures[0], plan, out);
     REQUIRE(d.table.size() == 5);
-    rows.clear();
-    for (const auto& row : d.table) rows[row["point"].get<std::string>()] = row;
+    rows = rows_by_point(d.table);
     const auto& win = rows.at("measure_rev: 1 rev averaged after 0 more of transient");
     CHECK(win["error_vs_reference"].get<double>() == Approx(1.5));
     CHECK(win["relative_cost"].get<double>() == Approx(0.25));
