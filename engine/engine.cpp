@@ -17,6 +17,7 @@ namespace {
 
 template <class T>
 void permute(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::vector<T>& scratch) {
+    reserve_in_huge_pages(scratch, v.size());
     scratch.resize(v.size());
     for (std::size_t k = 0; k < order.size(); ++k) scratch[k] = v[order[k]];
     v.swap(scratch);
@@ -24,17 +25,16 @@ void permute(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::ve
 }  // namespace
 
 Engine::Engine(const Scene& scene, const std::vector<InitialGrain>* initial) : scene_(scene) {
-    std::vector<InitialGrain> start;
-    if (initial) {
-        start = *initial;
-    } else if (scene_.explicit_particles()) {
+    std::vector<InitialGrain> made;  // only when the caller gives none (a copy of a million costs 64 MB)
+    if (!initial && scene_.explicit_particles()) {
         for (std::size_t i = 0; i < scene_.particles.size(); ++i) {
             const auto& p = scene_.particles[i];
-            start.push_back({std::uint32_t(i), p.position_m, p.velocity_m_s, p.diameter_m});
+            made.push_back({std::uint32_t(i), p.position_m, p.velocity_m_s, p.diameter_m});
         }
-    } else {
-        start = lattice_fill(scene_);
+    } else if (!initial) {
+        made = lattice_fill(scene_);
     }
+    const std::vector<InitialGrain>& start = initial ? *initial : made;
     if (start.empty()) throw ConfigError("the scene has no grains");
 
     double d_min = start[0].diameter_m, d_max = d_min, d_sum = 0;

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "drum_walls.hpp"
+#include "huge_pages.hpp"
 #include "vec3.hpp"
 
 namespace repose {
@@ -20,6 +21,10 @@ struct Grains {
 
     std::size_t size() const { return position.size(); }
     void resize(std::size_t n) {
+        for (auto* a : {&position, &velocity, &force}) reserve_in_huge_pages(*a, n);
+        for (auto& w : wall_spring) reserve_in_huge_pages(w, n);
+        reserve_in_huge_pages(radius, n);
+        reserve_in_huge_pages(inv_mass, n);
         position.resize(n);
         velocity.resize(n);
         force.resize(n);
