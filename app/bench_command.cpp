@@ -196,6 +196,7 @@ nlohmann::json bench_one(long grains, const BenchOptions& o) {
         {"drum_radius_m", scene.drum.radius_m},
         {"dt_s", engine->dt()},
         {"neighbour_rebuilds", engine->neighbour_rebuilds() - rebuilds0},
+        {"list_pairs_per_grain", double(engine->neighbours().pair_count()) / n},
         {"git_revision", REPOSE_GIT_REVISION},
     };
 }

@@ -222,6 +222,9 @@ r = json.loads(open(sys.argv[1]).read().strip().splitlines()[-1])
 assert r["bed"] == "settled periodic slab, tiled", r["bed"]
 assert 0.8 * 14000 < r["particles"] <= 14000, r["particles"]
 assert r["particle_steps_per_second"] > 0
+# A settled bed has about 6 contacts a grain, so a half list about 3 pairs a grain plus the
+# near misses within the skin (3.85-3.99 from 3,200 to 300,000 grains).
+assert 3 < r["list_pairs_per_grain"] < 5, r["list_pairs_per_grain"]
 PY
 echo "ok: bench"
 
