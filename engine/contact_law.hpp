@@ -39,14 +39,14 @@ inline double normal_force(double k_n, double gamma_n, double overlap, double v_
     return f > 0.0 ? f : 0.0;
 }
 
-// Eq. 2: viscous tangential force on i, capped by Coulomb.
+// Eq. 2: viscous tangential force on i, capped by Coulomb. The two regimes are told apart
+// on squares (gamma_t |v_t| < mu F_n, both sides >= 0): most contacts of a drum's bed are
+// viscous, and they then pay no square root and no division, the longest latencies of
+// the force loop.
 inline Vec3 viscous_tangential_force(Vec3 v_t, double gamma_t, double mu, double f_n) {
-    double speed2 = norm2(v_t);
-    if (speed2 == 0.0) return {};
-    double cap = mu * f_n;
-    double viscous = gamma_t * std::sqrt(speed2);
-    double scale = (viscous < cap ? viscous : cap) / std::sqrt(speed2);
-    return -scale * v_t;
+    const double speed2 = norm2(v_t), cap = mu * f_n;
+    if (gamma_t * gamma_t * speed2 <= cap * cap) return -gamma_t * v_t;  // also v_t = 0
+    return -(cap / std::sqrt(speed2)) * v_t;
 }
 
 // Eq. 3: static-friction spring on i; updates the stored elongation xi in place.

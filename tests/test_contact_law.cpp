@@ -24,6 +24,26 @@ TEST_CASE("tangential forces never exceed the Coulomb cap", "[unit]") {
     }
 }
 
+TEST_CASE("Eq. 2 in both regimes: viscous below the Coulomb cap, sliding at it", "[unit]") {
+    // The law picks its regime on squares (no square root while viscous); it must agree with
+    // -min(gamma |v_t|, mu F_n) v_t / |v_t| written out, on either side of the switch.
+    Random rng(11);
+    int viscous = 0, sliding = 0;
+    for (int k = 0; k < 10000; ++k) {
+        Vec3 v_t{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
+        double f_n = rng.uniform(0, 2), mu = rng.uniform(0, 1), gamma = rng.uniform(0, 4);
+        double speed = norm(v_t), magnitude = std::min(gamma * speed, mu * f_n);
+        Vec3 expected = -(magnitude / speed) * v_t;
+        Vec3 f = viscous_tangential_force(v_t, gamma, mu, f_n);
+        REQUIRE(norm(f - expected) <= 1e-14 * (1 + norm(expected)));
+        (gamma * speed < mu * f_n ? viscous : sliding)++;
+    }
+    CHECK(viscous > 1000);  // both regimes were tried
+    CHECK(sliding > 1000);
+    CHECK(norm(viscous_tangential_force({}, 3.0, 0.5, 1.0)) == 0.0);  // no slip, no force
+    CHECK(norm(viscous_tangential_force({1, 0, 0}, 3.0, 0.5, 0.0)) == 0.0);  // no load, no friction
+}
+
 TEST_CASE("the wall spring holds below the cap: F = -k_s * accumulated displacement", "[unit]") {
     Vec3 xi{};
     Vec3 n{0, 0, 1};
