@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <map>
 #include <sstream>
 
 #include "io/atomic_file.hpp"
@@ -125,6 +126,69 @@ std::string fit_params_text(const nlohmann::json& fit) {
     return s;
 }
 
+// Every tradeoff figure of the set side by side, one quantity a column: a row per entry in
+// the order the figures list them (the references last), its cost, and its error against the
+// reference +- the combined bar, * on that quantity's Pareto front; a reference row shows its
+// own values. So a study's table comes out of the report, not by hand. Empty without
+// tradeoff figures.
+struct SummaryTable {
+    std::vector<std::string> columns;
+    std::vector<std::vector<std::string>> rows;
+};
+
+const char* quantity_header(const std::string& q) {
+    if (q == "theta_middle") return "Theta_middle (deg)";
+    if (q == "theta_endcap") return "Theta_endcap (deg)";
+    if (q == "delta_theta") return "dTheta (deg)";
+    return "zeta (cm)";
+}
+
+SummaryTable tradeoff_summary(const ReportInput& in, const std::vector<Row>& points) {
+    SummaryTable t;
+    std::vector<std::size_t> figures;
+    for (std::size_t k = 0; k < in.figures.size() && k < in.set->figures.size(); ++k)
+        if (in.set->figures[k].kind == FigureKind::tradeoff) figures.push_back(k);
+    if (figures.empty()) return t;
+    t.columns = {"entry", "cost (1e9 particle-steps)", "cost (x reference)", "wall (s)"};
+    const std::size_t first = t.columns.size();
+    for (std::size_t k : figures) {
+        std::string header = quantity_header(in.set->figures[k].quantity);
+        if (std::find(t.columns.begin(), t.columns.end(), header) != t.columns.end()) header += " [" + in.figures[k].id + "]";
+        t.columns.push_back(header);
+    }
+    std::vector<std::string> order, references;
+    std::map<std::string, std::vector<std::string>> cells;
+    auto number = [](const nlohmann::json& row, const char* key) {
+        return row.contains(key) && row[key].is_number() ? row[key].get<double>() : NAN;
+    };
+    for (std::size_t c = 0; c < figures.size(); ++c) {
+        for (const auto& row : in.figures[figures[c]].table) {
+            const std::string label = row.value("point", std::string("?"));
+            auto [it, fresh] = cells.try_emplace(label, std::vector<std::string>(t.columns.size(), "-"));
+            std::vector<std::string>& cell = it->second;
+            const bool reference = row.value("reference", false);
+            if (fresh) {
+                (reference ? references : order).push_back(label);
+                cell[0] = label;
+                // A reference row names its point after "reference: ".
+                const std::string point = reference && label.rfind("reference: ", 0) == 0 ? label.substr(11) : label;
+                for (const Row& w : points)
+                    if (w.label == point) cell[3] = fmt(w.wall_s, "%.0f");
+            }
+            if (std::isfinite(number(row, "particle_steps"))) cell[1] = fmt(number(row, "particle_steps") / 1e9, "%.3g");
+            if (std::isfinite(number(row, "relative_cost"))) cell[2] = fmt(number(row, "relative_cost"), "%.3g");
+            if (reference)
+                cell[first + c] = pm(number(row, "value"), number(row, "err")) + " (value)";
+            else if (std::isfinite(number(row, "error_vs_reference")))
+                cell[first + c] = pm(number(row, "error_vs_reference"), number(row, "error_err")) +
+                                  (row.value("pareto", nlohmann::json(false)) == true ? " *" : "");
+        }
+    }
+    order.insert(order.end(), references.begin(), references.end());
+    for (const auto& label : order) t.rows.push_back(cells[label]);
+    return t;
+}
+
 }  // namespace
 
 nlohmann::json report_values(const ReportInput& in) {
@@ -216,6 +280,20 @@ void write_report(const ReportInput& in, const std::string& dir) {
         for (const auto& w : in.warnings) m << "- " << md(w) << "\n";
         m << "\n";
     }
+    const SummaryTable summary_table = tradeoff_summary(in, rows);
+    if (!summary_table.rows.empty()) {
+        m << "## Speed against accuracy: every quantity\n\nErrors are |value - reference| ± the combined error bar; * marks "
+             "that quantity's Pareto front; a reference row shows its own values.\n\n";
+        for (const auto& c : summary_table.columns) m << "| " << md(c) << " ";
+        m << "|\n";
+        for (std::size_t c = 0; c < summary_table.columns.size(); ++c) m << "|---";
+        m << "|\n";
+        for (const auto& row : summary_table.rows) {
+            for (const auto& cell : row) m << "| " << md(cell) << " ";
+            m << "|\n";
+        }
+        m << "\n";
+    }
     m << "## Figures\n\n";
     for (std::size_t k = 0; k < in.figures.size(); ++k) {
         const FigureData& f = in.figures[k];
@@ -275,6 +353,18 @@ void write_report(const ReportInput& in, const std::string& dir) {
         h << "<h2>Warnings</h2><ul>";
         for (const auto& w : in.warnings) h << "<li class=\"warn\">" << html(w) << "</li>";
         h << "</ul>\n";
+    }
+    if (!summary_table.rows.empty()) {
+        h << "<h2>Speed against accuracy: every quantity</h2>\n<p>Errors are |value - reference| &plusmn; the combined error "
+             "bar; * marks that quantity's Pareto front; a reference row shows its own values.</p>\n<table><tr>";
+        for (const auto& c : summary_table.columns) h << "<th>" << html(c) << "</th>";
+        h << "</tr>\n";
+        for (const auto& row : summary_table.rows) {
+            h << "<tr>";
+            for (const auto& cell : row) h << "<td>" << html(cell) << "</td>";
+            h << "</tr>\n";
+        }
+        h << "</table>\n";
     }
     h << "<h2>Figures</h2>\n";
     for (std::size_t k = 0; k < in.figures.size(); ++k) {

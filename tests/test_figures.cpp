@@ -3,6 +3,8 @@
 // built-in data, and the charts against committed baselines.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <map>
 
 #include "analysis/curve_fits.hpp"
@@ -17,6 +19,7 @@
 #include "report/measured_presets.hpp"
 #include "report/paper_data.hpp"
 #include "report/point_plan.hpp"
+#include "report/report_writer.hpp"
 
 using namespace repose;
 using Catch::Matchers::Contains;
@@ -306,6 +309,48 @@ TEST_CASE("tradeoff figure: errors against the reference and the Pareto front", 
     // A reference sweep of two points is refused before anything runs.
     doc["sweeps"][0]["vary"]["seed"] = {1, 2};
     CHECK_THAT(error_of(doc), Contains("expected a sweep of exactly one point"));
+}
+
+TEST_CASE("report: the tradeoff figures side by side in one table, every quantity a column", "[unit][figures]") {
+    nlohmann::json doc = tiny_set({{{"name", "reference"}, {"set", {{"phases.measure_rev", 2}}}, {"vary", {{"seed", {1}}}}},
+                                   {{"name", "measure"}, {"vary", {{"phases.measure_rev", {0.1, 0.4}}}}}},
+                                  {{{"id", "middle"}, {"kind", "tradeoff"}, {"reference", "reference"}, {"sweep", "measure"}, {"quantity", "theta_middle"}},
+                                   {{"id", "endcap"}, {"kind", "tradeoff"}, {"reference", "reference"}, {"sweep", "measure"}, {"quantity", "theta_endcap"}}});
+    const FigureSet fs = parse(doc);
+    const Plan plan = plan_points(fs, "r");
+    REQUIRE(plan.points.size() == 3);
+    // middle: reference 40.0 +- 0.1; 0.1 rev 42.0 +- 0.5, 0.4 rev 40.5 +- 0.2. End caps 45 +- the same, +1 at 0.1 rev.
+    const std::map<double, std::pair<double, double>> by_rev = {{2, {40.0, 0.1}}, {0.1, {42.0, 0.5}}, {0.4, {40.5, 0.2}}};
+    std::vector<PointOutcome> out(plan.points.size());
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        const double rev = plan.points[i].scene.phases.measure_rev;
+        out[i].ok = true;
+        out[i].wall_s = 100 * rev;
+        out[i].result = result_with(rev == 0.1 ? 46 : 45, by_rev.at(rev).first, by_rev.at(rev).second);
+        out[i].result["derived"] = {{"particles", 1000}};
+        out[i].result["observed"] = {{"steps", 1e6 * rev}};
+        out[i].result["scene"] = plan.points[i].resolved;
+        out[i].result["derived"]["dt_over_contact_time"] = 0.05;
+    }
+    ReportInput in;
+    in.set = &fs;
+    in.plan = &plan;
+    in.points = out;
+    for (const auto& f : fs.figures) in.figures.push_back(figure_data(f, plan, out));
+    in.files.resize(in.figures.size());
+    in.beds.resize(plan.beds.size());
+    const auto dir = test::output_dir() / "tradeoff_summary";
+    std::filesystem::create_directories(dir);
+    write_report(in, dir.string());
+    std::ifstream file(dir / "report.md");
+    const std::string md((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+    CHECK_THAT(md, Contains("| entry | cost (1e9 particle-steps) | cost (x reference) | wall (s) | Theta_middle (deg) | Theta_endcap (deg) |"));
+    // |42 - 40| +- sqrt(0.5^2 + 0.1^2); on both fronts (the cheapest entry); 1e8 particle-steps, 0.05 of the reference.
+    CHECK_THAT(md, Contains("| measure: phases.measure_rev = 0.1 | 0.1 | 0.05 | 10 | 2.00 ± 0.51 * | 1.00 ± 0.51 * |"));
+    CHECK_THAT(md, Contains("| measure: phases.measure_rev = 0.4 | 0.4 | 0.2 | 40 | 0.50 ± 0.22 * | 0.00 ± 0.22 * |"));
+    CHECK_THAT(md, Contains("| reference: reference: seed = 1 | 2 | 1 | 200 | 40.00 ± 0.10 (value) | 45.00 ± 0.10 (value) |"));
+    // The references come last, after every entry.
+    CHECK(md.find("reference: reference: seed = 1 | 2 |") > md.find("measure: phases.measure_rev = 0.4 | 0.4 |"));
 }
 
 TEST_CASE("tradeoff figure against a kept reference run's result.json", "[unit][figures]") {
