@@ -91,6 +91,7 @@ struct FiguresOptions {
     bool dry_run = false;
     bool quiet = false;
     std::vector<std::string> overrides;  // "key.path=JSON value" for every point (after the set's own "set")
+    std::string results_revision;        // draw from another build's runs (its results revision); runs nothing
 };
 // argc/argv: for MPI_Init when a launcher (mpirun, srun) started the process.
 int figures_command(const FiguresOptions& options, int* argc, char*** argv);

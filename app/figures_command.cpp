@@ -105,6 +105,8 @@ int figures_command(const FiguresOptions& o, int* argc, char*** argv) {
     } finish{world};
     const std::string prefix = world.size > 1 ? "[rank " + std::to_string(world.rank) + "] " : "";
 
+    // Keys name the build whose code made the results: this one, or the one asked for.
+    const std::string revision = o.results_revision.empty() ? std::string(REPOSE_RESULTS_REVISION) : o.results_revision;
     FigureSet set;
     Plan plan;
     std::vector<std::string> warnings;
@@ -114,7 +116,7 @@ int figures_command(const FiguresOptions& o, int* argc, char*** argv) {
             const auto [path, value] = parse_assignment(assignment);
             set.set[path] = value;  // after the set's own "set": the command line wins
         }
-        plan = plan_points(set, REPOSE_RESULTS_REVISION);  // the code that decides results, not the docs
+        plan = plan_points(set, revision);  // the code that decides results, not the docs
         warnings = check_figure_needs(set, plan);
     } catch (const ConfigError& e) {
         std::string what = e.what();
@@ -140,6 +142,20 @@ int figures_command(const FiguresOptions& o, int* argc, char*** argv) {
     if (o.dry_run) {
         if (root) print_plan(plan, jobs, bed_jobs, warnings);
         return 0;
+    }
+    if (revision != REPOSE_RESULTS_REVISION) {
+        // This build's code is not the one that made them: it may draw its runs, never add to them.
+        std::size_t missing = 0;
+        for (const auto& j : jobs) missing += outcome_on_disk(j.dir, false).status != JobOutcome::cached;
+        if (missing) {
+            if (root)
+                std::fprintf(stderr,
+                             "repose: error: --results-revision %s: %zu of %zu runs are not in the cache %s for that revision, and "
+                             "this build (results revision %s) cannot make them; run the set with a build of that revision "
+                             "(--dry-run lists them)\n",
+                             revision.c_str(), missing, jobs.size(), cache.c_str(), REPOSE_RESULTS_REVISION);
+            return 1;
+        }
     }
     if (root) {
         for (const auto& w : warnings) std::fprintf(stderr, "repose figures: warning: %s\n", w.c_str());
@@ -257,6 +273,7 @@ int figures_command(const FiguresOptions& o, int* argc, char*** argv) {
     in.ranks = world.size;
     in.jobs = ro.jobs;
     in.cache_dir = cache;
+    in.results_revision = revision;
     try {
         for (const FigureSpec& f : set.figures) {
             FigureData d = figure_data(f, plan, points);

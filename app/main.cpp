@@ -137,6 +137,14 @@ int main(int argc, char** argv) {
     figures_cmd->add_flag("--retry-failed", figures.retry_failed, "Run again the points that failed in an earlier session");
     figures_cmd->add_flag("--dry-run", figures.dry_run, "Check the set and print its points and what the cache holds; run nothing");
     figures_cmd->add_flag("--quiet,-q", figures.quiet, "Only errors and the report's path");
+    figures_cmd->add_option("--results-revision", figures.results_revision,
+                            "Draw the report from the cache's runs made by a build of this results revision (16 hex digits, as "
+                            "values.json gives it) instead of this build's own: runs nothing, so every run must be in the cache")
+        ->check([](const std::string& s) {
+            return s.size() == 16 && s.find_first_not_of("0123456789abcdef") == std::string::npos
+                       ? std::string()
+                       : "expected 16 lower-case hex digits, e.g. " + std::string(REPOSE_RESULTS_REVISION);
+        });
     figures_cmd->add_option("--set", figures.overrides,
                             "Override a scene value of every point, e.g. --set phases.measure_rev=0.5 (JSON value; repeatable; "
                             "a sweep's own values win)");

@@ -111,7 +111,7 @@ nlohmann::json measured_presets(const ReportInput& in) {
             {"made_by", in.set->source.empty() ? in.set->name : in.set->source},
             {"figure_set", in.set->name},
             {"git_revision", REPOSE_GIT_REVISION},
-            {"results_revision", REPOSE_RESULTS_REVISION},
+            {"results_revision", results_revision_of(in)},
             {"what",
              "bias = mean over the runs (seeds) minus the reference's mean; err combines both means' errors (the larger of "
              "the seeds' standard error and the runs' block errors); pareto: no cheaper entry is closer to the reference"},

@@ -191,6 +191,10 @@ SummaryTable tradeoff_summary(const ReportInput& in, const std::vector<Row>& poi
 
 }  // namespace
 
+std::string results_revision_of(const ReportInput& in) {
+    return in.results_revision.empty() ? std::string(REPOSE_RESULTS_REVISION) : in.results_revision;
+}
+
 nlohmann::json report_values(const ReportInput& in) {
     const Plan& plan = *in.plan;
     nlohmann::json points = nlohmann::json::array(), cost_points = nlohmann::json::array(), cost_beds = nlohmann::json::array();
@@ -241,7 +245,7 @@ nlohmann::json report_values(const ReportInput& in) {
             {"figure_set", in.set->name},
             {"repose_version", REPOSE_VERSION},
             {"git_revision", REPOSE_GIT_REVISION},
-            {"results_revision", REPOSE_RESULTS_REVISION},
+            {"results_revision", results_revision_of(in)},
             {"warnings", in.warnings},
             {"points", points},
             {"figures", figures},
@@ -270,7 +274,11 @@ void write_report(const ReportInput& in, const std::string& dir) {
                   "this session %.0f s wall",
                   plan.points.size(), cached, failed, plan.beds.size(), in.ranks, in.jobs, in.session_wall_s);
     const std::string provenance = std::string("repose ") + REPOSE_VERSION + ", git " + REPOSE_GIT_REVISION + ", " + now_utc() +
-                                   (in.set->source.empty() ? std::string() : ", from " + in.set->source);
+                                   (in.set->source.empty() ? std::string() : ", from " + in.set->source) +
+                                   (results_revision_of(in) != REPOSE_RESULTS_REVISION
+                                        ? ", drawing the runs of results revision " + results_revision_of(in) + " (this build's is " +
+                                              REPOSE_RESULTS_REVISION + ")"
+                                        : std::string());
 
     // ---- Markdown
     std::ostringstream m;

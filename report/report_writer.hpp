@@ -28,7 +28,11 @@ struct ReportInput {
     double session_wall_s = 0;
     int ranks = 1, jobs = 1;
     std::string cache_dir;
+    std::string results_revision;  // of the build whose runs these are (empty: this build's)
 };
+
+// The results revision the report's runs were made by.
+std::string results_revision_of(const ReportInput& in);
 
 nlohmann::json report_values(const ReportInput& in);
 // Writes values.json, report.md and report.html into dir (each atomically).

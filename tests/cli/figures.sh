@@ -74,6 +74,23 @@ python3 -c "import json, sys; assert all(p['cached'] for p in json.load(open(sys
 cp "$work/a/values.json" "$work/a_values.json"
 echo "ok: cache hit"
 
+# ---- 2b. Drawing another build's runs: --results-revision keys the cache by that revision.
+# This build's own revision draws the same report from the cache; a revision with no runs
+# there is refused, naming how many are missing, and nothing is run or written.
+own=$(python3 -c "import json, sys; print(json.load(open(sys.argv[1]))['results_revision'])" "$work/a/values.json")
+"$repose" figures "$tiny" --out "$work/a3" --cache "$work/a/cache" --results-revision "$own" 2>"$work/a3.err" \
+  || fail "--results-revision of this build's own runs exited $?: $(cat "$work/a3.err")"
+if grep -q "started" "$work/a3.err"; then fail "--results-revision ran something"; fi
+same_values "$work/a_values.json" "$work/a3/values.json" || fail "--results-revision drew other values"
+set +e
+"$repose" figures "$tiny" --out "$work/a4" --cache "$work/a/cache" --results-revision 0000000000000000 2>"$work/a4.err"
+rc=$?
+set -e
+[ $rc = 1 ] || fail "a revision with no runs exited $rc"
+grep -q "5 of 5 runs are not in the cache" "$work/a4.err" || fail "refusal does not count the missing runs: $(cat "$work/a4.err")"
+[ ! -e "$work/a4" ] || fail "a refused session wrote $work/a4"
+echo "ok: --results-revision draws the runs of the revision it names, and runs nothing"
+
 # ---- 3. One sweep value changed: one point runs (its bed is shared with the other speed).
 variant "$work/changed.json" 'd["sweeps"][0]["vary"]["drum.omega_rpm"] = [35, 50]; d["figures"][2]["at"] = {"drum.omega_rpm": 35}'
 "$repose" figures "$work/changed.json" --out "$work/b" --cache "$work/a/cache" 2>"$work/b.err" || fail "changed set exited $?"
