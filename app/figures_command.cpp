@@ -12,6 +12,7 @@
 #include "engine/json_reader.hpp"
 #include "engine/scene_json.hpp"
 #include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
 #include "render/offscreen_canvas.hpp"
 #include "report/figure_data.hpp"
 #include "report/figure_plot.hpp"
@@ -69,20 +70,43 @@ JobOutcome::Status status_of(const std::string& s) {
     return JobOutcome::not_run;
 }
 
+// How far a checkpointed run is, for a long set's --dry-run: "checkpoint: measure 12 % (2.2 of
+// 18 s)". Falls back to the bare state when the checkpoint cannot be read.
+std::string checkpoint_state(const std::string& path, const Scene* scene) {
+    try {
+        const Checkpoint c = read_checkpoint(path);
+        const RunCursor cursor = cursor_from_json(c.header.at("cursor"));
+        const double done_s = c.engine.time_s - cursor.phase_start_s;
+        const double rev = scene ? revolution_s(scene->drum.omega_rpm) : NAN;
+        char text[96];
+        if (cursor.phase == RunCursor::transient || cursor.phase == RunCursor::measure) {
+            const double total = (cursor.phase == RunCursor::transient ? scene->phases.transient_rev : scene->phases.measure_rev) * rev;
+            std::snprintf(text, sizeof text, "checkpoint: %s %.0f %% (%.3g of %.3g s)", cursor.phase == RunCursor::transient ? "transient" : "measure",
+                          100 * done_s / total, done_s, total);
+        } else {
+            std::snprintf(text, sizeof text, "checkpoint: settling, t = %.3g s", c.engine.time_s);
+        }
+        return text;
+    } catch (const std::exception&) {
+        return "checkpoint (resumes)";
+    }
+}
+
 void print_plan(const Plan& plan, const std::vector<RunJob>& jobs, std::size_t bed_jobs, const std::vector<std::string>& warnings) {
     std::printf("%zu points, %zu shared settled beds\n", plan.points.size(), plan.beds.size());
     for (std::size_t k = 0; k < jobs.size(); ++k) {
         const JobOutcome o = outcome_on_disk(jobs[k].dir, false);
-        const char* state = o.status == JobOutcome::cached ? "cached"
-                            : o.status == JobOutcome::failed ? "failed before"
-                            : fs::exists(jobs[k].dir + "/checkpoint/state.ckpt") ? "checkpoint (resumes)"
-                                                                                  : "to run";
+        const std::string checkpoint = jobs[k].dir + "/checkpoint/state.ckpt";
+        const std::string state = o.status == JobOutcome::cached ? "cached"
+                                  : o.status == JobOutcome::failed ? "failed before"
+                                  : fs::exists(checkpoint) ? checkpoint_state(checkpoint, k < bed_jobs ? nullptr : &plan.points[k - bed_jobs].scene)
+                                                           : "to run";
         if (k < bed_jobs)
-            std::printf("  bed   %-16s %-20s ~%.3g particle-steps\n", fs::path(jobs[k].dir).filename().c_str(), state, jobs[k].cost_estimate);
+            std::printf("  bed   %-16s %-20s ~%.3g particle-steps\n", fs::path(jobs[k].dir).filename().c_str(), state.c_str(), jobs[k].cost_estimate);
         else {
             const PlannedPoint& p = plan.points[k - bed_jobs];
             const DrumSpec& d = p.scene.drum;
-            std::printf("  point %-16s %-20s ~%.0f grains, %.3g s simulated, ~%.3g particle-steps, %s, %s  %s\n", p.key.c_str(), state,
+            std::printf("  point %-16s %-20s ~%.0f grains, %.3g s simulated, ~%.3g particle-steps, %s, %s  %s\n", p.key.c_str(), state.c_str(),
                         p.particles_estimate, p.simulated_s, p.cost_estimate, p.scene.preset.c_str(),
                         d.periodic_axis ? "periodic slab" : d.mirror_axis ? "half drum" : "whole drum", p.label.c_str());
         }

@@ -114,6 +114,9 @@ stop_and_resume() {  # $1 = signal, $2 = out dir
   for _ in $(seq 100); do pgrep -f "$out/cache" >/dev/null || break; sleep 0.2; done
   [ -f "$out/report.html" ] && fail "$1: a stopped session left a report"
   ls "$out"/cache/points/*/checkpoint/state.ckpt >/dev/null 2>&1 || fail "$1: no checkpoint after the stop: $(cat "$out.err")"
+  # --dry-run says how far the stopped run is.
+  "$repose" figures "$work/long.json" --out "$out" --dry-run | grep -Eq "checkpoint: (transient|measure) [0-9]+ % \(" \
+    || fail "$1: --dry-run does not say how far the checkpointed run is"
   "$repose" figures "$work/long.json" --out "$out" 2>"$out.err2" || fail "$1: the resumed session exited $?: $(cat "$out.err2")"
   grep -q "resuming omega" "$out.err2" || fail "$1: the point did not resume: $(cat "$out.err2")"
   python3 -c "import json, glob, sys; r = json.load(open(glob.glob(sys.argv[1] + '/cache/points/*/result.json')[0])); assert r['cost']['resumed']" "$out" \
