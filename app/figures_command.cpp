@@ -79,12 +79,12 @@ std::string checkpoint_state(const std::string& path, const Scene* scene) {
         const double done_s = c.engine.time_s - cursor.phase_start_s;
         const double rev = scene ? revolution_s(scene->drum.omega_rpm) : NAN;
         char text[96];
-        if (cursor.phase == RunCursor::transient || cursor.phase == RunCursor::measure) {
+        if (scene && (cursor.phase == RunCursor::transient || cursor.phase == RunCursor::measure)) {
             const double total = (cursor.phase == RunCursor::transient ? scene->phases.transient_rev : scene->phases.measure_rev) * rev;
             std::snprintf(text, sizeof text, "checkpoint: %s %.0f %% (%.3g of %.3g s)", cursor.phase == RunCursor::transient ? "transient" : "measure",
                           100 * done_s / total, done_s, total);
         } else {
-            std::snprintf(text, sizeof text, "checkpoint: settling, t = %.3g s", c.engine.time_s);
+            std::snprintf(text, sizeof text, "checkpoint: t = %.3g s", c.engine.time_s);  // a bed: settling
         }
         return text;
     } catch (const std::exception&) {
