@@ -2,7 +2,7 @@
 # repose and LAMMPS on the same drum, the same settled bed and the same constants (k_n,
 # dashpots for the same restitution, mu, mu_w, dt, grain count, steps), in one run so that
 # the ratio is measured under the same machine load. Usage:
-#   bench/peers/compare_lammps.sh [GRAINS (29000)] [STEPS (2000)]
+#   [REPEATS=3] bench/peers/compare_lammps.sh [GRAINS (29000)] [STEPS (2000)]
 # Needs `lmp` (apt-get install --no-install-recommends lammps; without the flag it pulls
 # ParaView, which removes libvtk9-dev) and, for 2 ranks, mpirun.
 set -euo pipefail
@@ -31,16 +31,24 @@ print(int(n) * int(s) / float(t))
 PY
 }
 
-r1=$(repose_rate 1)   # also writes the bed and constants LAMMPS reads
-l1=$(lammps_rate 1)
-r2=$(repose_rate 2)
-l2=$(lammps_rate 2)
-python3 - "$grains" "$steps" "$r1" "$l1" "$r2" "$l2" <<'PY'
-import sys
+# The machine's load drifts between runs, so each program is timed REPEATS times, the two
+# alternating, and every adjacent pair gives a ratio; the median of those is the figure.
+repeats=${REPEATS:-3}
+repose_rate 1 > /dev/null  # writes the bed and constants LAMMPS reads
+rows=()
+for ((k = 1; k <= repeats; k++)); do
+  rows+=("$(repose_rate 1) $(lammps_rate 1) $(repose_rate 2) $(lammps_rate 2)")
+done
+python3 - "$grains" "$steps" "${rows[@]}" <<'PY'
+import statistics, sys
 g, s = sys.argv[1], sys.argv[2]
-r1, l1, r2, l2 = map(float, sys.argv[3:])
-print(f"drum of {g} grains, {s} steps, particle-steps per second")
-print(f"  1 thread / rank : repose {r1:.3e}   LAMMPS {l1:.3e}   repose / LAMMPS = {r1 / l1:.2f}")
-print(f"  2 threads/ranks : repose {r2:.3e}   LAMMPS {l2:.3e}   repose / LAMMPS = {r2 / l2:.2f}")
-print(f"  scaling 1 -> 2  : repose {r2 / r1:.2f}x   LAMMPS {l2 / l1:.2f}x")
+rows = [list(map(float, r.split())) for r in sys.argv[3:]]
+print(f"drum of {g} grains, {s} steps, particle-steps per second; {len(rows)} alternating rounds")
+for k, (r1, l1, r2, l2) in enumerate(rows, 1):
+    print(f"  round {k}: 1 thread/rank repose {r1:.3e} LAMMPS {l1:.3e} ratio {r1 / l1:.2f}; "
+          f"2 threads/ranks repose {r2:.3e} LAMMPS {l2:.3e} ratio {r2 / l2:.2f}; repose 2/1 {r2 / r1:.2f}x")
+med = lambda xs: statistics.median(xs)
+print(f"  median repose / LAMMPS: 1 thread/rank {med([r[0] / r[1] for r in rows]):.2f}, "
+      f"2 threads/ranks {med([r[2] / r[3] for r in rows]):.2f}; "
+      f"repose 1 -> 2 threads {med([r[2] / r[0] for r in rows]):.2f}x, LAMMPS 1 -> 2 ranks {med([r[3] / r[1] for r in rows]):.2f}x")
 PY
