@@ -158,29 +158,27 @@ SummaryTable tradeoff_summary(const ReportInput& in, const std::vector<Row>& poi
     }
     std::vector<std::string> order, references;
     std::map<std::string, std::vector<std::string>> cells;
-    auto number = [](const nlohmann::json& row, const char* key) {
-        return row.contains(key) && row[key].is_number() ? row[key].get<double>() : NAN;
-    };
     for (std::size_t c = 0; c < figures.size(); ++c) {
         for (const auto& row : in.figures[figures[c]].table) {
-            const std::string label = row.value("point", std::string("?"));
+            const std::string point = row.value("point", std::string("?"));
+            const bool reference = row.value("reference", false);
+            // The reference may also be one of the set's points: its row is kept apart.
+            const std::string label = reference ? "reference: " + point : point;
             auto [it, fresh] = cells.try_emplace(label, std::vector<std::string>(t.columns.size(), "-"));
             std::vector<std::string>& cell = it->second;
-            const bool reference = row.value("reference", false);
             if (fresh) {
                 (reference ? references : order).push_back(label);
                 cell[0] = label;
-                // A reference row names its point after "reference: ".
-                const std::string point = reference && label.rfind("reference: ", 0) == 0 ? label.substr(11) : label;
                 for (const Row& w : points)
                     if (w.label == point) cell[3] = fmt(w.wall_s, "%.0f");
             }
-            if (std::isfinite(number(row, "particle_steps"))) cell[1] = fmt(number(row, "particle_steps") / 1e9, "%.3g");
-            if (std::isfinite(number(row, "relative_cost"))) cell[2] = fmt(number(row, "relative_cost"), "%.3g");
+            const double steps = number_at(row, {"particle_steps"}), cost = number_at(row, {"relative_cost"});
+            if (std::isfinite(steps)) cell[1] = fmt(steps / 1e9, "%.3g");
+            if (std::isfinite(cost)) cell[2] = fmt(cost, "%.3g");
             if (reference)
-                cell[first + c] = pm(number(row, "value"), number(row, "err")) + " (value)";
-            else if (std::isfinite(number(row, "error_vs_reference")))
-                cell[first + c] = pm(number(row, "error_vs_reference"), number(row, "error_err")) +
+                cell[first + c] = pm(number_at(row, {"value"}), number_at(row, {"err"})) + " (value)";
+            else if (std::isfinite(number_at(row, {"error_vs_reference"})))
+                cell[first + c] = pm(number_at(row, {"error_vs_reference"}), number_at(row, {"error_err"})) +
                                   (row.value("pareto", nlohmann::json(false)) == true ? " *" : "");
         }
     }

@@ -334,7 +334,7 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
     const std::string ref_label = !kept.is_null()          ? ref.name
                                   : f.average_each_sweep ? ref.name + " (mean of " + std::to_string(ref.points.size()) + ")"
                                                          : plan.points[ref.points.front()].label;
-    nlohmann::json ref_row = {{"point", "reference: " + ref_label},
+    nlohmann::json ref_row = {{"point", ref_label},
                               {"value", r.value},
                               {"err", ref_err},
                               {"error_vs_reference", 0.0},

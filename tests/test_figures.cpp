@@ -398,7 +398,7 @@ TEST_CASE("tradeoff figure against a kept reference run's result.json", "[unit][
     CHECK(cheap["error_vs_reference"].get<double>() == Approx(1.0));
     CHECK(cheap["error_err"].get<double>() == Approx(std::sqrt(0.04 + 0.01)));
     CHECK(cheap["relative_cost"].get<double>() == Approx(1e5 / 8e6));
-    const auto& ref = rows.at("reference: " + path.lexically_normal().string());
+    const auto& ref = rows.at(path.lexically_normal().string());
     CHECK(ref["reference"].get<bool>());
     CHECK(ref["particle_steps"].get<double>() == Approx(8e9));
     // Windows of the kept run's snapshots (repose measure --window-rev) are entries too; a
