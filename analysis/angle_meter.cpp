@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <stdexcept>
 
 #include "analysis/profile_fit.hpp"
 #include "analysis/statistics.hpp"
@@ -239,6 +240,91 @@ nlohmann::json AngleMeter::results() const {
                               {"endcap_zL", surface(last)}};
     out["warnings"] = warnings;
     return out;
+}
+
+namespace {
+
+// JSON has no NaN: a non-finite value is written as null and read back as NaN.
+nlohmann::json numbers_json(const std::vector<double>& v) {
+    nlohmann::json a = nlohmann::json::array();
+    for (double x : v) a.push_back(std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr));
+    return a;
+}
+
+std::vector<double> numbers_from(const nlohmann::json& a) {
+    std::vector<double> v;
+    v.reserve(a.size());
+    for (const auto& x : a) v.push_back(x.is_null() ? NAN : x.get<double>());
+    return v;
+}
+
+nlohmann::json spec_json(const AngleMeterSpec& s) {
+    return {{"slice_width_m", s.slice_width_m}, {"column_width_m", s.slice.column_width_m},
+            {"chord_fraction", s.slice.chord_fraction}, {"s_shape_threshold_deg", s.slice.s_shape_threshold_deg},
+            {"mirror", s.mirror}};
+}
+
+}  // namespace
+
+AngleMeter AngleMeter::from_state(const nlohmann::json& j) {
+    AngleMeterSpec spec;
+    try {
+        const auto& s = j.at("spec");
+        spec.slice_width_m = s.at("slice_width_m").get<double>();
+        spec.slice.column_width_m = s.at("column_width_m").get<double>();
+        spec.slice.chord_fraction = s.at("chord_fraction").get<double>();
+        spec.slice.s_shape_threshold_deg = s.at("s_shape_threshold_deg").get<double>();
+        spec.mirror = s.at("mirror").get<bool>();
+    } catch (const nlohmann::json::exception& e) {
+        throw std::runtime_error(std::string("the saved angle meter is malformed (") + e.what() + ")");
+    }
+    AngleMeter m(spec);
+    m.restore(j);
+    return m;
+}
+
+nlohmann::json AngleMeter::state() const {
+    nlohmann::json slices = nlohmann::json::array();
+    for (const SliceSeries& s : series_)
+        slices.push_back({{"theta", numbers_json(s.theta)}, {"theta_err", numbers_json(s.theta_err)},
+                          {"centroid", numbers_json(s.centroid)}, {"steeper", numbers_json(s.steeper)},
+                          {"valid", s.valid}, {"s_shaped", s.s_shaped}, {"seen", s.seen},
+                          {"surface_sum", numbers_json(s.surface_sum)}, {"surface_count", numbers_json(s.surface_count)}});
+    return {{"spec", spec_json(spec_)}, {"length_m", length_m_}, {"radius_m", radius_m_},
+            {"times_s", numbers_json(times_)}, {"bed_centroid_over_r", numbers_json(bed_centroid_over_r_)},
+            {"slices", slices}};
+}
+
+void AngleMeter::restore(const nlohmann::json& j) {
+    try {
+        if (j.at("spec") != spec_json(spec_)) throw std::runtime_error("the saved meter read its slices otherwise");
+        times_ = numbers_from(j.at("times_s"));
+        bed_centroid_over_r_ = numbers_from(j.at("bed_centroid_over_r"));
+        slices_ = 0;
+        series_.clear();
+        if (times_.empty()) return;
+        Snapshot geometry;
+        geometry.drum_length_m = j.at("length_m").get<double>();
+        geometry.drum_radius_m = j.at("radius_m").get<double>();
+        ensure_slices(geometry);
+        const auto& slices = j.at("slices");
+        if (slices.size() != std::size_t(slices_)) throw std::runtime_error("the saved meter has another number of slices");
+        for (int k = 0; k < slices_; ++k) {
+            const auto& in = slices[k];
+            SliceSeries& s = series_[k];
+            s.theta = numbers_from(in.at("theta"));
+            s.theta_err = numbers_from(in.at("theta_err"));
+            s.centroid = numbers_from(in.at("centroid"));
+            s.steeper = numbers_from(in.at("steeper"));
+            s.valid = in.at("valid").get<int>();
+            s.s_shaped = in.at("s_shaped").get<int>();
+            s.seen = in.at("seen").get<int>();
+            s.surface_sum = numbers_from(in.at("surface_sum"));
+            s.surface_count = numbers_from(in.at("surface_count"));
+        }
+    } catch (const nlohmann::json::exception& e) {
+        throw std::runtime_error(std::string("the saved angle meter is malformed (") + e.what() + ")");
+    }
 }
 
 std::string AngleMeter::profile_csv(const nlohmann::json& r) {

@@ -33,6 +33,13 @@ public:
     // err_smoothed_deg, theta_centroid_deg, err_centroid_deg, valid_fraction
     static std::string profile_csv(const nlohmann::json& results);
 
+    // Everything the meter has gathered, so that a checkpoint carries it and a resumed run
+    // needs no saved snapshots to replay; restore() into a meter of the same spec continues
+    // exactly (the doubles round-trip bit for bit). Throws std::runtime_error on a bad state.
+    nlohmann::json state() const;
+    void restore(const nlohmann::json& state);
+    static AngleMeter from_state(const nlohmann::json& state);  // a meter of the saved spec
+
 private:
     struct SliceSeries {
         std::vector<double> theta, theta_err, centroid, steeper;

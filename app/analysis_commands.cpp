@@ -9,11 +9,13 @@
 
 #include "analysis/angle_meter.hpp"
 #include "analysis/measure_window.hpp"
+#include "analysis/window_meter.hpp"
 #include "analysis/profile_fit.hpp"
 #include "analysis/theory.hpp"
 #include "commands.hpp"
 #include "engine/json_reader.hpp"
 #include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
 #include "io/run_directory.hpp"
 #include "io/snapshot_vtp.hpp"
 
@@ -22,7 +24,43 @@ namespace fs = std::filesystem;
 namespace repose {
 
 
+namespace {
+
+// A run in progress that keeps no snapshots: its checkpoint carries the angle meter, and
+// this is what it has measured so far (result.json's angles, were the run to end now).
+int measure_checkpoint(const MeasureOptions& o, const std::string& checkpoint) {
+    if (o.slice_width_m > 0 || o.chord_fraction > 0 || !o.window.whole())
+        throw std::runtime_error(o.path + ": the run keeps no snapshots, so only its own measurement (no --slice-width-m, "
+                                 "--chord-fraction, --skip-rev or --window-rev) can be read from its checkpoint");
+    const Checkpoint c = read_checkpoint(checkpoint);
+    if (!c.header.contains("observers") || !c.header["observers"].contains("angle_meter"))
+        throw std::runtime_error(checkpoint + ": the checkpoint carries no angle meter (the run's analysis is off, or an "
+                                 "older repose wrote it)");
+    nlohmann::json r = AngleMeter::from_state(c.header["observers"]["angle_meter"]).results();
+    r["source"] = checkpoint;
+    r["in_progress"] = {{"step", c.header.value("step", 0ull)}, {"time_s", c.header.value("time_s", 0.0)}};
+    r["scene"] = c.header.value("scene", nlohmann::json::object());
+    const std::string text = r.dump(2) + "\n";
+    if (!o.out_dir.empty()) {
+        fs::create_directories(o.out_dir);
+        write_file_atomic(o.out_dir + "/angles.json", text);
+        write_file_atomic(o.out_dir + "/theta_profile.csv", AngleMeter::profile_csv(r));
+    } else {
+        std::printf("%s", text.c_str());
+    }
+    return 0;
+}
+
+}  // namespace
+
 int measure_command(const MeasureOptions& o) {
+    const std::string checkpoint = o.path + "/checkpoint/state.ckpt";
+    if (fs::is_directory(o.path) && fs::exists(checkpoint)) {
+        bool any = false;
+        if (fs::is_directory(o.path + "/snapshots"))
+            for (const auto& e : fs::directory_iterator(o.path + "/snapshots")) any = any || e.path().extension() == ".vtp";
+        if (!any) return measure_checkpoint(o, checkpoint);
+    }
     const auto files = snapshot_files(o.path);
     AngleMeterSpec spec;
     // A run directory's scene says how it was measured; options override.
@@ -70,16 +108,9 @@ int measure_command(const MeasureOptions& o) {
     // steps from the filling, settling included), so that a window is a point of a tradeoff.
     r["derived"] = {{"particles", first.size()}};
     r["observed"] = {{"steps", last.step}, {"simulated_s", last.time_s}};
-    r["window"] = {{"skip_rev", o.window.skip_rev},
-                   {"length_rev", o.window.length_rev == 0 ? nlohmann::json("to the last snapshot") : nlohmann::json(o.window.length_rev)},
-                   {"snapshots", kept.size()},
-                   {"of_snapshots", files.size()},
-                   {"first_time_s", first_time_s},
-                   {"last_time_s", last.time_s}};
+    r["window"] = window_json(o.window, kept.size(), files.size(), first_time_s, last.time_s);
     if (!scene.empty()) r["scene"] = scene;
-    r["analysis"] = {{"slice_width_m", spec.slice_width_m}, {"column_width_m", spec.slice.column_width_m},
-                     {"chord_fraction", spec.slice.chord_fraction},
-                     {"s_shape_threshold_deg", spec.slice.s_shape_threshold_deg}};
+    r["analysis"] = analysis_json(spec);
     if (!o.out_dir.empty()) {
         std::error_code ec;
         fs::create_directories(o.out_dir, ec);

@@ -16,6 +16,7 @@
 #include "describe.hpp"
 #include "preset_report.hpp"
 #include "analysis/angle_meter.hpp"
+#include "analysis/window_meter.hpp"
 #include "engine/engine.hpp"
 #include "engine/json_reader.hpp"
 #include "engine/run_phases.hpp"
@@ -96,6 +97,10 @@ void prepare_out_dir(const std::string& dir, const std::string& hash, bool force
         for (const auto& entry : fs::directory_iterator(sub))
             if (entry.is_regular_file() && entry.path().filename().string().find(".tmp.") != std::string::npos) fs::remove(entry.path());
     }
+    // Windows are written when the run ends: any here are an earlier run's.
+    if (fs::is_directory(fs::path(dir) / "windows"))
+        for (const auto& entry : fs::directory_iterator(fs::path(dir) / "windows"))
+            if (entry.path().extension() == ".json") fs::remove(entry.path());
     if (fs::is_directory(fs::path(dir) / "renders"))
         for (const auto& entry : fs::directory_iterator(fs::path(dir) / "renders"))
             if (entry.path().extension() == ".png" || entry.path().extension() == ".mp4") fs::remove(entry.path());
@@ -150,6 +155,7 @@ int run_command(const RunOptions& options) {
     Scene scene;
     std::unique_ptr<Engine> engine;
     RunCursor cursor;
+    nlohmann::json resume_observers;  // the meters' state a checkpoint carries
     const std::string source = resume ? checkpoint_path(dir) : options.scene_path;
     try {
         if (resume) {
@@ -171,6 +177,7 @@ int run_command(const RunOptions& options) {
                                   "(scene_hash " + scene_hash(engine->scene()) + ", checkpoint " + ck.header.value("scene_hash", "") + ")");
             engine->restore(ck.engine);
             cursor = cursor_from_json(ck.header.at("cursor"));
+            resume_observers = ck.header.value("observers", nlohmann::json::object());
         } else {
             document = load_scene_document(options.scene_path, options.overrides);
             scene = parse_scene(document);
@@ -205,30 +212,71 @@ int run_command(const RunOptions& options) {
                      static_cast<unsigned long long>(engine->steps()), engine->time_s(), phase_name(cursor.phase),
                      cursor.report.snapshots);
 
-    // Checkpoints need the snapshots published so far, to replay them into the observers on
-    // resume: a scene that keeps no snapshots keeps them in checkpoint/ until the run ends.
+    // A checkpoint carries the meters' state; only the renderer rebuilds its state (its
+    // video frames) from the snapshots published so far, so a scene with renders and
+    // checkpoints but no snapshots of its own keeps them in checkpoint/ until the run ends.
     const bool checkpoints = options.checkpoint_every_steps > 0 || options.checkpoint_every_minutes > 0;
     const AnalysisSpec& an = sc.analysis;
-    const bool keep_snapshots = sc.output.snapshots || (checkpoints && (an.enabled || !sc.output.renders.empty()));
+    const nlohmann::json saved = resume ? resume_observers : nlohmann::json::object();
+    const bool legacy_replay = resume && an.enabled && !saved.contains("angle_meter");
+    const bool keep_snapshots = sc.output.snapshots || (checkpoints && (!sc.output.renders.empty() || legacy_replay));
     const std::string snapshot_dir = sc.output.snapshots ? dir : dir + "/checkpoint";
     if (keep_snapshots) fs::create_directories(fs::path(snapshot_dir) / "snapshots");
     SnapshotWriter writer(snapshot_dir);
     AngleMeterSpec meter_spec{an.slice_width_m, {an.column_width_m, an.chord_fraction, an.s_shape_threshold_deg}};
     meter_spec.mirror = sc.drum.mirror_axis;
     AngleMeter meter(meter_spec);
+    std::vector<std::unique_ptr<WindowMeter>> windows;
+    for (const auto& w : an.windows) {
+        AngleMeterSpec spec = meter_spec;
+        if (w.slice_width_m > 0) spec.slice_width_m = w.slice_width_m;
+        windows.push_back(std::make_unique<WindowMeter>(w.name, RevolutionWindow{w.skip_rev, w.window_rev}, spec,
+                                                        revolution_s(sc.drum.omega_rpm), sc.output.snapshot_interval_s));
+    }
     std::unique_ptr<RenderObserver> renderer;
     if (!sc.output.renders.empty())
         renderer = std::make_unique<RenderObserver>(render_jobs(sc.output.renders, sc.name), dir, meter_spec);
-    std::vector<SnapshotObserver*> replay;  // observers that rebuild their state from saved snapshots
-    if (an.enabled) replay.push_back(&meter);
+    std::vector<SnapshotObserver*> meters;
+    if (an.enabled) {
+        meters.push_back(&meter);
+        for (auto& w : windows) meters.push_back(w.get());
+    }
+    // Observers that rebuild their state from saved snapshots on resume: the renderer, and
+    // the meters of a checkpoint written before checkpoints carried them.
+    std::vector<SnapshotObserver*> replay;
+    if (resume && an.enabled) {
+        if (!legacy_replay) {
+            try {
+                meter.restore(saved["angle_meter"]);
+                const auto& w_saved = saved.value("windows", nlohmann::json::array());
+                if (w_saved.size() != windows.size()) throw std::runtime_error("it saved another number of windows");
+                for (std::size_t k = 0; k < windows.size(); ++k) windows[k]->restore(w_saved[k]);
+            } catch (const std::exception& e) {
+                std::fprintf(stderr, "repose: error: --resume %s: the checkpoint's measurements: %s\n", dir.c_str(), e.what());
+                return 2;
+            }
+        } else {
+            replay = meters;
+        }
+    }
     if (renderer) replay.push_back(renderer.get());
-    std::vector<SnapshotObserver*> observers = replay;
+    std::vector<SnapshotObserver*> observers = meters;
+    if (renderer) observers.push_back(renderer.get());
     if (keep_snapshots) observers.insert(observers.begin(), &writer);
-    for (std::size_t k = 0; resume && k < cursor.report.snapshots; ++k) {
+    for (std::size_t k = 0; resume && keep_snapshots && k < cursor.report.snapshots; ++k) {
         const std::string file = snapshot_dir + "/" + SnapshotWriter::file_name(k);
+        if (replay.empty()) {  // only the writer's index needs the time
+            writer.adopt(read_snapshot_vtp(file).time_s);
+            continue;
+        }
         const Snapshot s = read_snapshot_vtp(file);
         writer.adopt(s.time_s);
         for (auto* o : replay) o->on_snapshot(s);
+    }
+    if (resume && !replay.empty() && !keep_snapshots) {
+        std::fprintf(stderr, "repose: error: --resume %s: the checkpoint needs its snapshots replayed, and this run keeps none\n",
+                     dir.c_str());
+        return 2;
     }
 
     RunHooks hooks;
@@ -254,6 +302,11 @@ int run_command(const RunOptions& options) {
                                  {"cursor", cursor_to_json(c)},
                                  {"step", engine->steps()},
                                  {"time_s", engine->time_s()}};
+        if (an.enabled) {
+            nlohmann::json w_state = nlohmann::json::array();
+            for (const auto& w : windows) w_state.push_back(w->state());
+            header["observers"] = {{"angle_meter", meter.state()}, {"windows", w_state}};
+        }
         fs::create_directories(fs::path(dir) / "checkpoint");
         write_checkpoint(checkpoint_path(dir), header, engine->state());
         last_checkpoint = Clock::now();
@@ -348,16 +401,31 @@ int run_command(const RunOptions& options) {
           {"threads", options.threads},
           {"rendering", render_cost}}},
     };
+    auto periodic_patch = [&](nlohmann::json& angles) {
+        if (!sc.drum.periodic_axis) return;  // a slab of an endless drum has no end caps to measure
+        angles["theta_endcap_deg"] = nullptr;
+        angles["fit"] = {{"ok", false}, {"zeta_note", "a periodic axis has no end caps: no end-cap profile to fit"}};
+        angles["warnings"].push_back("periodic axis: theta_endcap_deg and the profile fit do not apply");
+    };
     if (an.enabled) {
         nlohmann::json angles = meter.results();
-        if (sc.drum.periodic_axis) {  // a slab of an endless drum has no end caps to measure
-            angles["theta_endcap_deg"] = nullptr;
-            angles["fit"] = {{"ok", false}, {"zeta_note", "a periodic axis has no end caps: no end-cap profile to fit"}};
-            angles["warnings"].push_back("periodic axis: theta_endcap_deg and the profile fit do not apply");
-        }
+        periodic_patch(angles);
         for (auto it = angles.begin(); it != angles.end(); ++it) result[it.key()] = it.value();
         write_file_atomic(dir + "/theta_profile.csv", AngleMeter::profile_csv(angles));
         result["outputs"]["theta_profile_csv"] = "theta_profile.csv";
+    }
+    if (an.enabled && !windows.empty()) {
+        fs::create_directories(fs::path(dir) / "windows");
+        nlohmann::json names = nlohmann::json::array();
+        for (const auto& w : windows) {
+            nlohmann::json r = w->results(engine->size());
+            periodic_patch(r);
+            r["scene"] = result["scene"];
+            r["scene_hash"] = hash;
+            write_file_atomic(dir + "/windows/" + w->name() + ".json", r.dump(2) + "\n");
+            names.push_back("windows/" + w->name() + ".json");
+        }
+        result["outputs"]["windows"] = names;
     }
     write_file_atomic(dir + "/result.json", result.dump(2) + "\n");
     std::error_code ec;

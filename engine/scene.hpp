@@ -99,6 +99,15 @@ struct OutputSpec {
 };
 
 // How the angle meter reads the bed (analysis/angle_meter.hpp).
+// A window of the measurement measured on its own (analysis.windows), for the study of
+// what a shorter averaging window, a longer transient or another slice width would give.
+struct AnalysisWindow {
+    std::string name;          // its results: DIR/windows/<name>.json
+    double skip_rev = 0.0;     // revolutions of the measurement skipped first
+    double window_rev = 0.0;   // revolutions it spans; 0: to the end of the measurement
+    double slice_width_m = 0.0;  // 0: the scene's slice width
+};
+
 struct AnalysisSpec {
     double slice_width_m = 0.0;       // 0: derived, 2 mean diameters
     double column_width_m = 0.0;      // 0: derived, 1 mean diameter
@@ -110,6 +119,7 @@ struct AnalysisSpec {
     bool needs_theta_endcap = true;
     bool needs_profile = true;     // Theta(z) and its fit (zeta)
     bool needs_both_caps = true;   // each end cap on its own (else a symmetric profile will do)
+    std::vector<AnalysisWindow> windows;
 };
 
 struct Scene {

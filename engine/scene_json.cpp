@@ -195,6 +195,35 @@ void parse_renders(const JsonReader& out, std::vector<RenderRequest>& renders) {
     }
 }
 
+void parse_windows(const JsonReader& an, const PhaseSpec& phases, std::vector<AnalysisWindow>& windows) {
+    const auto& list = an.raw("windows");
+    if (!list.is_array())
+        an.fail("windows", "an array of measurement windows, e.g. [{\"name\": \"measure_2rev\", \"window_rev\": 2}]");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+        JsonReader r(list[i], an.path_of("windows") + "[" + std::to_string(i) + "]");
+        AnalysisWindow w;
+        w.name = r.string("name", "");
+        const bool plain = !w.name.empty() && w.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-") == std::string::npos;
+        if (!plain || w.name[0] == '.') r.fail("name", "a file name of letters, digits, '.', '_' and '-' (its results go to windows/<name>.json)");
+        for (const auto& other : windows)
+            if (other.name == w.name) r.fail("name", "a name no other window has");
+        w.skip_rev = r.non_negative("skip_rev", w.skip_rev);
+        w.window_rev = r.non_negative("window_rev", w.window_rev);
+        w.slice_width_m = r.non_negative("slice_width_m", w.slice_width_m);
+        const double span = w.skip_rev + w.window_rev;
+        if (span > phases.measure_rev * (1 + 1e-9) || (w.window_rev == 0 && w.skip_rev >= phases.measure_rev))
+        {
+            char expected[200];
+            std::snprintf(expected, sizeof expected,
+                          "a window inside the measurement: skip_rev + window_rev at most phases.measure_rev = %g "
+                          "(and skip_rev below it)", phases.measure_rev);
+            r.fail(w.window_rev > 0 ? "window_rev" : "skip_rev", expected);
+        }
+        r.reject_unknown_keys();
+        windows.push_back(w);
+    }
+}
+
 void parse_particles(const JsonReader& top, std::vector<ExplicitParticle>& out) {
     const auto& list = top.raw("particles");
     if (!list.is_array()) top.fail("particles", "an array of {\"position_m\", \"velocity_m_s\", \"diameter_m\"}");
@@ -293,6 +322,7 @@ Scene parse_scene(const nlohmann::json& given) {
                                                    "a slope difference in degrees in [0.1, 45]");
     s.analysis.enabled = an.boolean("enabled", s.analysis.enabled);
     const bool needs_given = parse_needs(an, s.analysis);
+    if (an.has("windows")) parse_windows(an, s.phases, s.analysis.windows);
     an.reject_unknown_keys();
 
     top.reject_unknown_keys();
@@ -441,6 +471,12 @@ nlohmann::json scene_to_json(const Scene& s) {
     if (s.analysis.needs_profile) needs.push_back("profile");
     if (s.analysis.needs_both_caps) needs.push_back("both_caps");
     if (!needs.empty()) j["analysis"]["needs"] = needs;
+    if (!s.analysis.windows.empty()) {  // absent when empty: older scenes keep their hashes
+        nlohmann::json list = nlohmann::json::array();
+        for (const auto& w : s.analysis.windows)
+            list.push_back({{"name", w.name}, {"skip_rev", w.skip_rev}, {"window_rev", w.window_rev}, {"slice_width_m", w.slice_width_m}});
+        j["analysis"]["windows"] = list;
+    }
     j["output"] = {{"snapshot_interval_s", s.output.snapshot_interval_s},
                    {"snapshots", s.output.snapshots},
                    {"settled_bed", s.output.settled_bed}};
