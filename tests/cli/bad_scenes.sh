@@ -28,6 +28,9 @@ check length_below_d '{"drum": {"length_m": 0.001}}' 'drum.length_m'
 check both_dt '{"time": {"dt_s": 1e-6, "steps_per_contact": 20}}' 'not both'
 check negative_dt '{"time": {"dt_s": -1e-6}}' 'time.dt_s = -1e-06'
 check renders_not_list '{"output": {"renders": {"view": "endcap"}}}' 'output.renders = {'
+check window_too_long '{"phases": {"measure_rev": 2}, "analysis": {"windows": [{"name": "w", "skip_rev": 1, "window_rev": 2}]}}' 'analysis.windows[0].window_rev = 2: expected a window inside the measurement: skip_rev + window_rev at most phases.measure_rev = 2'
+check window_same_name '{"analysis": {"windows": [{"name": "w"}, {"name": "w", "window_rev": 1}]}}' 'analysis.windows[1].name = "w": expected a name no other window has'
+check window_path_name '{"analysis": {"windows": [{"name": "../w"}]}}' 'analysis.windows[0].name = "../w": expected a file name'
 check grain_outside '{"particles": [{"position_m": [0.1, 0, 0.01], "diameter_m": 0.002}]}' 'particles[0].position_m'
 # A bad --set is an error too.
 "$repose" run "$work/unknown_key.json" --out "$work/o" --set 'drum' 2>"$work/set.err"; rc=$?

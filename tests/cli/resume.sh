@@ -113,6 +113,43 @@ ls "$work/kill/checkpoint" | grep -q '\.tmp\.' && echo "note: a half-written tem
 same_run "$work/kill"
 echo "ok: SIGKILL and resume"
 
+# A run that keeps no snapshots (the study's reference run): the checkpoint carries the
+# meters, nothing is kept to replay, `repose measure` reads the run in progress from the
+# checkpoint, and the resumed run's result.json and analysis.windows equal an uninterrupted one's.
+bare=(--set output.snapshots=false --set output.renders=[] --set output.settled_bed=false
+      --set 'analysis.windows=[{"name": "first", "window_rev": 0.04}, {"name": "wide", "slice_width_m": 0.008}]')
+"$repose" run "$scene" --out "$work/bare_whole" --quiet "${short[@]}" "${bare[@]}" || fail "bare: uninterrupted run"
+[ -f "$work/bare_whole/windows/first.json" ] && [ -f "$work/bare_whole/windows/wide.json" ] || fail "bare: no windows written"
+d="$work/bare"
+"$repose" run "$scene" --out "$d" --quiet "${short[@]}" "${bare[@]}" --checkpoint-every-steps 2000 2>"$d.err" &
+pid=$!
+wait_for_checkpoint "$d" $pid 2 || fail "bare: no checkpoint of the measure phase appeared"
+sleep 0.5
+kill -INT $pid
+wait $pid || true
+[ -z "$(find "$d" -name '*.vtp')" ] || fail "bare: snapshots were kept: $(find "$d" -name '*.vtp' | head -3)"
+"$repose" measure "$d" > "$d.progress.json" || fail "bare: repose measure on the run in progress"
+python3 - "$d.progress.json" <<'PY' || fail "bare: repose measure on the checkpoint: $(head -c 300 "$d.progress.json")"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["snapshots"] >= 1 and r["in_progress"]["step"] > 0 and "theta_profile" in r, r.keys()
+PY
+if "$repose" measure "$d" --window-rev 0.02 2>"$d.m.err"; then fail "bare: measured a window without snapshots"; fi
+grep -q "keeps no snapshots" "$d.m.err" || fail "bare: message: $(cat "$d.m.err")"
+"$repose" run --resume "$d" --quiet || fail "bare: resume"
+python3 - "$work/bare_whole" "$d" <<'PY' || fail "bare: the resumed run differs"
+import json, sys
+a, b = sys.argv[1:]
+ra, rb = (json.load(open(p + "/result.json")) for p in (a, b))
+del ra["cost"], rb["cost"]
+assert ra == rb, [k for k in ra if ra[k] != rb.get(k)]
+assert ra["outputs"]["windows"] == ["windows/first.json", "windows/wide.json"]
+for w in ("first", "wide"):
+    wa, wb = (json.load(open(p + "/windows/" + w + ".json")) for p in (a, b))
+    assert wa == wb, w
+PY
+echo "ok: a run without snapshots resumes from the meters its checkpoint carries, windows included"
+
 # Resuming what cannot be resumed: a clear message.
 if "$repose" run --resume "$work/whole" 2>"$work/err"; then fail "resumed a finished run"; fi
 grep -q "no checkpoint here" "$work/err" || fail "message: $(cat "$work/err")"
