@@ -14,6 +14,7 @@ struct RunOptions {
     bool force = false;
     std::vector<std::string> overrides;  // "key.path=JSON value", applied before checking
     std::string resume_dir;              // continue the run in this directory from its checkpoint
+    double measure_rev = 0;              // with resume_dir, > 0: end the measurement after this many revolutions
     long checkpoint_every_steps = 0;     // 0: off
     double checkpoint_every_minutes = 10;  // wall-clock; 0: off
     double progress_every_minutes = 10;    // without a terminal: a progress line this often

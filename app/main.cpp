@@ -22,6 +22,12 @@ int main(int argc, char** argv) {
                                            "Continue the interrupted run in this directory from its checkpoint (no scene needed)")
                            ->check(CLI::ExistingDirectory);
     resume_opt->excludes(scene_opt)->excludes(out_opt);
+    run_cmd->add_option("--measure-rev", run.measure_rev,
+                        "With --resume: end the measurement after this many revolutions, shorter or longer than the scene's "
+                        "phases.measure_rev (the run goes on along the same trajectory; windows that would reach past the new "
+                        "end end with it, and result.json's cost.amended_on_resume says what changed)")
+        ->check(CLI::PositiveNumber)
+        ->needs(resume_opt);
     run_cmd->add_option("--checkpoint-every-steps", run.checkpoint_every_steps, "Write a checkpoint every N steps (default off)")
         ->check(CLI::NonNegativeNumber);
     run_cmd->add_option("--progress-every-minutes", run.progress_every_minutes,

@@ -8,6 +8,7 @@
 #include <functional>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -54,6 +55,51 @@ std::vector<InitialGrain> load_bed(const Scene& scene) {
     for (std::size_t i = 0; i < bed.size(); ++i)
         grains[i] = {bed.id[i], bed.position_m[i], bed.velocity_m_s[i], bed.diameter_m[i]};
     return grains;
+}
+
+// --resume DIR --measure-rev N: the checkpoint's scene with a measurement N revolutions
+// long. Only phases.measure_rev and the windows change, nothing the engine steps by, so the
+// run goes on along the same trajectory and ends where a run of the amended scene from the
+// start would have ended. A window that reached past N now ends with the run; one that would
+// start after it is dropped (with its saved state). Returns what changed, in words.
+std::vector<std::string> amend_measure_rev(nlohmann::json& document, nlohmann::json& saved_observers, const Scene& scene,
+                                           const RunCursor& cursor, double time_s, double measure_rev, const std::string& dir) {
+    char buf[400];
+    const double rev = revolution_s(scene.drum.omega_rpm);
+    const double measured_rev = cursor.phase == RunCursor::measure ? (time_s - cursor.phase_start_s) / rev : 0.0;
+    std::snprintf(buf, sizeof buf, " --measure-rev %g", measure_rev);
+    const std::string key = "--resume " + dir + buf;
+    if (measured_rev > measure_rev * (1 + 1e-9)) {
+        std::snprintf(buf, sizeof buf, ": the run has measured %.6g revolutions already; expected at least that", measured_rev);
+        throw ConfigError(key + buf);
+    }
+    std::vector<std::string> changes;
+    std::snprintf(buf, sizeof buf, "phases.measure_rev %g -> %g (resumed at %.6g revolutions of measurement)",
+                  scene.phases.measure_rev, measure_rev, measured_rev);
+    changes.push_back(buf);
+    if (!document.contains("phases") || !document["phases"].is_object()) document["phases"] = nlohmann::json::object();
+    document["phases"]["measure_rev"] = measure_rev;
+    const auto& windows = scene.analysis.windows;
+    for (std::size_t k = windows.size(); k-- > 0;) {
+        const AnalysisWindow& w = windows[k];
+        nlohmann::json& list = document["analysis"]["windows"];
+        if (w.skip_rev >= measure_rev * (1 - 1e-9)) {
+            list.erase(k);
+            if (saved_observers.contains("windows") && saved_observers["windows"].size() > k) saved_observers["windows"].erase(k);
+            std::snprintf(buf, sizeof buf, "window %s dropped: it starts after %g revolutions of measurement", w.name.c_str(),
+                          w.skip_rev);
+            changes.push_back(buf);
+        } else if (w.window_rev > 0 && w.skip_rev + w.window_rev > measure_rev * (1 + 1e-9)) {
+            // To 12 digits, as a config would write it (4 - 1 is 3, 0.06 - 0.04 is 0.02).
+            std::snprintf(buf, sizeof buf, "%.12g", measure_rev - w.skip_rev);
+            const double window_rev = std::strtod(buf, nullptr);
+            list[k]["window_rev"] = window_rev;
+            std::snprintf(buf, sizeof buf, "window %s: window_rev %g -> %g (it ends with the measurement)", w.name.c_str(),
+                          w.window_rev, window_rev);
+            changes.push_back(buf);
+        }
+    }
+    return changes;
 }
 
 std::string checkpoint_path(const std::string& dir) { return (fs::path(dir) / "checkpoint" / "state.ckpt").string(); }
@@ -156,6 +202,7 @@ int run_command(const RunOptions& options) {
     std::unique_ptr<Engine> engine;
     RunCursor cursor;
     nlohmann::json resume_observers;  // the meters' state a checkpoint carries
+    nlohmann::json amendments = nlohmann::json::array();  // what resumes changed in the scene (--measure-rev), in words
     const std::string source = resume ? checkpoint_path(dir) : options.scene_path;
     try {
         if (resume) {
@@ -166,8 +213,12 @@ int run_command(const RunOptions& options) {
                 throw ConfigError(std::string("--resume ") + dir + ": " + e.what());
             }
             document = ck.header.at("scene");
-            scene = parse_scene(document);
-            if (!scene.fill.from_bed.empty()) scene.phases.settle_max_s = 0.0;
+            auto resumed_scene = [](const nlohmann::json& doc) {
+                Scene s = parse_scene(doc);
+                if (!s.fill.from_bed.empty()) s.phases.settle_max_s = 0.0;
+                return s;
+            };
+            scene = resumed_scene(document);
             const Grains& g = ck.engine.grains;
             std::vector<InitialGrain> grains(g.size());
             for (std::size_t i = 0; i < g.size(); ++i) grains[i] = {g.id[i], g.position[i], g.velocity[i], 2.0 * g.radius[i]};
@@ -178,6 +229,15 @@ int run_command(const RunOptions& options) {
             engine->restore(ck.engine);
             cursor = cursor_from_json(ck.header.at("cursor"));
             resume_observers = ck.header.value("observers", nlohmann::json::object());
+            amendments = ck.header.value("amendments", nlohmann::json::array());
+            if (options.measure_rev > 0) {
+                for (const auto& change : amend_measure_rev(document, resume_observers, engine->scene(), cursor, engine->time_s(),
+                                                            options.measure_rev, dir))
+                    amendments.push_back(change);
+                scene = resumed_scene(document);
+                engine = std::make_unique<Engine>(scene, &grains);
+                engine->restore(ck.engine);
+            }
         } else {
             document = load_scene_document(options.scene_path, options.overrides);
             scene = parse_scene(document);
@@ -207,6 +267,8 @@ int run_command(const RunOptions& options) {
         print_constants(*engine, stderr);
         print_preset_and_model(preset, model, stderr);
     }
+    if (resume && !options.quiet && options.measure_rev > 0)
+        for (const auto& change : amendments) std::fprintf(stderr, "repose: resumed with %s\n", change.get<std::string>().c_str());
     if (resume && !options.quiet)
         std::fprintf(stderr, "repose: resuming at step %llu (t = %.6g s, %s phase, %zu snapshots so far)\n",
                      static_cast<unsigned long long>(engine->steps()), engine->time_s(), phase_name(cursor.phase),
@@ -302,6 +364,7 @@ int run_command(const RunOptions& options) {
                                  {"cursor", cursor_to_json(c)},
                                  {"step", engine->steps()},
                                  {"time_s", engine->time_s()}};
+        if (!amendments.empty()) header["amendments"] = amendments;
         if (an.enabled) {
             nlohmann::json w_state = nlohmann::json::array();
             for (const auto& w : windows) w_state.push_back(w->state());
@@ -401,6 +464,7 @@ int run_command(const RunOptions& options) {
           {"threads", options.threads},
           {"rendering", render_cost}}},
     };
+    if (!amendments.empty()) result["cost"]["amended_on_resume"] = amendments;
     auto periodic_patch = [&](nlohmann::json& angles) {
         if (!sc.drum.periodic_axis) return;  // a slab of an endless drum has no end caps to measure
         angles["theta_endcap_deg"] = nullptr;

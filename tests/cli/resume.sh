@@ -150,6 +150,47 @@ for w in ("first", "wide"):
 PY
 echo "ok: a run without snapshots resumes from the meters its checkpoint carries, windows included"
 
+# --measure-rev on resume: a run stopped while measuring ends after fewer revolutions than
+# its scene said, along the same trajectory: its angles and windows equal those of a run of
+# the amended scene from the start (a window that reached past the new end ends with it, one
+# that would start after it is dropped), and result.json says what changed.
+wins='[{"name": "first", "window_rev": 0.04}, {"name": "late", "skip_rev": 0.04, "window_rev": 0.04}, {"name": "last", "skip_rev": 0.07}]'
+short_wins='[{"name": "first", "window_rev": 0.04}, {"name": "late", "skip_rev": 0.04, "window_rev": 0.02}]'
+"$repose" run "$scene" --out "$work/amend_whole" --quiet "${short[@]}" "${bare[@]}" --set phases.measure_rev=0.06 \
+  --set "analysis.windows=$short_wins" || fail "amend: uninterrupted run of the amended scene"
+d="$work/amend"
+"$repose" run "$scene" --out "$d" --quiet "${short[@]}" "${bare[@]}" --set "analysis.windows=$wins" \
+  --checkpoint-every-steps 500 2>"$d.err" &
+pid=$!
+wait_for_checkpoint "$d" $pid 2 || fail "amend: no checkpoint of the measure phase appeared"
+kill -INT $pid
+wait $pid || true
+if "$repose" run --resume "$d" --measure-rev 0.000001 2>"$d.small.err"; then fail "amend: ended the measurement before its checkpoint"; fi
+grep -q -- "--measure-rev 1e-06: the run has measured .* revolutions already" "$d.small.err" || fail "amend: message: $(cat "$d.small.err")"
+"$repose" run --resume "$d" --measure-rev 0.06 2>"$d.resume.err" || fail "amend: resume with --measure-rev 0.06: $(cat "$d.resume.err")"
+grep -q "window late: window_rev 0.04 -> 0.02" "$d.resume.err" || fail "amend: no note of the shortened window: $(cat "$d.resume.err")"
+python3 - "$work/amend_whole" "$d" <<'PY' || fail "amend: the amended resume differs from the amended scene's run"
+import json, sys
+a, b = sys.argv[1:]
+ra, rb = (json.load(open(p + "/result.json")) for p in (a, b))
+changes = rb["cost"]["amended_on_resume"]
+assert changes[0].startswith("phases.measure_rev 0.08 -> 0.06") and any("window last dropped" in c for c in changes), changes
+assert rb["scene"]["phases"]["measure_rev"] == 0.06
+assert abs(rb["scene"]["analysis"]["windows"][1]["window_rev"] - 0.02) < 1e-12
+assert ra["observed"] == rb["observed"], (ra["observed"], rb["observed"])
+for r in (ra, rb):
+    for k in ("cost", "scene", "scene_hash"): del r[k]
+assert ra == rb, [k for k in ra if ra[k] != rb.get(k)]
+assert rb["outputs"]["windows"] == ["windows/first.json", "windows/late.json"], rb["outputs"]
+for w in ("first", "late"):
+    wa, wb = (json.load(open(p + "/windows/" + w + ".json")) for p in (a, b))
+    for r in (wa, wb):
+        for k in ("scene", "scene_hash"): del r[k]
+    assert wa == wb, (w, [k for k in wa if wa[k] != wb.get(k)])
+PY
+if "$repose" run "$scene" --out "$work/x" --measure-rev 1 2>"$work/err"; then fail "--measure-rev without --resume was taken"; fi
+echo "ok: --measure-rev on resume ends the measurement early along the same trajectory"
+
 # Resuming what cannot be resumed: a clear message.
 if "$repose" run --resume "$work/whole" 2>"$work/err"; then fail "resumed a finished run"; fi
 grep -q "no checkpoint here" "$work/err" || fail "message: $(cat "$work/err")"
