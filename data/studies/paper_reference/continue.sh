@@ -25,6 +25,10 @@ if ! [ -x "$bin" ]; then
   cmake --build build-study/build -j"$(nproc)" --target repose > /dev/null
 fi
 running() { pgrep -f -- "$1" > /dev/null; }
+# setsid gives each job its own autogroup, and the kernel shares the CPU between autogroups
+# before nice counts: a nice-19 job in its own group still takes half the machine from a
+# build. The group's own nice value makes it yield (written once setsid has made the group).
+yield_cpu() { sleep 1; echo 19 > "/proc/$1/autogroup" 2>/dev/null || true; }
 if ! running "run .*runs/paper_reference"; then
   if [ -f runs/paper_reference/result.json ]; then
     echo "the reference run is finished (runs/paper_reference/result.json)"
@@ -32,12 +36,14 @@ if ! running "run .*runs/paper_reference"; then
     echo "--- resume $(date -u '+%F %T') with $("$bin" --version)" >> runs/paper_reference.log
     setsid nohup nice -n 19 "$bin" run --resume runs/paper_reference --threads 1 --checkpoint-every-minutes 5 \
       --progress-every-minutes 10 >> runs/paper_reference.log 2>&1 < /dev/null &
+    yield_cpu $!
     echo "resumed the reference run (runs/paper_reference.log)"
   else
     mkdir -p runs
     echo "--- start $(date -u '+%F %T') with $("$bin" --version)" >> runs/paper_reference.log
     setsid nohup nice -n 19 "$bin" run data/studies/paper_reference/scene.json --out runs/paper_reference --threads 1 \
       --checkpoint-every-minutes 5 --progress-every-minutes 10 >> runs/paper_reference.log 2>&1 < /dev/null &
+    yield_cpu $!
     echo "started the reference run (runs/paper_reference.log)"
   fi
 fi
@@ -46,5 +52,6 @@ if ! running "figures configs/figures/tradeoff.json"; then
   echo "--- $(date -u '+%F %T') with $("$bin" --version)" >> runs/tradeoff.log
   setsid nohup nice -n 19 "$bin" figures configs/figures/tradeoff.json --out runs/tradeoff/out --cache runs/tradeoff/cache \
     --jobs 1 --checkpoint-every-minutes 5 >> runs/tradeoff.log 2>&1 < /dev/null &
+  yield_cpu $!
   echo "continued the tradeoff set (runs/tradeoff.log)"
 fi
