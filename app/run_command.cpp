@@ -203,6 +203,7 @@ int run_command(const RunOptions& options) {
     RunCursor cursor;
     nlohmann::json resume_observers;  // the meters' state a checkpoint carries
     nlohmann::json amendments = nlohmann::json::array();  // what resumes changed in the scene (--measure-rev), in words
+    std::size_t amendments_carried = 0;                    // of those, made by earlier resumes
     const std::string source = resume ? checkpoint_path(dir) : options.scene_path;
     try {
         if (resume) {
@@ -230,6 +231,7 @@ int run_command(const RunOptions& options) {
             cursor = cursor_from_json(ck.header.at("cursor"));
             resume_observers = ck.header.value("observers", nlohmann::json::object());
             amendments = ck.header.value("amendments", nlohmann::json::array());
+            amendments_carried = amendments.size();
             if (options.measure_rev > 0) {
                 for (const auto& change : amend_measure_rev(document, resume_observers, engine->scene(), cursor, engine->time_s(),
                                                             options.measure_rev, dir))
@@ -267,8 +269,9 @@ int run_command(const RunOptions& options) {
         print_constants(*engine, stderr);
         print_preset_and_model(preset, model, stderr);
     }
-    if (resume && !options.quiet && options.measure_rev > 0)
-        for (const auto& change : amendments) std::fprintf(stderr, "repose: resumed with %s\n", change.get<std::string>().c_str());
+    if (resume && !options.quiet)  // only this resume's changes: earlier ones were printed when they were made
+        for (std::size_t i = amendments_carried; i < amendments.size(); ++i)
+            std::fprintf(stderr, "repose: resumed with %s\n", amendments[i].get<std::string>().c_str());
     if (resume && !options.quiet)
         std::fprintf(stderr, "repose: resuming at step %llu (t = %.6g s, %s phase, %zu snapshots so far)\n",
                      static_cast<unsigned long long>(engine->steps()), engine->time_s(), phase_name(cursor.phase),

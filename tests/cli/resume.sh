@@ -153,7 +153,7 @@ echo "ok: a run without snapshots resumes from the meters its checkpoint carries
 # --measure-rev on resume: a run stopped while measuring ends after fewer revolutions than
 # its scene said, along the same trajectory: its angles and windows equal those of a run of
 # the amended scene from the start (a window that reached past the new end ends with it, one
-# that would start after it is dropped), and result.json says what changed.
+# that would start after it is dropped), and result.json says what changed, resume by resume.
 wins='[{"name": "first", "window_rev": 0.04}, {"name": "late", "skip_rev": 0.04, "window_rev": 0.04}, {"name": "last", "skip_rev": 0.07}]'
 short_wins='[{"name": "first", "window_rev": 0.04}, {"name": "late", "skip_rev": 0.04, "window_rev": 0.02}]'
 "$repose" run "$scene" --out "$work/amend_whole" --quiet "${short[@]}" "${bare[@]}" --set phases.measure_rev=0.06 \
@@ -167,14 +167,29 @@ kill -INT $pid
 wait $pid || true
 if "$repose" run --resume "$d" --measure-rev 0.000001 2>"$d.small.err"; then fail "amend: ended the measurement before its checkpoint"; fi
 grep -q -- "--measure-rev 1e-06: the run has measured .* revolutions already" "$d.small.err" || fail "amend: message: $(cat "$d.small.err")"
+# Amended twice: first to 0.07 (stopped again at its first checkpoint), then to 0.06. Each
+# resume prints only its own changes; result.json lists both resumes' in order.
+"$repose" run --resume "$d" --measure-rev 0.07 --checkpoint-every-steps 500 2>"$d.first.err" &
+pid=$!
+for _ in $(seq 1 1200); do
+  head -c 100000 "$d/checkpoint/state.ckpt" 2>/dev/null | grep -aq '"amendments"' && break
+  kill -0 $pid 2>/dev/null || break
+  sleep 0.05
+done
+kill -INT $pid
+wait $pid || true
+grep -q "resumed with phases.measure_rev 0.08 -> 0.07" "$d.first.err" || fail "amend: first resume: $(cat "$d.first.err")"
 "$repose" run --resume "$d" --measure-rev 0.06 2>"$d.resume.err" || fail "amend: resume with --measure-rev 0.06: $(cat "$d.resume.err")"
-grep -q "window late: window_rev 0.04 -> 0.02" "$d.resume.err" || fail "amend: no note of the shortened window: $(cat "$d.resume.err")"
+grep -q "window late: window_rev 0.03 -> 0.02" "$d.resume.err" || fail "amend: no note of the shortened window: $(cat "$d.resume.err")"
+[ "$(grep -c "resumed with" "$d.resume.err")" = 2 ] || fail "amend: the second resume printed other than its own 2 changes: $(cat "$d.resume.err")"
 python3 - "$work/amend_whole" "$d" <<'PY' || fail "amend: the amended resume differs from the amended scene's run"
 import json, sys
 a, b = sys.argv[1:]
 ra, rb = (json.load(open(p + "/result.json")) for p in (a, b))
 changes = rb["cost"]["amended_on_resume"]
-assert changes[0].startswith("phases.measure_rev 0.08 -> 0.06") and any("window last dropped" in c for c in changes), changes
+expected = ["phases.measure_rev 0.08 -> 0.07", "window last dropped", "window late: window_rev 0.04 -> 0.03",
+            "phases.measure_rev 0.07 -> 0.06", "window late: window_rev 0.03 -> 0.02"]
+assert len(changes) == len(expected) and all(c.startswith(e) for c, e in zip(changes, expected)), changes
 assert rb["scene"]["phases"]["measure_rev"] == 0.06
 assert abs(rb["scene"]["analysis"]["windows"][1]["window_rev"] - 0.02) < 1e-12
 assert ra["observed"] == rb["observed"], (ra["observed"], rb["observed"])
