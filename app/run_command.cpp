@@ -269,13 +269,14 @@ int run_command(const RunOptions& options) {
         print_constants(*engine, stderr);
         print_preset_and_model(preset, model, stderr);
     }
-    if (resume && !options.quiet)  // only this resume's changes: earlier ones were printed when they were made
+    if (resume && !options.quiet) {
+        // Only this resume's changes: earlier ones were printed when they were made.
         for (std::size_t i = amendments_carried; i < amendments.size(); ++i)
             std::fprintf(stderr, "repose: resumed with %s\n", amendments[i].get<std::string>().c_str());
-    if (resume && !options.quiet)
         std::fprintf(stderr, "repose: resuming at step %llu (t = %.6g s, %s phase, %zu snapshots so far)\n",
                      static_cast<unsigned long long>(engine->steps()), engine->time_s(), phase_name(cursor.phase),
                      cursor.report.snapshots);
+    }
 
     // A checkpoint carries the meters' state; only the renderer rebuilds its state (its
     // video frames) from the snapshots published so far, so a scene with renders and

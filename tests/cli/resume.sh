@@ -41,10 +41,13 @@ PY
 }
 
 wait_for_checkpoint() {  # dir pid [phase]: until a checkpoint (of that phase: 0 settle, 2 measure) exists
+  wait_for_checkpoint_with "$1" "$2" "${3:+\"phase\":$3}"
+}
+wait_for_checkpoint_with() {  # dir pid [text]: until a checkpoint (whose header holds that text) exists
   for _ in $(seq 1 1200); do
     if [ -f "$1/checkpoint/state.ckpt" ]; then
       [ -z "${3:-}" ] && return 0
-      head -c 100000 "$1/checkpoint/state.ckpt" | grep -aq "\"phase\":$3" && return 0
+      head -c 100000 "$1/checkpoint/state.ckpt" | grep -aqF "$3" && return 0
     fi
     kill -0 "$2" 2>/dev/null || return 1
     sleep 0.05
@@ -171,11 +174,7 @@ grep -q -- "--measure-rev 1e-06: the run has measured .* revolutions already" "$
 # resume prints only its own changes; result.json lists both resumes' in order.
 "$repose" run --resume "$d" --measure-rev 0.07 --checkpoint-every-steps 500 2>"$d.first.err" &
 pid=$!
-for _ in $(seq 1 1200); do
-  head -c 100000 "$d/checkpoint/state.ckpt" 2>/dev/null | grep -aq '"amendments"' && break
-  kill -0 $pid 2>/dev/null || break
-  sleep 0.05
-done
+wait_for_checkpoint_with "$d" $pid '"amendments"' || fail "amend: the first resume wrote no checkpoint: $(cat "$d.first.err")"
 kill -INT $pid
 wait $pid || true
 grep -q "resumed with phases.measure_rev 0.08 -> 0.07" "$d.first.err" || fail "amend: first resume: $(cat "$d.first.err")"
