@@ -87,12 +87,18 @@ foreach(csv ${PAPER_CSVS})
 endforeach()
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PAPER_CSVS})
 configure_file(report/paper_data_embedded.cpp.in ${CMAKE_BINARY_DIR}/generated/paper_data_embedded.cpp @ONLY)
+# report_data: a set's parsing, its plan and its figures' numbers (no VTK, no processes),
+# so that the set's fuzz target builds without the renderer.
+add_library(repose_report_data STATIC
+  report/figure_set.cpp report/point_plan.cpp report/paper_data.cpp ${CMAKE_BINARY_DIR}/generated/paper_data_embedded.cpp
+  report/figure_data.cpp report/tradeoff_figure.cpp report/measured_presets.cpp)
+target_include_directories(repose_report_data PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(repose_report_data PUBLIC repose_analysis repose_engine)
+add_dependencies(repose_report_data repose_version)
 add_library(repose_report STATIC
-  report/figure_set.cpp report/point_plan.cpp report/point_runner.cpp report/paper_data.cpp
-  ${CMAKE_BINARY_DIR}/generated/paper_data_embedded.cpp report/figure_data.cpp report/tradeoff_figure.cpp report/measured_presets.cpp report/figure_plot.cpp
-  report/report_writer.cpp report/mpi_world.cpp)
+  report/point_runner.cpp report/figure_plot.cpp report/report_writer.cpp report/mpi_world.cpp)
 target_include_directories(repose_report PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(repose_report PUBLIC repose_render repose_io repose_analysis repose_engine MPI::MPI_C)
+target_link_libraries(repose_report PUBLIC repose_report_data repose_render repose_io repose_analysis repose_engine MPI::MPI_C)
 add_dependencies(repose_report repose_version)
 
 # The GL shim must sit in each executable (see render/gl_shim.cpp).

@@ -8,5 +8,5 @@ endforeach()
 target_link_libraries(fuzz_scene PRIVATE repose_engine)
 target_link_libraries(fuzz_snapshot PRIVATE repose_io)
 vtk_module_autoinit(TARGETS fuzz_snapshot MODULES VTK::IOXML)
-# The planner only: the report library without the renderer would do, but it is one library.
-target_link_libraries(fuzz_figure_set PRIVATE repose_report)
+# The planner only: no renderer.
+target_link_libraries(fuzz_figure_set PRIVATE repose_report_data)

@@ -6,5 +6,5 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)"
-ctest --test-dir build --output-on-failure -LE long
+ctest --test-dir build --output-on-failure -LE long -j"$(nproc)"
 bash scripts/fuzz.sh ci

@@ -38,3 +38,15 @@ set_tests_properties(smoke_resume PROPERTIES LABELS "smoke;resume" TIMEOUT 600)
 # Figure sets: end to end, cache hits and misses, resume after SIGTERM/SIGKILL, 2 MPI ranks, bad sets.
 add_test(NAME smoke_figures COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/figures.sh $<TARGET_FILE:repose> ${CMAKE_SOURCE_DIR})
 set_tests_properties(smoke_figures PROPERTIES LABELS "smoke;figures" TIMEOUT 600)
+
+# scripts/test.sh runs one test per core (ctest -j"$(nproc)"; most tests use one core). COST is
+# each test's seconds measured on this 2-core machine (2026-12-16), so that the longest start
+# first on a fresh clone, which has no timing history. smoke_figures runs its points on every
+# core and 2 MPI ranks, and physics has a 2-thread test (OpenMP threads that share a core with
+# another test wait at every barrier: 120 s instead of 38), so each takes two slots.
+set_tests_properties(smoke_resume PROPERTIES COST 340)
+set_tests_properties(physics_quickstart_angles PROPERTIES COST 275)
+set_tests_properties(smoke_cli PROPERTIES COST 220)
+set_tests_properties(smoke_figures PROPERTIES COST 155 PROCESSORS 2)
+set_tests_properties(extremes PROPERTIES COST 75)
+set_tests_properties(physics PROPERTIES COST 38 PROCESSORS 2)

@@ -1,12 +1,16 @@
 #!/usr/bin/env bash
-# A short real drum run (the bundled quickstart, unshortened): the angle meter must give
-# angles in the physical range, the end caps higher than the middle, with error bars.
+# A short real drum run (the bundled quickstart at the fast preset's settings: t_c/10, half a
+# revolution of transient, one measured): the angle meter must give angles in the physical
+# range, the end caps higher than the middle, with error bars. The fast settings cost 0.375x
+# the scene's own (t_c/20, 1 + 1 revolutions), with the same measured revolution; the preset
+# study measured their bias at +0.6 deg at the end caps and +0.2 in the middle.
 set -euo pipefail
 repose=$1
 root=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-"$repose" run "$root/configs/examples/quickstart.json" --out "$work/run" --quiet
+"$repose" run "$root/configs/examples/quickstart.json" --out "$work/run" --quiet \
+  --set time.steps_per_contact=10 --set phases.transient_rev=0.5 --set phases.measure_rev=1
 python3 - "$work/run/result.json" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))

@@ -9,8 +9,9 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 scene="$root/configs/examples/quickstart.json"
+# t_c/10 (the fast preset's step) halves the cost; a resume is exact at any step.
 short=(--set phases.settle_max_s=0.2 --set phases.transient_rev=0.02 --set phases.measure_rev=0.08
-       --set output.snapshot_interval_s=0.02)
+       --set output.snapshot_interval_s=0.02 --set time.steps_per_contact=10)
 
 "$repose" run "$scene" --out "$work/whole" --quiet "${short[@]}" || fail "uninterrupted run"
 [ ! -e "$work/whole/checkpoint" ] || fail "a finished run kept its checkpoint"
