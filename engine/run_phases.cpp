@@ -14,13 +14,17 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
 }
+double clock_s() { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); }
 
 struct PhaseTimer {
     PhaseCost cost;
     Clock::time_point t0 = Clock::now(), last_report = Clock::now();
     std::uint64_t step0;
     double sim0;
-    PhaseTimer(const char* name, const Engine& e) : step0(e.steps()), sim0(e.time_s()) { cost.name = name; }
+    PhaseTimer(const char* name, const Engine& e, RunCursor& cur) : step0(e.steps()), sim0(e.time_s()) {
+        cost.name = name;
+        cur.phase_taken_up_s = clock_s();
+    }
     // `phase_start_s`: when the phase began, before any resume; the rate is this session's.
     void report(const Engine& e, double phase_start_s, double duration, const std::function<void(const Progress&)>& progress) {
         if (!progress) return;
@@ -42,6 +46,11 @@ struct PhaseTimer {
 };
 }  // namespace
 
+double phase_wall_so_far_s(const RunCursor& cursor) {
+    if (cursor.phase_taken_up_s == 0) return cursor.phase_wall_s;  // read from a checkpoint, not yet taken up
+    return cursor.phase_wall_s + (clock_s() - cursor.phase_taken_up_s);
+}
+
 double revolution_s(double omega_rpm) { return omega_rpm != 0.0 ? 60.0 / std::abs(omega_rpm) : 1.0; }
 
 RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& observers, const RunHooks& hooks,
@@ -55,6 +64,7 @@ RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& obser
         cur.phase_step = 0;
         cur.phase_start_s = engine.time_s();
         cur.phase_wall_s = 0;
+        cur.phase_taken_up_s = clock_s();
     };
     auto finish = [&](PhaseTimer& timer) {
         PhaseCost c = timer.finish(engine);
@@ -66,6 +76,7 @@ RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& obser
     // A stop keeps the wall time spent so far with the cursor.
     auto interrupted = [&](PhaseTimer& timer) {
         cur.phase_wall_s += timer.finish(engine).wall_seconds;
+        cur.phase_taken_up_s = clock_s();
         report.interrupted = true;
         return report;
     };
@@ -75,7 +86,7 @@ RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& obser
         if (settle) {
             report.settle_ran = true;
             engine.set_omega(0.0);
-            PhaseTimer timer("settle", engine);
+            PhaseTimer timer("settle", engine, cur);
             const auto check_every = std::uint64_t(std::max(1.0, std::round(1e-3 / dt)));  // every simulated ms
             const double threshold = scene.phases.settle_rms_speed_m_s;
             while (engine.time_s() - cur.phase_start_s < scene.phases.settle_max_s) {
@@ -107,7 +118,7 @@ RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& obser
     engine.set_omega(omega);
     // Spins for `duration`, calling `before_step` ahead of each step and once at the end.
     auto spin = [&](const char* name, double duration, const std::function<void()>& before_step) {
-        PhaseTimer timer(name, engine);
+        PhaseTimer timer(name, engine, cur);
         const auto steps = std::uint64_t(std::llround(duration / dt));
         for (; cur.phase_step <= steps; ++cur.phase_step) {
             if (cur.phase_step < steps && stop_here()) {

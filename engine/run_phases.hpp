@@ -37,6 +37,10 @@ struct RunCursor {
     std::uint64_t phase_step = 0;   // steps taken in the current phase
     double phase_start_s = 0;       // simulated time when it began
     double phase_wall_s = 0;        // wall seconds it used before a resume
+    // Steady-clock seconds when this process took the phase up (not saved): a checkpoint
+    // written mid-phase records phase_wall_s plus the time since, so a run killed after
+    // it and resumed still counts the wall time of every process that worked on it.
+    double phase_taken_up_s = 0;
     double settle_peak_rms_m_s = 0;
     double next_snapshot_s = 0;
     RunReport report;
@@ -48,6 +52,9 @@ struct Progress {
     double steps_per_second;
     double eta_s;
 };
+
+// The wall seconds the current phase has used so far, across resumes: what a checkpoint saves.
+double phase_wall_so_far_s(const RunCursor& cursor);
 
 // One revolution in seconds; a scene at omega = 0 counts a "revolution" as one second.
 double revolution_s(double omega_rpm);
