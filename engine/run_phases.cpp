@@ -47,7 +47,7 @@ struct PhaseTimer {
 }  // namespace
 
 double phase_wall_so_far_s(const RunCursor& cursor) {
-    if (cursor.phase_taken_up_s == 0) return cursor.phase_wall_s;  // read from a checkpoint, not yet taken up
+    if (cursor.phase_taken_up_s == 0) return cursor.phase_wall_s;  // no process is working on it now
     return cursor.phase_wall_s + (clock_s() - cursor.phase_taken_up_s);
 }
 
@@ -64,7 +64,7 @@ RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& obser
         cur.phase_step = 0;
         cur.phase_start_s = engine.time_s();
         cur.phase_wall_s = 0;
-        cur.phase_taken_up_s = clock_s();
+        cur.phase_taken_up_s = 0;
     };
     auto finish = [&](PhaseTimer& timer) {
         PhaseCost c = timer.finish(engine);
@@ -76,7 +76,7 @@ RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& obser
     // A stop keeps the wall time spent so far with the cursor.
     auto interrupted = [&](PhaseTimer& timer) {
         cur.phase_wall_s += timer.finish(engine).wall_seconds;
-        cur.phase_taken_up_s = clock_s();
+        cur.phase_taken_up_s = 0;
         report.interrupted = true;
         return report;
     };

@@ -37,9 +37,9 @@ struct RunCursor {
     std::uint64_t phase_step = 0;   // steps taken in the current phase
     double phase_start_s = 0;       // simulated time when it began
     double phase_wall_s = 0;        // wall seconds it used before a resume
-    // Steady-clock seconds when this process took the phase up (not saved): a checkpoint
-    // written mid-phase records phase_wall_s plus the time since, so a run killed after
-    // it and resumed still counts the wall time of every process that worked on it.
+    // Steady-clock seconds when this process took the phase up, 0 while none works on it
+    // (not saved): a checkpoint written mid-phase records phase_wall_s plus the time since,
+    // so a run killed after it and resumed still counts every process that worked on it.
     double phase_taken_up_s = 0;
     double settle_peak_rms_m_s = 0;
     double next_snapshot_s = 0;

@@ -128,7 +128,7 @@ nlohmann::json cursor_to_json(const RunCursor& c) {
     return {{"phase", c.phase},
             {"phase_step", c.phase_step},
             {"phase_start_s", c.phase_start_s},
-            {"phase_wall_s", c.phase == RunCursor::done ? c.phase_wall_s : phase_wall_so_far_s(c)},
+            {"phase_wall_s", phase_wall_so_far_s(c)},
             {"settle_peak_rms_m_s", c.settle_peak_rms_m_s},
             {"next_snapshot_s", c.next_snapshot_s},
             {"report",
