@@ -113,8 +113,9 @@ nlohmann::json measured_presets(const ReportInput& in) {
             {"git_revision", REPOSE_GIT_REVISION},
             {"results_revision", results_revision_of(in)},
             {"what",
-             "bias = mean over the runs (seeds) minus the reference's mean; err combines both means' errors (the larger of "
-             "the seeds' standard error and the runs' block errors); pareto: no cheaper entry is closer to the reference"},
+             "bias = mean over the runs (seeds), weighted by 1/err^2, minus the reference's mean; err combines both means' "
+             "errors (each 1/sqrt(sum 1/err^2), scaled up by sqrt(chi2/(n-1)) where the seeds scatter more than that); "
+             "pareto: no cheaper entry is closer to the reference"},
             {"reference", reference},
             {"entries", entries}};
 }

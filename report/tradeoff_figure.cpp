@@ -46,9 +46,13 @@ double cost_of(const nlohmann::json& r) { return number_at(r, {"derived", "parti
 constexpr std::array<double, 3> kColours[] = {{0.12, 0.35, 0.75}, {0.80, 0.20, 0.12}, {0.15, 0.60, 0.25}, {0.55, 0.25, 0.65},
                                               {0.90, 0.55, 0.05}, {0.30, 0.30, 0.30}, {0.10, 0.60, 0.65}, {0.65, 0.45, 0.20}};
 // One entry of the figure: a point, or (average_each_sweep) the points of one sweep, which
-// differ only in their seed. Its value is the mean; its error the larger of the scatter's
-// standard error and the propagated block errors, so that three seeds that happen to agree
-// do not claim more than their blocks allow.
+// differ only in their seed. Its value is the runs' mean weighted by 1/err^2, and its error
+// 1/sqrt(sum 1/err^2) scaled up by sqrt(chi2 / (n - 1)) when the runs scatter more than their
+// errors say (the Birge ratio): three seeds that happen to agree do not claim more than their
+// blocks allow, and one run whose profile fit hardly held a number (dTheta +- 29 deg when zeta
+// ran away) counts for as little as it knows instead of swamping the other two. Runs without
+// an error make it the plain mean and the larger of the scatter's standard error and the
+// combined errors.
 struct Group {
     std::string name;        // sweep name (averaged) or point label
     std::string knob;        // the series it is drawn in
@@ -60,31 +64,45 @@ struct Group {
     std::size_t measured = 0;
 };
 
-void summarise(Group& g, const std::string& quantity, const std::vector<const nlohmann::json*>& results) {
-    double sum = 0, sum_sq = 0, err_sq = 0, cost = 0;
-    std::size_t n = 0, with_err = 0;
-    for (const nlohmann::json* result : results) {
-        cost += cost_of(*result);
-        const Measured m = quantity_of(*result, quantity);
-        if (!std::isfinite(m.value)) continue;
-        ++n;
-        sum += m.value;
-        sum_sq += m.value * m.value;
+Measured combine_runs(const std::vector<Measured>& runs) {
+    const std::size_t n = runs.size();
+    if (n == 0) return {};
+    if (n == 1) return runs[0];
+    bool weighted = true;
+    for (const Measured& m : runs) weighted = weighted && std::isfinite(m.err) && m.err > 0;
+    double sum_w = 0, sum_wv = 0, err_sq = 0;
+    std::size_t with_err = 0;
+    for (const Measured& m : runs) {
+        const double w = weighted ? 1 / (m.err * m.err) : 1;
+        sum_w += w;
+        sum_wv += w * m.value;
         if (std::isfinite(m.err)) {
             err_sq += m.err * m.err;
             ++with_err;
         }
     }
-    g.cost = cost / double(results.size());
-    g.measured = n;
-    if (n == 0) return;
-    const double mean = sum / double(n);
-    double err = with_err ? std::sqrt(err_sq) / double(with_err) : NAN;
-    if (n >= 2) {
-        const double sd = std::sqrt(std::max(0.0, (sum_sq - double(n) * mean * mean) / double(n - 1)));
-        err = std::isfinite(err) ? std::max(err, sd / std::sqrt(double(n))) : sd / std::sqrt(double(n));
+    const double mean = sum_wv / sum_w;
+    double chi2 = 0;  // weighted scatter about the mean; with unit weights, (n - 1) sd^2
+    for (const Measured& m : runs) {
+        const double w = weighted ? 1 / (m.err * m.err) : 1;
+        chi2 += w * (m.value - mean) * (m.value - mean);
     }
-    g.value = {mean, err};
+    if (weighted) return {mean, std::sqrt(1 / sum_w) * std::max(1.0, std::sqrt(chi2 / double(n - 1)))};
+    const double scatter = std::sqrt(chi2 / double(n - 1) / double(n));
+    return {mean, with_err ? std::max(std::sqrt(err_sq) / double(with_err), scatter) : scatter};
+}
+
+void summarise(Group& g, const std::string& quantity, const std::vector<const nlohmann::json*>& results) {
+    double cost = 0;
+    std::vector<Measured> runs;
+    for (const nlohmann::json* result : results) {
+        cost += cost_of(*result);
+        const Measured m = quantity_of(*result, quantity);
+        if (std::isfinite(m.value)) runs.push_back(m);
+    }
+    g.cost = cost / double(results.size());
+    g.measured = runs.size();
+    if (!runs.empty()) g.value = combine_runs(runs);
 }
 
 void summarise(Group& g, const std::string& quantity, const std::vector<PointOutcome>& outcomes) {
@@ -371,8 +389,8 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
     d.notes.push_back("errors are |value - reference|; their bars combine the point's and the reference's block errors, so an "
                       "error inside its bar is not distinguishable from zero");
     if (f.average_each_sweep)
-        d.notes.push_back("each entry is the mean over its sweep's runs (seeds); its error is the larger of the seeds' standard "
-                          "error and the runs' block errors combined");
+        d.notes.push_back("each entry is the mean over its sweep's runs (seeds), weighted by 1/err^2; its error is "
+                          "1/sqrt(sum 1/err^2), scaled up by sqrt(chi2/(n-1)) where the seeds scatter more than that");
     return d;
 }
 

@@ -489,3 +489,55 @@ TEST_CASE("tradeoff figure averaged over seeds: means, their errors, and the pre
     CHECK(m["reference"]["runs"] == 2);
     CHECK(m["reference"]["values"]["theta_middle_deg"]["value"].get<double>() == Approx(40.1));
 }
+
+TEST_CASE("tradeoff figure averaged over seeds: a run that knows little counts for little", "[unit][figures]") {
+    // The mirrored half drum of presets_small, balanced preset: two seeds held dTheta to about
+    // 1 deg, the third's fit let zeta run away and gave 5.96 +- 28.68. The plain mean and its
+    // combined error (28.7 / 3 = 9.6 deg) let that run swamp the other two.
+    nlohmann::json doc = tiny_set({{{"name", "reference"}, {"set", {{"phases.measure_rev", 2}}}, {"vary", {{"seed", {1, 2}}}}},
+                                   {{"name", "half"}, {"set", {{"phases.measure_rev", 0.1}}}, {"vary", {{"seed", {1, 2, 3}}}}}},
+                                  {{{"kind", "tradeoff"}, {"reference", "reference"}, {"sweep", "half"}, {"average_each_sweep", true}}});
+    const FigureSet fs = parse(doc);
+    const Plan plan = plan_points(fs, "r");
+    REQUIRE(plan.points.size() == 5);
+    const double value[] = {5.62, 4.66, 5.96}, err[] = {0.90, 0.96, 28.68};
+    std::vector<PointOutcome> out(plan.points.size());
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        const Scene& s = plan.points[i].scene;
+        const bool ref = s.phases.measure_rev == 2;
+        out[i].ok = true;
+        out[i].result = ref ? result_with(45, 40.0, 0.1) : result_with(45, value[s.seed - 1], err[s.seed - 1]);
+        out[i].result["derived"] = {{"particles", 1000}};
+        out[i].result["observed"] = {{"steps", ref ? 2e6 : 1e5}};
+    }
+    const FigureData d = figure_data(fs.figures[0], plan, out);
+    REQUIRE(d.table.size() == 2);
+    const auto& half = d.table[0];
+    CHECK(half["runs"] == 3);
+    double sum_w = 0, sum_wv = 0;
+    for (int k = 0; k < 3; ++k) sum_w += 1 / (err[k] * err[k]), sum_wv += value[k] / (err[k] * err[k]);
+    const double mean = sum_wv / sum_w;  // 5.158: the third run moves it by less than 0.001 deg
+    CHECK(half["value"].get<double>() == Approx(mean));
+    CHECK(std::abs(mean - (5.62 / 0.81 + 4.66 / 0.9216) / (1 / 0.81 + 1 / 0.9216)) < 1e-3);
+    double chi2 = 0;
+    for (int k = 0; k < 3; ++k) chi2 += (value[k] - mean) * (value[k] - mean) / (err[k] * err[k]);
+    REQUIRE(chi2 < 2);  // the seeds agree within their errors: no Birge scaling
+    CHECK(half["err"].get<double>() == Approx(1 / std::sqrt(sum_w)));
+    CHECK(half["err"].get<double>() < 0.7);
+
+    // The same seeds scattering far beyond their errors: the error grows to the scatter's.
+    const double tight[] = {0.05, 0.05, 0.05};
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        const Scene& s = plan.points[i].scene;
+        if (s.phases.measure_rev == 2) continue;
+        out[i].result = result_with(45, value[s.seed - 1], tight[s.seed - 1]);
+        out[i].result["derived"] = {{"particles", 1000}};
+        out[i].result["observed"] = {{"steps", 1e5}};
+    }
+    const FigureData scattered = figure_data(fs.figures[0], plan, out);
+    const double plain_mean = (5.62 + 4.66 + 5.96) / 3;
+    double sd_sq = 0;
+    for (double v : value) sd_sq += (v - plain_mean) * (v - plain_mean) / 2;
+    CHECK(scattered.table[0]["value"].get<double>() == Approx(plain_mean));
+    CHECK(scattered.table[0]["err"].get<double>() == Approx(std::sqrt(sd_sq / 3)));
+}
