@@ -43,8 +43,11 @@ int presets_command(const PresetsOptions& o) {
                     std::printf("    %-17s not measured\n", q.key().c_str());
                     continue;
                 }
-                std::printf("    %-17s bias %+.2f +- %.2f%s\n", q.key().c_str(), q.value()["bias"].get<double>(),
-                            q.value()["err"].get<double>(), q.value().value("pareto", false) ? "  (on the Pareto front)" : "");
+                const nlohmann::json& runs = q.value().value("runs", nlohmann::json(nullptr));
+                const std::string from = runs.is_number() && runs != v["runs"] ? "  (from " + runs.dump() + " of " + v["runs"].dump() + " runs)" : "";
+                std::printf("    %-17s bias %+.2f +- %.2f%s%s\n", q.key().c_str(), q.value()["bias"].get<double>(),
+                            q.value()["err"].get<double>(), q.value().value("pareto", false) ? "  (on the Pareto front)" : "",
+                            from.c_str());
             }
         }
     }

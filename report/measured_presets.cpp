@@ -86,7 +86,7 @@ nlohmann::json measured_presets(const ReportInput& in) {
                                  {"scene", scene_summary(r, first->particles_estimate)},
                                  {"values", nlohmann::json::object()}};
                 }
-                reference["values"][q] = {{"value", row["value"]}, {"err", row["err"]}};
+                reference["values"][q] = {{"value", row["value"]}, {"err", row["err"]}, {"runs", row["measured_runs"]}};
                 continue;
             }
             nlohmann::json& e = entries[sweep];
@@ -100,7 +100,7 @@ nlohmann::json measured_presets(const ReportInput& in) {
                      {"errors", nlohmann::json::object()}};
             }
             if (row.contains("bias"))
-                e["errors"][q] = {{"bias", row["bias"]}, {"err", row["error_err"]}, {"pareto", row["pareto"]}};
+                e["errors"][q] = {{"bias", row["bias"]}, {"err", row["error_err"]}, {"pareto", row["pareto"]}, {"runs", row["measured_runs"]}};
             else
                 e["errors"][q] = nullptr;
             if (row.contains("relative_cost")) e["relative_cost"] = row["relative_cost"];
@@ -115,7 +115,8 @@ nlohmann::json measured_presets(const ReportInput& in) {
             {"what",
              "bias = mean over the runs (seeds), weighted by 1/err^2, minus the reference's mean; err combines both means' "
              "errors (each 1/sqrt(sum 1/err^2), scaled up by sqrt(chi2/(n-1)) where the seeds scatter more than that); "
-             "pareto: no cheaper entry is closer to the reference"},
+             "pareto: no cheaper entry is closer to the reference; runs: how many runs measured the quantity (a fit may leave "
+             "zeta out)"},
             {"reference", reference},
             {"entries", entries}};
 }

@@ -149,7 +149,7 @@ SummaryTable tradeoff_summary(const ReportInput& in, const std::vector<Row>& poi
     for (std::size_t k = 0; k < in.figures.size() && k < in.set->figures.size(); ++k)
         if (in.set->figures[k].kind == FigureKind::tradeoff) figures.push_back(k);
     if (figures.empty()) return t;
-    t.columns = {"entry", "cost (1e9 particle-steps)", "cost (x reference)", "wall (s)"};
+    t.columns = {"entry", "cost (1e9 particle-steps)", "cost (x reference)", "wall (s per run)"};
     const std::size_t first = t.columns.size();
     for (std::size_t k : figures) {
         std::string header = quantity_header(in.set->figures[k].quantity);
@@ -171,6 +171,17 @@ SummaryTable tradeoff_summary(const ReportInput& in, const std::vector<Row>& poi
                 cell[0] = label;
                 for (const Row& w : points)
                     if (w.label == point) cell[3] = fmt(w.wall_s, "%.0f");
+                if (row.contains("sweep")) {  // a mean over the sweep's seeds: their mean wall time
+                    double wall = 0;
+                    int n = 0;
+                    for (std::size_t i = 0; i < in.plan->points.size() && i < in.points.size(); ++i) {
+                        const auto& sw = in.plan->points[i].sweeps;
+                        if (std::find(sw.begin(), sw.end(), row["sweep"].get<std::string>()) == sw.end()) continue;
+                        wall += in.points[i].wall_s;
+                        ++n;
+                    }
+                    if (n) cell[3] = fmt(wall / n, "%.0f");
+                }
             }
             const double steps = number_at(row, {"particle_steps"}), cost = number_at(row, {"relative_cost"});
             if (std::isfinite(steps)) cell[1] = fmt(steps / 1e9, "%.3g");
@@ -180,6 +191,8 @@ SummaryTable tradeoff_summary(const ReportInput& in, const std::vector<Row>& poi
             else if (std::isfinite(number_at(row, {"error_vs_reference"})))
                 cell[first + c] = pm(number_at(row, {"error_vs_reference"}), number_at(row, {"error_err"})) +
                                   (row.value("pareto", nlohmann::json(false)) == true ? " *" : "");
+            const double runs = number_at(row, {"runs"}), measured = number_at(row, {"measured_runs"});
+            if (cell[first + c] != "-" && measured < runs) cell[first + c] += fmt(measured, " (%.0f") + fmt(runs, " of %.0f runs)");
         }
     }
     order.insert(order.end(), references.begin(), references.end());

@@ -321,6 +321,9 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
             summarise(g, f.quantity, outcomes);
         nlohmann::json row = {{"point", f.average_each_sweep && g.kept.is_null() ? g.name + " (mean of " + std::to_string(g.points.size()) + ")" : g.name}};
         describe(g, row);
+        // Runs whose fit left this quantity out (zeta unconstrained) do not count: a mean of
+        // 1 of 3 seeds says so.
+        if (f.average_each_sweep) row["measured_runs"] = g.measured;
         if (g.measured == 0 || !std::isfinite(g.cost)) {
             row["note"] = f.quantity + " not measured";
             d.table.push_back(row);
@@ -360,6 +363,7 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
                               {"pareto", nullptr}};
     if (kept.is_null()) {
         describe(ref, ref_row);
+        if (f.average_each_sweep) ref_row["measured_runs"] = ref.measured;
     } else {
         ref_row["particle_steps"] = ref.cost;
         ref_row["reference_result"] = f.reference_result;

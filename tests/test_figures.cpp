@@ -344,7 +344,7 @@ TEST_CASE("report: the tradeoff figures side by side in one table, every quantit
     write_report(in, dir.string());
     std::ifstream file(dir / "report.md");
     const std::string md((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
-    CHECK_THAT(md, Contains("| entry | cost (1e9 particle-steps) | cost (x reference) | wall (s) | Theta_middle (deg) | Theta_endcap (deg) |"));
+    CHECK_THAT(md, Contains("| entry | cost (1e9 particle-steps) | cost (x reference) | wall (s per run) | Theta_middle (deg) | Theta_endcap (deg) |"));
     // |42 - 40| +- sqrt(0.5^2 + 0.1^2); on both fronts (the cheapest entry); 1e8 particle-steps, 0.05 of the reference.
     CHECK_THAT(md, Contains("| measure: phases.measure_rev = 0.1 | 0.1 | 0.05 | 10 | 2.00 ± 0.51 * | 1.00 ± 0.51 * |"));
     CHECK_THAT(md, Contains("| measure: phases.measure_rev = 0.4 | 0.4 | 0.2 | 40 | 0.50 ± 0.22 * | 0.00 ± 0.22 * |"));
@@ -540,4 +540,37 @@ TEST_CASE("tradeoff figure averaged over seeds: a run that knows little counts f
     for (double v : value) sd_sq += (v - plain_mean) * (v - plain_mean) / 2;
     CHECK(scattered.table[0]["value"].get<double>() == Approx(plain_mean));
     CHECK(scattered.table[0]["err"].get<double>() == Approx(std::sqrt(sd_sq / 3)));
+    CHECK(scattered.table[0]["measured_runs"] == 3);
+
+    // A run whose analysis left the quantity out (a fit that did not hold zeta): the mean is
+    // of the other two, and every output says it is 2 of 3 runs.
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        out[i].result["scene"] = plan.points[i].resolved;
+        out[i].wall_s = 10.0 * double(plan.points[i].scene.seed);
+        if (plan.points[i].scene.phases.measure_rev != 2 && plan.points[i].scene.seed == 3)
+            out[i].result["theta_middle_deg"] = nullptr;
+    }
+    const FigureData two = figure_data(fs.figures[0], plan, out);
+    CHECK(two.table[0]["runs"] == 3);
+    CHECK(two.table[0]["measured_runs"] == 2);
+    CHECK(two.table[0]["value"].get<double>() == Approx((5.62 + 4.66) / 2));
+    CHECK(two.table[1]["measured_runs"] == 2);  // the reference's two seeds
+    ReportInput in;
+    in.set = &fs;
+    in.plan = &plan;
+    in.points = out;
+    in.figures = {two};
+    in.files.resize(1);
+    in.beds.resize(plan.beds.size());
+    const nlohmann::json m = measured_presets(in);
+    CHECK(m["entries"]["half"]["runs"] == 3);
+    CHECK(m["entries"]["half"]["errors"]["theta_middle_deg"]["runs"] == 2);
+    CHECK(m["reference"]["values"]["theta_middle_deg"]["runs"] == 2);
+    const auto dir = test::output_dir() / "tradeoff_two_of_three";
+    std::filesystem::create_directories(dir);
+    write_report(in, dir.string());
+    std::ifstream file(dir / "report.md");
+    const std::string md((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+    CHECK_THAT(md, Contains(" (2 of 3 runs) |"));
+    CHECK_THAT(md, Contains("| half (mean of 3) | 0.1 | 0.05 | 20 |"));  // the seeds' mean wall time: 10, 20, 30 s
 }
