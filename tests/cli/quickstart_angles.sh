@@ -3,7 +3,7 @@
 # revolution of transient, one measured): the angle meter must give angles in the physical
 # range, the end caps higher than the middle, with error bars. The fast settings cost 0.375x
 # the scene's own (t_c/20, 1 + 1 revolutions), with the same measured revolution; the preset
-# study measured their bias at +0.6 deg at the end caps and +0.2 in the middle.
+# study measured their bias at -0.38 +- 0.35 deg at the end caps and -0.09 +- 0.23 in the middle.
 set -euo pipefail
 repose=$1
 root=$2
