@@ -66,15 +66,8 @@ nlohmann::json measured_presets(const ReportInput& in) {
             const std::string sweep = row["sweep"];
             // The sweep's first point gives its knobs and the study's scene.
             const PlannedPoint* first = nullptr;
-            double wall = 0;
-            int runs = 0;
-            for (std::size_t i = 0; i < plan.points.size(); ++i) {
-                const auto& sw = plan.points[i].sweeps;
-                if (std::find(sw.begin(), sw.end(), sweep) == sw.end()) continue;
-                if (!first) first = &plan.points[i];
-                wall += in.points[i].wall_s;
-                ++runs;
-            }
+            for (const PlannedPoint& p : plan.points)
+                if (!first && std::find(p.sweeps.begin(), p.sweeps.end(), sweep) != p.sweeps.end()) first = &p;
             if (!first) continue;
             if (row.value("reference", false)) {
                 if (reference.is_null()) {
@@ -96,7 +89,7 @@ nlohmann::json measured_presets(const ReportInput& in) {
                      {"settings", knobs(first->resolved)},
                      {"runs", row["runs"]},
                      {"particle_steps", row["particle_steps"]},
-                     {"wall_seconds_per_run", runs ? nlohmann::json(wall / runs) : nlohmann::json(nullptr)},
+                     {"wall_seconds_per_run", json_number(sweep_mean_wall_s(in, sweep))},
                      {"errors", nlohmann::json::object()}};
             }
             if (row.contains("bias"))

@@ -171,17 +171,7 @@ SummaryTable tradeoff_summary(const ReportInput& in, const std::vector<Row>& poi
                 cell[0] = label;
                 for (const Row& w : points)
                     if (w.label == point) cell[3] = fmt(w.wall_s, "%.0f");
-                if (row.contains("sweep")) {  // a mean over the sweep's seeds: their mean wall time
-                    double wall = 0;
-                    int n = 0;
-                    for (std::size_t i = 0; i < in.plan->points.size() && i < in.points.size(); ++i) {
-                        const auto& sw = in.plan->points[i].sweeps;
-                        if (std::find(sw.begin(), sw.end(), row["sweep"].get<std::string>()) == sw.end()) continue;
-                        wall += in.points[i].wall_s;
-                        ++n;
-                    }
-                    if (n) cell[3] = fmt(wall / n, "%.0f");
-                }
+                if (row.contains("sweep")) cell[3] = fmt(sweep_mean_wall_s(in, row["sweep"]), "%.0f");  // a mean over seeds
             }
             const double steps = number_at(row, {"particle_steps"}), cost = number_at(row, {"relative_cost"});
             if (std::isfinite(steps)) cell[1] = fmt(steps / 1e9, "%.3g");
@@ -204,6 +194,18 @@ SummaryTable tradeoff_summary(const ReportInput& in, const std::vector<Row>& poi
 
 std::string results_revision_of(const ReportInput& in) {
     return in.results_revision.empty() ? std::string(REPOSE_RESULTS_REVISION) : in.results_revision;
+}
+
+double sweep_mean_wall_s(const ReportInput& in, const std::string& sweep) {
+    double wall = 0;
+    int runs = 0;
+    for (std::size_t i = 0; i < in.plan->points.size() && i < in.points.size(); ++i) {
+        const auto& sw = in.plan->points[i].sweeps;
+        if (std::find(sw.begin(), sw.end(), sweep) == sw.end()) continue;
+        wall += in.points[i].wall_s;
+        ++runs;
+    }
+    return runs ? wall / runs : NAN;
 }
 
 nlohmann::json report_values(const ReportInput& in) {

@@ -33,6 +33,8 @@ struct ReportInput {
 
 // The results revision the report's runs were made by.
 std::string results_revision_of(const ReportInput& in);
+// The mean wall seconds of a sweep's runs (its seeds); NAN when the plan has none in it.
+double sweep_mean_wall_s(const ReportInput& in, const std::string& sweep);
 
 nlohmann::json report_values(const ReportInput& in);
 // Writes values.json, report.md and report.html into dir (each atomically).

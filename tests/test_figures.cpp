@@ -71,6 +71,15 @@ std::map<std::string, nlohmann::json> rows_by_point(const nlohmann::json& table)
     return rows;
 }
 
+// Writes the report into the tests' output folder NAME and returns its report.md.
+std::string report_md(const ReportInput& in, const std::string& name) {
+    const auto dir = test::output_dir() / name;
+    std::filesystem::create_directories(dir);
+    write_report(in, dir.string());
+    std::ifstream file(dir / "report.md");
+    return std::string((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+}
+
 }  // namespace
 
 TEST_CASE("figure set: sweeps become points, product and zip", "[unit][figures]") {
@@ -339,11 +348,7 @@ TEST_CASE("report: the tradeoff figures side by side in one table, every quantit
     for (const auto& f : fs.figures) in.figures.push_back(figure_data(f, plan, out));
     in.files.resize(in.figures.size());
     in.beds.resize(plan.beds.size());
-    const auto dir = test::output_dir() / "tradeoff_summary";
-    std::filesystem::create_directories(dir);
-    write_report(in, dir.string());
-    std::ifstream file(dir / "report.md");
-    const std::string md((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+    const std::string md = report_md(in, "tradeoff_summary");
     CHECK_THAT(md, Contains("| entry | cost (1e9 particle-steps) | cost (x reference) | wall (s per run) | Theta_middle (deg) | Theta_endcap (deg) |"));
     // |42 - 40| +- sqrt(0.5^2 + 0.1^2); on both fronts (the cheapest entry); 1e8 particle-steps, 0.05 of the reference.
     CHECK_THAT(md, Contains("| measure: phases.measure_rev = 0.1 | 0.1 | 0.05 | 10 | 2.00 ± 0.51 * | 1.00 ± 0.51 * |"));
@@ -566,11 +571,7 @@ TEST_CASE("tradeoff figure averaged over seeds: a run that knows little counts f
     CHECK(m["entries"]["half"]["runs"] == 3);
     CHECK(m["entries"]["half"]["errors"]["theta_middle_deg"]["runs"] == 2);
     CHECK(m["reference"]["values"]["theta_middle_deg"]["runs"] == 2);
-    const auto dir = test::output_dir() / "tradeoff_two_of_three";
-    std::filesystem::create_directories(dir);
-    write_report(in, dir.string());
-    std::ifstream file(dir / "report.md");
-    const std::string md((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+    const std::string md = report_md(in, "tradeoff_two_of_three");
     CHECK_THAT(md, Contains(" (2 of 3 runs) |"));
     CHECK_THAT(md, Contains("| half (mean of 3) | 0.1 | 0.05 | 20 |"));  // the seeds' mean wall time: 10, 20, 30 s
 }
