@@ -42,6 +42,8 @@ cat <<EOF
 Left by hand:
 - read data/studies/tradeoff/report.md; write its table and reading into README's speed-against-
   accuracy section, and choose the defaults from its Pareto front (say which, and why);
+- say there that the set's wall seconds are lower bounds (see $here/README.md): its costs
+  compare in particle-steps;
 - git rm -r $here/state (the runs' saved state is no longer needed) and say so in $here/README.md;
 - commit $here/{result.json,theta_profile.csv,windows} and data/studies/tradeoff/.
 EOF
