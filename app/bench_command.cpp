@@ -6,6 +6,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
 
 #include "commands.hpp"
 #include "describe.hpp"
@@ -138,6 +141,38 @@ void export_lammps(const Engine& e, const std::string& dir) {
     write_file_atomic(dir + "/params.lmp", params);
 }
 
+// The bed mirrored in x (copy 1), in z (copy 2) or both (copy 3): a mirror image of a
+// settled bed is a settled bed with the same contacts, met in another order once sorted by cell.
+std::vector<InitialGrain> mirrored(std::vector<InitialGrain> bed, int copy, double length_m) {
+    for (InitialGrain& g : bed) {
+        if (copy & 1) g.position_m.x = -g.position_m.x, g.velocity_m_s.x = -g.velocity_m_s.x;
+        if (copy & 2) g.position_m.z = length_m - g.position_m.z, g.velocity_m_s.z = -g.velocity_m_s.z;
+    }
+    return bed;
+}
+
+template <class T>
+void evict(const std::vector<T>& v) {
+#if defined(__x86_64__) || defined(__i386__)
+    const char* p = reinterpret_cast<const char*>(v.data());
+    for (std::size_t b = 0; b < v.size() * sizeof(T); b += 64) _mm_clflush(p + b);
+#else
+    (void)v;
+    throw std::runtime_error("--evict-caches: flushing caches is written for x86 only");
+#endif
+}
+
+// Every array the step reads or writes, out of every cache level.
+void evict_engine(const Engine& e) {
+    const Grains& g = e.grains();
+    evict(g.position), evict(g.velocity), evict(g.force), evict(g.radius), evict(g.inv_mass), evict(g.id);
+    for (const auto& w : g.wall_spring) evict(w);
+    evict(e.neighbours().partners()), evict(e.neighbours().starts());
+#if defined(__x86_64__) || defined(__i386__)
+    _mm_mfence();
+#endif
+}
+
 nlohmann::json bench_one(long grains, const BenchOptions& o) {
     Scene scene = bench_scene(grains);
     const std::string cache = o.cache_dir.empty() ? default_cache() : o.cache_dir;
@@ -162,19 +197,42 @@ nlohmann::json bench_one(long grains, const BenchOptions& o) {
     auto t0 = std::chrono::steady_clock::now();
     auto engine = std::make_unique<Engine>(scene, &start);
     const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::vector<std::unique_ptr<Engine>> copies;  // the mirrored copies, beyond the first
+    for (int c = 1; c < o.mirrored_copies; ++c) {
+        const std::vector<InitialGrain> bed = mirrored(start, c, scene.drum.length_m);
+        copies.push_back(std::make_unique<Engine>(scene, &bed));
+    }
     std::vector<InitialGrain> start_copy;
     if (!o.export_lammps.empty()) start_copy = start;
     std::vector<InitialGrain>().swap(start);
-    engine->set_threads(o.threads);
+    std::vector<Engine*> engines{engine.get()};
+    for (auto& c : copies) engines.push_back(c.get());
+    for (Engine* e : engines) {
+        e->set_threads(o.threads);
+        e->set_omega(scene.drum.omega_rpm * 2.0 * kPi / 60.0);
+    }
+    for (long k = 0; k < o.warm_steps; ++k)
+        for (Engine* e : engines) e->step();
     const bool peak_reset = reset_peak_resident();
-    engine->set_omega(scene.drum.omega_rpm * 2.0 * kPi / 60.0);
     const std::uint64_t rebuilds0 = engine->neighbour_rebuilds();
-    auto t_run = std::chrono::steady_clock::now();
     const long steps = o.particle_steps > 0 ? std::max(10L, long(std::ceil(o.particle_steps / double(engine->size())))) : o.steps;
-    for (long k = 0; k < steps; ++k) engine->step();
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();
+    double wall = 0;  // the timed steps of every copy
+    if (o.evict_caches) {  // each step timed alone, after its eviction
+        for (long k = 0; k < steps; ++k)
+            for (Engine* e : engines) {
+                evict_engine(*e);
+                auto t = std::chrono::steady_clock::now();
+                e->step();
+                wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+            }
+    } else {
+        auto t_run = std::chrono::steady_clock::now();
+        for (long k = 0; k < steps; ++k)
+            for (Engine* e : engines) e->step();
+        wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();
+    }
     const std::size_t peak = peak_reset ? peak_resident_bytes() : resident_bytes();
-    const double n = double(engine->size());
+    const double n = double(engine->size()), grain_steps = n * double(steps) * double(engines.size());
     if (!o.export_lammps.empty()) {  // the bed as it was before the timed steps
         Engine fresh(scene, &start_copy);
         export_lammps(fresh, o.export_lammps);
@@ -183,9 +241,12 @@ nlohmann::json bench_one(long grains, const BenchOptions& o) {
         {"particles", engine->size()},
         {"steps", steps},
         {"threads", o.threads},
-        {"particle_steps_per_second", n * double(steps) / wall},
-        {"ns_per_particle_step", 1e9 * wall / (n * double(steps))},
-        {"bytes_per_grain", double(peak > rss_before ? peak - rss_before : 0) / n},
+        {"particle_steps_per_second", grain_steps / wall},
+        {"ns_per_particle_step", 1e9 * wall / grain_steps},
+        {"bytes_per_grain", double(peak > rss_before ? peak - rss_before : 0) / (n * double(engines.size()))},
+        {"warm_steps", o.warm_steps},
+        {"mirrored_copies", engines.size()},
+        {"evicted_caches", o.evict_caches},
         {"engine_bytes_per_grain", double(engine->bytes()) / n},
         {"wall_seconds", wall},
         {"setup_seconds", setup_s},
@@ -211,10 +272,13 @@ int bench_command(const BenchOptions& o) {
         if (o.json) {
             std::printf("%s\n", r.dump().c_str());
         } else {
-            std::printf("%8zu grains  L = %.4f m  %6ld steps  %.3e particle-steps/s  %.1f ns/particle-step  %.0f bytes/grain (RSS)  %.0f bytes/grain (arrays)\n",
+            std::string diagnostics;
+            if (o.mirrored_copies > 1) diagnostics += "  " + std::to_string(o.mirrored_copies) + " mirrored copies in turn";
+            if (o.evict_caches) diagnostics += "  caches evicted before each step";
+            std::printf("%8zu grains  L = %.4f m  %6ld steps  %.3e particle-steps/s  %.1f ns/particle-step  %.0f bytes/grain (RSS)  %.0f bytes/grain (arrays)%s\n",
                         r["particles"].get<std::size_t>(), r["drum_length_m"].get<double>(), r["steps"].get<long>(),
                         r["particle_steps_per_second"].get<double>(), r["ns_per_particle_step"].get<double>(),
-                        r["bytes_per_grain"].get<double>(), r["engine_bytes_per_grain"].get<double>());
+                        r["bytes_per_grain"].get<double>(), r["engine_bytes_per_grain"].get<double>(), diagnostics.c_str());
         }
     }
     if (results.size() >= 2 && !o.json) {

@@ -66,6 +66,17 @@ int main(int argc, char** argv) {
     bench_cmd->add_option("--export-lammps", bench.export_lammps,
                           "Also write the settled bed (bed.data) and the same contact constants (params.lmp) for LAMMPS into DIR");
     bench_cmd->add_option("--cache", bench.cache_dir, "Directory for settled benchmark beds (default ~/.cache/repose)");
+    bench_cmd->add_option("--warm-steps", bench.warm_steps,
+                          "Untimed steps of the turning drum before the timed ones (default 0: a bed at rest that starts to turn)")
+        ->check(CLI::Range(0L, 100000000L));
+    bench_cmd->add_option("--mirrored-copies", bench.mirrored_copies,
+                          "Step 1, 2 or 4 copies of each bed in turn, mirrored in x and/or z: the same work and memory per grain "
+                          "in a different order of contact outcomes (a diagnostic: a small bed's cost with and without the branch "
+                          "predictor learning its contacts)")
+        ->check(CLI::IsMember({1, 2, 4}));
+    bench_cmd->add_flag("--evict-caches", bench.evict_caches,
+                        "Flush the engine's arrays from every cache level before each timed step, and time the steps alone (a "
+                        "diagnostic: a bed's cost when its state streams from memory)");
 
     repose::MeasureOptions measure;
     repose::PresetsOptions presets;

@@ -226,6 +226,24 @@ assert r["particle_steps_per_second"] > 0
 # near misses within the skin (3.85-3.99 from 3,200 to 300,000 grains).
 assert 3 < r["list_pairs_per_grain"] < 5, r["list_pairs_per_grain"]
 PY
+# The diagnostics: mirrored copies of the bed stepped in turn (the cost is per grain of all
+# copies), caches evicted before each step, untimed warm-up steps; a copy count other than 1,
+# 2 or 4 is refused with the option's name.
+"$repose" bench --tiled-bed --grains 3500 --steps 10 --warm-steps 5 --mirrored-copies 2 --evict-caches --json \
+  --cache "$work/cache" > "$work/diag.json" || fail "bench diagnostics"
+python3 - "$work/diag.json" <<'PY' || fail "bench diagnostics JSON"
+import json, sys
+r = json.loads(open(sys.argv[1]).read().strip().splitlines()[-1])
+assert r["mirrored_copies"] == 2 and r["evicted_caches"] is True and r["warm_steps"] == 5, r
+assert r["steps"] == 10 and r["particle_steps_per_second"] > 0
+# Two copies of the bed: the memory per grain stays a grain's, not two.
+assert r["bytes_per_grain"] < 400, r["bytes_per_grain"]
+assert abs(r["ns_per_particle_step"] * 1e-9 * r["particle_steps_per_second"] - 1) < 1e-9
+PY
+if "$repose" bench --grains 1000 --steps 5 --mirrored-copies 3 --cache "$work/cache" 2> "$work/copies.err"; then
+  fail "bench --mirrored-copies 3 was accepted"
+fi
+grep -q -- "--mirrored-copies" "$work/copies.err" || { cat "$work/copies.err"; fail "the refusal does not name --mirrored-copies"; }
 echo "ok: bench"
 
 # Every shipped figure set plans (each point's scene, contact constants and fill are checked,
