@@ -26,6 +26,7 @@
 //                                  F_t = -k_s xi;  if |F_t| > mu_w F_n: xi <- xi mu_w F_n / (k_s |xi|)
 // Force on i: F_n n + F_t; the partner gets the opposite (walls absorb it).
 #pragma once
+#include <algorithm>
 #include <cmath>
 
 #include "vec3.hpp"
@@ -39,14 +40,14 @@ inline double normal_force(double k_n, double gamma_n, double overlap, double v_
     return f > 0.0 ? f : 0.0;
 }
 
-// Eq. 2: viscous tangential force on i, capped by Coulomb. The two regimes are told apart
-// on squares (gamma_t |v_t| < mu F_n, both sides >= 0): most contacts of a drum's bed are
-// viscous, and they then pay no square root and no division, the longest latencies of
-// the force loop.
+// Eq. 2: viscous tangential force on i, capped by Coulomb: the dashpot's gamma_t, or the
+// sliding contact's mu F_n / |v_t| where that is smaller. A min, not a branch: which regime a
+// contact is in is a coin toss in a large bed, and a mispredicted branch there cost more
+// (5 % of a 29,000-grain step) than the square root and division that a branch on squares
+// spared the viscous contacts. At v_t = 0 the quotient is inf or NaN and min keeps gamma_t.
 inline Vec3 viscous_tangential_force(Vec3 v_t, double gamma_t, double mu, double f_n) {
-    const double speed2 = norm2(v_t), cap = mu * f_n;
-    if (gamma_t * gamma_t * speed2 <= cap * cap) return -gamma_t * v_t;  // also v_t = 0
-    return -(cap / std::sqrt(speed2)) * v_t;
+    const double sliding = mu * f_n / std::sqrt(norm2(v_t));
+    return -std::min(gamma_t, sliding) * v_t;
 }
 
 // Eq. 3: static-friction spring on i; updates the stored elongation xi in place.
