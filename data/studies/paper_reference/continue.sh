@@ -14,8 +14,8 @@
 # Logs: runs/paper_reference.log, runs/tradeoff.log.
 set -euo pipefail
 cd "$(git rev-parse --show-toplevel)"
-study_rev=f9e6207
-bin=build-study/build/repose
+source data/studies/paper_reference/study.sh
+bin=$study_bin
 
 bash data/studies/paper_reference/restore.sh
 
@@ -30,8 +30,7 @@ running() { pgrep -f -- "$1" > /dev/null; }
 # before nice counts: a nice-19 job in its own group still takes half the machine from a
 # build. The group's own nice value makes it yield (written once setsid has made the group).
 yield_cpu() { sleep 1; echo 19 > "/proc/$1/autogroup" 2>/dev/null || true; }
-set_done() { ! "$bin" figures configs/figures/tradeoff.json --out runs/tradeoff/out --cache runs/tradeoff/cache \
-               --dry-run 2>/dev/null | grep -qE '^  point .* (to run|checkpoint|failed)'; }
+set_done() { ! set_left > /dev/null; }
 # The reference takes one core while the set runs on the other, both once the set is done.
 start_reference() {
   local threads=$1

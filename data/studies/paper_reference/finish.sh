@@ -9,16 +9,13 @@
 set -euo pipefail
 cd "$(git rev-parse --show-toplevel)"
 here=data/studies/paper_reference
-results_revision=a284bcfbcae5332f
-study_bin=build-study/build/repose
+source "$here/study.sh"
 
 [ -f runs/paper_reference/result.json ] || {
   echo "finish.sh: runs/paper_reference/result.json is not there: the reference run has not finished" >&2
   exit 1
 }
-# The set is done when its dry run lists no point still to run, checkpointed or failed.
-if "$study_bin" figures configs/figures/tradeoff.json --out runs/tradeoff/out --cache runs/tradeoff/cache \
-     --dry-run 2>/dev/null | grep -E '^  point .* (to run|checkpoint|failed)'; then
+if set_left; then
   echo "finish.sh: the tradeoff set has the points above left (continue.sh goes on with them)" >&2
   exit 1
 fi
