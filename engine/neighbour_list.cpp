@@ -55,6 +55,28 @@ void NeighbourList::cell_order(const std::vector<Vec3>& position, std::vector<st
     order.assign(cell_grain_.begin(), cell_grain_.end());
 }
 
+// Closest partners first. Between rebuilds the grains touching i are then mostly the
+// first ones of its list, so the force loop's contact test runs taken...taken,
+// not-taken...not-taken: a pattern the branch predictor learns, where the cell order's
+// mixed outcomes (about half of a dense bed's listed pairs touch) mispredict at random.
+// Lists are short (~6 partners in a monodisperse bed): insertion sort; a longer one
+// (a wide size mix) stays in cell order.
+void NeighbourList::sort_by_gap(std::size_t first, float* gap) {
+    std::uint32_t* p = partner_.data() + first;
+    const std::size_t count = partner_.size() - first;
+    for (std::size_t k = 1; k < count; ++k) {
+        const float g = gap[k];
+        const std::uint32_t j = p[k];
+        std::size_t m = k;
+        for (; m > 0 && gap[m - 1] > g; --m) {
+            gap[m] = gap[m - 1];
+            p[m] = p[m - 1];
+        }
+        gap[m] = g;
+        p[m] = j;
+    }
+}
+
 void NeighbourList::build(const std::vector<Vec3>& position, const std::vector<double>& radius) {
     const std::size_t n = position.size();
     bin(position);
@@ -63,6 +85,7 @@ void NeighbourList::build(const std::vector<Vec3>& position, const std::vector<d
     // never doubles) as the bed moves.
     const std::size_t last = partner_.size();
     partner_.clear();
+    float gap[kSortedMax];  // of grain i's partners: distance less r_j
     if (partner_.capacity() < last + last / 4) partner_.reserve(last + last / 4);
     for (std::size_t i = 0; i < n; ++i) {
         start_[i] = std::uint32_t(partner_.size());
@@ -86,10 +109,16 @@ void NeighbourList::build(const std::vector<Vec3>& position, const std::vector<d
                     double reach = ri + radius[j];
                     Vec3 d = position[j] - xi;
                     if (period_ > 0) d.z -= period_ * std::nearbyint(d.z / period_);  // nearest image
-                    if (norm2(d) < reach * reach) partner_.push_back(j);
+                    const double d2 = norm2(d);
+                    if (d2 < reach * reach) {
+                        const std::size_t m = partner_.size() - start_[i];
+                        if (m < kSortedMax) gap[m] = float(std::sqrt(d2) - radius[j]);
+                        partner_.push_back(j);
+                    }
                 }
             }
         }
+        if (partner_.size() - start_[i] <= kSortedMax) sort_by_gap(start_[i], gap);
     }
     start_[n] = std::uint32_t(partner_.size());
     if (partner_.capacity() > partner_.size() + partner_.size() / 2 + 64) {

@@ -44,6 +44,8 @@ public:
 private:
     int cell_of(Vec3 p) const;
     void bin(const std::vector<Vec3>& position);
+    static constexpr std::size_t kSortedMax = 64;
+    void sort_by_gap(std::size_t first, float* gap);
 
     Vec3 lo_{};
     double cell_size_ = 1, inv_cell_ = 1, inv_cell_z_ = 1, skin_ = 0, period_ = 0;

@@ -1,7 +1,8 @@
-// Unit: the Verlet list gives the same forces as a brute-force O(N^2) reference.
+// Unit: the Verlet list gives the same forces as a brute-force O(N^2) reference, closest partners first.
 #include <catch2/catch.hpp>
 
 #include "engine/contact_law.hpp"
+#include "engine/neighbour_list.hpp"
 #include "engine/random.hpp"
 #include "helpers.hpp"
 
@@ -72,4 +73,36 @@ TEST_CASE("Verlet list forces equal brute force, monodisperse", "[unit]") {
 
 TEST_CASE("Verlet list forces equal brute force, 10:1 polydisperse", "[unit]") {
     compare_with_brute_force(0.0004, 0.004, 1500, 2);
+}
+
+// The force loop's speed relies on each grain's partners coming closest first (its contact
+// test then runs taken...taken, not-taken...: learnable by the branch predictor).
+TEST_CASE("Verlet list holds each grain's partners closest first", "[unit]") {
+    Random rng(3);
+    const std::size_t n = 2000;
+    const double skin = 0.0004;
+    std::vector<Vec3> x(n);
+    std::vector<double> r(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        r[i] = rng.uniform(0.0008, 0.0012);
+        x[i] = {rng.uniform(0, 0.02), rng.uniform(0, 0.02), rng.uniform(0, 0.02)};
+    }
+    NeighbourList list;
+    list.configure({0, 0, 0}, {0.02, 0.02, 0.02}, 0.0024, skin);
+    list.build(x, r);
+    std::size_t pairs = 0, shuffled = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        double last_gap = -1e9;
+        for (std::uint32_t k = list.begin(i); k < list.end(i); ++k) {
+            const std::uint32_t j = list.partners()[k];
+            const double gap = norm(x[i] - x[j]) - r[i] - r[j];
+            REQUIRE(gap < skin);
+            // float keys: ties within a float's rounding may come either way
+            if (gap < last_gap - 1e-9) ++shuffled;
+            last_gap = std::max(last_gap, gap);
+            ++pairs;
+        }
+    }
+    CHECK(pairs > n);  // dense enough that most lists hold several partners
+    CHECK(shuffled == 0);
 }
