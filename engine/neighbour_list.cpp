@@ -58,9 +58,9 @@ void NeighbourList::cell_order(const std::vector<Vec3>& position, std::vector<st
 // Closest partners first. Between rebuilds the grains touching i are then mostly the
 // first ones of its list, so the force loop's contact test runs taken...taken,
 // not-taken...not-taken: a pattern the branch predictor learns, where the cell order's
-// mixed outcomes (about half of a dense bed's listed pairs touch) mispredict at random.
-// Lists are short (~6 partners in a monodisperse bed): insertion sort; a longer one
-// (a wide size mix) stays in cell order.
+// mixed outcomes (about 3 of a settled bed's 3.9 listed pairs touch) mispredict at random
+// in a large bed. Lists are short (~4 partners in a monodisperse bed): insertion sort; a
+// longer one (a wide size mix) stays in cell order.
 void NeighbourList::sort_by_gap(std::size_t first, float* gap) {
     std::uint32_t* p = partner_.data() + first;
     const std::size_t count = partner_.size() - first;
