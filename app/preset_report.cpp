@@ -58,7 +58,9 @@ nlohmann::json preset_json(const Scene& scene) {
                         {"errors", e["errors"]},
                         {"what", study["what"]},
                         {"scale_note",
-                         "measured on the study's small drum; the error at another drum size, speed or material may differ"}};
+                         "measured on the study's small drum; the error at another drum size, speed or material may differ: "
+                         "data/studies/tradeoff/ measured fast and balanced once each on the paper's drum, where fast reads "
+                         "the end cap steeper (README, \"Speed against accuracy\")"}};
             note.clear();
             break;
         }
