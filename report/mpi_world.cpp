@@ -5,6 +5,7 @@
 #define MPICH_SKIP_MPICXX 1
 #include <mpi.h>
 
+#include <algorithm>
 #include <cstdlib>
 
 namespace repose {
@@ -50,6 +51,19 @@ std::vector<std::string> mpi_gather(const MpiWorld& w, const std::string& mine) 
 int mpi_broadcast(const MpiWorld& w, int value) {
     if (w.active) MPI_Bcast(&value, 1, MPI_INT, 0, MPI_COMM_WORLD);
     return value;
+}
+
+std::string mpi_broadcast_text(const MpiWorld& w, const std::string& text) {
+    if (!w.active) return text;
+    long long length = (long long)text.size();
+    MPI_Bcast(&length, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+    std::string out = w.rank == 0 ? text : std::string(std::size_t(length), '\0');
+    // In pieces: MPI counts are ints.
+    for (long long off = 0; off < length; off += 1 << 30) {
+        const int n = int(std::min<long long>(length - off, 1 << 30));
+        MPI_Bcast(out.data() + off, n, MPI_CHAR, 0, MPI_COMM_WORLD);
+    }
+    return out;
 }
 
 void mpi_finish(const MpiWorld& w) {

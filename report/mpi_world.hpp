@@ -18,6 +18,8 @@ void mpi_barrier(const MpiWorld& world);
 std::vector<std::string> mpi_gather(const MpiWorld& world, const std::string& mine);
 // rank 0's value of a number, on every rank.
 int mpi_broadcast(const MpiWorld& world, int value);
+// Rank 0's text on every rank.
+std::string mpi_broadcast_text(const MpiWorld& world, const std::string& text);
 void mpi_finish(const MpiWorld& world);
 
 }  // namespace repose

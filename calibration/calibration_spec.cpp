@@ -1,0 +1,374 @@
+#include "calibration_spec.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "engine/json_reader.hpp"
+#include "engine/scene_json.hpp"
+
+namespace repose {
+
+namespace {
+
+std::string relative_to(const std::string& base_dir, const std::string& written) {
+    std::filesystem::path p(written);
+    if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
+    return p.lexically_normal().string();
+}
+
+std::string trim(const std::string& s) {
+    const auto a = s.find_first_not_of(" \t\r"), b = s.find_last_not_of(" \t\r");
+    return a == std::string::npos ? "" : s.substr(a, b - a + 1);
+}
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+    std::vector<std::string> cells;
+    std::string cell;
+    std::istringstream in(line);
+    while (std::getline(in, cell, ',')) cells.push_back(trim(cell));
+    if (!line.empty() && line.back() == ',') cells.push_back("");
+    return cells;
+}
+
+// A cell as JSON: a number where it reads as one, else the text.
+nlohmann::json cell_value(const std::string& text) {
+    if (text.empty()) return nullptr;
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (end && *end == '\0' && std::isfinite(v)) return v;
+    return text;
+}
+
+std::string condition_label(const nlohmann::json& at) {
+    if (at.empty()) return "the base scene";
+    std::string s;
+    for (auto it = at.begin(); it != at.end(); ++it) s += (s.empty() ? "" : ", ") + it.key() + " = " + (it.value().is_string() ? it.value().get<std::string>() : it.value().dump());
+    return s;
+}
+
+const TargetQuantity& quantity_of(const JsonReader& r) {
+    if (!r.has("quantity")) r.fail("quantity", "a measured quantity (" + target_quantity_names() + ")");
+    const std::string name = r.string("quantity", "");
+    const TargetQuantity* q = find_target_quantity(name);
+    if (!q) r.fail("quantity", "a quantity that result.json measures: " + target_quantity_names());
+    return *q;
+}
+
+nlohmann::json conditions(const JsonReader& r) {
+    if (!r.has("at")) return nlohmann::json::object();
+    const nlohmann::json& at = r.raw("at");
+    if (!at.is_object()) r.fail("at", "an object of scene key paths and values, e.g. {\"drum.omega_rpm\": 20}");
+    return at;
+}
+
+void inline_target(const nlohmann::json& doc, const std::string& path, std::vector<CalibrationTarget>& out) {
+    JsonReader r(doc, path);
+    CalibrationTarget t;
+    t.quantity = &quantity_of(r);
+    t.at = conditions(r);
+    if (!r.has("value")) r.fail("value", "the measured value (a number)");
+    if (!r.has("error")) r.fail("error", "the value's error, one standard deviation (a positive number)");
+    t.measured.value = r.number("value", NAN);
+    t.measured.error = r.positive("error", NAN);
+    if (!std::isfinite(t.measured.value)) r.fail("value", "a finite number");
+    t.origin = path;
+    r.reject_unknown_keys();
+    out.push_back(std::move(t));
+}
+
+void csv_targets(const nlohmann::json& doc, const std::string& path, const std::string& base_dir, std::vector<CalibrationTarget>& out) {
+    JsonReader r(doc, path);
+    const std::string written = r.string("csv", "");
+    if (written.empty()) r.fail("csv", "a CSV file path (relative to the calibration file)");
+    const std::string file = relative_to(base_dir, written);
+    const TargetQuantity& quantity = quantity_of(r);
+    const nlohmann::json fixed = conditions(r);
+    const char* columns_expected =
+        "an object that maps \"value\" (and optionally \"error\") and scene key paths to CSV columns, e.g. "
+        "{\"drum.omega_rpm\": \"x\", \"value\": \"y\", \"error\": \"y_err_low\"}";
+    if (!r.has("columns") || !r.raw("columns").is_object()) r.fail("columns", columns_expected);
+    const nlohmann::json& columns = r.raw("columns");
+    for (auto it = columns.begin(); it != columns.end(); ++it)
+        if (!it.value().is_string()) JsonReader(columns, r.path_of("columns")).fail(it.key(), "a CSV column name (a string)");
+    if (!columns.contains("value")) r.fail("columns", std::string(columns_expected) + " (\"value\" is missing)");
+    const double fallback_error = r.has("error") ? r.positive("error", NAN) : NAN;
+    nlohmann::json rows = nlohmann::json::object(), range = nlohmann::json::object();
+    if (r.has("rows")) {
+        rows = r.raw("rows");
+        if (!rows.is_object()) r.fail("rows", "an object of CSV columns and the values a row must have, e.g. {\"series\": \"experiment_MRI\"}");
+    }
+    if (r.has("range")) {
+        range = r.raw("range");
+        bool good = range.is_object();
+        for (auto it = range.begin(); good && it != range.end(); ++it)
+            good = it.value().is_array() && it.value().size() == 2 && it.value()[0].is_number() && it.value()[1].is_number();
+        if (!good) r.fail("range", "an object of CSV columns and [min, max] ranges a row must lie in, e.g. {\"x\": [8, 40]}");
+    }
+    r.reject_unknown_keys();
+
+    std::ifstream in(file);
+    if (!in) throw ConfigError(r.path_of("csv") + " = \"" + written + "\": cannot read " + file);
+    std::string line;
+    std::vector<std::string> header;
+    std::size_t line_no = 0, kept = 0;
+    std::map<std::string, std::size_t> index;
+    auto column = [&](const std::string& name, const std::string& role) {
+        auto it = index.find(name);
+        if (it == index.end()) {
+            std::string names;
+            for (const auto& h : header) names += (names.empty() ? "" : ", ") + h;
+            throw ConfigError(path + ".columns." + role + " = \"" + name + "\": expected a column of " + file + " (" + names + ")");
+        }
+        return it->second;
+    };
+    while (std::getline(in, line)) {
+        ++line_no;
+        if (trim(line).empty() || trim(line)[0] == '#') continue;
+        const auto cells = split_csv_line(line);
+        if (header.empty()) {
+            header = cells;
+            for (std::size_t k = 0; k < header.size(); ++k) index[header[k]] = k;
+            for (auto it = columns.begin(); it != columns.end(); ++it) column(it.value().get<std::string>(), it.key());
+            for (auto it = rows.begin(); it != rows.end(); ++it) column(it.key(), "(rows)");
+            for (auto it = range.begin(); it != range.end(); ++it) column(it.key(), "(range)");
+            continue;
+        }
+        const std::string where = path + " (" + file + " line " + std::to_string(line_no) + ")";
+        auto cell = [&](const std::string& name) {
+            const std::size_t k = index.at(name);
+            return k < cells.size() ? cells[k] : std::string();
+        };
+        bool keep = true;
+        for (auto it = rows.begin(); keep && it != rows.end(); ++it) {
+            const nlohmann::json v = cell_value(cell(it.key()));
+            keep = json_values_match(v, it.value()) || (it.value().is_string() && cell(it.key()) == it.value().get<std::string>());
+        }
+        for (auto it = range.begin(); keep && it != range.end(); ++it) {
+            const nlohmann::json v = cell_value(cell(it.key()));
+            keep = v.is_number() && v.get<double>() >= it.value()[0].get<double>() && v.get<double>() <= it.value()[1].get<double>();
+        }
+        if (!keep) continue;
+        CalibrationTarget t;
+        t.quantity = &quantity;
+        t.at = fixed;
+        t.origin = where;
+        for (auto it = columns.begin(); it != columns.end(); ++it) {
+            const std::string text = cell(it.value().get<std::string>());
+            const nlohmann::json v = cell_value(text);
+            if (it.key() == "value") {
+                if (!v.is_number()) throw ConfigError(where + ": column \"" + it.value().get<std::string>() + "\" = \"" + text + "\": expected a number (the value)");
+                t.measured.value = v.get<double>();
+            } else if (it.key() == "error") {
+                if (v.is_number() && v.get<double>() > 0) t.measured.error = v.get<double>();
+                else if (!v.is_null() && !(v.is_number() && v.get<double>() == 0))
+                    throw ConfigError(where + ": column \"" + it.value().get<std::string>() + "\" = \"" + text + "\": expected a positive number or nothing (the error)");
+            } else {
+                if (v.is_null()) throw ConfigError(where + ": column \"" + it.value().get<std::string>() + "\" is empty: expected a value of " + it.key());
+                t.at[it.key()] = v;
+            }
+        }
+        if (!std::isfinite(t.measured.error)) t.measured.error = fallback_error;
+        if (!std::isfinite(t.measured.error))
+            throw ConfigError(where + ": the row has no error and " + path +
+                              ".error is not given: expected an \"error\" for rows without one (one standard deviation)");
+        out.push_back(std::move(t));
+        ++kept;
+    }
+    if (kept == 0) throw ConfigError(path + ": no row of " + file + " passes \"rows\" and \"range\": expected at least one target");
+}
+
+FreeParameter parse_parameter(const nlohmann::json& doc, const std::string& path) {
+    if (!doc.is_object()) throw ConfigError(path + " = " + describe_value(doc) + ": expected {\"key\": ..., \"min\": ..., \"max\": ..., \"start\": ...}");
+    JsonReader r(doc, path);
+    FreeParameter p;
+    p.key = r.string("key", "");
+    if (p.key.empty()) r.fail("key", "a scene key path, e.g. \"contact.friction_pp\"");
+    for (const char* k : {"min", "max", "start"})
+        if (!r.has(k)) r.fail(k, "a number");
+    p.min = r.number("min", NAN);
+    p.max = r.number("max", NAN);
+    p.start = r.number("start", NAN);
+    if (!std::isfinite(p.min) || !std::isfinite(p.max) || !(p.min < p.max)) r.fail("max", "a finite number above min = " + describe_value(doc["min"]));
+    if (!(p.start >= p.min && p.start <= p.max)) r.fail("start", "a number within [min, max]");
+    p.step = r.has("step") ? r.positive("step", 0) : 0;
+    if (p.step > (p.max - p.min) / 3) r.fail("step", "at most a third of max - min (the screen puts two points beside the start)");
+    r.reject_unknown_keys();
+    return p;
+}
+
+// Parses a scene, naming where it came from in the error.
+Scene checked_scene(const nlohmann::json& doc, const std::string& where) {
+    try {
+        return parse_scene(doc);
+    } catch (const ConfigError& e) {
+        throw ConfigError(where + ": " + e.what());
+    }
+}
+
+std::string number_text(double v) {
+    std::ostringstream s;
+    s << v;
+    return s.str();
+}
+
+}  // namespace
+
+nlohmann::json evaluation_scene(const CalibrationSpec& spec, const ConditionGroup& group, const std::vector<double>& theta) {
+    nlohmann::json doc = spec.base;
+    for (auto it = group.at.begin(); it != group.at.end(); ++it) set_path(doc, it.key(), it.value());
+    set_path(doc, "analysis.needs", group.needs);
+    for (std::size_t j = 0; j < spec.parameters.size(); ++j) set_path(doc, spec.parameters[j].key, theta[j]);
+    return doc;
+}
+
+CalibrationSpec parse_calibration(const nlohmann::json& document, const std::string& source, const std::string& base_dir) {
+    if (!document.is_object()) throw ConfigError("the calibration = " + describe_value(document) + ": expected a JSON object");
+    JsonReader r(document, "");
+    CalibrationSpec spec;
+    spec.source = source;
+    spec.name = r.string("name", "calibration");
+    if (r.has("base_scene") == r.has("scene"))
+        r.fail(r.has("scene") ? "scene" : "base_scene",
+               "exactly one of \"base_scene\" (a scene file, relative to the calibration file) and \"scene\" (an inline scene object)");
+    if (r.has("scene")) {
+        spec.base = r.raw("scene");
+        if (!spec.base.is_object()) r.fail("scene", "a scene object");
+    } else {
+        const std::string path = r.string("base_scene", "");
+        if (path.empty()) r.fail("base_scene", "a scene file path");
+        try {
+            spec.base = read_json_file(relative_to(base_dir, path));
+        } catch (const ConfigError& e) {
+            throw ConfigError("base_scene = \"" + path + "\": " + e.what());
+        }
+    }
+    if (r.has("set")) {
+        spec.set = r.raw("set");
+        if (!spec.set.is_object()) r.fail("set", "an object of scene key paths and values, e.g. {\"phases.measure_rev\": 2}");
+        for (auto it = spec.set.begin(); it != spec.set.end(); ++it) {
+            try {
+                set_path(spec.base, it.key(), it.value());
+            } catch (const ConfigError& e) {
+                throw ConfigError("set." + it.key() + ": " + e.what());
+            }
+        }
+    }
+    spec.preset = r.string("preset", "");
+    if (!spec.preset.empty()) spec.base["preset"] = spec.preset;
+    // What an evaluation keeps: its numbers, no snapshot files (the figure-set machinery
+    // also turns these off; here so that the calibrated scene does not inherit them).
+    const Scene base_scene = checked_scene(spec.base, "the base scene" + std::string(spec.set.empty() ? "" : " with \"set\"") +
+                                                          (spec.preset.empty() ? "" : " and \"preset\""));
+    const nlohmann::json resolved = scene_to_json(base_scene);
+
+    if (!r.has("parameters") || !r.raw("parameters").is_array() || r.raw("parameters").empty())
+        r.fail("parameters", "a non-empty list of free parameters, e.g. [{\"key\": \"contact.friction_pp\", \"min\": 0.05, \"max\": 0.6, \"start\": 0.2}]");
+    const auto& params = r.raw("parameters");
+    for (std::size_t k = 0; k < params.size(); ++k) {
+        const std::string path = "parameters[" + std::to_string(k) + "]";
+        FreeParameter p = parse_parameter(params[k], path);
+        for (const auto& q : spec.parameters)
+            if (q.key == p.key) throw ConfigError(path + ".key = \"" + p.key + "\": expected a key no other parameter has");
+        // The key must be a number the scene knows: set it and let the scene reader judge.
+        nlohmann::json probe = spec.base;
+        try {
+            set_path(probe, p.key, p.start);
+        } catch (const ConfigError& e) {
+            throw ConfigError(path + ".key = \"" + p.key + "\": " + e.what());
+        }
+        checked_scene(probe, path + ".key = \"" + p.key + "\"");
+        const nlohmann::json* v = find_path(resolved, p.key);
+        if (!v || !v->is_number())
+            throw ConfigError(path + ".key = \"" + p.key + "\": expected a numeric key of the scene (the resolved scene has " +
+                              (v ? describe_value(*v) : std::string("no such key")) + ")");
+        for (const char* bound : {"min", "max"}) {
+            nlohmann::json at_bound = spec.base;
+            set_path(at_bound, p.key, bound[1] == 'i' ? p.min : p.max);
+            try {
+                parse_scene(at_bound);
+            } catch (const ConfigError& e) {
+                throw ConfigError(path + "." + bound + " = " + number_text(bound[1] == 'i' ? p.min : p.max) +
+                                  ": the scene checker refuses the parameter there: " + e.what());
+            }
+        }
+        spec.parameters.push_back(p);
+    }
+
+    if (!r.has("targets") || !r.raw("targets").is_array() || r.raw("targets").empty())
+        r.fail("targets", "a non-empty list of targets, e.g. [{\"quantity\": \"theta_middle_deg\", \"at\": {\"drum.omega_rpm\": 20}, \"value\": 35, \"error\": 0.5}]");
+    const auto& targets = r.raw("targets");
+    for (std::size_t k = 0; k < targets.size(); ++k) {
+        const std::string path = "targets[" + std::to_string(k) + "]";
+        if (!targets[k].is_object()) throw ConfigError(path + " = " + describe_value(targets[k]) + ": expected a target object");
+        if (targets[k].contains("csv"))
+            csv_targets(targets[k], path, base_dir, spec.targets);
+        else
+            inline_target(targets[k], path, spec.targets);
+    }
+    if (spec.targets.size() < spec.parameters.size())
+        throw ConfigError("targets: " + std::to_string(spec.targets.size()) + " target(s) for " + std::to_string(spec.parameters.size()) +
+                          " free parameters: expected at least as many targets as parameters (a single target identifies at most one "
+                          "parameter; add targets at other conditions, or other quantities)");
+
+    // Targets at the same conditions share a run.
+    for (std::size_t t = 0; t < spec.targets.size(); ++t) {
+        const CalibrationTarget& target = spec.targets[t];
+        auto it = std::find_if(spec.groups.begin(), spec.groups.end(), [&](const ConditionGroup& g) { return g.at == target.at; });
+        if (it == spec.groups.end()) {
+            spec.groups.push_back({target.at, {}, {}, condition_label(target.at)});
+            it = spec.groups.end() - 1;
+        }
+        it->targets.push_back(t);
+        for (const char* n : target.quantity->needs)
+            if (std::find(it->needs.begin(), it->needs.end(), n) == it->needs.end()) it->needs.push_back(n);
+        for (std::size_t u = 0; u < t; ++u)
+            if (spec.targets[u].quantity == target.quantity && spec.targets[u].at == target.at)
+                throw ConfigError(target.origin + ": the same quantity (" + target.quantity->name + ") at the same conditions (" + it->label +
+                                  ") as " + spec.targets[u].origin + ": expected one target per quantity and conditions (combine them)");
+    }
+    // Every condition, at the start, is a scene the checker accepts (the quantity included:
+    // an end-cap target on a periodic drum is refused here).
+    const std::vector<double> start = [&] {
+        std::vector<double> s;
+        for (const auto& p : spec.parameters) s.push_back(p.start);
+        return s;
+    }();
+    for (const auto& g : spec.groups) {
+        const auto& first = spec.targets[g.targets.front()];
+        try {
+            checked_scene(evaluation_scene(spec, g, start), first.origin + " at " + g.label);
+        } catch (const ConfigError& e) {
+            throw ConfigError(std::string(e.what()) + " (the target's quantity " + first.quantity->name + " needs analysis.needs " +
+                              nlohmann::json(g.needs).dump() + ")");
+        }
+    }
+
+    if (r.has("budget")) {
+        JsonReader b = r.object("budget");
+        if (b.has("evaluations")) spec.search.max_evaluations = std::size_t(b.unsigned_integer("evaluations", 30));
+        if (b.has("core_hours")) spec.search.max_core_s = b.positive("core_hours", 1) * 3600;
+        b.reject_unknown_keys();
+        if (spec.search.max_evaluations < 2 * spec.parameters.size() + 2)
+            b.fail("evaluations", "at least " + std::to_string(2 * spec.parameters.size() + 2) +
+                                      " (the screen takes 2 per parameter and the start, and a step and its check follow)");
+    } else {
+        spec.search.max_evaluations = 30;
+    }
+    r.reject_unknown_keys();
+    return spec;
+}
+
+CalibrationSpec load_calibration(const std::string& path) {
+    nlohmann::json doc = read_json_file(path);
+    try {
+        return parse_calibration(doc, path, std::filesystem::path(path).parent_path().string());
+    } catch (const ConfigError& e) {
+        throw ConfigError(path + ": " + e.what());
+    }
+}
+
+}  // namespace repose

@@ -1,0 +1,381 @@
+#include "response_surface_search.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <stdexcept>
+
+namespace repose {
+
+namespace {
+
+constexpr double kStepLimitStars = 4;    // a step goes at most this many star widths
+constexpr double kOutsideStars = 0.5;    // a step farther than this many star widths starts a new star
+constexpr double kMinChi2Scale = 1;      // regressions are never trusted beyond their errors
+
+std::string fmt(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", v);
+    return b;
+}
+
+}  // namespace
+
+const char* search_state_name(SearchState s) {
+    switch (s) {
+        case SearchState::evaluate: return "running";
+        case SearchState::converged: return "converged";
+        case SearchState::budget_spent: return "budget spent";
+        default: return "failed";
+    }
+}
+
+ResponseSurfaceSearch::ResponseSurfaceSearch(std::vector<FreeParameter> parameters, std::vector<Measured> targets, SearchSettings settings)
+    : parameters_(std::move(parameters)), targets_(std::move(targets)), settings_(settings) {
+    if (parameters_.empty()) throw std::invalid_argument("no free parameters");
+    for (const auto& p : parameters_) {
+        if (!(p.min < p.max) || !(p.start >= p.min && p.start <= p.max))
+            throw std::invalid_argument(p.key + ": expected min < max and start within them");
+        const double range = p.max - p.min;
+        range_.push_back(range);
+        // At most a third of the box, so that two star points always fit beside the centre.
+        h_.push_back(std::min(p.step > 0 ? p.step : range / 6, range / 3));
+        centre_.push_back(p.start);
+    }
+    previous_estimate_ = centre_;
+}
+
+double ResponseSurfaceSearch::spent_core_s() const {
+    double s = 0;
+    for (const auto& e : history_) s += e.cost_core_s;
+    return s;
+}
+
+double ResponseSurfaceSearch::objective(const Evaluation& e) const {
+    double chi2 = 0;
+    int n = 0;
+    for (std::size_t i = 0; i < targets_.size() && i < e.values.size(); ++i) {
+        if (!e.values[i].ok()) continue;
+        const double d = e.values[i].value - targets_[i].value;
+        chi2 += d * d / (targets_[i].error * targets_[i].error + e.values[i].error * e.values[i].error);
+        ++n;
+    }
+    return n ? chi2 : NAN;
+}
+
+std::vector<std::vector<double>> ResponseSurfaceSearch::star(const std::vector<double>& c, bool with_centre) const {
+    std::vector<std::vector<double>> out;
+    if (with_centre) out.push_back(c);
+    for (std::size_t j = 0; j < c.size(); ++j) {
+        const double h = h_[j], lo = parameters_[j].min, hi = parameters_[j].max;
+        // Symmetric where the box allows, else both on the open side.
+        std::pair<double, double> pair{c[j] - h, c[j] + h};
+        if (pair.second > hi) pair = {c[j] - 2 * h, c[j] - h};
+        if (pair.first < lo) pair = {c[j] + h, c[j] + 2 * h};
+        if (pair.first < lo || pair.second > hi) pair = {lo, hi};
+        for (double v : {pair.first, pair.second}) {
+            auto t = c;
+            t[j] = v;
+            out.push_back(t);
+        }
+    }
+    return out;
+}
+
+void ResponseSurfaceSearch::compute_sensitivity() {
+    const std::size_t m = targets_.size(), p = parameters_.size();
+    sensitivity_.slope = Eigen::MatrixXd::Constant(Eigen::Index(m), Eigen::Index(p), NAN);
+    sensitivity_.slope_err = sensitivity_.slope;
+    sensitivity_.moves.assign(p, false);
+    sensitivity_.step = h_;
+    for (std::size_t j = 0; j < p; ++j) {
+        const Evaluation& a = history_[local_[1 + 2 * j]];
+        const Evaluation& b = history_[local_[2 + 2 * j]];
+        const double dtheta = b.theta[j] - a.theta[j];
+        for (std::size_t i = 0; i < m; ++i) {
+            if (!a.values[i].ok() || !b.values[i].ok()) continue;
+            const double s = (b.values[i].value - a.values[i].value) / dtheta;
+            const double e = std::hypot(a.values[i].error, b.values[i].error) / std::abs(dtheta);
+            sensitivity_.slope(Eigen::Index(i), Eigen::Index(j)) = s;
+            sensitivity_.slope_err(Eigen::Index(i), Eigen::Index(j)) = e;
+            if (std::abs(s) > 2 * e) sensitivity_.moves[j] = true;
+        }
+    }
+}
+
+bool ResponseSurfaceSearch::fit_local(CalibrationFit& out, std::vector<double>& estimate, const std::vector<double>* report_at) {
+    const std::size_t m = targets_.size(), p = parameters_.size();
+    const Eigen::Index P = Eigen::Index(p);
+    std::vector<Eigen::VectorXd> beta(m);
+    std::vector<Eigen::MatrixXd> cov(m);
+    std::vector<bool> usable(m, false);
+    double pooled_chi2 = 0, pooled_dof = 0;
+    for (std::size_t i = 0; i < m; ++i) {
+        std::vector<std::size_t> rows;
+        for (std::size_t k : local_)
+            if (history_[k].values[i].ok()) rows.push_back(k);
+        if (rows.size() < p + 1) continue;
+        Eigen::MatrixXd X(Eigen::Index(rows.size()), P + 1);
+        Eigen::VectorXd y(X.rows()), w(X.rows());
+        for (std::size_t r = 0; r < rows.size(); ++r) {
+            const Evaluation& e = history_[rows[r]];
+            X(Eigen::Index(r), 0) = 1;
+            for (std::size_t j = 0; j < p; ++j) X(Eigen::Index(r), Eigen::Index(j) + 1) = (e.theta[j] - centre_[j]) / range_[j];
+            y(Eigen::Index(r)) = e.values[i].value;
+            w(Eigen::Index(r)) = 1 / (e.values[i].error * e.values[i].error);
+        }
+        const Eigen::MatrixXd A = X.transpose() * w.asDiagonal() * X;
+        Eigen::FullPivLU<Eigen::MatrixXd> lu(A);
+        if (lu.rank() < P + 1) continue;  // the design does not span the parameters for this target
+        const Eigen::MatrixXd Ainv = lu.inverse();
+        beta[i] = Ainv * X.transpose() * w.asDiagonal() * y;
+        const Eigen::VectorXd resid = y - X * beta[i];
+        const double chi2 = resid.dot(w.asDiagonal() * resid);
+        const double dof = double(rows.size()) - double(p + 1);
+        cov[i] = Ainv;
+        pooled_chi2 += chi2;
+        pooled_dof += dof;
+        usable[i] = true;
+    }
+    // Lack of fit (curvature, errors that understate the scatter) pooled over the targets,
+    // which share the design: one factor, steadier than each target's few degrees of freedom.
+    const double scale = pooled_dof > 0 ? std::max(kMinChi2Scale, pooled_chi2 / pooled_dof) : 1.0;
+    for (std::size_t i = 0; i < m; ++i)
+        if (usable[i]) cov[i] *= scale;
+    std::size_t n_usable = 0;
+    for (bool u : usable) n_usable += u;
+    if (n_usable == 0) return false;
+
+    auto x_of = [&](const Eigen::VectorXd& u) {
+        Eigen::VectorXd x(P + 1);
+        x(0) = 1;
+        x.tail(P) = u;
+        return x;
+    };
+    // Gauss-Newton through the Fisher matrix's eigenvectors; V depends on u through the
+    // surface's own error, so iterate a few times.
+    Eigen::VectorXd u = Eigen::VectorXd::Zero(P);
+    Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig;
+    std::vector<bool> direction_ok(p, false);
+    for (int iteration = 0; iteration < 4; ++iteration) {
+        Eigen::MatrixXd F = Eigen::MatrixXd::Zero(P, P);
+        Eigen::VectorXd g = Eigen::VectorXd::Zero(P);
+        for (std::size_t i = 0; i < m; ++i) {
+            if (!usable[i]) continue;
+            const Eigen::VectorXd x = x_of(u);
+            const double V = targets_[i].error * targets_[i].error + x.dot(cov[i] * x);
+            const Eigen::VectorXd J = beta[i].tail(P);
+            F += J * J.transpose() / V;
+            g += J * (targets_[i].value - beta[i](0)) / V;
+        }
+        eig.compute(F);
+        Eigen::VectorXd next = Eigen::VectorXd::Zero(P);
+        for (Eigen::Index k = 0; k < P; ++k) {
+            const double lambda = eig.eigenvalues()(k);
+            // Identified: the targets pin the direction within a fraction of the box, and
+            // they respond along it beyond the noise of the fitted slopes (a slope fitted to
+            // noise alone would otherwise look like information): sum_i (J_i q)^2 / var(J_i q)
+            // against its chi-square mean under no response, m, plus 3 standard deviations.
+            const Eigen::VectorXd q = eig.eigenvectors().col(k);
+            double response = 0;
+            for (std::size_t i = 0; i < m; ++i) {
+                if (!usable[i]) continue;
+                const double along = beta[i].tail(P).dot(q);
+                const double var = q.dot(cov[i].bottomRightCorner(P, P) * q);
+                response += var > 0 ? along * along / var : 0;
+            }
+            const double null_mean = double(n_usable);
+            direction_ok[std::size_t(k)] = lambda > 0 && 1 / std::sqrt(lambda) < settings_.identifiable_fraction &&
+                                           response > null_mean + 3 * std::sqrt(2 * null_mean);
+            if (direction_ok[std::size_t(k)]) next += eig.eigenvectors().col(k) * (eig.eigenvectors().col(k).dot(g) / lambda);
+        }
+        // A trust region of a few star widths, then the box.
+        double worst = 0;
+        for (std::size_t j = 0; j < p; ++j) worst = std::max(worst, std::abs(next(Eigen::Index(j))) * range_[j] / h_[j]);
+        if (worst > kStepLimitStars) next *= kStepLimitStars / worst;
+        for (std::size_t j = 0; j < p; ++j) {
+            const double lo = (parameters_[j].min - centre_[j]) / range_[j], hi = (parameters_[j].max - centre_[j]) / range_[j];
+            next(Eigen::Index(j)) = std::clamp(next(Eigen::Index(j)), lo, hi);
+        }
+        u = next;
+    }
+
+    // Covariance in the identified subspace, back in the parameters' units.
+    Eigen::MatrixXd Cu = Eigen::MatrixXd::Zero(P, P);
+    out.identified.assign(p, true);
+    out.unidentified.clear();
+    std::vector<double> open_weight(p, 0.0);
+    std::size_t n_identified_directions = 0;
+    for (Eigen::Index k = 0; k < P; ++k) {
+        const Eigen::VectorXd q = eig.eigenvectors().col(k);
+        if (direction_ok[std::size_t(k)]) {
+            Cu += q * q.transpose() / eig.eigenvalues()(k);
+            ++n_identified_directions;
+            continue;
+        }
+        for (std::size_t j = 0; j < p; ++j) open_weight[j] += q(Eigen::Index(j)) * q(Eigen::Index(j));
+        // The direction in words: its main components, and how long its 1-sigma is.
+        std::vector<std::size_t> order(p);
+        for (std::size_t j = 0; j < p; ++j) order[j] = j;
+        std::sort(order.begin(), order.end(), [&](auto a, auto b) { return std::abs(q(Eigen::Index(a))) > std::abs(q(Eigen::Index(b))); });
+        std::string text;
+        for (std::size_t j : order) {
+            const double c = q(Eigen::Index(j)) / q(Eigen::Index(order[0]));
+            if (std::abs(c) < 0.2) continue;
+            text += (text.empty() ? "" : c < 0 ? " - " : " + ") + (text.empty() || std::abs(std::abs(c) - 1) < 1e-3 ? "" : fmt(std::abs(c)) + " ") +
+                    parameters_[j].key;
+        }
+        const double lambda = eig.eigenvalues()(k);
+        out.unidentified.push_back(text + (lambda > 0 ? " (its 1-sigma spans " + fmt(1 / std::sqrt(lambda)) + " of the box, in units of each range)"
+                                                      : " (no target moves along it)"));
+    }
+    // A parameter with a fifth of its weight (|q_j| > 0.45) in an open direction is not identified.
+    for (std::size_t j = 0; j < p; ++j) out.identified[j] = open_weight[j] < 0.2;
+    // The slopes' own errors, acting on what the targets leave unfitted: a target the model
+    // misses by r_i moves the estimate by F^-1 dJ_i r_i / V_i when its slope is off by dJ_i, a
+    // term the prediction variance in V (which covers dJ_i u) does not hold.
+    {
+        Eigen::MatrixXd B = Eigen::MatrixXd::Zero(P, P);
+        for (std::size_t i = 0; i < m; ++i) {
+            if (!usable[i]) continue;
+            const Eigen::VectorXd x = x_of(u);
+            const double V = targets_[i].error * targets_[i].error + x.dot(cov[i] * x);
+            const double r = targets_[i].value - beta[i].dot(x);
+            B += cov[i].bottomRightCorner(P, P) * (r * r / (V * V));
+        }
+        Cu += Cu * B * Cu;
+    }
+    const Eigen::MatrixXd D = Eigen::Map<const Eigen::VectorXd>(range_.data(), P).asDiagonal();
+    out.covariance = D * Cu * D;
+    out.correlation = Eigen::MatrixXd::Zero(P, P);
+    out.theta.assign(p, 0);
+    out.err.assign(p, NAN);
+    estimate.assign(p, 0);
+    for (std::size_t j = 0; j < p; ++j) {
+        estimate[j] = centre_[j] + u(Eigen::Index(j)) * range_[j];
+        out.theta[j] = estimate[j];
+        if (out.identified[j]) out.err[j] = std::sqrt(out.covariance(Eigen::Index(j), Eigen::Index(j)));
+    }
+    for (std::size_t a = 0; a < p; ++a)
+        for (std::size_t b = 0; b < p; ++b)
+            if (out.identified[a] && out.identified[b])
+                out.correlation(Eigen::Index(a), Eigen::Index(b)) =
+                    out.covariance(Eigen::Index(a), Eigen::Index(b)) / (out.err[a] * out.err[b]);
+    out.jacobian = Eigen::MatrixXd::Constant(Eigen::Index(m), P, NAN);
+    out.predicted.assign(m, NAN);
+    out.predicted_err.assign(m, NAN);
+    out.pull.assign(m, NAN);
+    out.chi2 = 0;
+    Eigen::VectorXd u_report = u;
+    if (report_at)
+        for (std::size_t j = 0; j < p; ++j) u_report(Eigen::Index(j)) = ((*report_at)[j] - centre_[j]) / range_[j];
+    for (std::size_t i = 0; i < m; ++i) {
+        if (!usable[i]) continue;
+        const Eigen::VectorXd x = x_of(u_report);
+        out.predicted[i] = beta[i].dot(x);
+        out.predicted_err[i] = std::sqrt(std::max(0.0, x.dot(cov[i] * x)));
+        out.pull[i] = (targets_[i].value - out.predicted[i]) / std::hypot(targets_[i].error, out.predicted_err[i]);
+        out.chi2 += out.pull[i] * out.pull[i];
+        for (std::size_t j = 0; j < p; ++j) out.jacobian(Eigen::Index(i), Eigen::Index(j)) = beta[i](Eigen::Index(j) + 1) / range_[j];
+    }
+    out.dof = int(n_usable) - int(n_identified_directions);
+    out.points = local_.size();
+    out.centre = centre_;
+    return true;
+}
+
+void ResponseSurfaceSearch::finish(SearchState state, const std::string& why) {
+    state_ = state;
+    reason_ = why;
+    phase_ = Phase::done;
+    pending_.clear();
+}
+
+std::vector<std::vector<double>> ResponseSurfaceSearch::propose() {
+    if (phase_ == Phase::done) return {};
+    if (pending_.empty()) {
+        if (phase_ == Phase::screen) {
+            pending_ = star(centre_, !screened_);
+            proposed_stage_ = "screen";
+        } else {
+            pending_ = {next_};
+            proposed_stage_ = phase_ == Phase::verify ? "verify" : "step";
+        }
+    }
+    if (history_.size() + pending_.size() > settings_.max_evaluations) {
+        finish(SearchState::budget_spent, "the budget of " + std::to_string(settings_.max_evaluations) + " evaluations is spent (" +
+                                              std::to_string(history_.size()) + " run; the next " + proposed_stage_ + " needs " +
+                                              std::to_string(pending_.size()) + " more)");
+        return {};
+    }
+    if (spent_core_s() >= settings_.max_core_s) {
+        finish(SearchState::budget_spent, "the budget of " + fmt(settings_.max_core_s / 3600) + " core-hours is spent (" +
+                                              fmt(spent_core_s() / 3600) + " used)");
+        return {};
+    }
+    return pending_;
+}
+
+void ResponseSurfaceSearch::observe(const std::vector<Evaluation>& evaluations) {
+    if (phase_ == Phase::done) throw std::logic_error("observe() after the search ended");
+    if (evaluations.size() != pending_.size()) throw std::logic_error("observe(): not the proposed number of evaluations");
+    for (std::size_t k = 0; k < evaluations.size(); ++k) {
+        Evaluation e = evaluations[k];
+        e.theta = pending_[k];  // the proposal is the record, whatever rounding the caller did
+        if (e.values.size() != targets_.size()) throw std::logic_error("observe(): one value per target expected");
+        e.stage = proposed_stage_;
+        local_.push_back(history_.size());
+        history_.push_back(std::move(e));
+    }
+    pending_.clear();
+    const Phase was = phase_;
+
+    if (was == Phase::step && step_outside_) {
+        // Far from the star the surface was fitted on: a new star around the new point.
+        centre_ = history_.back().theta;
+        local_ = {history_.size() - 1};
+        previous_estimate_ = centre_;
+        phase_ = Phase::screen;
+        return;
+    }
+    if (was == Phase::screen && !screened_) {
+        bool any = false;
+        for (const auto& v : history_[local_[0]].values) any = any || v.ok();
+        if (!any) return finish(SearchState::failed, "the model measured none of the targets at the start point");
+        compute_sensitivity();
+        screened_ = true;
+    }
+    if (was == Phase::verify) {
+        // The calibration is the estimate that was run; its uncertainty is the fit that made
+        // it (refitting with the verifying run would shrink the error of an estimate that
+        // run took no part in).
+        return finish(SearchState::converged, "the estimate moved less than its 1-sigma ellipsoid; verified by a run at it");
+    }
+    CalibrationFit fit;
+    std::vector<double> estimate;
+    if (!fit_local(fit, estimate, nullptr)) return finish(SearchState::failed, "too few evaluations measured the targets to fit a response surface");
+    fit_ = fit;
+    has_fit_ = true;
+    // Converged when the new estimate lies inside the previous one's 1-sigma ellipsoid.
+    double d2 = 0;
+    {
+        const std::size_t p = parameters_.size();
+        Eigen::VectorXd d = Eigen::VectorXd::Zero(Eigen::Index(p));
+        for (std::size_t j = 0; j < p; ++j) d(Eigen::Index(j)) = fit.identified[j] ? estimate[j] - previous_estimate_[j] : 0.0;
+        Eigen::MatrixXd C = fit.covariance;
+        for (std::size_t j = 0; j < p; ++j)
+            if (!fit.identified[j]) C.row(Eigen::Index(j)).setZero(), C.col(Eigen::Index(j)).setZero(), C(Eigen::Index(j), Eigen::Index(j)) = 1;
+        d2 = d.dot(C.completeOrthogonalDecomposition().pseudoInverse() * d);
+    }
+    next_ = estimate;
+    previous_estimate_ = estimate;
+    if (d2 < 1) {
+        phase_ = Phase::verify;
+        return;
+    }
+    step_outside_ = false;
+    for (std::size_t j = 0; j < parameters_.size(); ++j)
+        step_outside_ = step_outside_ || (fit.identified[j] && std::abs(estimate[j] - centre_[j]) > kOutsideStars * h_[j]);
+    phase_ = Phase::step;
+}
+
+}  // namespace repose

@@ -1,0 +1,131 @@
+// The search of `repose calibrate`: free parameters in a box, targets with errors, and a
+// model whose every evaluation is itself a noisy measurement (an angle of repose carries a
+// statistical error of 0.1-0.3 deg). It knows nothing of scenes or runs: it proposes
+// parameter vectors and is told what the model measured there, so a unit test can drive it
+// with an analytic function and `repose calibrate` with figure-set runs.
+//
+// The method, a sequential response surface (docs/calibration.md says why this one):
+//  1. Screen: a star design around the start, c and c +- h_j e_j for each parameter j. The
+//     star's finite differences are the sensitivities dy_i/dtheta_j with their errors; a
+//     parameter that moves no target by 2 sigma across its star is reported as such.
+//  2. Fit: per target, a linear response y_i(theta) = a_i + J_i (theta - c) by weighted least
+//     squares (weights 1/s^2, s the model's own error bar) on the evaluations of the current
+//     star and every step since; when the regression scatters more than its errors say (curvature),
+//     its covariance is scaled by chi2/dof.
+//  3. Step: Gauss-Newton on chi2(theta) = sum_i (y_i - a_i - J_i u)^2 / (sigma_i^2 + var a_i(u)),
+//     u the scaled offset (theta - c)/(max - min), through the eigenvectors of the Fisher matrix
+//     F = J^T V^-1 J: a direction whose 1-sigma length exceeds `identifiable_fraction` of the box
+//     is not identified by the targets, gets no step, and its parameters are reported as not
+//     identifiable. The step is limited to 4 star widths and clipped into the box.
+//  4. A step that lands more than h/2 from the star's centre starts a new star around it (a
+//     step that joins a star fitted far from it makes a lopsided design whose errors were
+//     measured to be understated 1.7x on the stand-in model); one inside
+//     joins the current fit. The search has converged when a new estimate moves less than
+//     its own 1-sigma ellipsoid ((d theta)^T C^-1 d theta < 1) from the previous one; it then
+//     runs the estimate once more ("verify"), so the calibrated point is measured, not only
+//     predicted.
+// Everything is a function of the evaluations told so far, so replaying them (a resumed
+// calibration, whose runs are all in the cache) proposes the same points again.
+#pragma once
+#include <Eigen/Dense>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace repose {
+
+struct FreeParameter {
+    std::string key;   // a scene key path ("contact.friction_pp")
+    double min = 0, max = 0, start = 0;
+    double step = 0;   // the star's half-width; 0: a sixth of max - min
+};
+
+struct Measured {
+    double value = NAN, error = NAN;
+    bool ok() const { return std::isfinite(value) && std::isfinite(error) && error > 0; }
+};
+
+struct Evaluation {
+    std::vector<double> theta;
+    std::vector<Measured> values;  // the model's, one per target (not ok: that target failed there)
+    std::string stage;             // "screen", "step", "verify"
+    double cost_core_s = 0;        // what it cost (the runs' own records)
+};
+
+struct SearchSettings {
+    std::size_t max_evaluations = 40;
+    double max_core_s = std::numeric_limits<double>::infinity();
+    double identifiable_fraction = 0.5;
+};
+
+struct Sensitivity {
+    Eigen::MatrixXd slope, slope_err;  // targets x parameters: d target / d parameter, per unit of it
+    std::vector<bool> moves;           // per parameter: some target moves by 2 sigma across the star
+    std::vector<double> step;          // the star's half-widths used
+};
+
+struct CalibrationFit {
+    std::vector<double> theta, err;    // err NaN: not identified
+    Eigen::MatrixXd covariance, correlation;  // parameters x parameters (zero rows: not identified)
+    std::vector<bool> identified;
+    std::vector<std::string> unidentified;  // the directions the targets leave open, in words
+    std::vector<double> predicted, predicted_err, pull;  // per target at theta (the response surface)
+    Eigen::MatrixXd jacobian;          // targets x parameters, per unit of each parameter
+    double chi2 = NAN;
+    int dof = 0;
+    std::size_t points = 0;            // evaluations in the fit
+    std::vector<double> centre;
+};
+
+enum class SearchState { evaluate, converged, budget_spent, failed };
+const char* search_state_name(SearchState s);
+
+class ResponseSurfaceSearch {
+public:
+    ResponseSurfaceSearch(std::vector<FreeParameter> parameters, std::vector<Measured> targets, SearchSettings settings = {});
+
+    // The parameter vectors to evaluate next (with their stage); empty once the search has
+    // ended, and state() says why.
+    std::vector<std::vector<double>> propose();
+    const std::string& proposed_stage() const { return proposed_stage_; }
+    // The model's measurements at the vectors of the last proposal, in the same order.
+    void observe(const std::vector<Evaluation>& evaluations);
+
+    SearchState state() const { return state_; }
+    const std::string& reason() const { return reason_; }
+    const std::vector<Evaluation>& history() const { return history_; }
+    bool screened() const { return screened_; }
+    const Sensitivity& sensitivity() const { return sensitivity_; }
+    bool has_fit() const { return has_fit_; }
+    const CalibrationFit& fit() const { return fit_; }   // the latest; at the end, the calibration
+    // chi2 of one evaluation's own measurements against the targets (the objective's trace).
+    double objective(const Evaluation& e) const;
+    double spent_core_s() const;
+    const std::vector<FreeParameter>& parameters() const { return parameters_; }
+    const std::vector<Measured>& targets() const { return targets_; }
+
+private:
+    std::vector<std::vector<double>> star(const std::vector<double>& centre, bool with_centre) const;
+    void compute_sensitivity();
+    // Fits the surface on local_, steps, fills `out`; predictions at report_at (else at the estimate).
+    bool fit_local(CalibrationFit& out, std::vector<double>& estimate, const std::vector<double>* report_at);
+    void finish(SearchState state, const std::string& why);
+
+    std::vector<FreeParameter> parameters_;
+    std::vector<Measured> targets_;
+    SearchSettings settings_;
+    std::vector<double> h_, range_;
+    std::vector<Evaluation> history_;
+    std::vector<std::size_t> local_;     // indices of the evaluations in the current fit
+    std::vector<double> centre_, previous_estimate_, next_;
+    enum class Phase { screen, step, verify, done } phase_ = Phase::screen;
+    bool step_outside_ = false, screened_ = false, has_fit_ = false;
+    std::vector<std::vector<double>> pending_;
+    std::string proposed_stage_, reason_;
+    SearchState state_ = SearchState::evaluate;
+    Sensitivity sensitivity_;
+    CalibrationFit fit_;
+};
+
+}  // namespace repose

@@ -1,0 +1,46 @@
+// A plan's runs: its beds and points as jobs in a cache directory, run by this process or
+// dealt over MPI ranks, and their outcomes (with each point's result.json) on every rank.
+// `repose figures` and `repose calibrate` both run their points through here, so that both
+// get the same cache, resume, jobs and ranks.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "report/figure_data.hpp"
+#include "report/mpi_world.hpp"
+#include "report/point_plan.hpp"
+#include "report/point_runner.hpp"
+
+namespace repose {
+
+struct PlanJobs {
+    std::vector<RunJob> jobs;  // the beds first (they unblock points), then the points
+    std::size_t bed_jobs = 0;
+};
+
+// CACHE/beds/KEY and CACHE/points/KEY; a point that shares a bed starts from its settled_bed.vtp.
+PlanJobs plan_jobs(const Plan& plan, const std::string& cache_dir);
+
+// Particle-steps the jobs not yet in the cache would take (all of them with `all`).
+double plan_cost(const PlanJobs& jobs, bool all);
+constexpr double kPlanningParticleStepsPerCoreSecond = 1e7;  // the planner's cost model
+
+// The dry run's listing: every job, what the cache holds of it, the estimated total.
+void print_plan(const Plan& plan, const PlanJobs& jobs, const std::vector<std::string>& warnings);
+
+// How many of the jobs are not in the cache (a finished result.json).
+std::size_t jobs_missing(const PlanJobs& jobs);
+
+struct PlanOutcomes {
+    std::vector<PointOutcome> points, beds;
+    int signal = 0;              // SIGINT/SIGTERM stopped the session
+    std::size_t unfinished = 0;  // jobs interrupted or not run
+};
+
+// Runs what the cache lacks and returns every job's outcome, on every rank.
+PlanOutcomes run_plan(const PlanJobs& jobs, const RunnerOptions& options, const MpiWorld& world);
+
+// Wall seconds a result's own cost record says its run took (all phases).
+double result_wall_s(const nlohmann::json& result);
+
+}  // namespace repose
