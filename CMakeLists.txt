@@ -96,14 +96,15 @@ target_include_directories(repose_report_data PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE
 target_link_libraries(repose_report_data PUBLIC repose_analysis repose_engine)
 add_dependencies(repose_report_data repose_version)
 add_library(repose_report STATIC
-  report/point_runner.cpp report/figure_plot.cpp report/report_writer.cpp report/mpi_world.cpp report/plan_runs.cpp)
+  report/point_runner.cpp report/figure_plot.cpp report/report_writer.cpp report/mpi_world.cpp report/plan_runs.cpp report/report_document.cpp)
 target_include_directories(repose_report PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(repose_report PUBLIC repose_report_data repose_render repose_io repose_analysis repose_engine MPI::MPI_C)
 add_dependencies(repose_report repose_version)
 
 # calibration: `repose calibrate` (the search knows nothing of scenes; the session runs its
 # evaluations through the figure-set machinery).
-add_library(repose_calibration STATIC calibration/response_surface_search.cpp)
+add_library(repose_calibration STATIC calibration/response_surface_search.cpp calibration/target_quantities.cpp
+  calibration/calibration_spec.cpp calibration/calibration_session.cpp calibration/calibration_report.cpp)
 target_include_directories(repose_calibration PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(repose_calibration PUBLIC repose_report Eigen3::Eigen)
 add_dependencies(repose_calibration repose_version)
@@ -121,7 +122,7 @@ endif()
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PRESETS_MEASURED_JSON})
 configure_file(app/presets_measured.cpp.in ${CMAKE_BINARY_DIR}/generated/presets_measured.cpp @ONLY)
 
-add_executable(repose app/main.cpp app/run_command.cpp app/preset_report.cpp ${CMAKE_BINARY_DIR}/generated/presets_measured.cpp app/bench_command.cpp app/presets_command.cpp app/describe.cpp app/memory.cpp app/analysis_commands.cpp app/render_command.cpp app/figures_command.cpp)
+add_executable(repose app/main.cpp app/run_command.cpp app/preset_report.cpp ${CMAKE_BINARY_DIR}/generated/presets_measured.cpp app/bench_command.cpp app/presets_command.cpp app/describe.cpp app/memory.cpp app/analysis_commands.cpp app/render_command.cpp app/figures_command.cpp app/calibrate_command.cpp)
 target_include_directories(repose PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(repose PRIVATE repose_gl_shim repose_calibration repose_report repose_render repose_io repose_analysis CLI11::CLI11)
 set_target_properties(repose PROPERTIES ENABLE_EXPORTS ON)

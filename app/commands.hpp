@@ -101,4 +101,16 @@ struct FiguresOptions {
 // argc/argv: for MPI_Init when a launcher (mpirun, srun) started the process.
 int figures_command(const FiguresOptions& options, int* argc, char*** argv);
 
+struct CalibrateOptions {
+    std::string path;               // the calibration JSON
+    std::string out_dir;
+    std::string cache_dir;          // default OUT/cache
+    int jobs = 0;
+    double checkpoint_every_minutes = 2;
+    bool retry_failed = false;
+    bool dry_run = false;
+    bool quiet = false;
+};
+int calibrate_command(const CalibrateOptions& options, int* argc, char*** argv);
+
 }  // namespace repose

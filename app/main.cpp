@@ -166,6 +166,25 @@ int main(int argc, char** argv) {
                             "Override a scene value of every point, e.g. --set phases.measure_rev=0.5 (JSON value; repeatable; "
                             "a sweep's own values win)");
 
+    repose::CalibrateOptions calibrate;
+    auto* calibrate_cmd = app.add_subcommand("calibrate",
+        "Fit a material's free contact parameters to measured targets (angles of repose at several speeds, ...) "
+        "through cached drum runs; report the values with intervals, correlations and what the targets leave open "
+        "(docs/calibration.md)");
+    calibrate_cmd->add_option("calibration", calibrate.path, "Calibration JSON (see configs/calibration/)")->required()->check(CLI::ExistingFile);
+    calibrate_cmd->add_option("--out", calibrate.out_dir, "Output directory: calibration.json, calibrated_scene.json, report.html, report.md, figures/")
+        ->required();
+    calibrate_cmd->add_option("--cache", calibrate.cache_dir, "Run cache, shared with figure sets (default OUT/cache)");
+    calibrate_cmd->add_option("--jobs,-j", calibrate.jobs, "Runs at once (per MPI rank); default: the CPUs this process may use")
+        ->check(CLI::Range(1, 4096));
+    calibrate_cmd->add_option("--checkpoint-every-minutes", calibrate.checkpoint_every_minutes,
+                              "Checkpoint each run every M minutes of wall time (default 2; 0 = only when stopped)")
+        ->check(CLI::NonNegativeNumber);
+    calibrate_cmd->add_flag("--retry-failed", calibrate.retry_failed, "Run again the runs that failed in an earlier session");
+    calibrate_cmd->add_flag("--dry-run", calibrate.dry_run,
+                            "Check the file, replay what the cache holds, print the next runs and the cost estimate; run nothing");
+    calibrate_cmd->add_flag("--quiet,-q", calibrate.quiet, "Only errors and the report's path");
+
     // VTK's own log lines would duplicate (in colour) the errors the commands report.
     // REPOSE_VTK_LOG=1 keeps them, for debugging.
     if (!std::getenv("REPOSE_VTK_LOG")) vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
@@ -190,6 +209,7 @@ int main(int argc, char** argv) {
         if (*render_cmd) return repose::render_command(render);
         if (*video_cmd) return repose::video_command(video);
         if (*figures_cmd) return repose::figures_command(figures, &argc, &argv);
+        if (*calibrate_cmd) return repose::calibrate_command(calibrate, &argc, &argv);
         if (*render_bench_cmd) return repose::render_bench_command(render_bench);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "repose: error: %s\n", e.what());

@@ -96,7 +96,7 @@ pid_t start_child(const RunJob& job, const RunnerOptions& o) {
         ::close(log);
     }
     ::execv(o.program.c_str(), argv.data());
-    static const char msg[] = "repose figures: cannot start the repose program (execv failed)\n";
+    static const char msg[] = "repose: cannot start the repose program (execv failed)\n";
     [[maybe_unused]] auto n = ::write(STDERR_FILENO, msg, sizeof msg - 1);
     ::_exit(127);
 }
@@ -148,10 +148,10 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
         if (o.quiet) return;
         char line[1024];
         std::snprintf(line, sizeof line, fmt, args...);
-        std::fprintf(stderr, "%s%s", o.prefix.c_str(), line);  // one write: ranks' lines do not interleave
+        std::fprintf(stderr, "%s%s: %s", o.prefix.c_str(), o.command.c_str(), line);  // one write: ranks' lines do not interleave
         std::fflush(stderr);
     };
-    if (done && !o.quiet) say("repose figures: %zu of %zu runs done before this session (cache)\n", done, total);
+    if (done && !o.quiet) say("%zu of %zu runs done before this session (cache)\n", done, total);
 
     g_signal = 0;
     struct sigaction action {}, old_int {}, old_term {};
@@ -169,7 +169,7 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
         if (g_signal && !told_children) {
             for (auto& [pid, r] : running) ::kill(pid, SIGTERM);
             told_children = true;
-            say("repose figures: stopping: %zu running runs write a checkpoint\n", running.size());
+            say("stopping: %zu running runs write a checkpoint\n", running.size());
         }
         bool waiting_for_lock = false;
         std::vector<bool> busy(jobs.size(), false);  // locked by another session this round
@@ -185,7 +185,7 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
                     out[k].status = JobOutcome::failed;
                     out[k].message = "its settled bed failed: " + out[dep].message;
                     ++done;
-                    say("repose figures: [%zu/%zu] FAILED %s: %s\n", done, total, jobs[k].label.c_str(), out[k].message.c_str());
+                    say("[%zu/%zu] FAILED %s: %s\n", done, total, jobs[k].label.c_str(), out[k].message.c_str());
                     continue;
                 }
                 if (dep >= 0 && out[dep].status != JobOutcome::ran && out[dep].status != JobOutcome::cached) continue;
@@ -225,7 +225,7 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
             const pid_t pid = start_child(job, o);
             pending[next] = false;
             running[pid] = {next, fd, std::chrono::steady_clock::now()};
-            say("repose figures: %s %s\n", resume ? "resuming" : "started", job.label.c_str());
+            say("%s %s\n", resume ? "resuming" : "started", job.label.c_str());
         }
         if (running.empty()) {
             bool any = false;
@@ -254,7 +254,7 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
         if (code == 0 && fs::exists(job.dir + "/result.json")) {
             out[k].status = JobOutcome::ran;
             ++done;
-            say("repose figures: [%zu/%zu] done in %.0f s: %s\n", done, total, out[k].wall_s, job.label.c_str());
+            say("[%zu/%zu] done in %.0f s: %s\n", done, total, out[k].wall_s, job.label.c_str());
         } else if (g_signal && (code == 130 || code == 143 || code == 128 + SIGTERM || code == 128 + SIGINT)) {
             out[k].status = JobOutcome::interrupted;
         } else {
@@ -265,7 +265,7 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
             write_file_atomic(job.dir + "/failed.json",
                               nlohmann::json{{"exit_status", code}, {"message", out[k].message}, {"log_tail", tail}}.dump(2) + "\n");
             ++done;
-            say("repose figures: [%zu/%zu] FAILED (exit %d) %s: %s (log: %s/log.txt)\n", done, total, code, job.label.c_str(),
+            say("[%zu/%zu] FAILED (exit %d) %s: %s (log: %s/log.txt)\n", done, total, code, job.label.c_str(),
                 out[k].message.c_str(), job.dir.c_str());
         }
     }

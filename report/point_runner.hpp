@@ -32,6 +32,7 @@ struct RunnerOptions {
     bool retry_failed = false;
     bool quiet = false;
     std::string prefix;               // for progress lines (the MPI rank)
+    std::string command = "repose figures";  // progress lines begin with it
 };
 
 // Returns one outcome per job; `interrupted` is set when a signal stopped the session.

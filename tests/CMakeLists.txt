@@ -40,6 +40,10 @@ set_tests_properties(smoke_resume PROPERTIES LABELS "smoke;resume" TIMEOUT 600)
 add_test(NAME smoke_figures COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/figures.sh $<TARGET_FILE:repose> ${CMAKE_SOURCE_DIR})
 set_tests_properties(smoke_figures PROPERTIES LABELS "smoke;figures" TIMEOUT 600)
 
+# Calibration end to end on a tiny slab: recovers a known friction, resumes after SIGTERM, bad files.
+add_test(NAME smoke_calibrate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate.sh $<TARGET_FILE:repose> ${CMAKE_SOURCE_DIR})
+set_tests_properties(smoke_calibrate PROPERTIES LABELS "smoke;calibrate" TIMEOUT 600)
+
 # scripts/test.sh runs one test per core (ctest -j"$(nproc)"; most tests use one core). COST is
 # each test's seconds measured on this 2-core machine (2026-12-16), so that the longest start
 # first on a fresh clone, which has no timing history. smoke_figures runs its points on every
@@ -49,5 +53,6 @@ set_tests_properties(smoke_resume PROPERTIES COST 340)
 set_tests_properties(physics_quickstart_angles PROPERTIES COST 275)
 set_tests_properties(smoke_cli PROPERTIES COST 220)
 set_tests_properties(smoke_figures PROPERTIES COST 155 PROCESSORS 2)
+set_tests_properties(smoke_calibrate PROPERTIES COST 95 PROCESSORS 2)
 set_tests_properties(extremes PROPERTIES COST 75)
 set_tests_properties(physics PROPERTIES COST 38 PROCESSORS 2)

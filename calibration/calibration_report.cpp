@@ -1,0 +1,452 @@
+#include "calibration_report.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+
+#include "engine/scene_json.hpp"
+#include "io/atomic_file.hpp"
+#include "render/chart_file.hpp"
+#include "render/offscreen_canvas.hpp"
+#include "report/json_numbers.hpp"
+#include "report/report_document.hpp"
+#include "version.hpp"
+
+namespace repose {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string fmt(double v, const char* f = "%.4g") {
+    if (!std::isfinite(v)) return "-";
+    char b[64];
+    std::snprintf(b, sizeof b, f, v);
+    return b;
+}
+std::string pm(double v, double e, const char* f = "%.4g") {
+    if (!std::isfinite(v)) return "-";
+    return fmt(v, f) + (std::isfinite(e) ? " ± " + fmt(e, f) : std::string());
+}
+
+std::string now_utc() {
+    std::time_t t = std::time(nullptr);
+    char buf[64];
+    std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&t));
+    return buf;
+}
+
+std::string at_text(const nlohmann::json& at) {
+    if (at.empty()) return "(base scene)";
+    std::string s;
+    for (auto it = at.begin(); it != at.end(); ++it)
+        s += (s.empty() ? "" : ", ") + it.key() + " = " + (it.value().is_string() ? it.value().get<std::string>() : it.value().dump());
+    return s;
+}
+
+const Rgb kColours[] = {{0.12, 0.35, 0.75}, {0.85, 0.35, 0.1}, {0.15, 0.6, 0.25}, {0.55, 0.2, 0.65}, {0.6, 0.5, 0.1}, {0.3, 0.3, 0.3}};
+Rgb colour(std::size_t k) { return kColours[k % (sizeof kColours / sizeof kColours[0])]; }
+
+// The evaluation the calibration's values are measured by: the verifying run, else none.
+const Evaluation* verified(const ResponseSurfaceSearch& s) {
+    if (!s.history().empty() && s.history().back().stage == "verify") return &s.history().back();
+    return nullptr;
+}
+
+// The one numeric condition key all targets vary along (e.g. drum.omega_rpm), if there is one.
+std::string common_axis(const CalibrationSpec& spec) {
+    std::string key;
+    for (const auto& t : spec.targets) {
+        if (t.at.size() != 1 || !t.at.begin().value().is_number()) return "";
+        if (key.empty()) key = t.at.begin().key();
+        if (key != t.at.begin().key()) return "";
+    }
+    return key;
+}
+
+}  // namespace
+
+nlohmann::json calibrated_scene(const CalibrationReportInput& in) {
+    nlohmann::json doc = in.spec->base;
+    const auto& fit = in.search->fit();
+    for (std::size_t j = 0; j < in.spec->parameters.size(); ++j)
+        set_path(doc, in.spec->parameters[j].key, in.search->has_fit() ? fit.theta[j] : in.spec->parameters[j].start);
+    doc["name"] = in.spec->name + "-calibrated";
+    return doc;
+}
+
+nlohmann::json calibration_values(const CalibrationReportInput& in) {
+    const CalibrationSpec& spec = *in.spec;
+    const ResponseSurfaceSearch& s = *in.search;
+    const auto& fit = s.fit();
+    const Evaluation* ver = verified(s);
+    nlohmann::json v;
+    v["name"] = spec.name;
+    v["source"] = spec.source;
+    v["repose_version"] = REPOSE_VERSION;
+    v["git_revision"] = REPOSE_GIT_REVISION;
+    v["results_revision"] = in.results_revision;
+    v["status"] = search_state_name(s.state());
+    v["reason"] = s.reason();
+    v["method"] = "sequential response surface: star screen, local linear fit per target, Gauss-Newton on chi2 in the identified directions, verify";
+    v["preset"] = spec.preset.empty() ? nlohmann::json(nullptr) : nlohmann::json(spec.preset);
+    v["parameters"] = nlohmann::json::array();
+    for (std::size_t j = 0; j < spec.parameters.size(); ++j) {
+        const auto& p = spec.parameters[j];
+        nlohmann::json e = {{"key", p.key}, {"min", p.min}, {"max", p.max}, {"start", p.start}};
+        if (s.screened()) e["screen_step"] = s.sensitivity().step[j];
+        if (s.has_fit()) {
+            e["value"] = fit.theta[j];
+            e["err"] = json_number(fit.err[j]);
+            e["identified"] = bool(fit.identified[j]);
+            e["at_bound"] = fit.theta[j] <= p.min || fit.theta[j] >= p.max;
+        }
+        v["parameters"].push_back(e);
+    }
+    if (s.has_fit()) {
+        nlohmann::json cor = nlohmann::json::array(), cov = nlohmann::json::array();
+        for (Eigen::Index a = 0; a < fit.correlation.rows(); ++a) {
+            nlohmann::json rc = nlohmann::json::array(), rv = nlohmann::json::array();
+            for (Eigen::Index b = 0; b < fit.correlation.cols(); ++b) {
+                const bool known = fit.identified[std::size_t(a)] && fit.identified[std::size_t(b)];
+                rc.push_back(known ? json_number(fit.correlation(a, b)) : nlohmann::json(nullptr));
+                rv.push_back(known ? json_number(fit.covariance(a, b)) : nlohmann::json(nullptr));
+            }
+            cor.push_back(rc), cov.push_back(rv);
+        }
+        v["correlation"] = cor;
+        v["covariance"] = cov;
+        v["not_identified"] = fit.unidentified;
+        v["chi2"] = json_number(fit.chi2);
+        v["dof"] = fit.dof;
+        v["chi2_per_dof"] = fit.dof > 0 ? json_number(fit.chi2 / fit.dof) : nlohmann::json(nullptr);
+        v["fit_points"] = fit.points;
+    }
+    if (s.screened()) {
+        const auto& sens = s.sensitivity();
+        nlohmann::json sc = nlohmann::json::array();
+        for (std::size_t j = 0; j < spec.parameters.size(); ++j) {
+            nlohmann::json per = {{"key", spec.parameters[j].key}, {"moves_a_target", bool(sens.moves[j])}, {"slopes", nlohmann::json::array()}};
+            for (std::size_t t = 0; t < spec.targets.size(); ++t)
+                per["slopes"].push_back({{"target", t},
+                                         {"per_unit", json_number(sens.slope(Eigen::Index(t), Eigen::Index(j)))},
+                                         {"err", json_number(sens.slope_err(Eigen::Index(t), Eigen::Index(j)))}});
+            sc.push_back(per);
+        }
+        v["screen"] = sc;
+    }
+    v["targets"] = nlohmann::json::array();
+    double chi2_measured = 0;
+    int n_measured = 0;
+    for (std::size_t t = 0; t < spec.targets.size(); ++t) {
+        const auto& target = spec.targets[t];
+        nlohmann::json e = {{"quantity", target.quantity->name}, {"at", target.at}, {"value", target.measured.value},
+                            {"error", target.measured.error}, {"origin", target.origin}};
+        if (s.has_fit()) {
+            e["predicted"] = json_number(fit.predicted[t]);
+            e["predicted_err"] = json_number(fit.predicted_err[t]);
+            e["pull"] = json_number(fit.pull[t]);
+        }
+        if (ver && ver->values[t].ok()) {
+            const Measured& m = ver->values[t];
+            const double pull = (target.measured.value - m.value) / std::hypot(target.measured.error, m.error);
+            e["measured_at_calibration"] = {{"value", m.value}, {"err", m.error}, {"residual_sigma", pull}};
+            chi2_measured += pull * pull;
+            ++n_measured;
+        }
+        v["targets"].push_back(e);
+    }
+    if (n_measured) v["chi2_measured_at_calibration"] = chi2_measured, v["targets_measured_at_calibration"] = n_measured;
+    v["evaluations"] = nlohmann::json::array();
+    double core_s = 0;
+    std::size_t runs = 0, cached = 0;
+    for (std::size_t k = 0; k < s.history().size(); ++k) {
+        const Evaluation& e = s.history()[k];
+        nlohmann::json values = nlohmann::json::array();
+        for (const auto& m : e.values) values.push_back({{"value", json_number(m.value)}, {"err", json_number(m.error)}});
+        nlohmann::json row = {{"index", k}, {"stage", e.stage}, {"theta", e.theta}, {"objective_chi2", json_number(s.objective(e))},
+                              {"values", values}, {"core_s", e.cost_core_s}};
+        if (k < in.outcome->records.size()) {
+            const auto& r = in.outcome->records[k];
+            row["points"] = r.point_keys;
+            row["status"] = r.status;
+            row["models"] = r.models;
+            runs += r.point_keys.size();
+            cached += r.from_cache;
+        }
+        core_s += e.cost_core_s;
+        v["evaluations"].push_back(row);
+    }
+    v["cost"] = {{"core_hours_measured", core_s / 3600}, {"evaluations", s.history().size()}, {"point_runs", runs},
+                 {"from_cache_this_session", cached}, {"session_wall_s", in.session_wall_s}, {"cache", in.cache_dir}};
+    return v;
+}
+
+void write_calibration_report(const CalibrationReportInput& in, const std::string& dir) {
+    namespace fs = std::filesystem;
+    const CalibrationSpec& spec = *in.spec;
+    const ResponseSurfaceSearch& s = *in.search;
+    const auto& fit = s.fit();
+    const Evaluation* ver = verified(s);
+    const nlohmann::json values = calibration_values(in);
+    fs::create_directories(dir + "/figures");
+    const std::size_t P = spec.parameters.size(), M = spec.targets.size();
+
+    // ---- charts
+    std::vector<std::pair<std::string, std::string>> charts;  // (id, caption)
+    OffscreenCanvas canvas(in.chart_width_px, in.chart_height_px);
+    auto draw = [&](const ChartSpec& c, const std::string& id, const std::string& caption) {
+        write_png(render_chart(canvas, c, dir + "/figures/" + id + ".svg"), dir + "/figures/" + id + ".png");
+        charts.emplace_back(id, caption);
+    };
+    if (s.screened()) {
+        ChartSpec c;
+        c.title = "Sensitivity screen: each target's change across the parameter's screen (2 steps)";
+        c.x_title = "target (numbered as in the table)";
+        c.y_title = "change of the target (its unit)";
+        c.legend_left = true;
+        for (std::size_t j = 0; j < P; ++j) {
+            ChartSeries ser;
+            ser.name = spec.parameters[j].key + " +- " + fmt(s.sensitivity().step[j], "%.3g");
+            ser.colour = colour(j);
+            for (std::size_t t = 0; t < M; ++t) {
+                const double w = 2 * s.sensitivity().step[j];
+                ser.x.push_back(double(t + 1) + 0.12 * (double(j) - 0.5 * double(P - 1)));
+                ser.y.push_back(s.sensitivity().slope(Eigen::Index(t), Eigen::Index(j)) * w);
+                ser.err.push_back(s.sensitivity().slope_err(Eigen::Index(t), Eigen::Index(j)) * w);
+            }
+            c.series.push_back(ser);
+        }
+        ChartSeries zero;
+        zero.line = true;
+        zero.colour = {0.5, 0.5, 0.5};
+        zero.width_px = 1;
+        zero.x = {0.5, double(M) + 0.5};
+        zero.y = {0, 0};
+        c.series.push_back(zero);
+        draw(c, "sensitivity", "How far each target moves across each parameter's screen (the star's two points), with 1-sigma bars");
+    }
+    if (!s.history().empty()) {
+        ChartSpec c;
+        c.title = "Objective against evaluation";
+        c.x_title = "evaluation";
+        c.y_title = "chi^2 / targets (the evaluation's own measurements)";
+        ChartSeries ser;
+        ser.name = "chi^2 per target";
+        ser.colour = colour(0);
+        for (std::size_t k = 0; k < s.history().size(); ++k) ser.x.push_back(double(k)), ser.y.push_back(s.objective(s.history()[k]) / double(M));
+        c.series.push_back(ser);
+        draw(c, "objective", "chi^2 per target of each evaluation against the targets, in the order they ran (screen, steps, verify)");
+    }
+    {
+        const std::string axis = common_axis(spec);
+        ChartSpec c;
+        c.title = "Targets and the model";
+        c.x_title = axis.empty() ? "target (numbered as in the table)" : axis;
+        c.y_title = "value";
+        c.legend_left = true;
+        std::vector<std::string> quantities;
+        for (const auto& t : spec.targets)
+            if (std::find(quantities.begin(), quantities.end(), t.quantity->name) == quantities.end()) quantities.push_back(t.quantity->name);
+        std::size_t colour_index = 0;
+        for (const auto& q : quantities) {
+            ChartSeries target, start, calibrated;
+            target.name = "target: " + q;
+            target.diamond = true;
+            target.colour = {0, 0, 0};
+            start.name = "start: " + q;
+            start.colour = colour(colour_index + 1);
+            calibrated.name = (ver ? "calibrated (measured): " : "best estimate (predicted): ") + q;
+            calibrated.colour = colour(colour_index);
+            colour_index += 2;
+            for (std::size_t t = 0; t < M; ++t) {
+                if (spec.targets[t].quantity->name != q) continue;
+                const double x = axis.empty() ? double(t + 1) : spec.targets[t].at.begin().value().get<double>();
+                target.x.push_back(x), target.y.push_back(spec.targets[t].measured.value), target.err.push_back(spec.targets[t].measured.error);
+                if (!s.history().empty()) {
+                    const Measured& m = s.history()[0].values[t];
+                    start.x.push_back(x), start.y.push_back(m.value), start.err.push_back(m.error);
+                }
+                if (ver) {
+                    calibrated.x.push_back(x), calibrated.y.push_back(ver->values[t].value), calibrated.err.push_back(ver->values[t].error);
+                } else if (s.has_fit()) {
+                    calibrated.x.push_back(x), calibrated.y.push_back(fit.predicted[t]), calibrated.err.push_back(fit.predicted_err[t]);
+                }
+            }
+            for (auto* ser : {&target, &start, &calibrated})
+                if (!ser->x.empty()) c.series.push_back(*ser);
+        }
+        c.legend_room = 0.5;
+        draw(c, "targets", "The targets (diamonds, 1-sigma bars), the model at the start, and the model at the calibrated values");
+    }
+    // The 68 % joint region (delta chi^2 = 2.30) of the most correlated identified pair.
+    std::string region_note;
+    if (s.has_fit()) {
+        int a = -1, b = -1;
+        double best = -1;
+        for (std::size_t i = 0; i < P; ++i)
+            for (std::size_t j = i + 1; j < P; ++j)
+                if (fit.identified[i] && fit.identified[j] && std::abs(fit.correlation(Eigen::Index(i), Eigen::Index(j))) > best)
+                    best = std::abs(fit.correlation(Eigen::Index(i), Eigen::Index(j))), a = int(i), b = int(j);
+        if (a >= 0) {
+            Eigen::Matrix2d C;
+            C << fit.covariance(a, a), fit.covariance(a, b), fit.covariance(b, a), fit.covariance(b, b);
+            Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> e(C);
+            ChartSpec c;
+            c.title = "68 % confidence region: " + spec.parameters[std::size_t(a)].key + " and " + spec.parameters[std::size_t(b)].key +
+                      " (correlation " + fmt(fit.correlation(a, b), "%.2f") + ")";
+            c.x_title = spec.parameters[std::size_t(a)].key;
+            c.y_title = spec.parameters[std::size_t(b)].key;
+            ChartSeries ring, centre, evaluated;
+            ring.name = "delta chi^2 = 2.30";
+            ring.line = true;
+            ring.colour = colour(0);
+            const double k = std::sqrt(2.30);
+            for (int n = 0; n <= 120; ++n) {
+                const double phi = 2 * kPi * n / 120;
+                const Eigen::Vector2d d = e.eigenvectors() * Eigen::Vector2d(k * std::sqrt(std::max(0.0, e.eigenvalues()(0))) * std::cos(phi),
+                                                                             k * std::sqrt(std::max(0.0, e.eigenvalues()(1))) * std::sin(phi));
+                ring.x.push_back(fit.theta[std::size_t(a)] + d(0));
+                ring.y.push_back(fit.theta[std::size_t(b)] + d(1));
+            }
+            centre.name = "calibrated";
+            centre.colour = colour(1);
+            centre.x = {fit.theta[std::size_t(a)]};
+            centre.y = {fit.theta[std::size_t(b)]};
+            evaluated.name = "evaluations";
+            evaluated.colour = {0.55, 0.55, 0.55};
+            evaluated.diamond = true;
+            for (const auto& ev : s.history()) {
+                // Only those near the region, or the chart's scale hides it.
+                const double dx = (ev.theta[std::size_t(a)] - fit.theta[std::size_t(a)]) / std::sqrt(C(0, 0));
+                const double dy = (ev.theta[std::size_t(b)] - fit.theta[std::size_t(b)]) / std::sqrt(C(1, 1));
+                if (std::abs(dx) < 6 && std::abs(dy) < 6) evaluated.x.push_back(ev.theta[std::size_t(a)]), evaluated.y.push_back(ev.theta[std::size_t(b)]);
+            }
+            c.series = {ring, centre};
+            if (!evaluated.x.empty()) c.series.push_back(evaluated);
+            draw(c, "confidence", "The joint 68 % region of the two most correlated identified parameters (and the evaluations within 6 sigma of it)");
+        } else {
+            region_note = "No 2-D confidence region: fewer than two parameters are identified.";
+        }
+    }
+
+    // ---- the document
+    ReportDocument doc;
+    doc.title = "repose calibration: " + spec.name;
+    doc.provenance = std::string("repose ") + REPOSE_VERSION + ", git " + REPOSE_GIT_REVISION + ", results revision " + in.results_revision + ", " +
+                     now_utc() + (spec.source.empty() ? "" : ", from " + spec.source);
+    auto& summary = doc.section("Result");
+    summary.paragraph(std::string("Status: ") + search_state_name(s.state()) + " (" + s.reason() + "). " + std::to_string(s.history().size()) +
+                      " evaluations of " + std::to_string(spec.groups.size()) + " condition(s) each, " +
+                      fmt(values["cost"]["core_hours_measured"].get<double>(), "%.3g") + " core-hours measured from the runs' own records" +
+                      (spec.preset.empty() ? "" : ", at preset " + spec.preset) + ".");
+    if (s.has_fit()) {
+        DocTable t{{"parameter", "calibrated", "start", "bounds", "identified"}, {}};
+        for (std::size_t j = 0; j < P; ++j) {
+            const auto& p = spec.parameters[j];
+            t.rows.push_back({p.key, fit.identified[j] ? pm(fit.theta[j], fit.err[j]) : fmt(fit.theta[j]) + " (not determined)", fmt(p.start),
+                              "[" + fmt(p.min) + ", " + fmt(p.max) + "]",
+                              fit.identified[j] ? (fit.theta[j] <= p.min || fit.theta[j] >= p.max ? "yes, at a bound" : "yes") : "no"});
+        }
+        summary.table(t);
+        if (fit.dof > 0)
+            summary.paragraph("chi^2 = " + fmt(fit.chi2, "%.3g") + " for " + std::to_string(fit.dof) + " degrees of freedom (chi^2/dof = " +
+                              fmt(fit.chi2 / fit.dof, "%.3g") + "), on the response surface at the calibrated values; " +
+                              (values.contains("chi2_measured_at_calibration")
+                                   ? "the verifying run's own measurements give chi^2 = " + fmt(values["chi2_measured_at_calibration"].get<double>(), "%.3g") +
+                                         " over " + std::to_string(values["targets_measured_at_calibration"].get<int>()) + " targets."
+                                   : "the calibrated values were not run (the search did not reach its verification)."));
+        std::vector<std::string> open;
+        for (const auto& u : fit.unidentified) open.push_back("Not identified by these targets: " + u);
+        summary.bullets(open);
+        if (P > 1) {
+            DocTable cor{{"correlation"}, {}};
+            for (const auto& p : spec.parameters) cor.columns.push_back(p.key);
+            for (std::size_t a = 0; a < P; ++a) {
+                std::vector<std::string> row{spec.parameters[a].key};
+                for (std::size_t b = 0; b < P; ++b)
+                    row.push_back(fit.identified[a] && fit.identified[b] ? fmt(fit.correlation(Eigen::Index(a), Eigen::Index(b)), "%.2f") : "-");
+                cor.rows.push_back(row);
+            }
+            summary.table(cor);
+        }
+        if (!region_note.empty()) summary.paragraph(region_note);
+    } else {
+        summary.paragraph("No response surface could be fitted: no calibrated values.");
+    }
+    auto& targets = doc.section("Targets");
+    {
+        DocTable t{{"#", "quantity", "at", "target", "calibrated (measured)", "residual (sigma)", "response surface", "pull (sigma)", "from"}, {}};
+        for (std::size_t k = 0; k < M; ++k) {
+            const auto& target = spec.targets[k];
+            const auto& row = values["targets"][k];
+            const bool m = row.contains("measured_at_calibration");
+            t.rows.push_back({std::to_string(k + 1), target.quantity->name, at_text(target.at), pm(target.measured.value, target.measured.error),
+                              m ? pm(number_at(row, {"measured_at_calibration", "value"}), number_at(row, {"measured_at_calibration", "err"})) : "-",
+                              m ? fmt(number_at(row, {"measured_at_calibration", "residual_sigma"}), "%+.2f") : "-",
+                              s.has_fit() ? pm(fit.predicted[k], fit.predicted_err[k]) : "-", s.has_fit() ? fmt(fit.pull[k], "%+.2f") : "-",
+                              target.origin});
+        }
+        targets.table(t);
+        targets.paragraph("Residual: (target - the verifying run's value) / the combined error; pull: the same against the fitted response surface.");
+    }
+    if (s.screened()) {
+        auto& screen = doc.section("Sensitivity screen (at the start)");
+        DocTable t{{"target"}, {}};
+        for (const auto& p : spec.parameters) t.columns.push_back("d/d " + p.key);
+        for (std::size_t k = 0; k < M; ++k) {
+            std::vector<std::string> row{std::to_string(k + 1) + ": " + spec.targets[k].quantity->name + " at " + at_text(spec.targets[k].at)};
+            for (std::size_t j = 0; j < P; ++j)
+                row.push_back(pm(s.sensitivity().slope(Eigen::Index(k), Eigen::Index(j)), s.sensitivity().slope_err(Eigen::Index(k), Eigen::Index(j)), "%.3g"));
+            t.rows.push_back(row);
+        }
+        screen.table(t);
+        std::vector<std::string> idle;
+        for (std::size_t j = 0; j < P; ++j)
+            if (!s.sensitivity().moves[j])
+                idle.push_back(spec.parameters[j].key + " moves no target by 2 sigma across its screen step of ±" + fmt(s.sensitivity().step[j], "%.3g") +
+                               ": these targets cannot determine it at this resolution");
+        screen.bullets(idle);
+    }
+    auto& figures = doc.section("Figures");
+    for (const auto& [id, caption] : charts) figures.figure(caption, "figures/" + id + ".png", "figures/" + id + ".svg");
+    auto& evals = doc.section("Evaluations");
+    {
+        DocTable t{{"#", "stage"}, {}};
+        for (const auto& p : spec.parameters) t.columns.push_back(p.key);
+        t.columns.insert(t.columns.end(), {"chi^2", "core-s", "runs"});
+        for (std::size_t k = 0; k < s.history().size(); ++k) {
+            const Evaluation& e = s.history()[k];
+            std::vector<std::string> row{std::to_string(k), e.stage};
+            for (double v : e.theta) row.push_back(fmt(v));
+            row.push_back(fmt(s.objective(e), "%.3g"));
+            row.push_back(fmt(e.cost_core_s, "%.0f"));
+            std::string status;
+            if (k < in.outcome->records.size())
+                for (std::size_t g = 0; g < in.outcome->records[k].status.size(); ++g)
+                    status += (status.empty() ? "" : "; ") + in.outcome->records[k].models[g] + " " + in.outcome->records[k].status[g];
+            row.push_back(status);
+            t.rows.push_back(row);
+        }
+        evals.table(t);
+        evals.paragraph("Each evaluation runs one point per condition group; its runs are cached in " + in.cache_dir +
+                        " by resolved scene, so a rerun of the same command replays them without running anything.");
+    }
+    auto& method = doc.section("Method");
+    method.paragraph(
+        "A sequential response surface (docs/calibration.md): a star screen around the start (each parameter +- its step), a linear "
+        "response per target fitted by weighted least squares to the evaluations around the current centre, a Gauss-Newton step on chi^2 "
+        "through the eigenvectors of the Fisher matrix (a direction the targets do not pin to within half the box, or along which no "
+        "target responds beyond the slopes' own noise, is left where it is and reported as not identified), a new star wherever a step "
+        "goes more than half a star width, and the end when a new estimate lies within the previous one's 1-sigma ellipsoid; the "
+        "estimate is then run once to be measured. Uncertainties: the targets' errors and the surface's own through the Fisher matrix, "
+        "plus the slopes' errors acting on the residuals.");
+
+    write_file_atomic(dir + "/calibration.json", values.dump(2) + "\n");
+    write_file_atomic(dir + "/calibrated_scene.json", calibrated_scene(in).dump(2) + "\n");
+    write_file_atomic(dir + "/report.md", to_markdown(doc));
+    write_file_atomic(dir + "/report.html", to_html(doc));
+}
+
+}  // namespace repose

@@ -1,0 +1,30 @@
+// The outputs of a calibration, in its --out directory: calibration.json (every number),
+// calibrated_scene.json (the base scene at the calibrated values; runs as it is),
+// report.md and report.html (one document model) and figures/ (sensitivity, objective
+// against evaluation, targets against the model, the confidence region of the most
+// correlated pair), each written atomically.
+#pragma once
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "calibration/calibration_session.hpp"
+#include "calibration/calibration_spec.hpp"
+#include "calibration/response_surface_search.hpp"
+
+namespace repose {
+
+struct CalibrationReportInput {
+    const CalibrationSpec* spec = nullptr;
+    const ResponseSurfaceSearch* search = nullptr;
+    const CalibrationOutcome* outcome = nullptr;
+    std::string results_revision, cache_dir;
+    double session_wall_s = 0;
+    int chart_width_px = 960, chart_height_px = 640;
+};
+
+nlohmann::json calibration_values(const CalibrationReportInput& in);
+// The base scene at the calibrated values (the last fit's where it did not converge).
+nlohmann::json calibrated_scene(const CalibrationReportInput& in);
+void write_calibration_report(const CalibrationReportInput& in, const std::string& dir);
+
+}  // namespace repose

@@ -1,0 +1,47 @@
+// A calibration from its file to its result: the search proposes parameter vectors, each
+// becomes one point per condition group (a scene) in a figure-set plan, the plan runs
+// through the figure-set machinery (cache by resolved scene, shared settled beds, jobs,
+// MPI ranks, checkpoints), and the points' result.json values go back to the search.
+// A resumed calibration replays its finished evaluations from the cache: the search is a
+// function of what it was told, so it proposes the same points and nothing runs twice.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "calibration/calibration_spec.hpp"
+#include "calibration/response_surface_search.hpp"
+#include "report/mpi_world.hpp"
+#include "report/point_runner.hpp"
+
+namespace repose {
+
+struct CalibrationSessionOptions {
+    std::string cache_dir;
+    RunnerOptions runner;
+    std::string revision;  // the results revision in every key
+    bool dry_run = false;  // replay what the cache holds, print the next batch's plan, run nothing
+};
+
+// What one evaluation ran: a point per condition group.
+struct EvaluationRecord {
+    std::vector<std::string> point_keys, point_dirs, status;  // per group
+    std::vector<std::string> models;                           // per group: "periodic slab", "half drum", "whole drum"
+    double core_s = 0;   // the runs' own wall seconds (one thread each), beds it settled included
+    double estimated_particle_steps = 0;
+    std::size_t from_cache = 0;
+};
+
+struct CalibrationOutcome {
+    std::vector<EvaluationRecord> records;  // one per evaluation in the search's history
+    int signal = 0;                         // stopped by SIGINT/SIGTERM
+    std::size_t unfinished = 0;             // runs left unfinished (then no result)
+    bool dry_run_stopped = false;           // the dry run reached a batch the cache lacks
+    double estimated_core_s_next = 0;       // the dry run: that batch's estimate (what the cache lacks of it)
+    double estimated_core_s_per_evaluation = 0;  // the dry run: that batch's estimate per evaluation, cached or not
+    std::size_t next_batch_size = 0;
+};
+
+CalibrationOutcome run_calibration(const CalibrationSpec& spec, ResponseSurfaceSearch& search, const CalibrationSessionOptions& options,
+                                   const MpiWorld& world);
+
+}  // namespace repose
