@@ -128,7 +128,7 @@ int calibrate_command(const CalibrateOptions& o, int* argc, char*** argv) {
     }
     std::fprintf(stderr, "repose calibrate: %s (%s); report %s/report.html, scene %s/calibrated_scene.json\n", search_state_name(search.state()),
                  search.reason().c_str(), out.c_str(), out.c_str());
-    return search.state() == SearchState::converged ? 0 : search.state() == SearchState::budget_spent ? 3 : 4;
+    return search.state() == SearchState::converged || search.state() == SearchState::screened ? 0 : search.state() == SearchState::budget_spent ? 3 : 4;
 }
 
 }  // namespace repose

@@ -309,7 +309,13 @@ CalibrationSpec parse_calibration(const nlohmann::json& document, const std::str
         else
             inline_target(targets[k], path, spec.targets);
     }
-    if (spec.targets.size() < spec.parameters.size())
+    if (r.has("search")) {
+        JsonReader q = r.object("search");
+        spec.search.screen_only = q.boolean("screen_only", false);
+        q.reject_unknown_keys();
+    }
+    // A screen measures sensitivities and may have fewer targets; a calibration may not.
+    if (spec.targets.size() < spec.parameters.size() && !spec.search.screen_only)
         throw ConfigError("targets: " + std::to_string(spec.targets.size()) + " target(s) for " + std::to_string(spec.parameters.size()) +
                           " free parameters: expected at least as many targets as parameters (a single target identifies at most one "
                           "parameter; add targets at other conditions, or other quantities)");
@@ -352,8 +358,8 @@ CalibrationSpec parse_calibration(const nlohmann::json& document, const std::str
         if (b.has("evaluations")) spec.search.max_evaluations = std::size_t(b.unsigned_integer("evaluations", 30));
         if (b.has("core_hours")) spec.search.max_core_s = b.positive("core_hours", 1) * 3600;
         b.reject_unknown_keys();
-        if (spec.search.max_evaluations < 2 * spec.parameters.size() + 2)
-            b.fail("evaluations", "at least " + std::to_string(2 * spec.parameters.size() + 2) +
+        if (spec.search.max_evaluations < 2 * spec.parameters.size() + (spec.search.screen_only ? 1 : 2))
+            b.fail("evaluations", "at least " + std::to_string(2 * spec.parameters.size() + (spec.search.screen_only ? 1 : 2)) +
                                       " (the screen takes 2 per parameter and the start, and a step and its check follow)");
     } else {
         spec.search.max_evaluations = 30;

@@ -25,6 +25,7 @@ const char* search_state_name(SearchState s) {
         case SearchState::evaluate: return "running";
         case SearchState::converged: return "converged";
         case SearchState::budget_spent: return "budget spent";
+        case SearchState::screened: return "screened";
         default: return "failed";
     }
 }
@@ -355,6 +356,8 @@ void ResponseSurfaceSearch::observe(const std::vector<Evaluation>& evaluations) 
     if (!fit_local(fit, estimate, nullptr)) return finish(SearchState::failed, "too few evaluations measured the targets to fit a response surface");
     fit_ = fit;
     has_fit_ = true;
+    if (settings_.screen_only)
+        return finish(SearchState::screened, "a screen only, as asked: the sensitivities, and the first estimate from them (not run)");
     // Converged when the new estimate lies inside the previous one's 1-sigma ellipsoid.
     double d2 = 0;
     {

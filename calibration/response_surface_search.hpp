@@ -57,6 +57,7 @@ struct SearchSettings {
     std::size_t max_evaluations = 40;
     double max_core_s = std::numeric_limits<double>::infinity();
     double identifiable_fraction = 0.5;
+    bool screen_only = false;  // end after the screen (its sensitivities and the first estimate, not run)
 };
 
 struct Sensitivity {
@@ -78,7 +79,7 @@ struct CalibrationFit {
     std::vector<double> centre;
 };
 
-enum class SearchState { evaluate, converged, budget_spent, failed };
+enum class SearchState { evaluate, converged, budget_spent, screened, failed };
 const char* search_state_name(SearchState s);
 
 class ResponseSurfaceSearch {
