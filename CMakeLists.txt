@@ -61,7 +61,7 @@ target_include_directories(repose_analysis PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(repose_analysis PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 # io: snapshot files (VTK XML), atomic writes.
-add_library(repose_io STATIC io/atomic_file.cpp io/snapshot_vtp.cpp io/snapshot_writer.cpp io/run_directory.cpp io/checkpoint.cpp)
+add_library(repose_io STATIC io/atomic_file.cpp io/snapshot_vtp.cpp io/snapshot_writer.cpp io/run_directory.cpp io/checkpoint.cpp io/out_dir_guard.cpp)
 target_include_directories(repose_io PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(repose_io PUBLIC repose_engine VTK::CommonCore VTK::CommonDataModel VTK::CommonMisc VTK::IOXML)
 

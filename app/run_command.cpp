@@ -24,6 +24,7 @@
 #include "engine/scene_json.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
+#include "io/out_dir_guard.hpp"
 #include "io/snapshot_vtp.hpp"
 #include "io/snapshot_writer.hpp"
 #include "render/render_observer.hpp"
@@ -103,54 +104,6 @@ std::vector<std::string> amend_measure_rev(nlohmann::json& document, nlohmann::j
 }
 
 std::string checkpoint_path(const std::string& dir) { return (fs::path(dir) / "checkpoint" / "state.ckpt").string(); }
-
-// Refuses to mix two runs in one directory; removes a stale result.json so that an
-// interrupted rerun never looks complete. A resumed run keeps its first `keep` snapshots.
-void prepare_out_dir(const std::string& dir, const std::string& hash, bool force, bool resume, std::size_t keep) {
-    const fs::path result = fs::path(dir) / "result.json";
-    if (fs::exists(result)) {
-        std::string old_hash;
-        try {
-            std::ifstream in(result);
-            auto j = nlohmann::json::parse(in);
-            old_hash = j.value("scene_hash", "");
-        } catch (...) {
-        }
-        if (old_hash != hash && !force)
-            throw std::runtime_error("--out " + dir + " holds the results of another scene (scene_hash " + old_hash +
-                                     "); choose another directory or pass --force");
-        fs::remove(result);
-    }
-    std::error_code ec;
-    fs::create_directories(fs::path(dir) / "snapshots", ec);
-    if (ec) throw std::runtime_error("--out " + dir + ": cannot create the directory (" + ec.message() + ")");
-    if (::access(dir.c_str(), W_OK) != 0) throw std::runtime_error("--out " + dir + ": directory is not writable");
-    // Old snapshots (of an earlier run, or written after the checkpoint) would mix with the new ones.
-    for (const fs::path& sub : {fs::path(dir) / "snapshots", fs::path(dir) / "checkpoint" / "snapshots"}) {
-        if (!fs::is_directory(sub)) continue;
-        for (const auto& entry : fs::directory_iterator(sub)) {
-            if (entry.path().extension() != ".vtp") continue;
-            const std::string stem = entry.path().stem().string();  // snapshot_NNNNN
-            const auto index = std::strtoull(stem.c_str() + std::min<std::size_t>(stem.size(), 9), nullptr, 10);
-            if (!resume || index >= keep) fs::remove(entry.path());
-        }
-    }
-    if (!resume) fs::remove_all(fs::path(dir) / "checkpoint", ec);
-    // Temporaries of a killed run (files are written under name.tmp.PID.N, then renamed).
-    for (const fs::path& sub : {fs::path(dir), fs::path(dir) / "snapshots", fs::path(dir) / "renders", fs::path(dir) / "checkpoint",
-                                fs::path(dir) / "checkpoint" / "snapshots"}) {
-        if (!fs::is_directory(sub)) continue;
-        for (const auto& entry : fs::directory_iterator(sub))
-            if (entry.is_regular_file() && entry.path().filename().string().find(".tmp.") != std::string::npos) fs::remove(entry.path());
-    }
-    // Windows are written when the run ends: any here are an earlier run's.
-    if (fs::is_directory(fs::path(dir) / "windows"))
-        for (const auto& entry : fs::directory_iterator(fs::path(dir) / "windows"))
-            if (entry.path().extension() == ".json") fs::remove(entry.path());
-    if (fs::is_directory(fs::path(dir) / "renders"))
-        for (const auto& entry : fs::directory_iterator(fs::path(dir) / "renders"))
-            if (entry.path().extension() == ".png" || entry.path().extension() == ".mp4") fs::remove(entry.path());
-}
 
 // "h:mm:ss" (or "m:ss" under an hour): a paper-scale phase runs for hours.
 std::string duration_text(double seconds) {
@@ -263,7 +216,13 @@ int run_command(const RunOptions& options) {
     engine->set_threads(options.threads);
     const Scene& sc = engine->scene();
     const std::string hash = scene_hash(sc);
-    prepare_out_dir(dir, hash, options.force, resume, cursor.report.snapshots);
+    const OutDirCleanup cleanup = prepare_out_dir(dir, resume ? std::string() : options.scene_path, hash, options.force, resume, cursor.report.snapshots);
+    if (!cleanup.removed.empty() && !options.quiet) {
+        std::string list;
+        for (std::size_t k = 0; k < cleanup.removed.size() && k < 4; ++k) list += (k ? ", " : "") + cleanup.removed[k];
+        std::fprintf(stderr, "repose: removed %zu file(s) of an earlier run in %s (%s%s)\n", cleanup.removed.size(), dir.c_str(), list.c_str(),
+                     cleanup.removed.size() > 4 ? ", ..." : "");
+    }
     const nlohmann::json preset = preset_json(sc), model = model_json(sc);
     if (!options.quiet) {
         print_constants(*engine, stderr);

@@ -40,6 +40,10 @@ set_tests_properties(smoke_resume PROPERTIES LABELS "smoke;resume" TIMEOUT 600)
 add_test(NAME smoke_figures COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/figures.sh $<TARGET_FILE:repose> ${CMAKE_SOURCE_DIR})
 set_tests_properties(smoke_figures PROPERTIES LABELS "smoke;figures" TIMEOUT 600)
 
+# --out never deletes what repose did not write (foreign files, interrupted runs, links).
+add_test(NAME smoke_out_dir COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/out_dir.sh $<TARGET_FILE:repose> ${CMAKE_SOURCE_DIR})
+set_tests_properties(smoke_out_dir PROPERTIES LABELS smoke)
+
 # Calibration end to end on a tiny slab: recovers a known friction, resumes after SIGTERM, bad files.
 add_test(NAME smoke_calibrate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate.sh $<TARGET_FILE:repose> ${CMAKE_SOURCE_DIR})
 set_tests_properties(smoke_calibrate PROPERTIES LABELS "smoke;calibrate" TIMEOUT 600)
