@@ -38,8 +38,20 @@ execute_process(COMMAND ${REPOSE_REVISION_COMMAND})
 add_custom_target(repose_version ALL COMMAND ${REPOSE_REVISION_COMMAND} BYPRODUCTS ${REPOSE_VERSION_HEADER}
                   COMMENT "git revision -> version.hpp")
 
+# The built-in materials (data/materials/*.json), embedded so that a scene can name one.
+set(MATERIALS_EMBEDDED "")
+file(GLOB MATERIAL_JSONS ${CMAKE_SOURCE_DIR}/data/materials/*.json)
+foreach(m ${MATERIAL_JSONS})
+  get_filename_component(stem ${m} NAME_WE)
+  file(READ ${m} content)
+  string(APPEND MATERIALS_EMBEDDED "        {\"${stem}.json\", R\"json(${content})json\"},\n")
+endforeach()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${MATERIAL_JSONS})
+configure_file(engine/materials_embedded.cpp.in ${CMAKE_BINARY_DIR}/generated/materials_embedded.cpp @ONLY)
+
 # engine: physics only (no VTK, no files).
 add_library(repose_engine STATIC
+  engine/materials.cpp ${CMAKE_BINARY_DIR}/generated/materials_embedded.cpp
   engine/json_reader.cpp
   engine/scene_json.cpp
   engine/presets.cpp

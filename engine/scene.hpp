@@ -125,6 +125,7 @@ struct AnalysisSpec {
 struct Scene {
     std::string name = "scene";
     std::string preset = "balanced";  // engine/presets.hpp: fast, balanced, accurate
+    std::string material;             // engine/materials.hpp: a built-in material, "" for none
     std::uint64_t seed = 1;
     DrumSpec drum;
     GrainSpec grains;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "materials.hpp"
 #include "presets.hpp"
 
 namespace repose {
@@ -271,8 +272,10 @@ Scene parse_scene(const nlohmann::json& given) {
     Scene s;
     nlohmann::json document = given;
     s.preset = apply_preset(document);
+    s.material = apply_material(document);
     JsonReader top(document, "");
     top.string("preset", s.preset);
+    top.string("material", s.material);
     s.name = top.string("name", s.name);
     s.seed = top.unsigned_integer("seed", s.seed);
     const std::string axial_boundary = parse_drum(top.object("drum"), s.drum);
@@ -420,6 +423,7 @@ nlohmann::json scene_to_json(const Scene& s) {
     nlohmann::json j;
     j["name"] = s.name;
     j["preset"] = s.preset;
+    if (!s.material.empty()) j["material"] = s.material;  // its values are echoed below, as resolved
     j["seed"] = s.seed;
     // The boundary as modelled ("auto" resolved), so that the resolved scene reads back the same.
     j["drum"] = {{"radius_m", s.drum.radius_m},

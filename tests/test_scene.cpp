@@ -119,3 +119,20 @@ TEST_CASE("contact time targets give the stiffness back", "[unit]") {
     CHECK(p.constants().contact_time_pair_s == Approx(2.7e-5).epsilon(0.05));
     CHECK(p.constants().dt_s == Approx(1.35e-6).epsilon(0.05));
 }
+
+TEST_CASE("a named material fills the grains and contact keys the scene leaves out", "[unit]") {
+    Scene s = parse_scene(json{{"material", "mustard_seeds_paper_printed"}, {"contact", {{"friction_pw", 0.7}}}});
+    CHECK(s.material == "mustard_seeds_paper_printed");
+    CHECK(s.contact.friction_pp == 0.2);
+    CHECK(s.contact.stiffness_n_m == 60000.0);
+    CHECK(s.contact.friction_pw == 0.7);  // the scene's own key wins
+    CHECK(s.grains.diameter_m == 0.0025);
+    // The resolved scene names the material and reads back to itself.
+    const json resolved = scene_to_json(s);
+    CHECK(resolved["material"] == "mustard_seeds_paper_printed");
+    CHECK(scene_to_json(parse_scene(resolved)) == resolved);
+    // A scene without one echoes no material (its keys and hashes are what they were).
+    CHECK_FALSE(scene_to_json(parse_scene(json::object())).contains("material"));
+    CHECK_THAT(error_of(json{{"material", "mustard"}}), Catch::Matchers::Contains("material = \"mustard\": expected one of the built-in materials"));
+    CHECK_THAT(error_of(json{{"material", 3}}), Catch::Matchers::Contains("expected a material name"));
+}
