@@ -1,7 +1,7 @@
 // What `repose run` may do to its --out directory before it writes there. A run owns only
 // the files it writes (result.json, snapshots.pvd, snapshots/snapshot_NNNNN.vtp,
 // settled_bed.vtp, theta_profile.csv, windows/*.json, renders/*, checkpoint/, its
-// temporaries name.tmp.*, and a figure-set runner's scene.json, log.txt and failed.json); it
+// temporaries name.tmp.*, and a figure-set runner's scene.json, log.txt, failed.json, .lock); it
 // never deletes anything else, and never follows a link out of the directory.
 //  - a directory holding other files is refused unless --force (and even then only
 //    repose's own files are removed);
