@@ -1,5 +1,7 @@
 #include "json_reader.hpp"
 
+#include <filesystem>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -14,9 +16,25 @@ const nlohmann::json& empty_object() {
 }
 }  // namespace
 
+namespace {
+// A config needs a handful of levels; a deeper document is refused while it is read, before
+// any recursive copy, dump or destructor walks it (a 200,000-deep one crashed them).
+constexpr int kMaxJsonDepth = 64;
+constexpr std::size_t kMaxJsonBytes = std::size_t(64) << 20;  // a scene with a million listed grains is ~100 MB: use a bed file
+struct TooDeep {};
+}  // namespace
+
 nlohmann::json parse_json_text(const std::string& text, const std::string& source_name) {
     try {
-        return nlohmann::json::parse(text);
+        try {
+            return nlohmann::json::parse(text, [](int depth, nlohmann::json::parse_event_t, nlohmann::json&) {
+                if (depth > kMaxJsonDepth) throw TooDeep{};
+                return true;
+            });
+        } catch (const TooDeep&) {
+            throw ConfigError(source_name + ": JSON nested deeper than " + std::to_string(kMaxJsonDepth) +
+                              " levels: expected a config (a handful of levels)");
+        }
     } catch (const nlohmann::json::parse_error& e) {
         // nlohmann gives a byte offset; users want line and column.
         std::size_t offset = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
@@ -39,11 +57,19 @@ nlohmann::json parse_json_text(const std::string& text, const std::string& sourc
 }
 
 nlohmann::json read_json_file(const std::string& path) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) throw ConfigError(path + ": is a directory, expected a JSON file");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw ConfigError(path + ": cannot open file for reading");
-    std::stringstream buffer;
-    buffer << in.rdbuf();
-    return parse_json_text(buffer.str(), path);
+    // Read with a cap: /dev/zero or a runaway file must not fill the memory.
+    std::string text;
+    char chunk[1 << 16];
+    while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+        text.append(chunk, std::size_t(in.gcount()));
+        if (text.size() > kMaxJsonBytes)
+            throw ConfigError(path + ": larger than " + std::to_string(kMaxJsonBytes >> 20) + " MiB: expected a JSON config (list many grains in a bed file, fill.from_bed)");
+    }
+    return parse_json_text(text, path);
 }
 
 int edit_distance(const std::string& a, const std::string& b) {

@@ -373,10 +373,14 @@ std::pair<std::string, nlohmann::json> parse_assignment(const std::string& assig
         throw ConfigError("--set " + assignment + ": expected KEY.PATH=VALUE, e.g. phases.measure_rev=0.5");
     const std::string text = assignment.substr(eq + 1);
     nlohmann::json value;
+    if (!text.empty() && (text[0] == '[' || text[0] == '{'))
+        return {assignment.substr(0, eq), parse_json_text(text, "--set " + assignment.substr(0, eq))};  // depth-capped
     try {
         value = nlohmann::json::parse(text);
     } catch (const nlohmann::json::parse_error&) {
         value = text;  // a bare word is a string
+    } catch (const nlohmann::json::exception&) {
+        throw ConfigError("--set " + assignment + ": expected a JSON value (a number within the range of a double)");
     }
     return {assignment.substr(0, eq), value};
 }

@@ -136,3 +136,15 @@ TEST_CASE("a named material fills the grains and contact keys the scene leaves o
     CHECK_THAT(error_of(json{{"material", "mustard"}}), Catch::Matchers::Contains("material = \"mustard\": expected one of the built-in materials"));
     CHECK_THAT(error_of(json{{"material", 3}}), Catch::Matchers::Contains("expected a material name"));
 }
+
+TEST_CASE("deep JSON, huge files and out-of-range --set values are refused, not crashed on", "[unit]") {
+    const std::string deep = std::string(200000, '[') + std::string(200000, ']');
+    CHECK_THROWS_WITH(parse_json_text(deep, "deep.json"), Catch::Matchers::Contains("nested deeper than 64 levels"));
+    const std::string deep_scene = "{\"drum\": " + std::string(100000, '[') + std::string(100000, ']') + "}";
+    CHECK_THROWS_AS(parse_json_text(deep_scene, "s.json"), ConfigError);
+    CHECK_NOTHROW(parse_json_text("{\"a\": [[[1]]]}", "ok.json"));
+    CHECK_THROWS_WITH(read_json_file("/dev/zero"), Catch::Matchers::Contains("larger than 64 MiB"));
+    CHECK_THROWS_WITH(read_json_file("/tmp"), Catch::Matchers::Contains("is a directory"));
+    CHECK_THROWS_WITH(parse_assignment("drum.radius_m=1e999"), Catch::Matchers::Contains("within the range of a double"));
+    CHECK_THROWS_AS(parse_assignment("drum.radius_m=" + std::string(1000, '[') + std::string(1000, ']')), ConfigError);
+}
