@@ -191,7 +191,10 @@ int main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        return app.exit(e);
+        // CLI11 prints the message; every usage error (a missing file, a bad option) exits 2,
+        // as the docs promise, and --help 0.
+        const int code = app.exit(e);
+        return code == 0 ? 0 : 2;
     }
     try {
         if (*run_cmd) {
