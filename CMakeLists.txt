@@ -115,10 +115,14 @@ add_dependencies(repose_report repose_version)
 
 # calibration: `repose calibrate` (the search knows nothing of scenes; the session runs its
 # evaluations through the figure-set machinery).
-add_library(repose_calibration STATIC calibration/response_surface_search.cpp calibration/target_quantities.cpp
-  calibration/calibration_spec.cpp calibration/calibration_session.cpp calibration/calibration_report.cpp)
+# calibration_spec: the search and the file's parsing (no VTK, no processes), for its fuzz target.
+add_library(repose_calibration_spec STATIC calibration/response_surface_search.cpp calibration/target_quantities.cpp
+  calibration/calibration_spec.cpp)
+target_include_directories(repose_calibration_spec PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(repose_calibration_spec PUBLIC repose_report_data repose_engine Eigen3::Eigen)
+add_library(repose_calibration STATIC calibration/calibration_session.cpp calibration/calibration_report.cpp)
 target_include_directories(repose_calibration PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(repose_calibration PUBLIC repose_report Eigen3::Eigen)
+target_link_libraries(repose_calibration PUBLIC repose_calibration_spec repose_report Eigen3::Eigen)
 add_dependencies(repose_calibration repose_version)
 
 # The GL shim must sit in each executable (see render/gl_shim.cpp).

@@ -110,6 +110,11 @@ void csv_targets(const nlohmann::json& doc, const std::string& path, const std::
     }
     r.reject_unknown_keys();
 
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(file, ec))
+        throw ConfigError(r.path_of("csv") + " = \"" + written + "\": " + file + " is not a readable file");
+    if (std::filesystem::file_size(file, ec) > (std::uintmax_t(64) << 20))
+        throw ConfigError(r.path_of("csv") + " = \"" + written + "\": " + file + " is larger than 64 MiB: expected a table of targets");
     std::ifstream in(file);
     if (!in) throw ConfigError(r.path_of("csv") + " = \"" + written + "\": cannot read " + file);
     std::string line;
