@@ -62,7 +62,7 @@ int calibrate_command(const CalibrateOptions& o, int* argc, char*** argv) {
             return 1;
         }
         // An interrupted session must not leave an earlier result that looks complete.
-        for (const char* f : {"calibration.json", "calibrated_scene.json", "report.md", "report.html"}) fs::remove(out + "/" + f, ec);
+        for (const char* f : {"calibration.json", "calibrated_scene.json", "calibrated_material.json", "report.md", "report.html"}) fs::remove(out + "/" + f, ec);
     }
 
     ResponseSurfaceSearch search(spec.parameters, [&] {

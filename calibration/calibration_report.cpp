@@ -443,6 +443,19 @@ void write_calibration_report(const CalibrationReportInput& in, const std::strin
         "estimate is then run once to be measured. Uncertainties: the targets' errors and the surface's own through the Fisher matrix, "
         "plus the slopes' errors acting on the residuals.");
 
+    // The result as a material a scene can name: copy it to data/materials/NAME.json.
+    {
+        const nlohmann::json resolved = scene_to_json(parse_scene(calibrated_scene(in)));
+        nlohmann::json material = {{"name", spec.name + "_calibrated"},
+                                   {"summary", "calibrated by repose calibrate (" + spec.name + ", " + search_state_name(s.state()) + ")"},
+                                   {"source", spec.source},
+                                   {"grains", {{"diameter_m", resolved["grains"]["diameter_m"]}, {"density_kg_m3", resolved["grains"]["density_kg_m3"]}}},
+                                   {"contact", resolved["contact"]}};
+        nlohmann::json cal = nlohmann::json::array();
+        for (const auto& p : values["parameters"]) cal.push_back(p);
+        material["calibration"] = {{"status", values["status"]}, {"parameters", cal}, {"git_revision", REPOSE_GIT_REVISION}};
+        write_file_atomic(dir + "/calibrated_material.json", material.dump(2) + "\n");
+    }
     write_file_atomic(dir + "/calibration.json", values.dump(2) + "\n");
     write_file_atomic(dir + "/calibrated_scene.json", calibrated_scene(in).dump(2) + "\n");
     write_file_atomic(dir + "/report.md", to_markdown(doc));

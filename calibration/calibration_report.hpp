@@ -1,5 +1,7 @@
 // The outputs of a calibration, in its --out directory: calibration.json (every number),
 // calibrated_scene.json (the base scene at the calibrated values; runs as it is),
+// calibrated_material.json (the grains and contact values as a material: copy it to
+// data/materials/ and a scene can ask for it by name),
 // report.md and report.html (one document model) and figures/ (sensitivity, objective
 // against evaluation, targets against the model, the confidence region of the most
 // correlated pair), each written atomically.

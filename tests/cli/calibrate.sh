@@ -84,7 +84,7 @@ assert v["cost"]["core_hours_measured"] > 0
 assert all(m == "periodic slab" for e in v["evaluations"] for m in e["models"]), "theta_middle runs on the slab"
 print("calibrated friction_pp = %.4f +- %.4f (truth %.2f), %d evaluations" % (p["value"], p["err"], truth, len(v["evaluations"])))
 PY
-for f in report.html report.md calibrated_scene.json figures/sensitivity.png figures/objective.png figures/targets.png figures/targets.svg; do
+for f in report.html report.md calibrated_scene.json calibrated_material.json figures/sensitivity.png figures/objective.png figures/targets.png figures/targets.svg; do
   [ -s "$work/out/$f" ] || fail "missing $f"
 done
 grep -q "Not identified\|identified" "$work/out/report.md" || fail "report.md lacks the identifiability"
@@ -96,7 +96,9 @@ EOF
 "$repose" figures "$work/check_set.json" --out "$work/check" --dry-run >/dev/null 2>&1 || fail "calibrated_scene.json does not plan"
 python3 -c "
 import json,sys; s=json.load(open('$work/out/calibrated_scene.json')); v=json.load(open('$work/out/calibration.json'))
-assert abs(s['contact']['friction_pp'] - v['parameters'][0]['value']) < 1e-12" || fail "calibrated_scene.json does not hold the calibrated value"
+assert abs(s['contact']['friction_pp'] - v['parameters'][0]['value']) < 1e-12
+m=json.load(open('$work/out/calibrated_material.json'))
+assert m['name'] == 'tiny_calibrated' and abs(m['contact']['friction_pp'] - v['parameters'][0]['value']) < 1e-12, m" || fail "calibrated_scene.json or calibrated_material.json does not hold the calibrated value"
 
 # ---- A finished calibration reruns from the cache alone, to the same numbers.
 cp "$work/out/calibration.json" "$work/first.json"
