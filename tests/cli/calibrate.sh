@@ -113,6 +113,19 @@ assert a == b
 PY
 "$repose" calibrate "$work/cal.json" --out "$work/out" --dry-run 2>/dev/null | grep -q "the search has ended" || fail "dry run of a finished calibration"
 
+# ---- Two MPI ranks replay the same calibration from the same cache, to the same numbers
+# (every batch's outcomes are gathered and handed to both ranks, which must agree).
+command -v mpirun >/dev/null || fail "mpirun not found (scripts/setup.sh installs OpenMPI)"
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+mpirun -np 2 "$repose" calibrate "$work/cal.json" --out "$work/mpi" --cache "$work/out/cache" >"$work/mpi.log" 2>&1 || fail "mpirun -np 2 exited $?: $(tail -5 "$work/mpi.log")"
+python3 - "$work/first.json" "$work/mpi/calibration.json" <<'PY' || fail "2 ranks gave other numbers"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+for v in (a, b): v.pop("cost")
+for e in a["evaluations"] + b["evaluations"]: e.pop("status", None)
+assert a == b
+PY
+
 # ---- Bad calibration files: exit 2, a message naming the key, nothing run.
 bad() {  # $1 = name, $2 = Python statements on the document d, $3 = text the message must hold
   python3 - "$work/cal.json" "$work/bad_$1.json" "$2" <<'PY'
