@@ -85,13 +85,16 @@ int calibrate_command(const CalibrateOptions& o, int* argc, char*** argv) {
         if (outcome.dry_run_stopped) {
             // The whole search, bounded by its budget: each evaluation costs about what this batch's do.
             const double per = outcome.estimated_core_s_per_evaluation / 3600;
+            char budget_text[96] = "";
+            if (std::isfinite(spec.search.max_core_s))
+                std::snprintf(budget_text, sizeof budget_text, ", or the budget's %.3g core-hours", spec.search.max_core_s / 3600);
             const std::size_t left = spec.search.max_evaluations > done ? spec.search.max_evaluations - done : 0;
             std::printf("estimate: about %.3g core-hours per evaluation (%zu conditions); this batch %.3g core-hours not in the cache; "
                         "the budget's %zu evaluations (%zu done, a screen of %zu, then a step and its check or a new star of %zu) at most "
                         "about %.3g core-hours more%s\n",
                         per, spec.groups.size(), outcome.estimated_core_s_next / 3600, spec.search.max_evaluations, done,
                         2 * spec.parameters.size() + 1, 2 * spec.parameters.size(), per * double(left),
-                        std::isfinite(spec.search.max_core_s) ? (", or the budget's " + std::to_string(spec.search.max_core_s / 3600) + " core-hours").c_str() : "");
+                        budget_text);
         } else {
             std::printf("the search has ended (%s: %s) after %zu evaluations, all in the cache; the next run writes the report\n",
                         search_state_name(search.state()), search.reason().c_str(), done);
