@@ -32,7 +32,7 @@ struct BenchOptions {
     std::string export_lammps;  // write the bed and the contact constants for LAMMPS here
     bool unsettled = false;     // time the freshly filled lattice (no settling, no cache): for memory at scale
     bool tiled = false;         // the bed: copies of one settled periodic slab along the axis (any size, settled once)
-    // Diagnostics of what a size's cost comes from (the README's speed section):
+    // Diagnostics of what a size's cost comes from (docs/performance.md):
     long warm_steps = 0;        // untimed steps first (the drum turning: a bed that has started to flow)
     int mirrored_copies = 1;    // step this many copies of the bed in turn, mirrored in x and/or z (1, 2 or 4)
     bool evict_caches = false;  // flush the engines' arrays from every cache level before each timed step

@@ -60,7 +60,7 @@ nlohmann::json preset_json(const Scene& scene) {
                         {"scale_note",
                          "measured on the study's small drum; the error at another drum size, speed or material may differ: "
                          "data/studies/tradeoff/ measured fast and balanced once each on the paper's drum, where fast reads "
-                         "the end cap steeper (README, \"Speed against accuracy\")"}};
+                         "the end cap steeper (docs/presets-and-accuracy.md)"}};
             note.clear();
             break;
         }

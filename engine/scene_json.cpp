@@ -67,7 +67,7 @@ bool parse_needs(const JsonReader& an, AnalysisSpec& a) {
 
 // Models only what the analysis needs (the speed issue's "model only what a scene requires").
 // The slab length, 8 largest diameters, is 2.4 times the 3.3 d_max the periodic neighbour grid
-// needs; the speed-accuracy study measured a slab of 5 d against a 25 d drum (README).
+// needs; the speed-accuracy study measured a slab of 5 d against a 25 d drum (docs/presets-and-accuracy.md).
 void resolve_axial_boundary(Scene& s, const std::string& asked, bool needs_given) {
     DrumSpec& d = s.drum;
     AnalysisSpec& a = s.analysis;

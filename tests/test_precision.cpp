@@ -1,4 +1,4 @@
-// Why the engine is double only (README, "Speed against accuracy"): at the paper's dt a
+// Why the engine is double only (docs/presets-and-accuracy.md): at the paper's dt a
 // float position cannot take a slow grain's step without losing a tenth of it.
 #include <catch2/catch.hpp>
 
