@@ -19,23 +19,9 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string fmt(double v, const char* f = "%.4g") {
-    if (!std::isfinite(v)) return "-";
-    char b[64];
-    std::snprintf(b, sizeof b, f, v);
-    return b;
-}
-std::string pm(double v, double e, const char* f = "%.4g") {
-    if (!std::isfinite(v)) return "-";
-    return fmt(v, f) + (std::isfinite(e) ? " ± " + fmt(e, f) : std::string());
-}
+std::string fmt(double v, const char* f = "%.4g") { return number_text(v, f); }
+std::string pm(double v, double e, const char* f = "%.4g") { return plus_minus_text(v, e, f); }
 
-std::string now_utc() {
-    std::time_t t = std::time(nullptr);
-    char buf[64];
-    std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&t));
-    return buf;
-}
 
 std::string at_text(const nlohmann::json& at) {
     if (at.empty()) return "(base scene)";
@@ -335,7 +321,7 @@ void write_calibration_report(const CalibrationReportInput& in, const std::strin
     ReportDocument doc;
     doc.title = "repose calibration: " + spec.name;
     doc.provenance = std::string("repose ") + REPOSE_VERSION + ", git " + REPOSE_GIT_REVISION + ", results revision " + in.results_revision + ", " +
-                     now_utc() + (spec.source.empty() ? "" : ", from " + spec.source);
+                     utc_now() + (spec.source.empty() ? "" : ", from " + spec.source);
     auto& summary = doc.section("Result");
     summary.paragraph(std::string("Status: ") + search_state_name(s.state()) + " (" + s.reason() + "). " + std::to_string(s.history().size()) +
                       " evaluations of " + std::to_string(spec.groups.size()) + " condition(s) each, " +

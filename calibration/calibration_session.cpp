@@ -73,32 +73,9 @@ CalibrationOutcome run_calibration(const CalibrationSpec& spec, ResponseSurfaceS
             out.next_batch_size = batch.size();
             return out;
         }
-        PlanOutcomes ran;
-        if (o.dry_run) {
-            // Everything is cached: read it without starting anything.
-            ran.points.resize(plan.points.size());
-            ran.beds.resize(plan.beds.size());
-            for (std::size_t i = 0; i < plan.points.size(); ++i) {
-                PointOutcome& po = ran.points[i];
-                po.dir = jobs.jobs[jobs.bed_jobs + i].dir;
-                const JobOutcome disk = outcome_on_disk(po.dir, false);
-                po.ok = disk.status == JobOutcome::cached;
-                po.cached = true;
-                po.message = po.ok ? "cached" : disk.message;
-                if (po.ok) {
-                    try {
-                        std::ifstream in(po.dir + "/result.json");
-                        po.result = nlohmann::json::parse(in);
-                    } catch (const std::exception& e) {
-                        po.ok = false;
-                        po.message = std::string("unreadable result.json: ") + e.what();
-                    }
-                }
-            }
-            for (std::size_t b = 0; b < plan.beds.size(); ++b) ran.beds[b].dir = jobs.jobs[b].dir;
-        } else {
-            ran = run_plan(jobs, o.runner, world);
-        }
+        // Everything is cached here (a dry run stopped above otherwise), so this runs
+        // nothing: it reads the cache through the same path as a real session.
+        const PlanOutcomes ran = run_plan(jobs, o.runner, world);
         if (ran.signal || ran.unfinished) {
             out.signal = ran.signal;
             out.unfinished = ran.unfinished;

@@ -9,16 +9,11 @@
 
 #include "engine/json_reader.hpp"
 #include "engine/scene_json.hpp"
+#include "report/figure_set.hpp"
 
 namespace repose {
 
 namespace {
-
-std::string relative_to(const std::string& base_dir, const std::string& written) {
-    std::filesystem::path p(written);
-    if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
-    return p.lexically_normal().string();
-}
 
 std::string trim(const std::string& s) {
     const auto a = s.find_first_not_of(" \t\r"), b = s.find_last_not_of(" \t\r");

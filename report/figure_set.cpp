@@ -32,13 +32,6 @@ std::vector<std::string> kind_names() {
     return names;
 }
 
-// A path as written in the figure set, resolved against the set's own directory.
-std::string relative_to(const std::string& base_dir, const std::string& written) {
-    std::filesystem::path p(written);
-    if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
-    return p.lexically_normal().string();
-}
-
 std::vector<std::string> string_list(const JsonReader& r, const std::string& key) {
     std::vector<std::string> out;
     if (!r.has(key)) return out;
@@ -230,6 +223,12 @@ FigureSet parse_figure_set(const nlohmann::json& document, const std::string& so
     fs.image_height_px = size("image_height_px", fs.image_height_px) / 2 * 2;
     r.reject_unknown_keys();
     return fs;
+}
+
+std::string relative_to(const std::string& base_dir, const std::string& written) {
+    std::filesystem::path p(written);
+    if (p.is_relative() && !base_dir.empty()) p = std::filesystem::path(base_dir) / p;
+    return p.lexically_normal().string();
 }
 
 FigureSet load_figure_set(const std::string& path) {

@@ -71,5 +71,7 @@ const char* figure_kind_x(FigureKind kind);
 // `base_dir` resolves a relative base_scene path.
 FigureSet parse_figure_set(const nlohmann::json& document, const std::string& source, const std::string& base_dir);
 FigureSet load_figure_set(const std::string& path);
+// A path as written in a config, resolved against the config's own directory.
+std::string relative_to(const std::string& base_dir, const std::string& written);
 
 }  // namespace repose

@@ -39,4 +39,12 @@ struct ReportDocument {
 std::string to_markdown(const ReportDocument& doc);
 std::string to_html(const ReportDocument& doc);
 
+// The text of report cells, shared by every report: a number by a printf format ("-" when
+// not finite), value +- error, HTML and Markdown-table escaping, the time of writing.
+std::string number_text(double v, const char* format);
+std::string plus_minus_text(double v, double e, const char* format);
+std::string html_escape(const std::string& s);
+std::string markdown_cell(const std::string& s);
+std::string utc_now();
+
 }  // namespace repose

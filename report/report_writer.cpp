@@ -1,5 +1,7 @@
 #include "report_writer.hpp"
 
+#include "report/report_document.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -17,41 +19,13 @@ namespace repose {
 namespace {
 
 
-std::string fmt(double v, const char* f = "%.3g") {
-    if (!std::isfinite(v)) return "-";
-    char buf[48];
-    std::snprintf(buf, sizeof buf, f, v);
-    return buf;
-}
+std::string fmt(double v, const char* f = "%.3g") { return number_text(v, f); }
 
-std::string pm(double v, double e, const char* f = "%.2f") {
-    if (!std::isfinite(v)) return "-";
-    return fmt(v, f) + (std::isfinite(e) ? " ± " + fmt(e, f) : std::string());
-}
+std::string pm(double v, double e, const char* f = "%.2f") { return plus_minus_text(v, e, f); }
 
-std::string html(const std::string& s) {
-    std::string o;
-    for (char c : s) {
-        switch (c) {
-            case '&': o += "&amp;"; break;
-            case '<': o += "&lt;"; break;
-            case '>': o += "&gt;"; break;
-            case '"': o += "&quot;"; break;
-            default: o += c;
-        }
-    }
-    return o;
-}
+std::string html(const std::string& s) { return html_escape(s); }
 
-std::string md(const std::string& s) {
-    std::string o;
-    for (char c : s) {
-        if (c == '|') o += "\\|";
-        else if (c == '\n') o += ' ';
-        else o += c;
-    }
-    return o;
-}
+std::string md(const std::string& s) { return markdown_cell(s); }
 
 // One row per point of what the report's tables show.
 struct Row {
@@ -92,12 +66,7 @@ Row row_of(const nlohmann::json& v, const PointOutcome& o) {
     return w;
 }
 
-std::string now_utc() {
-    std::time_t t = std::time(nullptr);
-    char buf[64];
-    std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&t));
-    return buf;
-}
+std::string now_utc() { return utc_now(); }
 
 // A figure's own table (rows of one object each): the columns in the order of first use.
 std::vector<std::string> table_columns(const nlohmann::json& rows) {
