@@ -20,6 +20,7 @@ add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(ZLIB REQUIRED)  # checkpoint checksums (CRC-32)
 find_package(OpenMP REQUIRED)
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel CommonMisc IOXML IOImage
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation
@@ -75,7 +76,7 @@ target_link_libraries(repose_analysis PUBLIC Eigen3::Eigen nlohmann_json::nlohma
 # io: snapshot files (VTK XML), atomic writes.
 add_library(repose_io STATIC io/atomic_file.cpp io/snapshot_vtp.cpp io/snapshot_writer.cpp io/run_directory.cpp io/checkpoint.cpp io/out_dir_guard.cpp)
 target_include_directories(repose_io PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(repose_io PUBLIC repose_engine VTK::CommonCore VTK::CommonDataModel VTK::CommonMisc VTK::IOXML)
+target_link_libraries(repose_io PUBLIC repose_engine ZLIB::ZLIB VTK::CommonCore VTK::CommonDataModel VTK::CommonMisc VTK::IOXML)
 
 # render: images and videos from snapshots, off screen through OSMesa (no X, no GPU).
 # OSMesa is linked ahead of VTK so that the gl* symbols resolve to it.
@@ -103,7 +104,7 @@ configure_file(report/paper_data_embedded.cpp.in ${CMAKE_BINARY_DIR}/generated/p
 # so that the set's fuzz target builds without the renderer.
 add_library(repose_report_data STATIC
   report/figure_set.cpp report/point_plan.cpp report/paper_data.cpp ${CMAKE_BINARY_DIR}/generated/paper_data_embedded.cpp
-  report/figure_data.cpp report/tradeoff_figure.cpp report/measured_presets.cpp)
+  report/figure_data.cpp report/tradeoff_figure.cpp report/measured_presets.cpp report/cached_result.cpp)
 target_include_directories(repose_report_data PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(repose_report_data PUBLIC repose_analysis repose_engine)
 add_dependencies(repose_report_data repose_version)

@@ -157,10 +157,16 @@ int run_command(const RunOptions& options) {
     nlohmann::json resume_observers;  // the meters' state a checkpoint carries
     nlohmann::json amendments = nlohmann::json::array();  // what resumes changed in the scene (--measure-rev), in words
     std::size_t amendments_carried = 0;                    // of those, made by earlier resumes
+    // The thread counts the run's sessions used, from the step each began: the sum of forces
+    // is bit-identical for one count, so a run resumed with another matches neither.
+    nlohmann::json threads_history = nlohmann::json::array();
     const std::string source = resume ? checkpoint_path(dir) : options.scene_path;
     try {
         if (resume) {
             Checkpoint ck;
+            if (!fs::exists(checkpoint_path(dir)) && fs::exists(fs::path(dir) / "result.json"))
+                throw ConfigError("--resume " + dir + ": the run there is complete (result.json); there is nothing to resume. "
+                                  "To run it again, use repose run SCENE --out " + dir + " --force");
             try {
                 ck = read_checkpoint(checkpoint_path(dir));
             } catch (const std::exception& e) {
@@ -174,14 +180,18 @@ int run_command(const RunOptions& options) {
             };
             scene = resumed_scene(document);
             const Grains& g = ck.engine.grains;
+            check_saved_grains(g, scene);
             std::vector<InitialGrain> grains(g.size());
             for (std::size_t i = 0; i < g.size(); ++i) grains[i] = {g.id[i], g.position[i], g.velocity[i], 2.0 * g.radius[i]};
             engine = std::make_unique<Engine>(scene, &grains);
             if (scene_hash(engine->scene()) != ck.header.value("scene_hash", ""))
                 throw ConfigError("--resume " + dir + ": the checkpoint's scene resolves differently in this build of repose "
                                   "(scene_hash " + scene_hash(engine->scene()) + ", checkpoint " + ck.header.value("scene_hash", "") + ")");
+            check_saved_state(ck.engine, *engine);
             engine->restore(ck.engine);
             cursor = cursor_from_json(ck.header.at("cursor"));
+            check_cursor(cursor, *engine);
+            threads_history = ck.header.value("threads_history", nlohmann::json::array());
             resume_observers = ck.header.value("observers", nlohmann::json::object());
             amendments = ck.header.value("amendments", nlohmann::json::array());
             amendments_carried = amendments.size();
@@ -207,13 +217,22 @@ int run_command(const RunOptions& options) {
     } catch (const ConfigError& e) {
         std::string what = e.what();
         if (what.rfind(source, 0) != 0 && what.rfind("--resume", 0) != 0) what = source + ": " + what;
-        std::fprintf(stderr, "repose: scene error: %s\n", what.c_str());
+        std::fprintf(stderr, "repose: %s: %s\n", resume ? "error" : "scene error", what.c_str());
         return 2;
     } catch (const std::exception& e) {
-        std::fprintf(stderr, "repose: error: --resume %s: %s\n", dir.c_str(), e.what());
+        if (resume) std::fprintf(stderr, "repose: error: --resume %s: %s\n", dir.c_str(), e.what());
+        else std::fprintf(stderr, "repose: error: %s: %s\n", options.scene_path.c_str(), e.what());
         return 2;
     }
     engine->set_threads(options.threads);
+    if (threads_history.empty() || threads_history.back().value("threads", 0) != options.threads) {
+        if (resume && !threads_history.empty() && !options.quiet)
+            std::fprintf(stderr,
+                         "repose: warning: resuming with --threads %d where the run had %d: the result will not be bit-identical "
+                         "to an uninterrupted run with either count (cost.threads_history records it)\n",
+                         options.threads, threads_history.back().value("threads", 0));
+        threads_history.push_back({{"threads", options.threads}, {"from_step", engine->steps()}});
+    }
     const Scene& sc = engine->scene();
     const std::string hash = scene_hash(sc);
     const OutDirCleanup cleanup = prepare_out_dir(dir, resume ? std::string() : options.scene_path, hash, options.force, resume, cursor.report.snapshots);
@@ -328,6 +347,7 @@ int run_command(const RunOptions& options) {
                                  {"step", engine->steps()},
                                  {"time_s", engine->time_s()}};
         if (!amendments.empty()) header["amendments"] = amendments;
+        header["threads_history"] = threads_history;
         if (an.enabled) {
             nlohmann::json w_state = nlohmann::json::array();
             for (const auto& w : windows) w_state.push_back(w->state());
@@ -428,6 +448,7 @@ int run_command(const RunOptions& options) {
           {"rendering", render_cost}}},
     };
     if (!amendments.empty()) result["cost"]["amended_on_resume"] = amendments;
+    if (threads_history.size() > 1) result["cost"]["threads_history"] = threads_history;
     auto periodic_patch = [&](nlohmann::json& angles) {
         if (!sc.drum.periodic_axis) return;  // a slab of an endless drum has no end caps to measure
         angles["theta_endcap_deg"] = nullptr;

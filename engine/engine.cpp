@@ -333,6 +333,46 @@ EngineState Engine::state() const {
     return s;
 }
 
+void check_saved_grains(const Grains& g, const Scene& scene) {
+    const std::size_t n = g.size();
+    if (g.velocity.size() != n || g.force.size() != n || g.radius.size() != n || g.inv_mass.size() != n || g.id.size() != n ||
+        g.wall_spring[0].size() != n || g.wall_spring[1].size() != n)
+        throw ConfigError("checkpoint: its grain arrays differ in length");
+    // Grains: each id once, a size inside the drum, the mass its size and the density give,
+    // a place inside the drum.
+    std::vector<std::uint32_t> ids = g.id;
+    std::sort(ids.begin(), ids.end());
+    const auto twice = std::adjacent_find(ids.begin(), ids.end());
+    if (twice != ids.end()) throw ConfigError("checkpoint: grain id " + std::to_string(*twice) + " appears twice");
+    const double R = scene.drum.radius_m, L = scene.drum.length_m;
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint32_t id = g.id[i];
+        const double r = g.radius[i];
+        if (!(r > 0 && r < R) || g.inv_mass[i] != 1.0 / grain_mass(2.0 * r, scene.grains.density_kg_m3))
+            throw ConfigError("checkpoint: grain " + std::to_string(id) + " has a radius or mass the scene cannot give it");
+        const Vec3 p = g.position[i], v = g.velocity[i], f = g.force[i];
+        if (!std::isfinite(p.x + p.y + p.z + v.x + v.y + v.z + f.x + f.y + f.z))
+            throw ConfigError("checkpoint: grain " + std::to_string(id) + " has a non-finite position, velocity or force");
+        for (const auto& spring : g.wall_spring)
+            if (!std::isfinite(spring[i].x + spring[i].y + spring[i].z))
+                throw ConfigError("checkpoint: grain " + std::to_string(id) + " has a non-finite wall spring");
+        if (std::hypot(p.x, p.y) > R + g.radius[i] || p.z < -g.radius[i] || p.z > L + g.radius[i])
+            throw ConfigError("checkpoint: grain " + std::to_string(id) + " lies outside the drum");
+    }
+}
+
+void check_saved_state(const EngineState& s, const Engine& engine) {
+    const double dt = engine.constants().dt_s;
+    if (!std::isfinite(s.time_s) || s.time_s < 0 || std::abs(s.time_s - double(s.steps) * dt) > 1e-9 * s.time_s + 2 * dt)
+        throw ConfigError("checkpoint: time_s = " + std::to_string(s.time_s) + " does not fit its " + std::to_string(s.steps) +
+                          " steps of dt = " + std::to_string(dt) + " s");
+    for (double v : {s.drum_angle_rad, s.omega_rad_s, s.travel_since_build_m, s.max_pair_overlap, s.max_wall_overlap})
+        if (!std::isfinite(v)) throw ConfigError("checkpoint: a non-finite engine scalar (drum angle, omega, travel or overlap record)");
+    if (std::abs(s.omega_rad_s) > std::abs(engine.scene().drum.omega_rpm) * (2 * 3.14159265358979323846 / 60) * (1 + 1e-12))
+        throw ConfigError("checkpoint: omega " + std::to_string(s.omega_rad_s) + " rad/s exceeds the scene's");
+    check_saved_grains(s.grains, engine.scene());
+}
+
 void Engine::restore(const EngineState& s) {
     const std::size_t n = s.grains.size();
     auto fits = [&](std::size_t size) { return size == n; };
@@ -343,6 +383,10 @@ void Engine::restore(const EngineState& s) {
         throw ConfigError("checkpoint: its grain arrays or neighbour list do not fit the scene's " + std::to_string(grains_.size()) + " grains");
     for (std::uint32_t j : s.list_partner)
         if (j >= n) throw ConfigError("checkpoint: the neighbour list names a grain beyond the bed");
+    // The force loop indexes by the list's offsets: they must stay inside the list.
+    if (n > 0 && s.list_start[0] != 0) throw ConfigError("checkpoint: the neighbour list does not start at 0");
+    for (std::size_t i = 0; i < n; ++i)
+        if (s.list_start[i + 1] < s.list_start[i]) throw ConfigError("checkpoint: the neighbour list's offsets decrease at grain " + std::to_string(i));
     grains_ = s.grains;
     neighbours_.restore(s.list_start, s.list_partner);
     time_s_ = s.time_s;

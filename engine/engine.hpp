@@ -121,4 +121,16 @@ private:
     std::vector<double> thread_max_;
 };
 
+// Throws ConfigError when saved grains cannot be `scene`'s: an id twice, a size or a mass
+// its density does not give, a non-finite number, a grain outside the drum. A checkpoint's
+// grains are checked before an engine is built from them, and again by Engine::restore.
+void check_saved_grains(const Grains& grains, const Scene& scene);
+
+// Throws ConfigError when a saved state cannot be a run of `engine`'s scene: a clock that is
+// not finite or disagrees with the step count, an omega beyond the scene's, and the grain
+// checks above. A checkpoint's checksum catches damage in transit; this catches a state
+// written wrong or edited. Engine::restore itself checks only what keeps memory safe (array
+// lengths, the neighbour list's indices), so that tests can still inject broken states.
+void check_saved_state(const EngineState& state, const Engine& engine);
+
 }  // namespace repose

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "fill.hpp"
+#include "json_reader.hpp"
 
 namespace repose {
 
@@ -45,6 +46,28 @@ struct PhaseTimer {
     }
 };
 }  // namespace
+
+void check_cursor(const RunCursor& c, const Engine& engine) {
+    auto refuse = [](const std::string& what) { throw ConfigError("checkpoint: the run's cursor " + what); };
+    const double t = engine.time_s(), dt = engine.constants().dt_s;
+    for (double v : {c.phase_start_s, c.phase_wall_s, c.settle_peak_rms_m_s, c.next_snapshot_s, c.report.settle_rms_speed_m_s,
+                     c.report.fill_level})
+        if (!std::isfinite(v) || v < 0) refuse("holds a negative or non-finite number");
+    if (c.phase_start_s > t + dt) refuse("starts its phase after the engine's time");
+    // Each step of a phase advances the clock by dt: the step count must fit the time.
+    const double phase_time = double(c.phase_step) * dt;
+    if (std::abs(phase_time - (t - c.phase_start_s)) > 1e-9 * t + 2 * dt)
+        refuse("counts " + std::to_string(c.phase_step) + " steps in a phase of " + std::to_string(t - c.phase_start_s) + " s");
+    const double interval = engine.scene().output.snapshot_interval_s;
+    if (c.phase == RunCursor::measure && (c.next_snapshot_s < t - interval - dt || c.next_snapshot_s > t + interval + dt))
+        refuse("schedules the next snapshot at " + std::to_string(c.next_snapshot_s) + " s, not within a snapshot interval of " +
+               std::to_string(t) + " s");
+    if (c.report.phases.size() > 3 || c.report.phases.size() > std::size_t(c.phase)) refuse("lists more finished phases than it has run");
+    for (const auto& p : c.report.phases)
+        if (!std::isfinite(p.wall_seconds) || p.wall_seconds < 0 || !std::isfinite(p.simulated_s) || p.simulated_s < 0 ||
+            p.simulated_s > t + dt)
+            refuse("holds an impossible phase record (" + p.name + ")");
+}
 
 double phase_wall_so_far_s(const RunCursor& cursor) {
     if (cursor.phase_taken_up_s == 0) return cursor.phase_wall_s;  // no process is working on it now

@@ -56,6 +56,11 @@ struct Progress {
 // The wall seconds the current phase has used so far, across resumes: what a checkpoint saves.
 double phase_wall_so_far_s(const RunCursor& cursor);
 
+// Throws ConfigError when a cursor read from a checkpoint cannot belong to `engine`'s state:
+// a clock that disagrees with the step count, a snapshot time far from now (a snapshot
+// every step), a non-finite or negative number anywhere.
+void check_cursor(const RunCursor& cursor, const Engine& engine);
+
 // One revolution in seconds; a scene at omega = 0 counts a "revolution" as one second.
 double revolution_s(double omega_rpm);
 

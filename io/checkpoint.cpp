@@ -4,6 +4,9 @@
 #include <fstream>
 #include <stdexcept>
 
+#include <sys/stat.h>
+#include <zlib.h>
+
 #include "io/atomic_file.hpp"
 
 namespace repose {
@@ -11,7 +14,19 @@ namespace repose {
 namespace {
 
 constexpr char kMagic[8] = {'R', 'E', 'P', 'O', 'S', 'E', 'C', 'K'};
-constexpr std::uint32_t kVersion = 1;
+// Format 2 ends with a CRC-32 of everything before it; format 1 (no checksum) is still read.
+constexpr std::uint32_t kVersion = 2;
+
+std::uint32_t crc32_of(const char* data, std::size_t size) {
+    uLong crc = crc32(0L, Z_NULL, 0);
+    while (size > 0) {
+        const auto chunk = static_cast<uInt>(std::min<std::size_t>(size, 1u << 30));
+        crc = crc32(crc, reinterpret_cast<const Bytef*>(data), chunk);
+        data += chunk;
+        size -= chunk;
+    }
+    return static_cast<std::uint32_t>(crc);
+}
 
 class Writer {
 public:
@@ -48,6 +63,17 @@ public:
         raw(v.data(), n * sizeof(T), what);
     }
     bool at_end() const { return at_ == data_.size(); }
+    // Drops the trailing CRC-32 after checking it against the bytes before it.
+    void check_and_drop_checksum() {
+        if (data_.size() < at_ + 4) throw std::runtime_error(path_ + ": checkpoint cut short (in its checksum)");
+        std::uint32_t stored;
+        std::memcpy(&stored, data_.data() + data_.size() - 4, 4);
+        if (stored != crc32_of(data_.data(), data_.size() - 4))
+            throw std::runtime_error(path_ + ": the checkpoint is damaged: its CRC-32 checksum does not match its contents "
+                                             "(changed or corrupted after it was written); restore the file, or start the run "
+                                             "again with --force");
+        data_.resize(data_.size() - 4);
+    }
 
 private:
     std::string data_, path_;
@@ -76,20 +102,28 @@ void write_checkpoint(const std::string& path, const nlohmann::json& header, con
     for (const auto& spring : g.wall_spring) w.array(spring);
     w.array(e.list_start);
     w.array(e.list_partner);
+    const std::uint32_t crc = crc32_of(w.out_.data(), w.out_.size());
+    w.value(crc);
     write_file_atomic(path, w.out_);
 }
 
 Checkpoint read_checkpoint(const std::string& path) {
+    struct stat st {};
+    if (::stat(path.c_str(), &st) != 0) throw std::runtime_error(path + ": no checkpoint here (was the run started with checkpoints?)");
+    // 64 bytes a grain and its neighbours: 16 GiB is some 100 million grains, past any run here.
+    if (!S_ISREG(st.st_mode) || std::uint64_t(st.st_size) > (std::uint64_t(16) << 30))
+        throw std::runtime_error(path + ": not a checkpoint file (not a regular file, or larger than 16 GiB)");
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw std::runtime_error(path + ": no checkpoint here (was the run started with checkpoints?)");
+    if (!in) throw std::runtime_error(path + ": cannot open the checkpoint");
     std::string data((std::istreambuf_iterator<char>(in)), {});
     Reader r(std::move(data), path);
     char magic[8];
     r.raw(magic, sizeof magic, "the file type");
     if (std::memcmp(magic, kMagic, sizeof magic) != 0) throw std::runtime_error(path + ": not a repose checkpoint");
     const auto version = r.value<std::uint32_t>("the version");
-    if (version != kVersion)
-        throw std::runtime_error(path + ": checkpoint format " + std::to_string(version) + ", this repose reads format " +
+    if (version == kVersion) r.check_and_drop_checksum();
+    else if (version != 1)
+        throw std::runtime_error(path + ": checkpoint format " + std::to_string(version) + ", this repose reads formats 1 and " +
                                  std::to_string(kVersion));
     const auto header_size = r.value<std::uint64_t>("the header");
     if (header_size > (1u << 30)) throw std::runtime_error(path + ": checkpoint header size is implausible");

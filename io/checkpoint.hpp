@@ -3,7 +3,8 @@
 // a checkpoint it can continue from bit-identically (`repose run --resume DIR`).
 // Layout: "REPOSECK", a format version, a JSON header (the scene document, its hash, the
 // cursor, the git revision), then the engine's scalars and arrays as raw little-endian
-// doubles and 32-bit integers, each array preceded by its length.
+// doubles and 32-bit integers, each array preceded by its length, and (format 2) a CRC-32
+// of all of it, so that a damaged file is reported as damaged rather than resumed.
 #pragma once
 #include <nlohmann/json.hpp>
 #include <string>

@@ -27,7 +27,7 @@ long snapshot_index(const fs::path& p) {
 }
 
 const char* kOwnedFiles[] = {"result.json", "snapshots.pvd", "settled_bed.vtp", "theta_profile.csv",
-                             "scene.json", "log.txt", "failed.json", ".lock"};  // the last four: a figure-set runner's
+                             "scene.json", "log.txt", "failed.json", ".lock", "rejected_result.json"};  // the last five: a figure-set runner's
 const char* kOwnedDirs[] = {"snapshots", "renders", "windows", "checkpoint"};
 
 bool owned_top_level(const fs::path& entry, const fs::path& scene) {

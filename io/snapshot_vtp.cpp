@@ -57,7 +57,7 @@ public:
 
 }  // namespace
 
-void write_snapshot_vtp(const Snapshot& s, const std::string& path) {
+void write_snapshot_vtp(const Snapshot& s, const std::string& path, VtpEncoding encoding) {
     std::lock_guard<std::mutex> vtk(vtk_mutex());
     const vtkIdType n = vtkIdType(s.size());
     vtkNew<vtkPoints> points;
@@ -115,8 +115,15 @@ void write_snapshot_vtp(const Snapshot& s, const std::string& path) {
     vtkNew<vtkXMLPolyDataWriter> writer;
     writer->SetFileName(tmp.c_str());
     writer->SetInputData(poly);
-    writer->SetDataModeToAppended();
-    writer->EncodeAppendedDataOff();
+    using E = VtpEncoding;
+    if (encoding == E::ascii) writer->SetDataModeToAscii();
+    else if (encoding == E::inline_base64 || encoding == E::inline_base64_zlib) writer->SetDataModeToBinary();
+    else writer->SetDataModeToAppended();
+    writer->SetEncodeAppendedData(encoding == E::appended_base64 || encoding == E::appended_base64_zlib);
+    if (encoding == E::appended_raw || encoding == E::appended_base64 || encoding == E::inline_base64 || encoding == E::ascii)
+        writer->SetCompressorTypeToNone();
+    else
+        writer->SetCompressorTypeToZLib();
     vtkNew<ErrorCatcher> errors;
     writer->AddObserver(vtkCommand::ErrorEvent, errors);
     if (writer->Write() != 1 || !errors->message.empty()) {
@@ -140,6 +147,40 @@ std::optional<std::string> attribute_of(const std::string& element, const char* 
     const auto close = element.find('"', at + key.size());
     if (close == std::string::npos) return std::string("\x01");
     return element.substr(at + key.size(), close - at - key.size());
+}
+
+// The first `bytes` bytes that the base64 text at file[at] encodes.
+std::string base64_prefix(const std::string& file, std::size_t at, std::size_t bytes, const std::string& path) {
+    auto value = [](char c) -> int {
+        if (c >= 'A' && c <= 'Z') return c - 'A';
+        if (c >= 'a' && c <= 'z') return c - 'a' + 26;
+        if (c >= '0' && c <= '9') return c - '0' + 52;
+        if (c == '+') return 62;
+        if (c == '/') return 63;
+        return -1;
+    };
+    std::string out;
+    out.reserve(bytes + 2);
+    for (std::size_t i = at; out.size() < bytes; i += 4) {
+        if (i > file.size() || file.size() - i < 4) throw std::runtime_error(path + ": appended base64 data cut short");
+        int v[4];
+        int valid = 0;
+        for (int k = 0; k < 4; ++k) {
+            v[k] = value(file[i + std::size_t(k)]);
+            if (v[k] < 0 && !(file[i + std::size_t(k)] == '=' && k >= 2))
+                throw std::runtime_error(path + ": appended data is not base64 text (a '" +
+                                         std::string(1, std::isprint(static_cast<unsigned char>(file[i + std::size_t(k)])) ? file[i + std::size_t(k)] : '?') +
+                                         "' in it)");
+            if (v[k] >= 0 && valid == k) ++valid;
+        }
+        const std::uint32_t n = std::uint32_t(std::max(v[0], 0)) << 18 | std::uint32_t(std::max(v[1], 0)) << 12 |
+                                std::uint32_t(std::max(v[2], 0)) << 6 | std::uint32_t(std::max(v[3], 0));
+        const char group[3] = {char(n >> 16), char(n >> 8 & 0xff), char(n & 0xff)};
+        out.append(group, std::size_t(valid - 1));
+        if (valid < 4 && out.size() < bytes) throw std::runtime_error(path + ": appended base64 data ends before its header does");
+    }
+    out.resize(bytes);
+    return out;
 }
 
 void check_vtk_header(const std::string& path) {
@@ -175,45 +216,60 @@ void check_vtk_header(const std::string& path) {
     // Appended binary blocks: the sizes in their headers must fit the file, or VTK
     // allocates and inflates whatever they claim (gigabytes; found by fuzzing).
     std::size_t data_start = std::string::npos;
+    bool base64 = false;  // VTK's default: appended data as base64 text, each array one or two runs of it
     if (appended != std::string::npos) {
-        const auto marker = file.find('_', file.find('>', appended));
+        const auto tag_end = file.find('>', appended);
+        if (tag_end == std::string::npos) throw std::runtime_error(path + ": <AppendedData> element is not closed");
+        const std::string encoding = attribute_of(file.substr(appended, tag_end - appended), "encoding").value_or("raw");
+        if (encoding != "raw" && encoding != "base64")
+            throw std::runtime_error(path + ": <AppendedData encoding=\"" + encoding.substr(0, 40) + "\"> is not supported (raw or base64)");
+        base64 = encoding == "base64";
+        const auto marker = file.find('_', tag_end);
         if (marker == std::string::npos) throw std::runtime_error(path + ": <AppendedData> without its '_' marker");
         data_start = marker + 1;
     }
     const bool wide = attribute("header_type").value_or("UInt32") == "UInt64";
     const bool compressed = attribute("compressor").has_value();
-    auto header_word = [&](std::size_t at) -> std::uint64_t {
-        const std::size_t size = wide ? 8 : 4;
-        if (at + size > file.size()) throw std::runtime_error(path + ": appended data cut short");
-        std::uint64_t v = 0;
-        std::memcpy(&v, file.data() + at, size);  // little-endian files from little-endian machines
-        return v;
+    const std::size_t word = wide ? 8 : 4;
+    // Where `bytes` stored bytes end, from `at`: base64 text takes 4 characters per 3 bytes.
+    auto stored_length = [&](std::uint64_t bytes) -> std::uint64_t { return base64 ? (bytes + 2) / 3 * 4 : bytes; };
+    // `count` header words at `at` (a run of base64 text decodes from its start).
+    auto header_words = [&](std::size_t at, std::size_t count) -> std::vector<std::uint64_t> {
+        const std::string bytes = base64 ? base64_prefix(file, at, count * word, path) : [&] {
+            if (at > file.size() || count * word > file.size() - at) throw std::runtime_error(path + ": appended data cut short");
+            return file.substr(at, count * word);
+        }();
+        std::vector<std::uint64_t> words(count, 0);
+        for (std::size_t k = 0; k < count; ++k) std::memcpy(&words[k], bytes.data() + k * word, word);  // little-endian files
+        return words;
     };
     auto check_block = [&](std::size_t offset, bool may_be_empty) -> std::uint64_t {
         if (data_start == std::string::npos) throw std::runtime_error(path + ": an array is appended but there is no <AppendedData>");
-        const std::size_t word = wide ? 8 : 4;
         if (offset >= file.size()) throw std::runtime_error(path + ": an appended array's offset lies beyond the file");
         const std::size_t at = data_start + offset;
         if (!compressed) {
-            const auto bytes = header_word(at);
-            if (bytes > file.size() - std::min(file.size(), at + word)) throw std::runtime_error(path + ": an appended array runs past the end of the file");
+            const auto bytes = header_words(at, 1)[0];
+            if (bytes > file.size() || at + stored_length(word + bytes) > file.size())
+                throw std::runtime_error(path + ": an appended array runs past the end of the file");
             return bytes;
         }
-        const auto blocks = header_word(at), block_size = header_word(at + word), last = header_word(at + 2 * word);
+        const auto head = header_words(at, 3);
+        const auto blocks = head[0], block_size = head[1], last = head[2];
         if (blocks > file.size() / word) throw std::runtime_error(path + ": an appended array claims " + std::to_string(blocks) + " blocks");
         // VTK writes 32 KiB blocks; a block table that VTK would index past, or blocks of
         // hundreds of megabytes, are refused (found by fuzzing).
         if (block_size == 0 || block_size > (1u << 24) || last > block_size)
             throw std::runtime_error(path + ": an appended array has a block size of " + std::to_string(block_size) + " bytes");
         if (blocks == 0 && !may_be_empty) throw std::runtime_error(path + ": an appended array that should hold data has no blocks");
+        const auto table = header_words(at, std::size_t(3 + blocks));
         std::uint64_t stored = 0;
         for (std::uint64_t b = 0; b < blocks; ++b) {
-            const auto size = header_word(at + (3 + b) * word);
+            const auto size = table[std::size_t(3 + b)];
             if (size > block_size + block_size / 100 + 64)  // compressors never grow a block by more
                 throw std::runtime_error(path + ": an appended block claims " + std::to_string(size) + " compressed bytes");
             stored += size;
         }
-        const std::uint64_t end = at + (3 + blocks) * word + stored;
+        const std::uint64_t end = at + stored_length((3 + blocks) * word) + stored_length(stored);
         if (end > file.size()) throw std::runtime_error(path + ": an appended array runs past the end of the file");
         const std::uint64_t inflated = blocks ? (blocks - 1) * block_size + (last ? last : block_size) : 0;
         // zlib never inflates beyond 1032:1 (LZ4 255:1); LZMA can go further.
@@ -265,6 +321,13 @@ void check_vtk_header(const std::string& path) {
             } else if (name == "Piece") {
                 for (const char* k : {"NumberOfPoints", "NumberOfVerts", "NumberOfLines", "NumberOfStrips", "NumberOfPolys"})
                     piece[k] = count_of(element, k, 0);
+                // A declared count the file cannot hold makes VTK allocate it (1e9 points: 24 GB)
+                // before it finds the values missing: 24 bytes a point from at least 6 ASCII
+                // characters, or from 1/1032 of a byte of zlib stream.
+                const std::uint64_t most = (compressed ? 1032 : 4) * std::uint64_t(file.size()) / 24 + 4096;
+                if (std::uint64_t(piece["NumberOfPoints"]) > most)
+                    throw std::runtime_error(path + ": <Piece NumberOfPoints=\"" + std::to_string(piece["NumberOfPoints"]) +
+                                             "\"> is more than a file of " + std::to_string(file.size()) + " bytes can hold");
             } else if (name == "FieldData" || name == "PointData" || name == "CellData" || name == "Points" ||
                        name == "Verts" || name == "Lines" || name == "Strips" || name == "Polys") {
                 section = name;
@@ -277,7 +340,30 @@ void check_vtk_header(const std::string& path) {
         const auto known = std::find_if(std::begin(types), std::end(types), [&](const auto& t) { return *type == t.first; });
         if (known == std::end(types))
             throw std::runtime_error(path + ": a <DataArray> element has type=\"" + type->substr(0, 40) + "\", which is not a VTK data type");
-        if (attribute_of(element, "format").value_or("") != "appended") continue;
+        const std::string format = attribute_of(element, "format").value_or("");
+        if (format == "ascii") {
+            // VTK reads the values an element holds and pads or drops the rest silently: the
+            // count must be what the element declares.
+            long long tuples = -1;
+            if (section == "FieldData") tuples = count_of(element, "NumberOfTuples", -1);
+            if (section == "PointData" || section == "Points") tuples = piece["NumberOfPoints"];
+            const long long components = count_of(element, "NumberOfComponents", 1);
+            if (tuples >= 0 && known->second > 0 && close != std::string::npos && element.back() != '/') {
+                long long values = 0;
+                bool in_token = false;
+                for (std::size_t k = close + 1; k < xml.size() && xml[k] != '<'; ++k) {
+                    const bool space = std::isspace(static_cast<unsigned char>(xml[k]));
+                    if (!space && !in_token) ++values;
+                    in_token = !space;
+                }
+                if (values != tuples * components)
+                    throw std::runtime_error(path + ": ASCII array \"" + attribute_of(element, "Name").value_or("").substr(0, 40) +
+                                             "\" holds " + std::to_string(values) + " values, its element declares " +
+                                             std::to_string(tuples * components));
+            }
+            continue;
+        }
+        if (format != "appended") continue;
         const auto o = attribute_of(element, "offset");
         if (!o) throw std::runtime_error(path + ": an appended <DataArray> has no offset");
         char* stop = nullptr;
@@ -307,6 +393,10 @@ Snapshot read_snapshot_vtp(const std::string& path) {
     std::lock_guard<std::mutex> vtk(vtk_mutex());
     struct stat st {};
     if (::stat(path.c_str(), &st) != 0) throw std::runtime_error(path + ": no such snapshot file");
+    if (!S_ISREG(st.st_mode)) throw std::runtime_error(path + ": not a regular file");
+    // 2 GiB is about 30 million grains in repose's own format: far past what it runs.
+    if (std::uint64_t(st.st_size) > (std::uint64_t(2) << 30))
+        throw std::runtime_error(path + ": " + std::to_string(st.st_size >> 20) + " MiB, more than the 2048 MiB a snapshot may be");
     check_vtk_header(path);
     vtkNew<vtkXMLPolyDataReader> reader;
     vtkNew<ErrorCatcher> errors;

@@ -97,14 +97,14 @@ PlanJobs plan_jobs(const Plan& plan, const std::string& cache) {
 
 std::size_t jobs_missing(const PlanJobs& jobs) {
     std::size_t missing = 0;
-    for (const auto& j : jobs.jobs) missing += outcome_on_disk(j.dir, false).status != JobOutcome::cached;
+    for (const auto& j : jobs.jobs) missing += outcome_on_disk(j, false).status != JobOutcome::cached;
     return missing;
 }
 
 double plan_cost(const PlanJobs& jobs, bool all) {
     double total = 0;
     for (const auto& j : jobs.jobs)
-        if (all || outcome_on_disk(j.dir, false).status != JobOutcome::cached) total += j.cost_estimate;
+        if (all || outcome_on_disk(j, false).status != JobOutcome::cached) total += j.cost_estimate;
     return total;
 }
 
@@ -113,10 +113,11 @@ void print_plan(const Plan& plan, const PlanJobs& pj, const std::vector<std::str
     const std::size_t bed_jobs = pj.bed_jobs;
     std::printf("%zu points, %zu shared settled beds\n", plan.points.size(), plan.beds.size());
     for (std::size_t k = 0; k < jobs.size(); ++k) {
-        const JobOutcome o = outcome_on_disk(jobs[k].dir, false);
+        const JobOutcome o = outcome_on_disk(jobs[k], false);
         const std::string checkpoint = jobs[k].dir + "/checkpoint/state.ckpt";
         const std::string state = o.status == JobOutcome::cached ? "cached"
                                   : o.status == JobOutcome::failed ? "failed before"
+                                  : !o.message.empty() ? "cache rejected"
                                   : fs::exists(checkpoint) ? checkpoint_state(checkpoint, k < bed_jobs ? nullptr : &plan.points[k - bed_jobs].scene)
                                                            : "to run";
         if (k < bed_jobs)
@@ -128,6 +129,11 @@ void print_plan(const Plan& plan, const PlanJobs& pj, const std::vector<std::str
                         p.particles_estimate, p.simulated_s, p.cost_estimate, p.scene.preset.c_str(),
                         d.periodic_axis ? "periodic slab" : d.mirror_axis ? "half drum" : "whole drum", p.label.c_str());
         }
+    }
+    for (const auto& j : jobs) {
+        const JobOutcome o = outcome_on_disk(j, false);
+        if (o.status == JobOutcome::not_run && !o.message.empty())
+            std::printf("  cache rejected: %s: %s (a run sets it aside as rejected_result.json and runs again)\n", j.dir.c_str(), o.message.c_str());
     }
     const double total = plan_cost(pj, true), left = plan_cost(pj, false);
     std::printf("estimated total: %.3g particle-steps, about %.2g core-hours at %.0e particle-steps/s per core (%.2g core-hours not in the cache)\n",

@@ -1,5 +1,7 @@
 #include "point_runner.hpp"
 
+#include "report/cached_result.hpp"
+
 #include <fcntl.h>
 #include <sched.h>
 #include <signal.h>
@@ -114,11 +116,17 @@ int default_jobs(int local_ranks) {
     return std::max(1, usable);
 }
 
-JobOutcome outcome_on_disk(const std::string& dir, bool retry_failed) {
+JobOutcome outcome_on_disk(const RunJob& job, bool retry_failed) {
     JobOutcome o;
+    const std::string& dir = job.dir;
     if (fs::exists(dir + "/result.json")) {
-        o.status = JobOutcome::cached;
-        return o;
+        const std::string problem = cached_result_file_problem(dir + "/result.json", job.document);
+        if (problem.empty()) {
+            o.status = JobOutcome::cached;
+            return o;
+        }
+        o.message = "its cached result.json cannot be used: " + problem;
+        return o;  // not_run: run again (the failure it may hold is not believed either)
     }
     if (!retry_failed && fs::exists(dir + "/failed.json")) {
         o.status = JobOutcome::failed;
@@ -138,7 +146,7 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
     std::vector<bool> pending(jobs.size(), false);
     std::size_t done = 0, total = jobs.size();
     for (std::size_t k = 0; k < jobs.size(); ++k) {
-        out[k] = outcome_on_disk(jobs[k].dir, o.retry_failed);
+        out[k] = outcome_on_disk(jobs[k], o.retry_failed);
         if (out[k].status == JobOutcome::not_run)
             pending[k] = true;
         else
@@ -211,7 +219,7 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
                 continue;
             }
             // Under the lock: it may have finished in another session meanwhile.
-            out[next] = outcome_on_disk(job.dir, o.retry_failed);
+            out[next] = outcome_on_disk(job, o.retry_failed);
             if (out[next].status != JobOutcome::not_run) {
                 ::close(fd);
                 pending[next] = false;
@@ -219,6 +227,13 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
                 continue;
             }
             std::error_code ec;
+            if (fs::exists(job.dir + "/result.json")) {
+                // Kept, not deleted: it may be the only copy of something a user wants to look at.
+                fs::rename(job.dir + "/result.json", job.dir + "/rejected_result.json", ec);
+                if (ec) throw std::runtime_error(job.dir + "/result.json: cannot set it aside (" + ec.message() + ")");
+                say("%s; set aside as rejected_result.json, running %s again\n", out[next].message.c_str(), job.label.c_str());
+                out[next].message.clear();
+            }
             fs::remove(job.dir + "/failed.json", ec);
             write_file_atomic(job.dir + "/scene.json", job.document.dump(2) + "\n");
             const bool resume = fs::exists(job.dir + "/checkpoint/state.ckpt");

@@ -42,7 +42,10 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
 // the other ranks on the node when it is not bound to a subset.
 int default_jobs(int local_ranks);
 
-// The outcome of a finished earlier run in `dir`, from its files (cached, failed, or not_run).
-JobOutcome outcome_on_disk(const std::string& dir, bool retry_failed);
+// The outcome of a finished earlier run of `job`, from the files in its directory: cached
+// (a result.json that passes cached_result_problem), failed, or not_run. A result.json that
+// does not pass is not_run, with the reason in `message`; run_jobs sets it aside
+// (rejected_result.json) before running the job again.
+JobOutcome outcome_on_disk(const RunJob& job, bool retry_failed);
 
 }  // namespace repose

@@ -4,7 +4,7 @@ add_executable(repose_tests
   test_main.cpp test_scene.cpp test_presets.cpp test_contact_law.cpp test_neighbours.cpp
   test_collisions.cpp test_friction.cpp test_settling.cpp test_slice_angle.cpp test_analysis.cpp test_measure_window.cpp test_window_meter.cpp test_precision.cpp
   test_surface_maps.cpp test_render_images.cpp test_extremes.cpp test_threads.cpp test_periodic.cpp test_figures.cpp test_run_cursor.cpp
-  test_calibration_search.cpp)
+  test_calibration_search.cpp test_io_files.cpp)
 target_link_libraries(repose_tests PRIVATE repose_gl_shim repose_calibration repose_report repose_render repose_engine repose_analysis Catch2::Catch2)
 set_target_properties(repose_tests PROPERTIES ENABLE_EXPORTS ON)
 target_include_directories(repose_tests PRIVATE ${CMAKE_SOURCE_DIR})
@@ -60,3 +60,5 @@ set_tests_properties(smoke_figures PROPERTIES COST 155 PROCESSORS 2)
 set_tests_properties(smoke_calibrate PROPERTIES COST 95 PROCESSORS 2)
 set_tests_properties(extremes PROPERTIES COST 75)
 set_tests_properties(physics PROPERTIES COST 38 PROCESSORS 2)
+add_test(NAME smoke_checkpoint_damage COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/checkpoint_damage.sh $<TARGET_FILE:repose> ${CMAKE_SOURCE_DIR})
+set_tests_properties(smoke_checkpoint_damage PROPERTIES LABELS "smoke;resume")

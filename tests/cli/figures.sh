@@ -74,6 +74,26 @@ python3 -c "import json, sys; assert all(p['cached'] for p in json.load(open(sys
 cp "$work/a/values.json" "$work/a_values.json"
 echo "ok: cache hit"
 
+# ---- 2a. A cache entry that cannot be believed is set aside and run again: an empty
+# result.json, and one point's result copied over another's.
+cp -r "$work/a/cache" "$work/c_cache"
+mapfile -t cached < <(ls -d "$work/c_cache"/points/*/ | sort)
+echo '{}' > "${cached[0]}result.json"
+cp "${cached[2]}result.json" "${cached[1]}result.json"
+"$repose" figures "$tiny" --out "$work/c" --cache "$work/c_cache" 2>"$work/c.err" || fail "the session with a bad cache exited $?: $(cat "$work/c.err")"
+[ "$(grep -c "set aside as rejected_result.json" "$work/c.err")" = 2 ] || fail "expected 2 entries set aside: $(cat "$work/c.err")"
+grep -q "another scene" "$work/c.err" || fail "the swapped result is not called another scene's: $(cat "$work/c.err")"
+[ -f "${cached[0]}rejected_result.json" ] && [ -f "${cached[1]}rejected_result.json" ] || fail "the rejected results were not kept"
+python3 - "$work/a_values.json" "$work/c/values.json" <<'PY' || fail "the values after recomputing differ"
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:])
+for v in (a, b):
+    v.pop("cost", None)
+    v.pop("generated_utc", None)
+assert a == b, [k for k in a if a[k] != b.get(k)]
+PY
+echo "ok: an empty and a swapped cached result are set aside and recomputed to the same values"
+
 # ---- 2b. Drawing another build's runs: --results-revision keys the cache by that revision.
 # This build's own revision draws the same report from the cache; a revision with no runs
 # there is refused, naming how many are missing, and nothing is run or written.

@@ -208,7 +208,7 @@ echo "ok: --measure-rev on resume ends the measurement early along the same traj
 
 # Resuming what cannot be resumed: a clear message.
 if "$repose" run --resume "$work/whole" 2>"$work/err"; then fail "resumed a finished run"; fi
-grep -q "no checkpoint here" "$work/err" || fail "message: $(cat "$work/err")"
+grep -q "the run there is complete" "$work/err" || fail "message: $(cat "$work/err")"
 mkdir -p "$work/bad/checkpoint" && head -c 100 /dev/urandom > "$work/bad/checkpoint/state.ckpt"
 if "$repose" run --resume "$work/bad" 2>"$work/err"; then fail "resumed garbage"; fi
 grep -q "not a repose checkpoint\|cut short" "$work/err" || fail "message: $(cat "$work/err")"

@@ -1,0 +1,179 @@
+// The files repose reads back: snapshots in every encoding VTK's own writer makes, and the
+// refusals that keep a damaged or hostile file from allocating or being believed.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <regex>
+
+#include "io/snapshot_vtp.hpp"
+
+namespace fs = std::filesystem;
+using namespace repose;
+
+namespace {
+
+// 2,000 grains: the positions of a zlib-compressed file span two of VTK's 32 KiB blocks.
+Snapshot sample_snapshot(std::size_t n = 2000) {
+    Snapshot s;
+    s.time_s = 1.25;
+    s.drum_radius_m = 0.05;
+    s.drum_length_m = 0.02;
+    s.drum_angle_rad = 0.5;
+    s.omega_rad_s = 0.9;
+    s.gravity_m_s2 = {0, -9.81, 0};
+    s.phase = "measure";
+    s.step = 123456;
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(-0.04, 0.04);
+    for (std::size_t i = 0; i < n; ++i) {
+        s.id.push_back(std::uint32_t(n - i));
+        s.position_m.push_back({u(rng), u(rng), u(rng) / 4});
+        s.velocity_m_s.push_back({u(rng), u(rng), u(rng)});
+        s.diameter_m.push_back(0.0015 + u(rng) / 100);
+    }
+    return s;
+}
+
+std::string temp_path(const std::string& name) {
+    const fs::path dir = fs::temp_directory_path() / "repose_test_io_files";
+    fs::create_directories(dir);
+    return (dir / name).string();
+}
+
+std::string slurp(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), {});
+}
+
+void spit(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+
+}  // namespace
+
+TEST_CASE("snapshots written by VTK's own writer read back in every encoding", "[unit][io]") {
+    const Snapshot s = sample_snapshot();
+    const std::pair<VtpEncoding, const char*> encodings[] = {
+        {VtpEncoding::appended_raw_zlib, "appended_raw_zlib"},       {VtpEncoding::appended_raw, "appended_raw"},
+        {VtpEncoding::appended_base64_zlib, "appended_base64_zlib"}, {VtpEncoding::appended_base64, "appended_base64"},
+        {VtpEncoding::inline_base64_zlib, "inline_base64_zlib"},     {VtpEncoding::inline_base64, "inline_base64"},
+        {VtpEncoding::ascii, "ascii"}};
+    for (const auto& [encoding, name] : encodings) {
+        INFO(name);
+        const std::string path = temp_path(std::string(name) + ".vtp");
+        write_snapshot_vtp(s, path, encoding);
+        const Snapshot r = read_snapshot_vtp(path);
+        REQUIRE(r.size() == s.size());
+        CHECK(r.time_s == s.time_s);
+        CHECK(r.drum_radius_m == s.drum_radius_m);
+        CHECK(r.step == s.step);
+        CHECK(r.phase == s.phase);
+        // ASCII carries VTK's printed digits; every binary encoding is bit for bit.
+        const double tolerance = encoding == VtpEncoding::ascii ? 1e-9 : 0.0;
+        double worst = 0;
+        for (std::size_t i = 0; i < s.size(); ++i) {
+            CHECK(r.id[i] == s.id[i]);
+            worst = std::max({worst, std::abs(r.position_m[i].x - s.position_m[i].x), std::abs(r.position_m[i].z - s.position_m[i].z),
+                              std::abs(r.velocity_m_s[i].y - s.velocity_m_s[i].y), std::abs(r.diameter_m[i] - s.diameter_m[i])});
+        }
+        CHECK(worst <= tolerance);
+    }
+    // The default encoding of VTK (and ParaView) is the one the issue found refused.
+    const std::string head = slurp(temp_path("appended_base64_zlib.vtp")).substr(0, 4096);
+    CHECK(head.find("compressor=\"vtkZLibDataCompressor\"") != std::string::npos);
+    CHECK(slurp(temp_path("appended_base64_zlib.vtp")).find("encoding=\"base64\"") != std::string::npos);
+}
+
+TEST_CASE("a damaged base64 snapshot is refused with a reason, not misread", "[unit][io]") {
+    const std::string path = temp_path("damaged_base64.vtp");
+    write_snapshot_vtp(sample_snapshot(), path, VtpEncoding::appended_base64_zlib);
+    const std::string good = slurp(path);
+    const auto data = good.find('_', good.find("<AppendedData")) + 1;
+    // A header that claims 2^30 blocks.
+    std::string bad = good;
+    bad.replace(data, 8, "AAAAQA==");
+    spit(path, bad);
+    CHECK_THROWS_WITH(read_snapshot_vtp(path), Catch::Contains("blocks") || Catch::Contains("base64"));
+    // Text that is not base64.
+    bad = good;
+    bad[data + 2] = '#';
+    spit(path, bad);
+    CHECK_THROWS_WITH(read_snapshot_vtp(path), Catch::Contains("not base64"));
+    // Cut short inside the data.
+    spit(path, good.substr(0, data + 100));
+    CHECK_THROWS(read_snapshot_vtp(path));
+}
+
+TEST_CASE("an ASCII snapshot must hold the values it declares, and no more points than it can", "[unit][io]") {
+    const std::string path = temp_path("ascii_counts.vtp");
+    write_snapshot_vtp(sample_snapshot(20), path, VtpEncoding::ascii);
+    const std::string good = slurp(path);
+    REQUIRE_NOTHROW(read_snapshot_vtp(path));
+    // Fewer points declared than the arrays hold: VTK truncates silently.
+    spit(path, std::regex_replace(good, std::regex("NumberOfPoints=\"20\""), "NumberOfPoints=\"12\""));
+    CHECK_THROWS_WITH(read_snapshot_vtp(path), Catch::Contains("holds") && Catch::Contains("declares"));
+    // A billion points declared in a file of a few kilobytes: refused before VTK allocates.
+    spit(path, std::regex_replace(good, std::regex("NumberOfPoints=\"20\""), "NumberOfPoints=\"1000000000\""));
+    CHECK_THROWS_WITH(read_snapshot_vtp(path), Catch::Contains("more than a file of"));
+}
+
+TEST_CASE("a snapshot path that is not a regular file is refused without reading it", "[unit][io]") {
+    CHECK_THROWS_WITH(read_snapshot_vtp("/dev/zero"), Catch::Contains("not a regular file"));
+    CHECK_THROWS_WITH(read_snapshot_vtp(fs::temp_directory_path().string()), Catch::Contains("not a regular file"));
+}
+
+// ---- cached results ----------------------------------------------------------------------
+
+#include "engine/json_reader.hpp"
+#include "report/cached_result.hpp"
+
+TEST_CASE("every cached result committed with the studies passes the cache check against the scene it was run for", "[unit][io]") {
+    // The runner writes the scene it runs as scene.json beside result.json, in DIR/points/KEY
+    // or DIR/beds/KEY.
+    std::size_t checked = 0;
+    for (const auto& entry : fs::recursive_directory_iterator(fs::path(REPOSE_SOURCE_DIR) / "data" / "studies")) {
+        const auto kind = entry.path().parent_path().parent_path().filename();
+        if (entry.path().filename() != "result.json" || (kind != "points" && kind != "beds") ||
+            !fs::exists(entry.path().parent_path() / "scene.json"))
+            continue;
+        INFO(entry.path().string());
+        const auto scene = read_json_file((entry.path().parent_path() / "scene.json").string());
+        CHECK(cached_result_file_problem(entry.path().string(), scene) == "");
+        ++checked;
+    }
+    CHECK(checked >= 20);
+}
+
+TEST_CASE("a cached result that is empty, misshapen or another scene's is rejected with the reason", "[unit][io]") {
+    const fs::path points = fs::path(REPOSE_SOURCE_DIR) / "data" / "studies" / "paper_calibration" / "screen" / "cache" / "points";
+    std::vector<fs::path> dirs;
+    for (const auto& e : fs::directory_iterator(points))
+        if (fs::exists(e.path() / "result.json") && fs::exists(e.path() / "scene.json")) dirs.push_back(e.path());
+    std::sort(dirs.begin(), dirs.end());
+    REQUIRE(dirs.size() >= 2);
+    const auto scene_a = read_json_file((dirs[0] / "scene.json").string());
+    const auto result_a = read_json_file((dirs[0] / "result.json").string());
+    const auto result_b = read_json_file((dirs[1] / "result.json").string());
+    REQUIRE(cached_result_problem(result_a, scene_a) == "");
+    CHECK_THAT(cached_result_problem(nlohmann::json::object(), scene_a), Catch::Contains("no \"repose_version\""));
+    CHECK_THAT(cached_result_problem(nlohmann::json::array(), scene_a), Catch::Contains("not a JSON object"));
+    auto no_scene = result_a;
+    no_scene.erase("scene");
+    CHECK_THAT(cached_result_problem(no_scene, scene_a), Catch::Contains("no \"scene\""));
+    auto bad_type = result_a;
+    bad_type["observed"] = "fast";
+    CHECK_THAT(cached_result_problem(bad_type, scene_a), Catch::Contains("observed"));
+    // Another point's result.json copied into this point's directory.
+    CHECK_THAT(cached_result_problem(result_b, scene_a), Catch::Contains("another scene"));
+    // One number of the scene changed in the result.
+    auto nudged = result_a;
+    nudged["scene"]["drum"]["omega_rpm"] = nudged["scene"]["drum"]["omega_rpm"].get<double>() * 1.01;
+    CHECK_THAT(cached_result_problem(nudged, scene_a), Catch::Contains("/drum/omega_rpm"));
+    // A file that is not JSON, and one nested past the reader's cap.
+    const std::string path = temp_path("result.json");
+    spit(path, "{\"repose_version\": ");
+    CHECK_THAT(cached_result_file_problem(path, scene_a), Catch::Contains("not readable JSON"));
+    spit(path, std::string(100000, '[') + std::string(100000, ']'));
+    CHECK_THAT(cached_result_file_problem(path, scene_a), Catch::Contains("not readable JSON"));
+}
