@@ -58,7 +58,7 @@ add_library(repose_engine STATIC
   engine/presets.cpp
   engine/contact_constants.cpp
   engine/neighbour_list.cpp
-  engine/fill.cpp
+  engine/fill.cpp engine/run_estimate.cpp
   engine/engine.cpp
   engine/run_phases.cpp)
 target_include_directories(repose_engine PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/engine)

@@ -85,7 +85,15 @@ int measure_command(const MeasureOptions& o) {
         for (std::size_t i = 0; i < files.size(); ++i) kept.push_back(i);
     } else {
         std::vector<double> times;
-        for (std::size_t i = 0; i < files.size(); ++i) times.push_back(i == 0 ? first.time_s : read_snapshot_vtp(files[i]).time_s);
+        for (std::size_t i = 0; i < files.size(); ++i) {
+            if (i == 0) {
+                times.push_back(first.time_s);
+                continue;
+            }
+            const Snapshot s = read_snapshot_vtp(files[i]);
+            check_same_series(first, s, files.front(), files[i]);
+            times.push_back(s.time_s);
+        }
         const double period = first.omega_rad_s != 0 ? 2 * M_PI / std::abs(first.omega_rad_s) : 0.0;
         try {
             kept = window_snapshots(times, period, o.window);
@@ -99,6 +107,7 @@ int measure_command(const MeasureOptions& o) {
     double first_time_s = 0;
     for (std::size_t i : kept) {
         last = i == 0 ? first : read_snapshot_vtp(files[i]);
+        if (i != 0) check_same_series(first, last, files.front(), files[i]);
         if (i == kept.front()) first_time_s = last.time_s;
         meter.on_snapshot(last);
     }

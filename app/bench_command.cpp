@@ -241,6 +241,7 @@ nlohmann::json bench_one(long grains, const BenchOptions& o) {
         {"particles", engine->size()},
         {"steps", steps},
         {"threads", o.threads},
+        {"omp_wait_policy", std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "libgomp default"},
         {"particle_steps_per_second", grain_steps / wall},
         {"ns_per_particle_step", 1e9 * wall / grain_steps},
         {"bytes_per_grain", double(peak > rss_before ? peak - rss_before : 0) / (n * double(engines.size()))},

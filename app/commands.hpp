@@ -19,6 +19,7 @@ struct RunOptions {
     double checkpoint_every_minutes = 10;  // wall-clock; 0: off
     double progress_every_minutes = 10;    // without a terminal: a progress line this often
     int threads = 1;
+    bool unlimited = false;  // run past the size limits (grains, steps, snapshots; engine/run_estimate.hpp)
 };
 int run_command(const RunOptions& options);
 

@@ -4,11 +4,41 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <string>
+
+#include <unistd.h>
 
 #include "commands.hpp"
 #include "version.hpp"
 
+namespace {
+
+// With --threads above 1, OpenMP's threads wait for each other at every barrier of the step
+// loop. libgomp spins there by default, and on a machine where another process holds a core
+// a spinning thread keeps its partner from running: measured on 2 cores with one busy
+// process, 3,500 grains ran at 170 ns per particle-step on two threads against 56 on one, and
+// 29,000 grains at 161-176 against 72-86. Passive waiting (sleep at once) gives 62-67 and
+// 74-85: never much slower than one thread. Unloaded it costs nothing at 29,000 grains (49-51
+// against 49-50 ns) and 15-40 % at 3,500, where one thread is as fast anyway. libgomp reads
+// OMP_WAIT_POLICY when it loads, before main, so the policy is set by running this program
+// again with it. OMP_WAIT_POLICY=active (or any value) set by the user is kept.
+void wait_passively_with_threads(int argc, char** argv) {
+    if (std::getenv("OMP_WAIT_POLICY")) return;
+    bool threads = false;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        const std::string value = a == "--threads" && i + 1 < argc ? argv[i + 1] : a.rfind("--threads=", 0) == 0 ? a.substr(10) : "";
+        threads = threads || std::atoi(value.c_str()) > 1;
+    }
+    if (!threads) return;
+    ::setenv("OMP_WAIT_POLICY", "passive", 1);
+    ::execv("/proc/self/exe", argv);  // returns only on failure: then run as we are
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+    wait_passively_with_threads(argc, argv);
     CLI::App app{"repose: granular flow in rotating drums (DEM), headless.\n"
                  "Reproduces Dury, Ristow, Moss & Nakagawa, Boundary effects on the angle of repose."};
     app.set_version_flag("--version", std::string(REPOSE_VERSION " (" REPOSE_GIT_REVISION ")"));
@@ -43,6 +73,9 @@ int main(int argc, char** argv) {
     run_cmd->add_option("--threads", run.threads, "Threads for the step loop (OpenMP; results are bit-identical for a given count)")
         ->check(CLI::Range(1, 256));
     run_cmd->add_flag("--force", run.force, "Overwrite a directory that holds another scene's results");
+    run_cmd->add_flag("--unlimited", run.unlimited,
+                      "Run past the size limits (2e7 grains, 1e10 steps, 1e5 snapshots, 100 GB of snapshots): a run that "
+                      "large is refused by default as a likely mistake");
 
     repose::BenchOptions bench;
     auto* bench_cmd = app.add_subcommand("bench", "Time the rotating phase of fixed drum scenes (2.5 mm grains, R = 3.5 cm)");
@@ -118,7 +151,8 @@ int main(int argc, char** argv) {
     render_cmd->add_option("--view", render.view, "endcap, middle, 3d or profile")->required();
     render_cmd->add_option("--size", render.size, "WIDTHxHEIGHT in pixels (default 1280x720)");
     render_cmd->add_option("--out", render.out_path, "Output .png")->required();
-    render_cmd->add_option("--index", render.index, "Which snapshot of a run (0-based; default the last; profile: the whole window)");
+    render_cmd->add_option("--index", render.index, "Which snapshot of a run (0-based; default the last; profile: the whole window)")
+        ->check(CLI::Range(0L, 1000000000L));
     render_cmd->add_flag("--no-caption", render.no_caption, "Leave out the caption (scene, time, Omega)");
     render_cmd->add_flag("--quiet,-q", render.quiet, "No summary line");
 
@@ -184,6 +218,35 @@ int main(int argc, char** argv) {
     calibrate_cmd->add_flag("--dry-run", calibrate.dry_run,
                             "Check the file, replay what the cache holds, print the next runs and the cost estimate; run nothing");
     calibrate_cmd->add_flag("--quiet,-q", calibrate.quiet, "Only errors and the report's path");
+
+    // Where each command's full story is (the docs ship with the source and the install).
+    const std::pair<CLI::App*, const char*> docs[] = {
+        {run_cmd, "docs/scenes.md (every key), docs/long-runs.md (checkpoints, --resume, limits)"},
+        {bench_cmd, "docs/performance.md"},
+        {presets_cmd, "docs/presets-and-accuracy.md"},
+        {measure_cmd, "docs/measuring.md"},
+        {fit_cmd, "docs/measuring.md"},
+        {theory_cmd, "docs/model.md"},
+        {render_cmd, "docs/images-and-videos.md"},
+        {video_cmd, "docs/images-and-videos.md"},
+        {render_bench_cmd, "docs/performance.md"},
+        {figures_cmd, "docs/figure-sets.md"},
+        {calibrate_cmd, "docs/calibration.md"}};
+    for (const auto& [cmd, file] : docs) cmd->footer(std::string("\nMore: ") + file);
+    app.footer("\nMore: README.md (everyday use), docs/ (one file per subject), `repose COMMAND --help`");
+
+    // An unknown command is named as such (CLI11 would say a subcommand is required, and
+    // `repose foo --help` would print the main help and exit 0).
+    std::string names;
+    bool known = false;
+    for (const CLI::App* c : app.get_subcommands([](CLI::App*) { return true; })) {
+        names += (names.empty() ? "" : ", ") + c->get_name();
+        known = known || (argc > 1 && c->get_name() == argv[1]);
+    }
+    if (argc > 1 && argv[1][0] != '-' && !known) {
+        std::fprintf(stderr, "repose: unknown command %s (the commands: %s; repose --help)\n", argv[1], names.c_str());
+        return 2;
+    }
 
     // VTK's own log lines would duplicate (in colour) the errors the commands report.
     // REPOSE_VTK_LOG=1 keeps them, for debugging.

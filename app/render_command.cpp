@@ -104,6 +104,7 @@ int render_command(const RenderOptions& o) {
         double last_time = first.time_s;
         for (std::size_t i = 1; i < files.size(); ++i) {
             Snapshot s = read_checked(files[i]);
+            check_same_series(first, s, files.front(), files[i]);
             meter.on_snapshot(s);
             last_time = s.time_s;
         }
@@ -132,9 +133,12 @@ int video_command(const RenderOptions& o) {
     std::unique_ptr<AngleMeter> meter;
     const bool tty = !o.quiet && ::isatty(STDERR_FILENO);
     const auto t0 = std::chrono::steady_clock::now();
+    Snapshot first;
     for (std::size_t i = 0; i < files.size(); ++i) {
         const Snapshot s = read_checked(files[i]);
         if (i == 0) style = resolved_style(style, s);  // colour ranges fixed for the whole video
+        if (i == 0) first = s;
+        else check_same_series(first, s, files.front(), files[i]);
         FrameInput in;
         if (view == View::profile) {  // the profile over the window so far
             if (!meter) meter = std::make_unique<AngleMeter>(AngleMeterSpec{style.slice_width_m, style.slice, style.mirror_axis});

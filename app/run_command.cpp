@@ -24,6 +24,7 @@
 #include "engine/scene_json.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
+#include "engine/run_estimate.hpp"
 #include "io/out_dir_guard.hpp"
 #include "io/snapshot_vtp.hpp"
 #include "io/snapshot_writer.hpp"
@@ -206,6 +207,10 @@ int run_command(const RunOptions& options) {
         } else {
             document = load_scene_document(options.scene_path, options.overrides);
             scene = parse_scene(document);
+            // Before anything is allocated: a drum of 1e30 m would fill until memory runs out.
+            const RunEstimate estimate = estimate_run(scene);
+            check_run_limits(scene, estimate, options.unlimited);
+            if (!options.quiet) std::fprintf(stderr, "repose: %s\n", estimate_text(scene, estimate).c_str());
             if (!scene.fill.from_bed.empty()) {
                 auto bed = load_bed(scene);
                 scene.phases.settle_max_s = 0.0;  // the bed is settled already
@@ -445,6 +450,7 @@ int run_command(const RunOptions& options) {
           {"neighbour_rebuilds", engine->neighbour_rebuilds()},
           {"resumed", resume},
           {"threads", options.threads},
+          {"omp_wait_policy", std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "libgomp default"},
           {"rendering", render_cost}}},
     };
     if (!amendments.empty()) result["cost"]["amended_on_resume"] = amendments;
@@ -455,9 +461,18 @@ int run_command(const RunOptions& options) {
         angles["fit"] = {{"ok", false}, {"zeta_note", "a periodic axis has no end caps: no end-cap profile to fit"}};
         angles["warnings"].push_back("periodic axis: theta_endcap_deg and the profile fit do not apply");
     };
+    bool measured_no_angle = false;
     if (an.enabled) {
         nlohmann::json angles = meter.results();
         periodic_patch(angles);
+        // No angle at all (no snapshot measured, or none had a surface): no regime either, and
+        // the run says so with its exit status (5) rather than a label that reads like a result.
+        auto has_value = [](const nlohmann::json& e) { return e.is_object() && e.contains("value") && e["value"].is_number(); };
+        if (!has_value(angles.value("theta_middle_deg", nlohmann::json())) && !has_value(angles.value("theta_endcap_deg", nlohmann::json()))) {
+            measured_no_angle = true;
+            angles["regime"] = nullptr;
+            angles["warnings"].push_back("no angle was measured: the run has no regime and exits with status 5");
+        }
         for (auto it = angles.begin(); it != angles.end(); ++it) result[it.key()] = it.value();
         write_file_atomic(dir + "/theta_profile.csv", AngleMeter::profile_csv(angles));
         result["outputs"]["theta_profile_csv"] = "theta_profile.csv";
@@ -494,9 +509,14 @@ int run_command(const RunOptions& options) {
             };
             std::fprintf(stderr, "repose: Theta end caps %s, middle %s, regime %s\n",
                          show(result["theta_endcap_deg"]).c_str(), show(result["theta_middle_deg"]).c_str(),
-                         result["regime"].get<std::string>().c_str());
+                         result["regime"].is_string() ? result["regime"].get<std::string>().c_str() : "none");
         }
         std::fprintf(stderr, "repose: wrote %s/result.json\n", dir.c_str());
+    }
+    if (measured_no_angle) {
+        std::fprintf(stderr, "repose: warning: no angle was measured (%s); exit status 5\n",
+                     result.value("snapshots", 0) == 0 ? "no snapshot was measured" : "no snapshot showed a free surface");
+        return 5;
     }
     return 0;
 }

@@ -22,15 +22,40 @@ namespace {
 constexpr int kMaxJsonDepth = 64;
 constexpr std::size_t kMaxJsonBytes = std::size_t(64) << 20;  // a scene with a million listed grains is ~100 MB: use a bed file
 struct TooDeep {};
+struct Repeated {};
 }  // namespace
 
 nlohmann::json parse_json_text(const std::string& text, const std::string& source_name) {
     try {
+        // Keys seen in each open object, and the key each is under: a key given twice is an
+        // error, not "the last one wins" (nlohmann keeps the last silently; a user who wrote
+        // -5 and then 0.01 meant one of them).
+        std::vector<std::set<std::string>> keys;
+        std::vector<std::string> names;
+        std::string repeated;
         try {
-            return nlohmann::json::parse(text, [](int depth, nlohmann::json::parse_event_t, nlohmann::json&) {
+            return nlohmann::json::parse(text, [&](int depth, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+                using E = nlohmann::json::parse_event_t;
                 if (depth > kMaxJsonDepth) throw TooDeep{};
+                if (event == E::object_start) {
+                    keys.emplace_back();
+                    names.emplace_back();
+                } else if (event == E::object_end && !keys.empty()) {
+                    keys.pop_back();
+                    names.pop_back();
+                } else if (event == E::key && !keys.empty()) {
+                    const std::string key = parsed.get<std::string>();
+                    names.back() = key;
+                    if (!keys.back().insert(key).second) {
+                        for (const auto& n : names) repeated += (repeated.empty() ? "" : ".") + n;
+                        throw Repeated{};
+                    }
+                }
                 return true;
             });
+        } catch (const Repeated&) {
+            throw ConfigError(source_name + ": " + repeated + " appears twice in one object: expected each key once "
+                                             "(JSON readers disagree on which one counts)");
         } catch (const TooDeep&) {
             throw ConfigError(source_name + ": JSON nested deeper than " + std::to_string(kMaxJsonDepth) +
                               " levels: expected a config (a handful of levels)");

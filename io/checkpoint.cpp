@@ -46,6 +46,7 @@ public:
     Reader(std::string data, std::string path) : data_(std::move(data)), path_(std::move(path)) {}
     void raw(void* p, std::size_t n, const char* what) {
         if (n > data_.size() - at_) throw std::runtime_error(path_ + ": checkpoint cut short (in " + what + ")");
+        if (n == 0) return;  // an empty array's data() may be null, which memcpy may not take
         std::memcpy(p, data_.data() + at_, n);
         at_ += n;
     }

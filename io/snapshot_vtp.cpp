@@ -3,6 +3,7 @@
 #include "io/vtk_lock.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cctype>
 #include <cstring>
 #include <fstream>
@@ -455,8 +456,13 @@ Snapshot read_snapshot_vtp(const std::string& path) {
         if (step->GetNumberOfTuples() > 0 && step->GetNumberOfComponents() > 0) s.step = std::uint64_t(step->GetTuple1(0));
     if (auto* phase = vtkStringArray::SafeDownCast(poly->GetFieldData()->GetAbstractArray("phase")))
         if (phase->GetNumberOfValues() > 0) s.phase = phase->GetValue(0);
-    if (!(s.drum_radius_m > 0) || !(s.drum_length_m > 0))
-        throw std::runtime_error(path + ": field data drum_radius_m and drum_length_m must be positive");
+    // A drum from a micrometre to a kilometre: outside that, the numbers are damage, not a drum.
+    auto drum_size = [](double v) { return v >= 1e-6 && v <= 1e3; };
+    if (!drum_size(s.drum_radius_m) || !drum_size(s.drum_length_m))
+        throw std::runtime_error(path + ": field data drum_radius_m = " + std::to_string(s.drum_radius_m) + ", drum_length_m = " +
+                                 std::to_string(s.drum_length_m) + ": expected lengths between 1e-6 and 1e3 m");
+    if (!std::isfinite(s.time_s) || !std::isfinite(s.drum_angle_rad) || !std::isfinite(s.omega_rad_s))
+        throw std::runtime_error(path + ": field data time_s, drum_angle_rad and omega_rad_s must be finite");
     s.id.resize(n);
     s.position_m.resize(n);
     s.velocity_m_s.resize(n);
@@ -469,11 +475,27 @@ Snapshot read_snapshot_vtp(const std::string& path) {
         s.velocity_m_s[i] = {v[0], v[1], v[2]};
         s.diameter_m[i] = diameter->GetTuple1(i);
         s.id[i] = std::uint32_t(id->GetTuple1(i));
-        if (!(s.diameter_m[i] > 0))
+        if (!(s.diameter_m[i] > 0) || !(s.diameter_m[i] < 2 * s.drum_radius_m))
             throw std::runtime_error(path + ": grain " + std::to_string(i) + " has diameter " +
-                                     std::to_string(s.diameter_m[i]) + ", expected > 0");
+                                     std::to_string(s.diameter_m[i]) + ", expected > 0 and less than the drum's diameter");
+        // Inside the drum, give or take a diameter (a grain pressed into the wall).
+        const Vec3 at = s.position_m[i], u = s.velocity_m_s[i];
+        const double slack = s.diameter_m[i];
+        if (!std::isfinite(at.x + at.y + at.z + u.x + u.y + u.z) || std::hypot(at.x, at.y) > s.drum_radius_m + slack ||
+            at.z < -slack || at.z > s.drum_length_m + slack)
+            throw std::runtime_error(path + ": grain " + std::to_string(i) + " at (" + std::to_string(at.x) + ", " + std::to_string(at.y) +
+                                     ", " + std::to_string(at.z) + ") m lies outside the drum (R = " + std::to_string(s.drum_radius_m) +
+                                     " m, L = " + std::to_string(s.drum_length_m) + " m), or moves at a non-finite speed");
     }
     return s;
+}
+
+void check_same_series(const Snapshot& first, const Snapshot& s, const std::string& first_path, const std::string& path) {
+    if (s.drum_radius_m != first.drum_radius_m || s.drum_length_m != first.drum_length_m || s.size() != first.size())
+        throw std::runtime_error(path + ": not of the same run as " + first_path + " (R = " + std::to_string(s.drum_radius_m) + " m, L = " +
+                                 std::to_string(s.drum_length_m) + " m, " + std::to_string(s.size()) + " grains against R = " +
+                                 std::to_string(first.drum_radius_m) + " m, L = " + std::to_string(first.drum_length_m) + " m, " +
+                                 std::to_string(first.size()) + " grains)");
 }
 
 void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& entries) {

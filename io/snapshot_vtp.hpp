@@ -26,7 +26,12 @@ enum class VtpEncoding {
 void write_snapshot_vtp(const Snapshot& snapshot, const std::string& path,
                         VtpEncoding encoding = VtpEncoding::appended_raw_zlib);  // atomic
 // Throws std::runtime_error naming the file and what is missing or wrong.
+// Refused as damaged: drum lengths outside 1e-6 - 1e3 m, non-finite numbers, a diameter not
+// below the drum's, a grain more than a diameter outside the drum.
 Snapshot read_snapshot_vtp(const std::string& path);
+// Throws unless `s` can be a later snapshot of the run `first` came from (the same drum and
+// grain count): a series measured or rendered as one must be one.
+void check_same_series(const Snapshot& first, const Snapshot& s, const std::string& first_path, const std::string& path);
 void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& time_and_file);
 
 }  // namespace repose

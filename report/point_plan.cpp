@@ -1,5 +1,7 @@
 #include "point_plan.hpp"
 
+#include "engine/run_estimate.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -43,6 +45,9 @@ Runnable check_runnable(const Scene& scene, const std::string& where, bool check
     try {
         const double dt =
             derive_contact_constants(scene, scene.grains.min_diameter_m(), scene.grains.diameter_m, scene.grains.max_diameter_m()).dt_s;
+        // Figure sets and calibrations plan within the limits a single run has by default.
+        const RunEstimate estimate = estimate_run(scene);
+        check_run_limits(scene, estimate, false);
         if (scene.explicit_particles()) return {dt, double(scene.particles.size())};
         if (check_fill && scene.fill.from_bed.empty()) return {dt, double(lattice_fill(scene).size())};
         return {dt, scene.fill.fraction * scene.fill.packing_fraction * kPi * scene.drum.radius_m * scene.drum.radius_m *

@@ -266,7 +266,8 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
         ::close(it->second.lock_fd);
         running.erase(it);
         const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        if (code == 0 && fs::exists(job.dir + "/result.json")) {
+        // 5: the run finished and measured no angle; its result.json says so, and the figures show the gap.
+        if ((code == 0 || code == 5) && fs::exists(job.dir + "/result.json")) {
             out[k].status = JobOutcome::ran;
             ++done;
             say("[%zu/%zu] done in %.0f s: %s\n", done, total, out[k].wall_s, job.label.c_str());

@@ -30,7 +30,7 @@ Snapshot sample_snapshot(std::size_t n = 2000) {
     std::uniform_real_distribution<double> u(-0.04, 0.04);
     for (std::size_t i = 0; i < n; ++i) {
         s.id.push_back(std::uint32_t(n - i));
-        s.position_m.push_back({u(rng), u(rng), u(rng) / 4});
+        s.position_m.push_back({0.75 * u(rng), 0.75 * u(rng), 0.01 + u(rng) / 4});  // inside R = 0.05, L = 0.02
         s.velocity_m_s.push_back({u(rng), u(rng), u(rng)});
         s.diameter_m.push_back(0.0015 + u(rng) / 100);
     }
@@ -176,4 +176,37 @@ TEST_CASE("a cached result that is empty, misshapen or another scene's is reject
     CHECK_THAT(cached_result_file_problem(path, scene_a), Catch::Contains("not readable JSON"));
     spit(path, std::string(100000, '[') + std::string(100000, ']'));
     CHECK_THAT(cached_result_file_problem(path, scene_a), Catch::Contains("not readable JSON"));
+}
+
+TEST_CASE("a snapshot whose drum or grains cannot be a run's is refused, and a series must be one run", "[unit][io]") {
+    const std::string path = temp_path("implausible.vtp");
+    auto refused = [&](Snapshot s, const char* why) {
+        write_snapshot_vtp(s, path);
+        CHECK_THROWS_WITH(read_snapshot_vtp(path), Catch::Contains(why));
+    };
+    Snapshot s = sample_snapshot(50);
+    write_snapshot_vtp(s, path);
+    REQUIRE_NOTHROW(read_snapshot_vtp(path));
+    Snapshot t = s;
+    t.drum_length_m = 1e300;
+    refused(t, "expected lengths between");
+    t = s;
+    t.drum_length_m = 1e-300;
+    refused(t, "expected lengths between");
+    t = s;
+    t.diameter_m[3] = 1e300;
+    refused(t, "less than the drum's diameter");
+    t = s;
+    t.position_m[7] = {5.0, 0, 0.01};
+    refused(t, "lies outside the drum");
+    t = s;
+    t.time_s = NAN;
+    refused(t, "must be finite");
+    // Another drum's snapshot mixed into a series.
+    Snapshot other = s;
+    other.drum_radius_m = 0.02;
+    CHECK_THROWS_WITH(check_same_series(s, other, "a.vtp", "b.vtp"), Catch::Contains("b.vtp: not of the same run as a.vtp"));
+    Snapshot fewer = sample_snapshot(40);
+    CHECK_THROWS_WITH(check_same_series(s, fewer, "a.vtp", "c.vtp"), Catch::Contains("40 grains"));
+    CHECK_NOTHROW(check_same_series(s, s, "a.vtp", "a.vtp"));
 }

@@ -32,6 +32,17 @@ check window_too_long '{"phases": {"measure_rev": 2}, "analysis": {"windows": [{
 check window_same_name '{"analysis": {"windows": [{"name": "w"}, {"name": "w", "window_rev": 1}]}}' 'analysis.windows[1].name = "w": expected a name no other window has'
 check window_path_name '{"analysis": {"windows": [{"name": "../w"}]}}' 'analysis.windows[0].name = "../w": expected a file name'
 check grain_outside '{"particles": [{"position_m": [0.1, 0, 0.01], "diameter_m": 0.002}]}' 'particles[0].position_m'
+# Runs that cannot finish, flood the disk or the memory, or measure nothing: refused before
+# anything is allocated (a drum of 1e30 m used to fill until memory ran out).
+check huge_radius '{"drum": {"radius_m": 1e30}}' 'grains need about'
+check huge_length '{"drum": {"length_m": 1e30}}' 'grains need about'
+check many_grains '{"drum": {"radius_m": 0.5, "length_m": 1.0}}' 'expected at most 2e+07 (repose run --unlimited runs it anyway)'
+check stiff_contact '{"contact": {"stiffness_n_m": 1e30}}' 'steps of dt ='
+check snapshot_below_dt '{"output": {"snapshot_interval_s": 1e-9}}' 'output.snapshot_interval_s = 1e-09 is shorter than the time step'
+check snapshot_flood '{"output": {"snapshot_interval_s": 2e-5}, "phases": {"measure_rev": 10}}' 'snapshots: expected at most 1e+05'
+check wall_too_fast '{"drum": {"omega_rpm": 1e6}}' 'drum.omega_rpm = 1e+06: the drum wall moves'
+check nothing_to_measure '{"phases": {"measure_rev": 0}}' 'phases.measure_rev = 0: the analysis has no snapshot to measure'
+check duplicate_key '{"contact": {"friction_pp": -5, "friction_pp": 0.01}}' 'contact.friction_pp appears twice in one object'
 # A bad --set is an error too.
 "$repose" run "$work/unknown_key.json" --out "$work/o" --set 'drum' 2>"$work/set.err"; rc=$?
 if [ $rc -eq 0 ] || ! grep -q "KEY.PATH=VALUE" "$work/set.err"; then echo "FAIL bad --set ($rc): $(cat "$work/set.err")"; failures=$((failures+1)); else echo "ok: bad --set"; fi
@@ -52,4 +63,21 @@ mkdir -p "$work/deep/a/b"
 if [ $rc -ne 0 ] || [ -n "$(ls "$work/deep" | grep -v '^a$')" ] || [ -n "$(ls "$work/deep/a" | grep -v '^b$')" ] || [ "$(ls "$work/deep/a/b")" != run ]; then
   echo "FAIL output confined to --out ($rc): $(cat "$work/escape.err"); $(find "$work/deep")"; failures=$((failures+1))
 else echo "ok: a scene named ../../escaped wrote only inside --out"; fi
-[ $failures -eq 0 ] && echo "14 passed, 0 failed" || { echo "$failures failed"; exit 1; }
+# A run that finishes but measures no angle (a bed too thin for a surface) has no regime, says
+# so, and exits 5 with its result.json.
+printf '%s' '{"drum": {"radius_m": 0.015, "length_m": 0.016}, "grains": {"diameter_m": 0.002}, "fill": {"fraction": 0.01},
+  "phases": {"settle_max_s": 0.05, "transient_rev": 0.05, "measure_rev": 0.1}, "output": {"snapshot_interval_s": 0.03}}' > "$work/thin.json"
+"$repose" run "$work/thin.json" --out "$work/out-thin" --quiet 2>"$work/thin.err"; rc=$?
+if [ $rc -ne 5 ] || ! grep -q "no angle was measured" "$work/thin.err"    || ! python3 -c "import json,sys; r=json.load(open(sys.argv[1])); assert r['regime'] is None" "$work/out-thin/result.json"; then
+  echo "FAIL no angle ($rc): $(cat "$work/thin.err")"; failures=$((failures+1))
+else echo "ok: no angle -> exit 5, regime null: $(cat "$work/thin.err")"; fi
+# The command line: an unknown command, a missing or directory scene path: exit 2, said plainly.
+for args in "foo" "foo --help" "run $work/missing.json --out $work/o2" "run $work --out $work/o3" "render $work --view endcap --index -1 --out $work/x.png"; do
+  # shellcheck disable=SC2086
+  "$repose" $args >"$work/cli.out" 2>"$work/cli.err"; rc=$?
+  case "$args" in foo*) want="unknown command foo";; *missing*) want="missing.json";; *index*) want="--index";; *) want="directory";; esac
+  if [ $rc -ne 2 ] || ! grep -qF -- "$want" "$work/cli.err"; then
+    echo "FAIL repose $args: exit $rc: $(cat "$work/cli.err" "$work/cli.out" | head -c 300)"; failures=$((failures+1))
+  else echo "ok: repose $args -> $(head -1 "$work/cli.err")"; fi
+done
+[ $failures -eq 0 ] && echo "all passed" || { echo "$failures failed"; exit 1; }

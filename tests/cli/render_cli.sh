@@ -105,11 +105,11 @@ expect_error 'no point array "velocity"' "$repose" render "$broken" --view endca
 expect_error 'no point array "velocity"' "$repose" video "$broken" --view endcap --out "$work/x.mp4"
 expect_error 'no point array "velocity"' "$repose" measure "$broken"
 write_vtp "$work/short.vtp" "0.0025" yes
-expect_error 'Cannot read point data array "diameter"' "$repose" measure "$work/short.vtp"
+expect_error 'ASCII array "diameter" holds 1 values, its element declares 2' "$repose" measure "$work/short.vtp"
 sed 's/Name="drum_radius_m"/Name="drum_size"/' "$work/good.vtp" > "$work/nofield.vtp"
 expect_error 'no field data "drum_radius_m"' "$repose" measure "$work/nofield.vtp"
 expect_error 'no field data "drum_radius_m"' "$repose" render "$work/nofield.vtp" --view 3d --out "$work/x.png"
-expect_error 'Cannot read point data array "diameter"' "$repose" render "$work/short.vtp" --view middle --out "$work/x.png"
+expect_error 'ASCII array "diameter" holds 1 values, its element declares 2' "$repose" render "$work/short.vtp" --view middle --out "$work/x.png"
 head -c 2000 "$run/snapshots/snapshot_00000.vtp" > "$work/truncated.vtp"
 expect_error 'truncated.vtp' "$repose" render "$work/truncated.vtp" --view endcap --out "$work/x.png"
 expect_error 'truncated.vtp' "$repose" video "$work/truncated.vtp" --view endcap --out "$work/x.mp4"
