@@ -61,7 +61,8 @@ add_library(repose_engine STATIC
   engine/fill.cpp engine/run_estimate.cpp
   engine/engine.cpp
   engine/run_phases.cpp)
-target_include_directories(repose_engine PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/engine)
+target_include_directories(repose_engine PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}> $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/engine>
+                           $<INSTALL_INTERFACE:include/repose> $<INSTALL_INTERFACE:include/repose/engine>)
 target_link_libraries(repose_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 
 # analysis: angles and fits from snapshots (no VTK, no engine internals).
@@ -70,12 +71,12 @@ add_library(repose_analysis STATIC
   analysis/angle_meter.cpp analysis/theory.cpp analysis/curve_fits.cpp
   analysis/concentration_map.cpp analysis/height_field.cpp analysis/measure_window.cpp
   analysis/window_meter.cpp)
-target_include_directories(repose_analysis PUBLIC ${CMAKE_SOURCE_DIR})
+target_include_directories(repose_analysis PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}> $<INSTALL_INTERFACE:include/repose>)
 target_link_libraries(repose_analysis PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 # io: snapshot files (VTK XML), atomic writes.
 add_library(repose_io STATIC io/atomic_file.cpp io/snapshot_vtp.cpp io/snapshot_writer.cpp io/run_directory.cpp io/checkpoint.cpp io/out_dir_guard.cpp)
-target_include_directories(repose_io PUBLIC ${CMAKE_SOURCE_DIR})
+target_include_directories(repose_io PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}> $<INSTALL_INTERFACE:include/repose>)
 target_link_libraries(repose_io PUBLIC repose_engine ZLIB::ZLIB VTK::CommonCore VTK::CommonDataModel VTK::CommonMisc VTK::IOXML)
 
 # render: images and videos from snapshots, off screen through OSMesa (no X, no GPU).
@@ -146,6 +147,29 @@ set_target_properties(repose PROPERTIES ENABLE_EXPORTS ON)
 add_dependencies(repose repose_version)
 vtk_module_autoinit(TARGETS repose MODULES VTK::IOXML)
 
+
+# The library a user's own program builds on: engine (scene, step loop, phases), analysis
+# (angle meter, fits) and io (snapshots, checkpoints), installed with their headers under
+# include/repose and a CMake package: find_package(repose) gives repose::engine,
+# repose::analysis and repose::io (examples/ builds against it; examples/README.md). The
+# command-line program goes to bin/, the built-in docs and configs to share/repose.
+foreach(lib engine analysis io)
+  add_library(repose::${lib} ALIAS repose_${lib})
+  set_target_properties(repose_${lib} PROPERTIES EXPORT_NAME ${lib})
+endforeach()
+include(CMakePackageConfigHelpers)
+install(TARGETS repose_engine repose_analysis repose_io EXPORT reposeTargets ARCHIVE DESTINATION lib)
+install(TARGETS repose RUNTIME DESTINATION bin)
+install(DIRECTORY engine analysis io DESTINATION include/repose FILES_MATCHING PATTERN "*.hpp")
+install(EXPORT reposeTargets NAMESPACE repose:: DESTINATION lib/cmake/repose)
+configure_package_config_file(cmake/reposeConfig.cmake.in ${CMAKE_BINARY_DIR}/reposeConfig.cmake INSTALL_DESTINATION lib/cmake/repose)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/reposeConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/reposeConfig.cmake ${CMAKE_BINARY_DIR}/reposeConfigVersion.cmake DESTINATION lib/cmake/repose)
+install(DIRECTORY docs configs examples DESTINATION share/repose)
+
+if(NOT REPOSE_FUZZ)
+  add_subdirectory(examples)
+endif()
 
 if(REPOSE_FUZZ)
   add_subdirectory(fuzz)
