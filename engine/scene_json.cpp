@@ -274,6 +274,7 @@ Scene parse_scene(const nlohmann::json& given) {
     s.preset = apply_preset(document);
     s.material = apply_material(document);
     JsonReader top(document, "");
+    top.string("$schema", "");  // an editor's pointer to configs/schema/scene.schema.json
     top.string("preset", s.preset);
     top.string("material", s.material);
     s.name = top.string("name", s.name);

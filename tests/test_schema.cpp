@@ -1,0 +1,222 @@
+// configs/schema/scene.schema.json is what editors check scenes with; the parser is what runs
+// them. They must agree on every key: its name, its type, its range and its default. Each
+// leaf of the schema is tried on the parser at its default, at its bounds and past them, with
+// a value of the wrong type, and (for a choice) with every allowed value and one more; every
+// key the parser echoes must be in the schema, and every object refuses a key it lacks.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <map>
+
+#include "engine/json_reader.hpp"
+#include "engine/scene_json.hpp"
+
+using namespace repose;
+using nlohmann::json;
+
+namespace {
+
+struct Leaf {
+    std::string path;  // "drum.radius_m", "output.renders[0].fps"
+    json schema;
+};
+
+void collect(const json& node, const std::string& path, std::vector<Leaf>& out) {
+    const std::string type = node.value("type", "");
+    if (type == "object" && node.contains("properties")) {
+        for (auto it = node["properties"].begin(); it != node["properties"].end(); ++it) {
+            if (it.key() == "$schema") continue;
+            collect(*it, path.empty() ? it.key() : path + "." + it.key(), out);
+        }
+        return;
+    }
+    if (type == "array" && node.contains("items") && node["items"].value("type", "") == "object") {
+        collect(node["items"], path + "[0]", out);
+        return;
+    }
+    out.push_back({path, node});
+}
+
+// The document a leaf is tried in: what the parser needs around it (a spread of the right
+// type, one render, one window, one particle).
+json context_for(const std::string& path) {
+    json doc = json::object();
+    if (path.rfind("grains.spread.half_width_m", 0) == 0) doc["grains"]["spread"] = {{"type", "uniform"}, {"half_width_m", 0.0005}};
+    if (path.rfind("grains.spread.std_m", 0) == 0 || path.rfind("grains.spread.truncate_sigma", 0) == 0)
+        doc["grains"]["spread"] = {{"type", "normal"}, {"std_m", 0.0002}};
+    if (path.rfind("output.renders[0]", 0) == 0) doc["output"]["renders"] = json::array({json::object()});
+    if (path.rfind("analysis.windows[0]", 0) == 0) doc["analysis"]["windows"] = json::array({{{"name", "w"}}});
+    if (path.rfind("particles[0]", 0) == 0)
+        doc["particles"] = json::array({{{"position_m", {0.0, -0.02, 0.1}}, {"diameter_m", 0.0025}}});
+    return doc;
+}
+
+// What a choice needs beside it: a uniform spread its half width, a normal one its standard
+// deviation, a render of no images a video.
+void add_companions(json& doc, const std::string& path, const json& value) {
+    if (path == "grains.spread.type" && value == "uniform") doc["grains"]["spread"] = {{"type", "uniform"}, {"half_width_m", 0.0005}};
+    if (path == "grains.spread.type" && value == "normal") doc["grains"]["spread"] = {{"type", "normal"}, {"std_m", 0.0002}};
+    if (path == "output.renders[0].images" && value == "none") doc["output"]["renders"][0]["video"] = true;
+}
+
+// Sets `path` (with [0] for the first item of an array) in `doc`.
+void put(json& doc, const std::string& path, const json& value) {
+    json* node = &doc;
+    std::size_t start = 0;
+    for (;;) {
+        const auto dot = path.find('.', start);
+        std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+        const bool item = key.size() > 3 && key.compare(key.size() - 3, 3, "[0]") == 0;
+        if (item) key.resize(key.size() - 3);
+        node = &(*node)[key];
+        if (item) node = &(*node)[0];
+        if (dot == std::string::npos) break;
+        start = dot + 1;
+    }
+    *node = value;
+}
+
+const json* get(const json& doc, const std::string& path) {
+    const json* node = &doc;
+    std::size_t start = 0;
+    for (;;) {
+        const auto dot = path.find('.', start);
+        std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+        const bool item = key.size() > 3 && key.compare(key.size() - 3, 3, "[0]") == 0;
+        if (item) key.resize(key.size() - 3);
+        if (!node->is_object() || !node->contains(key)) return nullptr;
+        node = &(*node)[key];
+        if (item) {
+            if (!node->is_array() || node->empty()) return nullptr;
+            node = &(*node)[0];
+        }
+        if (dot == std::string::npos) return node;
+        start = dot + 1;
+    }
+}
+
+// "" when the parser takes the document, else its message.
+std::string refusal(const json& doc) {
+    try {
+        parse_scene(doc);
+        return "";
+    } catch (const ConfigError& e) {
+        return e.what();
+    }
+}
+
+// The echo's leaves (arrays are leaves, apart from lists of objects).
+void echo_leaves(const json& node, const std::string& path, std::vector<std::string>& out) {
+    if (node.is_object()) {
+        for (auto it = node.begin(); it != node.end(); ++it) echo_leaves(*it, path.empty() ? it.key() : path + "." + it.key(), out);
+        return;
+    }
+    if (node.is_array() && !node.empty() && node[0].is_object()) {
+        echo_leaves(node[0], path + "[0]", out);
+        return;
+    }
+    out.push_back(path);
+}
+
+}  // namespace
+
+TEST_CASE("the scene schema and the parser agree on every key, type, range and default", "[unit][schema]") {
+    const json schema = read_json_file(std::string(REPOSE_SOURCE_DIR) + "/configs/schema/scene.schema.json");
+    std::vector<Leaf> leaves;
+    collect(schema, "", leaves);
+    REQUIRE(leaves.size() > 50);
+    std::map<std::string, json> by_path;
+    for (const auto& l : leaves) by_path[l.path] = l.schema;
+
+    // Every key the parser echoes (with a render, a window and a spread present) is in the schema.
+    json full = json::object();
+    full["grains"]["spread"] = {{"type", "normal"}, {"std_m", 0.0002}};
+    full["output"]["renders"] = json::array({json::object()});
+    full["analysis"]["windows"] = json::array({{{"name", "w"}}});
+    std::vector<std::string> echoed;
+    echo_leaves(scene_to_json(parse_scene(full)), "", echoed);
+    for (const auto& path : echoed) {
+        INFO("echoed by the parser: " << path);
+        CHECK(by_path.count(path) == 1);
+    }
+
+    std::size_t tried = 0;
+    for (const auto& [path, s] : by_path) {
+        INFO("schema key " << path);
+        const std::string type = s.contains("oneOf") ? "oneOf" : s.value("type", "");
+        auto with = [&, p = path](const json& value) {
+            json doc = context_for(p);
+            put(doc, p, value);
+            return doc;
+        };
+        // The default is taken, and is what the parser uses when the key is left out.
+        if (s.contains("default")) {
+            CHECK(refusal(with(s["default"])) == "");
+            const json echo = scene_to_json(parse_scene(context_for(path)));
+            const json* got = get(echo, path);
+            // "auto" is resolved by the parser (to the drum model it picks) and echoed resolved.
+            if (got && s["default"] != "auto") {
+                if (s["default"].is_number()) CHECK(got->get<double>() == Approx(s["default"].get<double>()));
+                else CHECK(*got == s["default"]);
+            }
+            ++tried;
+        }
+        // The schema's key name is the parser's (anything else is an unknown key).
+        CHECK_THAT(refusal(with(nullptr)), !Catch::Contains("unknown key"));
+        if (type == "number" || type == "integer") {
+            CHECK_THAT(refusal(with("text")), Catch::Contains(path.substr(path.rfind('.') + 1)));
+            auto beyond = [](double bound, double direction) { return bound + direction * std::max(1e-9, std::abs(bound) * 1e-6); };
+            if (s.contains("minimum")) {
+                const double m = s["minimum"].get<double>();
+                if (type == "integer") CHECK(refusal(with(std::int64_t(m) - 1)) != "");
+                else CHECK_THAT(refusal(with(beyond(m, -1))), Catch::Contains(path.substr(path.rfind('.') + 1)));
+                CHECK(refusal(with(type == "integer" ? json(std::int64_t(m)) : json(m))) == "");
+                ++tried;
+            }
+            if (s.contains("exclusiveMinimum")) {
+                const double m = s["exclusiveMinimum"].get<double>();
+                CHECK_THAT(refusal(with(m)), Catch::Contains(path.substr(path.rfind('.') + 1)));
+                ++tried;
+            }
+            if (s.contains("maximum")) {
+                const double m = s["maximum"].get<double>();
+                if (type == "integer") CHECK(refusal(with(std::int64_t(m) + 1)) != "");
+                else CHECK_THAT(refusal(with(beyond(m, +1))), Catch::Contains(path.substr(path.rfind('.') + 1)));
+                CHECK(refusal(with(type == "integer" ? json(std::int64_t(m)) : json(m))) == "");
+                ++tried;
+            }
+        }
+        if (type == "string") {
+            CHECK(refusal(with(3)) != "");
+            if (s.contains("enum")) {
+                for (const auto& v : s["enum"]) {
+                    json doc = with(v);
+                    add_companions(doc, path, v);
+                    CHECK(refusal(doc) == "");
+                }
+                CHECK(refusal(with("no-such-choice")) != "");
+                ++tried;
+            }
+        }
+        if (type == "boolean") {
+            CHECK(refusal(with(true)) == "");
+            CHECK(refusal(with(false)) == "");
+            CHECK(refusal(with(3)) != "");
+        }
+    }
+    // Every object of the schema refuses a key it does not list, as the parser does.
+    std::vector<std::string> objects = {""};
+    for (const auto& [path, s] : by_path) {
+        const auto dot = path.rfind('.');
+        if (dot != std::string::npos) objects.push_back(path.substr(0, dot));
+    }
+    for (const auto& prefix : objects) {
+        INFO("object " << (prefix.empty() ? "(top)" : prefix));
+        json doc = context_for(prefix + ".");
+        put(doc, prefix.empty() ? "no_such_key" : prefix + ".no_such_key", 1);
+        CHECK_THAT(refusal(doc), Catch::Contains("no_such_key"));
+    }
+    CHECK(tried > 60);
+    // The schema names itself in a scene, and the parser lets it.
+    CHECK(refusal({{"$schema", "../schema/scene.schema.json"}}) == "");
+}
