@@ -167,6 +167,7 @@ FigureSet parse_figure_set(const nlohmann::json& document, const std::string& so
     JsonReader r(document, "");
     FigureSet fs;
     fs.source = source;
+    r.string("$schema", "");  // an editor's pointer to configs/schema/figure_set.schema.json
     fs.name = r.string("name", "figures");
     if (r.has("base_scene") == r.has("scene"))
         r.fail(r.has("scene") ? "scene" : "base_scene",

@@ -6,7 +6,9 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <map>
+#include <set>
 
 #include "engine/json_reader.hpp"
 #include "engine/scene_json.hpp"
@@ -219,4 +221,113 @@ TEST_CASE("the scene schema and the parser agree on every key, type, range and d
     CHECK(tried > 60);
     // The schema names itself in a scene, and the parser lets it.
     CHECK(refusal({{"$schema", "../schema/scene.schema.json"}}) == "");
+}
+
+// ---- figure sets -------------------------------------------------------------------------
+
+#include "report/figure_set.hpp"
+
+namespace {
+
+json minimal_set() {
+    return {{"scene", json::object()},
+            {"sweeps", json::array({{{"name", "omega"}, {"vary", {{"drum.omega_rpm", {10, 20}}}}}})},
+            {"figures", json::array({{{"kind", "theta_omega"}, {"sweep", "omega"}}})}};
+}
+
+std::string set_refusal(const json& doc) {
+    try {
+        parse_figure_set(doc, "set.json", ".");
+        return "";
+    } catch (const ConfigError& e) {
+        return e.what();
+    }
+}
+
+}  // namespace
+
+TEST_CASE("the figure-set schema and the parser agree on keys, kinds, choices and sizes", "[unit][schema]") {
+    const json schema = read_json_file(std::string(REPOSE_SOURCE_DIR) + "/configs/schema/figure_set.schema.json");
+    REQUIRE(set_refusal(minimal_set()) == "");
+    const json& top = schema["properties"];
+    const json& sweep = top["sweeps"]["items"]["properties"];
+    const json& figure = top["figures"]["items"]["properties"];
+    // Every key the schema lists is one the parser knows, at each level; an unlisted one is refused.
+    for (auto it = top.begin(); it != top.end(); ++it) {
+        json doc = minimal_set();
+        doc[it.key()] = it.key() == "base_scene" ? json("x.json") : json::object();
+        INFO("top-level " << it.key());
+        CHECK_THAT(set_refusal(doc), !Catch::Contains("unknown key"));
+    }
+    for (auto it = sweep.begin(); it != sweep.end(); ++it) {
+        json doc = minimal_set();
+        doc["sweeps"][0][it.key()] = nullptr;
+        INFO("sweep key " << it.key());
+        CHECK_THAT(set_refusal(doc), !Catch::Contains("unknown key"));
+    }
+    for (auto it = figure.begin(); it != figure.end(); ++it) {
+        json doc = minimal_set();
+        doc["figures"][0][it.key()] = nullptr;
+        INFO("figure key " << it.key());
+        CHECK_THAT(set_refusal(doc), !Catch::Contains("unknown key"));
+    }
+    for (const char* level : {"top", "sweep", "figure"}) {
+        json doc = minimal_set();
+        json& target = std::string(level) == "top" ? doc : std::string(level) == "sweep" ? doc["sweeps"][0] : doc["figures"][0];
+        target["no_such_key"] = 1;
+        INFO(level);
+        CHECK_THAT(set_refusal(doc), Catch::Contains("no_such_key"));
+    }
+    // The figure kinds: each the schema lists parses, and the parser's own list (its message for
+    // a kind it lacks) is exactly the schema's.
+    std::set<std::string> listed;
+    for (const auto& k : figure["kind"]["enum"]) {
+        json doc = minimal_set();
+        doc["figures"][0]["kind"] = k;
+        if (k == "tradeoff") doc["figures"][0]["reference"] = "omega";
+        INFO("kind " << k);
+        CHECK(set_refusal(doc) == "");
+        listed.insert(k.get<std::string>());
+    }
+    json bogus = minimal_set();
+    bogus["figures"][0]["kind"] = "no_such_kind";
+    const std::string message = set_refusal(bogus);
+    std::set<std::string> parser_kinds;
+    for (std::size_t at = message.find("expected one of"); at != std::string::npos;) {
+        const auto open = message.find('"', at + 1);
+        if (open == std::string::npos) break;
+        const auto close = message.find('"', open + 1);
+        if (close == std::string::npos) break;
+        parser_kinds.insert(message.substr(open + 1, close - open - 1));
+        at = close;
+    }
+    CHECK(parser_kinds == listed);
+    // Choices and sizes.
+    for (const auto& c : sweep["combine"]["enum"]) {
+        json doc = minimal_set();
+        doc["sweeps"][0]["combine"] = c;
+        CHECK(set_refusal(doc) == "");
+    }
+    for (const auto& q : figure["quantity"]["enum"]) {
+        json doc = minimal_set();
+        doc["figures"][0] = {{"kind", "tradeoff"}, {"sweep", "omega"}, {"reference", "omega"}, {"quantity", q}};
+        CHECK(set_refusal(doc) == "");
+    }
+    for (const char* key : {"chart_width_px", "chart_height_px", "image_width_px", "image_height_px"}) {
+        INFO(key);
+        for (const auto& [value, ok] : {std::pair<int, bool>{top[key]["minimum"].get<int>(), true}, {top[key]["maximum"].get<int>(), true},
+                                        {top[key]["minimum"].get<int>() - 1, false}, {top[key]["maximum"].get<int>() + 1, false}}) {
+            json doc = minimal_set();
+            doc[key] = value;
+            CHECK((set_refusal(doc) == "") == ok);
+        }
+    }
+    // Every shipped figure set names the schema and parses.
+    for (const auto& entry : std::filesystem::directory_iterator(std::string(REPOSE_SOURCE_DIR) + "/configs/figures")) {
+        if (entry.path().extension() != ".json") continue;
+        INFO(entry.path().string());
+        const json doc = read_json_file(entry.path().string());
+        CHECK(doc.value("$schema", "") == "../schema/figure_set.schema.json");
+        CHECK(set_refusal(doc).find("unknown key") == std::string::npos);
+    }
 }
