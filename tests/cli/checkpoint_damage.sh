@@ -108,11 +108,18 @@ edit list_offsets;  refused list_offsets "neighbour list"
 edit outside;       refused outside "outside the drum"
 edit mass;          refused mass "radius or mass"
 
-# The good file, rewritten by the same editor with nothing changed, resumes and finishes.
+# The good file, rewritten by the same editor with nothing changed, resumes and finishes; with
+# another --threads than the run had, it says so and result.json records both counts.
 edit none
-"$repose" run --resume "$d" --quiet 2>"$work/resume.err" || fail "the intact checkpoint did not resume: $(head -c 400 "$work/resume.err")"
+"$repose" run --resume "$d" --threads 2 2>"$work/resume.err" || fail "the intact checkpoint did not resume: $(head -c 400 "$work/resume.err")"
 [ -f "$d/result.json" ] || fail "no result.json after the resume"
-echo "ok: the intact checkpoint resumes"
+grep -q "resuming with --threads 2 where the run had 1" "$work/resume.err" || fail "no word of the thread change: $(head -c 600 "$work/resume.err")"
+python3 - "$d/result.json" <<'PY' || fail "cost.threads_history"
+import json, sys
+h = json.load(open(sys.argv[1]))["cost"]["threads_history"]
+assert [e["threads"] for e in h] == [1, 2] and h[0]["from_step"] == 0 and h[1]["from_step"] > 0, h
+PY
+echo "ok: the intact checkpoint resumes (with --threads 2: said, and recorded in cost.threads_history)"
 
 # --resume on the finished run: the run is complete, exit 2.
 rc=0
