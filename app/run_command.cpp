@@ -24,6 +24,7 @@
 #include "engine/scene_json.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
+#include "report/run_result.hpp"
 #include "engine/run_estimate.hpp"
 #include "io/out_dir_guard.hpp"
 #include "io/snapshot_vtp.hpp"
@@ -428,6 +429,7 @@ int run_command(const RunOptions& options) {
         steps[p.name] = p.steps;
     }
     nlohmann::json result = {
+        {"result_version", kResultVersion},  // report/run_result.hpp reads it
         {"repose_version", REPOSE_VERSION},
         {"git_revision", REPOSE_GIT_REVISION},
         {"scene_hash", hash},

@@ -1,39 +1,35 @@
 #include "target_quantities.hpp"
 
-#include "report/json_numbers.hpp"
+#include "report/run_result.hpp"
 
 namespace repose {
 
 namespace {
 
-Measured angle(const nlohmann::json& r, const char* key) { return {number_at(r, {key, "value"}), number_at(r, {key, "err"})}; }
+Measured of(const ResultEstimate& e) { return {e.value, e.err}; }
 
 // The profile fit's numbers count only where the fit held (fit.ok).
-bool fit_ok(const nlohmann::json& r) { return r.contains("fit") && r["fit"].is_object() && r["fit"].value("ok", false); }
-Measured fitted(const nlohmann::json& r, const char* value, const char* err) {
-    if (!fit_ok(r)) return {};
-    return {number_at(r, {"fit", value}), number_at(r, {"fit", err})};
-}
+Measured fitted(const RunResult& r, const ResultEstimate& e) { return r.fit.ok ? of(e) : Measured{}; }
 
 }  // namespace
 
 const std::vector<TargetQuantity>& target_quantities() {
     static const std::vector<TargetQuantity> q = {
         {"theta_middle_deg", "deg", "the dynamic angle of repose in the middle of the drum (a periodic slab's is Theta_inf)", {"theta_middle"},
-         [](const nlohmann::json& r) { return angle(r, "theta_middle_deg"); }},
+         [](const nlohmann::json& r) { return of(read_run_result(r).theta_middle_deg); }},
         {"theta_endcap_deg", "deg", "the angle in the slice at the end cap", {"theta_endcap"},
-         [](const nlohmann::json& r) { return angle(r, "theta_endcap_deg"); }},
+         [](const nlohmann::json& r) { return of(read_run_result(r).theta_endcap_deg); }},
         {"delta_theta_deg", "deg", "Delta Theta of the fitted profile Theta(z)", {"profile"},
-         [](const nlohmann::json& r) { return fitted(r, "delta_theta_deg", "delta_theta_err_deg"); }},
+         [](const nlohmann::json& r) { const RunResult rr = read_run_result(r); return fitted(rr, rr.fit.delta_theta_deg); }},
         {"theta_inf_deg", "deg", "Theta_inf of the fitted profile", {"profile"},
-         [](const nlohmann::json& r) { return fitted(r, "theta_inf_deg", "theta_inf_err_deg"); }},
+         [](const nlohmann::json& r) { const RunResult rr = read_run_result(r); return fitted(rr, rr.fit.theta_inf_deg); }},
         {"zeta_m", "m", "the decay length zeta of the fitted profile", {"profile"},
-         [](const nlohmann::json& r) { return fitted(r, "zeta_m", "zeta_err_m"); }},
+         [](const nlohmann::json& r) { const RunResult rr = read_run_result(r); return fitted(rr, rr.fit.zeta_m); }},
         {"zeta_over_r", "", "zeta / R", {"profile"},
          [](const nlohmann::json& r) {
-             const Measured z = fitted(r, "zeta_m", "zeta_err_m");
-             const double R = number_at(r, {"scene", "drum", "radius_m"});
-             return Measured{number_at(r, {"fit", "zeta_over_r"}), z.error / R};
+             const RunResult rr = read_run_result(r);
+             const Measured z = fitted(rr, rr.fit.zeta_m);
+             return Measured{rr.fit.zeta_over_r, z.error / rr.drum_radius_m};
          }},
     };
     return q;

@@ -4,39 +4,11 @@
 
 #include "engine/json_reader.hpp"
 #include "engine/scene_json.hpp"
+#include "report/run_result.hpp"
 
 namespace repose {
 
 namespace {
-
-// The keys `repose run` always writes, with their JSON types.
-bool has_shape(const nlohmann::json& r, std::string& why) {
-    if (!r.is_object()) {
-        why = "it is not a JSON object";
-        return false;
-    }
-    const std::pair<const char*, nlohmann::json::value_t> keys[] = {
-        {"repose_version", nlohmann::json::value_t::string}, {"scene_hash", nlohmann::json::value_t::string},
-        {"scene", nlohmann::json::value_t::object},          {"derived", nlohmann::json::value_t::object},
-        {"observed", nlohmann::json::value_t::object},       {"outputs", nlohmann::json::value_t::object},
-        {"cost", nlohmann::json::value_t::object}};
-    for (const auto& [key, type] : keys) {
-        if (!r.contains(key)) {
-            why = std::string("it has no \"") + key + "\"";
-            return false;
-        }
-        if (r[key].type() != type) {
-            why = std::string("its \"") + key + "\" is a " + r[key].type_name();
-            return false;
-        }
-    }
-    const auto& observed = r["observed"];
-    if (!observed.contains("simulated_s") || !observed["simulated_s"].is_number() || !(observed["simulated_s"].get<double>() >= 0)) {
-        why = "its observed.simulated_s is missing or negative";
-        return false;
-    }
-    return true;
-}
 
 bool skipped(const std::string& path) { return path == "/name" || path == "/fill/from_bed" || path == "/phases/settle_max_s"; }
 
@@ -80,8 +52,8 @@ std::string first_difference(const nlohmann::json& want, const nlohmann::json& h
 }  // namespace
 
 std::string cached_result_problem(const nlohmann::json& result, const nlohmann::json& job_document) {
-    std::string why;
-    if (!has_shape(result, why)) return "not a result of repose run (" + why + ")";
+    const std::string why = run_result_shape_problem(result);
+    if (!why.empty()) return "not a result of repose run (" + why + ")";
     nlohmann::json expected;
     try {
         expected = scene_to_json(parse_scene(job_document));

@@ -11,6 +11,7 @@
 #include "engine/json_reader.hpp"
 #include "engine/scene_json.hpp"
 #include "report/json_numbers.hpp"
+#include "report/run_result.hpp"
 #include "report/paper_data.hpp"
 
 namespace repose {
@@ -30,23 +31,21 @@ struct ValueErr {
     double value = NAN, err = NAN;
 };
 
-ValueErr value_of(const nlohmann::json& r, const char* key) { return {number_at(r, {key, "value"}), number_at(r, {key, "err"})}; }
+ValueErr value_of(const ResultEstimate& e) { return {e.value, e.err}; }
 
 // zeta of the end-cap fit, metres, with its reason when there is none.
-ValueErr zeta_of(const nlohmann::json& r, std::string* why) {
-    const ValueErr v{number_at(r, {"fit", "zeta_m"}), number_at(r, {"fit", "zeta_err_m"})};
+ValueErr zeta_of(const RunResult& r, std::string* why) {
+    const ValueErr v{r.fit.zeta_m.value, r.fit.zeta_m.err};
     if (!std::isfinite(v.value) && why)
-        *why = r.is_object() && r.contains("fit") && r["fit"].is_object() ? r["fit"].value("zeta_note", std::string("zeta not fitted"))
-                                                                           : std::string("no profile fit");
+        *why = r.fit.present && r.fit.document.is_object() ? (r.fit.zeta_note.empty() ? std::string("zeta not fitted") : r.fit.zeta_note)
+                                                           : std::string("no profile fit");
     return v;
 }
 
-double fit_number(const nlohmann::json& r, const char* key) { return number_at(r, {"fit", key}); }
-
 // The angle meter's regimes: "flat" and "S-shaped" surfaces have a dynamic angle of repose;
 // "ill-defined" (too few grains across) and "centrifugal" (no free surface) do not.
-bool usable_regime(const nlohmann::json& r) {
-    const std::string regime = r.is_object() ? r.value("regime", std::string()) : std::string();
+bool usable_regime(const RunResult& r) {
+    const std::string regime = r.regime_text();
     return regime != "ill-defined" && regime != "centrifugal";
 }
 
@@ -225,34 +224,30 @@ std::vector<std::string> check_figure_needs(const FigureSet& set, const Plan& pl
 }
 
 nlohmann::json point_values(const PlannedPoint& point, const PointOutcome& o) {
-    const auto& r = o.result;  // null when the run failed: its numbers come out null
+    const RunResult r = read_run_result(o.result);  // absent when the run failed: its numbers come out null
     nlohmann::json v = {{"key", point.key}, {"label", point.label}, {"sweeps", point.sweeps}, {"parameters", point.parameters},
                         {"ok", o.ok}, {"scene", point.resolved}, {"shared_bed", point.bed >= 0}};
     // The speed-accuracy settings the report tabulates.
-    v["settings"] = {{"stiffness_n_m", json_number(number_at(r, {"derived", "stiffness_n_m"}))},
-                     {"dt_over_contact_time", json_number(number_at(r, {"derived", "dt_over_contact_time"}))},
+    v["settings"] = {{"stiffness_n_m", json_number(r.stiffness_n_m)},
+                     {"dt_over_contact_time", json_number(r.dt_over_contact_time)},
                      {"transient_rev", point.scene.phases.transient_rev},
                      {"measure_rev", point.scene.phases.measure_rev},
-                     {"slice_width_m", json_number(number_at(r, {"slice_width_m"}))},
+                     {"slice_width_m", json_number(r.slice_width_m)},
                      {"length_m", point.scene.drum.length_m},
                      {"axial_boundary", axial_boundary_name(point.scene.drum)}};
     if (!o.ok) {
         v["error"] = o.message;
         return v;
     }
-    auto pick = [&](const char* key) {
-        const ValueErr e = value_of(r, key);
-        return nlohmann::json{{"value", json_number(e.value)}, {"err", json_number(e.err)}};
-    };
-    v["theta_endcap_deg"] = pick("theta_endcap_deg");
-    v["theta_middle_deg"] = pick("theta_middle_deg");
-    v["fit"] = r.value("fit", nlohmann::json(nullptr));
-    v["regime"] = r.value("regime", nlohmann::json(nullptr));
-    v["warnings"] = r.value("warnings", nlohmann::json::array());
-    const nlohmann::json none = nullptr;
-    v["particles"] = r.contains("derived") ? r["derived"].value("particles", none) : none;
-    v["simulated_s"] = r.contains("observed") ? r["observed"].value("simulated_s", none) : none;
-    v["steps"] = r.contains("observed") ? r["observed"].value("steps", none) : none;
+    auto pick = [&](const ResultEstimate& e) { return nlohmann::json{{"value", json_number(e.value)}, {"err", json_number(e.err)}}; };
+    v["theta_endcap_deg"] = pick(r.theta_endcap_deg);
+    v["theta_middle_deg"] = pick(r.theta_middle_deg);
+    v["fit"] = r.fit.present ? r.fit.document : nlohmann::json(nullptr);
+    v["regime"] = r.regime;
+    v["warnings"] = r.warnings;
+    v["particles"] = r.particles;
+    v["simulated_s"] = r.simulated_s;
+    v["steps"] = r.steps;
     return v;
 }
 
@@ -282,15 +277,11 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
     if (f.kind == FigureKind::tradeoff) return tradeoff_figure(f, plan, outcomes);
     if (f.kind == FigureKind::images) {
         for (auto i : good) {
-            const auto& r = outcomes[i].result;
-            if (!r.contains("outputs") || !r["outputs"].contains("renders")) continue;
-            for (const auto& rr : r["outputs"]["renders"]) {
-                const std::string view = rr.value("view", "");
-                if (std::find(f.views.begin(), f.views.end(), view) == f.views.end()) continue;
-                for (const auto& file : rr["files"])
-                    if (file.get<std::string>().size() > 4 && file.get<std::string>().compare(file.get<std::string>().size() - 4, 4, ".png") == 0 &&
-                        file.get<std::string>().find('*') == std::string::npos)
-                        d.images.push_back({plan.points[i].label, view, outcomes[i].dir + "/" + file.get<std::string>()});
+            for (const ResultRender& rr : read_run_result(outcomes[i].result).renders) {
+                if (std::find(f.views.begin(), f.views.end(), rr.view) == f.views.end()) continue;
+                for (const std::string& file : rr.files)
+                    if (file.size() > 4 && file.compare(file.size() - 4, 4, ".png") == 0 && file.find('*') == std::string::npos)
+                        d.images.push_back({plan.points[i].label, rr.view, outcomes[i].dir + "/" + file});
             }
         }
         d.empty = d.images.empty();
@@ -301,27 +292,27 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
     if (f.kind == FigureKind::profiles) {
         int c = 0;
         for (auto i : good) {
-            const auto& r = outcomes[i].result;
-            if (!r.contains("theta_profile")) {
+            const RunResult r = read_run_result(outcomes[i].result);
+            if (!r.has_profile) {
                 d.notes.push_back(plan.points[i].label + ": no Theta(z) profile in its result");
                 continue;
             }
             const Colour col = kPalette[c++ % 6];
             FigureSeries s{plan.points[i].label, "simulation", {}, {}, {}, false, col};
-            for (const auto& p : r["theta_profile"]["raw"]) {
-                s.x.push_back(100 * p.value("z_m", NAN));
-                s.y.push_back(p["theta_deg"].is_number() ? p["theta_deg"].get<double>() : NAN);
-                s.err.push_back(p["err_deg"].is_number() ? p["err_deg"].get<double>() : NAN);
+            for (const auto& p : r.profile_raw) {
+                s.x.push_back(100 * p.z_m);
+                s.y.push_back(p.theta_deg);
+                s.err.push_back(p.err_deg);
             }
             d.series.push_back(s);
-            const double ti = fit_number(r, "theta_inf_deg"), dt = fit_number(r, "delta_theta_deg"), zeta = fit_number(r, "zeta_m");
-            const double law_l = fit_number(r, "length_m");
+            const double ti = r.fit.theta_inf_deg.value, dt = r.fit.delta_theta_deg.value, zeta = r.fit.zeta_m.value;
+            const double law_l = r.fit.length_m;
             const double length = plan.points[i].scene.drum.length_m;
             if (f.theory && std::isfinite(ti) && std::isfinite(dt) && std::isfinite(zeta) && std::isfinite(law_l)) {
                 d.series.push_back(curve("fit: Theta_inf " + fmt(ti) + ", dTheta " + fmt(dt) + " deg, zeta " + fmt(100 * zeta) + " cm", "fit",
                                          0, 100 * length, col, [&](double zc) { return profile_model(zc / 100, law_l, ti, dt, zeta); }));
-            } else if (r.contains("fit")) {
-                d.notes.push_back(plan.points[i].label + ": no profile law drawn: " + r["fit"].value("zeta_note", std::string("fit failed")));
+            } else if (r.fit.present) {
+                d.notes.push_back(plan.points[i].label + ": no profile law drawn: " + (r.fit.zeta_note.empty() ? std::string("fit failed") : r.fit.zeta_note));
             }
         }
         d.empty = d.series.empty();
@@ -335,13 +326,13 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
         FigureSeries middle{"simulation: middle", "simulation", {}, {}, {}, false, kMiddle};
         for (auto i : good) {
             const double x = x_of(f.kind, plan.points[i]);
-            const auto& r = outcomes[i].result;
-            const ValueErr e = value_of(r, "theta_endcap_deg"), m = value_of(r, "theta_middle_deg");
+            const RunResult r = read_run_result(outcomes[i].result);
+            const ValueErr e = value_of(r.theta_endcap_deg), m = value_of(r.theta_middle_deg);
             const bool fit_ok = usable_regime(r);
             if (std::isfinite(e.value)) endcap.x.push_back(x), endcap.y.push_back(e.value), endcap.err.push_back(e.err), endcap.in_fit.push_back(fit_ok);
             if (std::isfinite(m.value)) middle.x.push_back(x), middle.y.push_back(m.value), middle.err.push_back(m.err), middle.in_fit.push_back(fit_ok);
             if (!fit_ok)
-                d.notes.push_back(plan.points[i].label + ": regime \"" + r.value("regime", std::string()) +
+                d.notes.push_back(plan.points[i].label + ": regime \"" + r.regime_text() +
                                   "\": its angle is not a dynamic angle of repose; drawn, left out of the fits");
         }
         if (endcap.x.empty()) d.notes.push_back("no end-cap angle: its points have no end caps (periodic axis) or none was measured");
@@ -353,7 +344,7 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
         for (auto i : good) {
             const PlannedPoint& p = plan.points[i];
             std::string why;
-            const ValueErr z = zeta_of(outcomes[i].result, &why);
+            const ValueErr z = zeta_of(read_run_result(outcomes[i].result), &why);
             if (!std::isfinite(z.value)) {
                 d.notes.push_back(p.label + ": zeta not drawn: " + why);
                 continue;
@@ -368,9 +359,9 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
             it->second.x.push_back(x_of(f.kind, p));
             it->second.y.push_back(z.value / scale);
             it->second.err.push_back(std::isfinite(z.err) ? z.err / scale : NAN);
-            it->second.in_fit.push_back(usable_regime(outcomes[i].result));
-            if (!usable_regime(outcomes[i].result))
-                d.notes.push_back(p.label + ": regime \"" + outcomes[i].result.value("regime", std::string()) + "\": drawn, left out of the fits");
+            const RunResult result = read_run_result(outcomes[i].result);
+            it->second.in_fit.push_back(usable_regime(result));
+            if (!usable_regime(result)) d.notes.push_back(p.label + ": regime \"" + result.regime_text() + "\": drawn, left out of the fits");
         }
         for (auto& [r, s] : by_r) d.series.push_back(s);
     }

@@ -16,6 +16,7 @@
 #include "engine/scene_json.hpp"
 #include "report/figure_data.hpp"
 #include "report/json_numbers.hpp"
+#include "report/run_result.hpp"
 
 namespace repose {
 
@@ -25,11 +26,13 @@ struct Measured {
     double value = NAN, err = NAN;
 };
 
-Measured quantity_of(const nlohmann::json& r, const std::string& q) {
-    if (q == "theta_middle") return {number_at(r, {"theta_middle_deg", "value"}), number_at(r, {"theta_middle_deg", "err"})};
-    if (q == "theta_endcap") return {number_at(r, {"theta_endcap_deg", "value"}), number_at(r, {"theta_endcap_deg", "err"})};
-    if (q == "delta_theta") return {number_at(r, {"fit", "delta_theta_deg"}), number_at(r, {"fit", "delta_theta_err_deg"})};
-    return {100 * number_at(r, {"fit", "zeta_m"}), 100 * number_at(r, {"fit", "zeta_err_m"})};  // zeta in cm
+// A run's result.json or a window's angles.json (the same keys, through read_run_result).
+Measured quantity_of(const nlohmann::json& document, const std::string& q) {
+    const RunResult r = read_run_result(document);
+    if (q == "theta_middle") return {r.theta_middle_deg.value, r.theta_middle_deg.err};
+    if (q == "theta_endcap") return {r.theta_endcap_deg.value, r.theta_endcap_deg.err};
+    if (q == "delta_theta") return {r.fit.delta_theta_deg.value, r.fit.delta_theta_deg.err};
+    return {100 * r.fit.zeta_m.value, 100 * r.fit.zeta_m.err};  // zeta in cm
 }
 
 const char* quantity_title(const std::string& q) {
@@ -41,7 +44,10 @@ const char* quantity_title(const std::string& q) {
 
 // The particle-steps a run cost: its grains times the steps it took (a shared settled bed's
 // steps are the bed's, not the point's).
-double cost_of(const nlohmann::json& r) { return number_at(r, {"derived", "particles"}) * number_at(r, {"observed", "steps"}); }
+double cost_of(const nlohmann::json& document) {
+    const RunResult r = read_run_result(document);
+    return r.particles_number() * r.steps_number();
+}
 
 constexpr std::array<double, 3> kColours[] = {{0.12, 0.35, 0.75}, {0.80, 0.20, 0.12}, {0.15, 0.60, 0.25}, {0.55, 0.25, 0.65},
                                               {0.90, 0.55, 0.05}, {0.30, 0.30, 0.30}, {0.10, 0.60, 0.65}, {0.65, 0.45, 0.20}};

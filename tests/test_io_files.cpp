@@ -210,3 +210,41 @@ TEST_CASE("a snapshot whose drum or grains cannot be a run's is refused, and a s
     CHECK_THROWS_WITH(check_same_series(s, fewer, "a.vtp", "c.vtp"), Catch::Contains("40 grains"));
     CHECK_NOTHROW(check_same_series(s, s, "a.vtp", "a.vtp"));
 }
+
+// ---- result.json as its readers see it ---------------------------------------------------
+
+#include "report/run_result.hpp"
+
+TEST_CASE("read_run_result reads a committed result.json's numbers, and refuses a newer format", "[unit][io]") {
+    const fs::path points = fs::path(REPOSE_SOURCE_DIR) / "data" / "studies" / "paper_calibration" / "screen" / "cache" / "points";
+    fs::path dir;
+    for (const auto& e : fs::directory_iterator(points))
+        if (fs::exists(e.path() / "result.json")) dir = std::max(dir, e.path());
+    REQUIRE(!dir.empty());
+    const nlohmann::json doc = read_json_file((dir / "result.json").string());
+    const RunResult r = read_run_result(doc);
+    CHECK(r.present);
+    CHECK(r.version == 1);  // written before result_version existed
+    CHECK(r.scene_hash == doc["scene_hash"].get<std::string>());
+    CHECK(r.theta_middle_deg.value == doc["theta_middle_deg"]["value"].get<double>());
+    CHECK(r.theta_middle_deg.err == doc["theta_middle_deg"]["err"].get<double>());
+    CHECK(r.particles == doc["derived"]["particles"]);
+    CHECK(r.steps_number() == doc["observed"]["steps"].get<double>());
+    CHECK(r.drum_radius_m == doc["scene"]["drum"]["radius_m"].get<double>());
+    CHECK(r.regime == doc["regime"]);
+    CHECK(run_result_shape_problem(doc) == "");
+    // A slab has no end caps: no end-cap angle, NaN rather than a number.
+    CHECK(std::isnan(r.theta_endcap_deg.value));
+    // A failed run (null) has no numbers; a run that measured no angle has a null regime.
+    const RunResult none = read_run_result(nullptr);
+    CHECK(!none.present);
+    CHECK(std::isnan(none.theta_middle_deg.value));
+    auto no_angle = doc;
+    no_angle["regime"] = nullptr;
+    CHECK(read_run_result(no_angle).regime_text() == "");
+    // A format from a newer build is refused, by the reader and by the cache check.
+    auto newer = doc;
+    newer["result_version"] = kResultVersion + 1;
+    CHECK_THROWS_WITH(read_run_result(newer), Catch::Contains("newer than the format"));
+    CHECK_THAT(run_result_shape_problem(newer), Catch::Contains("newer than this build reads"));
+}

@@ -1,0 +1,102 @@
+#include "run_result.hpp"
+
+#include <stdexcept>
+
+namespace repose {
+
+namespace {
+
+double number(const nlohmann::json& j, std::initializer_list<const char*> path) {
+    const nlohmann::json* n = &j;
+    for (const char* k : path) {
+        if (!n->is_object() || !n->contains(k)) return NAN;
+        n = &(*n)[k];
+    }
+    return n->is_number() ? n->get<double>() : NAN;
+}
+
+nlohmann::json raw(const nlohmann::json& j, const char* object, const char* key) {
+    if (!j.is_object() || !j.contains(object) || !j[object].is_object()) return nullptr;
+    return j[object].value(key, nlohmann::json(nullptr));
+}
+
+ResultEstimate estimate(const nlohmann::json& j, const char* key) { return {number(j, {key, "value"}), number(j, {key, "err"})}; }
+
+}  // namespace
+
+RunResult read_run_result(const nlohmann::json& r) {
+    RunResult out;
+    out.warnings = nlohmann::json::array();
+    if (!r.is_object()) return out;
+    out.present = true;
+    out.version = r.contains("result_version") && r["result_version"].is_number_integer() ? r["result_version"].get<int>() : 1;
+    if (out.version > kResultVersion)
+        throw std::runtime_error("a result.json of format " + std::to_string(out.version) + ", newer than the format " +
+                                 std::to_string(kResultVersion) + " this build of repose reads");
+    out.repose_version = r.value("repose_version", "");
+    out.git_revision = r.value("git_revision", "");
+    out.scene_hash = r.value("scene_hash", "");
+    out.scene = r.value("scene", nlohmann::json(nullptr));
+    out.drum_radius_m = number(r, {"scene", "drum", "radius_m"});
+    out.particles = raw(r, "derived", "particles");
+    out.simulated_s = raw(r, "observed", "simulated_s");
+    out.steps = raw(r, "observed", "steps");
+    out.stiffness_n_m = number(r, {"derived", "stiffness_n_m"});
+    out.dt_over_contact_time = number(r, {"derived", "dt_over_contact_time"});
+    out.slice_width_m = number(r, {"slice_width_m"});
+    out.theta_endcap_deg = estimate(r, "theta_endcap_deg");
+    out.theta_middle_deg = estimate(r, "theta_middle_deg");
+    if (r.contains("fit")) {
+        const nlohmann::json& f = r["fit"];
+        out.fit.present = true;
+        out.fit.document = f;
+        if (f.is_object()) {
+            out.fit.ok = f.value("ok", false);
+            out.fit.theta_inf_deg = {number(f, {"theta_inf_deg"}), number(f, {"theta_inf_err_deg"})};
+            out.fit.delta_theta_deg = {number(f, {"delta_theta_deg"}), number(f, {"delta_theta_err_deg"})};
+            out.fit.zeta_m = {number(f, {"zeta_m"}), number(f, {"zeta_err_m"})};
+            out.fit.zeta_over_r = number(f, {"zeta_over_r"});
+            out.fit.length_m = number(f, {"length_m"});
+            out.fit.zeta_note = f.value("zeta_note", std::string());
+        }
+    }
+    out.regime = r.value("regime", nlohmann::json(nullptr));
+    out.warnings = r.value("warnings", nlohmann::json::array());
+    if (r.contains("theta_profile") && r["theta_profile"].is_object()) {
+        out.has_profile = true;
+        for (const auto& p : r["theta_profile"].value("raw", nlohmann::json::array()))
+            out.profile_raw.push_back({p.value("z_m", NAN), p.contains("theta_deg") && p["theta_deg"].is_number() ? p["theta_deg"].get<double>() : NAN,
+                                       p.contains("err_deg") && p["err_deg"].is_number() ? p["err_deg"].get<double>() : NAN});
+    }
+    if (r.contains("outputs") && r["outputs"].is_object() && r["outputs"].contains("renders"))
+        for (const auto& rr : r["outputs"]["renders"]) {
+            ResultRender render;
+            render.view = rr.value("view", "");
+            for (const auto& file : rr.value("files", nlohmann::json::array()))
+                if (file.is_string()) render.files.push_back(file.get<std::string>());
+            out.renders.push_back(render);
+        }
+    return out;
+}
+
+std::string run_result_shape_problem(const nlohmann::json& r) {
+    if (!r.is_object()) return "it is not a JSON object";
+    const std::pair<const char*, nlohmann::json::value_t> keys[] = {
+        {"repose_version", nlohmann::json::value_t::string}, {"scene_hash", nlohmann::json::value_t::string},
+        {"scene", nlohmann::json::value_t::object},          {"derived", nlohmann::json::value_t::object},
+        {"observed", nlohmann::json::value_t::object},       {"outputs", nlohmann::json::value_t::object},
+        {"cost", nlohmann::json::value_t::object}};
+    for (const auto& [key, type] : keys) {
+        if (!r.contains(key)) return std::string("it has no \"") + key + "\"";
+        if (r[key].type() != type) return std::string("its \"") + key + "\" is a " + r[key].type_name();
+    }
+    const double simulated = number(r, {"observed", "simulated_s"});
+    if (!(simulated >= 0)) return "its observed.simulated_s is missing or negative";
+    if (r.contains("result_version") && (!r["result_version"].is_number_integer() || r["result_version"].get<int>() < 1))
+        return "its result_version is not a format number";
+    if (r.contains("result_version") && r["result_version"].get<int>() > kResultVersion)
+        return "it is of format " + std::to_string(r["result_version"].get<int>()) + ", newer than this build reads";
+    return "";
+}
+
+}  // namespace repose
