@@ -41,7 +41,8 @@ void AngleMeter::on_snapshot(const Snapshot& s) {
         SliceAngle a = measure_slice(s, members_[k], spec_.slice);
         SliceSeries& ser = series_[k];
         ++ser.seen;
-        if (ser.surface_sum.empty()) ser.surface_sum.assign(profile_bins_, 0.0), ser.surface_count.assign(profile_bins_, 0.0);
+        if (ser.surface_sum.empty())
+            ser.surface_sum.assign(profile_bins_, 0.0), ser.surface_count.assign(profile_bins_, 0.0);
         for (const auto& [across, height] : a.surface) {
             int bin = int(std::floor((across + radius_m_) / profile_bin_m_));
             if (bin >= 0 && bin < profile_bins_) {
@@ -67,7 +68,8 @@ struct Estimate {
 };
 
 // Mean over a group of slices per snapshot first (they are correlated), then blocking.
-Estimate group_average(const std::vector<std::vector<double>>& per_slice, const std::vector<std::vector<double>>& fit_err) {
+Estimate group_average(const std::vector<std::vector<double>>& per_slice,
+                       const std::vector<std::vector<double>>& fit_err) {
     std::size_t n = per_slice.empty() ? 0 : per_slice[0].size();
     for (const auto& v : per_slice) n = std::min(n, v.size());
     Estimate e;
@@ -132,8 +134,11 @@ nlohmann::json AngleMeter::results() const {
     nlohmann::json raw = nlohmann::json::array(), smoothed = nlohmann::json::array();
     auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
     for (int k = 0; k < slices_; ++k) {
-        raw.push_back({{"z_m", z[k]}, {"theta_deg", num(theta[k])}, {"err_deg", num(err[k])},
-                       {"theta_centroid_deg", num(centroid[k])}, {"err_centroid_deg", num(centroid_err[k])},
+        raw.push_back({{"z_m", z[k]},
+                       {"theta_deg", num(theta[k])},
+                       {"err_deg", num(err[k])},
+                       {"theta_centroid_deg", num(centroid[k])},
+                       {"err_centroid_deg", num(centroid_err[k])},
                        {"valid_fraction", valid_fraction[k]}});
         smoothed.push_back({{"z_m", z[k]}, {"theta_deg", num(smooth[k])}, {"err_deg", num(smooth_err[k])}});
     }
@@ -143,7 +148,9 @@ nlohmann::json AngleMeter::results() const {
     const SliceSeries &first = series_.front(), &last = series_.back();
     Estimate cap0 = group_average({first.theta}, {first.theta_err});
     Estimate cap1 = group_average({last.theta}, {last.theta_err});
-    Estimate caps = slices_ > 1 && !spec_.mirror ? group_average({first.theta, last.theta}, {first.theta_err, last.theta_err}) : cap0;
+    Estimate caps = slices_ > 1 && !spec_.mirror
+                        ? group_average({first.theta, last.theta}, {first.theta_err, last.theta_err})
+                        : cap0;
     nlohmann::json endcap = estimate_json(caps);
     endcap["cap_z0"] = estimate_json(cap0);
     endcap["cap_zL"] = spec_.mirror ? nlohmann::json(nullptr) : estimate_json(cap1);
@@ -189,19 +196,24 @@ nlohmann::json AngleMeter::results() const {
     if (centroid_r < 0.2) {
         regime = "centrifugal";
         char buf[240];
-        std::snprintf(buf, sizeof buf, "the bed is carried round the wall (its centroid is %.2f R from the axis): there is no "
-                      "free surface, and the angles mean nothing", centroid_r);
+        std::snprintf(buf, sizeof buf,
+                      "the bed is carried round the wall (its centroid is %.2f R from the axis): there is no "
+                      "free surface, and the angles mean nothing",
+                      centroid_r);
         warnings.push_back(buf);
     } else if (mid_valid < 0.5) {
         regime = "ill-defined";
-        warnings.push_back("fewer than half the middle-slice snapshots had 5 surface columns: the angle is ill-defined "
-                           "(too few grains across the drum, or no free surface)");
+        warnings.push_back(
+            "fewer than half the middle-slice snapshots had 5 surface columns: the angle is ill-defined "
+            "(too few grains across the drum, or no free surface)");
     } else if (median_fit_err > 5.0) {
         // A line through a handful of columns of big grains: its own error says it is noise.
         regime = "ill-defined";
         char buf[240];
-        std::snprintf(buf, sizeof buf, "the middle slices' surface lines have a median error of %.1f degrees (> 5): too few "
-                      "grains across the drum to define an angle", median_fit_err);
+        std::snprintf(buf, sizeof buf,
+                      "the middle slices' surface lines have a median error of %.1f degrees (> 5): too few "
+                      "grains across the drum to define an angle",
+                      median_fit_err);
         warnings.push_back(buf);
     } else if (mid_seen > 0 && 2 * mid_s_shaped > mid_seen) {
         regime = "S-shaped";
@@ -215,8 +227,9 @@ nlohmann::json AngleMeter::results() const {
     }
     if (std::isfinite(middle.value) && std::isfinite(centroid[slices_ / 2]) &&
         std::abs(middle.value - centroid[slices_ / 2]) > 3.0)
-        warnings.push_back("the surface-line and centroid estimates disagree by more than 3 degrees in the middle "
-                           "(a curved surface, or a fill level far from the surface line's assumptions)");
+        warnings.push_back(
+            "the surface-line and centroid estimates disagree by more than 3 degrees in the middle "
+            "(a curved surface, or a fill level far from the surface line's assumptions)");
 
     // The profile fit (raw points: smoothing would correlate them).
     const double fit_length = spec_.mirror ? 2 * length_m_ : length_m_;
@@ -235,9 +248,8 @@ nlohmann::json AngleMeter::results() const {
                 pts.push_back({-radius_m_ + (b + 0.5) * profile_bin_m_, s.surface_sum[b] / s.surface_count[b]});
         return pts;
     };
-    out["surface_profile"] = {{"endcap_z0", surface(first)},
-                              {"middle", surface(series_[slices_ / 2])},
-                              {"endcap_zL", surface(last)}};
+    out["surface_profile"] = {
+        {"endcap_z0", surface(first)}, {"middle", surface(series_[slices_ / 2])}, {"endcap_zL", surface(last)}};
     out["warnings"] = warnings;
     return out;
 }
@@ -259,8 +271,10 @@ std::vector<double> numbers_from(const nlohmann::json& a) {
 }
 
 nlohmann::json spec_json(const AngleMeterSpec& s) {
-    return {{"slice_width_m", s.slice_width_m}, {"column_width_m", s.slice.column_width_m},
-            {"chord_fraction", s.slice.chord_fraction}, {"s_shape_threshold_deg", s.slice.s_shape_threshold_deg},
+    return {{"slice_width_m", s.slice_width_m},
+            {"column_width_m", s.slice.column_width_m},
+            {"chord_fraction", s.slice.chord_fraction},
+            {"s_shape_threshold_deg", s.slice.s_shape_threshold_deg},
             {"mirror", s.mirror}};
 }
 
@@ -286,12 +300,20 @@ AngleMeter AngleMeter::from_state(const nlohmann::json& j) {
 nlohmann::json AngleMeter::state() const {
     nlohmann::json slices = nlohmann::json::array();
     for (const SliceSeries& s : series_)
-        slices.push_back({{"theta", numbers_json(s.theta)}, {"theta_err", numbers_json(s.theta_err)},
-                          {"centroid", numbers_json(s.centroid)}, {"steeper", numbers_json(s.steeper)},
-                          {"valid", s.valid}, {"s_shaped", s.s_shaped}, {"seen", s.seen},
-                          {"surface_sum", numbers_json(s.surface_sum)}, {"surface_count", numbers_json(s.surface_count)}});
-    return {{"spec", spec_json(spec_)}, {"length_m", length_m_}, {"radius_m", radius_m_},
-            {"times_s", numbers_json(times_)}, {"bed_centroid_over_r", numbers_json(bed_centroid_over_r_)},
+        slices.push_back({{"theta", numbers_json(s.theta)},
+                          {"theta_err", numbers_json(s.theta_err)},
+                          {"centroid", numbers_json(s.centroid)},
+                          {"steeper", numbers_json(s.steeper)},
+                          {"valid", s.valid},
+                          {"s_shaped", s.s_shaped},
+                          {"seen", s.seen},
+                          {"surface_sum", numbers_json(s.surface_sum)},
+                          {"surface_count", numbers_json(s.surface_count)}});
+    return {{"spec", spec_json(spec_)},
+            {"length_m", length_m_},
+            {"radius_m", radius_m_},
+            {"times_s", numbers_json(times_)},
+            {"bed_centroid_over_r", numbers_json(bed_centroid_over_r_)},
             {"slices", slices}};
 }
 
@@ -308,7 +330,8 @@ void AngleMeter::restore(const nlohmann::json& j) {
         geometry.drum_radius_m = j.at("radius_m").get<double>();
         ensure_slices(geometry);
         const auto& slices = j.at("slices");
-        if (slices.size() != std::size_t(slices_)) throw std::runtime_error("the saved meter has another number of slices");
+        if (slices.size() != std::size_t(slices_))
+            throw std::runtime_error("the saved meter has another number of slices");
         for (int k = 0; k < slices_; ++k) {
             const auto& in = slices[k];
             SliceSeries& s = series_[k];
@@ -329,7 +352,8 @@ void AngleMeter::restore(const nlohmann::json& j) {
 
 std::string AngleMeter::profile_csv(const nlohmann::json& r) {
     std::ostringstream o;
-    o << "z_m,theta_deg,err_deg,theta_smoothed_deg,err_smoothed_deg,theta_centroid_deg,err_centroid_deg,valid_fraction\n";
+    o << "z_m,theta_deg,err_deg,theta_smoothed_deg,err_smoothed_deg,theta_centroid_deg,err_centroid_deg,valid_"
+         "fraction\n";
     if (!r.contains("theta_profile")) return o.str();
     const auto &raw = r["theta_profile"]["raw"], &sm = r["theta_profile"]["smoothed"];
     auto cell = [](const nlohmann::json& v) {
@@ -340,8 +364,8 @@ std::string AngleMeter::profile_csv(const nlohmann::json& r) {
     };
     for (std::size_t k = 0; k < raw.size(); ++k)
         o << cell(raw[k]["z_m"]) << ',' << cell(raw[k]["theta_deg"]) << ',' << cell(raw[k]["err_deg"]) << ','
-          << cell(sm[k]["theta_deg"]) << ',' << cell(sm[k]["err_deg"]) << ',' << cell(raw[k]["theta_centroid_deg"]) << ','
-          << cell(raw[k]["err_centroid_deg"]) << ',' << cell(raw[k]["valid_fraction"]) << '\n';
+          << cell(sm[k]["theta_deg"]) << ',' << cell(sm[k]["err_deg"]) << ',' << cell(raw[k]["theta_centroid_deg"])
+          << ',' << cell(raw[k]["err_centroid_deg"]) << ',' << cell(raw[k]["valid_fraction"]) << '\n';
     return o.str();
 }
 

@@ -10,7 +10,7 @@
 namespace repose {
 
 struct ConcentrationMap {
-    int cells = 0;           // per side; the grid covers [-R, R]^2 in the snapshot's x and y
+    int cells = 0;                    // per side; the grid covers [-R, R]^2 in the snapshot's x and y
     double cell_m = 0, origin_m = 0;  // x (and y) of the first cell's centre
     std::vector<double> fraction;     // cells * cells, row j (y) after row j-1
     double at(int i, int j) const { return fraction[std::size_t(j) * cells + i]; }

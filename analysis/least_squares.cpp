@@ -78,7 +78,8 @@ FitResult fit_least_squares(const Model& model, std::vector<double> start, const
         out.error[i] = std::sqrt(std::max(cov(i, i), 0.0));
         for (int j = 0; j < k; ++j) out.covariance[i][j] = cov(i, j);
     }
-    if (!std::all_of(out.error.begin(), out.error.end(), [](double e) { return std::isfinite(e); })) out.converged = false;
+    if (!std::all_of(out.error.begin(), out.error.end(), [](double e) { return std::isfinite(e); }))
+        out.converged = false;
     return out;
 }
 

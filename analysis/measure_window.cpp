@@ -7,7 +7,8 @@
 
 namespace repose {
 
-std::vector<std::size_t> window_snapshots(const std::vector<double>& times_s, double period_s, const RevolutionWindow& w) {
+std::vector<std::size_t> window_snapshots(const std::vector<double>& times_s, double period_s,
+                                          const RevolutionWindow& w) {
     std::vector<std::size_t> kept;
     if (times_s.empty()) return kept;
     if (w.whole()) {
@@ -25,10 +26,11 @@ std::vector<std::size_t> window_snapshots(const std::vector<double>& times_s, do
         if (times_s[i] >= open && times_s[i] <= close) kept.push_back(i);
     if (kept.empty() || (w.length_rev > 0 && times_s.back() < close - 2 * tol)) {
         char buf[300];
-        std::snprintf(buf, sizeof buf,
-                      "the window of %g revolutions after skipping %g does not fit the snapshots, which span %.4g revolutions "
-                      "(%zu snapshots)",
-                      w.length_rev, w.skip_rev, (times_s.back() - times_s.front()) / period_s, times_s.size());
+        std::snprintf(
+            buf, sizeof buf,
+            "the window of %g revolutions after skipping %g does not fit the snapshots, which span %.4g revolutions "
+            "(%zu snapshots)",
+            w.length_rev, w.skip_rev, (times_s.back() - times_s.front()) / period_s, times_s.size());
         throw std::invalid_argument(buf);
     }
     return kept;

@@ -20,6 +20,7 @@ struct RevolutionWindow {
 // quarter of the snapshot interval of either edge is inside (the times are sums of steps).
 // Returns the indices the window keeps; throws std::invalid_argument, saying why, when the
 // drum does not turn or the window keeps no snapshot.
-std::vector<std::size_t> window_snapshots(const std::vector<double>& times_s, double period_s, const RevolutionWindow& window);
+std::vector<std::size_t> window_snapshots(const std::vector<double>& times_s, double period_s,
+                                          const RevolutionWindow& window);
 
 }  // namespace repose

@@ -49,7 +49,9 @@ ProfileFit fit_profile(const std::vector<ProfilePoint>& unsorted, double L) {
     // Several starts guard against the flat valley.
     auto zeta_of = [L](double u) { return L / (1.0 + std::exp(-u)); };
     auto u_of = [L](double zeta) { return -std::log(L / zeta - 1.0); };
-    Model model = [L, zeta_of](double z, const std::vector<double>& p) { return profile_model(z, L, p[0], p[1], zeta_of(p[2])); };
+    Model model = [L, zeta_of](double z, const std::vector<double>& p) {
+        return profile_model(z, L, p[0], p[1], zeta_of(p[2]));
+    };
     std::vector<double> sorted = y;
     std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
     const double middle = sorted[sorted.size() / 2];

@@ -14,13 +14,13 @@ struct ProfilePoint {
 };
 
 struct ProfileFit {
-    bool ok = false;                       // the fit ran and converged
+    bool ok = false;  // the fit ran and converged
     double theta_inf_deg = 0, theta_inf_err_deg = 0;
     double delta_theta_deg = 0, delta_theta_err_deg = 0;
     std::optional<double> zeta_m, zeta_err_m;  // empty when unconstrained
     double reduced_chi2 = 0;
     int points = 0, dof = 0;
-    std::string zeta_note;                 // why zeta is missing, if it is
+    std::string zeta_note;  // why zeta is missing, if it is
     // False when zeta runs beyond the drum: Theta_inf and dTheta then trade off against
     // each other without bound and mean nothing on their own.
     bool amplitudes_meaningful = true;

@@ -119,10 +119,10 @@ SliceAngle measure_slice(const Snapshot& s, const std::vector<std::uint32_t>& me
             out.break_across_m = 0.5 * (wide[k_best - 1].first + wide[k_best].first);
             out.s_shaped = std::abs(out.theta_lower_deg - out.theta_upper_deg) > spec.s_shape_threshold_deg &&
                            best < 0.5 * single.sse;
-            out.theta_steeper_deg = out.s_shaped ? (std::abs(out.theta_lower_deg) > std::abs(out.theta_upper_deg)
-                                                        ? out.theta_lower_deg
-                                                        : out.theta_upper_deg)
-                                                 : out.theta_deg;
+            out.theta_steeper_deg =
+                out.s_shaped ? (std::abs(out.theta_lower_deg) > std::abs(out.theta_upper_deg) ? out.theta_lower_deg
+                                                                                              : out.theta_upper_deg)
+                             : out.theta_deg;
         }
     }
     return out;

@@ -6,8 +6,8 @@ namespace repose {
 
 struct BlockAverage {
     double mean = 0;
-    double error = 0;        // standard error of the mean; 0 with fewer than 2 samples
-    int block_length = 1;    // samples per block at the chosen blocking level
+    double error = 0;      // standard error of the mean; 0 with fewer than 2 samples
+    int block_length = 1;  // samples per block at the chosen blocking level
     int samples = 0;
 };
 

@@ -23,18 +23,19 @@ namespace fs = std::filesystem;
 
 namespace repose {
 
-
 namespace {
 
 // A run in progress that keeps no snapshots: its checkpoint carries the angle meter, and
 // this is what it has measured so far (result.json's angles, were the run to end now).
 int measure_checkpoint(const MeasureOptions& o, const std::string& checkpoint) {
     if (o.slice_width_m > 0 || o.chord_fraction > 0 || !o.window.whole())
-        throw std::runtime_error(o.path + ": the run keeps no snapshots, so only its own measurement (no --slice-width-m, "
+        throw std::runtime_error(o.path +
+                                 ": the run keeps no snapshots, so only its own measurement (no --slice-width-m, "
                                  "--chord-fraction, --skip-rev or --window-rev) can be read from its checkpoint");
     const Checkpoint c = read_checkpoint(checkpoint);
     if (!c.header.contains("observers") || !c.header["observers"].contains("angle_meter"))
-        throw std::runtime_error(checkpoint + ": the checkpoint carries no angle meter (the run's analysis is off, or an "
+        throw std::runtime_error(checkpoint +
+                                 ": the checkpoint carries no angle meter (the run's analysis is off, or an "
                                  "older repose wrote it)");
     nlohmann::json r = AngleMeter::from_state(c.header["observers"]["angle_meter"]).results();
     r["source"] = checkpoint;
@@ -58,7 +59,8 @@ int measure_command(const MeasureOptions& o) {
     if (fs::is_directory(o.path) && fs::exists(checkpoint)) {
         bool any = false;
         if (fs::is_directory(o.path + "/snapshots"))
-            for (const auto& e : fs::directory_iterator(o.path + "/snapshots")) any = any || e.path().extension() == ".vtp";
+            for (const auto& e : fs::directory_iterator(o.path + "/snapshots"))
+                any = any || e.path().extension() == ".vtp";
         if (!any) return measure_checkpoint(o, checkpoint);
     }
     const auto files = snapshot_files(o.path);
@@ -126,8 +128,8 @@ int measure_command(const MeasureOptions& o) {
         if (ec) throw std::runtime_error("--out " + o.out_dir + ": cannot create the directory (" + ec.message() + ")");
         write_file_atomic(o.out_dir + "/theta_profile.csv", AngleMeter::profile_csv(r));
         write_file_atomic(o.out_dir + "/angles.json", r.dump(2) + "\n");
-        std::fprintf(stderr, "repose: wrote %s/angles.json and theta_profile.csv (%zu of %zu snapshots)\n", o.out_dir.c_str(),
-                     kept.size(), files.size());
+        std::fprintf(stderr, "repose: wrote %s/angles.json and theta_profile.csv (%zu of %zu snapshots)\n",
+                     o.out_dir.c_str(), kept.size(), files.size());
     } else {
         std::printf("%s\n", r.dump(2).c_str());
     }

@@ -44,7 +44,9 @@ Scene bench_scene(long grains) {
 double settled_bed(const Scene& scene, const fs::path& path, const BenchOptions& o, std::vector<InitialGrain>& out) {
     double settle_s = 0;
     if (!fs::exists(path)) {
-        if (!o.json) std::fprintf(stderr, "bench: settling a bed once (%s, cached in %s)\n", scene.name.c_str(), path.parent_path().c_str());
+        if (!o.json)
+            std::fprintf(stderr, "bench: settling a bed once (%s, cached in %s)\n", scene.name.c_str(),
+                         path.parent_path().c_str());
         Scene settle_scene = scene;
         settle_scene.phases.settle_max_s = 0.5;
         settle_scene.phases.transient_rev = settle_scene.phases.measure_rev = 0.0;
@@ -57,7 +59,8 @@ double settled_bed(const Scene& scene, const fs::path& path, const BenchOptions&
     }
     Snapshot bed = read_snapshot_vtp(path.string());
     out.resize(bed.size());
-    for (std::size_t i = 0; i < bed.size(); ++i) out[i] = {bed.id[i], bed.position_m[i], bed.velocity_m_s[i], bed.diameter_m[i]};
+    for (std::size_t i = 0; i < bed.size(); ++i)
+        out[i] = {bed.id[i], bed.position_m[i], bed.velocity_m_s[i], bed.diameter_m[i]};
     return settle_s;
 }
 
@@ -100,11 +103,13 @@ void export_lammps(const Engine& e, const std::string& dir) {
     fs::create_directories(dir);
     const Scene& s = e.scene();
     const Snapshot bed = e.snapshot("bench");
-    std::string data = "repose settled bed (" + s.name + ")\n\n" + std::to_string(bed.size()) + " atoms\n1 atom types\n\n";
+    std::string data =
+        "repose settled bed (" + s.name + ")\n\n" + std::to_string(bed.size()) + " atoms\n1 atom types\n\n";
     char line[256];
     const double R = s.drum.radius_m, L = s.drum.length_m;
-    std::snprintf(line, sizeof line, "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\nAtoms # sphere\n\n",
-                  -1.01 * R, 1.01 * R, -1.01 * R, 1.01 * R, -0.01 * L, 1.01 * L);
+    std::snprintf(line, sizeof line,
+                  "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\nAtoms # sphere\n\n", -1.01 * R,
+                  1.01 * R, -1.01 * R, 1.01 * R, -0.01 * L, 1.01 * L);
     data += line;
     for (std::size_t i = 0; i < bed.size(); ++i) {
         std::snprintf(line, sizeof line, "%u 1 %.17g %.17g %.17g %.17g %.17g\n", bed.id[i] + 1, bed.diameter_m[i],
@@ -215,8 +220,9 @@ nlohmann::json bench_one(long grains, const BenchOptions& o) {
         for (Engine* e : engines) e->step();
     const bool peak_reset = reset_peak_resident();
     const std::uint64_t rebuilds0 = engine->neighbour_rebuilds();
-    const long steps = o.particle_steps > 0 ? std::max(10L, long(std::ceil(o.particle_steps / double(engine->size())))) : o.steps;
-    double wall = 0;  // the timed steps of every copy
+    const long steps =
+        o.particle_steps > 0 ? std::max(10L, long(std::ceil(o.particle_steps / double(engine->size())))) : o.steps;
+    double wall = 0;       // the timed steps of every copy
     if (o.evict_caches) {  // each step timed alone, after its eviction
         for (long k = 0; k < steps; ++k)
             for (Engine* e : engines) {
@@ -253,7 +259,9 @@ nlohmann::json bench_one(long grains, const BenchOptions& o) {
         {"setup_seconds", setup_s},
         {"settle_seconds", settle_s},
         {"bed_from_cache", cached},
-        {"bed", o.unsettled ? "unsettled lattice" : o.tiled ? "settled periodic slab, tiled" : "settled"},
+        {"bed", o.unsettled ? "unsettled lattice"
+                : o.tiled   ? "settled periodic slab, tiled"
+                            : "settled"},
         {"drum_length_m", scene.drum.length_m},
         {"drum_radius_m", scene.drum.radius_m},
         {"dt_s", engine->dt()},
@@ -274,20 +282,24 @@ int bench_command(const BenchOptions& o) {
             std::printf("%s\n", r.dump().c_str());
         } else {
             std::string diagnostics;
-            if (o.mirrored_copies > 1) diagnostics += "  " + std::to_string(o.mirrored_copies) + " mirrored copies in turn";
+            if (o.mirrored_copies > 1)
+                diagnostics += "  " + std::to_string(o.mirrored_copies) + " mirrored copies in turn";
             if (o.evict_caches) diagnostics += "  caches evicted before each step";
-            std::printf("%8zu grains  L = %.4f m  %6ld steps  %.3e particle-steps/s  %.1f ns/particle-step  %.0f bytes/grain (RSS)  %.0f bytes/grain (arrays)%s\n",
-                        r["particles"].get<std::size_t>(), r["drum_length_m"].get<double>(), r["steps"].get<long>(),
-                        r["particle_steps_per_second"].get<double>(), r["ns_per_particle_step"].get<double>(),
-                        r["bytes_per_grain"].get<double>(), r["engine_bytes_per_grain"].get<double>(), diagnostics.c_str());
+            std::printf(
+                "%8zu grains  L = %.4f m  %6ld steps  %.3e particle-steps/s  %.1f ns/particle-step  %.0f bytes/grain "
+                "(RSS)  %.0f bytes/grain (arrays)%s\n",
+                r["particles"].get<std::size_t>(), r["drum_length_m"].get<double>(), r["steps"].get<long>(),
+                r["particle_steps_per_second"].get<double>(), r["ns_per_particle_step"].get<double>(),
+                r["bytes_per_grain"].get<double>(), r["engine_bytes_per_grain"].get<double>(), diagnostics.c_str());
         }
     }
     if (results.size() >= 2 && !o.json) {
         const double first = results[0]["ns_per_particle_step"];
         for (std::size_t k = 1; k < results.size(); ++k)
-            std::printf("cost per particle-step, %zu / %zu grains: %.2f (O(N) means near 1; the target is within 1.5x)\n",
-                        results[k]["particles"].get<std::size_t>(), results[0]["particles"].get<std::size_t>(),
-                        results[k]["ns_per_particle_step"].get<double>() / first);
+            std::printf(
+                "cost per particle-step, %zu / %zu grains: %.2f (O(N) means near 1; the target is within 1.5x)\n",
+                results[k]["particles"].get<std::size_t>(), results[0]["particles"].get<std::size_t>(),
+                results[k]["ns_per_particle_step"].get<double>() / first);
     }
     return 0;
 }

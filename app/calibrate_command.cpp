@@ -49,27 +49,37 @@ int calibrate_command(const CalibrateOptions& o, int* argc, char*** argv) {
     so.runner.prefix = world.size > 1 ? "[rank " + std::to_string(world.rank) + "] " : "";
 
     if (root && !o.quiet) {
-        std::fprintf(stderr, "repose calibrate: %s: %zu free parameter(s), %zu target(s) at %zu condition(s); budget %zu evaluations", spec.name.c_str(),
-                     spec.parameters.size(), spec.targets.size(), spec.groups.size(), spec.search.max_evaluations);
-        if (std::isfinite(spec.search.max_core_s)) std::fprintf(stderr, ", %.3g core-hours", spec.search.max_core_s / 3600);
+        std::fprintf(
+            stderr,
+            "repose calibrate: %s: %zu free parameter(s), %zu target(s) at %zu condition(s); budget %zu evaluations",
+            spec.name.c_str(), spec.parameters.size(), spec.targets.size(), spec.groups.size(),
+            spec.search.max_evaluations);
+        if (std::isfinite(spec.search.max_core_s))
+            std::fprintf(stderr, ", %.3g core-hours", spec.search.max_core_s / 3600);
         std::fprintf(stderr, "; cache %s\n", so.cache_dir.c_str());
     }
     if (!o.dry_run && root) {
         std::error_code ec;
         fs::create_directories(out, ec);
         if (ec) {
-            std::fprintf(stderr, "repose: error: --out %s: cannot create the directory (%s)\n", out.c_str(), ec.message().c_str());
+            std::fprintf(stderr, "repose: error: --out %s: cannot create the directory (%s)\n", out.c_str(),
+                         ec.message().c_str());
             return 1;
         }
         // An interrupted session must not leave an earlier result that looks complete.
-        for (const char* f : {"calibration.json", "calibrated_scene.json", "calibrated_material.json", "report.md", "report.html"}) fs::remove(out + "/" + f, ec);
+        for (const char* f :
+             {"calibration.json", "calibrated_scene.json", "calibrated_material.json", "report.md", "report.html"})
+            fs::remove(out + "/" + f, ec);
     }
 
-    ResponseSurfaceSearch search(spec.parameters, [&] {
-        std::vector<Measured> t;
-        for (const auto& target : spec.targets) t.push_back(target.measured);
-        return t;
-    }(), spec.search);
+    ResponseSurfaceSearch search(
+        spec.parameters,
+        [&] {
+            std::vector<Measured> t;
+            for (const auto& target : spec.targets) t.push_back(target.measured);
+            return t;
+        }(),
+        spec.search);
     CalibrationOutcome outcome;
     try {
         outcome = run_calibration(spec, search, so, world);
@@ -87,26 +97,33 @@ int calibrate_command(const CalibrateOptions& o, int* argc, char*** argv) {
             const double per = outcome.estimated_core_s_per_evaluation / 3600;
             char budget_text[96] = "";
             if (std::isfinite(spec.search.max_core_s))
-                std::snprintf(budget_text, sizeof budget_text, ", or the budget's %.3g core-hours", spec.search.max_core_s / 3600);
+                std::snprintf(budget_text, sizeof budget_text, ", or the budget's %.3g core-hours",
+                              spec.search.max_core_s / 3600);
             const std::size_t left = spec.search.max_evaluations > done ? spec.search.max_evaluations - done : 0;
-            std::printf("estimate: about %.3g core-hours per evaluation (%zu conditions); this batch %.3g core-hours not in the cache; "
-                        "the budget's %zu evaluations (%zu done, a screen of %zu, then a step and its check or a new star of %zu) at most "
-                        "about %.3g core-hours more%s\n",
-                        per, spec.groups.size(), outcome.estimated_core_s_next / 3600, spec.search.max_evaluations, done,
-                        2 * spec.parameters.size() + 1, 2 * spec.parameters.size(), per * double(left),
-                        budget_text);
+            std::printf(
+                "estimate: about %.3g core-hours per evaluation (%zu conditions); this batch %.3g core-hours not in "
+                "the cache; "
+                "the budget's %zu evaluations (%zu done, a screen of %zu, then a step and its check or a new star of "
+                "%zu) at most "
+                "about %.3g core-hours more%s\n",
+                per, spec.groups.size(), outcome.estimated_core_s_next / 3600, spec.search.max_evaluations, done,
+                2 * spec.parameters.size() + 1, 2 * spec.parameters.size(), per * double(left), budget_text);
         } else {
-            std::printf("the search has ended (%s: %s) after %zu evaluations, all in the cache; the next run writes the report\n",
-                        search_state_name(search.state()), search.reason().c_str(), done);
+            std::printf(
+                "the search has ended (%s: %s) after %zu evaluations, all in the cache; the next run writes the "
+                "report\n",
+                search_state_name(search.state()), search.reason().c_str(), done);
         }
         return 0;
     }
     if (outcome.signal || outcome.unfinished) {
-        std::fprintf(stderr,
-                     "repose calibrate: stopped%s after %zu finished evaluations with %zu runs unfinished (their checkpoints are in %s); "
-                     "no report written.\nrepose calibrate: continue with the same command; finished runs are not run again\n",
-                     outcome.signal ? (outcome.signal == 15 ? " by SIGTERM" : " by SIGINT") : "", search.history().size(), outcome.unfinished,
-                     so.cache_dir.c_str());
+        std::fprintf(
+            stderr,
+            "repose calibrate: stopped%s after %zu finished evaluations with %zu runs unfinished (their checkpoints "
+            "are in %s); "
+            "no report written.\nrepose calibrate: continue with the same command; finished runs are not run again\n",
+            outcome.signal ? (outcome.signal == 15 ? " by SIGTERM" : " by SIGINT") : "", search.history().size(),
+            outcome.unfinished, so.cache_dir.c_str());
         return outcome.signal ? 128 + outcome.signal : 1;
     }
     CalibrationReportInput in;
@@ -125,13 +142,16 @@ int calibrate_command(const CalibrateOptions& o, int* argc, char*** argv) {
     const auto& fit = search.fit();
     if (search.has_fit()) {
         for (std::size_t j = 0; j < spec.parameters.size(); ++j)
-            std::fprintf(stderr, "repose calibrate: %s = %.5g %s\n", spec.parameters[j].key.c_str(), fit.theta[j],
-                         fit.identified[j] ? ("+- " + std::to_string(fit.err[j])).c_str() : "(not identified by these targets)");
+            std::fprintf(
+                stderr, "repose calibrate: %s = %.5g %s\n", spec.parameters[j].key.c_str(), fit.theta[j],
+                fit.identified[j] ? ("+- " + std::to_string(fit.err[j])).c_str() : "(not identified by these targets)");
         if (fit.dof > 0) std::fprintf(stderr, "repose calibrate: chi2/dof = %.3g / %d\n", fit.chi2, fit.dof);
     }
-    std::fprintf(stderr, "repose calibrate: %s (%s); report %s/report.html, scene %s/calibrated_scene.json\n", search_state_name(search.state()),
-                 search.reason().c_str(), out.c_str(), out.c_str());
-    return search.state() == SearchState::converged || search.state() == SearchState::screened ? 0 : search.state() == SearchState::budget_spent ? 3 : 4;
+    std::fprintf(stderr, "repose calibrate: %s (%s); report %s/report.html, scene %s/calibrated_scene.json\n",
+                 search_state_name(search.state()), search.reason().c_str(), out.c_str(), out.c_str());
+    return search.state() == SearchState::converged || search.state() == SearchState::screened ? 0
+           : search.state() == SearchState::budget_spent                                       ? 3
+                                                                                               : 4;
 }
 
 }  // namespace repose

@@ -12,10 +12,10 @@ struct RunOptions {
     std::string out_dir;
     bool quiet = false;
     bool force = false;
-    std::vector<std::string> overrides;  // "key.path=JSON value", applied before checking
-    std::string resume_dir;              // continue the run in this directory from its checkpoint
-    double measure_rev = 0;              // with resume_dir, > 0: end the measurement after this many revolutions
-    long checkpoint_every_steps = 0;     // 0: off
+    std::vector<std::string> overrides;    // "key.path=JSON value", applied before checking
+    std::string resume_dir;                // continue the run in this directory from its checkpoint
+    double measure_rev = 0;                // with resume_dir, > 0: end the measurement after this many revolutions
+    long checkpoint_every_steps = 0;       // 0: off
     double checkpoint_every_minutes = 10;  // wall-clock; 0: off
     double progress_every_minutes = 10;    // without a terminal: a progress line this often
     int threads = 1;
@@ -24,8 +24,8 @@ struct RunOptions {
 int run_command(const RunOptions& options);
 
 struct BenchOptions {
-    std::vector<long> grains;  // empty: the two fixed scenes, 3,500 and 29,000
-    double particle_steps = 0; // > 0: each size runs this many particle-steps (steps = this / grains), not `steps`
+    std::vector<long> grains;   // empty: the two fixed scenes, 3,500 and 29,000
+    double particle_steps = 0;  // > 0: each size runs this many particle-steps (steps = this / grains), not `steps`
     int threads = 1;
     long steps = 2000;
     bool json = false;
@@ -46,8 +46,8 @@ struct PresetsOptions {
 int presets_command(const PresetsOptions& options);
 
 struct MeasureOptions {
-    std::string path;      // a run directory or one snapshot .vtp
-    std::string out_dir;   // empty: JSON on stdout
+    std::string path;                              // a run directory or one snapshot .vtp
+    std::string out_dir;                           // empty: JSON on stdout
     double slice_width_m = 0, chord_fraction = 0;  // 0: from the run's scene, or derived
     RevolutionWindow window;                       // which snapshots (default: all)
 };
@@ -67,13 +67,13 @@ struct TheoryOptions {
 int theory_command(const TheoryOptions& options);
 
 struct RenderOptions {
-    std::string path;          // a run directory or one snapshot .vtp
+    std::string path;  // a run directory or one snapshot .vtp
     std::string view = "endcap";
     std::string size = "1280x720";
-    std::string out_path;      // .png (render) or .mp4 (video)
+    std::string out_path;  // .png (render) or .mp4 (video)
     bool no_caption = false;
-    long index = -1;           // render: which snapshot of a run (default the last)
-    double fps = 10;           // video
+    long index = -1;  // render: which snapshot of a run (default the last)
+    double fps = 10;  // video
     bool quiet = false;
 };
 int render_command(const RenderOptions& options);
@@ -88,10 +88,10 @@ struct RenderBenchOptions {
 int render_bench_command(const RenderBenchOptions& options);
 
 struct FiguresOptions {
-    std::string path;               // the figure-set JSON
+    std::string path;  // the figure-set JSON
     std::string out_dir;
-    std::string cache_dir;          // default OUT/cache
-    int jobs = 0;                   // runs at once per rank; 0: the CPUs this process may use
+    std::string cache_dir;  // default OUT/cache
+    int jobs = 0;           // runs at once per rank; 0: the CPUs this process may use
     double checkpoint_every_minutes = 2;
     bool retry_failed = false;
     bool dry_run = false;
@@ -103,9 +103,9 @@ struct FiguresOptions {
 int figures_command(const FiguresOptions& options, int* argc, char*** argv);
 
 struct CalibrateOptions {
-    std::string path;               // the calibration JSON
+    std::string path;  // the calibration JSON
     std::string out_dir;
-    std::string cache_dir;          // default OUT/cache
+    std::string cache_dir;  // default OUT/cache
     int jobs = 0;
     double checkpoint_every_minutes = 2;
     bool retry_failed = false;

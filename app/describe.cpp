@@ -12,16 +12,21 @@ nlohmann::json derived_json(const Engine& e) {
         {"mean_diameter_m", e.mean_diameter_m()},
         {"stiffness_n_m", c.k_n},
         {"wall_spring_n_m", c.k_s},
-        {"contact_time_s", {{"pair", c.contact_time_pair_s}, {"wall", c.contact_time_wall_s},
-                            {"smallest_pair", c.contact_time_min_pair_s}}},
+        {"contact_time_s",
+         {{"pair", c.contact_time_pair_s},
+          {"wall", c.contact_time_wall_s},
+          {"smallest_pair", c.contact_time_min_pair_s}}},
         {"dt_s", c.dt_s},
         {"dt_over_contact_time", c.dt_over_contact_time},
         {"stability_dt_s", c.stability_dt_s},
         {"integrator", "velocity Verlet (kick-drift-kick); dashpots see the half-step velocity"},
         {"damping",
-         {{"zeta_pp", c.zeta_pp}, {"zeta_pw", c.zeta_pw},
-          {"zeta_pp_discrete", c.zeta_pp_discrete}, {"zeta_pw_discrete", c.zeta_pw_discrete},
-          {"gamma_n_pp_kg_s", c.pair.normal(0.5 * m_mean)}, {"gamma_n_pw_kg_s", c.wall.normal(m_mean)},
+         {{"zeta_pp", c.zeta_pp},
+          {"zeta_pw", c.zeta_pw},
+          {"zeta_pp_discrete", c.zeta_pp_discrete},
+          {"zeta_pw_discrete", c.zeta_pw_discrete},
+          {"gamma_n_pp_kg_s", c.pair.normal(0.5 * m_mean)},
+          {"gamma_n_pw_kg_s", c.wall.normal(m_mean)},
           {"gamma_t_pp_kg_s", c.pair.tangential(0.5 * m_mean)}}},
         {"expected_max_overlap",
          {{"impact_speed_m_s", c.impact_speed_m_s},
@@ -34,16 +39,19 @@ nlohmann::json derived_json(const Engine& e) {
 void print_constants(const Engine& e, std::FILE* out) {
     const ContactConstants& c = e.constants();
     std::fprintf(out, "repose: %zu grains, mean d = %.4g m\n", e.size(), e.mean_diameter_m());
-    std::fprintf(out, "repose: k_n = %.4g N/m, k_s = %.4g N/m; e_pp = %.3g (zeta %.4f, %.4f after the dt correction), "
+    std::fprintf(out,
+                 "repose: k_n = %.4g N/m, k_s = %.4g N/m; e_pp = %.3g (zeta %.4f, %.4f after the dt correction), "
                  "e_pw = %.3g (zeta %.4f, %.4f)\n",
                  c.k_n, c.k_s, e.scene().contact.restitution_pp, c.zeta_pp, c.zeta_pp_discrete,
                  e.scene().contact.restitution_pw, c.zeta_pw, c.zeta_pw_discrete);
-    std::fprintf(out, "repose: contact time pair %.4g s, wall %.4g s (smallest pair %.4g s); dt = %.4g s = t_c/%.1f "
+    std::fprintf(out,
+                 "repose: contact time pair %.4g s, wall %.4g s (smallest pair %.4g s); dt = %.4g s = t_c/%.1f "
                  "(stability bound %.4g s)\n",
                  c.contact_time_pair_s, c.contact_time_wall_s, c.contact_time_min_pair_s, c.dt_s,
                  1.0 / c.dt_over_contact_time, c.stability_dt_s);
-    std::fprintf(out, "repose: expected max overlap at %.3g m/s impacts: %.3g %% of r_i + r_j (pairs), %.3g %% of r (walls)\n",
-                 c.impact_speed_m_s, 100 * c.expected_max_overlap_pair, 100 * c.expected_max_overlap_wall);
+    std::fprintf(
+        out, "repose: expected max overlap at %.3g m/s impacts: %.3g %% of r_i + r_j (pairs), %.3g %% of r (walls)\n",
+        c.impact_speed_m_s, 100 * c.expected_max_overlap_pair, 100 * c.expected_max_overlap_wall);
     for (const auto& note : c.notes) std::fprintf(out, "repose: note: %s\n", note.c_str());
 }
 

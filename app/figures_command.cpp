@@ -28,7 +28,6 @@ namespace fs = std::filesystem;
 
 namespace repose {
 
-
 int figures_command(const FiguresOptions& o, int* argc, char*** argv) {
     const auto t0 = std::chrono::steady_clock::now();
     MpiWorld world = mpi_start(argc, argv);
@@ -59,7 +58,8 @@ int figures_command(const FiguresOptions& o, int* argc, char*** argv) {
         return 2;
     }
     const std::string out = fs::absolute(o.out_dir).lexically_normal().string();
-    const std::string cache = fs::absolute(o.cache_dir.empty() ? out + "/cache" : o.cache_dir).lexically_normal().string();
+    const std::string cache =
+        fs::absolute(o.cache_dir.empty() ? out + "/cache" : o.cache_dir).lexically_normal().string();
 
     const PlanJobs plan_jobs_ = plan_jobs(plan, cache);
     const auto& jobs = plan_jobs_.jobs;
@@ -72,11 +72,13 @@ int figures_command(const FiguresOptions& o, int* argc, char*** argv) {
         const std::size_t missing = jobs_missing(plan_jobs_);
         if (missing) {
             if (root)
-                std::fprintf(stderr,
-                             "repose: error: --results-revision %s: %zu of %zu runs are not in the cache %s for that revision, and "
-                             "this build (results revision %s) cannot make them; run the set with a build of that revision "
-                             "(--dry-run lists them)\n",
-                             revision.c_str(), missing, jobs.size(), cache.c_str(), REPOSE_RESULTS_REVISION);
+                std::fprintf(
+                    stderr,
+                    "repose: error: --results-revision %s: %zu of %zu runs are not in the cache %s for that revision, "
+                    "and "
+                    "this build (results revision %s) cannot make them; run the set with a build of that revision "
+                    "(--dry-run lists them)\n",
+                    revision.c_str(), missing, jobs.size(), cache.c_str(), REPOSE_RESULTS_REVISION);
             return 1;
         }
     }
@@ -85,15 +87,17 @@ int figures_command(const FiguresOptions& o, int* argc, char*** argv) {
         std::error_code ec;
         fs::create_directories(out + "/figures", ec);
         if (ec) {
-            std::fprintf(stderr, "repose: error: --out %s: cannot create the directory (%s)\n", out.c_str(), ec.message().c_str());
+            std::fprintf(stderr, "repose: error: --out %s: cannot create the directory (%s)\n", out.c_str(),
+                         ec.message().c_str());
             world.active ? (void)mpi_broadcast(world, 1) : (void)0;
             return 1;
         }
         // An interrupted session must not leave an earlier report that looks complete.
-        for (const char* f : {"report.html", "report.md", "values.json", "measured_presets.json"}) fs::remove(out + "/" + f, ec);
+        for (const char* f : {"report.html", "report.md", "values.json", "measured_presets.json"})
+            fs::remove(out + "/" + f, ec);
         if (!o.quiet)
-            std::fprintf(stderr, "repose figures: %s: %zu points, %zu shared beds; cache %s\n", set.name.c_str(), plan.points.size(),
-                         plan.beds.size(), cache.c_str());
+            std::fprintf(stderr, "repose figures: %s: %zu points, %zu shared beds; cache %s\n", set.name.c_str(),
+                         plan.points.size(), plan.beds.size(), cache.c_str());
     }
     if (mpi_broadcast(world, 0) != 0) return 1;
 
@@ -112,10 +116,11 @@ int figures_command(const FiguresOptions& o, int* argc, char*** argv) {
     const int signal = ran.signal;
     const std::size_t interrupted = ran.unfinished;
     if (signal || interrupted) {
-        std::fprintf(stderr,
-                     "repose figures: stopped%s with %zu runs unfinished (their checkpoints are in %s); no report written.\n"
-                     "repose figures: continue with the same command; finished runs are not run again\n",
-                     signal ? (signal == 15 ? " by SIGTERM" : " by SIGINT") : "", interrupted, cache.c_str());
+        std::fprintf(
+            stderr,
+            "repose figures: stopped%s with %zu runs unfinished (their checkpoints are in %s); no report written.\n"
+            "repose figures: continue with the same command; finished runs are not run again\n",
+            signal ? (signal == 15 ? " by SIGTERM" : " by SIGINT") : "", interrupted, cache.c_str());
         return signal ? 128 + signal : 1;
     }
 
@@ -146,7 +151,8 @@ int figures_command(const FiguresOptions& o, int* argc, char*** argv) {
                     files.images.emplace_back(im.point + ": " + im.view + " view", name);
                 }
             } else {
-                for (const auto& file : write_figure_files(d, set.chart_width_px, set.chart_height_px, out + "/figures"))
+                for (const auto& file :
+                     write_figure_files(d, set.chart_width_px, set.chart_height_px, out + "/figures"))
                     files.charts.push_back("figures/" + file);
             }
             in.figures.push_back(std::move(d));
@@ -161,8 +167,10 @@ int figures_command(const FiguresOptions& o, int* argc, char*** argv) {
     std::size_t failed = 0, empty = 0;
     for (const auto& p : points) failed += !p.ok;
     for (const auto& f : in.figures) empty += f.empty;
-    if (!o.quiet && failed) std::fprintf(stderr, "repose figures: %zu of %zu points failed (see the report)\n", failed, points.size());
-    if (!o.quiet && empty) std::fprintf(stderr, "repose figures: %zu figures have no simulated data (see the report)\n", empty);
+    if (!o.quiet && failed)
+        std::fprintf(stderr, "repose figures: %zu of %zu points failed (see the report)\n", failed, points.size());
+    if (!o.quiet && empty)
+        std::fprintf(stderr, "repose figures: %zu figures have no simulated data (see the report)\n", empty);
     std::fprintf(stderr, "repose figures: report %s/report.html (also report.md, values.json)\n", out.c_str());
     return failed ? 4 : 0;
 }

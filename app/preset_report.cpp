@@ -15,7 +15,8 @@ const char* boundary_of(const Scene& s) { return axial_boundary_name(s.drum); }
 }  // namespace
 
 const nlohmann::json& measured_presets_study() {
-    static const nlohmann::json study = *measured_presets_text() ? nlohmann::json::parse(measured_presets_text()) : nlohmann::json();
+    static const nlohmann::json study =
+        *measured_presets_text() ? nlohmann::json::parse(measured_presets_text()) : nlohmann::json();
     return study;
 }
 
@@ -27,9 +28,13 @@ nlohmann::json preset_json(const Scene& scene) {
     for (auto it = settings.begin(); it != settings.end(); ++it) {
         const nlohmann::json* v = find_path(resolved, it.key());
         if (!v || !json_values_match(*v, it.value()))
-            overridden.push_back({{"key", it.key()}, {"preset_value", it.value()}, {"scene_value", v ? *v : nlohmann::json(nullptr)}});
+            overridden.push_back(
+                {{"key", it.key()}, {"preset_value", it.value()}, {"scene_value", v ? *v : nlohmann::json(nullptr)}});
     }
-    nlohmann::json out = {{"name", preset.name}, {"summary", preset.summary}, {"settings", settings}, {"overridden_by_scene", overridden}};
+    nlohmann::json out = {{"name", preset.name},
+                          {"summary", preset.summary},
+                          {"settings", settings},
+                          {"overridden_by_scene", overridden}};
 
     nlohmann::json measured = nullptr;
     std::string note;
@@ -48,27 +53,30 @@ nlohmann::json preset_json(const Scene& scene) {
                        "\" than this build's preset: rerun configs/figures/presets_small.json";
                 continue;
             }
-            measured = {{"study", study["made_by"]},
-                        {"study_revision", study["git_revision"]},
-                        {"entry", it.key()},
-                        {"study_scene", study["reference"]["scene"]},
-                        {"reference_settings", study["reference"]["settings"]},
-                        {"runs", e["runs"]},
-                        {"relative_cost", e.value("relative_cost", nlohmann::json(nullptr))},
-                        {"errors", e["errors"]},
-                        {"what", study["what"]},
-                        {"scale_note",
-                         "measured on the study's small drum; the error at another drum size, speed or material may differ: "
-                         "data/studies/tradeoff/ measured fast and balanced once each on the paper's drum, where fast reads "
-                         "the end cap steeper (docs/presets-and-accuracy.md)"}};
+            measured = {
+                {"study", study["made_by"]},
+                {"study_revision", study["git_revision"]},
+                {"entry", it.key()},
+                {"study_scene", study["reference"]["scene"]},
+                {"reference_settings", study["reference"]["settings"]},
+                {"runs", e["runs"]},
+                {"relative_cost", e.value("relative_cost", nlohmann::json(nullptr))},
+                {"errors", e["errors"]},
+                {"what", study["what"]},
+                {"scale_note",
+                 "measured on the study's small drum; the error at another drum size, speed or material may differ: "
+                 "data/studies/tradeoff/ measured fast and balanced once each on the paper's drum, where fast reads "
+                 "the end cap steeper (docs/presets-and-accuracy.md)"}};
             note.clear();
             break;
         }
         if (measured.is_null() && note.empty())
-            note = std::string("the preset study did not measure \"") + preset.name + "\" with a " + boundary_of(scene) + " axial boundary";
+            note = std::string("the preset study did not measure \"") + preset.name + "\" with a " +
+                   boundary_of(scene) + " axial boundary";
     }
     if (!overridden.empty() && !measured.is_null())
-        measured["override_note"] = "this scene sets some of the preset's keys itself; the measured error is for the preset's values";
+        measured["override_note"] =
+            "this scene sets some of the preset's keys itself; the measured error is for the preset's values";
     out["measured"] = measured;
     if (!note.empty()) out["measured_note"] = note;
     return out;
@@ -76,13 +84,16 @@ nlohmann::json preset_json(const Scene& scene) {
 
 nlohmann::json model_json(const Scene& scene) {
     return {{"axial_boundary", boundary_of(scene)},
-            {"chosen_by", scene.drum.auto_choice.empty() ? "the scene (drum.axial_boundary)" : "auto: " + scene.drum.auto_choice},
+            {"chosen_by",
+             scene.drum.auto_choice.empty() ? "the scene (drum.axial_boundary)" : "auto: " + scene.drum.auto_choice},
             {"length_m", scene.drum.length_m},
-            {"stands_for_length_m", scene.drum.requested_length_m > 0 ? scene.drum.requested_length_m : scene.drum.length_m}};
+            {"stands_for_length_m",
+             scene.drum.requested_length_m > 0 ? scene.drum.requested_length_m : scene.drum.length_m}};
 }
 
 void print_preset_and_model(const nlohmann::json& preset, const nlohmann::json& model, std::FILE* out) {
-    std::fprintf(out, "repose: preset %s (%s)\n", preset["name"].get<std::string>().c_str(), preset["summary"].get<std::string>().c_str());
+    std::fprintf(out, "repose: preset %s (%s)\n", preset["name"].get<std::string>().c_str(),
+                 preset["summary"].get<std::string>().c_str());
     for (const auto& o : preset["overridden_by_scene"])
         std::fprintf(out, "repose:   the scene sets %s = %s itself (preset: %s)\n", o["key"].get<std::string>().c_str(),
                      o["scene_value"].dump().c_str(), o["preset_value"].dump().c_str());
@@ -96,7 +107,9 @@ void print_preset_and_model(const nlohmann::json& preset, const nlohmann::json& 
                           it.value()["bias"].get<double>(), it.value()["err"].get<double>());
             line += buf;
         }
-        std::fprintf(out, "repose:   measured%s (%s, %s runs, its small drum) against its reference: %s; cost %.2f x the reference's\n",
+        std::fprintf(out,
+                     "repose:   measured%s (%s, %s runs, its small drum) against its reference: %s; cost %.2f x the "
+                     "reference's\n",
                      preset["overridden_by_scene"].empty() ? "" : " for the preset's own values",
                      m["study"].get<std::string>().c_str(), m["runs"].dump().c_str(), line.c_str(),
                      m["relative_cost"].is_number() ? m["relative_cost"].get<double>() : NAN);

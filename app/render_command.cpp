@@ -31,7 +31,8 @@ Size parse_size(const std::string& text, bool even) {
     char extra = 0;
     if (std::sscanf(text.c_str(), "%dx%d%c", &s.width, &s.height, &extra) != 2 || s.width < 16 || s.height < 16 ||
         s.width > 8192 || s.height > 8192)
-        throw std::invalid_argument("--size " + text + ": expected WIDTHxHEIGHT in pixels, each 16-8192 (e.g. 1280x720)");
+        throw std::invalid_argument("--size " + text +
+                                    ": expected WIDTHxHEIGHT in pixels, each 16-8192 (e.g. 1280x720)");
     if (even && (s.width % 2 || s.height % 2))
         throw std::invalid_argument("--size " + text + ": H.264 video needs an even number of pixels each way");
     return s;
@@ -44,8 +45,10 @@ void check_out_path(const std::string& path, const char* extension) {
     if (p.extension() != extension)
         throw std::invalid_argument("--out " + path + ": expected a file name ending in " + extension);
     const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
-    if (!fs::is_directory(dir)) throw std::invalid_argument("--out " + path + ": the directory " + dir.string() + " does not exist");
-    if (::access(dir.c_str(), W_OK) != 0) throw std::invalid_argument("--out " + path + ": the directory " + dir.string() + " is not writable");
+    if (!fs::is_directory(dir))
+        throw std::invalid_argument("--out " + path + ": the directory " + dir.string() + " does not exist");
+    if (::access(dir.c_str(), W_OK) != 0)
+        throw std::invalid_argument("--out " + path + ": the directory " + dir.string() + " is not writable");
 }
 
 // The style a run was measured with: its scene's name and analysis settings.
@@ -75,7 +78,8 @@ Snapshot read_checked(const std::string& file) {
 
 std::string window_text(const AngleMeter& meter, double last_time_s) {
     char text[96];
-    std::snprintf(text, sizeof text, "t = %.3f - %.3f s (%zu snapshots)", meter.first_time_s(), last_time_s, meter.snapshots());
+    std::snprintf(text, sizeof text, "t = %.3f - %.3f s (%zu snapshots)", meter.first_time_s(), last_time_s,
+                  meter.snapshots());
     return text;
 }
 
@@ -91,8 +95,9 @@ int render_command(const RenderOptions& o) {
     check_out_path(o.out_path, ".png");
     const auto files = snapshot_files(o.path);
     if (o.index >= long(files.size()))
-        throw std::invalid_argument("--index " + std::to_string(o.index) + ": the run has " + std::to_string(files.size()) +
-                                    " snapshots (0-" + std::to_string(files.size() - 1) + ")");
+        throw std::invalid_argument("--index " + std::to_string(o.index) + ": the run has " +
+                                    std::to_string(files.size()) + " snapshots (0-" + std::to_string(files.size() - 1) +
+                                    ")");
     ViewStyle style = style_for(o, size);
     OffscreenCanvas canvas(size.width, size.height);
     Image image;
@@ -117,7 +122,9 @@ int render_command(const RenderOptions& o) {
         image = render_view(canvas, view, prepare_frame(view, s, style), style);
     }
     write_png(image, o.out_path);
-    if (!o.quiet) std::fprintf(stderr, "repose: wrote %s (%s view, %dx%d)\n", o.out_path.c_str(), view_name(view).c_str(), size.width, size.height);
+    if (!o.quiet)
+        std::fprintf(stderr, "repose: wrote %s (%s view, %dx%d)\n", o.out_path.c_str(), view_name(view).c_str(),
+                     size.width, size.height);
     return 0;
 }
 
@@ -125,7 +132,8 @@ int video_command(const RenderOptions& o) {
     const View view = parse_view(o.view);
     const Size size = parse_size(o.size, true);
     check_out_path(o.out_path, ".mp4");
-    if (!(o.fps > 0)) throw std::invalid_argument("--fps " + std::to_string(o.fps) + ": expected a positive frame rate");
+    if (!(o.fps > 0))
+        throw std::invalid_argument("--fps " + std::to_string(o.fps) + ": expected a positive frame rate");
     const auto files = snapshot_files(o.path);
     ViewStyle style = style_for(o, size);
     OffscreenCanvas canvas(size.width, size.height);
@@ -137,11 +145,15 @@ int video_command(const RenderOptions& o) {
     for (std::size_t i = 0; i < files.size(); ++i) {
         const Snapshot s = read_checked(files[i]);
         if (i == 0) style = resolved_style(style, s);  // colour ranges fixed for the whole video
-        if (i == 0) first = s;
-        else check_same_series(first, s, files.front(), files[i]);
+        if (i == 0)
+            first = s;
+        else
+            check_same_series(first, s, files.front(), files[i]);
         FrameInput in;
         if (view == View::profile) {  // the profile over the window so far
-            if (!meter) meter = std::make_unique<AngleMeter>(AngleMeterSpec{style.slice_width_m, style.slice, style.mirror_axis});
+            if (!meter)
+                meter =
+                    std::make_unique<AngleMeter>(AngleMeterSpec{style.slice_width_m, style.slice, style.mirror_axis});
             meter->on_snapshot(s);
             in.profile = meter->results();
             in.window_text = window_text(*meter, s.time_s);
@@ -150,15 +162,17 @@ int video_command(const RenderOptions& o) {
         }
         encoder.add_frame(render_view(canvas, view, in, style));
         if (tty) {
-            std::fprintf(stderr, "\r\033[K[video] frame %zu / %zu, %.1f frames/s", i + 1, files.size(), double(i + 1) / seconds_since(t0));
+            std::fprintf(stderr, "\r\033[K[video] frame %zu / %zu, %.1f frames/s", i + 1, files.size(),
+                         double(i + 1) / seconds_since(t0));
             std::fflush(stderr);
         }
     }
     encoder.finish();
     if (tty) std::fprintf(stderr, "\r\033[K");
     if (!o.quiet)
-        std::fprintf(stderr, "repose: wrote %s (%d frames, %dx%d, %.3g fps, %.3g s of video; %.1f frames/s)\n", o.out_path.c_str(),
-                     encoder.frames(), size.width, size.height, o.fps, encoder.frames() / o.fps, encoder.frames() / seconds_since(t0));
+        std::fprintf(stderr, "repose: wrote %s (%d frames, %dx%d, %.3g fps, %.3g s of video; %.1f frames/s)\n",
+                     o.out_path.c_str(), encoder.frames(), size.width, size.height, o.fps, encoder.frames() / o.fps,
+                     encoder.frames() / seconds_since(t0));
     return 0;
 }
 
@@ -190,13 +204,17 @@ int render_bench_command(const RenderBenchOptions& o) {
         Image first = render_view(canvas, view, prepare_frame(view, snaps[0], style), style);  // shaders compile here
         const double warm_up = seconds_since(w0);
         const auto t0 = std::chrono::steady_clock::now();
-        for (int k = 1; k < o.frames; ++k) render_view(canvas, view, prepare_frame(view, snaps[std::size_t(k)], style), style);
+        for (int k = 1; k < o.frames; ++k)
+            render_view(canvas, view, prepare_frame(view, snaps[std::size_t(k)], style), style);
         const double render_s = seconds_since(t0) / (o.frames - 1);
         const auto p0 = std::chrono::steady_clock::now();
         const std::string png = encode_png(first);
         const double png_s = seconds_since(p0);
-        views[view_name(view)] = {{"frames_per_second", 1 / render_s}, {"seconds_per_frame", render_s},
-                                  {"first_frame_seconds", warm_up}, {"png_encode_seconds", png_s}, {"png_bytes", png.size()}};
+        views[view_name(view)] = {{"frames_per_second", 1 / render_s},
+                                  {"seconds_per_frame", render_s},
+                                  {"first_frame_seconds", warm_up},
+                                  {"png_encode_seconds", png_s},
+                                  {"png_bytes", png.size()}};
     }
     // The whole video path: render, pipe, encode, finish; the lightest and the heaviest view.
     const fs::path dir = fs::temp_directory_path() / ("repose-bench-" + std::to_string(::getpid()));
@@ -215,19 +233,20 @@ int render_bench_command(const RenderBenchOptions& o) {
         video[view_name(view)] = {{"frames_per_second", o.frames / video_s}, {"mp4_bytes", fs::file_size(mp4)}};
     }
     fs::remove_all(dir);
-    nlohmann::json out = {{"particles", base.size()}, {"width_px", size.width}, {"height_px", size.height}, {"frames", o.frames},
-                          {"views", views}, {"video_path", video}};
+    nlohmann::json out = {{"particles", base.size()}, {"width_px", size.width}, {"height_px", size.height},
+                          {"frames", o.frames},       {"views", views},         {"video_path", video}};
     if (o.json) {
         std::printf("%s\n", out.dump().c_str());
     } else {
-        std::printf("render bench: %zu grains (synthetic bed), %dx%d, %d frames per view\n", base.size(), size.width, size.height, o.frames);
+        std::printf("render bench: %zu grains (synthetic bed), %dx%d, %d frames per view\n", base.size(), size.width,
+                    size.height, o.frames);
         for (auto it = views.begin(); it != views.end(); ++it)
             std::printf("  %-8s %6.1f frames/s  (first frame %.2f s, PNG %.3f s)\n", it.key().c_str(),
                         it.value()["frames_per_second"].get<double>(), it.value()["first_frame_seconds"].get<double>(),
                         it.value()["png_encode_seconds"].get<double>());
         for (auto it = video.begin(); it != video.end(); ++it)
-            std::printf("  video path, %-6s (render + ffmpeg H.264, start to finished file): %.1f frames/s\n", it.key().c_str(),
-                        it.value()["frames_per_second"].get<double>());
+            std::printf("  video path, %-6s (render + ffmpeg H.264, start to finished file): %.1f frames/s\n",
+                        it.key().c_str(), it.value()["frames_per_second"].get<double>());
     }
     return 0;
 }

@@ -65,15 +65,17 @@ std::vector<InitialGrain> load_bed(const Scene& scene) {
 // run goes on along the same trajectory and ends where a run of the amended scene from the
 // start would have ended. A window that reached past N now ends with the run; one that would
 // start after it is dropped (with its saved state). Returns what changed, in words.
-std::vector<std::string> amend_measure_rev(nlohmann::json& document, nlohmann::json& saved_observers, const Scene& scene,
-                                           const RunCursor& cursor, double time_s, double measure_rev, const std::string& dir) {
+std::vector<std::string> amend_measure_rev(nlohmann::json& document, nlohmann::json& saved_observers,
+                                           const Scene& scene, const RunCursor& cursor, double time_s,
+                                           double measure_rev, const std::string& dir) {
     char buf[400];
     const double rev = revolution_s(scene.drum.omega_rpm);
     const double measured_rev = cursor.phase == RunCursor::measure ? (time_s - cursor.phase_start_s) / rev : 0.0;
     std::snprintf(buf, sizeof buf, " --measure-rev %g", measure_rev);
     const std::string key = "--resume " + dir + buf;
     if (measured_rev > measure_rev * (1 + 1e-9)) {
-        std::snprintf(buf, sizeof buf, ": the run has measured %.6g revolutions already; expected at least that", measured_rev);
+        std::snprintf(buf, sizeof buf, ": the run has measured %.6g revolutions already; expected at least that",
+                      measured_rev);
         throw ConfigError(key + buf);
     }
     std::vector<std::string> changes;
@@ -88,17 +90,18 @@ std::vector<std::string> amend_measure_rev(nlohmann::json& document, nlohmann::j
         nlohmann::json& list = document["analysis"]["windows"];
         if (w.skip_rev >= measure_rev * (1 - 1e-9)) {
             list.erase(k);
-            if (saved_observers.contains("windows") && saved_observers["windows"].size() > k) saved_observers["windows"].erase(k);
-            std::snprintf(buf, sizeof buf, "window %s dropped: it starts after %g revolutions of measurement", w.name.c_str(),
-                          w.skip_rev);
+            if (saved_observers.contains("windows") && saved_observers["windows"].size() > k)
+                saved_observers["windows"].erase(k);
+            std::snprintf(buf, sizeof buf, "window %s dropped: it starts after %g revolutions of measurement",
+                          w.name.c_str(), w.skip_rev);
             changes.push_back(buf);
         } else if (w.window_rev > 0 && w.skip_rev + w.window_rev > measure_rev * (1 + 1e-9)) {
             // To 12 digits, as a config would write it (4 - 1 is 3, 0.06 - 0.04 is 0.02).
             std::snprintf(buf, sizeof buf, "%.12g", measure_rev - w.skip_rev);
             const double window_rev = std::strtod(buf, nullptr);
             list[k]["window_rev"] = window_rev;
-            std::snprintf(buf, sizeof buf, "window %s: window_rev %g -> %g (it ends with the measurement)", w.name.c_str(),
-                          w.window_rev, window_rev);
+            std::snprintf(buf, sizeof buf, "window %s: window_rev %g -> %g (it ends with the measurement)",
+                          w.name.c_str(), w.window_rev, window_rev);
             changes.push_back(buf);
         }
     }
@@ -120,8 +123,9 @@ std::string duration_text(double seconds) {
 
 std::string progress_text(const Progress& p) {
     char buf[200];
-    std::snprintf(buf, sizeof buf, "[%s] %.4g / %.4g s simulated (%.1f %%), %.0f steps/s, phase ETA %s", p.phase, p.phase_time_s,
-                  p.phase_duration_s, p.phase_duration_s > 0 ? 100 * p.phase_time_s / p.phase_duration_s : 0.0, p.steps_per_second,
+    std::snprintf(buf, sizeof buf, "[%s] %.4g / %.4g s simulated (%.1f %%), %.0f steps/s, phase ETA %s", p.phase,
+                  p.phase_time_s, p.phase_duration_s,
+                  p.phase_duration_s > 0 ? 100 * p.phase_time_s / p.phase_duration_s : 0.0, p.steps_per_second,
                   duration_text(p.eta_s).c_str());
     return buf;
 }
@@ -156,9 +160,9 @@ int run_command(const RunOptions& options) {
     Scene scene;
     std::unique_ptr<Engine> engine;
     RunCursor cursor;
-    nlohmann::json resume_observers;  // the meters' state a checkpoint carries
+    nlohmann::json resume_observers;                      // the meters' state a checkpoint carries
     nlohmann::json amendments = nlohmann::json::array();  // what resumes changed in the scene (--measure-rev), in words
-    std::size_t amendments_carried = 0;                    // of those, made by earlier resumes
+    std::size_t amendments_carried = 0;                   // of those, made by earlier resumes
     // The thread counts the run's sessions used, from the step each began: the sum of forces
     // is bit-identical for one count, so a run resumed with another matches neither.
     nlohmann::json threads_history = nlohmann::json::array();
@@ -167,8 +171,10 @@ int run_command(const RunOptions& options) {
         if (resume) {
             Checkpoint ck;
             if (!fs::exists(checkpoint_path(dir)) && fs::exists(fs::path(dir) / "result.json"))
-                throw ConfigError("--resume " + dir + ": the run there is complete (result.json); there is nothing to resume. "
-                                  "To run it again, use repose run SCENE --out " + dir + " --force");
+                throw ConfigError("--resume " + dir +
+                                  ": the run there is complete (result.json); there is nothing to resume. "
+                                  "To run it again, use repose run SCENE --out " +
+                                  dir + " --force");
             try {
                 ck = read_checkpoint(checkpoint_path(dir));
             } catch (const std::exception& e) {
@@ -184,11 +190,15 @@ int run_command(const RunOptions& options) {
             const Grains& g = ck.engine.grains;
             check_saved_grains(g, scene);
             std::vector<InitialGrain> grains(g.size());
-            for (std::size_t i = 0; i < g.size(); ++i) grains[i] = {g.id[i], g.position[i], g.velocity[i], 2.0 * g.radius[i]};
+            for (std::size_t i = 0; i < g.size(); ++i)
+                grains[i] = {g.id[i], g.position[i], g.velocity[i], 2.0 * g.radius[i]};
             engine = std::make_unique<Engine>(scene, &grains);
             if (scene_hash(engine->scene()) != ck.header.value("scene_hash", ""))
-                throw ConfigError("--resume " + dir + ": the checkpoint's scene resolves differently in this build of repose "
-                                  "(scene_hash " + scene_hash(engine->scene()) + ", checkpoint " + ck.header.value("scene_hash", "") + ")");
+                throw ConfigError("--resume " + dir +
+                                  ": the checkpoint's scene resolves differently in this build of repose "
+                                  "(scene_hash " +
+                                  scene_hash(engine->scene()) + ", checkpoint " + ck.header.value("scene_hash", "") +
+                                  ")");
             check_saved_state(ck.engine, *engine);
             engine->restore(ck.engine);
             cursor = cursor_from_json(ck.header.at("cursor"));
@@ -198,8 +208,8 @@ int run_command(const RunOptions& options) {
             amendments = ck.header.value("amendments", nlohmann::json::array());
             amendments_carried = amendments.size();
             if (options.measure_rev > 0) {
-                for (const auto& change : amend_measure_rev(document, resume_observers, engine->scene(), cursor, engine->time_s(),
-                                                            options.measure_rev, dir))
+                for (const auto& change : amend_measure_rev(document, resume_observers, engine->scene(), cursor,
+                                                            engine->time_s(), options.measure_rev, dir))
                     amendments.push_back(change);
                 scene = resumed_scene(document);
                 engine = std::make_unique<Engine>(scene, &grains);
@@ -226,27 +236,31 @@ int run_command(const RunOptions& options) {
         std::fprintf(stderr, "repose: %s: %s\n", resume ? "error" : "scene error", what.c_str());
         return 2;
     } catch (const std::exception& e) {
-        if (resume) std::fprintf(stderr, "repose: error: --resume %s: %s\n", dir.c_str(), e.what());
-        else std::fprintf(stderr, "repose: error: %s: %s\n", options.scene_path.c_str(), e.what());
+        if (resume)
+            std::fprintf(stderr, "repose: error: --resume %s: %s\n", dir.c_str(), e.what());
+        else
+            std::fprintf(stderr, "repose: error: %s: %s\n", options.scene_path.c_str(), e.what());
         return 2;
     }
     engine->set_threads(options.threads);
     if (threads_history.empty() || threads_history.back().value("threads", 0) != options.threads) {
         if (resume && !threads_history.empty() && !options.quiet)
             std::fprintf(stderr,
-                         "repose: warning: resuming with --threads %d where the run had %d: the result will not be bit-identical "
+                         "repose: warning: resuming with --threads %d where the run had %d: the result will not be "
+                         "bit-identical "
                          "to an uninterrupted run with either count (cost.threads_history records it)\n",
                          options.threads, threads_history.back().value("threads", 0));
         threads_history.push_back({{"threads", options.threads}, {"from_step", engine->steps()}});
     }
     const Scene& sc = engine->scene();
     const std::string hash = scene_hash(sc);
-    const OutDirCleanup cleanup = prepare_out_dir(dir, resume ? std::string() : options.scene_path, hash, options.force, resume, cursor.report.snapshots);
+    const OutDirCleanup cleanup = prepare_out_dir(dir, resume ? std::string() : options.scene_path, hash, options.force,
+                                                  resume, cursor.report.snapshots);
     if (!cleanup.removed.empty() && !options.quiet) {
         std::string list;
         for (std::size_t k = 0; k < cleanup.removed.size() && k < 4; ++k) list += (k ? ", " : "") + cleanup.removed[k];
-        std::fprintf(stderr, "repose: removed %zu file(s) of an earlier run in %s (%s%s)\n", cleanup.removed.size(), dir.c_str(), list.c_str(),
-                     cleanup.removed.size() > 4 ? ", ..." : "");
+        std::fprintf(stderr, "repose: removed %zu file(s) of an earlier run in %s (%s%s)\n", cleanup.removed.size(),
+                     dir.c_str(), list.c_str(), cleanup.removed.size() > 4 ? ", ..." : "");
     }
     const nlohmann::json preset = preset_json(sc), model = model_json(sc);
     if (!options.quiet) {
@@ -281,7 +295,8 @@ int run_command(const RunOptions& options) {
         AngleMeterSpec spec = meter_spec;
         if (w.slice_width_m > 0) spec.slice_width_m = w.slice_width_m;
         windows.push_back(std::make_unique<WindowMeter>(w.name, RevolutionWindow{w.skip_rev, w.window_rev}, spec,
-                                                        revolution_s(sc.drum.omega_rpm), sc.output.snapshot_interval_s));
+                                                        revolution_s(sc.drum.omega_rpm),
+                                                        sc.output.snapshot_interval_s));
     }
     std::unique_ptr<RenderObserver> renderer;
     if (!sc.output.renders.empty())
@@ -302,7 +317,8 @@ int run_command(const RunOptions& options) {
                 if (w_saved.size() != windows.size()) throw std::runtime_error("it saved another number of windows");
                 for (std::size_t k = 0; k < windows.size(); ++k) windows[k]->restore(w_saved[k]);
             } catch (const std::exception& e) {
-                std::fprintf(stderr, "repose: error: --resume %s: the checkpoint's measurements: %s\n", dir.c_str(), e.what());
+                std::fprintf(stderr, "repose: error: --resume %s: the checkpoint's measurements: %s\n", dir.c_str(),
+                             e.what());
                 return 2;
             }
         } else {
@@ -324,8 +340,10 @@ int run_command(const RunOptions& options) {
         for (auto* o : replay) o->on_snapshot(s);
     }
     if (resume && !replay.empty() && !keep_snapshots) {
-        std::fprintf(stderr, "repose: error: --resume %s: the checkpoint needs its snapshots replayed, and this run keeps none\n",
-                     dir.c_str());
+        std::fprintf(
+            stderr,
+            "repose: error: --resume %s: the checkpoint needs its snapshots replayed, and this run keeps none\n",
+            dir.c_str());
         return 2;
     }
 
@@ -364,16 +382,19 @@ int run_command(const RunOptions& options) {
         last_checkpoint = Clock::now();
         last_checkpoint_step = engine->steps();
         char buf[96];
-        std::snprintf(buf, sizeof buf, "step %llu, t = %.6g s", static_cast<unsigned long long>(engine->steps()), engine->time_s());
+        std::snprintf(buf, sizeof buf, "step %llu, t = %.6g s", static_cast<unsigned long long>(engine->steps()),
+                      engine->time_s());
         last_good = buf;
     };
     hooks.at_boundary = [&](const RunCursor& c) {
         const bool stop = g_stop_signal != 0;
         bool due = stop;
         const std::uint64_t step = engine->steps();
-        if (!due && options.checkpoint_every_steps > 0 && step % std::uint64_t(options.checkpoint_every_steps) == 0) due = true;
+        if (!due && options.checkpoint_every_steps > 0 && step % std::uint64_t(options.checkpoint_every_steps) == 0)
+            due = true;
         if (!due && options.checkpoint_every_minutes > 0 && (step & 63) == 0 &&
-            std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >= 60.0 * options.checkpoint_every_minutes)
+            std::chrono::duration<double>(Clock::now() - last_checkpoint).count() >=
+                60.0 * options.checkpoint_every_minutes)
             due = true;
         if (due && step != last_checkpoint_step) write_state(c);
         return stop;
@@ -392,9 +413,11 @@ int run_command(const RunOptions& options) {
         if (tty_progress) std::fprintf(stderr, "\r\033[K");
         std::fprintf(stderr, "repose: simulation stopped: %s\n", e.what());
         if (!last_good.empty())
-            std::fprintf(stderr, "repose: the last good checkpoint (%s) is %s\n", last_good.c_str(), checkpoint_path(dir).c_str());
+            std::fprintf(stderr, "repose: the last good checkpoint (%s) is %s\n", last_good.c_str(),
+                         checkpoint_path(dir).c_str());
         else if (fs::exists(checkpoint_path(dir)))
-            std::fprintf(stderr, "repose: the last good checkpoint is %s (from before this session)\n", checkpoint_path(dir).c_str());
+            std::fprintf(stderr, "repose: the last good checkpoint is %s (from before this session)\n",
+                         checkpoint_path(dir).c_str());
         return 3;
     }
     if (tty_progress) std::fprintf(stderr, "\r\033[K");
@@ -403,8 +426,8 @@ int run_command(const RunOptions& options) {
         std::fprintf(stderr,
                      "repose: stopped by %s at step %llu (t = %.6g s, %s phase); checkpoint %s\n"
                      "repose: continue with: repose run --resume %s\n",
-                     sig == SIGTERM ? "SIGTERM" : "SIGINT", static_cast<unsigned long long>(engine->steps()), engine->time_s(),
-                     phase_name(cursor.phase), checkpoint_path(dir).c_str(), dir.c_str());
+                     sig == SIGTERM ? "SIGTERM" : "SIGINT", static_cast<unsigned long long>(engine->steps()),
+                     engine->time_s(), phase_name(cursor.phase), checkpoint_path(dir).c_str(), dir.c_str());
         return 128 + sig;
     }
 
@@ -416,7 +439,8 @@ int run_command(const RunOptions& options) {
         outputs["renders"] = r["renders"];
         render_cost = {{"render_seconds", r["render_seconds"]}, {"engine_wait_seconds", r["engine_wait_seconds"]}};
     }
-    if (report.settle_ran && sc.output.settled_bed && fs::exists(dir + "/settled_bed.vtp")) outputs["settled_bed"] = "settled_bed.vtp";
+    if (report.settle_ran && sc.output.settled_bed && fs::exists(dir + "/settled_bed.vtp"))
+        outputs["settled_bed"] = "settled_bed.vtp";
 
     nlohmann::json derived = derived_json(*engine);
     derived["fill_level"] = report.fill_level;
@@ -469,8 +493,11 @@ int run_command(const RunOptions& options) {
         periodic_patch(angles);
         // No angle at all (no snapshot measured, or none had a surface): no regime either, and
         // the run says so with its exit status (5) rather than a label that reads like a result.
-        auto has_value = [](const nlohmann::json& e) { return e.is_object() && e.contains("value") && e["value"].is_number(); };
-        if (!has_value(angles.value("theta_middle_deg", nlohmann::json())) && !has_value(angles.value("theta_endcap_deg", nlohmann::json()))) {
+        auto has_value = [](const nlohmann::json& e) {
+            return e.is_object() && e.contains("value") && e["value"].is_number();
+        };
+        if (!has_value(angles.value("theta_middle_deg", nlohmann::json())) &&
+            !has_value(angles.value("theta_endcap_deg", nlohmann::json()))) {
             measured_no_angle = true;
             angles["regime"] = nullptr;
             angles["warnings"].push_back("no angle was measured: the run has no regime and exits with status 5");
@@ -497,8 +524,11 @@ int run_command(const RunOptions& options) {
     fs::remove_all(fs::path(dir) / "checkpoint", ec);  // a complete run needs none
 
     if (!options.quiet) {
-        std::fprintf(stderr, "repose: fill level %.3f%s; %zu snapshots; %.3g particle-steps/s; max overlap %.3g %% (pairs), %.3g %% (walls)\n",
-                     report.fill_level, report.settle_ran && !report.settled ? " (settle hit settle_max_s before rest)" : "",
+        std::fprintf(stderr,
+                     "repose: fill level %.3f%s; %zu snapshots; %.3g particle-steps/s; max overlap %.3g %% (pairs), "
+                     "%.3g %% (walls)\n",
+                     report.fill_level,
+                     report.settle_ran && !report.settled ? " (settle hit settle_max_s before rest)" : "",
                      writer.count(), report.particle_steps_per_second, 100 * engine->max_pair_overlap(),
                      100 * engine->max_wall_overlap());
         if (an.enabled && result.contains("theta_middle_deg")) {
@@ -516,8 +546,9 @@ int run_command(const RunOptions& options) {
         std::fprintf(stderr, "repose: wrote %s/result.json\n", dir.c_str());
     }
     if (measured_no_angle) {
-        std::fprintf(stderr, "repose: warning: no angle was measured (%s); exit status 5\n",
-                     result.value("snapshots", 0) == 0 ? "no snapshot was measured" : "no snapshot showed a free surface");
+        std::fprintf(
+            stderr, "repose: warning: no angle was measured (%s); exit status 5\n",
+            result.value("snapshots", 0) == 0 ? "no snapshot was measured" : "no snapshot showed a free surface");
         return 5;
     }
     return 0;

@@ -22,16 +22,17 @@ constexpr double kPi = 3.14159265358979323846;
 std::string fmt(double v, const char* f = "%.4g") { return number_text(v, f); }
 std::string pm(double v, double e, const char* f = "%.4g") { return plus_minus_text(v, e, f); }
 
-
 std::string at_text(const nlohmann::json& at) {
     if (at.empty()) return "(base scene)";
     std::string s;
     for (auto it = at.begin(); it != at.end(); ++it)
-        s += (s.empty() ? "" : ", ") + it.key() + " = " + (it.value().is_string() ? it.value().get<std::string>() : it.value().dump());
+        s += (s.empty() ? "" : ", ") + it.key() + " = " +
+             (it.value().is_string() ? it.value().get<std::string>() : it.value().dump());
     return s;
 }
 
-const Rgb kColours[] = {{0.12, 0.35, 0.75}, {0.85, 0.35, 0.1}, {0.15, 0.6, 0.25}, {0.55, 0.2, 0.65}, {0.6, 0.5, 0.1}, {0.3, 0.3, 0.3}};
+const Rgb kColours[] = {{0.12, 0.35, 0.75}, {0.85, 0.35, 0.1}, {0.15, 0.6, 0.25},
+                        {0.55, 0.2, 0.65},  {0.6, 0.5, 0.1},   {0.3, 0.3, 0.3}};
 Rgb colour(std::size_t k) { return kColours[k % (sizeof kColours / sizeof kColours[0])]; }
 
 // The evaluation the calibration's values are measured by: the verifying run, else none.
@@ -75,7 +76,9 @@ nlohmann::json calibration_values(const CalibrationReportInput& in) {
     v["results_revision"] = in.results_revision;
     v["status"] = search_state_name(s.state());
     v["reason"] = s.reason();
-    v["method"] = "sequential response surface: star screen, local linear fit per target, Gauss-Newton on chi2 in the identified directions, verify";
+    v["method"] =
+        "sequential response surface: star screen, local linear fit per target, Gauss-Newton on chi2 in the identified "
+        "directions, verify";
     v["preset"] = spec.preset.empty() ? nlohmann::json(nullptr) : nlohmann::json(spec.preset);
     v["parameters"] = nlohmann::json::array();
     for (std::size_t j = 0; j < spec.parameters.size(); ++j) {
@@ -113,7 +116,9 @@ nlohmann::json calibration_values(const CalibrationReportInput& in) {
         const auto& sens = s.sensitivity();
         nlohmann::json sc = nlohmann::json::array();
         for (std::size_t j = 0; j < spec.parameters.size(); ++j) {
-            nlohmann::json per = {{"key", spec.parameters[j].key}, {"moves_a_target", bool(sens.moves[j])}, {"slopes", nlohmann::json::array()}};
+            nlohmann::json per = {{"key", spec.parameters[j].key},
+                                  {"moves_a_target", bool(sens.moves[j])},
+                                  {"slopes", nlohmann::json::array()}};
             for (std::size_t t = 0; t < spec.targets.size(); ++t)
                 per["slopes"].push_back({{"target", t},
                                          {"per_unit", json_number(sens.slope(Eigen::Index(t), Eigen::Index(j)))},
@@ -127,8 +132,11 @@ nlohmann::json calibration_values(const CalibrationReportInput& in) {
     int n_measured = 0;
     for (std::size_t t = 0; t < spec.targets.size(); ++t) {
         const auto& target = spec.targets[t];
-        nlohmann::json e = {{"quantity", target.quantity->name}, {"at", target.at}, {"value", target.measured.value},
-                            {"error", target.measured.error}, {"origin", target.origin}};
+        nlohmann::json e = {{"quantity", target.quantity->name},
+                            {"at", target.at},
+                            {"value", target.measured.value},
+                            {"error", target.measured.error},
+                            {"origin", target.origin}};
         if (s.has_fit()) {
             e["predicted"] = json_number(fit.predicted[t]);
             e["predicted_err"] = json_number(fit.predicted_err[t]);
@@ -143,15 +151,18 @@ nlohmann::json calibration_values(const CalibrationReportInput& in) {
         }
         v["targets"].push_back(e);
     }
-    if (n_measured) v["chi2_measured_at_calibration"] = chi2_measured, v["targets_measured_at_calibration"] = n_measured;
+    if (n_measured)
+        v["chi2_measured_at_calibration"] = chi2_measured, v["targets_measured_at_calibration"] = n_measured;
     v["evaluations"] = nlohmann::json::array();
     double core_s = 0;
     std::size_t runs = 0, cached = 0;
     for (std::size_t k = 0; k < s.history().size(); ++k) {
         const Evaluation& e = s.history()[k];
         nlohmann::json values = nlohmann::json::array();
-        for (const auto& m : e.values) values.push_back({{"value", json_number(m.value)}, {"err", json_number(m.error)}});
-        nlohmann::json row = {{"index", k}, {"stage", e.stage}, {"theta", e.theta}, {"objective_chi2", json_number(s.objective(e))},
+        for (const auto& m : e.values)
+            values.push_back({{"value", json_number(m.value)}, {"err", json_number(m.error)}});
+        nlohmann::json row = {{"index", k},       {"stage", e.stage},
+                              {"theta", e.theta}, {"objective_chi2", json_number(s.objective(e))},
                               {"values", values}, {"core_s", e.cost_core_s}};
         if (k < in.outcome->records.size()) {
             const auto& r = in.outcome->records[k];
@@ -164,8 +175,9 @@ nlohmann::json calibration_values(const CalibrationReportInput& in) {
         core_s += e.cost_core_s;
         v["evaluations"].push_back(row);
     }
-    v["cost"] = {{"core_hours_measured", core_s / 3600}, {"evaluations", s.history().size()}, {"point_runs", runs},
-                 {"from_cache_this_session", cached}, {"session_wall_s", in.session_wall_s}, {"cache", in.cache_dir}};
+    v["cost"] = {
+        {"core_hours_measured", core_s / 3600}, {"evaluations", s.history().size()},   {"point_runs", runs},
+        {"from_cache_this_session", cached},    {"session_wall_s", in.session_wall_s}, {"cache", in.cache_dir}};
     return v;
 }
 
@@ -211,7 +223,8 @@ void write_calibration_report(const CalibrationReportInput& in, const std::strin
         zero.x = {0.5, double(M) + 0.5};
         zero.y = {0, 0};
         c.series.push_back(zero);
-        draw(c, "sensitivity", "How far each target moves across each parameter's screen (the star's two points), with 1-sigma bars");
+        draw(c, "sensitivity",
+             "How far each target moves across each parameter's screen (the star's two points), with 1-sigma bars");
     }
     if (!s.history().empty()) {
         ChartSpec c;
@@ -221,9 +234,11 @@ void write_calibration_report(const CalibrationReportInput& in, const std::strin
         ChartSeries ser;
         ser.name = "chi^2 per target";
         ser.colour = colour(0);
-        for (std::size_t k = 0; k < s.history().size(); ++k) ser.x.push_back(double(k)), ser.y.push_back(s.objective(s.history()[k]) / double(M));
+        for (std::size_t k = 0; k < s.history().size(); ++k)
+            ser.x.push_back(double(k)), ser.y.push_back(s.objective(s.history()[k]) / double(M));
         c.series.push_back(ser);
-        draw(c, "objective", "chi^2 per target of each evaluation against the targets, in the order they ran (screen, steps, verify)");
+        draw(c, "objective",
+             "chi^2 per target of each evaluation against the targets, in the order they ran (screen, steps, verify)");
     }
     {
         const std::string axis = common_axis(spec);
@@ -234,7 +249,8 @@ void write_calibration_report(const CalibrationReportInput& in, const std::strin
         c.legend_left = true;
         std::vector<std::string> quantities;
         for (const auto& t : spec.targets)
-            if (std::find(quantities.begin(), quantities.end(), t.quantity->name) == quantities.end()) quantities.push_back(t.quantity->name);
+            if (std::find(quantities.begin(), quantities.end(), t.quantity->name) == quantities.end())
+                quantities.push_back(t.quantity->name);
         std::size_t colour_index = 0;
         for (const auto& q : quantities) {
             ChartSeries target, start, calibrated;
@@ -249,22 +265,26 @@ void write_calibration_report(const CalibrationReportInput& in, const std::strin
             for (std::size_t t = 0; t < M; ++t) {
                 if (spec.targets[t].quantity->name != q) continue;
                 const double x = axis.empty() ? double(t + 1) : spec.targets[t].at.begin().value().get<double>();
-                target.x.push_back(x), target.y.push_back(spec.targets[t].measured.value), target.err.push_back(spec.targets[t].measured.error);
+                target.x.push_back(x), target.y.push_back(spec.targets[t].measured.value),
+                    target.err.push_back(spec.targets[t].measured.error);
                 if (!s.history().empty()) {
                     const Measured& m = s.history()[0].values[t];
                     start.x.push_back(x), start.y.push_back(m.value), start.err.push_back(m.error);
                 }
                 if (ver) {
-                    calibrated.x.push_back(x), calibrated.y.push_back(ver->values[t].value), calibrated.err.push_back(ver->values[t].error);
+                    calibrated.x.push_back(x), calibrated.y.push_back(ver->values[t].value),
+                        calibrated.err.push_back(ver->values[t].error);
                 } else if (s.has_fit()) {
-                    calibrated.x.push_back(x), calibrated.y.push_back(fit.predicted[t]), calibrated.err.push_back(fit.predicted_err[t]);
+                    calibrated.x.push_back(x), calibrated.y.push_back(fit.predicted[t]),
+                        calibrated.err.push_back(fit.predicted_err[t]);
                 }
             }
             for (auto* ser : {&target, &start, &calibrated})
                 if (!ser->x.empty()) c.series.push_back(*ser);
         }
         c.legend_room = 0.5;
-        draw(c, "targets", "The targets (diamonds, 1-sigma bars), the model at the start, and the model at the calibrated values");
+        draw(c, "targets",
+             "The targets (diamonds, 1-sigma bars), the model at the start, and the model at the calibrated values");
     }
     // The 68 % joint region (delta chi^2 = 2.30) of the most correlated identified pair.
     std::string region_note;
@@ -273,15 +293,16 @@ void write_calibration_report(const CalibrationReportInput& in, const std::strin
         double best = -1;
         for (std::size_t i = 0; i < P; ++i)
             for (std::size_t j = i + 1; j < P; ++j)
-                if (fit.identified[i] && fit.identified[j] && std::abs(fit.correlation(Eigen::Index(i), Eigen::Index(j))) > best)
+                if (fit.identified[i] && fit.identified[j] &&
+                    std::abs(fit.correlation(Eigen::Index(i), Eigen::Index(j))) > best)
                     best = std::abs(fit.correlation(Eigen::Index(i), Eigen::Index(j))), a = int(i), b = int(j);
         if (a >= 0) {
             Eigen::Matrix2d C;
             C << fit.covariance(a, a), fit.covariance(a, b), fit.covariance(b, a), fit.covariance(b, b);
             Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> e(C);
             ChartSpec c;
-            c.title = "68 % confidence region: " + spec.parameters[std::size_t(a)].key + " and " + spec.parameters[std::size_t(b)].key +
-                      " (correlation " + fmt(fit.correlation(a, b), "%.2f") + ")";
+            c.title = "68 % confidence region: " + spec.parameters[std::size_t(a)].key + " and " +
+                      spec.parameters[std::size_t(b)].key + " (correlation " + fmt(fit.correlation(a, b), "%.2f") + ")";
             c.x_title = spec.parameters[std::size_t(a)].key;
             c.y_title = spec.parameters[std::size_t(b)].key;
             ChartSeries ring, centre, evaluated;
@@ -291,8 +312,10 @@ void write_calibration_report(const CalibrationReportInput& in, const std::strin
             const double k = std::sqrt(2.30);
             for (int n = 0; n <= 120; ++n) {
                 const double phi = 2 * kPi * n / 120;
-                const Eigen::Vector2d d = e.eigenvectors() * Eigen::Vector2d(k * std::sqrt(std::max(0.0, e.eigenvalues()(0))) * std::cos(phi),
-                                                                             k * std::sqrt(std::max(0.0, e.eigenvalues()(1))) * std::sin(phi));
+                const Eigen::Vector2d d =
+                    e.eigenvectors() *
+                    Eigen::Vector2d(k * std::sqrt(std::max(0.0, e.eigenvalues()(0))) * std::cos(phi),
+                                    k * std::sqrt(std::max(0.0, e.eigenvalues()(1))) * std::sin(phi));
                 ring.x.push_back(fit.theta[std::size_t(a)] + d(0));
                 ring.y.push_back(fit.theta[std::size_t(b)] + d(1));
             }
@@ -307,11 +330,14 @@ void write_calibration_report(const CalibrationReportInput& in, const std::strin
                 // Only those near the region, or the chart's scale hides it.
                 const double dx = (ev.theta[std::size_t(a)] - fit.theta[std::size_t(a)]) / std::sqrt(C(0, 0));
                 const double dy = (ev.theta[std::size_t(b)] - fit.theta[std::size_t(b)]) / std::sqrt(C(1, 1));
-                if (std::abs(dx) < 6 && std::abs(dy) < 6) evaluated.x.push_back(ev.theta[std::size_t(a)]), evaluated.y.push_back(ev.theta[std::size_t(b)]);
+                if (std::abs(dx) < 6 && std::abs(dy) < 6)
+                    evaluated.x.push_back(ev.theta[std::size_t(a)]), evaluated.y.push_back(ev.theta[std::size_t(b)]);
             }
             c.series = {ring, centre};
             if (!evaluated.x.empty()) c.series.push_back(evaluated);
-            draw(c, "confidence", "The joint 68 % region of the two most correlated identified parameters (and the evaluations within 6 sigma of it)");
+            draw(c, "confidence",
+                 "The joint 68 % region of the two most correlated identified parameters (and the evaluations within 6 "
+                 "sigma of it)");
         } else {
             region_note = "No 2-D confidence region: fewer than two parameters are identified.";
         }
@@ -320,29 +346,35 @@ void write_calibration_report(const CalibrationReportInput& in, const std::strin
     // ---- the document
     ReportDocument doc;
     doc.title = "repose calibration: " + spec.name;
-    doc.provenance = std::string("repose ") + REPOSE_VERSION + ", git " + REPOSE_GIT_REVISION + ", results revision " + in.results_revision + ", " +
-                     utc_now() + (spec.source.empty() ? "" : ", from " + spec.source);
+    doc.provenance = std::string("repose ") + REPOSE_VERSION + ", git " + REPOSE_GIT_REVISION + ", results revision " +
+                     in.results_revision + ", " + utc_now() + (spec.source.empty() ? "" : ", from " + spec.source);
     auto& summary = doc.section("Result");
-    summary.paragraph(std::string("Status: ") + search_state_name(s.state()) + " (" + s.reason() + "). " + std::to_string(s.history().size()) +
-                      " evaluations of " + std::to_string(spec.groups.size()) + " condition(s) each, " +
-                      fmt(values["cost"]["core_hours_measured"].get<double>(), "%.3g") + " core-hours measured from the runs' own records" +
+    summary.paragraph(std::string("Status: ") + search_state_name(s.state()) + " (" + s.reason() + "). " +
+                      std::to_string(s.history().size()) + " evaluations of " + std::to_string(spec.groups.size()) +
+                      " condition(s) each, " + fmt(values["cost"]["core_hours_measured"].get<double>(), "%.3g") +
+                      " core-hours measured from the runs' own records" +
                       (spec.preset.empty() ? "" : ", at preset " + spec.preset) + ".");
     if (s.has_fit()) {
         DocTable t{{"parameter", "calibrated", "start", "bounds", "identified"}, {}};
         for (std::size_t j = 0; j < P; ++j) {
             const auto& p = spec.parameters[j];
-            t.rows.push_back({p.key, fit.identified[j] ? pm(fit.theta[j], fit.err[j]) : fmt(fit.theta[j]) + " (not determined)", fmt(p.start),
-                              "[" + fmt(p.min) + ", " + fmt(p.max) + "]",
-                              fit.identified[j] ? (fit.theta[j] <= p.min || fit.theta[j] >= p.max ? "yes, at a bound" : "yes") : "no"});
+            t.rows.push_back(
+                {p.key, fit.identified[j] ? pm(fit.theta[j], fit.err[j]) : fmt(fit.theta[j]) + " (not determined)",
+                 fmt(p.start), "[" + fmt(p.min) + ", " + fmt(p.max) + "]",
+                 fit.identified[j] ? (fit.theta[j] <= p.min || fit.theta[j] >= p.max ? "yes, at a bound" : "yes")
+                                   : "no"});
         }
         summary.table(t);
         if (fit.dof > 0)
-            summary.paragraph("chi^2 = " + fmt(fit.chi2, "%.3g") + " for " + std::to_string(fit.dof) + " degrees of freedom (chi^2/dof = " +
-                              fmt(fit.chi2 / fit.dof, "%.3g") + "), on the response surface at the calibrated values; " +
-                              (values.contains("chi2_measured_at_calibration")
-                                   ? "the verifying run's own measurements give chi^2 = " + fmt(values["chi2_measured_at_calibration"].get<double>(), "%.3g") +
-                                         " over " + std::to_string(values["targets_measured_at_calibration"].get<int>()) + " targets."
-                                   : "the calibrated values were not run (the search did not reach its verification)."));
+            summary.paragraph(
+                "chi^2 = " + fmt(fit.chi2, "%.3g") + " for " + std::to_string(fit.dof) +
+                " degrees of freedom (chi^2/dof = " + fmt(fit.chi2 / fit.dof, "%.3g") +
+                "), on the response surface at the calibrated values; " +
+                (values.contains("chi2_measured_at_calibration")
+                     ? "the verifying run's own measurements give chi^2 = " +
+                           fmt(values["chi2_measured_at_calibration"].get<double>(), "%.3g") + " over " +
+                           std::to_string(values["targets_measured_at_calibration"].get<int>()) + " targets."
+                     : "the calibrated values were not run (the search did not reach its verification)."));
         std::vector<std::string> open;
         for (const auto& u : fit.unidentified) open.push_back("Not identified by these targets: " + u);
         summary.bullets(open);
@@ -352,7 +384,9 @@ void write_calibration_report(const CalibrationReportInput& in, const std::strin
             for (std::size_t a = 0; a < P; ++a) {
                 std::vector<std::string> row{spec.parameters[a].key};
                 for (std::size_t b = 0; b < P; ++b)
-                    row.push_back(fit.identified[a] && fit.identified[b] ? fmt(fit.correlation(Eigen::Index(a), Eigen::Index(b)), "%.2f") : "-");
+                    row.push_back(fit.identified[a] && fit.identified[b]
+                                      ? fmt(fit.correlation(Eigen::Index(a), Eigen::Index(b)), "%.2f")
+                                      : "-");
                 cor.rows.push_back(row);
             }
             summary.table(cor);
@@ -363,40 +397,51 @@ void write_calibration_report(const CalibrationReportInput& in, const std::strin
     }
     auto& targets = doc.section("Targets");
     {
-        DocTable t{{"#", "quantity", "at", "target", "calibrated (measured)", "residual (sigma)", "response surface", "pull (sigma)", "from"}, {}};
+        DocTable t{{"#", "quantity", "at", "target", "calibrated (measured)", "residual (sigma)", "response surface",
+                    "pull (sigma)", "from"},
+                   {}};
         for (std::size_t k = 0; k < M; ++k) {
             const auto& target = spec.targets[k];
             const auto& row = values["targets"][k];
             const bool m = row.contains("measured_at_calibration");
-            t.rows.push_back({std::to_string(k + 1), target.quantity->name, at_text(target.at), pm(target.measured.value, target.measured.error),
-                              m ? pm(number_at(row, {"measured_at_calibration", "value"}), number_at(row, {"measured_at_calibration", "err"})) : "-",
+            t.rows.push_back({std::to_string(k + 1), target.quantity->name, at_text(target.at),
+                              pm(target.measured.value, target.measured.error),
+                              m ? pm(number_at(row, {"measured_at_calibration", "value"}),
+                                     number_at(row, {"measured_at_calibration", "err"}))
+                                : "-",
                               m ? fmt(number_at(row, {"measured_at_calibration", "residual_sigma"}), "%+.2f") : "-",
-                              s.has_fit() ? pm(fit.predicted[k], fit.predicted_err[k]) : "-", s.has_fit() ? fmt(fit.pull[k], "%+.2f") : "-",
-                              target.origin});
+                              s.has_fit() ? pm(fit.predicted[k], fit.predicted_err[k]) : "-",
+                              s.has_fit() ? fmt(fit.pull[k], "%+.2f") : "-", target.origin});
         }
         targets.table(t);
-        targets.paragraph("Residual: (target - the verifying run's value) / the combined error; pull: the same against the fitted response surface.");
+        targets.paragraph(
+            "Residual: (target - the verifying run's value) / the combined error; pull: the same against the fitted "
+            "response surface.");
     }
     if (s.screened()) {
         auto& screen = doc.section("Sensitivity screen (at the start)");
         DocTable t{{"target"}, {}};
         for (const auto& p : spec.parameters) t.columns.push_back("d/d " + p.key);
         for (std::size_t k = 0; k < M; ++k) {
-            std::vector<std::string> row{std::to_string(k + 1) + ": " + spec.targets[k].quantity->name + " at " + at_text(spec.targets[k].at)};
+            std::vector<std::string> row{std::to_string(k + 1) + ": " + spec.targets[k].quantity->name + " at " +
+                                         at_text(spec.targets[k].at)};
             for (std::size_t j = 0; j < P; ++j)
-                row.push_back(pm(s.sensitivity().slope(Eigen::Index(k), Eigen::Index(j)), s.sensitivity().slope_err(Eigen::Index(k), Eigen::Index(j)), "%.3g"));
+                row.push_back(pm(s.sensitivity().slope(Eigen::Index(k), Eigen::Index(j)),
+                                 s.sensitivity().slope_err(Eigen::Index(k), Eigen::Index(j)), "%.3g"));
             t.rows.push_back(row);
         }
         screen.table(t);
         std::vector<std::string> idle;
         for (std::size_t j = 0; j < P; ++j)
             if (!s.sensitivity().moves[j])
-                idle.push_back(spec.parameters[j].key + " moves no target by 2 sigma across its screen step of ±" + fmt(s.sensitivity().step[j], "%.3g") +
+                idle.push_back(spec.parameters[j].key + " moves no target by 2 sigma across its screen step of ±" +
+                               fmt(s.sensitivity().step[j], "%.3g") +
                                ": these targets cannot determine it at this resolution");
         screen.bullets(idle);
     }
     auto& figures = doc.section("Figures");
-    for (const auto& [id, caption] : charts) figures.figure(caption, "figures/" + id + ".png", "figures/" + id + ".svg");
+    for (const auto& [id, caption] : charts)
+        figures.figure(caption, "figures/" + id + ".png", "figures/" + id + ".svg");
     auto& evals = doc.section("Evaluations");
     {
         DocTable t{{"#", "stage"}, {}};
@@ -411,7 +456,8 @@ void write_calibration_report(const CalibrationReportInput& in, const std::strin
             std::string status;
             if (k < in.outcome->records.size())
                 for (std::size_t g = 0; g < in.outcome->records[k].status.size(); ++g)
-                    status += (status.empty() ? "" : "; ") + in.outcome->records[k].models[g] + " " + in.outcome->records[k].status[g];
+                    status += (status.empty() ? "" : "; ") + in.outcome->records[k].models[g] + " " +
+                              in.outcome->records[k].status[g];
             row.push_back(status);
             t.rows.push_back(row);
         }
@@ -421,25 +467,35 @@ void write_calibration_report(const CalibrationReportInput& in, const std::strin
     }
     auto& method = doc.section("Method");
     method.paragraph(
-        "A sequential response surface (docs/calibration.md): a star screen around the start (each parameter +- its step), a linear "
-        "response per target fitted by weighted least squares to the evaluations around the current centre, a Gauss-Newton step on chi^2 "
-        "through the eigenvectors of the Fisher matrix (a direction the targets do not pin to within half the box, or along which no "
-        "target responds beyond the slopes' own noise, is left where it is and reported as not identified), a new star wherever a step "
-        "goes more than half a star width, and the end when a new estimate lies within the previous one's 1-sigma ellipsoid; the "
-        "estimate is then run once to be measured. Uncertainties: the targets' errors and the surface's own through the Fisher matrix, "
+        "A sequential response surface (docs/calibration.md): a star screen around the start (each parameter +- its "
+        "step), a linear "
+        "response per target fitted by weighted least squares to the evaluations around the current centre, a "
+        "Gauss-Newton step on chi^2 "
+        "through the eigenvectors of the Fisher matrix (a direction the targets do not pin to within half the box, or "
+        "along which no "
+        "target responds beyond the slopes' own noise, is left where it is and reported as not identified), a new star "
+        "wherever a step "
+        "goes more than half a star width, and the end when a new estimate lies within the previous one's 1-sigma "
+        "ellipsoid; the "
+        "estimate is then run once to be measured. Uncertainties: the targets' errors and the surface's own through "
+        "the Fisher matrix, "
         "plus the slopes' errors acting on the residuals.");
 
     // The result as a material a scene can name: copy it to data/materials/NAME.json.
     {
         const nlohmann::json resolved = scene_to_json(parse_scene(calibrated_scene(in)));
-        nlohmann::json material = {{"name", spec.name + "_calibrated"},
-                                   {"summary", "calibrated by repose calibrate (" + spec.name + ", " + search_state_name(s.state()) + ")"},
-                                   {"source", spec.source},
-                                   {"grains", {{"diameter_m", resolved["grains"]["diameter_m"]}, {"density_kg_m3", resolved["grains"]["density_kg_m3"]}}},
-                                   {"contact", resolved["contact"]}};
+        nlohmann::json material = {
+            {"name", spec.name + "_calibrated"},
+            {"summary", "calibrated by repose calibrate (" + spec.name + ", " + search_state_name(s.state()) + ")"},
+            {"source", spec.source},
+            {"grains",
+             {{"diameter_m", resolved["grains"]["diameter_m"]},
+              {"density_kg_m3", resolved["grains"]["density_kg_m3"]}}},
+            {"contact", resolved["contact"]}};
         nlohmann::json cal = nlohmann::json::array();
         for (const auto& p : values["parameters"]) cal.push_back(p);
-        material["calibration"] = {{"status", values["status"]}, {"parameters", cal}, {"git_revision", REPOSE_GIT_REVISION}};
+        material["calibration"] = {
+            {"status", values["status"]}, {"parameters", cal}, {"git_revision", REPOSE_GIT_REVISION}};
         write_file_atomic(dir + "/calibrated_material.json", material.dump(2) + "\n");
     }
     write_file_atomic(dir + "/calibration.json", values.dump(2) + "\n");

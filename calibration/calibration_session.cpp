@@ -13,10 +13,13 @@ namespace repose {
 
 namespace {
 
-std::string sweep_name(std::size_t evaluation, std::size_t group) { return "e" + std::to_string(evaluation) + "_c" + std::to_string(group); }
+std::string sweep_name(std::size_t evaluation, std::size_t group) {
+    return "e" + std::to_string(evaluation) + "_c" + std::to_string(group);
+}
 
 // A figure set in code: one sweep (one point) per evaluation and condition group.
-FigureSet batch_set(const CalibrationSpec& spec, const std::vector<std::vector<double>>& batch, std::size_t first_index) {
+FigureSet batch_set(const CalibrationSpec& spec, const std::vector<std::vector<double>>& batch,
+                    std::size_t first_index) {
     FigureSet set;
     set.name = spec.name;
     set.source = spec.source;
@@ -45,8 +48,8 @@ double bed_core_s(const std::string& dir) {
 
 }  // namespace
 
-CalibrationOutcome run_calibration(const CalibrationSpec& spec, ResponseSurfaceSearch& search, const CalibrationSessionOptions& o,
-                                   const MpiWorld& world) {
+CalibrationOutcome run_calibration(const CalibrationSpec& spec, ResponseSurfaceSearch& search,
+                                   const CalibrationSessionOptions& o, const MpiWorld& world) {
     CalibrationOutcome out;
     std::set<std::string> beds_counted;  // a bed's cost counts once, for the first evaluation that used it
     const bool root = world.rank == 0;
@@ -63,13 +66,16 @@ CalibrationOutcome run_calibration(const CalibrationSpec& spec, ResponseSurfaceS
 
         if (o.dry_run && jobs_missing(jobs) > 0) {
             if (root) {
-                std::printf("next: %s of %zu evaluation(s) at %zu condition(s), %zu evaluation(s) done before it (from the cache)\n",
-                            search.proposed_stage().c_str(), batch.size(), spec.groups.size(), first);
+                std::printf(
+                    "next: %s of %zu evaluation(s) at %zu condition(s), %zu evaluation(s) done before it (from the "
+                    "cache)\n",
+                    search.proposed_stage().c_str(), batch.size(), spec.groups.size(), first);
                 print_plan(plan, jobs, {});
             }
             out.dry_run_stopped = true;
             out.estimated_core_s_next = plan_cost(jobs, false) / kPlanningParticleStepsPerCoreSecond;
-            out.estimated_core_s_per_evaluation = plan_cost(jobs, true) / kPlanningParticleStepsPerCoreSecond / double(batch.size());
+            out.estimated_core_s_per_evaluation =
+                plan_cost(jobs, true) / kPlanningParticleStepsPerCoreSecond / double(batch.size());
             out.next_batch_size = batch.size();
             return out;
         }
@@ -94,13 +100,16 @@ CalibrationOutcome run_calibration(const CalibrationSpec& spec, ResponseSurfaceS
                 rec.point_keys.push_back(p.key);
                 rec.point_dirs.push_back(po.dir);
                 rec.status.push_back(po.ok ? (po.cached ? "cached" : "ran") : "failed: " + po.message);
-                rec.models.push_back(p.scene.drum.periodic_axis ? "periodic slab" : p.scene.drum.mirror_axis ? "half drum" : "whole drum");
+                rec.models.push_back(p.scene.drum.periodic_axis ? "periodic slab"
+                                     : p.scene.drum.mirror_axis ? "half drum"
+                                                                : "whole drum");
                 rec.estimated_particle_steps += p.cost_estimate;
                 rec.from_cache += po.cached;
                 // A point two evaluations share (the same scene) costs once.
                 bool first_use = true;
                 for (std::size_t k2 = 0; k2 < k; ++k2)
-                    for (std::size_t g2 = 0; g2 < spec.groups.size(); ++g2) first_use = first_use && point_of_sweep.at(sweep_name(first + k2, g2)) != i;
+                    for (std::size_t g2 = 0; g2 < spec.groups.size(); ++g2)
+                        first_use = first_use && point_of_sweep.at(sweep_name(first + k2, g2)) != i;
                 for (const auto& earlier : out.records)
                     for (const auto& key : earlier.point_keys) first_use = first_use && key != p.key;
                 if (po.ok && first_use) rec.core_s += result_wall_s(po.result);

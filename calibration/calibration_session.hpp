@@ -25,23 +25,23 @@ struct CalibrationSessionOptions {
 // What one evaluation ran: a point per condition group.
 struct EvaluationRecord {
     std::vector<std::string> point_keys, point_dirs, status;  // per group
-    std::vector<std::string> models;                           // per group: "periodic slab", "half drum", "whole drum"
-    double core_s = 0;   // the runs' own wall seconds (one thread each), beds it settled included
+    std::vector<std::string> models;                          // per group: "periodic slab", "half drum", "whole drum"
+    double core_s = 0;  // the runs' own wall seconds (one thread each), beds it settled included
     double estimated_particle_steps = 0;
     std::size_t from_cache = 0;
 };
 
 struct CalibrationOutcome {
-    std::vector<EvaluationRecord> records;  // one per evaluation in the search's history
-    int signal = 0;                         // stopped by SIGINT/SIGTERM
-    std::size_t unfinished = 0;             // runs left unfinished (then no result)
-    bool dry_run_stopped = false;           // the dry run reached a batch the cache lacks
-    double estimated_core_s_next = 0;       // the dry run: that batch's estimate (what the cache lacks of it)
+    std::vector<EvaluationRecord> records;       // one per evaluation in the search's history
+    int signal = 0;                              // stopped by SIGINT/SIGTERM
+    std::size_t unfinished = 0;                  // runs left unfinished (then no result)
+    bool dry_run_stopped = false;                // the dry run reached a batch the cache lacks
+    double estimated_core_s_next = 0;            // the dry run: that batch's estimate (what the cache lacks of it)
     double estimated_core_s_per_evaluation = 0;  // the dry run: that batch's estimate per evaluation, cached or not
     std::size_t next_batch_size = 0;
 };
 
-CalibrationOutcome run_calibration(const CalibrationSpec& spec, ResponseSurfaceSearch& search, const CalibrationSessionOptions& options,
-                                   const MpiWorld& world);
+CalibrationOutcome run_calibration(const CalibrationSpec& spec, ResponseSurfaceSearch& search,
+                                   const CalibrationSessionOptions& options, const MpiWorld& world);
 
 }  // namespace repose

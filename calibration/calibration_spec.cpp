@@ -41,7 +41,9 @@ nlohmann::json cell_value(const std::string& text) {
 std::string condition_label(const nlohmann::json& at) {
     if (at.empty()) return "the base scene";
     std::string s;
-    for (auto it = at.begin(); it != at.end(); ++it) s += (s.empty() ? "" : ", ") + it.key() + " = " + (it.value().is_string() ? it.value().get<std::string>() : it.value().dump());
+    for (auto it = at.begin(); it != at.end(); ++it)
+        s += (s.empty() ? "" : ", ") + it.key() + " = " +
+             (it.value().is_string() ? it.value().get<std::string>() : it.value().dump());
     return s;
 }
 
@@ -75,7 +77,8 @@ void inline_target(const nlohmann::json& doc, const std::string& path, std::vect
     out.push_back(std::move(t));
 }
 
-void csv_targets(const nlohmann::json& doc, const std::string& path, const std::string& base_dir, std::vector<CalibrationTarget>& out) {
+void csv_targets(const nlohmann::json& doc, const std::string& path, const std::string& base_dir,
+                 std::vector<CalibrationTarget>& out) {
     JsonReader r(doc, path);
     const std::string written = r.string("csv", "");
     if (written.empty()) r.fail("csv", "a CSV file path (relative to the calibration file)");
@@ -88,20 +91,25 @@ void csv_targets(const nlohmann::json& doc, const std::string& path, const std::
     if (!r.has("columns") || !r.raw("columns").is_object()) r.fail("columns", columns_expected);
     const nlohmann::json& columns = r.raw("columns");
     for (auto it = columns.begin(); it != columns.end(); ++it)
-        if (!it.value().is_string()) JsonReader(columns, r.path_of("columns")).fail(it.key(), "a CSV column name (a string)");
+        if (!it.value().is_string())
+            JsonReader(columns, r.path_of("columns")).fail(it.key(), "a CSV column name (a string)");
     if (!columns.contains("value")) r.fail("columns", std::string(columns_expected) + " (\"value\" is missing)");
     const double fallback_error = r.has("error") ? r.positive("error", NAN) : NAN;
     nlohmann::json rows = nlohmann::json::object(), range = nlohmann::json::object();
     if (r.has("rows")) {
         rows = r.raw("rows");
-        if (!rows.is_object()) r.fail("rows", "an object of CSV columns and the values a row must have, e.g. {\"series\": \"experiment_MRI\"}");
+        if (!rows.is_object())
+            r.fail("rows",
+                   "an object of CSV columns and the values a row must have, e.g. {\"series\": \"experiment_MRI\"}");
     }
     if (r.has("range")) {
         range = r.raw("range");
         bool good = range.is_object();
         for (auto it = range.begin(); good && it != range.end(); ++it)
-            good = it.value().is_array() && it.value().size() == 2 && it.value()[0].is_number() && it.value()[1].is_number();
-        if (!good) r.fail("range", "an object of CSV columns and [min, max] ranges a row must lie in, e.g. {\"x\": [8, 40]}");
+            good = it.value().is_array() && it.value().size() == 2 && it.value()[0].is_number() &&
+                   it.value()[1].is_number();
+        if (!good)
+            r.fail("range", "an object of CSV columns and [min, max] ranges a row must lie in, e.g. {\"x\": [8, 40]}");
     }
     r.reject_unknown_keys();
 
@@ -109,7 +117,8 @@ void csv_targets(const nlohmann::json& doc, const std::string& path, const std::
     if (!std::filesystem::is_regular_file(file, ec))
         throw ConfigError(r.path_of("csv") + " = \"" + written + "\": " + file + " is not a readable file");
     if (std::filesystem::file_size(file, ec) > (std::uintmax_t(64) << 20))
-        throw ConfigError(r.path_of("csv") + " = \"" + written + "\": " + file + " is larger than 64 MiB: expected a table of targets");
+        throw ConfigError(r.path_of("csv") + " = \"" + written + "\": " + file +
+                          " is larger than 64 MiB: expected a table of targets");
     std::ifstream in(file);
     if (!in) throw ConfigError(r.path_of("csv") + " = \"" + written + "\": cannot read " + file);
     std::string line;
@@ -121,7 +130,8 @@ void csv_targets(const nlohmann::json& doc, const std::string& path, const std::
         if (it == index.end()) {
             std::string names;
             for (const auto& h : header) names += (names.empty() ? "" : ", ") + h;
-            throw ConfigError(path + ".columns." + role + " = \"" + name + "\": expected a column of " + file + " (" + names + ")");
+            throw ConfigError(path + ".columns." + role + " = \"" + name + "\": expected a column of " + file + " (" +
+                              names + ")");
         }
         return it->second;
     };
@@ -145,11 +155,13 @@ void csv_targets(const nlohmann::json& doc, const std::string& path, const std::
         bool keep = true;
         for (auto it = rows.begin(); keep && it != rows.end(); ++it) {
             const nlohmann::json v = cell_value(cell(it.key()));
-            keep = json_values_match(v, it.value()) || (it.value().is_string() && cell(it.key()) == it.value().get<std::string>());
+            keep = json_values_match(v, it.value()) ||
+                   (it.value().is_string() && cell(it.key()) == it.value().get<std::string>());
         }
         for (auto it = range.begin(); keep && it != range.end(); ++it) {
             const nlohmann::json v = cell_value(cell(it.key()));
-            keep = v.is_number() && v.get<double>() >= it.value()[0].get<double>() && v.get<double>() <= it.value()[1].get<double>();
+            keep = v.is_number() && v.get<double>() >= it.value()[0].get<double>() &&
+                   v.get<double>() <= it.value()[1].get<double>();
         }
         if (!keep) continue;
         CalibrationTarget t;
@@ -160,29 +172,40 @@ void csv_targets(const nlohmann::json& doc, const std::string& path, const std::
             const std::string text = cell(it.value().get<std::string>());
             const nlohmann::json v = cell_value(text);
             if (it.key() == "value") {
-                if (!v.is_number()) throw ConfigError(where + ": column \"" + it.value().get<std::string>() + "\" = \"" + text + "\": expected a number (the value)");
+                if (!v.is_number())
+                    throw ConfigError(where + ": column \"" + it.value().get<std::string>() + "\" = \"" + text +
+                                      "\": expected a number (the value)");
                 t.measured.value = v.get<double>();
             } else if (it.key() == "error") {
-                if (v.is_number() && v.get<double>() > 0) t.measured.error = v.get<double>();
+                if (v.is_number() && v.get<double>() > 0)
+                    t.measured.error = v.get<double>();
                 else if (!v.is_null() && !(v.is_number() && v.get<double>() == 0))
-                    throw ConfigError(where + ": column \"" + it.value().get<std::string>() + "\" = \"" + text + "\": expected a positive number or nothing (the error)");
+                    throw ConfigError(where + ": column \"" + it.value().get<std::string>() + "\" = \"" + text +
+                                      "\": expected a positive number or nothing (the error)");
             } else {
-                if (v.is_null()) throw ConfigError(where + ": column \"" + it.value().get<std::string>() + "\" is empty: expected a value of " + it.key());
+                if (v.is_null())
+                    throw ConfigError(where + ": column \"" + it.value().get<std::string>() +
+                                      "\" is empty: expected a value of " + it.key());
                 t.at[it.key()] = v;
             }
         }
         if (!std::isfinite(t.measured.error)) t.measured.error = fallback_error;
         if (!std::isfinite(t.measured.error))
-            throw ConfigError(where + ": the row has no error and " + path +
-                              ".error is not given: expected an \"error\" for rows without one (one standard deviation)");
+            throw ConfigError(
+                where + ": the row has no error and " + path +
+                ".error is not given: expected an \"error\" for rows without one (one standard deviation)");
         out.push_back(std::move(t));
         ++kept;
     }
-    if (kept == 0) throw ConfigError(path + ": no row of " + file + " passes \"rows\" and \"range\": expected at least one target");
+    if (kept == 0)
+        throw ConfigError(path + ": no row of " + file +
+                          " passes \"rows\" and \"range\": expected at least one target");
 }
 
 FreeParameter parse_parameter(const nlohmann::json& doc, const std::string& path) {
-    if (!doc.is_object()) throw ConfigError(path + " = " + describe_value(doc) + ": expected {\"key\": ..., \"min\": ..., \"max\": ..., \"start\": ...}");
+    if (!doc.is_object())
+        throw ConfigError(path + " = " + describe_value(doc) +
+                          ": expected {\"key\": ..., \"min\": ..., \"max\": ..., \"start\": ...}");
     JsonReader r(doc, path);
     FreeParameter p;
     p.key = r.string("key", "");
@@ -192,10 +215,12 @@ FreeParameter parse_parameter(const nlohmann::json& doc, const std::string& path
     p.min = r.number("min", NAN);
     p.max = r.number("max", NAN);
     p.start = r.number("start", NAN);
-    if (!std::isfinite(p.min) || !std::isfinite(p.max) || !(p.min < p.max)) r.fail("max", "a finite number above min = " + describe_value(doc["min"]));
+    if (!std::isfinite(p.min) || !std::isfinite(p.max) || !(p.min < p.max))
+        r.fail("max", "a finite number above min = " + describe_value(doc["min"]));
     if (!(p.start >= p.min && p.start <= p.max)) r.fail("start", "a number within [min, max]");
     p.step = r.has("step") ? r.positive("step", 0) : 0;
-    if (p.step > (p.max - p.min) / 3) r.fail("step", "at most a third of max - min (the screen puts two points beside the start)");
+    if (p.step > (p.max - p.min) / 3)
+        r.fail("step", "at most a third of max - min (the screen puts two points beside the start)");
     r.reject_unknown_keys();
     return p;
 }
@@ -217,7 +242,8 @@ std::string number_text(double v) {
 
 }  // namespace
 
-nlohmann::json evaluation_scene(const CalibrationSpec& spec, const ConditionGroup& group, const std::vector<double>& theta) {
+nlohmann::json evaluation_scene(const CalibrationSpec& spec, const ConditionGroup& group,
+                                const std::vector<double>& theta) {
     nlohmann::json doc = spec.base;
     for (auto it = group.at.begin(); it != group.at.end(); ++it) set_path(doc, it.key(), it.value());
     set_path(doc, "analysis.needs", group.needs);
@@ -225,15 +251,18 @@ nlohmann::json evaluation_scene(const CalibrationSpec& spec, const ConditionGrou
     return doc;
 }
 
-CalibrationSpec parse_calibration(const nlohmann::json& document, const std::string& source, const std::string& base_dir) {
-    if (!document.is_object()) throw ConfigError("the calibration = " + describe_value(document) + ": expected a JSON object");
+CalibrationSpec parse_calibration(const nlohmann::json& document, const std::string& source,
+                                  const std::string& base_dir) {
+    if (!document.is_object())
+        throw ConfigError("the calibration = " + describe_value(document) + ": expected a JSON object");
     JsonReader r(document, "");
     CalibrationSpec spec;
     spec.source = source;
     spec.name = r.string("name", "calibration");
     if (r.has("base_scene") == r.has("scene"))
         r.fail(r.has("scene") ? "scene" : "base_scene",
-               "exactly one of \"base_scene\" (a scene file, relative to the calibration file) and \"scene\" (an inline scene object)");
+               "exactly one of \"base_scene\" (a scene file, relative to the calibration file) and \"scene\" (an "
+               "inline scene object)");
     if (r.has("scene")) {
         spec.base = r.raw("scene");
         if (!spec.base.is_object()) r.fail("scene", "a scene object");
@@ -248,7 +277,8 @@ CalibrationSpec parse_calibration(const nlohmann::json& document, const std::str
     }
     if (r.has("set")) {
         spec.set = r.raw("set");
-        if (!spec.set.is_object()) r.fail("set", "an object of scene key paths and values, e.g. {\"phases.measure_rev\": 2}");
+        if (!spec.set.is_object())
+            r.fail("set", "an object of scene key paths and values, e.g. {\"phases.measure_rev\": 2}");
         for (auto it = spec.set.begin(); it != spec.set.end(); ++it) {
             try {
                 set_path(spec.base, it.key(), it.value());
@@ -261,18 +291,22 @@ CalibrationSpec parse_calibration(const nlohmann::json& document, const std::str
     if (!spec.preset.empty()) spec.base["preset"] = spec.preset;
     // What an evaluation keeps: its numbers, no snapshot files (the figure-set machinery
     // also turns these off; here so that the calibrated scene does not inherit them).
-    const Scene base_scene = checked_scene(spec.base, "the base scene" + std::string(spec.set.empty() ? "" : " with \"set\"") +
-                                                          (spec.preset.empty() ? "" : " and \"preset\""));
+    const Scene base_scene =
+        checked_scene(spec.base, "the base scene" + std::string(spec.set.empty() ? "" : " with \"set\"") +
+                                     (spec.preset.empty() ? "" : " and \"preset\""));
     const nlohmann::json resolved = scene_to_json(base_scene);
 
     if (!r.has("parameters") || !r.raw("parameters").is_array() || r.raw("parameters").empty())
-        r.fail("parameters", "a non-empty list of free parameters, e.g. [{\"key\": \"contact.friction_pp\", \"min\": 0.05, \"max\": 0.6, \"start\": 0.2}]");
+        r.fail("parameters",
+               "a non-empty list of free parameters, e.g. [{\"key\": \"contact.friction_pp\", \"min\": 0.05, \"max\": "
+               "0.6, \"start\": 0.2}]");
     const auto& params = r.raw("parameters");
     for (std::size_t k = 0; k < params.size(); ++k) {
         const std::string path = "parameters[" + std::to_string(k) + "]";
         FreeParameter p = parse_parameter(params[k], path);
         for (const auto& q : spec.parameters)
-            if (q.key == p.key) throw ConfigError(path + ".key = \"" + p.key + "\": expected a key no other parameter has");
+            if (q.key == p.key)
+                throw ConfigError(path + ".key = \"" + p.key + "\": expected a key no other parameter has");
         // The key must be a number the scene knows: set it and let the scene reader judge.
         nlohmann::json probe = spec.base;
         try {
@@ -283,7 +317,8 @@ CalibrationSpec parse_calibration(const nlohmann::json& document, const std::str
         checked_scene(probe, path + ".key = \"" + p.key + "\"");
         const nlohmann::json* v = find_path(resolved, p.key);
         if (!v || !v->is_number())
-            throw ConfigError(path + ".key = \"" + p.key + "\": expected a numeric key of the scene (the resolved scene has " +
+            throw ConfigError(path + ".key = \"" + p.key +
+                              "\": expected a numeric key of the scene (the resolved scene has " +
                               (v ? describe_value(*v) : std::string("no such key")) + ")");
         for (const char* bound : {"min", "max"}) {
             nlohmann::json at_bound = spec.base;
@@ -299,11 +334,14 @@ CalibrationSpec parse_calibration(const nlohmann::json& document, const std::str
     }
 
     if (!r.has("targets") || !r.raw("targets").is_array() || r.raw("targets").empty())
-        r.fail("targets", "a non-empty list of targets, e.g. [{\"quantity\": \"theta_middle_deg\", \"at\": {\"drum.omega_rpm\": 20}, \"value\": 35, \"error\": 0.5}]");
+        r.fail("targets",
+               "a non-empty list of targets, e.g. [{\"quantity\": \"theta_middle_deg\", \"at\": {\"drum.omega_rpm\": "
+               "20}, \"value\": 35, \"error\": 0.5}]");
     const auto& targets = r.raw("targets");
     for (std::size_t k = 0; k < targets.size(); ++k) {
         const std::string path = "targets[" + std::to_string(k) + "]";
-        if (!targets[k].is_object()) throw ConfigError(path + " = " + describe_value(targets[k]) + ": expected a target object");
+        if (!targets[k].is_object())
+            throw ConfigError(path + " = " + describe_value(targets[k]) + ": expected a target object");
         if (targets[k].contains("csv"))
             csv_targets(targets[k], path, base_dir, spec.targets);
         else
@@ -316,14 +354,17 @@ CalibrationSpec parse_calibration(const nlohmann::json& document, const std::str
     }
     // A screen measures sensitivities and may have fewer targets; a calibration may not.
     if (spec.targets.size() < spec.parameters.size() && !spec.search.screen_only)
-        throw ConfigError("targets: " + std::to_string(spec.targets.size()) + " target(s) for " + std::to_string(spec.parameters.size()) +
-                          " free parameters: expected at least as many targets as parameters (a single target identifies at most one "
-                          "parameter; add targets at other conditions, or other quantities)");
+        throw ConfigError(
+            "targets: " + std::to_string(spec.targets.size()) + " target(s) for " +
+            std::to_string(spec.parameters.size()) +
+            " free parameters: expected at least as many targets as parameters (a single target identifies at most one "
+            "parameter; add targets at other conditions, or other quantities)");
 
     // Targets at the same conditions share a run.
     for (std::size_t t = 0; t < spec.targets.size(); ++t) {
         const CalibrationTarget& target = spec.targets[t];
-        auto it = std::find_if(spec.groups.begin(), spec.groups.end(), [&](const ConditionGroup& g) { return g.at == target.at; });
+        auto it = std::find_if(spec.groups.begin(), spec.groups.end(),
+                               [&](const ConditionGroup& g) { return g.at == target.at; });
         if (it == spec.groups.end()) {
             spec.groups.push_back({target.at, {}, {}, condition_label(target.at)});
             it = spec.groups.end() - 1;
@@ -333,8 +374,9 @@ CalibrationSpec parse_calibration(const nlohmann::json& document, const std::str
             if (std::find(it->needs.begin(), it->needs.end(), n) == it->needs.end()) it->needs.push_back(n);
         for (std::size_t u = 0; u < t; ++u)
             if (spec.targets[u].quantity == target.quantity && spec.targets[u].at == target.at)
-                throw ConfigError(target.origin + ": the same quantity (" + target.quantity->name + ") at the same conditions (" + it->label +
-                                  ") as " + spec.targets[u].origin + ": expected one target per quantity and conditions (combine them)");
+                throw ConfigError(target.origin + ": the same quantity (" + target.quantity->name +
+                                  ") at the same conditions (" + it->label + ") as " + spec.targets[u].origin +
+                                  ": expected one target per quantity and conditions (combine them)");
     }
     // Every condition, at the start, is a scene the checker accepts (the quantity included:
     // an end-cap target on a periodic drum is refused here).
@@ -348,8 +390,8 @@ CalibrationSpec parse_calibration(const nlohmann::json& document, const std::str
         try {
             checked_scene(evaluation_scene(spec, g, start), first.origin + " at " + g.label);
         } catch (const ConfigError& e) {
-            throw ConfigError(std::string(e.what()) + " (the target's quantity " + first.quantity->name + " needs analysis.needs " +
-                              nlohmann::json(g.needs).dump() + ")");
+            throw ConfigError(std::string(e.what()) + " (the target's quantity " + first.quantity->name +
+                              " needs analysis.needs " + nlohmann::json(g.needs).dump() + ")");
         }
     }
 
@@ -359,8 +401,9 @@ CalibrationSpec parse_calibration(const nlohmann::json& document, const std::str
         if (b.has("core_hours")) spec.search.max_core_s = b.positive("core_hours", 1) * 3600;
         b.reject_unknown_keys();
         if (spec.search.max_evaluations < 2 * spec.parameters.size() + (spec.search.screen_only ? 1 : 2))
-            b.fail("evaluations", "at least " + std::to_string(2 * spec.parameters.size() + (spec.search.screen_only ? 1 : 2)) +
-                                      " (the screen takes 2 per parameter and the start, and a step and its check follow)");
+            b.fail("evaluations",
+                   "at least " + std::to_string(2 * spec.parameters.size() + (spec.search.screen_only ? 1 : 2)) +
+                       " (the screen takes 2 per parameter and the start, and a step and its check follow)");
     } else {
         spec.search.max_evaluations = 30;
     }

@@ -46,20 +46,22 @@ struct ConditionGroup {
 
 struct CalibrationSpec {
     std::string name, source;
-    nlohmann::json base;                            // the base scene document, with "set" and the preset applied
+    nlohmann::json base;  // the base scene document, with "set" and the preset applied
     nlohmann::json set = nlohmann::json::object();
-    std::string preset;                             // "" : the scene's own
+    std::string preset;  // "" : the scene's own
     std::vector<FreeParameter> parameters;
     std::vector<CalibrationTarget> targets;
     std::vector<ConditionGroup> groups;
     SearchSettings search;
 };
 
-CalibrationSpec parse_calibration(const nlohmann::json& document, const std::string& source, const std::string& base_dir);
+CalibrationSpec parse_calibration(const nlohmann::json& document, const std::string& source,
+                                  const std::string& base_dir);
 CalibrationSpec load_calibration(const std::string& path);
 
 // The scene of one evaluation at one condition group: the base, the group's conditions and
 // needs, then the parameters.
-nlohmann::json evaluation_scene(const CalibrationSpec& spec, const ConditionGroup& group, const std::vector<double>& theta);
+nlohmann::json evaluation_scene(const CalibrationSpec& spec, const ConditionGroup& group,
+                                const std::vector<double>& theta);
 
 }  // namespace repose

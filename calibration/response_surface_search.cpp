@@ -8,9 +8,9 @@ namespace repose {
 
 namespace {
 
-constexpr double kStepLimitStars = 4;    // a step goes at most this many star widths
-constexpr double kOutsideStars = 0.5;    // a step farther than this many star widths starts a new star
-constexpr double kMinChi2Scale = 1;      // regressions are never trusted beyond their errors
+constexpr double kStepLimitStars = 4;  // a step goes at most this many star widths
+constexpr double kOutsideStars = 0.5;  // a step farther than this many star widths starts a new star
+constexpr double kMinChi2Scale = 1;    // regressions are never trusted beyond their errors
 
 std::string fmt(double v) {
     char b[32];
@@ -30,7 +30,8 @@ const char* search_state_name(SearchState s) {
     }
 }
 
-ResponseSurfaceSearch::ResponseSurfaceSearch(std::vector<FreeParameter> parameters, std::vector<Measured> targets, SearchSettings settings)
+ResponseSurfaceSearch::ResponseSurfaceSearch(std::vector<FreeParameter> parameters, std::vector<Measured> targets,
+                                             SearchSettings settings)
     : parameters_(std::move(parameters)), targets_(std::move(targets)), settings_(settings) {
     if (parameters_.empty()) throw std::invalid_argument("no free parameters");
     for (const auto& p : parameters_) {
@@ -103,7 +104,8 @@ void ResponseSurfaceSearch::compute_sensitivity() {
     }
 }
 
-bool ResponseSurfaceSearch::fit_local(CalibrationFit& out, std::vector<double>& estimate, const std::vector<double>* report_at) {
+bool ResponseSurfaceSearch::fit_local(CalibrationFit& out, std::vector<double>& estimate,
+                                      const std::vector<double>* report_at) {
     const std::size_t m = targets_.size(), p = parameters_.size();
     const Eigen::Index P = Eigen::Index(p);
     std::vector<Eigen::VectorXd> beta(m);
@@ -120,7 +122,8 @@ bool ResponseSurfaceSearch::fit_local(CalibrationFit& out, std::vector<double>& 
         for (std::size_t r = 0; r < rows.size(); ++r) {
             const Evaluation& e = history_[rows[r]];
             X(Eigen::Index(r), 0) = 1;
-            for (std::size_t j = 0; j < p; ++j) X(Eigen::Index(r), Eigen::Index(j) + 1) = (e.theta[j] - centre_[j]) / range_[j];
+            for (std::size_t j = 0; j < p; ++j)
+                X(Eigen::Index(r), Eigen::Index(j) + 1) = (e.theta[j] - centre_[j]) / range_[j];
             y(Eigen::Index(r)) = e.values[i].value;
             w(Eigen::Index(r)) = 1 / (e.values[i].error * e.values[i].error);
         }
@@ -187,14 +190,17 @@ bool ResponseSurfaceSearch::fit_local(CalibrationFit& out, std::vector<double>& 
             const double null_mean = double(n_usable);
             direction_ok[std::size_t(k)] = lambda > 0 && 1 / std::sqrt(lambda) < settings_.identifiable_fraction &&
                                            response > null_mean + 3 * std::sqrt(2 * null_mean);
-            if (direction_ok[std::size_t(k)]) next += eig.eigenvectors().col(k) * (eig.eigenvectors().col(k).dot(g) / lambda);
+            if (direction_ok[std::size_t(k)])
+                next += eig.eigenvectors().col(k) * (eig.eigenvectors().col(k).dot(g) / lambda);
         }
         // A trust region of a few star widths, then the box.
         double worst = 0;
-        for (std::size_t j = 0; j < p; ++j) worst = std::max(worst, std::abs(next(Eigen::Index(j))) * range_[j] / h_[j]);
+        for (std::size_t j = 0; j < p; ++j)
+            worst = std::max(worst, std::abs(next(Eigen::Index(j))) * range_[j] / h_[j]);
         if (worst > kStepLimitStars) next *= kStepLimitStars / worst;
         for (std::size_t j = 0; j < p; ++j) {
-            const double lo = (parameters_[j].min - centre_[j]) / range_[j], hi = (parameters_[j].max - centre_[j]) / range_[j];
+            const double lo = (parameters_[j].min - centre_[j]) / range_[j],
+                         hi = (parameters_[j].max - centre_[j]) / range_[j];
             next(Eigen::Index(j)) = std::clamp(next(Eigen::Index(j)), lo, hi);
         }
         u = next;
@@ -217,16 +223,21 @@ bool ResponseSurfaceSearch::fit_local(CalibrationFit& out, std::vector<double>& 
         // The direction in words: its main components, and how long its 1-sigma is.
         std::vector<std::size_t> order(p);
         for (std::size_t j = 0; j < p; ++j) order[j] = j;
-        std::sort(order.begin(), order.end(), [&](auto a, auto b) { return std::abs(q(Eigen::Index(a))) > std::abs(q(Eigen::Index(b))); });
+        std::sort(order.begin(), order.end(),
+                  [&](auto a, auto b) { return std::abs(q(Eigen::Index(a))) > std::abs(q(Eigen::Index(b))); });
         std::string text;
         for (std::size_t j : order) {
             const double c = q(Eigen::Index(j)) / q(Eigen::Index(order[0]));
             if (std::abs(c) < 0.2) continue;
-            text += (text.empty() ? "" : c < 0 ? " - " : " + ") + (text.empty() || std::abs(std::abs(c) - 1) < 1e-3 ? "" : fmt(std::abs(c)) + " ") +
+            text += (text.empty() ? ""
+                     : c < 0      ? " - "
+                                  : " + ") +
+                    (text.empty() || std::abs(std::abs(c) - 1) < 1e-3 ? "" : fmt(std::abs(c)) + " ") +
                     parameters_[j].key;
         }
         const double lambda = eig.eigenvalues()(k);
-        out.unidentified.push_back(text + (lambda > 0 ? " (its 1-sigma spans " + fmt(1 / std::sqrt(lambda)) + " of the box, in units of each range)"
+        out.unidentified.push_back(text + (lambda > 0 ? " (its 1-sigma spans " + fmt(1 / std::sqrt(lambda)) +
+                                                            " of the box, in units of each range)"
                                                       : " (no target moves along it)"));
     }
     // A parameter with a fifth of its weight (|q_j| > 0.45) in an open direction is not identified.
@@ -276,7 +287,8 @@ bool ResponseSurfaceSearch::fit_local(CalibrationFit& out, std::vector<double>& 
         out.predicted_err[i] = std::sqrt(std::max(0.0, x.dot(cov[i] * x)));
         out.pull[i] = (targets_[i].value - out.predicted[i]) / std::hypot(targets_[i].error, out.predicted_err[i]);
         out.chi2 += out.pull[i] * out.pull[i];
-        for (std::size_t j = 0; j < p; ++j) out.jacobian(Eigen::Index(i), Eigen::Index(j)) = beta[i](Eigen::Index(j) + 1) / range_[j];
+        for (std::size_t j = 0; j < p; ++j)
+            out.jacobian(Eigen::Index(i), Eigen::Index(j)) = beta[i](Eigen::Index(j) + 1) / range_[j];
     }
     out.dof = int(n_usable) - int(n_identified_directions);
     out.points = local_.size();
@@ -303,14 +315,15 @@ std::vector<std::vector<double>> ResponseSurfaceSearch::propose() {
         }
     }
     if (history_.size() + pending_.size() > settings_.max_evaluations) {
-        finish(SearchState::budget_spent, "the budget of " + std::to_string(settings_.max_evaluations) + " evaluations is spent (" +
-                                              std::to_string(history_.size()) + " run; the next " + proposed_stage_ + " needs " +
+        finish(SearchState::budget_spent, "the budget of " + std::to_string(settings_.max_evaluations) +
+                                              " evaluations is spent (" + std::to_string(history_.size()) +
+                                              " run; the next " + proposed_stage_ + " needs " +
                                               std::to_string(pending_.size()) + " more)");
         return {};
     }
     if (spent_core_s() >= settings_.max_core_s) {
-        finish(SearchState::budget_spent, "the budget of " + fmt(settings_.max_core_s / 3600) + " core-hours is spent (" +
-                                              fmt(spent_core_s() / 3600) + " used)");
+        finish(SearchState::budget_spent, "the budget of " + fmt(settings_.max_core_s / 3600) +
+                                              " core-hours is spent (" + fmt(spent_core_s() / 3600) + " used)");
         return {};
     }
     return pending_;
@@ -318,7 +331,8 @@ std::vector<std::vector<double>> ResponseSurfaceSearch::propose() {
 
 void ResponseSurfaceSearch::observe(const std::vector<Evaluation>& evaluations) {
     if (phase_ == Phase::done) throw std::logic_error("observe() after the search ended");
-    if (evaluations.size() != pending_.size()) throw std::logic_error("observe(): not the proposed number of evaluations");
+    if (evaluations.size() != pending_.size())
+        throw std::logic_error("observe(): not the proposed number of evaluations");
     for (std::size_t k = 0; k < evaluations.size(); ++k) {
         Evaluation e = evaluations[k];
         e.theta = pending_[k];  // the proposal is the record, whatever rounding the caller did
@@ -349,24 +363,30 @@ void ResponseSurfaceSearch::observe(const std::vector<Evaluation>& evaluations) 
         // The calibration is the estimate that was run; its uncertainty is the fit that made
         // it (refitting with the verifying run would shrink the error of an estimate that
         // run took no part in).
-        return finish(SearchState::converged, "the estimate moved less than its 1-sigma ellipsoid; verified by a run at it");
+        return finish(SearchState::converged,
+                      "the estimate moved less than its 1-sigma ellipsoid; verified by a run at it");
     }
     CalibrationFit fit;
     std::vector<double> estimate;
-    if (!fit_local(fit, estimate, nullptr)) return finish(SearchState::failed, "too few evaluations measured the targets to fit a response surface");
+    if (!fit_local(fit, estimate, nullptr))
+        return finish(SearchState::failed, "too few evaluations measured the targets to fit a response surface");
     fit_ = fit;
     has_fit_ = true;
     if (settings_.screen_only)
-        return finish(SearchState::screened, "a screen only, as asked: the sensitivities, and the first estimate from them (not run)");
+        return finish(SearchState::screened,
+                      "a screen only, as asked: the sensitivities, and the first estimate from them (not run)");
     // Converged when the new estimate lies inside the previous one's 1-sigma ellipsoid.
     double d2 = 0;
     {
         const std::size_t p = parameters_.size();
         Eigen::VectorXd d = Eigen::VectorXd::Zero(Eigen::Index(p));
-        for (std::size_t j = 0; j < p; ++j) d(Eigen::Index(j)) = fit.identified[j] ? estimate[j] - previous_estimate_[j] : 0.0;
+        for (std::size_t j = 0; j < p; ++j)
+            d(Eigen::Index(j)) = fit.identified[j] ? estimate[j] - previous_estimate_[j] : 0.0;
         Eigen::MatrixXd C = fit.covariance;
         for (std::size_t j = 0; j < p; ++j)
-            if (!fit.identified[j]) C.row(Eigen::Index(j)).setZero(), C.col(Eigen::Index(j)).setZero(), C(Eigen::Index(j), Eigen::Index(j)) = 1;
+            if (!fit.identified[j])
+                C.row(Eigen::Index(j)).setZero(), C.col(Eigen::Index(j)).setZero(),
+                    C(Eigen::Index(j), Eigen::Index(j)) = 1;
         d2 = d.dot(C.completeOrthogonalDecomposition().pseudoInverse() * d);
     }
     next_ = estimate;
@@ -377,7 +397,8 @@ void ResponseSurfaceSearch::observe(const std::vector<Evaluation>& evaluations) 
     }
     step_outside_ = false;
     for (std::size_t j = 0; j < parameters_.size(); ++j)
-        step_outside_ = step_outside_ || (fit.identified[j] && std::abs(estimate[j] - centre_[j]) > kOutsideStars * h_[j]);
+        step_outside_ =
+            step_outside_ || (fit.identified[j] && std::abs(estimate[j] - centre_[j]) > kOutsideStars * h_[j]);
     phase_ = Phase::step;
 }
 

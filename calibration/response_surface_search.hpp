@@ -36,9 +36,9 @@
 namespace repose {
 
 struct FreeParameter {
-    std::string key;   // a scene key path ("contact.friction_pp")
+    std::string key;  // a scene key path ("contact.friction_pp")
     double min = 0, max = 0, start = 0;
-    double step = 0;   // the star's half-width; 0: a sixth of max - min
+    double step = 0;  // the star's half-width; 0: a sixth of max - min
 };
 
 struct Measured {
@@ -67,15 +67,15 @@ struct Sensitivity {
 };
 
 struct CalibrationFit {
-    std::vector<double> theta, err;    // err NaN: not identified
+    std::vector<double> theta, err;           // err NaN: not identified
     Eigen::MatrixXd covariance, correlation;  // parameters x parameters (zero rows: not identified)
     std::vector<bool> identified;
-    std::vector<std::string> unidentified;  // the directions the targets leave open, in words
+    std::vector<std::string> unidentified;               // the directions the targets leave open, in words
     std::vector<double> predicted, predicted_err, pull;  // per target at theta (the response surface)
-    Eigen::MatrixXd jacobian;          // targets x parameters, per unit of each parameter
+    Eigen::MatrixXd jacobian;                            // targets x parameters, per unit of each parameter
     double chi2 = NAN;
     int dof = 0;
-    std::size_t points = 0;            // evaluations in the fit
+    std::size_t points = 0;  // evaluations in the fit
     std::vector<double> centre;
 };
 
@@ -84,7 +84,8 @@ const char* search_state_name(SearchState s);
 
 class ResponseSurfaceSearch {
 public:
-    ResponseSurfaceSearch(std::vector<FreeParameter> parameters, std::vector<Measured> targets, SearchSettings settings = {});
+    ResponseSurfaceSearch(std::vector<FreeParameter> parameters, std::vector<Measured> targets,
+                          SearchSettings settings = {});
 
     // The parameter vectors to evaluate next (with their stage); empty once the search has
     // ended, and state() says why.
@@ -99,7 +100,7 @@ public:
     bool screened() const { return screened_; }
     const Sensitivity& sensitivity() const { return sensitivity_; }
     bool has_fit() const { return has_fit_; }
-    const CalibrationFit& fit() const { return fit_; }   // the latest; at the end, the calibration
+    const CalibrationFit& fit() const { return fit_; }  // the latest; at the end, the calibration
     // chi2 of one evaluation's own measurements against the targets (the objective's trace).
     double objective(const Evaluation& e) const;
     double spent_core_s() const;
@@ -118,7 +119,7 @@ private:
     SearchSettings settings_;
     std::vector<double> h_, range_;
     std::vector<Evaluation> history_;
-    std::vector<std::size_t> local_;     // indices of the evaluations in the current fit
+    std::vector<std::size_t> local_;  // indices of the evaluations in the current fit
     std::vector<double> centre_, previous_estimate_, next_;
     enum class Phase { screen, step, verify, done } phase_ = Phase::screen;
     bool step_outside_ = false, screened_ = false, has_fit_ = false;

@@ -12,7 +12,7 @@
 namespace repose {
 
 struct TargetQuantity {
-    const char* name;          // as a calibration file names it, e.g. "theta_middle_deg"
+    const char* name;  // as a calibration file names it, e.g. "theta_middle_deg"
     const char* unit;
     const char* description;
     std::vector<const char*> needs;  // analysis.needs entries

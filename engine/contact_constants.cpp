@@ -137,13 +137,11 @@ ContactConstants derive_contact_constants(const Scene& scene, double d_min, doub
     k.zeta_pw = zeta_for_restitution(c.restitution_pw);
     const double e_floor = min_clamped_restitution();
     if (k.zeta_pp < 0)
-        throw ConfigError("contact.restitution_pp = " + num(c.restitution_pp) +
-                          ": expected at least " + num(e_floor + 0.005) +
-                          " (a linear spring-dashpot that never pulls cannot dissipate more)");
+        throw ConfigError("contact.restitution_pp = " + num(c.restitution_pp) + ": expected at least " +
+                          num(e_floor + 0.005) + " (a linear spring-dashpot that never pulls cannot dissipate more)");
     if (k.zeta_pw < 0)
-        throw ConfigError("contact.restitution_pw = " + num(c.restitution_pw) +
-                          ": expected at least " + num(e_floor + 0.005) +
-                          " (a linear spring-dashpot that never pulls cannot dissipate more)");
+        throw ConfigError("contact.restitution_pw = " + num(c.restitution_pw) + ": expected at least " +
+                          num(e_floor + 0.005) + " (a linear spring-dashpot that never pulls cannot dissipate more)");
 
     const ClampedOscillator pp = clamped_oscillator(k.zeta_pp), pw = clamped_oscillator(k.zeta_pw);
     if (c.stiffness_n_m) {
@@ -187,8 +185,8 @@ ContactConstants derive_contact_constants(const Scene& scene, double d_min, doub
             double h = k.dt_s * omega0(m);
             double zeta = calibrate_zeta(restitution, h);
             if (zeta < 0)
-                throw ConfigError(std::string(key) + " = " + num(restitution) + ": cannot be reached at dt = " +
-                                  num(k.dt_s) + " s (omega0 dt = " + num(h) +
+                throw ConfigError(std::string(key) + " = " + num(restitution) +
+                                  ": cannot be reached at dt = " + num(k.dt_s) + " s (omega0 dt = " + num(h) +
                                   "); expected a smaller time.dt_s or more time.steps_per_contact");
             table.gamma_n[i] = 2.0 * zeta * std::sqrt(k.k_n * m);
             table.gamma_t[i] = 2.0 * c.tangential_damping_ratio * std::sqrt(k.k_n * m);
@@ -205,14 +203,13 @@ ContactConstants derive_contact_constants(const Scene& scene, double d_min, doub
     const double omega = std::abs(scene.drum.omega_rpm) * 2.0 * kPi / 60.0;
     k.impact_speed_m_s = std::sqrt(2.0 * g * 2.0 * scene.drum.radius_m) + omega * scene.drum.radius_m;
     for (const auto& p : scene.particles) k.impact_speed_m_s = std::max(k.impact_speed_m_s, 2.0 * norm(p.velocity_m_s));
-    k.expected_max_overlap_pair =
-        k.impact_speed_m_s / omega0(0.5 * m_max) * pp.max_overlap_omega0 / d_max;
-    k.expected_max_overlap_wall =
-        k.impact_speed_m_s / omega0(m_max) * pw.max_overlap_omega0 / (0.5 * d_max);
+    k.expected_max_overlap_pair = k.impact_speed_m_s / omega0(0.5 * m_max) * pp.max_overlap_omega0 / d_max;
+    k.expected_max_overlap_wall = k.impact_speed_m_s / omega0(m_max) * pw.max_overlap_omega0 / (0.5 * d_max);
 
     if (k.dt_over_contact_time > 1.0 / 10.0)
-        k.notes.push_back("dt is " + num(k.dt_over_contact_time) +
-                          " of the contact time: contacts are resolved by few steps; forces and restitution lose accuracy");
+        k.notes.push_back(
+            "dt is " + num(k.dt_over_contact_time) +
+            " of the contact time: contacts are resolved by few steps; forces and restitution lose accuracy");
     if (k.expected_max_overlap_pair > 0.01)
         k.notes.push_back("expected overlaps reach " + num(100 * k.expected_max_overlap_pair) +
                           " % of the sum of radii: the contacts are soft for this scene");

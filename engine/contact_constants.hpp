@@ -66,7 +66,7 @@ struct ContactConstants {
     double mu_pp = 0, mu_pw = 0;
     double dt_s = 0;
     double dt_over_contact_time = 0;
-    double stability_dt_s = 0;            // linear stability limit for the stiffest contact
+    double stability_dt_s = 0;  // linear stability limit for the stiffest contact
     // Contact durations of the continuous model: for the smallest pair (which sets dt),
     // the mean grain's pair, and the mean grain on a wall.
     double contact_time_min_pair_s = 0, contact_time_pair_s = 0, contact_time_wall_s = 0;

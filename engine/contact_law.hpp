@@ -87,8 +87,8 @@ inline Vec3 pair_contact_force(const ContactGeometry& g, double k_n, double gamm
 }
 
 // Grain-wall contact (Eqs. 1 and 3). Returns the force on i; xi is the stored spring.
-inline Vec3 wall_contact_force(const ContactGeometry& g, double k_n, double gamma_n, double k_s, double mu_w,
-                               double dt, Vec3& xi, double& f_n_out) {
+inline Vec3 wall_contact_force(const ContactGeometry& g, double k_n, double gamma_n, double k_s, double mu_w, double dt,
+                               Vec3& xi, double& f_n_out) {
     double v_n = dot(g.v_rel, g.normal);
     double f_n = normal_force(k_n, gamma_n, g.overlap, v_n, dt);
     f_n_out = f_n;

@@ -48,7 +48,8 @@ Engine::Engine(const Scene& scene, const std::vector<InitialGrain>* initial) : s
 
     // Resolve the derived defaults so that result.json echoes concrete numbers.
     const double g = norm(scene_.gravity_m_s2);
-    if (scene_.phases.settle_rms_speed_m_s == 0.0) scene_.phases.settle_rms_speed_m_s = 0.01 * std::sqrt(std::max(g, 1e-12) * d_mean_);
+    if (scene_.phases.settle_rms_speed_m_s == 0.0)
+        scene_.phases.settle_rms_speed_m_s = 0.01 * std::sqrt(std::max(g, 1e-12) * d_mean_);
     if (scene_.output.snapshot_interval_s == 0.0) {
         double rev = scene_.drum.omega_rpm != 0.0 ? 60.0 / std::abs(scene_.drum.omega_rpm) : 1.0;
         scene_.output.snapshot_interval_s = rev / 10.0;
@@ -76,8 +77,9 @@ Engine::Engine(const Scene& scene, const std::vector<InitialGrain>* initial) : s
     inv_period_ = period_m_ > 0 ? 1.0 / period_m_ : 0.0;
     mirror_ = scene_.drum.mirror_axis;
     if (period_m_ > 0 && scene_.drum.length_m < 3 * (d_max + skin))
-        throw ConfigError("drum.length_m = " + std::to_string(scene_.drum.length_m) +
-                          ": a periodic axis needs at least 3 neighbour cells, L >= " + std::to_string(3 * (d_max + skin)) + " m");
+        throw ConfigError(
+            "drum.length_m = " + std::to_string(scene_.drum.length_m) +
+            ": a periodic axis needs at least 3 neighbour cells, L >= " + std::to_string(3 * (d_max + skin)) + " m");
     neighbours_.configure({-R, -R, 0.0}, {R, R, scene_.drum.length_m}, d_max, skin, period_m_);
     rebuild_neighbours();
     std::fill(grains_.force.begin(), grains_.force.end(), Vec3{});
@@ -131,7 +133,8 @@ void Engine::force_range_for(std::size_t lo, std::size_t hi, Vec3* f, double& ma
         for (std::uint32_t k = neighbours_.begin(i), e = neighbours_.end(i); k < e; ++k) {
             const std::uint32_t j = partner[k];
             Vec3 d = xi - x[j];
-            if constexpr (periodic) d.z -= period_m_ * std::nearbyint(d.z * inv_period_);  // nearest image across the seam
+            if constexpr (periodic)
+                d.z -= period_m_ * std::nearbyint(d.z * inv_period_);  // nearest image across the seam
             const double reach = ri + r[j];
             const double dist2 = norm2(d);
             if (dist2 >= reach * reach) continue;
@@ -139,7 +142,8 @@ void Engine::force_range_for(std::size_t lo, std::size_t hi, Vec3* f, double& ma
             const double m_eff = 1.0 / (inv_m[i] + inv_m[j]);
             ContactGeometry g{reach - dist, (1.0 / dist) * d, vi - v[j]};
             double f_n;
-            Vec3 fij = pair_contact_force(g, c.k_n, c.pair.normal(m_eff), c.pair.tangential(m_eff), c.mu_pp, c.dt_s, f_n);
+            Vec3 fij =
+                pair_contact_force(g, c.k_n, c.pair.normal(m_eff), c.pair.tangential(m_eff), c.mu_pp, c.dt_s, f_n);
             fi += fij;
             f[j] -= fij;
             max_pair = std::max(max_pair, g.overlap / reach);
@@ -149,7 +153,8 @@ void Engine::force_range_for(std::size_t lo, std::size_t hi, Vec3* f, double& ma
         const double m_i = 1.0 / inv_m[i];
         double f_n;
         if (walls_.cylinder(xi, ri, vi, g)) {
-            fi += wall_contact_force(g, c.k_n, c.wall.normal(m_i), c.k_s, c.mu_pw, c.dt_s, grains_.wall_spring[kCylinderSlot][i], f_n);
+            fi += wall_contact_force(g, c.k_n, c.wall.normal(m_i), c.k_s, c.mu_pw, c.dt_s,
+                                     grains_.wall_spring[kCylinderSlot][i], f_n);
             max_wall = std::max(max_wall, g.overlap / ri);
         } else if (norm2(grains_.wall_spring[kCylinderSlot][i]) != 0.0) {
             grains_.wall_spring[kCylinderSlot][i] = {};  // written only when a contact ends
@@ -158,7 +163,8 @@ void Engine::force_range_for(std::size_t lo, std::size_t hi, Vec3* f, double& ma
             // The mirror cap (z = L of a half drum) is frictionless: grains slide along the
             // symmetry plane as they would past their mirror images.
             const double mu_cap = mirror_ && g.normal.z < 0 ? 0.0 : c.mu_pw;
-            fi += wall_contact_force(g, c.k_n, c.wall.normal(m_i), c.k_s, mu_cap, c.dt_s, grains_.wall_spring[kCapSlot][i], f_n);
+            fi += wall_contact_force(g, c.k_n, c.wall.normal(m_i), c.k_s, mu_cap, c.dt_s,
+                                     grains_.wall_spring[kCapSlot][i], f_n);
             max_wall = std::max(max_wall, g.overlap / ri);
         } else if (norm2(grains_.wall_spring[kCapSlot][i]) != 0.0) {
             grains_.wall_spring[kCapSlot][i] = {};
@@ -272,18 +278,22 @@ void Engine::fail_unstable() const {
         if (v2 <= 1e12) continue;  // NaN fails this test too
         char cause[400];
         if (constants_.dt_s > 0.5 * constants_.stability_dt_s)
-            std::snprintf(cause, sizeof cause,
-                          ": the integration became unstable; likely cause: dt = %.3g s is close to the stability bound %.3g s "
-                          "(pair contact time %.3g s, dt/t_c = %.3g): use a smaller dt",
-                          constants_.dt_s, constants_.stability_dt_s, constants_.contact_time_min_pair_s,
-                          constants_.dt_s / constants_.contact_time_min_pair_s);
+            std::snprintf(
+                cause, sizeof cause,
+                ": the integration became unstable; likely cause: dt = %.3g s is close to the stability bound %.3g s "
+                "(pair contact time %.3g s, dt/t_c = %.3g): use a smaller dt",
+                constants_.dt_s, constants_.stability_dt_s, constants_.contact_time_min_pair_s,
+                constants_.dt_s / constants_.contact_time_min_pair_s);
         else
-            std::snprintf(cause, sizeof cause,
-                          ": the integration became unstable; dt = %.3g s is well inside the stability bound %.3g s, so the "
-                          "likely cause is a grain given a velocity or position far out of range (an explicit particle, a "
-                          "bed file), or overlaps so deep that the contact forces run away",
-                          constants_.dt_s, constants_.stability_dt_s);
-        throw SimulationError(grain_text(grains_.id[i], steps_, time_s_) + (std::isfinite(v2) ? " moves faster than 1e6 m/s" : " has a non-finite velocity") + cause,
+            std::snprintf(
+                cause, sizeof cause,
+                ": the integration became unstable; dt = %.3g s is well inside the stability bound %.3g s, so the "
+                "likely cause is a grain given a velocity or position far out of range (an explicit particle, a "
+                "bed file), or overlaps so deep that the contact forces run away",
+                constants_.dt_s, constants_.stability_dt_s);
+        throw SimulationError(grain_text(grains_.id[i], steps_, time_s_) +
+                                  (std::isfinite(v2) ? " moves faster than 1e6 m/s" : " has a non-finite velocity") +
+                                  cause,
                               grains_.id[i], steps_);
     }
     throw SimulationError("a non-finite speed at step " + std::to_string(steps_), 0, steps_);
@@ -293,7 +303,8 @@ void Engine::check_finite() const {
     for (std::size_t i = 0; i < grains_.size(); ++i) {
         const Vec3 p = grains_.position[i], v = grains_.velocity[i];
         if (!std::isfinite(p.x + p.y + p.z + v.x + v.y + v.z))
-            throw SimulationError(grain_text(grains_.id[i], steps_, time_s_) + " has a non-finite position or velocity", grains_.id[i], steps_);
+            throw SimulationError(grain_text(grains_.id[i], steps_, time_s_) + " has a non-finite position or velocity",
+                                  grains_.id[i], steps_);
     }
 }
 
@@ -307,12 +318,13 @@ void Engine::check_inside() const {
         if (rxy <= R && p.z >= 0 && p.z <= L) continue;
         if (!std::isfinite(rxy + p.z)) check_finite();
         char buf[400];
-        std::snprintf(buf, sizeof buf,
-                      " left the drum (centre at r = %.4g m of R = %.4g m, z = %.4g m of L = %.4g m); likely cause: "
-                      "contacts too soft for the load (k_n = %.3g N/m, g = %.3g m/s^2, expected maximum overlap %.2g %% of "
-                      "a diameter) or dt too large (dt/t_c = %.3g)",
-                      rxy, R, p.z, L, constants_.k_n, norm(scene_.gravity_m_s2), 100 * constants_.expected_max_overlap_pair,
-                      constants_.dt_s / constants_.contact_time_min_pair_s);
+        std::snprintf(
+            buf, sizeof buf,
+            " left the drum (centre at r = %.4g m of R = %.4g m, z = %.4g m of L = %.4g m); likely cause: "
+            "contacts too soft for the load (k_n = %.3g N/m, g = %.3g m/s^2, expected maximum overlap %.2g %% of "
+            "a diameter) or dt too large (dt/t_c = %.3g)",
+            rxy, R, p.z, L, constants_.k_n, norm(scene_.gravity_m_s2), 100 * constants_.expected_max_overlap_pair,
+            constants_.dt_s / constants_.contact_time_min_pair_s);
         throw SimulationError(grain_text(grains_.id[i], steps_, time_s_) + buf, grains_.id[i], steps_);
     }
 }
@@ -335,8 +347,8 @@ EngineState Engine::state() const {
 
 void check_saved_grains(const Grains& g, const Scene& scene) {
     const std::size_t n = g.size();
-    if (g.velocity.size() != n || g.force.size() != n || g.radius.size() != n || g.inv_mass.size() != n || g.id.size() != n ||
-        g.wall_spring[0].size() != n || g.wall_spring[1].size() != n)
+    if (g.velocity.size() != n || g.force.size() != n || g.radius.size() != n || g.inv_mass.size() != n ||
+        g.id.size() != n || g.wall_spring[0].size() != n || g.wall_spring[1].size() != n)
         throw ConfigError("checkpoint: its grain arrays differ in length");
     // Grains: each id once, a size inside the drum, the mass its size and the density give,
     // a place inside the drum.
@@ -349,10 +361,12 @@ void check_saved_grains(const Grains& g, const Scene& scene) {
         const std::uint32_t id = g.id[i];
         const double r = g.radius[i];
         if (!(r > 0 && r < R) || g.inv_mass[i] != 1.0 / grain_mass(2.0 * r, scene.grains.density_kg_m3))
-            throw ConfigError("checkpoint: grain " + std::to_string(id) + " has a radius or mass the scene cannot give it");
+            throw ConfigError("checkpoint: grain " + std::to_string(id) +
+                              " has a radius or mass the scene cannot give it");
         const Vec3 p = g.position[i], v = g.velocity[i], f = g.force[i];
         if (!std::isfinite(p.x + p.y + p.z + v.x + v.y + v.z + f.x + f.y + f.z))
-            throw ConfigError("checkpoint: grain " + std::to_string(id) + " has a non-finite position, velocity or force");
+            throw ConfigError("checkpoint: grain " + std::to_string(id) +
+                              " has a non-finite position, velocity or force");
         for (const auto& spring : g.wall_spring)
             if (!std::isfinite(spring[i].x + spring[i].y + spring[i].z))
                 throw ConfigError("checkpoint: grain " + std::to_string(id) + " has a non-finite wall spring");
@@ -363,12 +377,15 @@ void check_saved_grains(const Grains& g, const Scene& scene) {
 
 void check_saved_state(const EngineState& s, const Engine& engine) {
     const double dt = engine.constants().dt_s;
-    if (!std::isfinite(s.time_s) || s.time_s < 0 || std::abs(s.time_s - double(s.steps) * dt) > 1e-9 * s.time_s + 2 * dt)
-        throw ConfigError("checkpoint: time_s = " + std::to_string(s.time_s) + " does not fit its " + std::to_string(s.steps) +
-                          " steps of dt = " + std::to_string(dt) + " s");
+    if (!std::isfinite(s.time_s) || s.time_s < 0 ||
+        std::abs(s.time_s - double(s.steps) * dt) > 1e-9 * s.time_s + 2 * dt)
+        throw ConfigError("checkpoint: time_s = " + std::to_string(s.time_s) + " does not fit its " +
+                          std::to_string(s.steps) + " steps of dt = " + std::to_string(dt) + " s");
     for (double v : {s.drum_angle_rad, s.omega_rad_s, s.travel_since_build_m, s.max_pair_overlap, s.max_wall_overlap})
-        if (!std::isfinite(v)) throw ConfigError("checkpoint: a non-finite engine scalar (drum angle, omega, travel or overlap record)");
-    if (std::abs(s.omega_rad_s) > std::abs(engine.scene().drum.omega_rpm) * (2 * 3.14159265358979323846 / 60) * (1 + 1e-12))
+        if (!std::isfinite(v))
+            throw ConfigError("checkpoint: a non-finite engine scalar (drum angle, omega, travel or overlap record)");
+    if (std::abs(s.omega_rad_s) >
+        std::abs(engine.scene().drum.omega_rpm) * (2 * 3.14159265358979323846 / 60) * (1 + 1e-12))
         throw ConfigError("checkpoint: omega " + std::to_string(s.omega_rad_s) + " rad/s exceeds the scene's");
     check_saved_grains(s.grains, engine.scene());
 }
@@ -376,17 +393,19 @@ void check_saved_state(const EngineState& s, const Engine& engine) {
 void Engine::restore(const EngineState& s) {
     const std::size_t n = s.grains.size();
     auto fits = [&](std::size_t size) { return size == n; };
-    if (n != grains_.size() || !fits(s.grains.velocity.size()) || !fits(s.grains.force.size()) || !fits(s.grains.radius.size()) ||
-        !fits(s.grains.inv_mass.size()) || !fits(s.grains.id.size()) || !fits(s.grains.wall_spring[0].size()) ||
-        !fits(s.grains.wall_spring[1].size()) || s.list_start.size() != n + 1 ||
-        (n > 0 && s.list_start.back() != s.list_partner.size()))
-        throw ConfigError("checkpoint: its grain arrays or neighbour list do not fit the scene's " + std::to_string(grains_.size()) + " grains");
+    if (n != grains_.size() || !fits(s.grains.velocity.size()) || !fits(s.grains.force.size()) ||
+        !fits(s.grains.radius.size()) || !fits(s.grains.inv_mass.size()) || !fits(s.grains.id.size()) ||
+        !fits(s.grains.wall_spring[0].size()) || !fits(s.grains.wall_spring[1].size()) ||
+        s.list_start.size() != n + 1 || (n > 0 && s.list_start.back() != s.list_partner.size()))
+        throw ConfigError("checkpoint: its grain arrays or neighbour list do not fit the scene's " +
+                          std::to_string(grains_.size()) + " grains");
     for (std::uint32_t j : s.list_partner)
         if (j >= n) throw ConfigError("checkpoint: the neighbour list names a grain beyond the bed");
     // The force loop indexes by the list's offsets: they must stay inside the list.
     if (n > 0 && s.list_start[0] != 0) throw ConfigError("checkpoint: the neighbour list does not start at 0");
     for (std::size_t i = 0; i < n; ++i)
-        if (s.list_start[i + 1] < s.list_start[i]) throw ConfigError("checkpoint: the neighbour list's offsets decrease at grain " + std::to_string(i));
+        if (s.list_start[i + 1] < s.list_start[i])
+            throw ConfigError("checkpoint: the neighbour list's offsets decrease at grain " + std::to_string(i));
     grains_ = s.grains;
     neighbours_.restore(s.list_start, s.list_partner);
     time_s_ = s.time_s;

@@ -115,8 +115,8 @@ private:
     double max_pair_overlap_ = 0, max_wall_overlap_ = 0;
     double d_mean_ = 0;
     int threads_ = 1;
-    double period_m_ = 0, inv_period_ = 0;  // periodic axis (0: end caps)
-    bool mirror_ = false;                   // frictionless cap at z = L
+    double period_m_ = 0, inv_period_ = 0;         // periodic axis (0: end caps)
+    bool mirror_ = false;                          // frictionless cap at z = L
     std::vector<std::vector<Vec3>> thread_force_;  // one force buffer per thread beyond the first
     std::vector<double> thread_max_;
 };

@@ -28,8 +28,8 @@ double draw_one(const GrainSpec& g, Random& rng) {
 
 std::vector<double> draw_diameters(const Scene& scene) {
     const auto& drum = scene.drum;
-    const double target_volume = scene.fill.fraction * kPi * drum.radius_m * drum.radius_m * drum.length_m *
-                                 scene.fill.packing_fraction;
+    const double target_volume =
+        scene.fill.fraction * kPi * drum.radius_m * drum.radius_m * drum.length_m * scene.fill.packing_fraction;
     Random rng(scene.seed ^ 0xD1A3E7E5ULL);
     std::vector<double> d;
     double volume = 0.0;
@@ -69,8 +69,7 @@ std::vector<InitialGrain> lattice_fill(const Scene& scene) {
         throw ConfigError(buf);
     }
     std::vector<InitialGrain> out(diameters.size());
-    for (std::size_t i = 0; i < out.size(); ++i)
-        out[i] = {std::uint32_t(i), sites[i], Vec3{}, diameters[i]};
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] = {std::uint32_t(i), sites[i], Vec3{}, diameters[i]};
     return out;
 }
 
@@ -151,7 +150,8 @@ double measure_fill_level(const Snapshot& s, double mean_diameter_m) {
         double half_chord = std::sqrt(std::max(0.0, R * R - h * h));
         if (std::abs(x_mid) <= 0.8 * half_chord) heights.push_back(h);
     }
-    if (heights.empty()) for (const auto& kv : top) heights.push_back(kv.second);
+    if (heights.empty())
+        for (const auto& kv : top) heights.push_back(kv.second);
     std::nth_element(heights.begin(), heights.begin() + heights.size() / 2, heights.end());
     double h = std::clamp(heights[heights.size() / 2], -R, R);
     double area = R * R * std::acos(-h / R) + h * std::sqrt(R * R - h * h);

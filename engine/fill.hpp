@@ -9,7 +9,7 @@
 
 namespace repose {
 
-std::vector<double> draw_diameters(const Scene& scene);  // for the fill fraction
+std::vector<double> draw_diameters(const Scene& scene);      // for the fill fraction
 std::vector<InitialGrain> lattice_fill(const Scene& scene);  // throws ConfigError if it does not fit
 
 // The fraction of the drum's cross-section below the settled bed's surface, from the

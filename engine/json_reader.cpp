@@ -20,7 +20,8 @@ namespace {
 // A config needs a handful of levels; a deeper document is refused while it is read, before
 // any recursive copy, dump or destructor walks it (a 200,000-deep one crashed them).
 constexpr int kMaxJsonDepth = 64;
-constexpr std::size_t kMaxJsonBytes = std::size_t(64) << 20;  // a scene with a million listed grains is ~100 MB: use a bed file
+constexpr std::size_t kMaxJsonBytes = std::size_t(64)
+                                      << 20;  // a scene with a million listed grains is ~100 MB: use a bed file
 struct TooDeep {};
 struct Repeated {};
 }  // namespace
@@ -34,28 +35,31 @@ nlohmann::json parse_json_text(const std::string& text, const std::string& sourc
         std::vector<std::string> names;
         std::string repeated;
         try {
-            return nlohmann::json::parse(text, [&](int depth, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
-                using E = nlohmann::json::parse_event_t;
-                if (depth > kMaxJsonDepth) throw TooDeep{};
-                if (event == E::object_start) {
-                    keys.emplace_back();
-                    names.emplace_back();
-                } else if (event == E::object_end && !keys.empty()) {
-                    keys.pop_back();
-                    names.pop_back();
-                } else if (event == E::key && !keys.empty()) {
-                    const std::string key = parsed.get<std::string>();
-                    names.back() = key;
-                    if (!keys.back().insert(key).second) {
-                        for (const auto& n : names) repeated += (repeated.empty() ? "" : ".") + n;
-                        throw Repeated{};
-                    }
-                }
-                return true;
-            });
+            return nlohmann::json::parse(text,
+                                         [&](int depth, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+                                             using E = nlohmann::json::parse_event_t;
+                                             if (depth > kMaxJsonDepth) throw TooDeep{};
+                                             if (event == E::object_start) {
+                                                 keys.emplace_back();
+                                                 names.emplace_back();
+                                             } else if (event == E::object_end && !keys.empty()) {
+                                                 keys.pop_back();
+                                                 names.pop_back();
+                                             } else if (event == E::key && !keys.empty()) {
+                                                 const std::string key = parsed.get<std::string>();
+                                                 names.back() = key;
+                                                 if (!keys.back().insert(key).second) {
+                                                     for (const auto& n : names)
+                                                         repeated += (repeated.empty() ? "" : ".") + n;
+                                                     throw Repeated{};
+                                                 }
+                                             }
+                                             return true;
+                                         });
         } catch (const Repeated&) {
-            throw ConfigError(source_name + ": " + repeated + " appears twice in one object: expected each key once "
-                                             "(JSON readers disagree on which one counts)");
+            throw ConfigError(source_name + ": " + repeated +
+                              " appears twice in one object: expected each key once "
+                              "(JSON readers disagree on which one counts)");
         } catch (const TooDeep&) {
             throw ConfigError(source_name + ": JSON nested deeper than " + std::to_string(kMaxJsonDepth) +
                               " levels: expected a config (a handful of levels)");
@@ -65,7 +69,12 @@ nlohmann::json parse_json_text(const std::string& text, const std::string& sourc
         std::size_t offset = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
         int line = 1, column = 1;
         for (std::size_t i = 0; i < offset; ++i) {
-            if (text[i] == '\n') { ++line; column = 1; } else { ++column; }
+            if (text[i] == '\n') {
+                ++line;
+                column = 1;
+            } else {
+                ++column;
+            }
         }
         std::string detail = e.what();
         auto pos = detail.find("parse error");
@@ -92,7 +101,8 @@ nlohmann::json read_json_file(const std::string& path) {
     while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
         text.append(chunk, std::size_t(in.gcount()));
         if (text.size() > kMaxJsonBytes)
-            throw ConfigError(path + ": larger than " + std::to_string(kMaxJsonBytes >> 20) + " MiB: expected a JSON config (list many grains in a bed file, fill.from_bed)");
+            throw ConfigError(path + ": larger than " + std::to_string(kMaxJsonBytes >> 20) +
+                              " MiB: expected a JSON config (list many grains in a bed file, fill.from_bed)");
     }
     return parse_json_text(text, path);
 }
@@ -117,17 +127,14 @@ std::string describe_value(const nlohmann::json& value) {
     return text;
 }
 
-JsonReader::JsonReader(const nlohmann::json& object, std::string path)
-    : object_(&object), path_(std::move(path)) {
+JsonReader::JsonReader(const nlohmann::json& object, std::string path) : object_(&object), path_(std::move(path)) {
     if (!object.is_object()) {
-        throw ConfigError((path_.empty() ? std::string("the top level") : path_) + " = " +
-                          describe_value(object) + ": expected a JSON object {...}");
+        throw ConfigError((path_.empty() ? std::string("the top level") : path_) + " = " + describe_value(object) +
+                          ": expected a JSON object {...}");
     }
 }
 
-std::string JsonReader::path_of(const std::string& key) const {
-    return path_.empty() ? key : path_ + "." + key;
-}
+std::string JsonReader::path_of(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
 
 void JsonReader::fail(const std::string& key, const std::string& expected) const {
     std::string message = path_of(key);
@@ -171,8 +178,7 @@ double JsonReader::non_negative(const std::string& key, double fallback) const {
     return x;
 }
 
-double JsonReader::in_range(const std::string& key, double fallback, double lo, double hi,
-                            const char* what) const {
+double JsonReader::in_range(const std::string& key, double fallback, double lo, double hi, const char* what) const {
     double x = number(key, fallback);
     if (!(x >= lo && x <= hi)) fail(key, what);
     return x;
@@ -237,7 +243,10 @@ void JsonReader::reject_unknown_keys() const {
         int best_distance = 1 << 30;
         for (const auto& known : seen_) {
             int d = edit_distance(it.key(), known);
-            if (d < best_distance) { best_distance = d; best = known; }
+            if (d < best_distance) {
+                best_distance = d;
+                best = known;
+            }
         }
         std::string message = path_of(it.key()) + ": unknown key";
         if (!best.empty() && best_distance <= std::max<int>(2, int(best.size()) / 3))

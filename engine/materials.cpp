@@ -47,13 +47,15 @@ const Material& find_material(const std::string& name) {
         if (m.name == name) return m;
         names += (names.empty() ? "\"" : ", \"") + m.name + "\"";
     }
-    throw ConfigError("material = \"" + name + "\": expected one of the built-in materials " + names + " (data/materials/)");
+    throw ConfigError("material = \"" + name + "\": expected one of the built-in materials " + names +
+                      " (data/materials/)");
 }
 
 std::string apply_material(nlohmann::json& document) {
     if (!document.is_object() || !document.contains("material")) return "";
     if (!document["material"].is_string())
-        throw ConfigError("material = " + describe_value(document["material"]) + ": expected a material name (a string)");
+        throw ConfigError("material = " + describe_value(document["material"]) +
+                          ": expected a material name (a string)");
     const Material& m = find_material(document["material"].get<std::string>());
     fill_missing(document, m.values, "");
     return m.name;

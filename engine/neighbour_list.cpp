@@ -95,8 +95,10 @@ void NeighbourList::build(const std::vector<Vec3>& position, const std::vector<d
         const int ix = c % nx_, iy = (c / nx_) % ny_, iz = c / (nx_ * ny_);
         for (int dz = -1; dz <= 1; ++dz) {
             int z = iz + dz;
-            if (period_ > 0) z = (z + nz_) % nz_;  // nz >= 3: the three rows are distinct
-            else if (z < 0 || z >= nz_) continue;
+            if (period_ > 0)
+                z = (z + nz_) % nz_;  // nz >= 3: the three rows are distinct
+            else if (z < 0 || z >= nz_)
+                continue;
             for (int dy = -1; dy <= 1; ++dy) {
                 int y = iy + dy;
                 if (y < 0 || y >= ny_) continue;

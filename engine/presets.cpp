@@ -10,11 +10,16 @@ namespace repose {
 // assumed: data/presets/measured.json, made by configs/figures/presets_small.json.
 const std::vector<Preset>& presets() {
     static const std::vector<Preset> list = {
-        {"fast", "t_c/10, 0.5 revolution of transient, 1 revolution averaged: a first look",
-         {{"time.steps_per_contact", 10, "time.dt_s"}, {"phases.transient_rev", 0.5, ""}, {"phases.measure_rev", 1, ""}}},
-        {"balanced", "t_c/20, 1 revolution of transient, 2 revolutions averaged: the default",
+        {"fast",
+         "t_c/10, 0.5 revolution of transient, 1 revolution averaged: a first look",
+         {{"time.steps_per_contact", 10, "time.dt_s"},
+          {"phases.transient_rev", 0.5, ""},
+          {"phases.measure_rev", 1, ""}}},
+        {"balanced",
+         "t_c/20, 1 revolution of transient, 2 revolutions averaged: the default",
          {{"time.steps_per_contact", 20, "time.dt_s"}, {"phases.transient_rev", 1, ""}, {"phases.measure_rev", 2, ""}}},
-        {"accurate", "t_c/30, 1 revolution of transient, 4 revolutions averaged: figures for a paper",
+        {"accurate",
+         "t_c/30, 1 revolution of transient, 4 revolutions averaged: figures for a paper",
          {{"time.steps_per_contact", 30, "time.dt_s"}, {"phases.transient_rev", 1, ""}, {"phases.measure_rev", 4, ""}}},
     };
     return list;
@@ -39,7 +44,8 @@ std::string apply_preset(nlohmann::json& document) {
     }
     const Preset& preset = find_preset(name);
     for (const auto& s : preset.settings)
-        if (!find_path(document, s.path) && (s.unless.empty() || !find_path(document, s.unless))) set_path(document, s.path, s.value);
+        if (!find_path(document, s.path) && (s.unless.empty() || !find_path(document, s.unless)))
+            set_path(document, s.path, s.value);
     return preset.name;
 }
 

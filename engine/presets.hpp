@@ -13,9 +13,9 @@
 namespace repose {
 
 struct PresetSetting {
-    std::string path;        // scene key path, e.g. "phases.measure_rev"
+    std::string path;  // scene key path, e.g. "phases.measure_rev"
     nlohmann::json value;
-    std::string unless;      // not applied when the scene sets this key (an exclusive alternative)
+    std::string unless;  // not applied when the scene sets this key (an exclusive alternative)
 };
 
 struct Preset {

@@ -70,17 +70,18 @@ void check_run_limits(const Scene& scene, const RunEstimate& e, bool unlimited, 
     const std::string overridable = " (repose run --unlimited runs it anyway)";
     const double memory = physical_memory_bytes();
     if (memory > 0 && e.memory_bytes > 0.8 * memory)
-        throw ConfigError("about " + number(e.grains) + " grains need about " + bytes_text(e.memory_bytes) + " of memory; this machine has " +
-                          bytes_text(memory));
+        throw ConfigError("about " + number(e.grains) + " grains need about " + bytes_text(e.memory_bytes) +
+                          " of memory; this machine has " + bytes_text(memory));
     if (!unlimited && e.grains > limits.max_grains)
-        throw ConfigError("about " + number(e.grains) + " grains (drum.radius_m = " + number(scene.drum.radius_m) + ", drum.length_m = " +
-                          number(scene.drum.length_m) + ", grains.diameter_m = " + number(scene.grains.diameter_m) + "): expected at most " +
+        throw ConfigError("about " + number(e.grains) + " grains (drum.radius_m = " + number(scene.drum.radius_m) +
+                          ", drum.length_m = " + number(scene.drum.length_m) +
+                          ", grains.diameter_m = " + number(scene.grains.diameter_m) + "): expected at most " +
                           number(limits.max_grains) + overridable);
     // Whatever the limits: what cannot be simulated or measured.
     const double interval = scene.output.snapshot_interval_s;
     if (interval > 0 && interval < e.dt_s && scene.phases.measure_rev > 0)
-        throw ConfigError("output.snapshot_interval_s = " + number(interval) + " is shorter than the time step dt = " + number(e.dt_s) +
-                          " s: expected at least one step between snapshots");
+        throw ConfigError("output.snapshot_interval_s = " + number(interval) + " is shorter than the time step dt = " +
+                          number(e.dt_s) + " s: expected at least one step between snapshots");
     const double wall_step_m = std::abs(scene.drum.omega_rpm) * 2 * kPi / 60 * scene.drum.radius_m * e.dt_s;
     if (wall_step_m > 0.1 * scene.grains.min_diameter_m())
         throw ConfigError("drum.omega_rpm = " + number(scene.drum.omega_rpm) + ": the drum wall moves " +
@@ -88,24 +89,27 @@ void check_run_limits(const Scene& scene, const RunEstimate& e, bool unlimited, 
                           " of the smallest grain's diameter in one step (dt = " + number(e.dt_s) +
                           " s); expected at most 0.1, where a contact still sees the wall pass");
     if (scene.analysis.enabled && e.snapshots < 1)
-        throw ConfigError("phases.measure_rev = " + number(scene.phases.measure_rev) +
-                          ": the analysis has no snapshot to measure; expected a measurement of at least one snapshot interval");
+        throw ConfigError(
+            "phases.measure_rev = " + number(scene.phases.measure_rev) +
+            ": the analysis has no snapshot to measure; expected a measurement of at least one snapshot interval");
     if (unlimited) return;
     if (e.steps > limits.max_steps)
         throw ConfigError("about " + number(e.steps) + " steps of dt = " + number(e.dt_s) + " s (" +
-                          number(e.steps * e.grains / 1e7 / 3600) + " core-hours at 1e7 particle-steps/s): expected at most " +
-                          number(limits.max_steps) + " steps; a stiffer contact or a longer run than intended?" + overridable);
+                          number(e.steps * e.grains / 1e7 / 3600) +
+                          " core-hours at 1e7 particle-steps/s): expected at most " + number(limits.max_steps) +
+                          " steps; a stiffer contact or a longer run than intended?" + overridable);
     if (scene.output.snapshots && e.snapshots > limits.max_snapshots)
         throw ConfigError("output.snapshot_interval_s = " + number(interval) + " makes about " + number(e.snapshots) +
                           " snapshots: expected at most " + number(limits.max_snapshots) + overridable);
     if (e.snapshot_bytes > limits.max_snapshot_bytes)
-        throw ConfigError("the snapshots would take about " + bytes_text(e.snapshot_bytes) + " of disk: expected at most " +
-                          bytes_text(limits.max_snapshot_bytes) + " (output.snapshots = false keeps none)" + overridable);
+        throw ConfigError("the snapshots would take about " + bytes_text(e.snapshot_bytes) +
+                          " of disk: expected at most " + bytes_text(limits.max_snapshot_bytes) +
+                          " (output.snapshots = false keeps none)" + overridable);
 }
 
 std::string estimate_text(const Scene& scene, const RunEstimate& e) {
-    std::string s = "about " + number(e.grains) + " grains, dt = " + number(e.dt_s) + " s, about " + number(e.steps) + " steps, " +
-                    number(e.snapshots) + " snapshots";
+    std::string s = "about " + number(e.grains) + " grains, dt = " + number(e.dt_s) + " s, about " + number(e.steps) +
+                    " steps, " + number(e.snapshots) + " snapshots";
     if (scene.output.snapshots) s += " (about " + bytes_text(e.snapshot_bytes) + " on disk)";
     return s + ", about " + bytes_text(e.memory_bytes) + " of memory";
 }

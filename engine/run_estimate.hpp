@@ -10,7 +10,7 @@
 namespace repose {
 
 struct RunEstimate {
-    double grains = 0;          // the explicit list, or fill fraction x packing x drum volume / grain volume
+    double grains = 0;  // the explicit list, or fill fraction x packing x drum volume / grain volume
     double dt_s = 0;
     double steps = 0;           // settle (at most) + transient + measure
     double snapshots = 0;       // of the measure phase
@@ -21,10 +21,10 @@ struct RunEstimate {
 // Limits past which a run is refused unless the user asks for it (`repose run --unlimited`).
 // Stated here so that the docs and the messages quote one set of numbers.
 struct RunLimits {
-    double max_grains = 2e7;            // about 8 GB of engine state
-    double max_steps = 1e10;            // a thousand core-hours for a thousand grains
+    double max_grains = 2e7;  // about 8 GB of engine state
+    double max_steps = 1e10;  // a thousand core-hours for a thousand grains
     double max_snapshots = 1e5;
-    double max_snapshot_bytes = 1e11;   // 100 GB
+    double max_snapshot_bytes = 1e11;  // 100 GB
 };
 
 // Throws ConfigError (from the contact constants) for scenes the integrator cannot honour.

@@ -12,9 +12,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point t0) {
-    return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 double clock_s() { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); }
 
 struct PhaseTimer {
@@ -27,7 +25,8 @@ struct PhaseTimer {
         cur.phase_taken_up_s = clock_s();
     }
     // `phase_start_s`: when the phase began, before any resume; the rate is this session's.
-    void report(const Engine& e, double phase_start_s, double duration, const std::function<void(const Progress&)>& progress) {
+    void report(const Engine& e, double phase_start_s, double duration,
+                const std::function<void(const Progress&)>& progress) {
         if (!progress) return;
         auto now = Clock::now();
         if (std::chrono::duration<double>(now - last_report).count() < 0.5) return;
@@ -50,22 +49,25 @@ struct PhaseTimer {
 void check_cursor(const RunCursor& c, const Engine& engine) {
     auto refuse = [](const std::string& what) { throw ConfigError("checkpoint: the run's cursor " + what); };
     const double t = engine.time_s(), dt = engine.constants().dt_s;
-    for (double v : {c.phase_start_s, c.phase_wall_s, c.settle_peak_rms_m_s, c.next_snapshot_s, c.report.settle_rms_speed_m_s,
-                     c.report.fill_level})
+    for (double v : {c.phase_start_s, c.phase_wall_s, c.settle_peak_rms_m_s, c.next_snapshot_s,
+                     c.report.settle_rms_speed_m_s, c.report.fill_level})
         if (!std::isfinite(v) || v < 0) refuse("holds a negative or non-finite number");
     if (c.phase_start_s > t + dt) refuse("starts its phase after the engine's time");
     // Each step of a phase advances the clock by dt: the step count must fit the time.
     const double phase_time = double(c.phase_step) * dt;
     if (std::abs(phase_time - (t - c.phase_start_s)) > 1e-9 * t + 2 * dt)
-        refuse("counts " + std::to_string(c.phase_step) + " steps in a phase of " + std::to_string(t - c.phase_start_s) + " s");
+        refuse("counts " + std::to_string(c.phase_step) + " steps in a phase of " +
+               std::to_string(t - c.phase_start_s) + " s");
     const double interval = engine.scene().output.snapshot_interval_s;
-    if (c.phase == RunCursor::measure && (c.next_snapshot_s < t - interval - dt || c.next_snapshot_s > t + interval + dt))
-        refuse("schedules the next snapshot at " + std::to_string(c.next_snapshot_s) + " s, not within a snapshot interval of " +
-               std::to_string(t) + " s");
-    if (c.report.phases.size() > 3 || c.report.phases.size() > std::size_t(c.phase)) refuse("lists more finished phases than it has run");
+    if (c.phase == RunCursor::measure &&
+        (c.next_snapshot_s < t - interval - dt || c.next_snapshot_s > t + interval + dt))
+        refuse("schedules the next snapshot at " + std::to_string(c.next_snapshot_s) +
+               " s, not within a snapshot interval of " + std::to_string(t) + " s");
+    if (c.report.phases.size() > 3 || c.report.phases.size() > std::size_t(c.phase))
+        refuse("lists more finished phases than it has run");
     for (const auto& p : c.report.phases)
-        if (!std::isfinite(p.wall_seconds) || p.wall_seconds < 0 || !std::isfinite(p.simulated_s) || p.simulated_s < 0 ||
-            p.simulated_s > t + dt)
+        if (!std::isfinite(p.wall_seconds) || p.wall_seconds < 0 || !std::isfinite(p.simulated_s) ||
+            p.simulated_s < 0 || p.simulated_s > t + dt)
             refuse("holds an impossible phase record (" + p.name + ")");
 }
 

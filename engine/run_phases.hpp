@@ -19,14 +19,14 @@ struct PhaseCost {
 };
 
 struct RunReport {
-    std::vector<PhaseCost> phases;   // the phases finished
+    std::vector<PhaseCost> phases;  // the phases finished
     bool settle_ran = false;
-    bool settled = false;            // rms speed fell below the threshold before settle_max_s
-    double settle_rms_speed_m_s = 0; // at the end of the settle phase
-    double fill_level = 0;           // measured after settling (or at the start)
+    bool settled = false;             // rms speed fell below the threshold before settle_max_s
+    double settle_rms_speed_m_s = 0;  // at the end of the settle phase
+    double fill_level = 0;            // measured after settling (or at the start)
     std::size_t snapshots = 0;
     double particle_steps_per_second = 0;  // over transient + measure (the rotating phases)
-    bool interrupted = false;        // stopped between two steps by RunHooks::at_boundary
+    bool interrupted = false;              // stopped between two steps by RunHooks::at_boundary
 };
 
 // Where a run stands between two steps. With the engine's state it is all a checkpoint
@@ -34,9 +34,9 @@ struct RunReport {
 struct RunCursor {
     enum Phase { settle = 0, transient = 1, measure = 2, done = 3 };
     int phase = settle;
-    std::uint64_t phase_step = 0;   // steps taken in the current phase
-    double phase_start_s = 0;       // simulated time when it began
-    double phase_wall_s = 0;        // wall seconds it used before a resume
+    std::uint64_t phase_step = 0;  // steps taken in the current phase
+    double phase_start_s = 0;      // simulated time when it began
+    double phase_wall_s = 0;       // wall seconds it used before a resume
     // Steady-clock seconds when this process took the phase up, 0 while none works on it
     // (not saved): a checkpoint written mid-phase records phase_wall_s plus the time since,
     // so a run killed after it and resumed still counts every process that worked on it.

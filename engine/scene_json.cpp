@@ -74,24 +74,28 @@ void resolve_axial_boundary(Scene& s, const std::string& asked, bool needs_given
     const bool caps_needed = a.needs_theta_endcap || a.needs_profile || a.needs_both_caps;
     if (asked == "periodic") {
         if (needs_given && caps_needed)
-            throw ConfigError("analysis.needs: a periodic drum (drum.axial_boundary = \"periodic\") has no end caps, so "
-                              "\"theta_endcap\", \"profile\" and \"both_caps\" cannot be measured; expected only \"theta_middle\", or "
-                              "drum.axial_boundary \"auto\"");
+            throw ConfigError(
+                "analysis.needs: a periodic drum (drum.axial_boundary = \"periodic\") has no end caps, so "
+                "\"theta_endcap\", \"profile\" and \"both_caps\" cannot be measured; expected only \"theta_middle\", "
+                "or "
+                "drum.axial_boundary \"auto\"");
         a.needs_theta_endcap = a.needs_profile = a.needs_both_caps = false;
         a.needs_theta_middle = true;
         return;
     }
     if (asked == "mirror") {
         if (needs_given && a.needs_both_caps)
-            throw ConfigError("analysis.needs: half a drum (drum.axial_boundary = \"mirror\") has one end cap, so "
-                              "\"both_caps\" cannot be measured; leave it out, or use drum.axial_boundary \"auto\"");
+            throw ConfigError(
+                "analysis.needs: half a drum (drum.axial_boundary = \"mirror\") has one end cap, so "
+                "\"both_caps\" cannot be measured; leave it out, or use drum.axial_boundary \"auto\"");
         a.needs_both_caps = false;
         return;
     }
     if (asked == "caps") return;
     if (s.explicit_particles() || !a.enabled) {
-        d.auto_choice = s.explicit_particles() ? "the whole drum: the scene lists its particles"
-                                               : "the whole drum: the analysis is off, so it asks for nothing to shorten";
+        d.auto_choice = s.explicit_particles()
+                            ? "the whole drum: the scene lists its particles"
+                            : "the whole drum: the analysis is off, so it asks for nothing to shorten";
         return;
     }
     if (!caps_needed) {
@@ -104,7 +108,8 @@ void resolve_axial_boundary(Scene& s, const std::string& asked, bool needs_given
     if (!a.needs_both_caps) {
         d.mirror_axis = true;
         d.length_m = 0.5 * d.length_m;
-        d.auto_choice = "half the drum with a mirror cap at L/2: analysis.needs asks for no more than a symmetric profile";
+        d.auto_choice =
+            "half the drum with a mirror cap at L/2: analysis.needs asks for no more than a symmetric profile";
         return;
     }
     d.auto_choice = "the whole drum: analysis.needs asks for both end caps";
@@ -120,16 +125,17 @@ void parse_grains(const JsonReader& r, GrainSpec& g) {
             g.spread = SpreadType::uniform;
             if (!s.has("half_width_m")) s.fail("half_width_m", "a half width in metres for a uniform spread");
             g.half_width_m = s.positive("half_width_m", 0.0);
-            if (g.half_width_m >= g.diameter_m)
-                s.fail("half_width_m", "a half width smaller than grains.diameter_m");
+            if (g.half_width_m >= g.diameter_m) s.fail("half_width_m", "a half width smaller than grains.diameter_m");
         } else if (type == "normal") {
             g.spread = SpreadType::normal;
             if (!s.has("std_m")) s.fail("std_m", "a standard deviation in metres for a normal spread");
             g.std_m = s.positive("std_m", 0.0);
-            g.truncate_sigma = s.in_range("truncate_sigma", g.truncate_sigma, 0.1, 5.0,
-                                          "a number of standard deviations in [0.1, 5]");
+            g.truncate_sigma =
+                s.in_range("truncate_sigma", g.truncate_sigma, 0.1, 5.0, "a number of standard deviations in [0.1, 5]");
             if (g.diameter_m - g.truncate_sigma * g.std_m <= 0.0)
-                s.fail("std_m", "a spread whose truncated range stays above zero diameter (diameter_m - truncate_sigma * std_m > 0)");
+                s.fail("std_m",
+                       "a spread whose truncated range stays above zero diameter (diameter_m - truncate_sigma * std_m "
+                       "> 0)");
         }
         s.reject_unknown_keys();
     }
@@ -138,22 +144,23 @@ void parse_grains(const JsonReader& r, GrainSpec& g) {
 
 void parse_contact(const JsonReader& r, ContactSpec& c) {
     bool has_k = r.has("stiffness_n_m"), has_t = r.has("contact_time_s");
-    if (has_k && has_t)
-        r.fail("contact_time_s", "either contact.stiffness_n_m or contact.contact_time_s, not both");
+    if (has_k && has_t) r.fail("contact_time_s", "either contact.stiffness_n_m or contact.contact_time_s, not both");
     if (has_t) {
         c.stiffness_n_m.reset();
         c.contact_time_s = r.positive("contact_time_s", 1.0);
     } else {
         c.stiffness_n_m = r.positive("stiffness_n_m", *c.stiffness_n_m);
     }
-    c.restitution_pp = r.in_range("restitution_pp", c.restitution_pp, 0.01, 1.0, "a restitution coefficient in [0.01, 1]");
-    c.restitution_pw = r.in_range("restitution_pw", c.restitution_pw, 0.01, 1.0, "a restitution coefficient in [0.01, 1]");
+    c.restitution_pp =
+        r.in_range("restitution_pp", c.restitution_pp, 0.01, 1.0, "a restitution coefficient in [0.01, 1]");
+    c.restitution_pw =
+        r.in_range("restitution_pw", c.restitution_pw, 0.01, 1.0, "a restitution coefficient in [0.01, 1]");
     c.friction_pp = r.in_range("friction_pp", c.friction_pp, 0.0, 10.0, "a friction coefficient in [0, 10]");
     c.friction_pw = r.in_range("friction_pw", c.friction_pw, 0.0, 10.0, "a friction coefficient in [0, 10]");
     c.tangential_damping_ratio = r.in_range("tangential_damping_ratio", c.tangential_damping_ratio, 0.0, 10.0,
                                             "a ratio to critical damping in [0, 10]");
-    c.normal_to_wall_spring_ratio = r.in_range("normal_to_wall_spring_ratio", c.normal_to_wall_spring_ratio, 0.5,
-                                               100.0, "a ratio k_n/k_s in [0.5, 100]");
+    c.normal_to_wall_spring_ratio = r.in_range("normal_to_wall_spring_ratio", c.normal_to_wall_spring_ratio, 0.5, 100.0,
+                                               "a ratio k_n/k_s in [0.5, 100]");
     r.reject_unknown_keys();
 }
 
@@ -172,7 +179,8 @@ void parse_time(const JsonReader& r, TimeSpec& t) {
 
 void parse_renders(const JsonReader& out, std::vector<RenderRequest>& renders) {
     const auto& list = out.raw("renders");
-    if (!list.is_array()) out.fail("renders", "an array of render requests, e.g. [{\"view\": \"endcap\", \"video\": true}]");
+    if (!list.is_array())
+        out.fail("renders", "an array of render requests, e.g. [{\"view\": \"endcap\", \"video\": true}]");
     for (std::size_t i = 0; i < list.size(); ++i) {
         JsonReader r(list[i], out.path_of("renders") + "[" + std::to_string(i) + "]");
         RenderRequest q;
@@ -184,13 +192,15 @@ void parse_renders(const JsonReader& out, std::vector<RenderRequest>& renders) {
         }
         if (q.width_px % 2 || q.height_px % 2) {
             if (r.boolean("video", false))
-                r.fail(q.width_px % 2 ? "width_px" : "height_px", "an even number of pixels (H.264 video needs even sizes)");
+                r.fail(q.width_px % 2 ? "width_px" : "height_px",
+                       "an even number of pixels (H.264 video needs even sizes)");
         }
         q.images = r.choice("images", q.images, {"every", "last", "none"});
         q.video = r.boolean("video", q.video);
         q.fps = r.in_range("fps", q.fps, 0.1, 240, "frames per second in [0.1, 240]");
         q.caption = r.boolean("caption", q.caption);
-        if (q.images == "none" && !q.video) r.fail("images", "\"every\" or \"last\" when video is false (else nothing is made)");
+        if (q.images == "none" && !q.video)
+            r.fail("images", "\"every\" or \"last\" when video is false (else nothing is made)");
         r.reject_unknown_keys();
         renders.push_back(q);
     }
@@ -204,20 +214,24 @@ void parse_windows(const JsonReader& an, const PhaseSpec& phases, std::vector<An
         JsonReader r(list[i], an.path_of("windows") + "[" + std::to_string(i) + "]");
         AnalysisWindow w;
         w.name = r.string("name", "");
-        const bool plain = !w.name.empty() && w.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-") == std::string::npos;
-        if (!plain || w.name[0] == '.') r.fail("name", "a file name of letters, digits, '.', '_' and '-' (its results go to windows/<name>.json)");
+        const bool plain =
+            !w.name.empty() &&
+            w.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-") ==
+                std::string::npos;
+        if (!plain || w.name[0] == '.')
+            r.fail("name", "a file name of letters, digits, '.', '_' and '-' (its results go to windows/<name>.json)");
         for (const auto& other : windows)
             if (other.name == w.name) r.fail("name", "a name no other window has");
         w.skip_rev = r.non_negative("skip_rev", w.skip_rev);
         w.window_rev = r.non_negative("window_rev", w.window_rev);
         w.slice_width_m = r.non_negative("slice_width_m", w.slice_width_m);
         const double span = w.skip_rev + w.window_rev;
-        if (span > phases.measure_rev * (1 + 1e-9) || (w.window_rev == 0 && w.skip_rev >= phases.measure_rev))
-        {
+        if (span > phases.measure_rev * (1 + 1e-9) || (w.window_rev == 0 && w.skip_rev >= phases.measure_rev)) {
             char expected[200];
             std::snprintf(expected, sizeof expected,
                           "a window inside the measurement: skip_rev + window_rev at most phases.measure_rev = %g "
-                          "(and skip_rev below it)", phases.measure_rev);
+                          "(and skip_rev below it)",
+                          phases.measure_rev);
             r.fail(w.window_rev > 0 ? "window_rev" : "skip_rev", expected);
         }
         r.reject_unknown_keys();
@@ -248,10 +262,12 @@ void check_geometry(const Scene& s) {
     for (const auto& p : s.particles) d_big = std::max(d_big, p.diameter_m);
     if (s.drum.length_m < 2.0 * d_big)
         throw ConfigError("drum.length_m = " + std::to_string(s.drum.length_m) +
-                          ": expected at least two of the largest grain diameters (" + std::to_string(2 * d_big) + " m)");
+                          ": expected at least two of the largest grain diameters (" + std::to_string(2 * d_big) +
+                          " m)");
     if (d_big > s.drum.radius_m)
         throw ConfigError("drum.radius_m = " + std::to_string(s.drum.radius_m) +
-                          ": expected a radius larger than the largest grain diameter (" + std::to_string(d_big) + " m)");
+                          ": expected a radius larger than the largest grain diameter (" + std::to_string(d_big) +
+                          " m)");
     for (std::size_t i = 0; i < s.particles.size(); ++i) {
         const auto& p = s.particles[i];
         double r = 0.5 * p.diameter_m;
@@ -259,10 +275,10 @@ void check_geometry(const Scene& s) {
         const bool z_out = s.drum.periodic_axis ? (p.position_m.z < 0 || p.position_m.z >= s.drum.length_m)
                                                 : (p.position_m.z - r < 0 || p.position_m.z + r > s.drum.length_m);
         if (rxy + r > s.drum.radius_m || z_out)
-            throw ConfigError("particles[" + std::to_string(i) + "].position_m = " +
-                              describe_value(vec_json(p.position_m)) +
-                              ": expected a grain wholly inside the drum (0 <= z -/+ r <= L, or 0 <= z < L on a periodic axis; "
-                              "sqrt(x^2+y^2) + r <= R)");
+            throw ConfigError(
+                "particles[" + std::to_string(i) + "].position_m = " + describe_value(vec_json(p.position_m)) +
+                ": expected a grain wholly inside the drum (0 <= z -/+ r <= L, or 0 <= z < L on a periodic axis; "
+                "sqrt(x^2+y^2) + r <= R)");
     }
 }
 
@@ -297,8 +313,8 @@ Scene parse_scene(const nlohmann::json& given) {
     } else {
         JsonReader f = top.object("fill");
         s.fill.fraction = f.in_range("fraction", s.fill.fraction, 1e-6, 1.0, "a fill fraction in (0, 1]");
-        s.fill.packing_fraction = f.in_range("packing_fraction", s.fill.packing_fraction, 0.05, 0.74,
-                                             "a solid fraction in [0.05, 0.74]");
+        s.fill.packing_fraction =
+            f.in_range("packing_fraction", s.fill.packing_fraction, 0.05, 0.74, "a solid fraction in [0.05, 0.74]");
         s.fill.from_bed = f.string("from_bed", "");
         f.reject_unknown_keys();
     }
@@ -462,7 +478,8 @@ nlohmann::json scene_to_json(const Scene& s) {
                             {"diameter_m", p.diameter_m}});
         j["particles"] = list;
     } else {
-        j["fill"] = {{"fraction", s.fill.fraction}, {"packing_fraction", s.fill.packing_fraction},
+        j["fill"] = {{"fraction", s.fill.fraction},
+                     {"packing_fraction", s.fill.packing_fraction},
                      {"from_bed", s.fill.from_bed}};
     }
     j["phases"] = {{"settle_max_s", s.phases.settle_max_s},
@@ -483,7 +500,10 @@ nlohmann::json scene_to_json(const Scene& s) {
     if (!s.analysis.windows.empty()) {  // absent when empty: older scenes keep their hashes
         nlohmann::json list = nlohmann::json::array();
         for (const auto& w : s.analysis.windows)
-            list.push_back({{"name", w.name}, {"skip_rev", w.skip_rev}, {"window_rev", w.window_rev}, {"slice_width_m", w.slice_width_m}});
+            list.push_back({{"name", w.name},
+                            {"skip_rev", w.skip_rev},
+                            {"window_rev", w.window_rev},
+                            {"slice_width_m", w.slice_width_m}});
         j["analysis"]["windows"] = list;
     }
     j["output"] = {{"snapshot_interval_s", s.output.snapshot_interval_s},
@@ -492,8 +512,13 @@ nlohmann::json scene_to_json(const Scene& s) {
     if (!s.output.renders.empty()) {
         nlohmann::json list = nlohmann::json::array();
         for (const auto& q : s.output.renders)
-            list.push_back({{"view", q.view}, {"width_px", q.width_px}, {"height_px", q.height_px}, {"images", q.images},
-                            {"video", q.video}, {"fps", q.fps}, {"caption", q.caption}});
+            list.push_back({{"view", q.view},
+                            {"width_px", q.width_px},
+                            {"height_px", q.height_px},
+                            {"images", q.images},
+                            {"video", q.video},
+                            {"fps", q.fps},
+                            {"caption", q.caption}});
         j["output"]["renders"] = list;
     }
     return j;
@@ -501,7 +526,10 @@ nlohmann::json scene_to_json(const Scene& s) {
 
 std::string hash_hex(const std::string& text) {
     std::uint64_t h = 1469598103934665603ULL;
-    for (unsigned char ch : text) { h ^= ch; h *= 1099511628211ULL; }
+    for (unsigned char ch : text) {
+        h ^= ch;
+        h *= 1099511628211ULL;
+    }
     char buf[17];
     std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
     return buf;

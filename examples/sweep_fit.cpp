@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
     try {
         for (double omega : omegas) {
             nlohmann::json doc = {
-                {"drum", {{"radius_m", 0.015}, {"length_m", 0.016}, {"omega_rpm", omega}, {"axial_boundary", "periodic"}}},
+                {"drum",
+                 {{"radius_m", 0.015}, {"length_m", 0.016}, {"omega_rpm", omega}, {"axial_boundary", "periodic"}}},
                 {"grains", {{"diameter_m", 0.002}}},
                 {"contact", {{"stiffness_n_m", 1000}}},
                 {"phases", {{"settle_max_s", 0.2}, {"transient_rev", 0.25}, {"measure_rev", 0.75}}},
@@ -41,21 +42,23 @@ int main(int argc, char** argv) {
             const nlohmann::json r = meter.results();
             const auto& middle = r["theta_middle_deg"];
             if (!middle.is_object() || !middle["value"].is_number()) {
-                std::cerr << "sweep_fit: no middle angle at " << omega << " rpm (regime " << r.value("regime", "?") << ")\n";
+                std::cerr << "sweep_fit: no middle angle at " << omega << " rpm (regime " << r.value("regime", "?")
+                          << ")\n";
                 return 3;
             }
             const double theta = middle["value"], err = middle["err"].is_number() ? middle["err"].get<double>() : 0.5;
-            std::printf("Omega = %5.1f rpm: Theta_middle = %.2f +- %.2f deg (%zu snapshots, %zu grains)\n", omega, theta, err,
-                        meter.snapshots(), engine.size());
+            std::printf("Omega = %5.1f rpm: Theta_middle = %.2f +- %.2f deg (%zu snapshots, %zu grains)\n", omega,
+                        theta, err, meter.snapshots(), engine.size());
             fit_input.x.push_back(omega);
             fit_input.y.push_back(theta);
             fit_input.err.push_back(std::max(err, 0.05));
         }
         if (fit_input.x.size() < 3) return 0;  // two parameters need three points to say anything
         const repose::FitResult fit = repose::fit_quadratic(fit_input);
-        std::printf("fit Theta = Theta_c + alpha Omega^2: Theta_c = %.2f +- %.2f deg, alpha = %.3g +- %.2g deg/rpm^2, "
-                    "reduced chi^2 %.2f\n",
-                    fit.value[0], fit.error[0], fit.value[1], fit.error[1], fit.reduced_chi2);
+        std::printf(
+            "fit Theta = Theta_c + alpha Omega^2: Theta_c = %.2f +- %.2f deg, alpha = %.3g +- %.2g deg/rpm^2, "
+            "reduced chi^2 %.2f\n",
+            fit.value[0], fit.error[0], fit.value[1], fit.error[1], fit.reduced_chi2);
         return fit.converged ? 0 : 4;
     } catch (const std::exception& e) {
         std::cerr << "sweep_fit: " << e.what() << "\n";

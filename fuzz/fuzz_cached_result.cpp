@@ -9,9 +9,10 @@
 #include "report/cached_result.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    static const nlohmann::json job = {{"drum", {{"radius_m", 0.015}, {"length_m", 0.016}, {"omega_rpm", 40}}},
-                                       {"grains", {{"diameter_m", 0.002}}},
-                                       {"phases", {{"settle_max_s", 0.2}, {"transient_rev", 0.25}, {"measure_rev", 0.75}}}};
+    static const nlohmann::json job = {
+        {"drum", {{"radius_m", 0.015}, {"length_m", 0.016}, {"omega_rpm", 40}}},
+        {"grains", {{"diameter_m", 0.002}}},
+        {"phases", {{"settle_max_s", 0.2}, {"transient_rev", 0.25}, {"measure_rev", 0.75}}}};
     nlohmann::json result;
     try {
         result = repose::parse_json_text(std::string(reinterpret_cast<const char*>(data), size), "result.json");

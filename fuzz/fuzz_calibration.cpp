@@ -23,7 +23,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         for (const auto& theta : search.propose())
             for (std::size_t j = 0; j < theta.size(); ++j)
                 if (!(theta[j] >= spec.parameters[j].min && theta[j] <= spec.parameters[j].max)) __builtin_trap();
-    } catch (const repose::ConfigError&) {
-    }
+    } catch (const repose::ConfigError&) {}
     return 0;
 }

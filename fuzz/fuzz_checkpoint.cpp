@@ -29,7 +29,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         const repose::Checkpoint c = repose::read_checkpoint(path);
         const repose::Grains& g = c.engine.grains;
         const std::size_t n = g.size();
-        if (g.velocity.size() != n || g.force.size() != n || g.radius.size() != n || g.inv_mass.size() != n || g.id.size() != n)
+        if (g.velocity.size() != n || g.force.size() != n || g.radius.size() != n || g.inv_mass.size() != n ||
+            g.id.size() != n)
             return 0;  // the engine's restore refuses these (lengths checked there)
         repose::check_saved_grains(g, scene);
         if (c.header.contains("cursor")) (void)repose::cursor_from_json(c.header.at("cursor"));

@@ -21,7 +21,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         repose::check_figure_needs(set, plan);
         for (const auto& p : plan.points)
             if (p.key.size() != 16 || (p.bed >= 0 && std::size_t(p.bed) >= plan.beds.size())) __builtin_trap();
-    } catch (const repose::ConfigError&) {
-    }
+    } catch (const repose::ConfigError&) {}
     return 0;
 }

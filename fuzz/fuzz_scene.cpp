@@ -26,7 +26,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         std::abort();
     }
     if (repose::scene_to_json(again) != echo) {
-        std::fprintf(stderr, "the echo does not round-trip:\n%s\n%s\n", echo.dump().c_str(), repose::scene_to_json(again).dump().c_str());
+        std::fprintf(stderr, "the echo does not round-trip:\n%s\n%s\n", echo.dump().c_str(),
+                     repose::scene_to_json(again).dump().c_str());
         std::abort();
     }
     return 0;

@@ -6,7 +6,7 @@
 namespace repose {
 
 void write_file_atomic(const std::string& path, const std::string& contents);
-std::string temporary_path_for(const std::string& path);  // same directory, unique suffix
+std::string temporary_path_for(const std::string& path);                       // same directory, unique suffix
 void commit_temporary(const std::string& temporary, const std::string& path);  // rename, or throw
 
 }  // namespace repose

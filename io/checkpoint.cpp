@@ -32,7 +32,9 @@ class Writer {
 public:
     void raw(const void* p, std::size_t n) { out_.append(static_cast<const char*>(p), n); }
     template <class T>
-    void value(const T& v) { raw(&v, sizeof v); }
+    void value(const T& v) {
+        raw(&v, sizeof v);
+    }
     template <class T>
     void array(const std::vector<T>& v) {
         value(std::uint64_t(v.size()));
@@ -59,7 +61,8 @@ public:
     template <class T>
     void array(std::vector<T>& v, const char* what) {
         const auto n = value<std::uint64_t>(what);
-        if (n > (data_.size() - at_) / sizeof(T)) throw std::runtime_error(path_ + ": checkpoint cut short (in " + what + ")");
+        if (n > (data_.size() - at_) / sizeof(T))
+            throw std::runtime_error(path_ + ": checkpoint cut short (in " + what + ")");
         v.resize(n);
         raw(v.data(), n * sizeof(T), what);
     }
@@ -70,9 +73,10 @@ public:
         std::uint32_t stored;
         std::memcpy(&stored, data_.data() + data_.size() - 4, 4);
         if (stored != crc32_of(data_.data(), data_.size() - 4))
-            throw std::runtime_error(path_ + ": the checkpoint is damaged: its CRC-32 checksum does not match its contents "
-                                             "(changed or corrupted after it was written); restore the file, or start the run "
-                                             "again with --force");
+            throw std::runtime_error(path_ +
+                                     ": the checkpoint is damaged: its CRC-32 checksum does not match its contents "
+                                     "(changed or corrupted after it was written); restore the file, or start the run "
+                                     "again with --force");
         data_.resize(data_.size() - 4);
     }
 
@@ -90,7 +94,9 @@ void write_checkpoint(const std::string& path, const nlohmann::json& header, con
     const std::string h = header.dump();
     w.value(std::uint64_t(h.size()));
     w.raw(h.data(), h.size());
-    for (double d : {e.time_s, e.drum_angle_rad, e.omega_rad_s, e.travel_since_build_m, e.max_pair_overlap, e.max_wall_overlap}) w.value(d);
+    for (double d :
+         {e.time_s, e.drum_angle_rad, e.omega_rad_s, e.travel_since_build_m, e.max_pair_overlap, e.max_wall_overlap})
+        w.value(d);
     w.value(e.steps);
     w.value(e.rebuilds);
     const Grains& g = e.grains;
@@ -110,7 +116,8 @@ void write_checkpoint(const std::string& path, const nlohmann::json& header, con
 
 Checkpoint read_checkpoint(const std::string& path) {
     struct stat st {};
-    if (::stat(path.c_str(), &st) != 0) throw std::runtime_error(path + ": no checkpoint here (was the run started with checkpoints?)");
+    if (::stat(path.c_str(), &st) != 0)
+        throw std::runtime_error(path + ": no checkpoint here (was the run started with checkpoints?)");
     // 64 bytes a grain and its neighbours: 16 GiB is some 100 million grains, past any run here.
     if (!S_ISREG(st.st_mode) || std::uint64_t(st.st_size) > (std::uint64_t(16) << 30))
         throw std::runtime_error(path + ": not a checkpoint file (not a regular file, or larger than 16 GiB)");
@@ -122,10 +129,11 @@ Checkpoint read_checkpoint(const std::string& path) {
     r.raw(magic, sizeof magic, "the file type");
     if (std::memcmp(magic, kMagic, sizeof magic) != 0) throw std::runtime_error(path + ": not a repose checkpoint");
     const auto version = r.value<std::uint32_t>("the version");
-    if (version == kVersion) r.check_and_drop_checksum();
+    if (version == kVersion)
+        r.check_and_drop_checksum();
     else if (version != 1)
-        throw std::runtime_error(path + ": checkpoint format " + std::to_string(version) + ", this repose reads formats 1 and " +
-                                 std::to_string(kVersion));
+        throw std::runtime_error(path + ": checkpoint format " + std::to_string(version) +
+                                 ", this repose reads formats 1 and " + std::to_string(kVersion));
     const auto header_size = r.value<std::uint64_t>("the header");
     if (header_size > (1u << 30)) throw std::runtime_error(path + ": checkpoint header size is implausible");
     std::string header(header_size, '\0');
@@ -137,7 +145,8 @@ Checkpoint read_checkpoint(const std::string& path) {
         throw std::runtime_error(path + ": checkpoint header is not JSON (" + e.what() + ")");
     }
     EngineState& e = c.engine;
-    for (double* d : {&e.time_s, &e.drum_angle_rad, &e.omega_rad_s, &e.travel_since_build_m, &e.max_pair_overlap, &e.max_wall_overlap})
+    for (double* d : {&e.time_s, &e.drum_angle_rad, &e.omega_rad_s, &e.travel_since_build_m, &e.max_pair_overlap,
+                      &e.max_wall_overlap})
         *d = r.value<double>("the engine's scalars");
     e.steps = r.value<std::uint64_t>("the step count");
     e.rebuilds = r.value<std::uint64_t>("the rebuild count");
@@ -158,7 +167,8 @@ Checkpoint read_checkpoint(const std::string& path) {
 nlohmann::json cursor_to_json(const RunCursor& c) {
     nlohmann::json phases = nlohmann::json::array();
     for (const auto& p : c.report.phases)
-        phases.push_back({{"name", p.name}, {"wall_seconds", p.wall_seconds}, {"simulated_s", p.simulated_s}, {"steps", p.steps}});
+        phases.push_back(
+            {{"name", p.name}, {"wall_seconds", p.wall_seconds}, {"simulated_s", p.simulated_s}, {"steps", p.steps}});
     const RunReport& r = c.report;
     return {{"phase", c.phase},
             {"phase_step", c.phase_step},

@@ -26,8 +26,9 @@ long snapshot_index(const fs::path& p) {
     return std::strtol(digits.c_str(), nullptr, 10);
 }
 
-const char* kOwnedFiles[] = {"result.json", "snapshots.pvd", "settled_bed.vtp", "theta_profile.csv",
-                             "scene.json", "log.txt", "failed.json", ".lock", "rejected_result.json"};  // the last five: a figure-set runner's
+const char* kOwnedFiles[] = {
+    "result.json", "snapshots.pvd", "settled_bed.vtp", "theta_profile.csv",   "scene.json",
+    "log.txt",     "failed.json",   ".lock",           "rejected_result.json"};  // the last five: a figure-set runner's
 const char* kOwnedDirs[] = {"snapshots", "renders", "windows", "checkpoint"};
 
 bool owned_top_level(const fs::path& entry, const fs::path& scene) {
@@ -52,16 +53,18 @@ bool owned_inside(const std::string& folder, const fs::path& entry) {
 
 }  // namespace
 
-OutDirCleanup prepare_out_dir(const std::string& dir, const std::string& scene_path, const std::string& hash, bool force, bool resume,
-                              std::size_t keep) {
+OutDirCleanup prepare_out_dir(const std::string& dir, const std::string& scene_path, const std::string& hash,
+                              bool force, bool resume, std::size_t keep) {
     OutDirCleanup out;
     const fs::path root(dir);
     std::error_code ec;
     if (fs::is_symlink(root / "result.json") || fs::is_symlink(root / "checkpoint"))
-        throw std::runtime_error("--out " + dir + ": result.json or checkpoint/ is a symbolic link; repose does not write through links");
+        throw std::runtime_error(
+            "--out " + dir + ": result.json or checkpoint/ is a symbolic link; repose does not write through links");
     for (const char* d : kOwnedDirs)
         if (fs::is_symlink(root / d))
-            throw std::runtime_error("--out " + dir + ": " + d + "/ is a symbolic link; repose does not follow links out of its run directory "
+            throw std::runtime_error("--out " + dir + ": " + d +
+                                     "/ is a symbolic link; repose does not follow links out of its run directory "
                                      "(remove the link, or choose another --out)");
 
     const fs::path result = root / "result.json";
@@ -70,15 +73,16 @@ OutDirCleanup prepare_out_dir(const std::string& dir, const std::string& scene_p
         try {
             std::ifstream in(result);
             old_hash = nlohmann::json::parse(in).value("scene_hash", "");
-        } catch (...) {
-        }
+        } catch (...) {}
         if (old_hash != hash && !force)
             throw std::runtime_error("--out " + dir + " holds the results of another scene (scene_hash " + old_hash +
                                      "); choose another directory or pass --force");
     }
     if (!resume && fs::exists(root / "checkpoint" / "state.ckpt") && !force)
-        throw std::runtime_error("--out " + dir + " holds an interrupted run (checkpoint/state.ckpt): continue it with `repose run --resume " +
-                                 dir + "`, or pass --force to discard it and start again");
+        throw std::runtime_error(
+            "--out " + dir +
+            " holds an interrupted run (checkpoint/state.ckpt): continue it with `repose run --resume " + dir +
+            "`, or pass --force to discard it and start again");
     // Anything repose did not write stays, and keeps a fresh run out unless --force.
     if (fs::is_directory(root)) {
         std::vector<std::string> foreign;
@@ -98,9 +102,10 @@ OutDirCleanup prepare_out_dir(const std::string& dir, const std::string& scene_p
             std::string list;
             for (std::size_t k = 0; k < foreign.size() && k < 5; ++k) list += (k ? ", " : "") + foreign[k];
             if (foreign.size() > 5) list += ", ... (" + std::to_string(foreign.size()) + " in all)";
-            throw std::runtime_error("--out " + dir + " holds files repose did not write (" + list +
-                                     "): choose an empty or new directory, or pass --force (repose then removes only its own files, "
-                                     "never these)");
+            throw std::runtime_error(
+                "--out " + dir + " holds files repose did not write (" + list +
+                "): choose an empty or new directory, or pass --force (repose then removes only its own files, "
+                "never these)");
         }
     }
 
@@ -126,7 +131,8 @@ OutDirCleanup prepare_out_dir(const std::string& dir, const std::string& scene_p
         fs::remove_all(root / "checkpoint", ec);
     }
     // Temporaries of a killed run (files are written under name.tmp.PID.N, then renamed).
-    for (const fs::path& sub : {root, root / "snapshots", root / "renders", root / "checkpoint", root / "checkpoint" / "snapshots", root / "windows"}) {
+    for (const fs::path& sub : {root, root / "snapshots", root / "renders", root / "checkpoint",
+                                root / "checkpoint" / "snapshots", root / "windows"}) {
         if (!fs::is_directory(sub) || fs::is_symlink(sub)) continue;
         for (const auto& entry : fs::directory_iterator(sub))
             if (entry.is_regular_file() && is_temporary(entry.path())) remove(entry.path());

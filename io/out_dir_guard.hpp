@@ -22,7 +22,7 @@ struct OutDirCleanup {
 // Throws std::runtime_error naming the directory, what it holds and the way out.
 // scene_path: the scene file of this run (it may lie in the directory); keep: with resume,
 // the snapshots already published, which stay.
-OutDirCleanup prepare_out_dir(const std::string& dir, const std::string& scene_path, const std::string& scene_hash, bool force, bool resume,
-                              std::size_t keep);
+OutDirCleanup prepare_out_dir(const std::string& dir, const std::string& scene_path, const std::string& scene_hash,
+                              bool force, bool resume, std::size_t keep);
 
 }  // namespace repose

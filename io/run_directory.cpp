@@ -29,8 +29,7 @@ nlohmann::json run_scene(const std::string& path) {
         std::ifstream in(result);
         auto j = nlohmann::json::parse(in);
         if (j.contains("scene") && j["scene"].is_object()) return j["scene"];
-    } catch (...) {
-    }
+    } catch (...) {}
     return nlohmann::json::object();
 }
 

@@ -117,11 +117,15 @@ void write_snapshot_vtp(const Snapshot& s, const std::string& path, VtpEncoding 
     writer->SetFileName(tmp.c_str());
     writer->SetInputData(poly);
     using E = VtpEncoding;
-    if (encoding == E::ascii) writer->SetDataModeToAscii();
-    else if (encoding == E::inline_base64 || encoding == E::inline_base64_zlib) writer->SetDataModeToBinary();
-    else writer->SetDataModeToAppended();
+    if (encoding == E::ascii)
+        writer->SetDataModeToAscii();
+    else if (encoding == E::inline_base64 || encoding == E::inline_base64_zlib)
+        writer->SetDataModeToBinary();
+    else
+        writer->SetDataModeToAppended();
     writer->SetEncodeAppendedData(encoding == E::appended_base64 || encoding == E::appended_base64_zlib);
-    if (encoding == E::appended_raw || encoding == E::appended_base64 || encoding == E::inline_base64 || encoding == E::ascii)
+    if (encoding == E::appended_raw || encoding == E::appended_base64 || encoding == E::inline_base64 ||
+        encoding == E::ascii)
         writer->SetCompressorTypeToNone();
     else
         writer->SetCompressorTypeToZLib();
@@ -169,16 +173,20 @@ std::string base64_prefix(const std::string& file, std::size_t at, std::size_t b
         for (int k = 0; k < 4; ++k) {
             v[k] = value(file[i + std::size_t(k)]);
             if (v[k] < 0 && !(file[i + std::size_t(k)] == '=' && k >= 2))
-                throw std::runtime_error(path + ": appended data is not base64 text (a '" +
-                                         std::string(1, std::isprint(static_cast<unsigned char>(file[i + std::size_t(k)])) ? file[i + std::size_t(k)] : '?') +
-                                         "' in it)");
+                throw std::runtime_error(
+                    path + ": appended data is not base64 text (a '" +
+                    std::string(1, std::isprint(static_cast<unsigned char>(file[i + std::size_t(k)]))
+                                       ? file[i + std::size_t(k)]
+                                       : '?') +
+                    "' in it)");
             if (v[k] >= 0 && valid == k) ++valid;
         }
         const std::uint32_t n = std::uint32_t(std::max(v[0], 0)) << 18 | std::uint32_t(std::max(v[1], 0)) << 12 |
                                 std::uint32_t(std::max(v[2], 0)) << 6 | std::uint32_t(std::max(v[3], 0));
         const char group[3] = {char(n >> 16), char(n >> 8 & 0xff), char(n & 0xff)};
         out.append(group, std::size_t(valid - 1));
-        if (valid < 4 && out.size() < bytes) throw std::runtime_error(path + ": appended base64 data ends before its header does");
+        if (valid < 4 && out.size() < bytes)
+            throw std::runtime_error(path + ": appended base64 data ends before its header does");
     }
     out.resize(bytes);
     return out;
@@ -190,7 +198,8 @@ void check_vtk_header(const std::string& path) {
     const std::string head = file.substr(0, 4096);
     const auto start = head.find("<VTKFile");
     const auto end = start == std::string::npos ? std::string::npos : head.find('>', start);
-    if (end == std::string::npos) throw std::runtime_error(path + ": not a VTK XML file (no <VTKFile ...> element at its start)");
+    if (end == std::string::npos)
+        throw std::runtime_error(path + ": not a VTK XML file (no <VTKFile ...> element at its start)");
     const std::string tag = head.substr(start, end - start);
     auto attribute = [&](const char* name) { return attribute_of(tag, name); };
     auto require = [&](const char* name, std::initializer_list<const char*> allowed, bool needed) {
@@ -221,9 +230,11 @@ void check_vtk_header(const std::string& path) {
     if (appended != std::string::npos) {
         const auto tag_end = file.find('>', appended);
         if (tag_end == std::string::npos) throw std::runtime_error(path + ": <AppendedData> element is not closed");
-        const std::string encoding = attribute_of(file.substr(appended, tag_end - appended), "encoding").value_or("raw");
+        const std::string encoding =
+            attribute_of(file.substr(appended, tag_end - appended), "encoding").value_or("raw");
         if (encoding != "raw" && encoding != "base64")
-            throw std::runtime_error(path + ": <AppendedData encoding=\"" + encoding.substr(0, 40) + "\"> is not supported (raw or base64)");
+            throw std::runtime_error(path + ": <AppendedData encoding=\"" + encoding.substr(0, 40) +
+                                     "\"> is not supported (raw or base64)");
         base64 = encoding == "base64";
         const auto marker = file.find('_', tag_end);
         if (marker == std::string::npos) throw std::runtime_error(path + ": <AppendedData> without its '_' marker");
@@ -237,15 +248,18 @@ void check_vtk_header(const std::string& path) {
     // `count` header words at `at` (a run of base64 text decodes from its start).
     auto header_words = [&](std::size_t at, std::size_t count) -> std::vector<std::uint64_t> {
         const std::string bytes = base64 ? base64_prefix(file, at, count * word, path) : [&] {
-            if (at > file.size() || count * word > file.size() - at) throw std::runtime_error(path + ": appended data cut short");
+            if (at > file.size() || count * word > file.size() - at)
+                throw std::runtime_error(path + ": appended data cut short");
             return file.substr(at, count * word);
         }();
         std::vector<std::uint64_t> words(count, 0);
-        for (std::size_t k = 0; k < count; ++k) std::memcpy(&words[k], bytes.data() + k * word, word);  // little-endian files
+        for (std::size_t k = 0; k < count; ++k)
+            std::memcpy(&words[k], bytes.data() + k * word, word);  // little-endian files
         return words;
     };
     auto check_block = [&](std::size_t offset, bool may_be_empty) -> std::uint64_t {
-        if (data_start == std::string::npos) throw std::runtime_error(path + ": an array is appended but there is no <AppendedData>");
+        if (data_start == std::string::npos)
+            throw std::runtime_error(path + ": an array is appended but there is no <AppendedData>");
         if (offset >= file.size()) throw std::runtime_error(path + ": an appended array's offset lies beyond the file");
         const std::size_t at = data_start + offset;
         if (!compressed) {
@@ -256,25 +270,30 @@ void check_vtk_header(const std::string& path) {
         }
         const auto head = header_words(at, 3);
         const auto blocks = head[0], block_size = head[1], last = head[2];
-        if (blocks > file.size() / word) throw std::runtime_error(path + ": an appended array claims " + std::to_string(blocks) + " blocks");
+        if (blocks > file.size() / word)
+            throw std::runtime_error(path + ": an appended array claims " + std::to_string(blocks) + " blocks");
         // VTK writes 32 KiB blocks; a block table that VTK would index past, or blocks of
         // hundreds of megabytes, are refused (found by fuzzing).
         if (block_size == 0 || block_size > (1u << 24) || last > block_size)
-            throw std::runtime_error(path + ": an appended array has a block size of " + std::to_string(block_size) + " bytes");
-        if (blocks == 0 && !may_be_empty) throw std::runtime_error(path + ": an appended array that should hold data has no blocks");
+            throw std::runtime_error(path + ": an appended array has a block size of " + std::to_string(block_size) +
+                                     " bytes");
+        if (blocks == 0 && !may_be_empty)
+            throw std::runtime_error(path + ": an appended array that should hold data has no blocks");
         const auto table = header_words(at, std::size_t(3 + blocks));
         std::uint64_t stored = 0;
         for (std::uint64_t b = 0; b < blocks; ++b) {
             const auto size = table[std::size_t(3 + b)];
             if (size > block_size + block_size / 100 + 64)  // compressors never grow a block by more
-                throw std::runtime_error(path + ": an appended block claims " + std::to_string(size) + " compressed bytes");
+                throw std::runtime_error(path + ": an appended block claims " + std::to_string(size) +
+                                         " compressed bytes");
             stored += size;
         }
         const std::uint64_t end = at + stored_length((3 + blocks) * word) + stored_length(stored);
         if (end > file.size()) throw std::runtime_error(path + ": an appended array runs past the end of the file");
         const std::uint64_t inflated = blocks ? (blocks - 1) * block_size + (last ? last : block_size) : 0;
         // zlib never inflates beyond 1032:1 (LZ4 255:1); LZMA can go further.
-        const std::uint64_t ratio = attribute("compressor") == std::optional<std::string>("vtkLZMADataCompressor") ? 100000 : 1032;
+        const std::uint64_t ratio =
+            attribute("compressor") == std::optional<std::string>("vtkLZMADataCompressor") ? 100000 : 1032;
         if (inflated > ratio * stored + 64 || block_size > (1u << 30))
             throw std::runtime_error(path + ": an appended array claims " + std::to_string(inflated) + " bytes from " +
                                      std::to_string(stored) + " compressed ones");
@@ -285,12 +304,13 @@ void check_vtk_header(const std::string& path) {
     // In the same pass every array's type is checked, and an appended array's stored size must
     // be what its element and its section declare (tuples x components x type size): VTK reads
     // past block tables that disagree (found by fuzzing).
-    static const char* const elements[] = {"?xml", "VTKFile", "PolyData", "FieldData", "Piece", "PointData",
-                                           "CellData", "Points", "Verts", "Lines", "Strips", "Polys", "DataArray",
-                                           "Array", "InformationKey", "Value", "AppendedData"};
-    static const std::pair<const char*, int> types[] = {
-        {"Int8", 1}, {"UInt8", 1}, {"Char", 1}, {"UChar", 1}, {"Int16", 2}, {"UInt16", 2}, {"Int32", 4}, {"UInt32", 4},
-        {"Float32", 4}, {"Int64", 8}, {"UInt64", 8}, {"Float64", 8}, {"IdType", 8}, {"String", 0}, {"Bit", 0}};
+    static const char* const elements[] = {
+        "?xml",  "VTKFile", "PolyData", "FieldData", "Piece", "PointData",      "CellData", "Points",      "Verts",
+        "Lines", "Strips",  "Polys",    "DataArray", "Array", "InformationKey", "Value",    "AppendedData"};
+    static const std::pair<const char*, int> types[] = {{"Int8", 1},    {"UInt8", 1},  {"Char", 1},   {"UChar", 1},
+                                                        {"Int16", 2},   {"UInt16", 2}, {"Int32", 4},  {"UInt32", 4},
+                                                        {"Float32", 4}, {"Int64", 8},  {"UInt64", 8}, {"Float64", 8},
+                                                        {"IdType", 8},  {"String", 0}, {"Bit", 0}};
     auto count_of = [&](const std::string& element, const char* name, long long fallback) -> long long {
         const auto v = attribute_of(element, name);
         if (!v) return fallback;
@@ -309,26 +329,30 @@ void check_vtk_header(const std::string& path) {
         const bool closing = b < xml.size() && xml[b] == '/';
         if (closing) ++b;
         std::size_t e = b;
-        while (e < xml.size() && !std::isspace(static_cast<unsigned char>(xml[e])) && xml[e] != '>' && xml[e] != '/') ++e;
+        while (e < xml.size() && !std::isspace(static_cast<unsigned char>(xml[e])) && xml[e] != '>' && xml[e] != '/')
+            ++e;
         const std::string name = xml.substr(b, e - b);
         if (name.rfind("!--", 0) == 0) continue;
         if (std::none_of(std::begin(elements), std::end(elements), [&](const char* k) { return name == k; }))
-            throw std::runtime_error(path + ": unexpected XML element <" + name.substr(0, 40) + "> in a PolyData snapshot");
+            throw std::runtime_error(path + ": unexpected XML element <" + name.substr(0, 40) +
+                                     "> in a PolyData snapshot");
         const auto close = xml.find('>', lt);
         const std::string element = xml.substr(lt, close == std::string::npos ? std::string::npos : close - lt);
         if (name != "DataArray" && name != "Array") {
             if (closing) {
                 if (name == section) section.clear();
             } else if (name == "Piece") {
-                for (const char* k : {"NumberOfPoints", "NumberOfVerts", "NumberOfLines", "NumberOfStrips", "NumberOfPolys"})
+                for (const char* k :
+                     {"NumberOfPoints", "NumberOfVerts", "NumberOfLines", "NumberOfStrips", "NumberOfPolys"})
                     piece[k] = count_of(element, k, 0);
                 // A declared count the file cannot hold makes VTK allocate it (1e9 points: 24 GB)
                 // before it finds the values missing: 24 bytes a point from at least 6 ASCII
                 // characters, or from 1/1032 of a byte of zlib stream.
                 const std::uint64_t most = (compressed ? 1032 : 4) * std::uint64_t(file.size()) / 24 + 4096;
                 if (std::uint64_t(piece["NumberOfPoints"]) > most)
-                    throw std::runtime_error(path + ": <Piece NumberOfPoints=\"" + std::to_string(piece["NumberOfPoints"]) +
-                                             "\"> is more than a file of " + std::to_string(file.size()) + " bytes can hold");
+                    throw std::runtime_error(path + ": <Piece NumberOfPoints=\"" +
+                                             std::to_string(piece["NumberOfPoints"]) + "\"> is more than a file of " +
+                                             std::to_string(file.size()) + " bytes can hold");
             } else if (name == "FieldData" || name == "PointData" || name == "CellData" || name == "Points" ||
                        name == "Verts" || name == "Lines" || name == "Strips" || name == "Polys") {
                 section = name;
@@ -338,9 +362,11 @@ void check_vtk_header(const std::string& path) {
         if (closing) continue;
         const auto type = attribute_of(element, "type");
         if (!type) throw std::runtime_error(path + ": an array element has no type attribute");
-        const auto known = std::find_if(std::begin(types), std::end(types), [&](const auto& t) { return *type == t.first; });
+        const auto known =
+            std::find_if(std::begin(types), std::end(types), [&](const auto& t) { return *type == t.first; });
         if (known == std::end(types))
-            throw std::runtime_error(path + ": a <DataArray> element has type=\"" + type->substr(0, 40) + "\", which is not a VTK data type");
+            throw std::runtime_error(path + ": a <DataArray> element has type=\"" + type->substr(0, 40) +
+                                     "\", which is not a VTK data type");
         const std::string format = attribute_of(element, "format").value_or("");
         if (format == "ascii") {
             // VTK reads the values an element holds and pads or drops the rest silently: the
@@ -358,8 +384,9 @@ void check_vtk_header(const std::string& path) {
                     in_token = !space;
                 }
                 if (values != tuples * components)
-                    throw std::runtime_error(path + ": ASCII array \"" + attribute_of(element, "Name").value_or("").substr(0, 40) +
-                                             "\" holds " + std::to_string(values) + " values, its element declares " +
+                    throw std::runtime_error(path + ": ASCII array \"" +
+                                             attribute_of(element, "Name").value_or("").substr(0, 40) + "\" holds " +
+                                             std::to_string(values) + " values, its element declares " +
                                              std::to_string(tuples * components));
             }
             continue;
@@ -370,21 +397,25 @@ void check_vtk_header(const std::string& path) {
         char* stop = nullptr;
         const unsigned long long offset = std::strtoull(o->c_str(), &stop, 10);
         while (stop && *stop == ' ') ++stop;
-        if (o->empty() || !stop || *stop != '\0') throw std::runtime_error(path + ": an appended <DataArray> has a bad offset");
+        if (o->empty() || !stop || *stop != '\0')
+            throw std::runtime_error(path + ": an appended <DataArray> has a bad offset");
         // What the array must hold, where that is known.
         const long long components = count_of(element, "NumberOfComponents", 1);
         long long tuples = -1;
         const std::string array_name = attribute_of(element, "Name").value_or("");
         if (section == "FieldData") tuples = count_of(element, "NumberOfTuples", -1);
         if (section == "PointData" || section == "Points") tuples = piece["NumberOfPoints"];
-        if ((section == "Verts" || section == "Lines" || section == "Strips" || section == "Polys") && array_name == "offsets")
+        if ((section == "Verts" || section == "Lines" || section == "Strips" || section == "Polys") &&
+            array_name == "offsets")
             tuples = piece["NumberOf" + section];
-        const bool cells_empty = (section == "Verts" || section == "Lines" || section == "Strips" || section == "Polys") &&
-                                 piece["NumberOf" + section] == 0;
+        const bool cells_empty =
+            (section == "Verts" || section == "Lines" || section == "Strips" || section == "Polys") &&
+            piece["NumberOf" + section] == 0;
         const std::uint64_t stored = check_block(std::size_t(offset), tuples == 0 || cells_empty);
         if (known->second > 0 && tuples >= 0 && stored != std::uint64_t(tuples * components * known->second))
-            throw std::runtime_error(path + ": array \"" + array_name.substr(0, 40) + "\" holds " + std::to_string(stored) +
-                                     " bytes, its element declares " + std::to_string(tuples * components * known->second));
+            throw std::runtime_error(path + ": array \"" + array_name.substr(0, 40) + "\" holds " +
+                                     std::to_string(stored) + " bytes, its element declares " +
+                                     std::to_string(tuples * components * known->second));
     }
 }
 
@@ -397,7 +428,8 @@ Snapshot read_snapshot_vtp(const std::string& path) {
     if (!S_ISREG(st.st_mode)) throw std::runtime_error(path + ": not a regular file");
     // 2 GiB is about 30 million grains in repose's own format: far past what it runs.
     if (std::uint64_t(st.st_size) > (std::uint64_t(2) << 30))
-        throw std::runtime_error(path + ": " + std::to_string(st.st_size >> 20) + " MiB, more than the 2048 MiB a snapshot may be");
+        throw std::runtime_error(path + ": " + std::to_string(st.st_size >> 20) +
+                                 " MiB, more than the 2048 MiB a snapshot may be");
     check_vtk_header(path);
     vtkNew<vtkXMLPolyDataReader> reader;
     vtkNew<ErrorCatcher> errors;
@@ -453,14 +485,16 @@ Snapshot read_snapshot_vtp(const std::string& path) {
     double* g = need_field("gravity_m_s2", 3)->GetTuple3(0);
     s.gravity_m_s2 = {g[0], g[1], g[2]};
     if (auto* step = poly->GetFieldData()->GetArray("step"))
-        if (step->GetNumberOfTuples() > 0 && step->GetNumberOfComponents() > 0) s.step = std::uint64_t(step->GetTuple1(0));
+        if (step->GetNumberOfTuples() > 0 && step->GetNumberOfComponents() > 0)
+            s.step = std::uint64_t(step->GetTuple1(0));
     if (auto* phase = vtkStringArray::SafeDownCast(poly->GetFieldData()->GetAbstractArray("phase")))
         if (phase->GetNumberOfValues() > 0) s.phase = phase->GetValue(0);
     // A drum from a micrometre to a kilometre: outside that, the numbers are damage, not a drum.
     auto drum_size = [](double v) { return v >= 1e-6 && v <= 1e3; };
     if (!drum_size(s.drum_radius_m) || !drum_size(s.drum_length_m))
-        throw std::runtime_error(path + ": field data drum_radius_m = " + std::to_string(s.drum_radius_m) + ", drum_length_m = " +
-                                 std::to_string(s.drum_length_m) + ": expected lengths between 1e-6 and 1e3 m");
+        throw std::runtime_error(path + ": field data drum_radius_m = " + std::to_string(s.drum_radius_m) +
+                                 ", drum_length_m = " + std::to_string(s.drum_length_m) +
+                                 ": expected lengths between 1e-6 and 1e3 m");
     if (!std::isfinite(s.time_s) || !std::isfinite(s.drum_angle_rad) || !std::isfinite(s.omega_rad_s))
         throw std::runtime_error(path + ": field data time_s, drum_angle_rad and omega_rad_s must be finite");
     s.id.resize(n);
@@ -477,25 +511,29 @@ Snapshot read_snapshot_vtp(const std::string& path) {
         s.id[i] = std::uint32_t(id->GetTuple1(i));
         if (!(s.diameter_m[i] > 0) || !(s.diameter_m[i] < 2 * s.drum_radius_m))
             throw std::runtime_error(path + ": grain " + std::to_string(i) + " has diameter " +
-                                     std::to_string(s.diameter_m[i]) + ", expected > 0 and less than the drum's diameter");
+                                     std::to_string(s.diameter_m[i]) +
+                                     ", expected > 0 and less than the drum's diameter");
         // Inside the drum, give or take a diameter (a grain pressed into the wall).
         const Vec3 at = s.position_m[i], u = s.velocity_m_s[i];
         const double slack = s.diameter_m[i];
         if (!std::isfinite(at.x + at.y + at.z + u.x + u.y + u.z) || std::hypot(at.x, at.y) > s.drum_radius_m + slack ||
             at.z < -slack || at.z > s.drum_length_m + slack)
-            throw std::runtime_error(path + ": grain " + std::to_string(i) + " at (" + std::to_string(at.x) + ", " + std::to_string(at.y) +
-                                     ", " + std::to_string(at.z) + ") m lies outside the drum (R = " + std::to_string(s.drum_radius_m) +
-                                     " m, L = " + std::to_string(s.drum_length_m) + " m), or moves at a non-finite speed");
+            throw std::runtime_error(
+                path + ": grain " + std::to_string(i) + " at (" + std::to_string(at.x) + ", " + std::to_string(at.y) +
+                ", " + std::to_string(at.z) + ") m lies outside the drum (R = " + std::to_string(s.drum_radius_m) +
+                " m, L = " + std::to_string(s.drum_length_m) + " m), or moves at a non-finite speed");
     }
     return s;
 }
 
-void check_same_series(const Snapshot& first, const Snapshot& s, const std::string& first_path, const std::string& path) {
+void check_same_series(const Snapshot& first, const Snapshot& s, const std::string& first_path,
+                       const std::string& path) {
     if (s.drum_radius_m != first.drum_radius_m || s.drum_length_m != first.drum_length_m || s.size() != first.size())
-        throw std::runtime_error(path + ": not of the same run as " + first_path + " (R = " + std::to_string(s.drum_radius_m) + " m, L = " +
-                                 std::to_string(s.drum_length_m) + " m, " + std::to_string(s.size()) + " grains against R = " +
-                                 std::to_string(first.drum_radius_m) + " m, L = " + std::to_string(first.drum_length_m) + " m, " +
-                                 std::to_string(first.size()) + " grains)");
+        throw std::runtime_error(
+            path + ": not of the same run as " + first_path + " (R = " + std::to_string(s.drum_radius_m) +
+            " m, L = " + std::to_string(s.drum_length_m) + " m, " + std::to_string(s.size()) +
+            " grains against R = " + std::to_string(first.drum_radius_m) +
+            " m, L = " + std::to_string(first.drum_length_m) + " m, " + std::to_string(first.size()) + " grains)");
 }
 
 void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& entries) {

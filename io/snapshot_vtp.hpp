@@ -31,7 +31,8 @@ void write_snapshot_vtp(const Snapshot& snapshot, const std::string& path,
 Snapshot read_snapshot_vtp(const std::string& path);
 // Throws unless `s` can be a later snapshot of the run `first` came from (the same drum and
 // grain count): a series measured or rendered as one must be one.
-void check_same_series(const Snapshot& first, const Snapshot& s, const std::string& first_path, const std::string& path);
+void check_same_series(const Snapshot& first, const Snapshot& s, const std::string& first_path,
+                       const std::string& path);
 void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& time_and_file);
 
 }  // namespace repose

@@ -103,8 +103,8 @@ void draw_chart(vtkRenderer* renderer, const ChartSpec& spec, int width_px, int 
         }
     }
     // Room above the data for the legend.
-    auto set_axis = [&](vtkAxis* axis, const std::string& title, std::optional<std::pair<double, double>> range, double lo,
-                        double hi, double top_pad) {
+    auto set_axis = [&](vtkAxis* axis, const std::string& title, std::optional<std::pair<double, double>> range,
+                        double lo, double hi, double top_pad) {
         axis->SetTitle(title);
         style_text(axis->GetTitleProperties(), font_px);
         style_text(axis->GetLabelProperties(), int(font_px * 0.9));

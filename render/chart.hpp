@@ -14,12 +14,12 @@ class vtkRenderer;
 namespace repose {
 
 struct ChartSeries {
-    std::string name;                // legend entry; empty: not in the legend
-    std::vector<double> x, y, err;   // err empty: no bars; NaN points are skipped
-    bool line = false;               // line through the points, else markers
+    std::string name;               // legend entry; empty: not in the legend
+    std::vector<double> x, y, err;  // err empty: no bars; NaN points are skipped
+    bool line = false;              // line through the points, else markers
     Rgb colour{0, 0, 0};
     double width_px = 2;
-    bool diamond = false;            // diamond markers (e.g. for reference data), else circles
+    bool diamond = false;  // diamond markers (e.g. for reference data), else circles
 };
 
 struct ChartSpec {

@@ -32,8 +32,9 @@ Image render_endcap(OffscreenCanvas& canvas, const FrameInput& input, const View
     char label[96], depth[64];
     std::snprintf(label, sizeof label, "Theta end cap = %.1f deg", input.line.theta_deg);
     std::snprintf(depth, sizeof depth, "   cap z = 0, depth %.3g mm", 1e3 * st.endcap_depth_m);
-    add_cross_section_overlay(renderer, s, lut,
-                              {&input.line, label, "speed (m/s)", st.scene_name, st.caption ? depth : nullptr, font, ink, line_colour});
+    add_cross_section_overlay(
+        renderer, s, lut,
+        {&input.line, label, "speed (m/s)", st.scene_name, st.caption ? depth : nullptr, font, ink, line_colour});
     return canvas.capture();
 }
 

@@ -44,7 +44,8 @@ Image read_png(const std::string& path) {
     int dims[3];
     data->GetDimensions(dims);
     const int comps = data->GetNumberOfScalarComponents();
-    if (data->GetScalarType() != VTK_UNSIGNED_CHAR || comps < 3) throw std::runtime_error(path + ": expected an 8-bit RGB PNG");
+    if (data->GetScalarType() != VTK_UNSIGNED_CHAR || comps < 3)
+        throw std::runtime_error(path + ": expected an 8-bit RGB PNG");
     Image out{dims[0], dims[1], std::vector<std::uint8_t>(std::size_t(dims[0]) * dims[1] * 3)};
     auto* src = static_cast<const std::uint8_t*>(data->GetScalarPointer());
     for (int y = 0; y < out.height; ++y)

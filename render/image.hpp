@@ -22,11 +22,11 @@ Image read_png(const std::string& path);                      // throws naming t
 // at most `max_bad_fraction` of the pixels differ by more than `pixel_threshold`.
 struct ImageDifference {
     bool same_size = false;
-    double bad_fraction = 1.0;   // pixels over the threshold / all pixels
+    double bad_fraction = 1.0;  // pixels over the threshold / all pixels
     int bad_pixels = 0;
-    double mean_abs = 255.0;     // mean of the per-pixel difference
+    double mean_abs = 255.0;  // mean of the per-pixel difference
     int max_abs = 255;
-    Image amplified;             // |a - b| x 8, clamped: where they differ, bright
+    Image amplified;  // |a - b| x 8, clamped: where they differ, bright
 };
 ImageDifference compare_images(const Image& a, const Image& b, int pixel_threshold);
 

@@ -38,13 +38,26 @@ OffscreenCanvas::OffscreenCanvas(int width_px, int height_px) : impl_(new Impl),
     if (width_px <= 0 || height_px <= 0 || width_px > 16384 || height_px > 16384)
         throw RenderError("image size " + std::to_string(width_px) + "x" + std::to_string(height_px) +
                           " px: expected 1-16384 pixels each way");
-    const int attributes[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 8,
-                              OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                              OSMESA_CONTEXT_MAJOR_VERSION, 3, OSMESA_CONTEXT_MINOR_VERSION, 2, 0};
+    const int attributes[] = {OSMESA_FORMAT,
+                              OSMESA_RGBA,
+                              OSMESA_DEPTH_BITS,
+                              24,
+                              OSMESA_STENCIL_BITS,
+                              8,
+                              OSMESA_ACCUM_BITS,
+                              0,
+                              OSMESA_PROFILE,
+                              OSMESA_CORE_PROFILE,
+                              OSMESA_CONTEXT_MAJOR_VERSION,
+                              3,
+                              OSMESA_CONTEXT_MINOR_VERSION,
+                              2,
+                              0};
     impl_->context = OSMesaCreateContextAttribs(attributes, nullptr);
     if (!impl_->context)
-        throw RenderError("OSMesa could not create an OpenGL 3.2 core context (is libosmesa6 installed, and Mesa's "
-                          "llvmpipe driver available?); nothing was rendered");
+        throw RenderError(
+            "OSMesa could not create an OpenGL 3.2 core context (is libosmesa6 installed, and Mesa's "
+            "llvmpipe driver available?); nothing was rendered");
     impl_->width = width_px;
     impl_->height = height_px;
     impl_->buffer.assign(std::size_t(width_px) * height_px * 4, 0);
@@ -60,7 +73,8 @@ OffscreenCanvas::OffscreenCanvas(int width_px, int height_px) : impl_(new Impl),
     w->SetMultiSamples(0);  // no anti-aliasing: renders are deterministic and comparable
     w->SetUseOffScreenBuffers(true);
     impl_->make_current->SetClientData(impl_.get());
-    impl_->make_current->SetCallback([](vtkObject*, unsigned long, void* self, void*) { static_cast<Impl*>(self)->bind(); });
+    impl_->make_current->SetCallback(
+        [](vtkObject*, unsigned long, void* self, void*) { static_cast<Impl*>(self)->bind(); });
     w->AddObserver(vtkCommand::WindowMakeCurrentEvent, impl_->make_current);
 }
 
@@ -96,7 +110,8 @@ Image OffscreenCanvas::capture() {
     Image out{dims[0], dims[1], std::vector<std::uint8_t>(std::size_t(dims[0]) * dims[1] * 3)};
     const auto* src = static_cast<const std::uint8_t*>(data->GetScalarPointer());
     const std::size_t row = std::size_t(dims[0]) * 3;
-    for (int y = 0; y < dims[1]; ++y) std::copy_n(src + std::size_t(dims[1] - 1 - y) * row, row, &out.rgb[std::size_t(y) * row]);
+    for (int y = 0; y < dims[1]; ++y)
+        std::copy_n(src + std::size_t(dims[1] - 1 - y) * row, row, &out.rgb[std::size_t(y) * row]);
     return out;
 }
 

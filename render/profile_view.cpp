@@ -21,7 +21,8 @@ double number(const nlohmann::json& j, const char* key) {
 
 Image render_profile(OffscreenCanvas& canvas, const FrameInput& input, const ViewStyle& style) {
     const nlohmann::json& r = input.profile;
-    if (!r.contains("theta_profile")) throw RenderError("profile view: the angle meter found no profile (no snapshots?)");
+    if (!r.contains("theta_profile"))
+        throw RenderError("profile view: the angle meter found no profile (no snapshots?)");
     const int font = font_px_for(style.height_px);
     vtkRenderer* renderer = canvas.new_renderer(1, 1, 1);
 
@@ -41,14 +42,16 @@ Image render_profile(OffscreenCanvas& canvas, const FrameInput& input, const Vie
         // The law's length: the drum's, or twice the half drum's when the far cap is a mirror.
         const double law_length_m = std::isfinite(number(f, "length_m")) ? number(f, "length_m") : length_m;
         if (std::isfinite(ti) && std::isfinite(dt) && std::isfinite(zeta) && length_m > 0) {
-            ChartSeries curve{"fit Theta_inf + dTheta (e^-z/zeta + e^-(L-z)/zeta)", {}, {}, {}, true, {0.85, 0.2, 0.1}, 2.5};
+            ChartSeries curve{
+                "fit Theta_inf + dTheta (e^-z/zeta + e^-(L-z)/zeta)", {}, {}, {}, true, {0.85, 0.2, 0.1}, 2.5};
             for (int k = 0; k <= 200; ++k) {
                 const double z = length_m * k / 200;
                 curve.x.push_back(100 * z);
                 curve.y.push_back(profile_model(z, law_length_m, ti, dt, zeta));
             }
             spec.series.push_back(curve);
-            std::snprintf(title, sizeof title, "Theta_inf = %.2f +- %.2f deg,  dTheta = %.2f +- %.2f deg,  zeta = %.3g +- %.2g cm", ti,
+            std::snprintf(title, sizeof title,
+                          "Theta_inf = %.2f +- %.2f deg,  dTheta = %.2f +- %.2f deg,  zeta = %.3g +- %.2g cm", ti,
                           number(f, "theta_inf_err_deg"), dt, number(f, "delta_theta_err_deg"), 100 * zeta,
                           100 * number(f, "zeta_err_m"));
         } else if (f.contains("zeta_note")) {
@@ -59,7 +62,8 @@ Image render_profile(OffscreenCanvas& canvas, const FrameInput& input, const Vie
     const int caption_px = style.caption ? 2 * font : 0;
     draw_chart(renderer, spec, style.width_px, style.height_px, font, caption_px);
     if (style.caption)
-        renderer->AddActor2D(caption_actor(style.scene_name + "   " + input.window_text, int(font * 0.85), {0.3, 0.3, 0.3}));
+        renderer->AddActor2D(
+            caption_actor(style.scene_name + "   " + input.window_text, int(font * 0.85), {0.3, 0.3, 0.3}));
     return canvas.capture();
 }
 

@@ -53,7 +53,8 @@ vtkSmartPointer<vtkLookupTable> ramp_lookup_table(double lo, double hi) {
         const double t = k / 255.0 * 7;
         const int a = std::min(6, int(t));
         const double f = t - a;
-        lut->SetTableValue(k, stops[a][0] + f * (stops[a + 1][0] - stops[a][0]), stops[a][1] + f * (stops[a + 1][1] - stops[a][1]),
+        lut->SetTableValue(k, stops[a][0] + f * (stops[a + 1][0] - stops[a][0]),
+                           stops[a][1] + f * (stops[a + 1][1] - stops[a][1]),
                            stops[a][2] + f * (stops[a + 1][2] - stops[a][2]), 1.0);
     }
     lut->SetRange(lo, hi);
@@ -151,7 +152,8 @@ vtkSmartPointer<vtkTextActor> caption_actor(const std::string& text, int font_px
     return screen_text(text, font_px / 2, font_px / 2, font_px, colour, false);
 }
 
-vtkSmartPointer<vtkScalarBarActor> colour_bar(vtkLookupTable* lut, const std::string& title, int font_px, Rgb text_colour) {
+vtkSmartPointer<vtkScalarBarActor> colour_bar(vtkLookupTable* lut, const std::string& title, int font_px,
+                                              Rgb text_colour) {
     auto bar = vtkSmartPointer<vtkScalarBarActor>::New();
     bar->SetLookupTable(lut);
     bar->SetTitle(title.c_str());
@@ -179,11 +181,12 @@ void look_through_cap(vtkRenderer* renderer, double radius_m, Vec3 up) {
     camera->SetClippingRange(1 * radius_m, 1000 * radius_m);
 }
 
-void add_surface_line(vtkRenderer* renderer, const SurfaceLine& line, double z_m, double radius_m, const std::string& label,
-                      Rgb colour, int font_px) {
+void add_surface_line(vtkRenderer* renderer, const SurfaceLine& line, double z_m, double radius_m,
+                      const std::string& label, Rgb colour, int font_px) {
     int* size = renderer->GetRenderWindow()->GetSize();
     if (!line.valid) {
-        renderer->AddActor2D(screen_text("no surface line (too few surface grains)", font_px / 2, size[1] - 2 * font_px, font_px, colour, true));
+        renderer->AddActor2D(screen_text("no surface line (too few surface grains)", font_px / 2, size[1] - 2 * font_px,
+                                         font_px, colour, true));
         return;
     }
     // Where the line leaves the drum: |c + t u| = R, so t = -c.u +- sqrt((c.u)^2 - |c|^2 + R^2).
@@ -200,7 +203,8 @@ void add_surface_line(vtkRenderer* renderer, const SurfaceLine& line, double z_m
     renderer->AddActor2D(screen_text(label, font_px / 2, size[1] - 2 * font_px, font_px, colour, true));
 }
 
-vtkSmartPointer<vtkTextActor> screen_text(const std::string& text, int x_px, int y_px, int font_px, Rgb colour, bool bold) {
+vtkSmartPointer<vtkTextActor> screen_text(const std::string& text, int x_px, int y_px, int font_px, Rgb colour,
+                                          bool bold) {
     auto actor = vtkSmartPointer<vtkTextActor>::New();
     actor->SetInput(text.c_str());
     style_text(actor->GetTextProperty(), font_px, colour);
@@ -209,11 +213,14 @@ vtkSmartPointer<vtkTextActor> screen_text(const std::string& text, int x_px, int
     return actor;
 }
 
-void add_cross_section_overlay(vtkRenderer* renderer, const Snapshot& s, vtkLookupTable* lut, const CrossSectionOverlay& o) {
+void add_cross_section_overlay(vtkRenderer* renderer, const Snapshot& s, vtkLookupTable* lut,
+                               const CrossSectionOverlay& o) {
     renderer->AddActor(polyline_actor(circle_points(s.drum_radius_m, -1e-4 * s.drum_radius_m), o.ink, 2, true));
-    add_surface_line(renderer, *o.line, -2e-4 * s.drum_radius_m, s.drum_radius_m, o.angle_label, o.line_colour, o.font_px);
+    add_surface_line(renderer, *o.line, -2e-4 * s.drum_radius_m, s.drum_radius_m, o.angle_label, o.line_colour,
+                     o.font_px);
     renderer->AddActor2D(colour_bar(lut, o.bar_title, o.font_px, o.ink));
-    if (o.caption_suffix) renderer->AddActor2D(caption_actor(caption_text(o.scene_name, s) + o.caption_suffix, o.font_px, o.ink));
+    if (o.caption_suffix)
+        renderer->AddActor2D(caption_actor(caption_text(o.scene_name, s) + o.caption_suffix, o.font_px, o.ink));
     look_through_cap(renderer, s.drum_radius_m, slice_frame(s).up);
 }
 

@@ -44,7 +44,10 @@ std::vector<RenderJob> render_jobs(const std::vector<RenderRequest>& requests, c
 
 RenderObserver::RenderObserver(std::vector<RenderJob> jobs, std::string out_dir, AngleMeterSpec profile_meter,
                                std::size_t queue_capacity)
-    : jobs_(std::move(jobs)), out_dir_(std::move(out_dir)), meter_(profile_meter), capacity_(std::max<std::size_t>(1, queue_capacity)) {
+    : jobs_(std::move(jobs)),
+      out_dir_(std::move(out_dir)),
+      meter_(profile_meter),
+      capacity_(std::max<std::size_t>(1, queue_capacity)) {
     for (auto& j : jobs_) {
         outputs_.push_back(std::make_unique<Output>());
         needs_meter_ = needs_meter_ || j.view == View::profile;
@@ -134,7 +137,8 @@ void RenderObserver::draw(const Snapshot& s, std::size_t index) {
         if (job.view == View::profile) {
             in.profile = meter_.results();
             char text[96];
-            std::snprintf(text, sizeof text, "t = %.3f - %.3f s (%zu snapshots)", meter_.first_time_s(), s.time_s, meter_.snapshots());
+            std::snprintf(text, sizeof text, "t = %.3f - %.3f s (%zu snapshots)", meter_.first_time_s(), s.time_s,
+                          meter_.snapshots());
             in.window_text = text;
         } else {
             in = prepare_frame(job.view, s, job.style);
@@ -147,7 +151,9 @@ void RenderObserver::draw(const Snapshot& s, std::size_t index) {
             ++out.images;
         }
         if (job.video) {
-            if (!out.encoder) out.encoder = std::make_unique<VideoEncoder>(dir + job.name + ".mp4", job.style.width_px, job.style.height_px, job.fps);
+            if (!out.encoder)
+                out.encoder = std::make_unique<VideoEncoder>(dir + job.name + ".mp4", job.style.width_px,
+                                                             job.style.height_px, job.fps);
             out.encoder->add_frame(image);
         }
         if (job.last_image) out.last = std::move(image);

@@ -56,8 +56,9 @@ vtkSmartPointer<vtkActor> surface_actor(const HeightField& h, vtkLookupTable* lu
     vtkNew<vtkCellArray> quads;
     for (int k = 0; k + 1 < h.z_bins; ++k)
         for (int i = 0; i + 1 < h.across_bins; ++i) {
-            const vtkIdType q[4] = {vertex[std::size_t(k) * h.across_bins + i], vertex[std::size_t(k) * h.across_bins + i + 1],
-                                    vertex[std::size_t(k + 1) * h.across_bins + i + 1], vertex[std::size_t(k + 1) * h.across_bins + i]};
+            const vtkIdType q[4] = {
+                vertex[std::size_t(k) * h.across_bins + i], vertex[std::size_t(k) * h.across_bins + i + 1],
+                vertex[std::size_t(k + 1) * h.across_bins + i + 1], vertex[std::size_t(k + 1) * h.across_bins + i]};
             if (std::all_of(q, q + 4, [](vtkIdType v) { return v >= 0; })) quads->InsertNextCell(4, q);
         }
     vtkNew<vtkPolyData> poly;
@@ -121,7 +122,8 @@ Image render_surface_3d(OffscreenCanvas& canvas, const FrameInput& input, const 
     const Vec3 bottom = f.up * (-R);
     renderer->AddActor(polyline_actor({bottom, bottom + Vec3{0, 0, L}}, ink, 1.5));
     renderer->AddActor2D(colour_bar(lut, "local slope (deg)", font, ink));
-    if (st.caption) renderer->AddActor2D(caption_actor(caption_text(st.scene_name, s) + "   surface: local slope", font, ink));
+    if (st.caption)
+        renderer->AddActor2D(caption_actor(caption_text(st.scene_name, s) + "   surface: local slope", font, ink));
 
     // From above the rising side of the surface, a little off the axis, so the caps show.
     vtkCamera* camera = renderer->GetActiveCamera();

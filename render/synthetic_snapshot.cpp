@@ -27,7 +27,8 @@ Snapshot synthetic_snapshot(const SyntheticBed& bed) {
     for (int k = 0; k < layers; ++k) {
         const double z = (k + 0.5) * d;
         const double theta = (bed.theta_inf_deg + bed.delta_theta_deg * (std::exp(-z / bed.zeta_m) +
-                                                                         std::exp(-(bed.length_m - z) / bed.zeta_m))) * kPi / 180;
+                                                                         std::exp(-(bed.length_m - z) / bed.zeta_m))) *
+                             kPi / 180;
         const double c = std::cos(theta), sn = std::sin(theta);
         for (int j = 0; j < across; ++j)
             for (int i = 0; i < across; ++i) {

@@ -51,10 +51,11 @@ VideoEncoder::VideoEncoder(std::string path, int width_px, int height_px, double
     char size[32], rate[32];
     std::snprintf(size, sizeof size, "%dx%d", width_px, height_px);
     std::snprintf(rate, sizeof rate, "%.6g", fps);
-    std::vector<std::string> args = {ffmpeg, "-hide_banner", "-loglevel", "error", "-nostdin", "-y",
-                                     "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", size, "-r", rate, "-i", "pipe:0",
-                                     "-an", "-c:v", "libx264", "-preset", "veryfast", "-crf", "20",
-                                     "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4", temporary_};
+    std::vector<std::string> args = {ffmpeg,    "-hide_banner", "-loglevel",  "error",  "-nostdin", "-y",
+                                     "-f",      "rawvideo",     "-pix_fmt",   "rgb24",  "-s",       size,
+                                     "-r",      rate,           "-i",         "pipe:0", "-an",      "-c:v",
+                                     "libx264", "-preset",      "veryfast",   "-crf",   "20",       "-pix_fmt",
+                                     "yuv420p", "-movflags",    "+faststart", "-f",     "mp4",      temporary_};
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -103,8 +104,7 @@ void VideoEncoder::finish() {
     ::close(pipe_fd_);
     pipe_fd_ = -1;
     int status = 0;
-    while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
-    }
+    while (::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {}
     pid_ = -1;
     std::ifstream in(log_);
     std::string messages((std::istreambuf_iterator<char>(in)), {});

@@ -97,7 +97,8 @@ FrameInput prepare_frame(View view, const Snapshot& s, const ViewStyle& style) {
     in.snapshot = &s;
     if (view == View::endcap) in.line = surface_line(s, -1e9, st.slice_width_m, st.slice);
     if (view == View::middle)
-        in.line = surface_line(s, 0.5 * (s.drum_length_m - st.middle_thickness_m), 0.5 * (s.drum_length_m + st.middle_thickness_m), st.slice);
+        in.line = surface_line(s, 0.5 * (s.drum_length_m - st.middle_thickness_m),
+                               0.5 * (s.drum_length_m + st.middle_thickness_m), st.slice);
     if (view == View::profile) {
         AngleMeter meter({st.slice_width_m, st.slice, st.mirror_axis});
         meter.on_snapshot(s);
@@ -112,7 +113,8 @@ FrameInput prepare_frame(View view, const Snapshot& s, const ViewStyle& style) {
 Image render_view(OffscreenCanvas& canvas, View view, const FrameInput& input, const ViewStyle& style) {
     if (canvas.width() != style.width_px || canvas.height() != style.height_px)
         throw RenderError("canvas is " + std::to_string(canvas.width()) + "x" + std::to_string(canvas.height()) +
-                          ", the style asks for " + std::to_string(style.width_px) + "x" + std::to_string(style.height_px));
+                          ", the style asks for " + std::to_string(style.width_px) + "x" +
+                          std::to_string(style.height_px));
     if (view != View::profile && !input.snapshot) throw RenderError("view " + view_name(view) + " needs a snapshot");
     switch (view) {
         case View::endcap: return render_endcap(canvas, input, style);

@@ -25,7 +25,7 @@ class OffscreenCanvas;
 enum class View { endcap, middle, surface_3d, profile };
 View parse_view(const std::string& name);  // throws std::invalid_argument naming the views
 std::string view_name(View view);
-const char* view_names();                  // "endcap, middle, 3d, profile"
+const char* view_names();  // "endcap, middle, 3d, profile"
 
 struct ViewStyle {
     int width_px = 1280, height_px = 720;

@@ -10,7 +10,9 @@ namespace repose {
 
 namespace {
 
-bool skipped(const std::string& path) { return path == "/name" || path == "/fill/from_bed" || path == "/phases/settle_max_s"; }
+bool skipped(const std::string& path) {
+    return path == "/name" || path == "/fill/from_bed" || path == "/phases/settle_max_s";
+}
 
 // The first leaf of `want` that `have` does not match, as "path: want vs have", or "".
 std::string first_difference(const nlohmann::json& want, const nlohmann::json& have, const std::string& path) {
@@ -21,7 +23,8 @@ std::string first_difference(const nlohmann::json& want, const nlohmann::json& h
             if (skipped(p)) continue;
             if (!have.is_object() || !have.contains(it.key())) {
                 // A zero or empty value is one the run may resolve or leave out.
-                if ((it->is_number() && it->get<double>() == 0.0) || it->is_null() || (it->is_array() && it->empty())) continue;
+                if ((it->is_number() && it->get<double>() == 0.0) || it->is_null() || (it->is_array() && it->empty()))
+                    continue;
                 return p + ": " + it->dump() + " vs (absent)";
             }
             const std::string d = first_difference(*it, have[it.key()], p);
@@ -38,7 +41,8 @@ std::string first_difference(const nlohmann::json& want, const nlohmann::json& h
         return path + ": " + want.dump() + " vs " + have.dump();
     }
     if (want.is_array()) {
-        if (!have.is_array() || have.size() != want.size()) return path + ": " + want.dump().substr(0, 60) + " vs " + have.dump().substr(0, 60);
+        if (!have.is_array() || have.size() != want.size())
+            return path + ": " + want.dump().substr(0, 60) + " vs " + have.dump().substr(0, 60);
         for (std::size_t k = 0; k < want.size(); ++k) {
             const std::string d = first_difference(want[k], have[k], path + "/" + std::to_string(k));
             if (!d.empty()) return d;

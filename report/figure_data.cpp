@@ -20,8 +20,8 @@ namespace {
 
 using Colour = std::array<double, 3>;
 constexpr Colour kEndcap{0.80, 0.20, 0.12}, kMiddle{0.12, 0.35, 0.75};
-constexpr Colour kPalette[] = {{0.12, 0.35, 0.75}, {0.80, 0.20, 0.12}, {0.15, 0.60, 0.25}, {0.55, 0.25, 0.65},
-                               {0.90, 0.55, 0.05}, {0.30, 0.30, 0.30}};
+constexpr Colour kPalette[] = {{0.12, 0.35, 0.75}, {0.80, 0.20, 0.12}, {0.15, 0.60, 0.25},
+                               {0.55, 0.25, 0.65}, {0.90, 0.55, 0.05}, {0.30, 0.30, 0.30}};
 constexpr Colour kPaper[] = {{0.45, 0.45, 0.45}, {0.65, 0.55, 0.40}, {0.35, 0.55, 0.55}, {0.60, 0.60, 0.60}};
 constexpr Colour kTheory{0.1, 0.1, 0.1};
 
@@ -37,8 +37,9 @@ ValueErr value_of(const ResultEstimate& e) { return {e.value, e.err}; }
 ValueErr zeta_of(const RunResult& r, std::string* why) {
     const ValueErr v{r.fit.zeta_m.value, r.fit.zeta_m.err};
     if (!std::isfinite(v.value) && why)
-        *why = r.fit.present && r.fit.document.is_object() ? (r.fit.zeta_note.empty() ? std::string("zeta not fitted") : r.fit.zeta_note)
-                                                           : std::string("no profile fit");
+        *why = r.fit.present && r.fit.document.is_object()
+                   ? (r.fit.zeta_note.empty() ? std::string("zeta not fitted") : r.fit.zeta_note)
+                   : std::string("no profile fit");
     return v;
 }
 
@@ -106,14 +107,20 @@ bool needs_zeta(FigureKind k) {
     return k == FigureKind::zeta_r_vs_d_r || k == FigureKind::zeta_d_vs_d_r || k == FigureKind::zeta_r_vs_g;
 }
 
-nlohmann::json fit_json(const std::string& name, const std::string& model, const std::vector<std::string>& params, const FitResult& f,
-                        std::size_t points) {
+nlohmann::json fit_json(const std::string& name, const std::string& model, const std::vector<std::string>& params,
+                        const FitResult& f, std::size_t points) {
     nlohmann::json p = nlohmann::json::object();
     for (std::size_t k = 0; k < params.size() && k < f.value.size(); ++k)
-        p[params[k]] = {{"value", f.value[k]}, {"err", k < f.error.size() && std::isfinite(f.error[k]) ? nlohmann::json(f.error[k]) : nlohmann::json(nullptr)}};
-    return {{"name", name},       {"model", model},   {"params", p}, {"converged", f.converged},
+        p[params[k]] = {{"value", f.value[k]},
+                        {"err", k < f.error.size() && std::isfinite(f.error[k]) ? nlohmann::json(f.error[k])
+                                                                                : nlohmann::json(nullptr)}};
+    return {{"name", name},
+            {"model", model},
+            {"params", p},
+            {"converged", f.converged},
             {"reduced_chi2", std::isfinite(f.reduced_chi2) ? nlohmann::json(f.reduced_chi2) : nlohmann::json(nullptr)},
-            {"dof", f.dof}, {"points", points}};
+            {"dof", f.dof},
+            {"points", points}};
 }
 
 // A series' finite points, sorted by x, as a curve-fit Series (errors only when all are known).
@@ -146,13 +153,16 @@ FigureSeries curve(const std::string& name, const std::string& role, double x0, 
     return s;
 }
 
-void add_paper(FigureData& d, const std::string& file, const std::map<std::string, std::string>& names, double y_scale = 1.0) {
+void add_paper(FigureData& d, const std::string& file, const std::map<std::string, std::string>& names,
+               double y_scale = 1.0) {
     int k = 0;
     for (const PaperSeries& ps : paper_series(file)) {
         auto it = names.find(ps.name);
         if (it == names.end()) continue;
-        const bool is_curve = ps.name.rfind("line", 0) == 0 || ps.name.rfind("fit", 0) == 0 || ps.name.rfind("theory", 0) == 0;
-        FigureSeries s{it->second, "paper", ps.x, ps.y, is_curve ? std::vector<double>{} : ps.err, is_curve, kPaper[k++ % 4]};
+        const bool is_curve =
+            ps.name.rfind("line", 0) == 0 || ps.name.rfind("fit", 0) == 0 || ps.name.rfind("theory", 0) == 0;
+        FigureSeries s{it->second, "paper",        ps.x, ps.y, is_curve ? std::vector<double>{} : ps.err,
+                       is_curve,   kPaper[k++ % 4]};
         for (auto& y : s.y) y *= y_scale;
         for (auto& e : s.err) e *= y_scale;
         d.series.push_back(std::move(s));
@@ -181,11 +191,14 @@ std::vector<std::string> check_figure_needs(const FigureSet& set, const Plan& pl
     std::set<std::string> missing_files;  // kept results not there yet, each warned once
     for (std::size_t fi = 0; fi < set.figures.size(); ++fi) {
         const FigureSpec& f = set.figures[fi];
-        const std::string where = "figures[" + std::to_string(fi) + "] (\"" + f.id + "\", " + figure_kind_name(f.kind) + ")";
+        const std::string where =
+            "figures[" + std::to_string(fi) + "] (\"" + f.id + "\", " + figure_kind_name(f.kind) + ")";
         const auto pts = figure_points(f, plan);
         if (pts.empty())
-            throw ConfigError(where + ": no point matches" + (f.sweeps.empty() ? std::string() : " sweep \"" + f.sweeps.front() + "\"") +
-                              (f.at.empty() ? std::string() : " at " + f.at.dump()) + ": expected a selection that names at least one point");
+            throw ConfigError(where + ": no point matches" +
+                              (f.sweeps.empty() ? std::string() : " sweep \"" + f.sweeps.front() + "\"") +
+                              (f.at.empty() ? std::string() : " at " + f.at.dump()) +
+                              ": expected a selection that names at least one point");
         if (f.kind == FigureKind::images) continue;
         if (f.kind == FigureKind::tradeoff) {
             for (auto& w : check_reference_result(f, plan, where, missing_files)) warnings.push_back(std::move(w));
@@ -194,12 +207,17 @@ std::vector<std::string> check_figure_needs(const FigureSet& set, const Plan& pl
             ref.sweeps = {f.reference};
             const auto refs = figure_points(ref, plan);
             if (refs.size() != 1 && !(f.average_each_sweep && !refs.empty()))
-                throw ConfigError(where + ".reference = \"" + f.reference + "\": expected a sweep of exactly one point (the reference run; "
-                                  "several seeds need \"average_each_sweep\": true), it has " + std::to_string(refs.size()));
+                throw ConfigError(where + ".reference = \"" + f.reference +
+                                  "\": expected a sweep of exactly one point (the reference run; "
+                                  "several seeds need \"average_each_sweep\": true), it has " +
+                                  std::to_string(refs.size()));
             const Scene& s = plan.points[refs[0]].scene;
-            if (!s.analysis.enabled) throw ConfigError(where + ": its reference point does not run the angle meter (analysis.enabled = false)");
+            if (!s.analysis.enabled)
+                throw ConfigError(where +
+                                  ": its reference point does not run the angle meter (analysis.enabled = false)");
             if ((f.quantity != "theta_middle") && s.drum.periodic_axis)
-                throw ConfigError(where + ".quantity = \"" + f.quantity + "\": the reference point has a periodic axis, which has no end caps to measure it");
+                throw ConfigError(where + ".quantity = \"" + f.quantity +
+                                  "\": the reference point has a periodic axis, which has no end caps to measure it");
             continue;
         }
         std::size_t measured = 0, with_caps = 0;
@@ -215,18 +233,22 @@ std::vector<std::string> check_figure_needs(const FigureSet& set, const Plan& pl
             throw ConfigError(where + ": needs the angle meter, which none of its " + std::to_string(pts.size()) +
                               " points runs (analysis.enabled = false): expected points that measure Theta");
         if (needs_zeta(f.kind) && with_caps == 0)
-            throw ConfigError(where + ": needs zeta from the end-cap profile, which none of its points measures "
-                              "(drum.axial_boundary = \"periodic\" has no end caps): expected points with end caps (\"caps\" or \"mirror\")");
+            throw ConfigError(where +
+                              ": needs zeta from the end-cap profile, which none of its points measures "
+                              "(drum.axial_boundary = \"periodic\" has no end caps): expected points with end caps "
+                              "(\"caps\" or \"mirror\")");
         if (f.kind != FigureKind::profiles && xs.size() < 2)
-            warnings.push_back(where + ": its points share one value of " + figure_kind_x(f.kind) + ", so it shows one x");
+            warnings.push_back(where + ": its points share one value of " + figure_kind_x(f.kind) +
+                               ", so it shows one x");
     }
     return warnings;
 }
 
 nlohmann::json point_values(const PlannedPoint& point, const PointOutcome& o) {
     const RunResult r = read_run_result(o.result);  // absent when the run failed: its numbers come out null
-    nlohmann::json v = {{"key", point.key}, {"label", point.label}, {"sweeps", point.sweeps}, {"parameters", point.parameters},
-                        {"ok", o.ok}, {"scene", point.resolved}, {"shared_bed", point.bed >= 0}};
+    nlohmann::json v = {
+        {"key", point.key}, {"label", point.label},    {"sweeps", point.sweeps},      {"parameters", point.parameters},
+        {"ok", o.ok},       {"scene", point.resolved}, {"shared_bed", point.bed >= 0}};
     // The speed-accuracy settings the report tabulates.
     v["settings"] = {{"stiffness_n_m", json_number(r.stiffness_n_m)},
                      {"dt_over_contact_time", json_number(r.dt_over_contact_time)},
@@ -239,7 +261,9 @@ nlohmann::json point_values(const PlannedPoint& point, const PointOutcome& o) {
         v["error"] = o.message;
         return v;
     }
-    auto pick = [&](const ResultEstimate& e) { return nlohmann::json{{"value", json_number(e.value)}, {"err", json_number(e.err)}}; };
+    auto pick = [&](const ResultEstimate& e) {
+        return nlohmann::json{{"value", json_number(e.value)}, {"err", json_number(e.err)}};
+    };
     v["theta_endcap_deg"] = pick(r.theta_endcap_deg);
     v["theta_middle_deg"] = pick(r.theta_middle_deg);
     v["fit"] = r.fit.present ? r.fit.document : nlohmann::json(nullptr);
@@ -280,7 +304,8 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
             for (const ResultRender& rr : read_run_result(outcomes[i].result).renders) {
                 if (std::find(f.views.begin(), f.views.end(), rr.view) == f.views.end()) continue;
                 for (const std::string& file : rr.files)
-                    if (file.size() > 4 && file.compare(file.size() - 4, 4, ".png") == 0 && file.find('*') == std::string::npos)
+                    if (file.size() > 4 && file.compare(file.size() - 4, 4, ".png") == 0 &&
+                        file.find('*') == std::string::npos)
                         d.images.push_back({plan.points[i].label, rr.view, outcomes[i].dir + "/" + file});
             }
         }
@@ -309,10 +334,13 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
             const double law_l = r.fit.length_m;
             const double length = plan.points[i].scene.drum.length_m;
             if (f.theory && std::isfinite(ti) && std::isfinite(dt) && std::isfinite(zeta) && std::isfinite(law_l)) {
-                d.series.push_back(curve("fit: Theta_inf " + fmt(ti) + ", dTheta " + fmt(dt) + " deg, zeta " + fmt(100 * zeta) + " cm", "fit",
-                                         0, 100 * length, col, [&](double zc) { return profile_model(zc / 100, law_l, ti, dt, zeta); }));
+                d.series.push_back(
+                    curve("fit: Theta_inf " + fmt(ti) + ", dTheta " + fmt(dt) + " deg, zeta " + fmt(100 * zeta) + " cm",
+                          "fit", 0, 100 * length, col,
+                          [&](double zc) { return profile_model(zc / 100, law_l, ti, dt, zeta); }));
             } else if (r.fit.present) {
-                d.notes.push_back(plan.points[i].label + ": no profile law drawn: " + (r.fit.zeta_note.empty() ? std::string("fit failed") : r.fit.zeta_note));
+                d.notes.push_back(plan.points[i].label + ": no profile law drawn: " +
+                                  (r.fit.zeta_note.empty() ? std::string("fit failed") : r.fit.zeta_note));
             }
         }
         d.empty = d.series.empty();
@@ -320,7 +348,8 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
     }
 
     // Curves against x: the measured series.
-    const bool theta_kind = f.kind == FigureKind::theta_omega || f.kind == FigureKind::theta_d || f.kind == FigureKind::theta_g;
+    const bool theta_kind =
+        f.kind == FigureKind::theta_omega || f.kind == FigureKind::theta_d || f.kind == FigureKind::theta_g;
     if (theta_kind) {
         FigureSeries endcap{"simulation: end caps", "simulation", {}, {}, {}, false, kEndcap};
         FigureSeries middle{"simulation: middle", "simulation", {}, {}, {}, false, kMiddle};
@@ -329,13 +358,18 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
             const RunResult r = read_run_result(outcomes[i].result);
             const ValueErr e = value_of(r.theta_endcap_deg), m = value_of(r.theta_middle_deg);
             const bool fit_ok = usable_regime(r);
-            if (std::isfinite(e.value)) endcap.x.push_back(x), endcap.y.push_back(e.value), endcap.err.push_back(e.err), endcap.in_fit.push_back(fit_ok);
-            if (std::isfinite(m.value)) middle.x.push_back(x), middle.y.push_back(m.value), middle.err.push_back(m.err), middle.in_fit.push_back(fit_ok);
+            if (std::isfinite(e.value))
+                endcap.x.push_back(x), endcap.y.push_back(e.value), endcap.err.push_back(e.err),
+                    endcap.in_fit.push_back(fit_ok);
+            if (std::isfinite(m.value))
+                middle.x.push_back(x), middle.y.push_back(m.value), middle.err.push_back(m.err),
+                    middle.in_fit.push_back(fit_ok);
             if (!fit_ok)
                 d.notes.push_back(plan.points[i].label + ": regime \"" + r.regime_text() +
                                   "\": its angle is not a dynamic angle of repose; drawn, left out of the fits");
         }
-        if (endcap.x.empty()) d.notes.push_back("no end-cap angle: its points have no end caps (periodic axis) or none was measured");
+        if (endcap.x.empty())
+            d.notes.push_back("no end-cap angle: its points have no end caps (periodic axis) or none was measured");
         for (auto* s : {&endcap, &middle})
             if (!s->x.empty()) d.series.push_back(*s);
     } else {
@@ -349,19 +383,23 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
                 d.notes.push_back(p.label + ": zeta not drawn: " + why);
                 continue;
             }
-            const double scale = f.kind == FigureKind::zeta_d_vs_d_r ? p.scene.grains.diameter_m : p.scene.drum.radius_m;
+            const double scale =
+                f.kind == FigureKind::zeta_d_vs_d_r ? p.scene.grains.diameter_m : p.scene.drum.radius_m;
             const double r_key = f.kind == FigureKind::zeta_r_vs_g ? 0.0 : p.scene.drum.radius_m;
             auto it = by_r.find(r_key);
             if (it == by_r.end()) {
-                const std::string name = f.kind == FigureKind::zeta_r_vs_g ? "simulation" : "simulation: R = " + fmt(100 * r_key) + " cm";
-                it = by_r.emplace(r_key, FigureSeries{name, "simulation", {}, {}, {}, false, kPalette[by_r.size() % 6]}).first;
+                const std::string name =
+                    f.kind == FigureKind::zeta_r_vs_g ? "simulation" : "simulation: R = " + fmt(100 * r_key) + " cm";
+                it = by_r.emplace(r_key, FigureSeries{name, "simulation", {}, {}, {}, false, kPalette[by_r.size() % 6]})
+                         .first;
             }
             it->second.x.push_back(x_of(f.kind, p));
             it->second.y.push_back(z.value / scale);
             it->second.err.push_back(std::isfinite(z.err) ? z.err / scale : NAN);
             const RunResult result = read_run_result(outcomes[i].result);
             it->second.in_fit.push_back(usable_regime(result));
-            if (!usable_regime(result)) d.notes.push_back(p.label + ": regime \"" + result.regime_text() + "\": drawn, left out of the fits");
+            if (!usable_regime(result))
+                d.notes.push_back(p.label + ": regime \"" + result.regime_text() + "\": drawn, left out of the fits");
         }
         for (auto& [r, s] : by_r) d.series.push_back(s);
     }
@@ -376,13 +414,15 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
             for (const auto& s : measured) {
                 const Series in = fit_input(s);
                 if (in.x.size() < 3) {
-                    d.notes.push_back("quadratic fit of \"" + s.name + "\" needs 3 speeds, has " + std::to_string(in.x.size()));
+                    d.notes.push_back("quadratic fit of \"" + s.name + "\" needs 3 speeds, has " +
+                                      std::to_string(in.x.size()));
                     continue;
                 }
                 const FitResult fr = fit_quadratic(in);
                 if (!fr.converged && fr.value.empty()) continue;
                 const std::string where = s.name.substr(s.name.find(':') + 2);
-                d.fits.push_back(fit_json("quadratic, " + where, "Theta = Theta_c + alpha Omega^2 (Omega in rpm)", {"Theta_c_deg", "alpha_deg_per_rpm2"}, fr, in.x.size()));
+                d.fits.push_back(fit_json("quadratic, " + where, "Theta = Theta_c + alpha Omega^2 (Omega in rpm)",
+                                          {"Theta_c_deg", "alpha_deg_per_rpm2"}, fr, in.x.size()));
                 d.series.push_back(curve("fit: Theta_c + alpha Omega^2, " + where, "fit", x0, x1, lighter(s.colour),
                                          [&](double x) { return quadratic_model(x, fr.value); }));
             }
@@ -390,30 +430,35 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
             for (auto i : good) radii.insert(plan.points[i].scene.drum.radius_m);
             if (radii.size() == 1) {
                 const double r = *radii.begin();
-                d.series.push_back(curve("theory: Zik et al., the paper's c and mu, R = " + fmt(100 * r) + " cm", "theory", std::min(x0, 0.0), x1,
-                                         kTheory, [&](double x) { return zik_theta_deg(rpm_to_rad_s(x), r); }));
+                d.series.push_back(curve("theory: Zik et al., the paper's c and mu, R = " + fmt(100 * r) + " cm",
+                                         "theory", std::min(x0, 0.0), x1, kTheory,
+                                         [&](double x) { return zik_theta_deg(rpm_to_rad_s(x), r); }));
             } else {
-                d.notes.push_back("Zik theory not drawn: its points have " + std::to_string(radii.size()) + " drum radii");
+                d.notes.push_back("Zik theory not drawn: its points have " + std::to_string(radii.size()) +
+                                  " drum radii");
             }
         } else if (f.kind == FigureKind::theta_d) {
             for (const auto& s : measured) {
                 const Series in = fit_input(s);
                 if (in.x.size() < 4) {
-                    d.notes.push_back("arctan fit of \"" + s.name + "\" needs 4 diameters, has " + std::to_string(in.x.size()));
+                    d.notes.push_back("arctan fit of \"" + s.name + "\" needs 4 diameters, has " +
+                                      std::to_string(in.x.size()));
                     continue;
                 }
                 const FitResult fr = fit_arctan(in);
                 if (fr.value.size() != 3) continue;
                 const std::string where = s.name.substr(s.name.find(':') + 2);
-                d.fits.push_back(fit_json("arctan, " + where, "Theta = a + b atan(d / d0) (d in mm)", {"a_deg", "b_deg", "d0_mm"}, fr, in.x.size()));
+                d.fits.push_back(fit_json("arctan, " + where, "Theta = a + b atan(d / d0) (d in mm)",
+                                          {"a_deg", "b_deg", "d0_mm"}, fr, in.x.size()));
                 // An arctan whose knee lies far outside the data is a straight line in disguise:
                 // its parameters trade off against each other and mean nothing.
                 const double d0 = std::abs(fr.value[2]);
                 if (!(d0 >= in.x.front() / 3 && d0 <= 3 * in.x.back())) {
                     d.fits.back()["degenerate"] = true;
-                    d.notes.push_back("arctan fit of \"" + s.name + "\" is degenerate (d0 = " + fmt(fr.value[2]) + " mm, outside " +
-                                      fmt(in.x.front() / 3) + "-" + fmt(3 * in.x.back()) +
-                                      " mm): the points show no saturation in d; its parameters mean nothing, its curve is not drawn");
+                    d.notes.push_back("arctan fit of \"" + s.name + "\" is degenerate (d0 = " + fmt(fr.value[2]) +
+                                      " mm, outside " + fmt(in.x.front() / 3) + "-" + fmt(3 * in.x.back()) +
+                                      " mm): the points show no saturation in d; its parameters mean nothing, its "
+                                      "curve is not drawn");
                     continue;
                 }
                 d.series.push_back(curve("fit: a + b atan(d/d0), " + where, "fit", x0, x1, lighter(s.colour),
@@ -433,10 +478,12 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
             } else {
                 const FitResult fr = fit_zeta_piecewise(in);
                 if (fr.value.size() == 3) {
-                    d.fits.push_back(fit_json("piecewise", "zeta/R = alpha + beta max(0, d/R - d_c/R)", {"alpha", "beta", "dc_over_R"}, fr, in.x.size()));
+                    d.fits.push_back(fit_json("piecewise", "zeta/R = alpha + beta max(0, d/R - d_c/R)",
+                                              {"alpha", "beta", "dc_over_R"}, fr, in.x.size()));
                     if (fr.value[2] < in.x.front() || fr.value[2] > in.x.back())
-                        d.notes.push_back("the piecewise fit's d_c/R = " + fmt(fr.value[2]) + " lies outside the points' d/R (" + fmt(in.x.front()) +
-                                          "-" + fmt(in.x.back()) + "): the data do not locate the kink");
+                        d.notes.push_back("the piecewise fit's d_c/R = " + fmt(fr.value[2]) +
+                                          " lies outside the points' d/R (" + fmt(in.x.front()) + "-" +
+                                          fmt(in.x.back()) + "): the data do not locate the kink");
                     d.series.push_back(curve("fit: alpha + beta max(0, d/R - d_c/R)", "fit", x0, x1, kTheory,
                                              [&](double x) { return zeta_piecewise_model(x, fr.value); }));
                 }
@@ -446,20 +493,32 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
     if (f.paper) {
         switch (f.kind) {
             case FigureKind::theta_omega:
-                add_paper(d, "fig_fit", {{"simulation", "paper: simulation (fig. fit)"}, {"experiment_MRI", "paper: MRI experiment (fig. fit)"}});
+                add_paper(d, "fig_fit",
+                          {{"simulation", "paper: simulation (fig. fit)"},
+                           {"experiment_MRI", "paper: MRI experiment (fig. fit)"}});
                 break;
             case FigureKind::theta_d:
-                add_paper(d, "fig_angle", {{"end_cap", "paper: simulation, end cap (fig. angle)"}, {"middle", "paper: simulation, middle (fig. angle)"}});
+                add_paper(d, "fig_angle",
+                          {{"end_cap", "paper: simulation, end cap (fig. angle)"},
+                           {"middle", "paper: simulation, middle (fig. angle)"}});
                 break;
             case FigureKind::zeta_r_vs_d_r:
-                add_paper(d, "fig_range", {{"R_3.5cm", "paper: R = 3.5 cm"}, {"R_7cm", "paper: R = 7 cm"}, {"R_10.5cm", "paper: R = 10.5 cm"},
-                                           {"line_zeta_0.28R", "paper: zeta = 0.28 R"}});
+                add_paper(d, "fig_range",
+                          {{"R_3.5cm", "paper: R = 3.5 cm"},
+                           {"R_7cm", "paper: R = 7 cm"},
+                           {"R_10.5cm", "paper: R = 10.5 cm"},
+                           {"line_zeta_0.28R", "paper: zeta = 0.28 R"}});
                 break;
             case FigureKind::zeta_d_vs_d_r:
                 // The paper's axis is labelled 10x too small (see data/paper/README.md): drawn x 10.
-                add_paper(d, "fig_range3", {{"R_3.5cm", "paper x 10: R = 3.5 cm"}, {"R_7cm", "paper x 10: R = 7 cm"},
-                                            {"R_10.5cm", "paper x 10: R = 10.5 cm"}, {"fit_exp", "paper x 10: its fit"}}, 10.0);
-                d.notes.push_back("the paper's zeta/d points are drawn x 10: its axis label is 10x too small (data/paper/README.md)");
+                add_paper(d, "fig_range3",
+                          {{"R_3.5cm", "paper x 10: R = 3.5 cm"},
+                           {"R_7cm", "paper x 10: R = 7 cm"},
+                           {"R_10.5cm", "paper x 10: R = 10.5 cm"},
+                           {"fit_exp", "paper x 10: its fit"}},
+                          10.0);
+                d.notes.push_back(
+                    "the paper's zeta/d points are drawn x 10: its axis label is 10x too small (data/paper/README.md)");
                 break;
             case FigureKind::theta_g:
             case FigureKind::zeta_r_vs_g: {

@@ -15,11 +15,11 @@ namespace repose {
 
 struct PointOutcome {
     bool ok = false;
-    bool cached = false;      // the result was in the cache before this session
-    std::string message;      // why it failed
-    double wall_s = 0;        // wall seconds of the run that made the result
-    nlohmann::json result;    // the run's result.json (null when it failed)
-    std::string dir;          // where the run lies (its renders, its log)
+    bool cached = false;    // the result was in the cache before this session
+    std::string message;    // why it failed
+    double wall_s = 0;      // wall seconds of the run that made the result
+    nlohmann::json result;  // the run's result.json (null when it failed)
+    std::string dir;        // where the run lies (its renders, its log)
 };
 
 struct FigureSeries {
@@ -28,7 +28,7 @@ struct FigureSeries {
     std::vector<double> x, y, err;  // err empty: no bars
     bool line = false;
     std::array<double, 3> colour{0, 0, 0};
-    std::vector<bool> in_fit;       // per point: used by the figure's fits (empty: all)
+    std::vector<bool> in_fit;  // per point: used by the figure's fits (empty: all)
 };
 
 struct FigureImage {
@@ -38,10 +38,10 @@ struct FigureImage {
 struct FigureData {
     std::string id, kind, title, x_title, y_title;
     std::vector<FigureSeries> series;
-    nlohmann::json fits = nlohmann::json::array();  // [{name, model, params: {p: {value, err}}, reduced_chi2, dof}]
-    std::vector<std::string> notes;                 // what is missing and why
-    std::vector<FigureImage> images;                // "images" figures
-    nlohmann::json table = nlohmann::json::array(); // rows of a figure that also tabulates (tradeoff)
+    nlohmann::json fits = nlohmann::json::array();   // [{name, model, params: {p: {value, err}}, reduced_chi2, dof}]
+    std::vector<std::string> notes;                  // what is missing and why
+    std::vector<FigureImage> images;                 // "images" figures
+    nlohmann::json table = nlohmann::json::array();  // rows of a figure that also tabulates (tradeoff)
     int points = 0, points_failed = 0;
     bool empty = true;  // nothing simulated to show
 };

@@ -11,6 +11,7 @@ namespace repose {
 // The chart of a figure. A figure with nothing simulated says so in its title.
 ChartSpec figure_chart(const FigureData& figure);
 // Writes DIR/ID.png and DIR/ID.svg; returns their file names.
-std::vector<std::string> write_figure_files(const FigureData& figure, int width_px, int height_px, const std::string& dir);
+std::vector<std::string> write_figure_files(const FigureData& figure, int width_px, int height_px,
+                                            const std::string& dir);
 
 }  // namespace repose

@@ -54,21 +54,24 @@ nlohmann::json overrides(const JsonReader& r, const std::string& key) {
 }
 
 SweepSpec parse_sweep(const nlohmann::json& doc, const std::string& path, std::size_t index) {
-    if (!doc.is_object()) throw ConfigError(path + " = " + describe_value(doc) + ": expected a sweep object {\"name\": ..., \"vary\": {...}}");
+    if (!doc.is_object())
+        throw ConfigError(path + " = " + describe_value(doc) +
+                          ": expected a sweep object {\"name\": ..., \"vary\": {...}}");
     JsonReader r(doc, path);
     SweepSpec s;
     s.name = r.string("name", "sweep" + std::to_string(index));
     if (s.name.empty()) r.fail("name", "a non-empty name");
     s.set = overrides(r, "set");
-    if (!r.has("vary")) r.fail("vary", "an object of scene key paths and lists of values, e.g. {\"drum.omega_rpm\": [10, 20]}");
+    if (!r.has("vary"))
+        r.fail("vary", "an object of scene key paths and lists of values, e.g. {\"drum.omega_rpm\": [10, 20]}");
     const nlohmann::json& vary = r.raw("vary");
     if (!vary.is_object() || vary.empty())
-        r.fail("vary", "a non-empty object of scene key paths and lists of values, e.g. {\"drum.omega_rpm\": [10, 20]}");
+        r.fail("vary",
+               "a non-empty object of scene key paths and lists of values, e.g. {\"drum.omega_rpm\": [10, 20]}");
     JsonReader v(vary, r.path_of("vary"));
     for (auto it = vary.begin(); it != vary.end(); ++it) {
         const nlohmann::json& values = it.value();
-        if (!values.is_array())
-            v.fail(it.key(), "a list of values, e.g. [10, 20, 30]");
+        if (!values.is_array()) v.fail(it.key(), "a list of values, e.g. [10, 20, 30]");
         if (values.empty()) v.fail(it.key(), "a non-empty list of values (an empty sweep runs nothing)");
         s.vary.emplace_back(it.key(), std::vector<nlohmann::json>(values.begin(), values.end()));
         v.raw(it.key());  // mark as seen
@@ -86,7 +89,8 @@ SweepSpec parse_sweep(const nlohmann::json& doc, const std::string& path, std::s
 }
 
 FigureSpec parse_figure(const nlohmann::json& doc, const std::string& path, const std::string& base_dir) {
-    if (!doc.is_object()) throw ConfigError(path + " = " + describe_value(doc) + ": expected a figure object {\"kind\": ...}");
+    if (!doc.is_object())
+        throw ConfigError(path + " = " + describe_value(doc) + ": expected a figure object {\"kind\": ...}");
     JsonReader r(doc, path);
     FigureSpec f;
     if (!r.has("kind")) r.fail("kind", "one of the figure kinds");
@@ -94,7 +98,8 @@ FigureSpec parse_figure(const nlohmann::json& doc, const std::string& path, cons
     for (const auto& k : kKinds)
         if (kind == k.name) f.kind = k.kind;
     f.id = r.string("id", kind);
-    if (f.id.empty() || f.id.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") != std::string::npos)
+    if (f.id.empty() ||
+        f.id.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") != std::string::npos)
         r.fail("id", "a file-name-safe id (letters, digits, _ and -)");
     f.title = r.string("title", "");
     f.sweeps = string_list(r, "sweep");
@@ -117,7 +122,8 @@ FigureSpec parse_figure(const nlohmann::json& doc, const std::string& path, cons
         if (r.has("reference") == r.has("reference_result"))
             r.fail(r.has("reference") ? "reference" : "reference_result",
                    "exactly one of \"reference\" (the name of the sweep whose point is the accurate reference run) and "
-                   "\"reference_result\" (the result.json of a reference run kept in the repository, relative to the figure set)");
+                   "\"reference_result\" (the result.json of a reference run kept in the repository, relative to the "
+                   "figure set)");
         f.reference = r.string("reference", "");
         if (r.has("reference_result")) {
             const std::string written = r.string("reference_result", "");
@@ -126,7 +132,8 @@ FigureSpec parse_figure(const nlohmann::json& doc, const std::string& path, cons
         }
         if (r.has("kept_results")) {
             const nlohmann::json& kept = r.raw("kept_results");
-            const char* expected = "an object of knob names and lists of result files, e.g. {\"measure_rev\": [\"windows/1rev.json\"]}";
+            const char* expected =
+                "an object of knob names and lists of result files, e.g. {\"measure_rev\": [\"windows/1rev.json\"]}";
             if (!kept.is_object() || kept.empty()) r.fail("kept_results", expected);
             for (auto it = kept.begin(); it != kept.end(); ++it) {
                 if (!it.value().is_array() || it.value().empty()) r.fail("kept_results", expected);
@@ -142,7 +149,9 @@ FigureSpec parse_figure(const nlohmann::json& doc, const std::string& path, cons
         f.average_each_sweep = r.boolean("average_each_sweep", false);
     } else {
         for (const char* key : {"reference", "reference_result", "kept_results", "quantity", "average_each_sweep"})
-            if (r.has(key)) r.fail(key, "no such key: only a \"tradeoff\" figure has a reference, a quantity and average_each_sweep");
+            if (r.has(key))
+                r.fail(key,
+                       "no such key: only a \"tradeoff\" figure has a reference, a quantity and average_each_sweep");
     }
     r.reject_unknown_keys();
     return f;
@@ -163,7 +172,8 @@ const char* figure_kind_x(FigureKind kind) {
 }
 
 FigureSet parse_figure_set(const nlohmann::json& document, const std::string& source, const std::string& base_dir) {
-    if (!document.is_object()) throw ConfigError("the figure set = " + describe_value(document) + ": expected a JSON object");
+    if (!document.is_object())
+        throw ConfigError("the figure set = " + describe_value(document) + ": expected a JSON object");
     JsonReader r(document, "");
     FigureSet fs;
     fs.source = source;
@@ -171,7 +181,8 @@ FigureSet parse_figure_set(const nlohmann::json& document, const std::string& so
     fs.name = r.string("name", "figures");
     if (r.has("base_scene") == r.has("scene"))
         r.fail(r.has("scene") ? "scene" : "base_scene",
-               "exactly one of \"base_scene\" (a scene file, relative to the figure set) and \"scene\" (an inline scene object)");
+               "exactly one of \"base_scene\" (a scene file, relative to the figure set) and \"scene\" (an inline "
+               "scene object)");
     if (r.has("scene")) {
         fs.base = r.raw("scene");
         if (!fs.base.is_object()) r.fail("scene", "a scene object");
@@ -186,13 +197,15 @@ FigureSet parse_figure_set(const nlohmann::json& document, const std::string& so
     }
     fs.set = overrides(r, "set");
     if (!r.has("sweeps") || !r.raw("sweeps").is_array() || r.raw("sweeps").empty())
-        r.fail("sweeps", "a non-empty list of sweeps, e.g. [{\"name\": \"omega\", \"vary\": {\"drum.omega_rpm\": [10, 20]}}]");
+        r.fail("sweeps",
+               "a non-empty list of sweeps, e.g. [{\"name\": \"omega\", \"vary\": {\"drum.omega_rpm\": [10, 20]}}]");
     std::set<std::string> sweep_names;
     const auto& sweeps = r.raw("sweeps");
     for (std::size_t k = 0; k < sweeps.size(); ++k) {
         fs.sweeps.push_back(parse_sweep(sweeps[k], "sweeps[" + std::to_string(k) + "]", k));
         if (!sweep_names.insert(fs.sweeps.back().name).second)
-            throw ConfigError("sweeps[" + std::to_string(k) + "].name = \"" + fs.sweeps.back().name + "\": expected a name no other sweep has");
+            throw ConfigError("sweeps[" + std::to_string(k) + "].name = \"" + fs.sweeps.back().name +
+                              "\": expected a name no other sweep has");
     }
     if (!r.has("figures") || !r.raw("figures").is_array() || r.raw("figures").empty())
         r.fail("figures", "a non-empty list of figures, e.g. [{\"kind\": \"theta_omega\", \"sweep\": \"omega\"}]");
@@ -205,14 +218,16 @@ FigureSet parse_figure_set(const nlohmann::json& document, const std::string& so
         FigureSpec& f = fs.figures.back();
         // A figure without an id is named after its kind, numbered when the kind repeats.
         if (!explicit_id(figures[k]) && ids.count(f.id)) f.id += "_" + std::to_string(k);
-        if (!ids.insert(f.id).second) throw ConfigError(path + ".id = \"" + f.id + "\": expected an id no other figure has");
+        if (!ids.insert(f.id).second)
+            throw ConfigError(path + ".id = \"" + f.id + "\": expected an id no other figure has");
         std::vector<std::string> named = f.sweeps;
         if (!f.reference.empty()) named.push_back(f.reference);
         for (const auto& s : named)
             if (!sweep_names.count(s)) {
                 std::string names;
                 for (const auto& n : sweep_names) names += (names.empty() ? "" : ", ") + n;
-                throw ConfigError(path + (s == f.reference ? ".reference" : ".sweep") + " = \"" + s + "\": expected the name of a sweep (" + names + ")");
+                throw ConfigError(path + (s == f.reference ? ".reference" : ".sweep") + " = \"" + s +
+                                  "\": expected the name of a sweep (" + names + ")");
             }
     }
     auto size = [&](const char* key, int fallback) {

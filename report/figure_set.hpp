@@ -32,30 +32,40 @@ struct SweepSpec {
     bool zip = false;  // "combine": "zip" pairs the lists element by element; "product" (default) crosses them
 };
 
-enum class FigureKind { theta_omega, theta_d, zeta_r_vs_d_r, zeta_d_vs_d_r, theta_g, zeta_r_vs_g, profiles, images, tradeoff };
+enum class FigureKind {
+    theta_omega,
+    theta_d,
+    zeta_r_vs_d_r,
+    zeta_d_vs_d_r,
+    theta_g,
+    zeta_r_vs_g,
+    profiles,
+    images,
+    tradeoff
+};
 
 struct FigureSpec {
-    std::string id;                    // file stem of the figure
+    std::string id;  // file stem of the figure
     FigureKind kind = FigureKind::theta_omega;
-    std::string title;                 // empty: the kind's title
-    std::vector<std::string> sweeps;   // the points it draws; empty: every point
+    std::string title;                             // empty: the kind's title
+    std::vector<std::string> sweeps;               // the points it draws; empty: every point
     nlohmann::json at = nlohmann::json::object();  // keep only points whose parameters match
-    bool paper = true;                 // overlay the paper's points (data/paper/)
-    bool theory = true;                // overlay theory and fit curves
-    std::vector<std::string> views;    // images: which views (endcap, middle, 3d, profile)
-    std::string reference;             // tradeoff: the sweep whose one point is the accurate reference
-    std::string reference_result;      // tradeoff, instead: a kept reference run's result.json (path as resolved)
+    bool paper = true;                             // overlay the paper's points (data/paper/)
+    bool theory = true;                            // overlay theory and fit curves
+    std::vector<std::string> views;                // images: which views (endcap, middle, 3d, profile)
+    std::string reference;                         // tradeoff: the sweep whose one point is the accurate reference
+    std::string reference_result;  // tradeoff, instead: a kept reference run's result.json (path as resolved)
     // tradeoff: entries measured outside the set (repose measure --window-rev on a kept run's
     // snapshots), knob -> result files (paths as resolved)
     std::vector<std::pair<std::string, std::vector<std::string>>> kept_results;
-    std::string quantity;              // tradeoff: theta_middle, theta_endcap, delta_theta or zeta
-    bool average_each_sweep = false;   // tradeoff: one entry per sweep, the mean over its runs (seeds)
+    std::string quantity;             // tradeoff: theta_middle, theta_endcap, delta_theta or zeta
+    bool average_each_sweep = false;  // tradeoff: one entry per sweep, the mean over its runs (seeds)
 };
 
 struct FigureSet {
     std::string name;
-    std::string source;                // the file it was read from ("" when built in code)
-    nlohmann::json base;               // the base scene document
+    std::string source;   // the file it was read from ("" when built in code)
+    nlohmann::json base;  // the base scene document
     nlohmann::json set = nlohmann::json::object();
     std::vector<SweepSpec> sweeps;
     std::vector<FigureSpec> figures;

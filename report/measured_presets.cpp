@@ -93,25 +93,30 @@ nlohmann::json measured_presets(const ReportInput& in) {
                      {"errors", nlohmann::json::object()}};
             }
             if (row.contains("bias"))
-                e["errors"][q] = {{"bias", row["bias"]}, {"err", row["error_err"]}, {"pareto", row["pareto"]}, {"runs", row["measured_runs"]}};
+                e["errors"][q] = {{"bias", row["bias"]},
+                                  {"err", row["error_err"]},
+                                  {"pareto", row["pareto"]},
+                                  {"runs", row["measured_runs"]}};
             else
                 e["errors"][q] = nullptr;
             if (row.contains("relative_cost")) e["relative_cost"] = row["relative_cost"];
         }
     }
     if (entries.empty() && reference.is_null()) return nullptr;
-    return {{"format", "repose measured presets"},
-            {"made_by", in.set->source.empty() ? in.set->name : in.set->source},
-            {"figure_set", in.set->name},
-            {"git_revision", REPOSE_GIT_REVISION},
-            {"results_revision", results_revision_of(in)},
-            {"what",
-             "bias = mean over the runs (seeds), weighted by 1/err^2, minus the reference's mean; err combines both means' "
-             "errors (each 1/sqrt(sum 1/err^2), scaled up by sqrt(chi2/(n-1)) where the seeds scatter more than that); "
-             "pareto: no cheaper entry is closer to the reference; runs: how many runs measured the quantity (a fit may leave "
-             "zeta out)"},
-            {"reference", reference},
-            {"entries", entries}};
+    return {
+        {"format", "repose measured presets"},
+        {"made_by", in.set->source.empty() ? in.set->name : in.set->source},
+        {"figure_set", in.set->name},
+        {"git_revision", REPOSE_GIT_REVISION},
+        {"results_revision", results_revision_of(in)},
+        {"what",
+         "bias = mean over the runs (seeds), weighted by 1/err^2, minus the reference's mean; err combines both means' "
+         "errors (each 1/sqrt(sum 1/err^2), scaled up by sqrt(chi2/(n-1)) where the seeds scatter more than that); "
+         "pareto: no cheaper entry is closer to the reference; runs: how many runs measured the quantity (a fit may "
+         "leave "
+         "zeta out)"},
+        {"reference", reference},
+        {"entries", entries}};
 }
 
 }  // namespace repose

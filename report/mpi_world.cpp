@@ -10,7 +10,6 @@
 
 namespace repose {
 
-
 MpiWorld mpi_start(int* argc, char*** argv) {
     MpiWorld w;
     // OpenMPI's mpirun, PMIx (Slurm's srun --mpi=pmix) and PMI-1/2 launchers each set one of these.

@@ -7,8 +7,8 @@
 namespace repose {
 
 struct PaperSeries {
-    std::string name;                  // as in the CSV's series column, e.g. "end_cap"
-    std::vector<double> x, y, err;     // err: the mean of the bar's two halves (0: no bar)
+    std::string name;               // as in the CSV's series column, e.g. "end_cap"
+    std::vector<double> x, y, err;  // err: the mean of the bar's two halves (0: no bar)
 };
 
 // file: the CSV's stem, e.g. "fig_fit". Throws std::runtime_error for an unknown file.

@@ -58,9 +58,11 @@ std::string checkpoint_state(const std::string& path, const Scene* scene) {
         const double rev = scene ? revolution_s(scene->drum.omega_rpm) : NAN;
         char text[96];
         if (scene && (cursor.phase == RunCursor::transient || cursor.phase == RunCursor::measure)) {
-            const double total = (cursor.phase == RunCursor::transient ? scene->phases.transient_rev : scene->phases.measure_rev) * rev;
-            std::snprintf(text, sizeof text, "checkpoint: %s %.0f %% (%.3g of %.3g s)", cursor.phase == RunCursor::transient ? "transient" : "measure",
-                          100 * done_s / total, done_s, total);
+            const double total =
+                (cursor.phase == RunCursor::transient ? scene->phases.transient_rev : scene->phases.measure_rev) * rev;
+            std::snprintf(text, sizeof text, "checkpoint: %s %.0f %% (%.3g of %.3g s)",
+                          cursor.phase == RunCursor::transient ? "transient" : "measure", 100 * done_s / total, done_s,
+                          total);
         } else {
             std::snprintf(text, sizeof text, "checkpoint: t = %.3g s", c.engine.time_s);  // a bed: settling
         }
@@ -74,7 +76,8 @@ std::string checkpoint_state(const std::string& path, const Scene* scene) {
 
 double result_wall_s(const nlohmann::json& r) {
     double s = 0;
-    if (r.is_object() && r.contains("cost") && r["cost"].is_object() && r["cost"].contains("wall_seconds") && r["cost"]["wall_seconds"].is_object())
+    if (r.is_object() && r.contains("cost") && r["cost"].is_object() && r["cost"].contains("wall_seconds") &&
+        r["cost"]["wall_seconds"].is_object())
         for (const auto& [k, v] : r["cost"]["wall_seconds"].items())
             if (v.is_number()) s += v.get<double>();
     return s;
@@ -82,7 +85,8 @@ double result_wall_s(const nlohmann::json& r) {
 
 PlanJobs plan_jobs(const Plan& plan, const std::string& cache) {
     PlanJobs out;
-    for (const PlannedBed& b : plan.beds) out.jobs.push_back({cache + "/beds/" + b.key, b.document, "settled bed " + b.key, b.cost_estimate, -1, ""});
+    for (const PlannedBed& b : plan.beds)
+        out.jobs.push_back({cache + "/beds/" + b.key, b.document, "settled bed " + b.key, b.cost_estimate, -1, ""});
     out.bed_jobs = out.jobs.size();
     for (const PlannedPoint& p : plan.points) {
         RunJob j{cache + "/points/" + p.key, p.document, p.label, p.cost_estimate, -1, ""};
@@ -115,30 +119,40 @@ void print_plan(const Plan& plan, const PlanJobs& pj, const std::vector<std::str
     for (std::size_t k = 0; k < jobs.size(); ++k) {
         const JobOutcome o = outcome_on_disk(jobs[k], false);
         const std::string checkpoint = jobs[k].dir + "/checkpoint/state.ckpt";
-        const std::string state = o.status == JobOutcome::cached ? "cached"
-                                  : o.status == JobOutcome::failed ? "failed before"
-                                  : !o.message.empty() ? "cache rejected"
-                                  : fs::exists(checkpoint) ? checkpoint_state(checkpoint, k < bed_jobs ? nullptr : &plan.points[k - bed_jobs].scene)
-                                                           : "to run";
+        const std::string state =
+            o.status == JobOutcome::cached   ? "cached"
+            : o.status == JobOutcome::failed ? "failed before"
+            : !o.message.empty()             ? "cache rejected"
+            : fs::exists(checkpoint)
+                ? checkpoint_state(checkpoint, k < bed_jobs ? nullptr : &plan.points[k - bed_jobs].scene)
+                : "to run";
         if (k < bed_jobs)
-            std::printf("  bed   %-16s %-20s ~%.3g particle-steps\n", fs::path(jobs[k].dir).filename().c_str(), state.c_str(), jobs[k].cost_estimate);
+            std::printf("  bed   %-16s %-20s ~%.3g particle-steps\n", fs::path(jobs[k].dir).filename().c_str(),
+                        state.c_str(), jobs[k].cost_estimate);
         else {
             const PlannedPoint& p = plan.points[k - bed_jobs];
             const DrumSpec& d = p.scene.drum;
-            std::printf("  point %-16s %-20s ~%.0f grains, %.3g s simulated, ~%.3g particle-steps, %s, %s  %s\n", p.key.c_str(), state.c_str(),
-                        p.particles_estimate, p.simulated_s, p.cost_estimate, p.scene.preset.c_str(),
-                        d.periodic_axis ? "periodic slab" : d.mirror_axis ? "half drum" : "whole drum", p.label.c_str());
+            std::printf("  point %-16s %-20s ~%.0f grains, %.3g s simulated, ~%.3g particle-steps, %s, %s  %s\n",
+                        p.key.c_str(), state.c_str(), p.particles_estimate, p.simulated_s, p.cost_estimate,
+                        p.scene.preset.c_str(),
+                        d.periodic_axis ? "periodic slab"
+                        : d.mirror_axis ? "half drum"
+                                        : "whole drum",
+                        p.label.c_str());
         }
     }
     for (const auto& j : jobs) {
         const JobOutcome o = outcome_on_disk(j, false);
         if (o.status == JobOutcome::not_run && !o.message.empty())
-            std::printf("  cache rejected: %s: %s (a run sets it aside as rejected_result.json and runs again)\n", j.dir.c_str(), o.message.c_str());
+            std::printf("  cache rejected: %s: %s (a run sets it aside as rejected_result.json and runs again)\n",
+                        j.dir.c_str(), o.message.c_str());
     }
     const double total = plan_cost(pj, true), left = plan_cost(pj, false);
-    std::printf("estimated total: %.3g particle-steps, about %.2g core-hours at %.0e particle-steps/s per core (%.2g core-hours not in the cache)\n",
-                total, total / kPlanningParticleStepsPerCoreSecond / 3600, kPlanningParticleStepsPerCoreSecond,
-                left / kPlanningParticleStepsPerCoreSecond / 3600);
+    std::printf(
+        "estimated total: %.3g particle-steps, about %.2g core-hours at %.0e particle-steps/s per core (%.2g "
+        "core-hours not in the cache)\n",
+        total, total / kPlanningParticleStepsPerCoreSecond / 3600, kPlanningParticleStepsPerCoreSecond,
+        left / kPlanningParticleStepsPerCoreSecond / 3600);
     for (const auto& w : warnings) std::printf("warning: %s\n", w.c_str());
 }
 
@@ -154,7 +168,8 @@ PlanOutcomes run_plan(const PlanJobs& pj, const RunnerOptions& ro, const MpiWorl
         // Beds, a barrier (points need beds another rank may settle; the cache lies on a file
         // system every rank sees), then points.
         std::vector<double> bed_cost, point_cost;
-        for (std::size_t k = 0; k < jobs.size(); ++k) (k < bed_jobs ? bed_cost : point_cost).push_back(jobs[k].cost_estimate);
+        for (std::size_t k = 0; k < jobs.size(); ++k)
+            (k < bed_jobs ? bed_cost : point_cost).push_back(jobs[k].cost_estimate);
         const auto bed_owner = deal(bed_cost, world.size), point_owner = deal(point_cost, world.size);
         std::vector<RunJob> my_beds, my_points;
         std::vector<std::size_t> bed_index, point_index;
@@ -191,8 +206,11 @@ PlanOutcomes run_plan(const PlanJobs& pj, const RunnerOptions& ro, const MpiWorl
                 outcomes[k].message = std::string("unreadable result.json: ") + e.what();
             }
         }
-        mine_json["jobs"].push_back({{"index", k}, {"status", status_name(outcomes[k].status)}, {"wall_s", outcomes[k].wall_s},
-                                     {"message", outcomes[k].message}, {"result", result}});
+        mine_json["jobs"].push_back({{"index", k},
+                                     {"status", status_name(outcomes[k].status)},
+                                     {"wall_s", outcomes[k].wall_s},
+                                     {"message", outcomes[k].message},
+                                     {"result", result}});
     }
     nlohmann::json all = nlohmann::json::array();
     for (const auto& text : mpi_gather(world, mine_json.dump())) all.push_back(nlohmann::json::parse(text));

@@ -43,15 +43,16 @@ struct Runnable {
 };
 Runnable check_runnable(const Scene& scene, const std::string& where, bool check_fill) {
     try {
-        const double dt =
-            derive_contact_constants(scene, scene.grains.min_diameter_m(), scene.grains.diameter_m, scene.grains.max_diameter_m()).dt_s;
+        const double dt = derive_contact_constants(scene, scene.grains.min_diameter_m(), scene.grains.diameter_m,
+                                                   scene.grains.max_diameter_m())
+                              .dt_s;
         // Figure sets and calibrations plan within the limits a single run has by default.
         const RunEstimate estimate = estimate_run(scene);
         check_run_limits(scene, estimate, false);
         if (scene.explicit_particles()) return {dt, double(scene.particles.size())};
         if (check_fill && scene.fill.from_bed.empty()) return {dt, double(lattice_fill(scene).size())};
-        return {dt, scene.fill.fraction * scene.fill.packing_fraction * kPi * scene.drum.radius_m * scene.drum.radius_m *
-                        scene.drum.length_m / (kPi / 6 * std::pow(scene.grains.diameter_m, 3))};
+        return {dt, scene.fill.fraction * scene.fill.packing_fraction * kPi * scene.drum.radius_m *
+                        scene.drum.radius_m * scene.drum.length_m / (kPi / 6 * std::pow(scene.grains.diameter_m, 3))};
     } catch (const ConfigError& e) {
         throw ConfigError(where + ": " + e.what());
     }
@@ -87,7 +88,8 @@ std::vector<std::size_t> figure_points(const FigureSpec& figure, const Plan& pla
         const PlannedPoint& p = plan.points[i];
         bool in = figure.sweeps.empty();
         for (const auto& s : figure.sweeps) in = in || std::count(p.sweeps.begin(), p.sweeps.end(), s) > 0;
-        for (auto it = figure.at.begin(); in && it != figure.at.end(); ++it) in = json_values_match(scene_value(p, it.key()), it.value());
+        for (auto it = figure.at.begin(); in && it != figure.at.end(); ++it)
+            in = json_values_match(scene_value(p, it.key()), it.value());
         if (in) out.push_back(i);
     }
     return out;
@@ -126,7 +128,8 @@ Plan plan_points(const FigureSet& set, const std::string& revision, bool check_f
         // Index vectors over the value lists: zipped, or the cartesian product.
         std::vector<std::vector<std::size_t>> combos;
         if (sweep.zip) {
-            for (std::size_t k = 0; k < sweep.vary.front().second.size(); ++k) combos.push_back(std::vector<std::size_t>(sweep.vary.size(), k));
+            for (std::size_t k = 0; k < sweep.vary.front().second.size(); ++k)
+                combos.push_back(std::vector<std::size_t>(sweep.vary.size(), k));
         } else {
             const std::size_t n = sweep.vary.size();
             std::vector<std::size_t> idx(n, 0);
@@ -173,7 +176,10 @@ Plan plan_points(const FigureSet& set, const std::string& revision, bool check_f
                 bool have = false;
                 for (const auto& r : renders) have = have || r.value("view", "") == view;
                 if (!have)
-                    renders.push_back({{"view", view}, {"images", "last"}, {"width_px", set.image_width_px}, {"height_px", set.image_height_px}});
+                    renders.push_back({{"view", view},
+                                       {"images", "last"},
+                                       {"width_px", set.image_width_px},
+                                       {"height_px", set.image_height_px}});
             }
             p.document["output"]["renders"] = renders;
             p.scene = parse_point(p.document, "figure \"" + f.id + "\" images of " + p.label);
@@ -192,8 +198,8 @@ Plan plan_points(const FigureSet& set, const std::string& revision, bool check_f
         p.simulated_s = (p.scene.phases.transient_rev + p.scene.phases.measure_rev) * rev;
         p.cost_estimate = p.particles_estimate * p.simulated_s / dt;
         nlohmann::json keyed = p.resolved;
-        const bool shares_bed = p.scene.fill.from_bed.empty() && !p.scene.explicit_particles() && p.scene.phases.settle_max_s > 0 &&
-                                norm(p.scene.gravity_m_s2) > 0;
+        const bool shares_bed = p.scene.fill.from_bed.empty() && !p.scene.explicit_particles() &&
+                                p.scene.phases.settle_max_s > 0 && norm(p.scene.gravity_m_s2) > 0;
         if (shares_bed) {
             PlannedBed bed;
             bed.document = bed_document(p.resolved);

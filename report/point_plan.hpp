@@ -14,20 +14,20 @@ namespace repose {
 
 struct PlannedBed {
     std::string key;
-    nlohmann::json document;  // a scene that only settles
+    nlohmann::json document;   // a scene that only settles
     double cost_estimate = 0;  // particle-steps
 };
 
 struct PlannedPoint {
-    std::string label;                      // "omega: drum.omega_rpm = 20"
-    std::vector<std::string> sweeps;        // every sweep that asked for it
-    std::string origin;                     // where the figure set asks for it, for error messages
-    nlohmann::json parameters;              // the swept values, by key path
-    nlohmann::json document;                // the scene to run (fill.from_bed is added when it shares a bed)
-    nlohmann::json resolved;                // scene_to_json of the parsed scene
+    std::string label;                // "omega: drum.omega_rpm = 20"
+    std::vector<std::string> sweeps;  // every sweep that asked for it
+    std::string origin;               // where the figure set asks for it, for error messages
+    nlohmann::json parameters;        // the swept values, by key path
+    nlohmann::json document;          // the scene to run (fill.from_bed is added when it shares a bed)
+    nlohmann::json resolved;          // scene_to_json of the parsed scene
     Scene scene;
-    std::string key;                        // the cache key of its result
-    int bed = -1;                           // index into Plan::beds, -1: it settles nothing shared
+    std::string key;  // the cache key of its result
+    int bed = -1;     // index into Plan::beds, -1: it settles nothing shared
     double particles_estimate = 0, simulated_s = 0, cost_estimate = 0;
 };
 

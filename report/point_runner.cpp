@@ -156,13 +156,15 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
         if (o.quiet) return;
         char line[1024];
         std::snprintf(line, sizeof line, fmt, args...);
-        std::fprintf(stderr, "%s%s: %s", o.prefix.c_str(), o.command.c_str(), line);  // one write: ranks' lines do not interleave
+        std::fprintf(stderr, "%s%s: %s", o.prefix.c_str(), o.command.c_str(),
+                     line);  // one write: ranks' lines do not interleave
         std::fflush(stderr);
     };
     if (done && !o.quiet) say("%zu of %zu runs done before this session (cache)\n", done, total);
 
     g_signal = 0;
-    struct sigaction action {}, old_int {}, old_term {};
+    struct sigaction action {
+    }, old_int{}, old_term{};
     action.sa_handler = on_signal;
     sigemptyset(&action.sa_mask);
     sigaction(SIGINT, &action, &old_int);  // no SA_RESTART: waitpid returns on a signal
@@ -204,7 +206,8 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
                     ++done;
                     continue;
                 }
-                if (next == jobs.size() || std::make_pair(awaited[k], jobs[k].cost_estimate) > std::make_pair(awaited[next], jobs[next].cost_estimate))
+                if (next == jobs.size() || std::make_pair(awaited[k], jobs[k].cost_estimate) >
+                                               std::make_pair(awaited[next], jobs[next].cost_estimate))
                     next = k;
             }
             if (next == jobs.size()) break;
@@ -231,7 +234,8 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
                 // Kept, not deleted: it may be the only copy of something a user wants to look at.
                 fs::rename(job.dir + "/result.json", job.dir + "/rejected_result.json", ec);
                 if (ec) throw std::runtime_error(job.dir + "/result.json: cannot set it aside (" + ec.message() + ")");
-                say("%s; set aside as rejected_result.json, running %s again\n", out[next].message.c_str(), job.label.c_str());
+                say("%s; set aside as rejected_result.json, running %s again\n", out[next].message.c_str(),
+                    job.label.c_str());
                 out[next].message.clear();
             }
             fs::remove(job.dir + "/failed.json", ec);
@@ -278,8 +282,9 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
             const std::string tail = log_tail(job.dir + "/log.txt", 30);
             out[k].message = failure_line(tail);
             if (out[k].message.empty()) out[k].message = "exit status " + std::to_string(code);
-            write_file_atomic(job.dir + "/failed.json",
-                              nlohmann::json{{"exit_status", code}, {"message", out[k].message}, {"log_tail", tail}}.dump(2) + "\n");
+            write_file_atomic(
+                job.dir + "/failed.json",
+                nlohmann::json{{"exit_status", code}, {"message", out[k].message}, {"log_tail", tail}}.dump(2) + "\n");
             ++done;
             say("[%zu/%zu] FAILED (exit %d) %s: %s (log: %s/log.txt)\n", done, total, code, job.label.c_str(),
                 out[k].message.c_str(), job.dir.c_str());

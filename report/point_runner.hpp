@@ -15,23 +15,23 @@ struct RunJob {
     nlohmann::json document;  // its scene
     std::string label;        // for progress lines
     double cost_estimate = 0;
-    int depends = -1;         // index of a job that must succeed first (its settled bed)
-    std::string needs_file;   // a file that must exist before it starts (a bed made elsewhere)
+    int depends = -1;        // index of a job that must succeed first (its settled bed)
+    std::string needs_file;  // a file that must exist before it starts (a bed made elsewhere)
 };
 
 struct JobOutcome {
     enum Status { cached, ran, failed, interrupted, not_run } status = not_run;
-    double wall_s = 0;        // this session's wall time for the run
-    std::string message;      // why it failed
+    double wall_s = 0;    // this session's wall time for the run
+    std::string message;  // why it failed
 };
 
 struct RunnerOptions {
-    std::string program;              // the repose executable
-    int jobs = 1;                     // runs at once
+    std::string program;  // the repose executable
+    int jobs = 1;         // runs at once
     double checkpoint_every_minutes = 2;
     bool retry_failed = false;
     bool quiet = false;
-    std::string prefix;               // for progress lines (the MPI rank)
+    std::string prefix;                      // for progress lines (the MPI rank)
     std::string command = "repose figures";  // progress lines begin with it
 };
 

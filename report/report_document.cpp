@@ -36,9 +36,12 @@ std::string html_escape(const std::string& s) {
 std::string markdown_cell(const std::string& s) {
     std::string o;
     for (char c : s) {
-        if (c == '|') o += "\\|";
-        else if (c == '\n') o += ' ';
-        else o += c;
+        if (c == '|')
+            o += "\\|";
+        else if (c == '\n')
+            o += ' ';
+        else
+            o += c;
     }
     return o;
 }
@@ -148,7 +151,8 @@ std::string to_html(const ReportDocument& doc) {
                     h << "</table>\n";
                     break;
                 case DocBlock::figure:
-                    h << "<figure><img src=\"" << html_escape(b.image) << "\" alt=\"" << html_escape(b.text) << "\"><figcaption>" << html_escape(b.text);
+                    h << "<figure><img src=\"" << html_escape(b.image) << "\" alt=\"" << html_escape(b.text)
+                      << "\"><figcaption>" << html_escape(b.text);
                     if (!b.vector_image.empty()) h << " (<a href=\"" << html_escape(b.vector_image) << "\">vector</a>)";
                     h << "</figcaption></figure>\n";
                     break;

@@ -15,10 +15,10 @@ struct DocTable {
 
 struct DocBlock {
     enum Kind { paragraph, bullets, table, figure } kind = paragraph;
-    std::string text;                  // paragraph; figure: caption
-    std::vector<std::string> items;    // bullets
-    DocTable rows;                     // table
-    std::string image, vector_image;   // figure: paths relative to the report
+    std::string text;                 // paragraph; figure: caption
+    std::vector<std::string> items;   // bullets
+    DocTable rows;                    // table
+    std::string image, vector_image;  // figure: paths relative to the report
 };
 
 struct DocSection {

@@ -18,7 +18,6 @@ namespace repose {
 
 namespace {
 
-
 std::string fmt(double v, const char* f = "%.3g") { return number_text(v, f); }
 
 std::string pm(double v, double e, const char* f = "%.2f") { return plus_minus_text(v, e, f); }
@@ -122,7 +121,8 @@ SummaryTable tradeoff_summary(const ReportInput& in, const std::vector<Row>& poi
     const std::size_t first = t.columns.size();
     for (std::size_t k : figures) {
         std::string header = quantity_header(in.set->figures[k].quantity);
-        if (std::find(t.columns.begin(), t.columns.end(), header) != t.columns.end()) header += " [" + in.figures[k].id + "]";
+        if (std::find(t.columns.begin(), t.columns.end(), header) != t.columns.end())
+            header += " [" + in.figures[k].id + "]";
         t.columns.push_back(header);
     }
     std::vector<std::string> order, references;
@@ -140,7 +140,8 @@ SummaryTable tradeoff_summary(const ReportInput& in, const std::vector<Row>& poi
                 cell[0] = label;
                 for (const Row& w : points)
                     if (w.label == point) cell[3] = fmt(w.wall_s, "%.0f");
-                if (row.contains("sweep")) cell[3] = fmt(sweep_mean_wall_s(in, row["sweep"]), "%.0f");  // a mean over seeds
+                if (row.contains("sweep"))
+                    cell[3] = fmt(sweep_mean_wall_s(in, row["sweep"]), "%.0f");  // a mean over seeds
             }
             const double steps = number_at(row, {"particle_steps"}), cost = number_at(row, {"relative_cost"});
             if (std::isfinite(steps)) cell[1] = fmt(steps / 1e9, "%.3g");
@@ -151,7 +152,8 @@ SummaryTable tradeoff_summary(const ReportInput& in, const std::vector<Row>& poi
                 cell[first + c] = pm(number_at(row, {"error_vs_reference"}), number_at(row, {"error_err"})) +
                                   (row.value("pareto", nlohmann::json(false)) == true ? " *" : "");
             const double runs = number_at(row, {"runs"}), measured = number_at(row, {"measured_runs"});
-            if (cell[first + c] != "-" && measured < runs) cell[first + c] += fmt(measured, " (%.0f") + fmt(runs, " of %.0f runs)");
+            if (cell[first + c] != "-" && measured < runs)
+                cell[first + c] += fmt(measured, " (%.0f") + fmt(runs, " of %.0f runs)");
         }
     }
     order.insert(order.end(), references.begin(), references.end());
@@ -179,22 +181,28 @@ double sweep_mean_wall_s(const ReportInput& in, const std::string& sweep) {
 
 nlohmann::json report_values(const ReportInput& in) {
     const Plan& plan = *in.plan;
-    nlohmann::json points = nlohmann::json::array(), cost_points = nlohmann::json::array(), cost_beds = nlohmann::json::array();
+    nlohmann::json points = nlohmann::json::array(), cost_points = nlohmann::json::array(),
+                   cost_beds = nlohmann::json::array();
     for (std::size_t i = 0; i < plan.points.size(); ++i) {
         const PointOutcome& o = in.points[i];
         points.push_back(point_values(plan.points[i], o));
         const auto& r = o.result;
-        cost_points.push_back({{"key", plan.points[i].key},
-                               {"label", plan.points[i].label},
-                               {"cached", o.cached},
-                               {"wall_seconds", o.wall_s},
-                               {"particles", json_number(number_at(r, {"derived", "particles"}))},
-                               {"steps", json_number(number_at(r, {"observed", "steps"}))},
-                               {"particle_steps_per_second", json_number(number_at(r, {"cost", "particle_steps_per_second"}))},
-                               {"run_wall_seconds", r.is_object() && r.contains("cost") ? r["cost"]["wall_seconds"] : nlohmann::json(nullptr)}});
+        cost_points.push_back(
+            {{"key", plan.points[i].key},
+             {"label", plan.points[i].label},
+             {"cached", o.cached},
+             {"wall_seconds", o.wall_s},
+             {"particles", json_number(number_at(r, {"derived", "particles"}))},
+             {"steps", json_number(number_at(r, {"observed", "steps"}))},
+             {"particle_steps_per_second", json_number(number_at(r, {"cost", "particle_steps_per_second"}))},
+             {"run_wall_seconds",
+              r.is_object() && r.contains("cost") ? r["cost"]["wall_seconds"] : nlohmann::json(nullptr)}});
     }
     for (std::size_t b = 0; b < plan.beds.size(); ++b)
-        cost_beds.push_back({{"key", plan.beds[b].key}, {"cached", in.beds[b].cached}, {"ok", in.beds[b].ok}, {"wall_seconds", in.beds[b].wall_s}});
+        cost_beds.push_back({{"key", plan.beds[b].key},
+                             {"cached", in.beds[b].cached},
+                             {"ok", in.beds[b].ok},
+                             {"wall_seconds", in.beds[b].wall_s}});
     nlohmann::json figures = nlohmann::json::array();
     for (std::size_t k = 0; k < in.figures.size(); ++k) {
         const FigureData& f = in.figures[k];
@@ -255,11 +263,11 @@ void write_report(const ReportInput& in, const std::string& dir) {
                   "%zu points (%zu from the cache, %zu failed), %zu shared settled beds; %d rank(s) x %d runs at once; "
                   "this session %.0f s wall",
                   plan.points.size(), cached, failed, plan.beds.size(), in.ranks, in.jobs, in.session_wall_s);
-    const std::string provenance = std::string("repose ") + REPOSE_VERSION + ", git " + REPOSE_GIT_REVISION + ", " + now_utc() +
-                                   (in.set->source.empty() ? std::string() : ", from " + in.set->source) +
+    const std::string provenance = std::string("repose ") + REPOSE_VERSION + ", git " + REPOSE_GIT_REVISION + ", " +
+                                   now_utc() + (in.set->source.empty() ? std::string() : ", from " + in.set->source) +
                                    (results_revision_of(in) != REPOSE_RESULTS_REVISION
-                                        ? ", drawing the runs of results revision " + results_revision_of(in) + " (this build's is " +
-                                              REPOSE_RESULTS_REVISION + ")"
+                                        ? ", drawing the runs of results revision " + results_revision_of(in) +
+                                              " (this build's is " + REPOSE_RESULTS_REVISION + ")"
                                         : std::string());
 
     // ---- Markdown
@@ -272,7 +280,8 @@ void write_report(const ReportInput& in, const std::string& dir) {
     }
     const SummaryTable summary_table = tradeoff_summary(in, rows);
     if (!summary_table.rows.empty()) {
-        m << "## Speed against accuracy: every quantity\n\nErrors are |value - reference| ± the combined error bar; * marks "
+        m << "## Speed against accuracy: every quantity\n\nErrors are |value - reference| ± the combined error bar; * "
+             "marks "
              "that quantity's Pareto front; a reference row shows its own values.\n\n";
         for (const auto& c : summary_table.columns) m << "| " << md(c) << " ";
         m << "|\n";
@@ -289,15 +298,20 @@ void write_report(const ReportInput& in, const std::string& dir) {
         const FigureData& f = in.figures[k];
         m << "### " << md(f.title) << " (`" << f.id << "`)\n\n";
         if (f.empty) m << "**No simulated data in this figure.**\n\n";
-        if (!in.files[k].charts.empty()) m << "![" << md(f.title) << "](" << in.files[k].charts[0] << ")  \nVector: [" << in.files[k].charts[1] << "](" << in.files[k].charts[1] << ")\n\n";
-        for (const auto& im : in.files[k].images) m << "![" << md(im.first) << "](" << im.second << ")  \n" << md(im.first) << "\n\n";
+        if (!in.files[k].charts.empty())
+            m << "![" << md(f.title) << "](" << in.files[k].charts[0] << ")  \nVector: [" << in.files[k].charts[1]
+              << "](" << in.files[k].charts[1] << ")\n\n";
+        for (const auto& im : in.files[k].images)
+            m << "![" << md(im.first) << "](" << im.second << ")  \n" << md(im.first) << "\n\n";
         for (const auto& n : f.notes) m << "- " << md(n) << "\n";
         if (!f.notes.empty()) m << "\n";
         if (!f.fits.empty()) {
             m << "| fit | model | parameters | reduced chi^2 | points |\n|---|---|---|---|---|\n";
             for (const auto& fit : f.fits)
-                m << "| " << md(fit["name"].get<std::string>()) << " | " << md(fit["model"].get<std::string>()) << " | " << md(fit_params_text(fit))
-                  << " | " << fmt(fit["reduced_chi2"].is_number() ? fit["reduced_chi2"].get<double>() : NAN) << " | " << fit["points"] << " |\n";
+                m << "| " << md(fit["name"].get<std::string>()) << " | " << md(fit["model"].get<std::string>()) << " | "
+                  << md(fit_params_text(fit)) << " | "
+                  << fmt(fit["reduced_chi2"].is_number() ? fit["reduced_chi2"].get<double>() : NAN) << " | "
+                  << fit["points"] << " |\n";
             m << "\n";
         }
         if (!f.table.empty()) {
@@ -313,21 +327,26 @@ void write_report(const ReportInput& in, const std::string& dir) {
             m << "\n";
         }
     }
-    m << "## Points: measured values\n\n| point | Theta end caps (deg) | Theta middle (deg) | dTheta (deg) | zeta (cm) | Theta_inf (deg) | regime | status |\n|---|---|---|---|---|---|---|---|\n";
+    m << "## Points: measured values\n\n| point | Theta end caps (deg) | Theta middle (deg) | dTheta (deg) | zeta (cm) "
+         "| Theta_inf (deg) | regime | status |\n|---|---|---|---|---|---|---|---|\n";
     for (const Row& w : rows)
-        m << "| " << md(w.label) << " | " << pm(w.endcap, w.endcap_err) << " | " << pm(w.middle, w.middle_err) << " | " << pm(w.dtheta, w.dtheta_err)
-          << " | " << pm(w.zeta_cm, w.zeta_err_cm, "%.3g") << " | " << pm(w.inf, w.inf_err) << " | " << w.regime << " | " << md(w.status) << " |\n";
-    m << "\n## Speed and accuracy settings\n\n| point | k_n (N/m) | dt / t_c | transient (rev) | measured (rev) | slice (mm) | L (cm) | axial boundary | shared bed |\n|---|---|---|---|---|---|---|---|---|\n";
+        m << "| " << md(w.label) << " | " << pm(w.endcap, w.endcap_err) << " | " << pm(w.middle, w.middle_err) << " | "
+          << pm(w.dtheta, w.dtheta_err) << " | " << pm(w.zeta_cm, w.zeta_err_cm, "%.3g") << " | "
+          << pm(w.inf, w.inf_err) << " | " << w.regime << " | " << md(w.status) << " |\n";
+    m << "\n## Speed and accuracy settings\n\n| point | k_n (N/m) | dt / t_c | transient (rev) | measured (rev) | "
+         "slice (mm) | L (cm) | axial boundary | shared bed |\n|---|---|---|---|---|---|---|---|---|\n";
     for (const Row& w : rows)
-        m << "| " << md(w.label) << " | " << fmt(w.k_n) << " | " << fmt(w.dt_over_tc) << " | " << fmt(w.transient_rev) << " | " << fmt(w.measure_rev)
-          << " | " << fmt(w.slice_mm) << " | " << fmt(w.length_cm) << " | " << w.boundary << " | " << (w.shared_bed ? "yes" : "no") << " |\n";
+        m << "| " << md(w.label) << " | " << fmt(w.k_n) << " | " << fmt(w.dt_over_tc) << " | " << fmt(w.transient_rev)
+          << " | " << fmt(w.measure_rev) << " | " << fmt(w.slice_mm) << " | " << fmt(w.length_cm) << " | " << w.boundary
+          << " | " << (w.shared_bed ? "yes" : "no") << " |\n";
     m << "\n## Cost\n\n| point | grains | steps | wall (s) | cached |\n|---|---|---|---|---|\n";
     for (const Row& w : rows)
-        m << "| " << md(w.label) << " | " << fmt(w.particles, "%.0f") << " | " << fmt(w.steps, "%.0f") << " | " << fmt(w.wall_s, "%.1f") << " | "
-          << (w.cached ? "yes" : "no") << " |\n";
+        m << "| " << md(w.label) << " | " << fmt(w.particles, "%.0f") << " | " << fmt(w.steps, "%.0f") << " | "
+          << fmt(w.wall_s, "%.1f") << " | " << (w.cached ? "yes" : "no") << " |\n";
     m << "\n## Resolved scenes\n\n";
     for (std::size_t i = 0; i < plan.points.size(); ++i)
-        m << "### " << md(plan.points[i].label) << "\n\nkey `" << plan.points[i].key << "`, run directory `" << in.points[i].dir << "`\n\n```json\n"
+        m << "### " << md(plan.points[i].label) << "\n\nkey `" << plan.points[i].key << "`, run directory `"
+          << in.points[i].dir << "`\n\n```json\n"
           << plan.points[i].resolved.dump(2) << "\n```\n\n";
     m << "Every number above is in values.json.\n";
 
@@ -335,8 +354,10 @@ void write_report(const ReportInput& in, const std::string& dir) {
     std::ostringstream h;
     h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << html(title) << "</title>\n"
       << "<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}"
-         "table{border-collapse:collapse;margin:1em 0;font-size:90%}td,th{border:1px solid #ccc;padding:3px 6px;text-align:left}"
-         "th{background:#f0f0f0}img{max-width:100%;border:1px solid #ddd}.warn{color:#a40}.empty{color:#b00;font-weight:bold}"
+         "table{border-collapse:collapse;margin:1em 0;font-size:90%}td,th{border:1px solid #ccc;padding:3px "
+         "6px;text-align:left}"
+         "th{background:#f0f0f0}img{max-width:100%;border:1px solid "
+         "#ddd}.warn{color:#a40}.empty{color:#b00;font-weight:bold}"
          "pre{background:#f7f7f7;padding:8px;overflow:auto;font-size:85%}figure{margin:1.5em 0}</style></head><body>\n";
     h << "<h1>" << html(title) << "</h1>\n<p>" << html(provenance) << "</p>\n<p>" << html(summary) << "</p>\n";
     if (!in.warnings.empty()) {
@@ -345,7 +366,8 @@ void write_report(const ReportInput& in, const std::string& dir) {
         h << "</ul>\n";
     }
     if (!summary_table.rows.empty()) {
-        h << "<h2>Speed against accuracy: every quantity</h2>\n<p>Errors are |value - reference| &plusmn; the combined error "
+        h << "<h2>Speed against accuracy: every quantity</h2>\n<p>Errors are |value - reference| &plusmn; the combined "
+             "error "
              "bar; * marks that quantity's Pareto front; a reference row shows its own values.</p>\n<table><tr>";
         for (const auto& c : summary_table.columns) h << "<th>" << html(c) << "</th>";
         h << "</tr>\n";
@@ -362,21 +384,24 @@ void write_report(const ReportInput& in, const std::string& dir) {
         h << "<figure id=\"" << f.id << "\"><h3>" << html(f.title) << "</h3>\n";
         if (f.empty) h << "<p class=\"empty\">No simulated data in this figure.</p>\n";
         if (!in.files[k].charts.empty())
-            h << "<img src=\"" << in.files[k].charts[0] << "\" alt=\"" << html(f.title) << "\"><br><a href=\"" << in.files[k].charts[1]
-              << "\">SVG</a> &middot; <a href=\"" << in.files[k].charts[0] << "\">PNG</a>\n";
+            h << "<img src=\"" << in.files[k].charts[0] << "\" alt=\"" << html(f.title) << "\"><br><a href=\""
+              << in.files[k].charts[1] << "\">SVG</a> &middot; <a href=\"" << in.files[k].charts[0] << "\">PNG</a>\n";
         for (const auto& im : in.files[k].images)
-            h << "<figure><img src=\"" << im.second << "\" alt=\"" << html(im.first) << "\"><figcaption>" << html(im.first) << "</figcaption></figure>\n";
+            h << "<figure><img src=\"" << im.second << "\" alt=\"" << html(im.first) << "\"><figcaption>"
+              << html(im.first) << "</figcaption></figure>\n";
         if (!f.notes.empty()) {
             h << "<ul>";
             for (const auto& n : f.notes) h << "<li class=\"warn\">" << html(n) << "</li>";
             h << "</ul>\n";
         }
         if (!f.fits.empty()) {
-            h << "<table><tr><th>fit</th><th>model</th><th>parameters</th><th>reduced &chi;&sup2;</th><th>points</th></tr>\n";
+            h << "<table><tr><th>fit</th><th>model</th><th>parameters</th><th>reduced "
+                 "&chi;&sup2;</th><th>points</th></tr>\n";
             for (const auto& fit : f.fits)
-                h << "<tr><td>" << html(fit["name"].get<std::string>()) << "</td><td>" << html(fit["model"].get<std::string>()) << "</td><td>"
-                  << html(fit_params_text(fit)) << "</td><td>" << fmt(fit["reduced_chi2"].is_number() ? fit["reduced_chi2"].get<double>() : NAN)
-                  << "</td><td>" << fit["points"] << "</td></tr>\n";
+                h << "<tr><td>" << html(fit["name"].get<std::string>()) << "</td><td>"
+                  << html(fit["model"].get<std::string>()) << "</td><td>" << html(fit_params_text(fit)) << "</td><td>"
+                  << fmt(fit["reduced_chi2"].is_number() ? fit["reduced_chi2"].get<double>() : NAN) << "</td><td>"
+                  << fit["points"] << "</td></tr>\n";
             h << "</table>\n";
         }
         if (!f.table.empty()) {
@@ -386,34 +411,46 @@ void write_report(const ReportInput& in, const std::string& dir) {
             h << "</tr>\n";
             for (const auto& row : f.table) {
                 h << "<tr>";
-                for (const auto& c : cols) h << "<td>" << html(cell_text(row.value(c, nlohmann::json(nullptr)))) << "</td>";
+                for (const auto& c : cols)
+                    h << "<td>" << html(cell_text(row.value(c, nlohmann::json(nullptr)))) << "</td>";
                 h << "</tr>\n";
             }
             h << "</table>\n";
         }
         h << "</figure>\n";
     }
-    h << "<h2>Points: measured values</h2>\n<table><tr><th>point</th><th>&Theta; end caps (deg)</th><th>&Theta; middle (deg)</th>"
-         "<th>&Delta;&Theta; (deg)</th><th>&zeta; (cm)</th><th>&Theta;<sub>&infin;</sub> (deg)</th><th>regime</th><th>status</th></tr>\n";
+    h << "<h2>Points: measured values</h2>\n<table><tr><th>point</th><th>&Theta; end caps (deg)</th><th>&Theta; middle "
+         "(deg)</th>"
+         "<th>&Delta;&Theta; (deg)</th><th>&zeta; (cm)</th><th>&Theta;<sub>&infin;</sub> "
+         "(deg)</th><th>regime</th><th>status</th></tr>\n";
     for (const Row& w : rows)
-        h << "<tr><td>" << html(w.label) << "</td><td>" << pm(w.endcap, w.endcap_err) << "</td><td>" << pm(w.middle, w.middle_err) << "</td><td>"
-          << pm(w.dtheta, w.dtheta_err) << "</td><td>" << pm(w.zeta_cm, w.zeta_err_cm, "%.3g") << "</td><td>" << pm(w.inf, w.inf_err) << "</td><td>"
-          << html(w.regime) << "</td><td" << (w.status.rfind("FAILED", 0) == 0 ? " class=\"empty\"" : "") << ">" << html(w.status) << "</td></tr>\n";
-    h << "</table>\n<h2>Speed and accuracy settings</h2>\n<table><tr><th>point</th><th>k<sub>n</sub> (N/m)</th><th>dt / t<sub>c</sub></th>"
-         "<th>transient (rev)</th><th>measured (rev)</th><th>slice (mm)</th><th>L (cm)</th><th>axial boundary</th><th>shared bed</th></tr>\n";
+        h << "<tr><td>" << html(w.label) << "</td><td>" << pm(w.endcap, w.endcap_err) << "</td><td>"
+          << pm(w.middle, w.middle_err) << "</td><td>" << pm(w.dtheta, w.dtheta_err) << "</td><td>"
+          << pm(w.zeta_cm, w.zeta_err_cm, "%.3g") << "</td><td>" << pm(w.inf, w.inf_err) << "</td><td>"
+          << html(w.regime) << "</td><td" << (w.status.rfind("FAILED", 0) == 0 ? " class=\"empty\"" : "") << ">"
+          << html(w.status) << "</td></tr>\n";
+    h << "</table>\n<h2>Speed and accuracy settings</h2>\n<table><tr><th>point</th><th>k<sub>n</sub> (N/m)</th><th>dt "
+         "/ t<sub>c</sub></th>"
+         "<th>transient (rev)</th><th>measured (rev)</th><th>slice (mm)</th><th>L (cm)</th><th>axial "
+         "boundary</th><th>shared bed</th></tr>\n";
     for (const Row& w : rows)
-        h << "<tr><td>" << html(w.label) << "</td><td>" << fmt(w.k_n) << "</td><td>" << fmt(w.dt_over_tc) << "</td><td>" << fmt(w.transient_rev)
-          << "</td><td>" << fmt(w.measure_rev) << "</td><td>" << fmt(w.slice_mm) << "</td><td>" << fmt(w.length_cm) << "</td><td>" << w.boundary
-          << "</td><td>" << (w.shared_bed ? "yes" : "no") << "</td></tr>\n";
-    h << "</table>\n<h2>Cost</h2>\n<table><tr><th>point</th><th>grains</th><th>steps</th><th>wall (s)</th><th>cached</th></tr>\n";
+        h << "<tr><td>" << html(w.label) << "</td><td>" << fmt(w.k_n) << "</td><td>" << fmt(w.dt_over_tc) << "</td><td>"
+          << fmt(w.transient_rev) << "</td><td>" << fmt(w.measure_rev) << "</td><td>" << fmt(w.slice_mm) << "</td><td>"
+          << fmt(w.length_cm) << "</td><td>" << w.boundary << "</td><td>" << (w.shared_bed ? "yes" : "no")
+          << "</td></tr>\n";
+    h << "</table>\n<h2>Cost</h2>\n<table><tr><th>point</th><th>grains</th><th>steps</th><th>wall "
+         "(s)</th><th>cached</th></tr>\n";
     for (const Row& w : rows)
-        h << "<tr><td>" << html(w.label) << "</td><td>" << fmt(w.particles, "%.0f") << "</td><td>" << fmt(w.steps, "%.0f") << "</td><td>"
-          << fmt(w.wall_s, "%.1f") << "</td><td>" << (w.cached ? "yes" : "no") << "</td></tr>\n";
+        h << "<tr><td>" << html(w.label) << "</td><td>" << fmt(w.particles, "%.0f") << "</td><td>"
+          << fmt(w.steps, "%.0f") << "</td><td>" << fmt(w.wall_s, "%.1f") << "</td><td>" << (w.cached ? "yes" : "no")
+          << "</td></tr>\n";
     h << "</table>\n<h2>Resolved scenes</h2>\n";
     for (std::size_t i = 0; i < plan.points.size(); ++i)
-        h << "<details><summary>" << html(plan.points[i].label) << " &mdash; key " << plan.points[i].key << "</summary><p>run directory "
-          << html(in.points[i].dir) << "</p><pre>" << html(plan.points[i].resolved.dump(2)) << "</pre></details>\n";
-    h << "<p>Every number in this report is in <a href=\"values.json\">values.json</a>; also as <a href=\"report.md\">Markdown</a>.</p>\n</body></html>\n";
+        h << "<details><summary>" << html(plan.points[i].label) << " &mdash; key " << plan.points[i].key
+          << "</summary><p>run directory " << html(in.points[i].dir) << "</p><pre>"
+          << html(plan.points[i].resolved.dump(2)) << "</pre></details>\n";
+    h << "<p>Every number in this report is in <a href=\"values.json\">values.json</a>; also as <a "
+         "href=\"report.md\">Markdown</a>.</p>\n</body></html>\n";
 
     write_file_atomic(dir + "/values.json", values.dump(2) + "\n");
     write_file_atomic(dir + "/report.md", m.str());

@@ -20,7 +20,9 @@ nlohmann::json raw(const nlohmann::json& j, const char* object, const char* key)
     return j[object].value(key, nlohmann::json(nullptr));
 }
 
-ResultEstimate estimate(const nlohmann::json& j, const char* key) { return {number(j, {key, "value"}), number(j, {key, "err"})}; }
+ResultEstimate estimate(const nlohmann::json& j, const char* key) {
+    return {number(j, {key, "value"}), number(j, {key, "err"})};
+}
 
 }  // namespace
 
@@ -29,7 +31,8 @@ RunResult read_run_result(const nlohmann::json& r) {
     out.warnings = nlohmann::json::array();
     if (!r.is_object()) return out;
     out.present = true;
-    out.version = r.contains("result_version") && r["result_version"].is_number_integer() ? r["result_version"].get<int>() : 1;
+    out.version =
+        r.contains("result_version") && r["result_version"].is_number_integer() ? r["result_version"].get<int>() : 1;
     if (out.version > kResultVersion)
         throw std::runtime_error("a result.json of format " + std::to_string(out.version) + ", newer than the format " +
                                  std::to_string(kResultVersion) + " this build of repose reads");
@@ -65,8 +68,10 @@ RunResult read_run_result(const nlohmann::json& r) {
     if (r.contains("theta_profile") && r["theta_profile"].is_object()) {
         out.has_profile = true;
         for (const auto& p : r["theta_profile"].value("raw", nlohmann::json::array()))
-            out.profile_raw.push_back({p.value("z_m", NAN), p.contains("theta_deg") && p["theta_deg"].is_number() ? p["theta_deg"].get<double>() : NAN,
-                                       p.contains("err_deg") && p["err_deg"].is_number() ? p["err_deg"].get<double>() : NAN});
+            out.profile_raw.push_back(
+                {p.value("z_m", NAN),
+                 p.contains("theta_deg") && p["theta_deg"].is_number() ? p["theta_deg"].get<double>() : NAN,
+                 p.contains("err_deg") && p["err_deg"].is_number() ? p["err_deg"].get<double>() : NAN});
     }
     if (r.contains("outputs") && r["outputs"].is_object() && r["outputs"].contains("renders"))
         for (const auto& rr : r["outputs"]["renders"]) {
@@ -81,18 +86,21 @@ RunResult read_run_result(const nlohmann::json& r) {
 
 std::string run_result_shape_problem(const nlohmann::json& r) {
     if (!r.is_object()) return "it is not a JSON object";
-    const std::pair<const char*, nlohmann::json::value_t> keys[] = {
-        {"repose_version", nlohmann::json::value_t::string}, {"scene_hash", nlohmann::json::value_t::string},
-        {"scene", nlohmann::json::value_t::object},          {"derived", nlohmann::json::value_t::object},
-        {"observed", nlohmann::json::value_t::object},       {"outputs", nlohmann::json::value_t::object},
-        {"cost", nlohmann::json::value_t::object}};
+    const std::pair<const char*, nlohmann::json::value_t> keys[] = {{"repose_version", nlohmann::json::value_t::string},
+                                                                    {"scene_hash", nlohmann::json::value_t::string},
+                                                                    {"scene", nlohmann::json::value_t::object},
+                                                                    {"derived", nlohmann::json::value_t::object},
+                                                                    {"observed", nlohmann::json::value_t::object},
+                                                                    {"outputs", nlohmann::json::value_t::object},
+                                                                    {"cost", nlohmann::json::value_t::object}};
     for (const auto& [key, type] : keys) {
         if (!r.contains(key)) return std::string("it has no \"") + key + "\"";
         if (r[key].type() != type) return std::string("its \"") + key + "\" is a " + r[key].type_name();
     }
     const double simulated = number(r, {"observed", "simulated_s"});
     if (!(simulated >= 0)) return "its observed.simulated_s is missing or negative";
-    if (r.contains("result_version") && (!r["result_version"].is_number_integer() || r["result_version"].get<int>() < 1))
+    if (r.contains("result_version") &&
+        (!r["result_version"].is_number_integer() || r["result_version"].get<int>() < 1))
         return "its result_version is not a format number";
     if (r.contains("result_version") && r["result_version"].get<int>() > kResultVersion)
         return "it is of format " + std::to_string(r["result_version"].get<int>()) + ", newer than this build reads";

@@ -49,8 +49,9 @@ double cost_of(const nlohmann::json& document) {
     return r.particles_number() * r.steps_number();
 }
 
-constexpr std::array<double, 3> kColours[] = {{0.12, 0.35, 0.75}, {0.80, 0.20, 0.12}, {0.15, 0.60, 0.25}, {0.55, 0.25, 0.65},
-                                              {0.90, 0.55, 0.05}, {0.30, 0.30, 0.30}, {0.10, 0.60, 0.65}, {0.65, 0.45, 0.20}};
+constexpr std::array<double, 3> kColours[] = {{0.12, 0.35, 0.75}, {0.80, 0.20, 0.12}, {0.15, 0.60, 0.25},
+                                              {0.55, 0.25, 0.65}, {0.90, 0.55, 0.05}, {0.30, 0.30, 0.30},
+                                              {0.10, 0.60, 0.65}, {0.65, 0.45, 0.20}};
 // One entry of the figure: a point, or (average_each_sweep) the points of one sweep, which
 // differ only in their seed. Its value is the runs' mean weighted by 1/err^2, and its error
 // 1/sqrt(sum 1/err^2) scaled up by sqrt(chi2 / (n - 1)) when the runs scatter more than their
@@ -60,10 +61,10 @@ constexpr std::array<double, 3> kColours[] = {{0.12, 0.35, 0.75}, {0.80, 0.20, 0
 // an error make it the plain mean and the larger of the scatter's standard error and the
 // combined errors.
 struct Group {
-    std::string name;        // sweep name (averaged) or point label
-    std::string knob;        // the series it is drawn in
+    std::string name;  // sweep name (averaged) or point label
+    std::string knob;  // the series it is drawn in
     std::vector<std::size_t> points;
-    nlohmann::json kept;     // an entry measured outside the set (kept_results); null otherwise
+    nlohmann::json kept;  // an entry measured outside the set (kept_results); null otherwise
     std::string kept_path;
     Measured value;
     double cost = NAN;
@@ -147,7 +148,8 @@ std::string kept_label(const nlohmann::json& r, const std::string& path) {
     char buf[160];
     const double skip = w.value("skip_rev", 0.0);
     if (w.contains("length_rev") && w["length_rev"].is_number())
-        std::snprintf(buf, sizeof buf, "%g rev averaged after %g more of transient", w["length_rev"].get<double>(), skip);
+        std::snprintf(buf, sizeof buf, "%g rev averaged after %g more of transient", w["length_rev"].get<double>(),
+                      skip);
     else
         std::snprintf(buf, sizeof buf, "to the end after %g more rev of transient", skip);
     std::string label = buf;
@@ -160,10 +162,11 @@ std::string kept_label(const nlohmann::json& r, const std::string& path) {
 
 // The physics a reference must share with the runs it judges (the numerical knobs, the
 // length and the axial boundary are what a tradeoff varies).
-constexpr const char* kSharedPhysics[] = {"drum.radius_m",          "drum.omega_rpm",          "grains.diameter_m",
-                                          "grains.density_kg_m3",   "contact.stiffness_n_m",   "contact.restitution_pp",
-                                          "contact.restitution_pw", "contact.friction_pp",     "contact.friction_pw",
-                                          "gravity_m_s2"};
+constexpr const char* kSharedPhysics[] = {"drum.radius_m",          "drum.omega_rpm",
+                                          "grains.diameter_m",      "grains.density_kg_m3",
+                                          "contact.stiffness_n_m",  "contact.restitution_pp",
+                                          "contact.restitution_pw", "contact.friction_pp",
+                                          "contact.friction_pw",    "gravity_m_s2"};
 
 }  // namespace
 
@@ -176,7 +179,8 @@ std::vector<std::string> check_reference_result(const FigureSpec& f, const Plan&
             if (!load_reference(path, why, false).is_null()) continue;
             const std::string key = where + ".kept_results." + knob + ": \"" + path + "\"";
             if (why != "not there yet") throw ConfigError(key + ": " + why);
-            if (missing.insert(path).second) warnings.push_back(key + ": not there yet: not drawn until it is measured");
+            if (missing.insert(path).second)
+                warnings.push_back(key + ": not there yet: not drawn until it is measured");
         }
     if (f.reference_result.empty()) return warnings;
     const std::string key = where + ".reference_result = \"" + f.reference_result + "\"";
@@ -185,8 +189,10 @@ std::vector<std::string> check_reference_result(const FigureSpec& f, const Plan&
     if (r.is_null()) {
         if (why != "not there yet") throw ConfigError(key + ": " + why);
         if (missing.insert(f.reference_result).second)
-            warnings.push_back(key + ": not there yet: the figure shows no errors until the reference run has finished and its "
-                                     "result.json is there");
+            warnings.push_back(
+                key +
+                ": not there yet: the figure shows no errors until the reference run has finished and its "
+                "result.json is there");
         return warnings;
     }
     const nlohmann::json& scene = r["scene"];
@@ -195,7 +201,8 @@ std::vector<std::string> check_reference_result(const FigureSpec& f, const Plan&
         throw ConfigError(key + ": its run did not run the angle meter (analysis.enabled = false)");
     const nlohmann::json* boundary = find_path(scene, "drum.axial_boundary");
     if (f.quantity != "theta_middle" && boundary && *boundary == "periodic")
-        throw ConfigError(where + ".quantity = \"" + f.quantity + "\": the reference run has a periodic axis, which has no end caps to measure it");
+        throw ConfigError(where + ".quantity = \"" + f.quantity +
+                          "\": the reference run has a periodic axis, which has no end caps to measure it");
     // Warn for physics no point of the figure shares with the reference.
     const auto points = figure_points(f, plan);
     for (const char* path : kSharedPhysics) {
@@ -208,8 +215,9 @@ std::vector<std::string> check_reference_result(const FigureSpec& f, const Plan&
         }
         if (shared || points.empty()) continue;
         const nlohmann::json* first = find_path(plan.points[points.front()].resolved, path);
-        warnings.push_back(key + ": its " + std::string(path) + " = " + mine->dump() + " is not that of any of the figure's points (" +
-                           (first ? first->dump() : "unset") + " in the first): its errors compare different physics");
+        warnings.push_back(key + ": its " + std::string(path) + " = " + mine->dump() +
+                           " is not that of any of the figure's points (" + (first ? first->dump() : "unset") +
+                           " in the first): its errors compare different physics");
     }
     return warnings;
 }
@@ -232,8 +240,8 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
         }
         ref.name = f.reference_result;
         summarise(ref, f.quantity, std::vector<const nlohmann::json*>{&kept});
-        d.notes.push_back("reference: the kept run " + f.reference_result + " (revision " + kept.value("git_revision", "?") +
-                          ", scene hash " + kept.value("scene_hash", "?") + ")");
+        d.notes.push_back("reference: the kept run " + f.reference_result + " (revision " +
+                          kept.value("git_revision", "?") + ", scene hash " + kept.value("scene_hash", "?") + ")");
     } else {
         FigureSpec ref_spec = f;
         ref_spec.sweeps = {f.reference};
@@ -325,7 +333,9 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
             summarise(g, f.quantity, std::vector<const nlohmann::json*>{&g.kept});
         else
             summarise(g, f.quantity, outcomes);
-        nlohmann::json row = {{"point", f.average_each_sweep && g.kept.is_null() ? g.name + " (mean of " + std::to_string(g.points.size()) + ")" : g.name}};
+        nlohmann::json row = {{"point", f.average_each_sweep && g.kept.is_null()
+                                            ? g.name + " (mean of " + std::to_string(g.points.size()) + ")"
+                                            : g.name}};
         describe(g, row);
         // Runs whose fit left this quantity out (zeta unconstrained) do not count: a mean of
         // 1 of 3 seeds says so.
@@ -341,7 +351,8 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
         const double err = std::sqrt((std::isfinite(m.err) ? m.err * m.err : 0.0) + ref_err * ref_err);
         if (!by_knob.count(g.knob)) {
             knob_order.push_back(g.knob);
-            by_knob[g.knob] = FigureSeries{"knob: " + g.knob, "simulation", {}, {}, {}, false, kColours[(knob_order.size() - 1) % 8]};
+            by_knob[g.knob] =
+                FigureSeries{"knob: " + g.knob, "simulation", {}, {}, {}, false, kColours[(knob_order.size() - 1) % 8]};
         }
         FigureSeries& s = by_knob[g.knob];
         s.x.push_back(g.cost / 1e9);
@@ -357,16 +368,14 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
         all.push_back({g.cost, std::abs(bias), d.table.size() - 1});
     }
     for (const auto& k : knob_order) d.series.push_back(by_knob[k]);
-    d.series.push_back({"reference (its own error bar)", "simulation", {ref.cost / 1e9}, {0.0}, {ref_err}, false, {0, 0, 0}});
-    const std::string ref_label = !kept.is_null()          ? ref.name
-                                  : f.average_each_sweep ? ref.name + " (mean of " + std::to_string(ref.points.size()) + ")"
-                                                         : plan.points[ref.points.front()].label;
-    nlohmann::json ref_row = {{"point", ref_label},
-                              {"value", r.value},
-                              {"err", ref_err},
-                              {"error_vs_reference", 0.0},
-                              {"relative_cost", 1.0},
-                              {"pareto", nullptr}};
+    d.series.push_back(
+        {"reference (its own error bar)", "simulation", {ref.cost / 1e9}, {0.0}, {ref_err}, false, {0, 0, 0}});
+    const std::string ref_label = !kept.is_null() ? ref.name
+                                  : f.average_each_sweep
+                                      ? ref.name + " (mean of " + std::to_string(ref.points.size()) + ")"
+                                      : plan.points[ref.points.front()].label;
+    nlohmann::json ref_row = {{"point", ref_label},        {"value", r.value},     {"err", ref_err},
+                              {"error_vs_reference", 0.0}, {"relative_cost", 1.0}, {"pareto", nullptr}};
     if (kept.is_null()) {
         describe(ref, ref_row);
         if (f.average_each_sweep) ref_row["measured_runs"] = ref.measured;
@@ -382,7 +391,8 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
     ref_row["reference"] = true;
     d.table.push_back(ref_row);
     // The Pareto front: by cost, each entry that is more accurate than every cheaper one.
-    std::sort(all.begin(), all.end(), [](const Pt& a, const Pt& b) { return a.cost < b.cost || (a.cost == b.cost && a.error < b.error); });
+    std::sort(all.begin(), all.end(),
+              [](const Pt& a, const Pt& b) { return a.cost < b.cost || (a.cost == b.cost && a.error < b.error); });
     FigureSeries front{"Pareto front", "fit", {}, {}, {}, true, {0.2, 0.2, 0.2}};
     double best = INFINITY;
     for (const Pt& p : all) {
@@ -395,12 +405,15 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
     }
     if (front.x.size() >= 2) d.series.push_back(front);
     d.empty = all.empty();
-    if (d.empty) d.notes.insert(d.notes.begin(), "no point measured " + f.quantity + ": nothing to compare with the reference");
-    d.notes.push_back("errors are |value - reference|; their bars combine the point's and the reference's block errors, so an "
-                      "error inside its bar is not distinguishable from zero");
+    if (d.empty)
+        d.notes.insert(d.notes.begin(), "no point measured " + f.quantity + ": nothing to compare with the reference");
+    d.notes.push_back(
+        "errors are |value - reference|; their bars combine the point's and the reference's block errors, so an "
+        "error inside its bar is not distinguishable from zero");
     if (f.average_each_sweep)
-        d.notes.push_back("each entry is the mean over its sweep's runs (seeds), weighted by 1/err^2; its error is "
-                          "1/sqrt(sum 1/err^2), scaled up by sqrt(chi2/(n-1)) where the seeds scatter more than that");
+        d.notes.push_back(
+            "each entry is the mean over its sweep's runs (seeds), weighted by 1/err^2; its error is "
+            "1/sqrt(sum 1/err^2), scaled up by sqrt(chi2/(n-1)) where the seeds scatter more than that");
     return d;
 }
 

@@ -11,6 +11,7 @@ PACKAGES=(
   mpi-default-dev mpi-default-bin   # OpenMPI: figure sets over ranks (mpirun)
   ffmpeg
   clang libclang-rt-14-dev   # libFuzzer, for scripts/fuzz.sh
+  clang-format               # scripts/check_format.sh
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# Installs the packages, builds, and runs all CI test tiers (unit, physics, render, smoke,
-# extremes, physics-run), then a short fuzz run of the parsers (clang, sanitizers).
+# Installs the packages, checks the C++ format (.clang-format), builds, and runs all CI test
+# tiers (unit, physics, render, smoke, extremes, physics-run), then a short fuzz run of the
+# parsers (clang, sanitizers).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
+bash scripts/check_format.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)"
 ctest --test-dir build --output-on-failure -LE long -j"$(nproc)"

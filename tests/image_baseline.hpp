@@ -46,9 +46,11 @@ inline ImageDifference check_against_baseline(const std::string& name, const Ima
         write_png(image, candidate.string());
         const fs::path diff_path = output_dir() / (name + ".diff.png");
         if (diff.same_size) write_png(diff.amplified, diff_path.string());
-        FAIL(name << ": " << diff.bad_pixels << " pixels (" << 100 * diff.bad_fraction << " %) differ by more than "
-                  << kPixelThreshold << "; tolerance " << 100 * kMaxBadFraction << " %. New image: " << candidate.string()
-                  << (diff.same_size ? ", amplified difference: " + diff_path.string() : std::string(", sizes differ")));
+        FAIL(
+            name << ": " << diff.bad_pixels << " pixels (" << 100 * diff.bad_fraction << " %) differ by more than "
+                 << kPixelThreshold << "; tolerance " << 100 * kMaxBadFraction
+                 << " %. New image: " << candidate.string()
+                 << (diff.same_size ? ", amplified difference: " + diff_path.string() : std::string(", sizes differ")));
     }
     return diff;
 }

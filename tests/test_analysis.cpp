@@ -50,7 +50,8 @@ TEST_CASE("profile fit errors are honest: about 68 % of fits fall within 1 sigma
         inside_delta += std::abs(f.delta_theta_deg - 5.0) < f.delta_theta_err_deg;
         inside_zeta += std::abs(*f.zeta_m - 0.012) < *f.zeta_err_m;
     }
-    INFO("within 1 sigma: theta_inf " << inside_theta << ", dtheta " << inside_delta << ", zeta " << inside_zeta << " of " << runs);
+    INFO("within 1 sigma: theta_inf " << inside_theta << ", dtheta " << inside_delta << ", zeta " << inside_zeta
+                                      << " of " << runs);
     // Binomial spread for 400 draws at p = 0.683: +-2.3 %; allow +-7 % for the
     // linearisation of a nonlinear model.
     for (int inside : {inside_theta, inside_delta, inside_zeta}) {
@@ -163,5 +164,6 @@ TEST_CASE("the paper's quadratic and arctan fits", "[unit]") {
     FitResult p = fit_zeta_piecewise(z);
     INFO("alpha " << p.value[0] << " beta " << p.value[1] << " dc/R " << p.value[2]);
     CHECK(p.value[0] == Approx(0.28).margin(0.05));
-    CHECK(centrifugal_omega_c(0.45, 0.035, 27.0) == Approx(std::sqrt(std::sqrt(2) * 0.45 / (0.035 * std::sin(27 * M_PI / 180)))));
+    CHECK(centrifugal_omega_c(0.45, 0.035, 27.0) ==
+          Approx(std::sqrt(std::sqrt(2) * 0.45 / (0.035 * std::sin(27 * M_PI / 180)))));
 }

@@ -28,8 +28,8 @@ struct Outcome {
 // Runs a whole search: targets from `truth` with noise sigma_target, every evaluation with
 // noise sigma_model (and that error bar).
 Outcome calibrate(std::mt19937& rng, const std::vector<FreeParameter>& params, const std::vector<double>& truth,
-                  const std::function<double(double, const std::vector<double>&)>& model, double sigma_target, double sigma_model,
-                  std::size_t max_evaluations = 40) {
+                  const std::function<double(double, const std::vector<double>&)>& model, double sigma_target,
+                  double sigma_model, std::size_t max_evaluations = 40) {
     std::normal_distribution<double> n(0, 1);
     std::vector<Measured> targets;
     for (double w : kOmega) targets.push_back({model(w, truth) + sigma_target * n(rng), sigma_target});
@@ -92,7 +92,9 @@ TEST_CASE("calibration search: its intervals cover the truth about 68 % of the t
         auto r = calibrate(rng, kTwo, truth, stand_in, 0.3, 0.2);
         if (r.search.state() != SearchState::converged) continue;
         ++converged;
-        for (int j = 0; j < 2; ++j) covered[j] += std::abs(r.search.fit().theta[std::size_t(j)] - truth[std::size_t(j)]) <= r.search.fit().err[std::size_t(j)];
+        for (int j = 0; j < 2; ++j)
+            covered[j] += std::abs(r.search.fit().theta[std::size_t(j)] - truth[std::size_t(j)]) <=
+                          r.search.fit().err[std::size_t(j)];
     }
     INFO("converged " << converged << " of " << repeats << "; covered mu " << covered[0] << ", e " << covered[1]);
     CHECK(converged >= repeats * 9 / 10);
@@ -122,7 +124,8 @@ TEST_CASE("calibration search: a parameter that moves nothing is reported as not
     CHECK(fit.unidentified[0].find("z") != std::string::npos);
 }
 
-TEST_CASE("calibration search: two parameters the targets see only as a sum are reported together", "[unit][calibration]") {
+TEST_CASE("calibration search: two parameters the targets see only as a sum are reported together",
+          "[unit][calibration]") {
     std::mt19937 rng(9);
     auto sum_only = [](double omega, const std::vector<double>& t) { return 25 + 10 * (t[0] + t[1]) + 0.3 * omega; };
     const std::vector<FreeParameter> params = {{"a", 0, 1, 0.3, 0}, {"b", 0, 1, 0.3, 0}};

@@ -22,8 +22,10 @@ struct ContactClock {
     explicit ContactClock(double gap) : prev_overlap(-gap) {}
     bool done() const { return t_end >= 0; }
     void sample(double t, double dt, double overlap) {
-        if (overlap > 0 && t_start < 0) t_start = t - dt * overlap / (overlap - prev_overlap);
-        else if (t_start >= 0 && t_end < 0 && overlap <= 0) t_end = t - dt * overlap / (overlap - prev_overlap);
+        if (overlap > 0 && t_start < 0)
+            t_start = t - dt * overlap / (overlap - prev_overlap);
+        else if (t_start >= 0 && t_end < 0 && overlap <= 0)
+            t_end = t - dt * overlap / (overlap - prev_overlap);
         max_overlap = std::max(max_overlap, overlap);
         prev_overlap = overlap;
     }
@@ -164,10 +166,11 @@ TEST_CASE("without damping, friction and gravity, energy is conserved over many 
         for (double x = -R + d; x < R - d; x += 1.6 * d)
             for (double y = -R + d; y < R - d; y += 1.6 * d)
                 if (std::hypot(x, y) < R - d && particles.size() < 150)
-                    particles.push_back(grain({x, y, z}, {rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)}, d));
-    nlohmann::json elastic = {{"drum", {{"radius_m", R}, {"length_m", L}}},
-                              {"contact", {{"restitution_pp", 1.0}, {"restitution_pw", 1.0},
-                                           {"friction_pp", 0.0}, {"friction_pw", 0.0}}}};
+                    particles.push_back(
+                        grain({x, y, z}, {rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)}, d));
+    nlohmann::json elastic = {
+        {"drum", {{"radius_m", R}, {"length_m", L}}},
+        {"contact", {{"restitution_pp", 1.0}, {"restitution_pw", 1.0}, {"friction_pp", 0.0}, {"friction_pw", 0.0}}}};
     Engine e(explicit_scene(particles, elastic));
     auto total_energy = [&] {
         // Kinetic plus the springs' stored energy 1/2 k delta^2 (pairs and walls).
@@ -179,7 +182,8 @@ TEST_CASE("without damping, friction and gravity, energy is conserved over many 
                 if (overlap > 0) u += 0.5 * e.constants().k_n * overlap * overlap;
             }
             double rho = std::hypot(g.position[i].x, g.position[i].y);
-            double ow = rho + g.radius[i] - R, oz0 = g.radius[i] - g.position[i].z, oz1 = g.position[i].z + g.radius[i] - L;
+            double ow = rho + g.radius[i] - R, oz0 = g.radius[i] - g.position[i].z,
+                   oz1 = g.position[i].z + g.radius[i] - L;
             for (double o : {ow, oz0, oz1})
                 if (o > 0) u += 0.5 * e.constants().k_n * o * o;
         }

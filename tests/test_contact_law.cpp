@@ -19,7 +19,7 @@ TEST_CASE("tangential forces never exceed the Coulomb cap", "[unit]") {
         Vec3 n{0, 0, 1};
         Vec3 fs = spring_tangential_force(xi, n, v_t, 1e-5, 1e4, mu, f_n);
         REQUIRE(norm(fs) <= mu * f_n * (1 + 1e-12));
-        REQUIRE(std::abs(xi.z) < 1e-15);           // the spring stays in the tangent plane
+        REQUIRE(std::abs(xi.z) < 1e-15);                    // the spring stays in the tangent plane
         REQUIRE(norm(1e4 * xi) <= mu * f_n * (1 + 1e-12));  // truncated to the cap
     }
 }
@@ -40,7 +40,7 @@ TEST_CASE("Eq. 2 in both regimes: viscous below the Coulomb cap, sliding at it",
     }
     CHECK(viscous > 1000);  // both regimes were tried
     CHECK(sliding > 1000);
-    CHECK(norm(viscous_tangential_force({}, 3.0, 0.5, 1.0)) == 0.0);  // no slip, no force
+    CHECK(norm(viscous_tangential_force({}, 3.0, 0.5, 1.0)) == 0.0);         // no slip, no force
     CHECK(norm(viscous_tangential_force({1, 0, 0}, 3.0, 0.5, 0.0)) == 0.0);  // no load, no friction
 }
 

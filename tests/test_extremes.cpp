@@ -48,7 +48,8 @@ SmallRun run_small(const json& scene) {
     const Grains& g = e.grains();
     for (std::size_t i = 0; i < g.size(); ++i) {
         const Vec3 x = g.position[i];
-        if (std::hypot(x.x, x.y) > e.scene().drum.radius_m || x.z < 0 || x.z > e.scene().drum.length_m) r.all_inside = false;
+        if (std::hypot(x.x, x.y) > e.scene().drum.radius_m || x.z < 0 || x.z > e.scene().drum.length_m)
+            r.all_inside = false;
     }
     return r;
 }
@@ -61,8 +62,10 @@ double middle(const SmallRun& r) {
 // Kinetic energy before and after an oblique collision of two grains.
 std::pair<double, double> oblique_pair(double e_pp, double offset_fraction, double speed) {
     const double d = 0.002;
-    json particles = {grain({-0.6 * d, -offset_fraction * d, 0.05}, {speed, 0, 0}, d), grain({0.6 * d, 0, 0.05}, {-speed, 0, 0}, d)};
-    Engine e(explicit_scene(particles, {{"contact", {{"restitution_pp", e_pp}, {"restitution_pw", std::max(e_pp, 0.2)}}}}));
+    json particles = {grain({-0.6 * d, -offset_fraction * d, 0.05}, {speed, 0, 0}, d),
+                      grain({0.6 * d, 0, 0.05}, {-speed, 0, 0}, d)};
+    Engine e(
+        explicit_scene(particles, {{"contact", {{"restitution_pp", e_pp}, {"restitution_pw", std::max(e_pp, 0.2)}}}}));
     const double before = e.kinetic_energy_j();
     for (int k = 0; k < 20000; ++k) e.step();
     return {before, e.kinetic_energy_j()};
@@ -96,8 +99,9 @@ TEST_CASE("extremes: the centrifugal transition is classified on both sides", "[
         CHECK(std::isfinite(middle(r)));
     }
     SECTION("g = 0.012 m/s^2 (g_c / 6): the bed is carried round the wall") {
-        SmallRun r = run_small(small_scene({{"gravity_m_s2", {0, -0.012, 0}},
-                                            {"phases", {{"settle_max_s", 0.0}, {"transient_rev", 1.0}, {"measure_rev", 0.25}}}}));
+        SmallRun r = run_small(
+            small_scene({{"gravity_m_s2", {0, -0.012, 0}},
+                         {"phases", {{"settle_max_s", 0.0}, {"transient_rev", 1.0}, {"measure_rev", 0.25}}}}));
         INFO(r.angles["regime"] << ", centroid " << r.angles["bed_centroid_over_r"] << " R");
         CHECK(r.angles["regime"] == "centrifugal");
         CHECK(r.angles["warnings"].dump().find("carried round") != std::string::npos);
@@ -106,8 +110,8 @@ TEST_CASE("extremes: the centrifugal transition is classified on both sides", "[
 }
 
 TEST_CASE("extremes: grains of d/R = 0.2 run, and the angle is flagged ill-defined", "[extremes]") {
-    SmallRun r = run_small(small_scene({{"grains", {{"diameter_m", 0.003}}}, {"drum", {{"length_m", 0.009}}},
-                                        {"fill", {{"packing_fraction", 0.5}}}}));
+    SmallRun r = run_small(small_scene(
+        {{"grains", {{"diameter_m", 0.003}}}, {"drum", {{"length_m", 0.009}}}, {"fill", {{"packing_fraction", 0.5}}}}));
     INFO(r.grains << " grains, regime " << r.angles["regime"] << ", line error " << r.angles["middle_line_fit_err_deg"]
                   << ", warnings " << r.angles["warnings"]);
     CHECK(r.grains > 50);
@@ -127,7 +131,8 @@ TEST_CASE("extremes: restitution 0.99 never gains energy; 0.05 is refused with t
         Engine e(parse_scene(small_scene({{"contact", {{"restitution_pp", 0.05}}}})));
         FAIL("restitution 0.05 was accepted");
     } catch (const ConfigError& err) {
-        CHECK_THAT(err.what(), Catch::Contains("contact.restitution_pp = 0.05") && Catch::Contains("expected at least"));
+        CHECK_THAT(err.what(),
+                   Catch::Contains("contact.restitution_pp = 0.05") && Catch::Contains("expected at least"));
     }
 }
 
@@ -150,9 +155,11 @@ TEST_CASE("extremes: Omega = 0 rests; Omega = 200 rpm runs without NaN and keeps
     INFO("at rest: Theta " << middle(rest) << ", regime " << rest.angles["regime"]);
     CHECK(rest.all_inside);
     CHECK(std::abs(middle(rest)) < 25);  // a bed poured flat and never turned
-    SmallRun fast = run_small(small_scene({{"drum", {{"omega_rpm", 200}}}, {"phases", {{"transient_rev", 1}, {"measure_rev", 1}}},
+    SmallRun fast = run_small(small_scene({{"drum", {{"omega_rpm", 200}}},
+                                           {"phases", {{"transient_rev", 1}, {"measure_rev", 1}}},
                                            {"output", {{"snapshot_interval_s", 0.02}}}}));
-    INFO("200 rpm (Froude 0.67): regime " << fast.angles["regime"] << ", centroid " << fast.angles["bed_centroid_over_r"]);
+    INFO("200 rpm (Froude 0.67): regime " << fast.angles["regime"] << ", centroid "
+                                          << fast.angles["bed_centroid_over_r"]);
     CHECK(fast.all_inside);
     CHECK(fast.max_pair <= fast.promised_pair);
 }
@@ -160,15 +167,19 @@ TEST_CASE("extremes: Omega = 0 rests; Omega = 200 rpm runs without NaN and keeps
 TEST_CASE("extremes: a 10:1 polydisperse bed keeps a short neighbour list", "[extremes]") {
     auto pairs_per_grain = [](const json& grains) {
         // The insertion lattice is spaced by the largest grain, so a 10:1 bed only fits loosely.
-        Engine e(parse_scene(small_scene({{"grains", grains}, {"drum", {{"radius_m", 0.025}, {"length_m", 0.016}}},
-                                          {"fill", {{"fraction", 0.25}, {"packing_fraction", 0.3}}}, {"phases", {{"settle_max_s", 0.4}, {"transient_rev", 0}, {"measure_rev", 0}}}})));
+        Engine e(
+            parse_scene(small_scene({{"grains", grains},
+                                     {"drum", {{"radius_m", 0.025}, {"length_m", 0.016}}},
+                                     {"fill", {{"fraction", 0.25}, {"packing_fraction", 0.3}}},
+                                     {"phases", {{"settle_max_s", 0.4}, {"transient_rev", 0}, {"measure_rev", 0}}}})));
         run_phases(e, {}, nullptr);
         return std::make_pair(double(e.neighbours().pair_count()) / double(e.size()), e.size());
     };
     const auto mono = pairs_per_grain({{"diameter_m", 0.002}});
-    const auto poly = pairs_per_grain({{"diameter_m", 0.0022}, {"spread", {{"type", "uniform"}, {"half_width_m", 0.0018}}}});
-    INFO("pairs per grain: monodisperse " << mono.first << " (" << mono.second << " grains), 10:1 " << poly.first << " ("
-                                          << poly.second << " grains)");
+    const auto poly =
+        pairs_per_grain({{"diameter_m", 0.0022}, {"spread", {{"type", "uniform"}, {"half_width_m", 0.0018}}}});
+    INFO("pairs per grain: monodisperse " << mono.first << " (" << mono.second << " grains), 10:1 " << poly.first
+                                          << " (" << poly.second << " grains)");
     // The list keeps only pairs within r_i + r_j + skin, whatever the size ratio.
     CHECK(poly.first < 2.0 * mono.first);
     CHECK(poly.first < 12);

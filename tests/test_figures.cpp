@@ -54,8 +54,10 @@ std::string error_of(const nlohmann::json& doc) {
 // A result.json as the angle meter writes it, with chosen angles and zeta.
 nlohmann::json result_with(double endcap, double middle, double err, double zeta_m = NAN, double zeta_err_m = NAN) {
     nlohmann::json fit = {{"ok", std::isfinite(zeta_m)}};
-    if (std::isfinite(zeta_m)) fit["zeta_m"] = zeta_m, fit["zeta_err_m"] = zeta_err_m;
-    else fit["zeta_note"] = "flat profile";
+    if (std::isfinite(zeta_m))
+        fit["zeta_m"] = zeta_m, fit["zeta_err_m"] = zeta_err_m;
+    else
+        fit["zeta_note"] = "flat profile";
     return {{"theta_endcap_deg", {{"value", endcap}, {"err", err}}},
             {"theta_middle_deg", {{"value", middle}, {"err", err}}},
             {"regime", "flat"},
@@ -83,11 +85,16 @@ std::string report_md(const ReportInput& in, const std::string& name) {
 }  // namespace
 
 TEST_CASE("figure set: sweeps become points, product and zip", "[unit][figures]") {
-    const FigureSet product = parse(tiny_set({{{"name", "a"}, {"vary", {{"drum.omega_rpm", {20, 30}}, {"grains.diameter_m", {0.002, 0.0025, 0.003}}}}}}, kFit));
+    const FigureSet product = parse(tiny_set(
+        {{{"name", "a"}, {"vary", {{"drum.omega_rpm", {20, 30}}, {"grains.diameter_m", {0.002, 0.0025, 0.003}}}}}},
+        kFit));
     const Plan p = plan_points(product, "r");
     CHECK(p.points.size() == 6);
-    const FigureSet zip = parse(tiny_set(
-        {{{"name", "a"}, {"combine", "zip"}, {"vary", {{"drum.omega_rpm", {20, 30, 40}}, {"grains.diameter_m", {0.002, 0.0025, 0.003}}}}}}, kFit));
+    const FigureSet zip =
+        parse(tiny_set({{{"name", "a"},
+                         {"combine", "zip"},
+                         {"vary", {{"drum.omega_rpm", {20, 30, 40}}, {"grains.diameter_m", {0.002, 0.0025, 0.003}}}}}},
+                       kFit));
     const Plan z = plan_points(zip, "r");
     REQUIRE(z.points.size() == 3);
     CHECK(z.points[2].scene.drum.omega_rpm == 40);
@@ -112,7 +119,8 @@ TEST_CASE("figure set: keys follow the physics and the code, not the names", "[u
     CHECK(a.points[0].bed == 0);
     CHECK(a.points[1].bed == 0);
     // The diameter does.
-    const Plan d = plan_points(parse(tiny_set({{{"name", "d"}, {"vary", {{"grains.diameter_m", {0.002, 0.0025}}}}}}, kFit)), "r1");
+    const Plan d =
+        plan_points(parse(tiny_set({{{"name", "d"}, {"vary", {{"grains.diameter_m", {0.002, 0.0025}}}}}}, kFit)), "r1");
     CHECK(d.beds.size() == 2);
 }
 
@@ -129,15 +137,19 @@ TEST_CASE("figure set: the same scene asked by two sweeps runs once", "[unit][fi
 
 TEST_CASE("figure set: bad sets are refused with the key, before any run", "[unit][figures]") {
     const nlohmann::json omega = {{{"name", "a"}, {"vary", {{"drum.omega_rpm", {30, 40}}}}}};
-    CHECK_THAT(error_of(tiny_set({{{"name", "a"}, {"vary", {{"drum.omega_rmp", {30}}}}}}, kFit)), Contains("drum.omega_rmp: unknown key"));
+    CHECK_THAT(error_of(tiny_set({{{"name", "a"}, {"vary", {{"drum.omega_rmp", {30}}}}}}, kFit)),
+               Contains("drum.omega_rmp: unknown key"));
     CHECK_THAT(error_of(tiny_set({{{"name", "a"}, {"vary", {{"drum.omega_rpm", nlohmann::json::array()}}}}}, kFit)),
                Contains("expected a non-empty list of values"));
     CHECK_THAT(error_of(tiny_set(nlohmann::json::array(), kFit)), Contains("sweeps"));
     CHECK_THAT(error_of(tiny_set(omega, {{{"kind", "theta_omegaa"}}})), Contains("figures[0].kind"));
-    CHECK_THAT(error_of(tiny_set(omega, {{{"kind", "theta_omega"}, {"sweep", "b"}}})), Contains("figures[0].sweep = \"b\""));
-    CHECK_THAT(error_of(tiny_set(omega, {{{"kind", "theta_omega"}, {"views", {"endcap"}}}})), Contains("only an \"images\" figure"));
+    CHECK_THAT(error_of(tiny_set(omega, {{{"kind", "theta_omega"}, {"sweep", "b"}}})),
+               Contains("figures[0].sweep = \"b\""));
+    CHECK_THAT(error_of(tiny_set(omega, {{{"kind", "theta_omega"}, {"views", {"endcap"}}}})),
+               Contains("only an \"images\" figure"));
     CHECK_THAT(error_of(tiny_set(omega, {{{"kind", "images"}, {"views", {"top"}}}})), Contains("views"));
-    CHECK_THAT(error_of(tiny_set(omega, {{{"kind", "theta_omega"}, {"at", {{"drum.omega_rpm", 31}}}}})), Contains("no point matches"));
+    CHECK_THAT(error_of(tiny_set(omega, {{{"kind", "theta_omega"}, {"at", {{"drum.omega_rpm", 31}}}}})),
+               Contains("no point matches"));
     nlohmann::json periodic = tiny_set(omega, {{{"kind", "zeta_r_vs_d_r"}}});
     periodic["scene"]["drum"]["axial_boundary"] = "periodic";
     CHECK_THAT(error_of(periodic), Contains("needs zeta from the end-cap profile"));
@@ -147,7 +159,10 @@ TEST_CASE("figure set: bad sets are refused with the key, before any run", "[uni
     nlohmann::json both = tiny_set(omega, kFit);
     both["base_scene"] = "x.json";
     CHECK_THAT(error_of(both), Contains("exactly one of"));
-    CHECK_THAT(error_of(tiny_set({{{"name", "a"}, {"combine", "zip"}, {"vary", {{"drum.omega_rpm", {30, 40}}, {"grains.diameter_m", {0.002}}}}}}, kFit)),
+    CHECK_THAT(error_of(tiny_set({{{"name", "a"},
+                                   {"combine", "zip"},
+                                   {"vary", {{"drum.omega_rpm", {30, 40}}, {"grains.diameter_m", {0.002}}}}}},
+                                 kFit)),
                Contains("lists of equal length"));
     CHECK(error_of(tiny_set(omega, kFit)).empty());
 }
@@ -178,9 +193,11 @@ TEST_CASE("figure data: the quadratic fit of Theta(Omega) recovers a known law",
 }
 
 TEST_CASE("figure data: arctan fit of Theta(d) and zeta/R per radius with the piecewise fit", "[unit][figures]") {
-    nlohmann::json doc = tiny_set({{{"name", "a"}, {"vary", {{"grains.diameter_m", {0.001, 0.0015, 0.002, 0.0025, 0.003}}}}},
-                                         {{"name", "b"}, {"vary", {{"drum.radius_m", {0.012, 0.016}}, {"grains.diameter_m", {0.001, 0.0015, 0.002, 0.0025}}}}}},
-                                        {{{"kind", "theta_d"}, {"sweep", "a"}}, {{"kind", "zeta_r_vs_d_r"}, {"sweep", "b"}}});
+    nlohmann::json doc = tiny_set(
+        {{{"name", "a"}, {"vary", {{"grains.diameter_m", {0.001, 0.0015, 0.002, 0.0025, 0.003}}}}},
+         {{"name", "b"},
+          {"vary", {{"drum.radius_m", {0.012, 0.016}}, {"grains.diameter_m", {0.001, 0.0015, 0.002, 0.0025}}}}}},
+        {{{"kind", "theta_d"}, {"sweep", "a"}}, {{"kind", "zeta_r_vs_d_r"}, {"sweep", "b"}}});
     doc["set"] = {{"drum.length_m", 0.02}};
     const FigureSet fs = parse(doc);
     const Plan plan = plan_points(fs, "r");
@@ -250,23 +267,51 @@ TEST_CASE("figure charts match their baselines", "[render][figures]") {
     t.x_title = "Omega (rpm)";
     t.y_title = "Theta (deg)";
     t.empty = false;
-    t.series.push_back({"simulation: end caps", "simulation", {10, 20, 30, 40}, {36.5, 38.2, 40.9, 44.0}, {0.4, 0.5, 0.6, 0.9}, false, {0.8, 0.2, 0.12}});
-    t.series.push_back({"simulation: middle", "simulation", {10, 20, 30, 40}, {32.1, 34.0, 36.8, 40.2}, {0.3, 0.3, 0.4, 0.5}, false, {0.12, 0.35, 0.75}});
+    t.series.push_back({"simulation: end caps",
+                        "simulation",
+                        {10, 20, 30, 40},
+                        {36.5, 38.2, 40.9, 44.0},
+                        {0.4, 0.5, 0.6, 0.9},
+                        false,
+                        {0.8, 0.2, 0.12}});
+    t.series.push_back({"simulation: middle",
+                        "simulation",
+                        {10, 20, 30, 40},
+                        {32.1, 34.0, 36.8, 40.2},
+                        {0.3, 0.3, 0.4, 0.5},
+                        false,
+                        {0.12, 0.35, 0.75}});
     FigureSeries fit{"fit: Theta_c + alpha Omega^2, middle", "fit", {}, {}, {}, true, {0.56, 0.67, 0.87}};
-    for (int k = 0; k <= 40; ++k) fit.x.push_back(10 + 0.75 * k), fit.y.push_back(31.5 + 0.0053 * std::pow(10 + 0.75 * k, 2));
+    for (int k = 0; k <= 40; ++k)
+        fit.x.push_back(10 + 0.75 * k), fit.y.push_back(31.5 + 0.0053 * std::pow(10 + 0.75 * k, 2));
     t.series.push_back(fit);
     for (const auto& ps : paper_series("fig_fit"))
-        if (ps.name == "simulation") t.series.push_back({"paper: simulation (fig. fit)", "paper", ps.x, ps.y, ps.err, false, {0.45, 0.45, 0.45}});
+        if (ps.name == "simulation")
+            t.series.push_back(
+                {"paper: simulation (fig. fit)", "paper", ps.x, ps.y, ps.err, false, {0.45, 0.45, 0.45}});
     FigureData z;
     z.id = "figure_zeta";
     z.title = "Boundary range zeta / R against d / R";
     z.x_title = "d / R";
     z.y_title = "zeta / R";
     z.empty = false;
-    z.series.push_back({"simulation: R = 1.5 cm", "simulation", {0.1, 0.133, 0.167, 0.2}, {0.27, 0.3, 0.36, 0.45}, {0.03, 0.04, 0.05, 0.07}, false, {0.12, 0.35, 0.75}});
-    z.series.push_back({"simulation: R = 2 cm", "simulation", {0.1, 0.125, 0.15}, {0.26, 0.29, 0.33}, {0.02, 0.03, 0.04}, false, {0.8, 0.2, 0.12}});
+    z.series.push_back({"simulation: R = 1.5 cm",
+                        "simulation",
+                        {0.1, 0.133, 0.167, 0.2},
+                        {0.27, 0.3, 0.36, 0.45},
+                        {0.03, 0.04, 0.05, 0.07},
+                        false,
+                        {0.12, 0.35, 0.75}});
+    z.series.push_back({"simulation: R = 2 cm",
+                        "simulation",
+                        {0.1, 0.125, 0.15},
+                        {0.26, 0.29, 0.33},
+                        {0.02, 0.03, 0.04},
+                        false,
+                        {0.8, 0.2, 0.12}});
     for (const auto& ps : paper_series("fig_range"))
-        if (ps.name == "R_3.5cm") z.series.push_back({"paper: R = 3.5 cm", "paper", ps.x, ps.y, ps.err, false, {0.45, 0.45, 0.45}});
+        if (ps.name == "R_3.5cm")
+            z.series.push_back({"paper: R = 3.5 cm", "paper", ps.x, ps.y, ps.err, false, {0.45, 0.45, 0.45}});
     OffscreenCanvas canvas(640, 420);
     for (const FigureData* f : {&t, &z}) {
         const Image image = render_chart(canvas, figure_chart(*f));
@@ -287,15 +332,17 @@ TEST_CASE("figure charts match their baselines", "[render][figures]") {
 }
 
 TEST_CASE("tradeoff figure: errors against the reference and the Pareto front", "[unit][figures]") {
-    nlohmann::json doc = tiny_set({{{"name", "reference"}, {"set", {{"phases.measure_rev", 2}}}, {"vary", {{"seed", {1}}}}},
-                                   {{"name", "measure"}, {"vary", {{"phases.measure_rev", {0.1, 0.2, 0.4}}}}}},
-                                  {{{"kind", "tradeoff"}, {"reference", "reference"}, {"sweep", "measure"}}});
+    nlohmann::json doc =
+        tiny_set({{{"name", "reference"}, {"set", {{"phases.measure_rev", 2}}}, {"vary", {{"seed", {1}}}}},
+                  {{"name", "measure"}, {"vary", {{"phases.measure_rev", {0.1, 0.2, 0.4}}}}}},
+                 {{{"kind", "tradeoff"}, {"reference", "reference"}, {"sweep", "measure"}}});
     const FigureSet fs = parse(doc);
     const Plan plan = plan_points(fs, "r");
     REQUIRE(plan.points.size() == 4);
     // Cost grows with the measurement; the error falls, except for the middle point, which
     // costs more than the first and is no better: off the front.
-    const std::map<double, std::pair<double, double>> by_rev = {{2, {40.0, 0.1}}, {0.1, {42.0, 0.5}}, {0.2, {42.5, 0.4}}, {0.4, {40.5, 0.2}}};
+    const std::map<double, std::pair<double, double>> by_rev = {
+        {2, {40.0, 0.1}}, {0.1, {42.0, 0.5}}, {0.2, {42.5, 0.4}}, {0.4, {40.5, 0.2}}};
     std::vector<PointOutcome> out(plan.points.size());
     for (std::size_t i = 0; i < out.size(); ++i) {
         const double rev = plan.points[i].scene.phases.measure_rev;
@@ -321,15 +368,25 @@ TEST_CASE("tradeoff figure: errors against the reference and the Pareto front", 
 }
 
 TEST_CASE("report: the tradeoff figures side by side in one table, every quantity a column", "[unit][figures]") {
-    nlohmann::json doc = tiny_set({{{"name", "reference"}, {"set", {{"phases.measure_rev", 2}}}, {"vary", {{"seed", {1}}}}},
-                                   {{"name", "measure"}, {"vary", {{"phases.measure_rev", {0.1, 0.4}}}}}},
-                                  {{{"id", "middle"}, {"kind", "tradeoff"}, {"reference", "reference"}, {"sweep", "measure"}, {"quantity", "theta_middle"}},
-                                   {{"id", "endcap"}, {"kind", "tradeoff"}, {"reference", "reference"}, {"sweep", "measure"}, {"quantity", "theta_endcap"}}});
+    nlohmann::json doc =
+        tiny_set({{{"name", "reference"}, {"set", {{"phases.measure_rev", 2}}}, {"vary", {{"seed", {1}}}}},
+                  {{"name", "measure"}, {"vary", {{"phases.measure_rev", {0.1, 0.4}}}}}},
+                 {{{"id", "middle"},
+                   {"kind", "tradeoff"},
+                   {"reference", "reference"},
+                   {"sweep", "measure"},
+                   {"quantity", "theta_middle"}},
+                  {{"id", "endcap"},
+                   {"kind", "tradeoff"},
+                   {"reference", "reference"},
+                   {"sweep", "measure"},
+                   {"quantity", "theta_endcap"}}});
     const FigureSet fs = parse(doc);
     const Plan plan = plan_points(fs, "r");
     REQUIRE(plan.points.size() == 3);
     // middle: reference 40.0 +- 0.1; 0.1 rev 42.0 +- 0.5, 0.4 rev 40.5 +- 0.2. End caps 45 +- the same, +1 at 0.1 rev.
-    const std::map<double, std::pair<double, double>> by_rev = {{2, {40.0, 0.1}}, {0.1, {42.0, 0.5}}, {0.4, {40.5, 0.2}}};
+    const std::map<double, std::pair<double, double>> by_rev = {
+        {2, {40.0, 0.1}}, {0.1, {42.0, 0.5}}, {0.4, {40.5, 0.2}}};
     std::vector<PointOutcome> out(plan.points.size());
     for (std::size_t i = 0; i < out.size(); ++i) {
         const double rev = plan.points[i].scene.phases.measure_rev;
@@ -349,11 +406,13 @@ TEST_CASE("report: the tradeoff figures side by side in one table, every quantit
     in.files.resize(in.figures.size());
     in.beds.resize(plan.beds.size());
     const std::string md = report_md(in, "tradeoff_summary");
-    CHECK_THAT(md, Contains("| entry | cost (1e9 particle-steps) | cost (x reference) | wall (s per run) | Theta_middle (deg) | Theta_endcap (deg) |"));
+    CHECK_THAT(md, Contains("| entry | cost (1e9 particle-steps) | cost (x reference) | wall (s per run) | "
+                            "Theta_middle (deg) | Theta_endcap (deg) |"));
     // |42 - 40| +- sqrt(0.5^2 + 0.1^2); on both fronts (the cheapest entry); 1e8 particle-steps, 0.05 of the reference.
     CHECK_THAT(md, Contains("| measure: phases.measure_rev = 0.1 | 0.1 | 0.05 | 10 | 2.00 ± 0.51 * | 1.00 ± 0.51 * |"));
     CHECK_THAT(md, Contains("| measure: phases.measure_rev = 0.4 | 0.4 | 0.2 | 40 | 0.50 ± 0.22 * | 0.00 ± 0.22 * |"));
-    CHECK_THAT(md, Contains("| reference: reference: seed = 1 | 2 | 1 | 200 | 40.00 ± 0.10 (value) | 45.00 ± 0.10 (value) |"));
+    CHECK_THAT(
+        md, Contains("| reference: reference: seed = 1 | 2 | 1 | 200 | 40.00 ± 0.10 (value) | 45.00 ± 0.10 (value) |"));
     // The references come last, after every entry.
     CHECK(md.find("reference: reference: seed = 1 | 2 |") > md.find("measure: phases.measure_rev = 0.4 | 0.4 |"));
 }
@@ -408,7 +467,8 @@ TEST_CASE("tradeoff figure against a kept reference run's result.json", "[unit][
     CHECK(ref["particle_steps"].get<double>() == Approx(8e9));
     // Windows of the kept run's snapshots (repose measure --window-rev) are entries too; a
     // missing one is a warning and a note, a malformed one an error.
-    const auto window = test::output_dir() / "kept_window_1rev.json", missing = test::output_dir() / "kept_window_none.json";
+    const auto window = test::output_dir() / "kept_window_1rev.json",
+               missing = test::output_dir() / "kept_window_none.json";
     std::filesystem::remove(missing);
     nlohmann::json w = result_with(45, 41.5, 0.3);
     w["derived"] = {{"particles", 1000}};
@@ -429,10 +489,12 @@ TEST_CASE("tradeoff figure against a kept reference run's result.json", "[unit][
     CHECK(win["relative_cost"].get<double>() == Approx(0.25));
     CHECK(win["kept_result"] == window.lexically_normal().string());
     bool noted = false;
-    for (const auto& n : d.notes) noted = noted || n.find("kept_window_none.json is not there yet") != std::string::npos;
+    for (const auto& n : d.notes)
+        noted = noted || n.find("kept_window_none.json is not there yet") != std::string::npos;
     CHECK(noted);
     write_file_atomic(missing.string(), "[1, 2]");
-    CHECK_THAT(error_of(with_windows), Contains("kept_results.measure_rev") && Contains("expected a repose result.json or angles.json"));
+    CHECK_THAT(error_of(with_windows),
+               Contains("kept_results.measure_rev") && Contains("expected a repose result.json or angles.json"));
     // A reference of other physics is flagged.
     kept["scene"]["drum"]["radius_m"] = 0.02;
     write_file_atomic(path.string(), kept.dump());
@@ -445,9 +507,12 @@ TEST_CASE("tradeoff figure against a kept reference run's result.json", "[unit][
 }
 
 TEST_CASE("tradeoff figure averaged over seeds: means, their errors, and the preset table", "[unit][figures]") {
-    nlohmann::json doc = tiny_set({{{"name", "reference"}, {"set", {{"phases.measure_rev", 2}}}, {"vary", {{"seed", {1, 2}}}}},
-                                   {{"name", "fast"}, {"set", {{"preset", "fast"}, {"phases.measure_rev", 0.1}}}, {"vary", {{"seed", {1, 2, 3}}}}}},
-                                  {{{"kind", "tradeoff"}, {"reference", "reference"}, {"sweep", "fast"}, {"average_each_sweep", true}}});
+    nlohmann::json doc =
+        tiny_set({{{"name", "reference"}, {"set", {{"phases.measure_rev", 2}}}, {"vary", {{"seed", {1, 2}}}}},
+                  {{"name", "fast"},
+                   {"set", {{"preset", "fast"}, {"phases.measure_rev", 0.1}}},
+                   {"vary", {{"seed", {1, 2, 3}}}}}},
+                 {{{"kind", "tradeoff"}, {"reference", "reference"}, {"sweep", "fast"}, {"average_each_sweep", true}}});
     const FigureSet fs = parse(doc);
     const Plan plan = plan_points(fs, "r");
     REQUIRE(plan.points.size() == 5);
@@ -499,9 +564,10 @@ TEST_CASE("tradeoff figure averaged over seeds: a run that knows little counts f
     // The mirrored half drum of presets_small, balanced preset: two seeds held dTheta to about
     // 1 deg, the third's fit let zeta run away and gave 5.96 +- 28.68. The plain mean and its
     // combined error (28.7 / 3 = 9.6 deg) let that run swamp the other two.
-    nlohmann::json doc = tiny_set({{{"name", "reference"}, {"set", {{"phases.measure_rev", 2}}}, {"vary", {{"seed", {1, 2}}}}},
-                                   {{"name", "half"}, {"set", {{"phases.measure_rev", 0.1}}}, {"vary", {{"seed", {1, 2, 3}}}}}},
-                                  {{{"kind", "tradeoff"}, {"reference", "reference"}, {"sweep", "half"}, {"average_each_sweep", true}}});
+    nlohmann::json doc =
+        tiny_set({{{"name", "reference"}, {"set", {{"phases.measure_rev", 2}}}, {"vary", {{"seed", {1, 2}}}}},
+                  {{"name", "half"}, {"set", {{"phases.measure_rev", 0.1}}}, {"vary", {{"seed", {1, 2, 3}}}}}},
+                 {{{"kind", "tradeoff"}, {"reference", "reference"}, {"sweep", "half"}, {"average_each_sweep", true}}});
     const FigureSet fs = parse(doc);
     const Plan plan = plan_points(fs, "r");
     REQUIRE(plan.points.size() == 5);

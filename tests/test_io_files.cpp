@@ -55,9 +55,12 @@ void spit(const std::string& path, const std::string& text) { std::ofstream(path
 TEST_CASE("snapshots written by VTK's own writer read back in every encoding", "[unit][io]") {
     const Snapshot s = sample_snapshot();
     const std::pair<VtpEncoding, const char*> encodings[] = {
-        {VtpEncoding::appended_raw_zlib, "appended_raw_zlib"},       {VtpEncoding::appended_raw, "appended_raw"},
-        {VtpEncoding::appended_base64_zlib, "appended_base64_zlib"}, {VtpEncoding::appended_base64, "appended_base64"},
-        {VtpEncoding::inline_base64_zlib, "inline_base64_zlib"},     {VtpEncoding::inline_base64, "inline_base64"},
+        {VtpEncoding::appended_raw_zlib, "appended_raw_zlib"},
+        {VtpEncoding::appended_raw, "appended_raw"},
+        {VtpEncoding::appended_base64_zlib, "appended_base64_zlib"},
+        {VtpEncoding::appended_base64, "appended_base64"},
+        {VtpEncoding::inline_base64_zlib, "inline_base64_zlib"},
+        {VtpEncoding::inline_base64, "inline_base64"},
         {VtpEncoding::ascii, "ascii"}};
     for (const auto& [encoding, name] : encodings) {
         INFO(name);
@@ -74,8 +77,10 @@ TEST_CASE("snapshots written by VTK's own writer read back in every encoding", "
         double worst = 0;
         for (std::size_t i = 0; i < s.size(); ++i) {
             CHECK(r.id[i] == s.id[i]);
-            worst = std::max({worst, std::abs(r.position_m[i].x - s.position_m[i].x), std::abs(r.position_m[i].z - s.position_m[i].z),
-                              std::abs(r.velocity_m_s[i].y - s.velocity_m_s[i].y), std::abs(r.diameter_m[i] - s.diameter_m[i])});
+            worst = std::max({worst, std::abs(r.position_m[i].x - s.position_m[i].x),
+                              std::abs(r.position_m[i].z - s.position_m[i].z),
+                              std::abs(r.velocity_m_s[i].y - s.velocity_m_s[i].y),
+                              std::abs(r.diameter_m[i] - s.diameter_m[i])});
         }
         CHECK(worst <= tolerance);
     }
@@ -128,7 +133,8 @@ TEST_CASE("a snapshot path that is not a regular file is refused without reading
 #include "engine/json_reader.hpp"
 #include "report/cached_result.hpp"
 
-TEST_CASE("every cached result committed with the studies passes the cache check against the scene it was run for", "[unit][io]") {
+TEST_CASE("every cached result committed with the studies passes the cache check against the scene it was run for",
+          "[unit][io]") {
     // The runner writes the scene it runs as scene.json beside result.json, in DIR/points/KEY
     // or DIR/beds/KEY.
     std::size_t checked = 0;
@@ -146,7 +152,8 @@ TEST_CASE("every cached result committed with the studies passes the cache check
 }
 
 TEST_CASE("a cached result that is empty, misshapen or another scene's is rejected with the reason", "[unit][io]") {
-    const fs::path points = fs::path(REPOSE_SOURCE_DIR) / "data" / "studies" / "paper_calibration" / "screen" / "cache" / "points";
+    const fs::path points =
+        fs::path(REPOSE_SOURCE_DIR) / "data" / "studies" / "paper_calibration" / "screen" / "cache" / "points";
     std::vector<fs::path> dirs;
     for (const auto& e : fs::directory_iterator(points))
         if (fs::exists(e.path() / "result.json") && fs::exists(e.path() / "scene.json")) dirs.push_back(e.path());
@@ -205,7 +212,8 @@ TEST_CASE("a snapshot whose drum or grains cannot be a run's is refused, and a s
     // Another drum's snapshot mixed into a series.
     Snapshot other = s;
     other.drum_radius_m = 0.02;
-    CHECK_THROWS_WITH(check_same_series(s, other, "a.vtp", "b.vtp"), Catch::Contains("b.vtp: not of the same run as a.vtp"));
+    CHECK_THROWS_WITH(check_same_series(s, other, "a.vtp", "b.vtp"),
+                      Catch::Contains("b.vtp: not of the same run as a.vtp"));
     Snapshot fewer = sample_snapshot(40);
     CHECK_THROWS_WITH(check_same_series(s, fewer, "a.vtp", "c.vtp"), Catch::Contains("40 grains"));
     CHECK_NOTHROW(check_same_series(s, s, "a.vtp", "a.vtp"));
@@ -216,7 +224,8 @@ TEST_CASE("a snapshot whose drum or grains cannot be a run's is refused, and a s
 #include "report/run_result.hpp"
 
 TEST_CASE("read_run_result reads a committed result.json's numbers, and refuses a newer format", "[unit][io]") {
-    const fs::path points = fs::path(REPOSE_SOURCE_DIR) / "data" / "studies" / "paper_calibration" / "screen" / "cache" / "points";
+    const fs::path points =
+        fs::path(REPOSE_SOURCE_DIR) / "data" / "studies" / "paper_calibration" / "screen" / "cache" / "points";
     fs::path dir;
     for (const auto& e : fs::directory_iterator(points))
         if (fs::exists(e.path() / "result.json")) dir = std::max(dir, e.path());

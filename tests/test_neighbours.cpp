@@ -24,7 +24,8 @@ std::vector<Vec3> reference_forces(const Engine& e) {
             if (dist >= reach) continue;
             double m_eff = 1.0 / (g.inv_mass[i] + g.inv_mass[j]), f_n;
             ContactGeometry geo{reach - dist, (1.0 / dist) * d, g.velocity[i] - g.velocity[j]};
-            Vec3 fij = pair_contact_force(geo, c.k_n, c.pair.normal(m_eff), c.pair.tangential(m_eff), c.mu_pp, c.dt_s, f_n);
+            Vec3 fij =
+                pair_contact_force(geo, c.k_n, c.pair.normal(m_eff), c.pair.tangential(m_eff), c.mu_pp, c.dt_s, f_n);
             f[i] += fij;
             f[j] -= fij;
         }
@@ -32,10 +33,12 @@ std::vector<Vec3> reference_forces(const Engine& e) {
         double f_n;
         Vec3 spring{};
         if (walls.cylinder(g.position[i], g.radius[i], g.velocity[i], geo))
-            f[i] += wall_contact_force(geo, c.k_n, c.wall.normal(1 / g.inv_mass[i]), c.k_s, c.mu_pw, c.dt_s, spring, f_n);
+            f[i] +=
+                wall_contact_force(geo, c.k_n, c.wall.normal(1 / g.inv_mass[i]), c.k_s, c.mu_pw, c.dt_s, spring, f_n);
         spring = {};
         if (walls.cap(g.position[i], g.radius[i], g.velocity[i], geo))
-            f[i] += wall_contact_force(geo, c.k_n, c.wall.normal(1 / g.inv_mass[i]), c.k_s, c.mu_pw, c.dt_s, spring, f_n);
+            f[i] +=
+                wall_contact_force(geo, c.k_n, c.wall.normal(1 / g.inv_mass[i]), c.k_s, c.mu_pw, c.dt_s, spring, f_n);
     }
     return f;
 }

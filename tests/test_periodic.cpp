@@ -13,7 +13,8 @@ using namespace repose::test;
 using json = nlohmann::json;
 
 namespace {
-const json kPeriodic = {{"drum", {{"radius_m", 0.05}, {"length_m", 0.1}, {"omega_rpm", 0}, {"axial_boundary", "periodic"}}}};
+const json kPeriodic = {
+    {"drum", {{"radius_m", 0.05}, {"length_m", 0.1}, {"omega_rpm", 0}, {"axial_boundary", "periodic"}}}};
 
 // Velocities of two grains overlapping by 10 % along z after 50 steps, with their centre of
 // contact at z_contact.
@@ -60,7 +61,8 @@ TEST_CASE("periodic axis: a grain crosses the seam freely and stays in [0, L)", 
 
 TEST_CASE("periodic axis: a short periodic drum is refused with the length it needs", "[unit]") {
     try {
-        Engine e(parse_scene({{"drum", {{"length_m", 0.006}, {"axial_boundary", "periodic"}}}, {"fill", {{"fraction", 0.05}}}}));
+        Engine e(parse_scene(
+            {{"drum", {{"length_m", 0.006}, {"axial_boundary", "periodic"}}}, {"fill", {{"fraction", 0.05}}}}));
         FAIL("accepted");
     } catch (const ConfigError& err) {
         CHECK_THAT(err.what(), Catch::Contains("drum.length_m") && Catch::Contains("periodic axis"));
@@ -96,7 +98,7 @@ TEST_CASE("mirror axis: the cap at z = L is frictionless, the one at z = 0 is no
         return e.grains().velocity[0].x;
     };
     CHECK(slide(9.81, 0.0985) == Approx(0.1).epsilon(1e-9));  // pressed on the mirror at z = L = 0.1
-    CHECK(slide(-9.81, 0.0015) < 0.05);                          // pressed on the real cap at z = 0
+    CHECK(slide(-9.81, 0.0015) < 0.05);                       // pressed on the real cap at z = 0
 }
 
 TEST_CASE("mirror axis: the meter reads one cap, the middle at the mirror, and fits over 2L", "[unit]") {

@@ -81,7 +81,8 @@ TEST_CASE("auto models only what analysis.needs asks for", "[unit]") {
     CHECK(middle.drum.requested_length_m == L);
     CHECK_THAT(middle.drum.auto_choice, Catch::Contains("periodic slab"));
     // A drum shorter than the slab stays as long as it is.
-    CHECK(parse_scene({{"drum", {{"length_m", 0.01}}}, {"analysis", {{"needs", {"theta_middle"}}}}}).drum.length_m == 0.01);
+    CHECK(parse_scene({{"drum", {{"length_m", 0.01}}}, {"analysis", {{"needs", {"theta_middle"}}}}}).drum.length_m ==
+          0.01);
     // A symmetric profile: half the drum with a mirror cap.
     const Scene half = parse_scene({{"analysis", {{"needs", {"theta_middle", "theta_endcap", "profile"}}}}});
     CHECK(half.drum.mirror_axis);
@@ -91,7 +92,8 @@ TEST_CASE("auto models only what analysis.needs asks for", "[unit]") {
     CHECK_FALSE(both.drum.mirror_axis);
     CHECK(both.drum.length_m == L);
     // A named boundary is kept, and its needs follow from it.
-    const Scene named = parse_scene({{"drum", {{"axial_boundary", "caps"}}}, {"analysis", {{"needs", {"theta_middle"}}}}});
+    const Scene named =
+        parse_scene({{"drum", {{"axial_boundary", "caps"}}}, {"analysis", {{"needs", {"theta_middle"}}}}});
     CHECK_FALSE(named.drum.periodic_axis);
     CHECK(named.drum.auto_choice.empty());
     const Scene slab = parse_scene({{"drum", {{"axial_boundary", "periodic"}, {"length_m", 0.02}}}});
@@ -101,10 +103,12 @@ TEST_CASE("auto models only what analysis.needs asks for", "[unit]") {
 }
 
 TEST_CASE("needs a boundary cannot give are refused with the key", "[unit]") {
-    CHECK_THAT(error_of({{"drum", {{"axial_boundary", "periodic"}, {"length_m", 0.02}}}, {"analysis", {{"needs", {"theta_endcap"}}}}}),
+    CHECK_THAT(error_of({{"drum", {{"axial_boundary", "periodic"}, {"length_m", 0.02}}},
+                         {"analysis", {{"needs", {"theta_endcap"}}}}}),
                Catch::Contains("analysis.needs: a periodic drum"));
     CHECK_THAT(error_of({{"drum", {{"axial_boundary", "mirror"}}}, {"analysis", {{"needs", {"both_caps"}}}}}),
                Catch::Contains("analysis.needs: half a drum"));
-    CHECK_THAT(error_of({{"analysis", {{"needs", {"zeta"}}}}}), Catch::Contains("analysis.needs[0] = \"zeta\": expected one of"));
+    CHECK_THAT(error_of({{"analysis", {{"needs", {"zeta"}}}}}),
+               Catch::Contains("analysis.needs[0] = \"zeta\": expected one of"));
     CHECK_THAT(error_of({{"analysis", {{"needs", json::array()}}}}), Catch::Contains("analysis.needs"));
 }

@@ -43,7 +43,8 @@ ViewStyle test_style(bool caption = false) {
 }
 
 double bed_theta_deg(const SyntheticBed& bed, double z) {
-    return bed.theta_inf_deg + bed.delta_theta_deg * (std::exp(-z / bed.zeta_m) + std::exp(-(bed.length_m - z) / bed.zeta_m));
+    return bed.theta_inf_deg +
+           bed.delta_theta_deg * (std::exp(-z / bed.zeta_m) + std::exp(-(bed.length_m - z) / bed.zeta_m));
 }
 
 // The surface line the bed was built with (through the axis at Theta(z)), so that the
@@ -65,14 +66,20 @@ nlohmann::json known_profile(const SyntheticBed& bed) {
     const int slices = 16;
     for (int k = 0; k < slices; ++k) {
         const double z = (k + 0.5) * bed.length_m / slices;
-        raw.push_back({{"z_m", z}, {"theta_deg", bed_theta_deg(bed, z) + 0.3 * std::sin(7.0 * k)}, {"err_deg", 0.4 + 0.05 * (k % 3)}});
+        raw.push_back({{"z_m", z},
+                       {"theta_deg", bed_theta_deg(bed, z) + 0.3 * std::sin(7.0 * k)},
+                       {"err_deg", 0.4 + 0.05 * (k % 3)}});
     }
     return {{"theta_profile", {{"raw", raw}}},
             {"slices", slices},
             {"slice_width_m", bed.length_m / slices},
             {"fit",
-             {{"theta_inf_deg", bed.theta_inf_deg}, {"theta_inf_err_deg", 0.2}, {"delta_theta_deg", bed.delta_theta_deg},
-              {"delta_theta_err_deg", 0.3}, {"zeta_m", bed.zeta_m}, {"zeta_err_m", 0.001}}}};
+             {{"theta_inf_deg", bed.theta_inf_deg},
+              {"theta_inf_err_deg", 0.2},
+              {"delta_theta_deg", bed.delta_theta_deg},
+              {"delta_theta_err_deg", 0.3},
+              {"zeta_m", bed.zeta_m},
+              {"zeta_err_m", 0.001}}}};
 }
 
 // The fixed bed at the test size, with the end-cap overlay it was built with.
@@ -148,7 +155,8 @@ TEST_CASE("the comparison fails for a slightly changed scene", "[render]") {
         for (std::size_t i = 0; i < s.size(); ++i) {
             const Vec3 p = s.position_m[i];
             const double above = p.y * std::cos(a) - p.x * std::sin(a);
-            if (p.z < bed.diameter_m && std::hypot(p.x, p.y) < 0.6 * bed.radius_m && above > best) best = above, top = i;
+            if (p.z < bed.diameter_m && std::hypot(p.x, p.y) < 0.6 * bed.radius_m && above > best)
+                best = above, top = i;
         }
         s.position_m[top] += Vec3{-std::sin(a), std::cos(a), 0} * bed.diameter_m;
         const auto d = compare_images(render_view(canvas, View::endcap, in, test_style()), reference, kPixelThreshold);
@@ -159,14 +167,16 @@ TEST_CASE("the comparison fails for a slightly changed scene", "[render]") {
         FrameInput turned = in;
         turned.line = rotated(in.line, 1.0);
         turned.line.theta_deg = in.line.theta_deg;
-        const auto d = compare_images(render_view(canvas, View::endcap, turned, test_style()), reference, kPixelThreshold);
+        const auto d =
+            compare_images(render_view(canvas, View::endcap, turned, test_style()), reference, kPixelThreshold);
         INFO(d.bad_pixels << " bad pixels; tolerance " << kMaxBadFraction * kWidth * kHeight);
         CHECK(d.bad_fraction > kMaxBadFraction);
     }
 }
 
 TEST_CASE("bad render input: a clear error", "[unit][render]") {
-    CHECK_THROWS_WITH(parse_view("side"), Catch::Contains("unknown view \"side\"") && Catch::Contains("endcap, middle, 3d, profile"));
+    CHECK_THROWS_WITH(parse_view("side"),
+                      Catch::Contains("unknown view \"side\"") && Catch::Contains("endcap, middle, 3d, profile"));
     CHECK_THROWS_WITH(OffscreenCanvas(0, 720), Catch::Contains("0x720"));
     OffscreenCanvas canvas(64, 64);
     FrameInput none;

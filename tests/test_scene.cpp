@@ -109,8 +109,8 @@ TEST_CASE("--set overrides reach nested keys and are checked like the file", "[u
 }
 
 TEST_CASE("contact time targets give the stiffness back", "[unit]") {
-    Scene s = parse_scene({{"drum", {{"length_m", 0.01}}}, {"fill", {{"fraction", 0.05}}},
-                           {"contact", {{"contact_time_s", 1.1e-4}}}});
+    Scene s = parse_scene(
+        {{"drum", {{"length_m", 0.01}}}, {"fill", {{"fraction", 0.05}}}, {"contact", {{"contact_time_s", 1.1e-4}}}});
     Engine e(s);
     CHECK(e.constants().contact_time_pair_s == Approx(1.1e-4).epsilon(1e-9));
     // The paper's stiffness, read as a linear spring, gives about 3e-5 s for 2.5 mm seeds.
@@ -133,7 +133,8 @@ TEST_CASE("a named material fills the grains and contact keys the scene leaves o
     CHECK(scene_to_json(parse_scene(resolved)) == resolved);
     // A scene without one echoes no material (its keys and hashes are what they were).
     CHECK_FALSE(scene_to_json(parse_scene(json::object())).contains("material"));
-    CHECK_THAT(error_of(json{{"material", "mustard"}}), Catch::Matchers::Contains("material = \"mustard\": expected one of the built-in materials"));
+    CHECK_THAT(error_of(json{{"material", "mustard"}}),
+               Catch::Matchers::Contains("material = \"mustard\": expected one of the built-in materials"));
     CHECK_THAT(error_of(json{{"material", 3}}), Catch::Matchers::Contains("expected a material name"));
 }
 
@@ -145,6 +146,7 @@ TEST_CASE("deep JSON, huge files and out-of-range --set values are refused, not 
     CHECK_NOTHROW(parse_json_text("{\"a\": [[[1]]]}", "ok.json"));
     CHECK_THROWS_WITH(read_json_file("/dev/zero"), Catch::Matchers::Contains("larger than 64 MiB"));
     CHECK_THROWS_WITH(read_json_file("/tmp"), Catch::Matchers::Contains("is a directory"));
-    CHECK_THROWS_WITH(parse_assignment("drum.radius_m=1e999"), Catch::Matchers::Contains("within the range of a double"));
+    CHECK_THROWS_WITH(parse_assignment("drum.radius_m=1e999"),
+                      Catch::Matchers::Contains("within the range of a double"));
     CHECK_THROWS_AS(parse_assignment("drum.radius_m=" + std::string(1000, '[') + std::string(1000, ']')), ConfigError);
 }

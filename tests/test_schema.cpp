@@ -43,7 +43,8 @@ void collect(const json& node, const std::string& path, std::vector<Leaf>& out) 
 // type, one render, one window, one particle).
 json context_for(const std::string& path) {
     json doc = json::object();
-    if (path.rfind("grains.spread.half_width_m", 0) == 0) doc["grains"]["spread"] = {{"type", "uniform"}, {"half_width_m", 0.0005}};
+    if (path.rfind("grains.spread.half_width_m", 0) == 0)
+        doc["grains"]["spread"] = {{"type", "uniform"}, {"half_width_m", 0.0005}};
     if (path.rfind("grains.spread.std_m", 0) == 0 || path.rfind("grains.spread.truncate_sigma", 0) == 0)
         doc["grains"]["spread"] = {{"type", "normal"}, {"std_m", 0.0002}};
     if (path.rfind("output.renders[0]", 0) == 0) doc["output"]["renders"] = json::array({json::object()});
@@ -56,8 +57,10 @@ json context_for(const std::string& path) {
 // What a choice needs beside it: a uniform spread its half width, a normal one its standard
 // deviation, a render of no images a video.
 void add_companions(json& doc, const std::string& path, const json& value) {
-    if (path == "grains.spread.type" && value == "uniform") doc["grains"]["spread"] = {{"type", "uniform"}, {"half_width_m", 0.0005}};
-    if (path == "grains.spread.type" && value == "normal") doc["grains"]["spread"] = {{"type", "normal"}, {"std_m", 0.0002}};
+    if (path == "grains.spread.type" && value == "uniform")
+        doc["grains"]["spread"] = {{"type", "uniform"}, {"half_width_m", 0.0005}};
+    if (path == "grains.spread.type" && value == "normal")
+        doc["grains"]["spread"] = {{"type", "normal"}, {"std_m", 0.0002}};
     if (path == "output.renders[0].images" && value == "none") doc["output"]["renders"][0]["video"] = true;
 }
 
@@ -110,7 +113,8 @@ std::string refusal(const json& doc) {
 // The echo's leaves (arrays are leaves, apart from lists of objects).
 void echo_leaves(const json& node, const std::string& path, std::vector<std::string>& out) {
     if (node.is_object()) {
-        for (auto it = node.begin(); it != node.end(); ++it) echo_leaves(*it, path.empty() ? it.key() : path + "." + it.key(), out);
+        for (auto it = node.begin(); it != node.end(); ++it)
+            echo_leaves(*it, path.empty() ? it.key() : path + "." + it.key(), out);
         return;
     }
     if (node.is_array() && !node.empty() && node[0].is_object()) {
@@ -158,8 +162,10 @@ TEST_CASE("the scene schema and the parser agree on every key, type, range and d
             const json* got = get(echo, path);
             // "auto" is resolved by the parser (to the drum model it picks) and echoed resolved.
             if (got && s["default"] != "auto") {
-                if (s["default"].is_number()) CHECK(got->get<double>() == Approx(s["default"].get<double>()));
-                else CHECK(*got == s["default"]);
+                if (s["default"].is_number())
+                    CHECK(got->get<double>() == Approx(s["default"].get<double>()));
+                else
+                    CHECK(*got == s["default"]);
             }
             ++tried;
         }
@@ -167,11 +173,15 @@ TEST_CASE("the scene schema and the parser agree on every key, type, range and d
         CHECK_THAT(refusal(with(nullptr)), !Catch::Contains("unknown key"));
         if (type == "number" || type == "integer") {
             CHECK_THAT(refusal(with("text")), Catch::Contains(path.substr(path.rfind('.') + 1)));
-            auto beyond = [](double bound, double direction) { return bound + direction * std::max(1e-9, std::abs(bound) * 1e-6); };
+            auto beyond = [](double bound, double direction) {
+                return bound + direction * std::max(1e-9, std::abs(bound) * 1e-6);
+            };
             if (s.contains("minimum")) {
                 const double m = s["minimum"].get<double>();
-                if (type == "integer") CHECK(refusal(with(std::int64_t(m) - 1)) != "");
-                else CHECK_THAT(refusal(with(beyond(m, -1))), Catch::Contains(path.substr(path.rfind('.') + 1)));
+                if (type == "integer")
+                    CHECK(refusal(with(std::int64_t(m) - 1)) != "");
+                else
+                    CHECK_THAT(refusal(with(beyond(m, -1))), Catch::Contains(path.substr(path.rfind('.') + 1)));
                 CHECK(refusal(with(type == "integer" ? json(std::int64_t(m)) : json(m))) == "");
                 ++tried;
             }
@@ -182,8 +192,10 @@ TEST_CASE("the scene schema and the parser agree on every key, type, range and d
             }
             if (s.contains("maximum")) {
                 const double m = s["maximum"].get<double>();
-                if (type == "integer") CHECK(refusal(with(std::int64_t(m) + 1)) != "");
-                else CHECK_THAT(refusal(with(beyond(m, +1))), Catch::Contains(path.substr(path.rfind('.') + 1)));
+                if (type == "integer")
+                    CHECK(refusal(with(std::int64_t(m) + 1)) != "");
+                else
+                    CHECK_THAT(refusal(with(beyond(m, +1))), Catch::Contains(path.substr(path.rfind('.') + 1)));
                 CHECK(refusal(with(type == "integer" ? json(std::int64_t(m)) : json(m))) == "");
                 ++tried;
             }
@@ -273,7 +285,9 @@ TEST_CASE("the figure-set schema and the parser agree on keys, kinds, choices an
     }
     for (const char* level : {"top", "sweep", "figure"}) {
         json doc = minimal_set();
-        json& target = std::string(level) == "top" ? doc : std::string(level) == "sweep" ? doc["sweeps"][0] : doc["figures"][0];
+        json& target = std::string(level) == "top"     ? doc
+                       : std::string(level) == "sweep" ? doc["sweeps"][0]
+                                                       : doc["figures"][0];
         target["no_such_key"] = 1;
         INFO(level);
         CHECK_THAT(set_refusal(doc), Catch::Contains("no_such_key"));
@@ -315,8 +329,10 @@ TEST_CASE("the figure-set schema and the parser agree on keys, kinds, choices an
     }
     for (const char* key : {"chart_width_px", "chart_height_px", "image_width_px", "image_height_px"}) {
         INFO(key);
-        for (const auto& [value, ok] : {std::pair<int, bool>{top[key]["minimum"].get<int>(), true}, {top[key]["maximum"].get<int>(), true},
-                                        {top[key]["minimum"].get<int>() - 1, false}, {top[key]["maximum"].get<int>() + 1, false}}) {
+        for (const auto& [value, ok] : {std::pair<int, bool>{top[key]["minimum"].get<int>(), true},
+                                        {top[key]["maximum"].get<int>(), true},
+                                        {top[key]["minimum"].get<int>() - 1, false},
+                                        {top[key]["maximum"].get<int>() + 1, false}}) {
             json doc = minimal_set();
             doc[key] = value;
             CHECK((set_refusal(doc) == "") == ok);

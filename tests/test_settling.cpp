@@ -76,7 +76,8 @@ TEST_CASE("a rotating drum drags the bed: the wall grains move with the wall", "
     int count = 0;
     for (std::size_t i = 0; i < g.size(); ++i) {
         const Vec3 x = g.position[i];
-        if (std::hypot(x.x, x.y) > e.scene().drum.radius_m - 1.1 * g.radius[i] && x.y < -0.5 * e.scene().drum.radius_m) {
+        if (std::hypot(x.x, x.y) > e.scene().drum.radius_m - 1.1 * g.radius[i] &&
+            x.y < -0.5 * e.scene().drum.radius_m) {
             sum += g.velocity[i].x;
             ++count;
         }

@@ -41,7 +41,10 @@ Snapshot tilted_half_disk(double theta_deg, double R, double d, double thickness
                     int x = ix + dx, y = iy + dy, z = iz + dz;
                     if (x < 0 || y < 0 || z < 0 || x >= n || y >= n || z >= nz) continue;
                     for (const Vec3& q : grid[(std::size_t(z) * n + y) * n + x])
-                        if (norm2(q - p) < d * d) { free = false; break; }
+                        if (norm2(q - p) < d * d) {
+                            free = false;
+                            break;
+                        }
                 }
         if (!free) continue;
         grid[index(p)].push_back(p);

@@ -88,7 +88,9 @@ TEST_CASE("height field: the slope in the middle of the chord follows the bed's 
     };
     const int mid = h.z_bins / 2;
     const double z_mid = (mid + 0.5) * h.z_bin_m;
-    const double expected_mid = bed.theta_inf_deg + bed.delta_theta_deg * (std::exp(-z_mid / bed.zeta_m) + std::exp(-(bed.length_m - z_mid) / bed.zeta_m));
+    const double expected_mid =
+        bed.theta_inf_deg +
+        bed.delta_theta_deg * (std::exp(-z_mid / bed.zeta_m) + std::exp(-(bed.length_m - z_mid) / bed.zeta_m));
     CHECK(mean_slope_at(mid) == Approx(expected_mid).margin(2.0));
     // The rise near the cap shows: the first row is steeper than the middle.
     CHECK(mean_slope_at(0) > mean_slope_at(mid) + 2.0);

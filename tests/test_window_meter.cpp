@@ -38,7 +38,8 @@ Snapshot tilted_bed(double theta_deg, double time_s, std::uint64_t step) {
 // Two revolutions, ten snapshots each: 30 degrees for the first, 40 for the second.
 std::vector<Snapshot> two_revolutions() {
     std::vector<Snapshot> run;
-    for (int k = 0; k <= 20; ++k) run.push_back(tilted_bed(k < 10 ? 30.0 : 40.0, 5.0 + k * kPeriod / 10, 1000 + 100 * k));
+    for (int k = 0; k <= 20; ++k)
+        run.push_back(tilted_bed(k < 10 ? 30.0 : 40.0, 5.0 + k * kPeriod / 10, 1000 + 100 * k));
     return run;
 }
 
@@ -65,8 +66,8 @@ TEST_CASE("window meter: the snapshots of repose measure's window, and their ang
     const auto run = two_revolutions();
     std::vector<double> times;
     for (const auto& s : run) times.push_back(s.time_s);
-    WindowMeter first("first", {0, 1}, spec(), kPeriod, kPeriod / 10), second("second", {1, 0}, spec(), kPeriod, kPeriod / 10),
-        wide("wide", {}, spec(0.006), kPeriod, kPeriod / 10);
+    WindowMeter first("first", {0, 1}, spec(), kPeriod, kPeriod / 10),
+        second("second", {1, 0}, spec(), kPeriod, kPeriod / 10), wide("wide", {}, spec(0.006), kPeriod, kPeriod / 10);
     for (const auto& s : run) first.on_snapshot(s), second.on_snapshot(s), wide.on_snapshot(s);
 
     // The same snapshots, and so the same numbers, as window_snapshots() picks for `repose measure`.
