@@ -244,10 +244,12 @@ void check_vtk_header(const std::string& path) {
     const bool compressed = attribute("compressor").has_value();
     const std::size_t word = wide ? 8 : 4;
     // Where `bytes` stored bytes end, from `at`: base64 text takes 4 characters per 3 bytes.
-    auto stored_length = [&](std::uint64_t bytes) -> std::uint64_t { return base64 ? (bytes + 2) / 3 * 4 : bytes; };
+    auto stored_length = [&](std::uint64_t bytes, bool b64) -> std::uint64_t {
+        return b64 ? (bytes + 2) / 3 * 4 : bytes;
+    };
     // `count` header words at `at` (a run of base64 text decodes from its start).
-    auto header_words = [&](std::size_t at, std::size_t count) -> std::vector<std::uint64_t> {
-        const std::string bytes = base64 ? base64_prefix(file, at, count * word, path) : [&] {
+    auto header_words = [&](std::size_t at, std::size_t count, bool b64) -> std::vector<std::uint64_t> {
+        const std::string bytes = b64 ? base64_prefix(file, at, count * word, path) : [&] {
             if (at > file.size() || count * word > file.size() - at)
                 throw std::runtime_error(path + ": appended data cut short");
             return file.substr(at, count * word);
@@ -257,18 +259,17 @@ void check_vtk_header(const std::string& path) {
             std::memcpy(&words[k], bytes.data() + k * word, word);  // little-endian files
         return words;
     };
-    auto check_block = [&](std::size_t offset, bool may_be_empty) -> std::uint64_t {
-        if (data_start == std::string::npos)
-            throw std::runtime_error(path + ": an array is appended but there is no <AppendedData>");
-        if (offset >= file.size()) throw std::runtime_error(path + ": an appended array's offset lies beyond the file");
-        const std::size_t at = data_start + offset;
+    // The block at `at` (appended data, raw or base64, or an inline binary element's base64
+    // text): its header must fit the file, and what it inflates to must be what it can hold.
+    auto check_block = [&](std::size_t at, bool b64, bool may_be_empty) -> std::uint64_t {
+        if (at >= file.size()) throw std::runtime_error(path + ": an array's data lies beyond the file");
         if (!compressed) {
-            const auto bytes = header_words(at, 1)[0];
-            if (bytes > file.size() || at + stored_length(word + bytes) > file.size())
+            const auto bytes = header_words(at, 1, b64)[0];
+            if (bytes > file.size() || at + stored_length(word + bytes, b64) > file.size())
                 throw std::runtime_error(path + ": an appended array runs past the end of the file");
             return bytes;
         }
-        const auto head = header_words(at, 3);
+        const auto head = header_words(at, 3, b64);
         const auto blocks = head[0], block_size = head[1], last = head[2];
         if (blocks > file.size() / word)
             throw std::runtime_error(path + ": an appended array claims " + std::to_string(blocks) + " blocks");
@@ -279,7 +280,7 @@ void check_vtk_header(const std::string& path) {
                                      " bytes");
         if (blocks == 0 && !may_be_empty)
             throw std::runtime_error(path + ": an appended array that should hold data has no blocks");
-        const auto table = header_words(at, std::size_t(3 + blocks));
+        const auto table = header_words(at, std::size_t(3 + blocks), b64);
         std::uint64_t stored = 0;
         for (std::uint64_t b = 0; b < blocks; ++b) {
             const auto size = table[std::size_t(3 + b)];
@@ -288,7 +289,7 @@ void check_vtk_header(const std::string& path) {
                                          " compressed bytes");
             stored += size;
         }
-        const std::uint64_t end = at + stored_length((3 + blocks) * word) + stored_length(stored);
+        const std::uint64_t end = at + stored_length((3 + blocks) * word, b64) + stored_length(stored, b64);
         if (end > file.size()) throw std::runtime_error(path + ": an appended array runs past the end of the file");
         const std::uint64_t inflated = blocks ? (blocks - 1) * block_size + (last ? last : block_size) : 0;
         // zlib never inflates beyond 1032:1 (LZ4 255:1); LZMA can go further.
@@ -367,7 +368,14 @@ void check_vtk_header(const std::string& path) {
         if (known == std::end(types))
             throw std::runtime_error(path + ": a <DataArray> element has type=\"" + type->substr(0, 40) +
                                      "\", which is not a VTK data type");
+        // VTK's writer always names the format; VTK's reader takes an element without one (or
+        // with another word) as appended data at whatever offset it can parse, and allocates
+        // what the bytes there claim (found by fuzzing).
         const std::string format = attribute_of(element, "format").value_or("");
+        if (format != "ascii" && format != "binary" && format != "appended")
+            throw std::runtime_error(path + ": array \"" + attribute_of(element, "Name").value_or("").substr(0, 40) +
+                                     "\" has format=\"" + format.substr(0, 40) +
+                                     "\", expected ascii, binary or appended");
         if (format == "ascii") {
             // VTK reads the values an element holds and pads or drops the rest silently: the
             // count must be what the element declares.
@@ -391,14 +399,30 @@ void check_vtk_header(const std::string& path) {
             }
             continue;
         }
-        if (format != "appended") continue;
-        const auto o = attribute_of(element, "offset");
-        if (!o) throw std::runtime_error(path + ": an appended <DataArray> has no offset");
-        char* stop = nullptr;
-        const unsigned long long offset = std::strtoull(o->c_str(), &stop, 10);
-        while (stop && *stop == ' ') ++stop;
-        if (o->empty() || !stop || *stop != '\0')
-            throw std::runtime_error(path + ": an appended <DataArray> has a bad offset");
+        // Where its data begins: at its offset into <AppendedData>, or (inline binary) in the
+        // element's own text, always base64.
+        std::size_t data_at = 0;
+        bool b64 = true;
+        if (format == "appended") {
+            const auto o = attribute_of(element, "offset");
+            if (!o) throw std::runtime_error(path + ": an appended <DataArray> has no offset");
+            char* stop = nullptr;
+            const unsigned long long offset = std::strtoull(o->c_str(), &stop, 10);
+            while (stop && *stop == ' ') ++stop;
+            if (o->empty() || !stop || *stop != '\0')
+                throw std::runtime_error(path + ": an appended <DataArray> has a bad offset");
+            if (data_start == std::string::npos)
+                throw std::runtime_error(path + ": an array is appended but there is no <AppendedData>");
+            if (offset >= file.size())
+                throw std::runtime_error(path + ": an appended array's offset lies beyond the file");
+            data_at = data_start + std::size_t(offset);
+            b64 = base64;
+        } else {  // binary
+            if (close == std::string::npos || element.back() == '/')
+                throw std::runtime_error(path + ": a binary <DataArray> holds no data");
+            data_at = close + 1;
+            while (data_at < xml.size() && std::isspace(static_cast<unsigned char>(xml[data_at]))) ++data_at;
+        }
         // What the array must hold, where that is known.
         const long long components = count_of(element, "NumberOfComponents", 1);
         long long tuples = -1;
@@ -411,7 +435,7 @@ void check_vtk_header(const std::string& path) {
         const bool cells_empty =
             (section == "Verts" || section == "Lines" || section == "Strips" || section == "Polys") &&
             piece["NumberOf" + section] == 0;
-        const std::uint64_t stored = check_block(std::size_t(offset), tuples == 0 || cells_empty);
+        const std::uint64_t stored = check_block(data_at, b64, tuples == 0 || cells_empty);
         if (known->second > 0 && tuples >= 0 && stored != std::uint64_t(tuples * components * known->second))
             throw std::runtime_error(path + ": array \"" + array_name.substr(0, 40) + "\" holds " +
                                      std::to_string(stored) + " bytes, its element declares " +
