@@ -116,8 +116,10 @@ void print_plan(const Plan& plan, const PlanJobs& pj, const std::vector<std::str
     const auto& jobs = pj.jobs;
     const std::size_t bed_jobs = pj.bed_jobs;
     std::printf("%zu points, %zu shared settled beds\n", plan.points.size(), plan.beds.size());
+    std::vector<std::string> rejected;  // "DIR: why", listed after the plan
     for (std::size_t k = 0; k < jobs.size(); ++k) {
         const JobOutcome o = outcome_on_disk(jobs[k], false);
+        if (o.status == JobOutcome::not_run && !o.message.empty()) rejected.push_back(jobs[k].dir + ": " + o.message);
         const std::string checkpoint = jobs[k].dir + "/checkpoint/state.ckpt";
         const std::string state =
             o.status == JobOutcome::cached   ? "cached"
@@ -141,12 +143,8 @@ void print_plan(const Plan& plan, const PlanJobs& pj, const std::vector<std::str
                         p.label.c_str());
         }
     }
-    for (const auto& j : jobs) {
-        const JobOutcome o = outcome_on_disk(j, false);
-        if (o.status == JobOutcome::not_run && !o.message.empty())
-            std::printf("  cache rejected: %s: %s (a run sets it aside as rejected_result.json and runs again)\n",
-                        j.dir.c_str(), o.message.c_str());
-    }
+    for (const auto& r : rejected)
+        std::printf("  cache rejected: %s (a run sets it aside as rejected_result.json and runs again)\n", r.c_str());
     const double total = plan_cost(pj, true), left = plan_cost(pj, false);
     std::printf(
         "estimated total: %.3g particle-steps, about %.2g core-hours at %.0e particle-steps/s per core (%.2g "

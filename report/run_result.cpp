@@ -2,18 +2,11 @@
 
 #include <stdexcept>
 
+#include "report/json_numbers.hpp"
+
 namespace repose {
 
 namespace {
-
-double number(const nlohmann::json& j, std::initializer_list<const char*> path) {
-    const nlohmann::json* n = &j;
-    for (const char* k : path) {
-        if (!n->is_object() || !n->contains(k)) return NAN;
-        n = &(*n)[k];
-    }
-    return n->is_number() ? n->get<double>() : NAN;
-}
 
 nlohmann::json raw(const nlohmann::json& j, const char* object, const char* key) {
     if (!j.is_object() || !j.contains(object) || !j[object].is_object()) return nullptr;
@@ -21,7 +14,7 @@ nlohmann::json raw(const nlohmann::json& j, const char* object, const char* key)
 }
 
 ResultEstimate estimate(const nlohmann::json& j, const char* key) {
-    return {number(j, {key, "value"}), number(j, {key, "err"})};
+    return {number_at(j, {key, "value"}), number_at(j, {key, "err"})};
 }
 
 }  // namespace
@@ -40,13 +33,13 @@ RunResult read_run_result(const nlohmann::json& r) {
     out.git_revision = r.value("git_revision", "");
     out.scene_hash = r.value("scene_hash", "");
     out.scene = r.value("scene", nlohmann::json(nullptr));
-    out.drum_radius_m = number(r, {"scene", "drum", "radius_m"});
+    out.drum_radius_m = number_at(r, {"scene", "drum", "radius_m"});
     out.particles = raw(r, "derived", "particles");
     out.simulated_s = raw(r, "observed", "simulated_s");
     out.steps = raw(r, "observed", "steps");
-    out.stiffness_n_m = number(r, {"derived", "stiffness_n_m"});
-    out.dt_over_contact_time = number(r, {"derived", "dt_over_contact_time"});
-    out.slice_width_m = number(r, {"slice_width_m"});
+    out.stiffness_n_m = number_at(r, {"derived", "stiffness_n_m"});
+    out.dt_over_contact_time = number_at(r, {"derived", "dt_over_contact_time"});
+    out.slice_width_m = number_at(r, {"slice_width_m"});
     out.theta_endcap_deg = estimate(r, "theta_endcap_deg");
     out.theta_middle_deg = estimate(r, "theta_middle_deg");
     if (r.contains("fit")) {
@@ -55,11 +48,11 @@ RunResult read_run_result(const nlohmann::json& r) {
         out.fit.document = f;
         if (f.is_object()) {
             out.fit.ok = f.value("ok", false);
-            out.fit.theta_inf_deg = {number(f, {"theta_inf_deg"}), number(f, {"theta_inf_err_deg"})};
-            out.fit.delta_theta_deg = {number(f, {"delta_theta_deg"}), number(f, {"delta_theta_err_deg"})};
-            out.fit.zeta_m = {number(f, {"zeta_m"}), number(f, {"zeta_err_m"})};
-            out.fit.zeta_over_r = number(f, {"zeta_over_r"});
-            out.fit.length_m = number(f, {"length_m"});
+            out.fit.theta_inf_deg = {number_at(f, {"theta_inf_deg"}), number_at(f, {"theta_inf_err_deg"})};
+            out.fit.delta_theta_deg = {number_at(f, {"delta_theta_deg"}), number_at(f, {"delta_theta_err_deg"})};
+            out.fit.zeta_m = {number_at(f, {"zeta_m"}), number_at(f, {"zeta_err_m"})};
+            out.fit.zeta_over_r = number_at(f, {"zeta_over_r"});
+            out.fit.length_m = number_at(f, {"length_m"});
             out.fit.zeta_note = f.value("zeta_note", std::string());
         }
     }
@@ -68,10 +61,7 @@ RunResult read_run_result(const nlohmann::json& r) {
     if (r.contains("theta_profile") && r["theta_profile"].is_object()) {
         out.has_profile = true;
         for (const auto& p : r["theta_profile"].value("raw", nlohmann::json::array()))
-            out.profile_raw.push_back(
-                {p.value("z_m", NAN),
-                 p.contains("theta_deg") && p["theta_deg"].is_number() ? p["theta_deg"].get<double>() : NAN,
-                 p.contains("err_deg") && p["err_deg"].is_number() ? p["err_deg"].get<double>() : NAN});
+            out.profile_raw.push_back({number_at(p, {"z_m"}), number_at(p, {"theta_deg"}), number_at(p, {"err_deg"})});
     }
     if (r.contains("outputs") && r["outputs"].is_object() && r["outputs"].contains("renders"))
         for (const auto& rr : r["outputs"]["renders"]) {
@@ -97,7 +87,7 @@ std::string run_result_shape_problem(const nlohmann::json& r) {
         if (!r.contains(key)) return std::string("it has no \"") + key + "\"";
         if (r[key].type() != type) return std::string("its \"") + key + "\" is a " + r[key].type_name();
     }
-    const double simulated = number(r, {"observed", "simulated_s"});
+    const double simulated = number_at(r, {"observed", "simulated_s"});
     if (!(simulated >= 0)) return "its observed.simulated_s is missing or negative";
     if (r.contains("result_version") &&
         (!r["result_version"].is_number_integer() || r["result_version"].get<int>() < 1))

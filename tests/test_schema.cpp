@@ -5,6 +5,7 @@
 // key the parser echoes must be in the schema, and every object refuses a key it lacks.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -64,40 +65,20 @@ void add_companions(json& doc, const std::string& path, const json& value) {
     if (path == "output.renders[0].images" && value == "none") doc["output"]["renders"][0]["video"] = true;
 }
 
-// Sets `path` (with [0] for the first item of an array) in `doc`.
-void put(json& doc, const std::string& path, const json& value) {
-    json* node = &doc;
-    std::size_t start = 0;
-    for (;;) {
-        const auto dot = path.find('.', start);
-        std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-        const bool item = key.size() > 3 && key.compare(key.size() - 3, 3, "[0]") == 0;
-        if (item) key.resize(key.size() - 3);
-        node = &(*node)[key];
-        if (item) node = &(*node)[0];
-        if (dot == std::string::npos) break;
-        start = dot + 1;
-    }
-    *node = value;
+// "output.renders[0].fps" as the JSON pointer "/output/renders/0/fps" (nlohmann creates what
+// is missing on a write through one).
+json::json_pointer pointer(const std::string& path) {
+    std::string p = "/" + path;
+    for (std::size_t at; (at = p.find("[0]")) != std::string::npos;) p.replace(at, 3, "/0");
+    std::replace(p.begin(), p.end(), '.', '/');
+    return json::json_pointer(p);
 }
 
+void put(json& doc, const std::string& path, const json& value) { doc[pointer(path)] = value; }
+
 const json* get(const json& doc, const std::string& path) {
-    const json* node = &doc;
-    std::size_t start = 0;
-    for (;;) {
-        const auto dot = path.find('.', start);
-        std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-        const bool item = key.size() > 3 && key.compare(key.size() - 3, 3, "[0]") == 0;
-        if (item) key.resize(key.size() - 3);
-        if (!node->is_object() || !node->contains(key)) return nullptr;
-        node = &(*node)[key];
-        if (item) {
-            if (!node->is_array() || node->empty()) return nullptr;
-            node = &(*node)[0];
-        }
-        if (dot == std::string::npos) return node;
-        start = dot + 1;
-    }
+    const auto at = pointer(path);
+    return doc.contains(at) ? &doc.at(at) : nullptr;
 }
 
 // "" when the parser takes the document, else its message.
