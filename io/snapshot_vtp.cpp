@@ -236,8 +236,13 @@ void check_vtk_header(const std::string& path) {
             throw std::runtime_error(path + ": <AppendedData encoding=\"" + encoding.substr(0, 40) +
                                      "\"> is not supported (raw or base64)");
         base64 = encoding == "base64";
-        const auto marker = file.find('_', tag_end);
-        if (marker == std::string::npos) throw std::runtime_error(path + ": <AppendedData> without its '_' marker");
+        // VTK takes the first character after the tag's blanks as the '_' marker, whatever it is,
+        // and reads the data from the next one: so must this check (found by fuzzing: another
+        // element there made VTK read its text as a table of 1.9e9 blocks).
+        std::size_t marker = tag_end + 1;
+        while (marker < file.size() && std::strchr(" \t\n\r", file[marker]) && file[marker] != '\0') ++marker;
+        if (marker >= file.size() || file[marker] != '_')
+            throw std::runtime_error(path + ": <AppendedData> is not followed by its '_' marker");
         data_start = marker + 1;
     }
     const bool wide = attribute("header_type").value_or("UInt32") == "UInt64";
@@ -324,7 +329,8 @@ void check_vtk_header(const std::string& path) {
         return n;
     };
     std::string section;
-    std::map<std::string, long long> piece;  // NumberOfPoints, NumberOfVerts, ...
+    std::map<std::string, long long> piece;       // NumberOfPoints, NumberOfVerts, ... of this piece
+    std::map<std::string, long long> all_pieces;  // and summed over the pieces so far
     for (std::size_t lt = xml.find('<'); lt != std::string::npos; lt = xml.find('<', lt + 1)) {
         std::size_t b = lt + 1;
         const bool closing = b < xml.size() && xml[b] == '/';
@@ -343,17 +349,23 @@ void check_vtk_header(const std::string& path) {
             if (closing) {
                 if (name == section) section.clear();
             } else if (name == "Piece") {
-                for (const char* k :
-                     {"NumberOfPoints", "NumberOfVerts", "NumberOfLines", "NumberOfStrips", "NumberOfPolys"})
-                    piece[k] = count_of(element, k, 0);
                 // A declared count the file cannot hold makes VTK allocate it (1e9 points: 24 GB)
                 // before it finds the values missing: 24 bytes a point from at least 6 ASCII
-                // characters, or from 1/1032 of a byte of zlib stream.
-                const std::uint64_t most = (compressed ? 1032 : 4) * std::uint64_t(file.size()) / 24 + 4096;
-                if (std::uint64_t(piece["NumberOfPoints"]) > most)
-                    throw std::runtime_error(path + ": <Piece NumberOfPoints=\"" +
-                                             std::to_string(piece["NumberOfPoints"]) + "\"> is more than a file of " +
-                                             std::to_string(file.size()) + " bytes can hold");
+                // characters, or from 1/1032 of a byte of zlib stream; a cell needs an offset, 4
+                // bytes at least. VTK allocates the sum over all pieces at once, so the bound is
+                // on the sum.
+                for (const char* k :
+                     {"NumberOfPoints", "NumberOfVerts", "NumberOfLines", "NumberOfStrips", "NumberOfPolys"}) {
+                    piece[k] = count_of(element, k, 0);
+                    all_pieces[k] += piece[k];
+                    const std::uint64_t bytes_each = std::string(k) == "NumberOfPoints" ? 24 : 4;
+                    const std::uint64_t most = (compressed ? 1032 : 4) * std::uint64_t(file.size()) / bytes_each + 4096;
+                    if (std::uint64_t(all_pieces[k]) > most)
+                        throw std::runtime_error(path + ": <Piece " + k + "=\"" + std::to_string(piece[k]) + "\"> (" +
+                                                 std::to_string(all_pieces[k]) +
+                                                 " in all pieces so far) is more than a file of " +
+                                                 std::to_string(file.size()) + " bytes can hold");
+                }
             } else if (name == "FieldData" || name == "PointData" || name == "CellData" || name == "Points" ||
                        name == "Verts" || name == "Lines" || name == "Strips" || name == "Polys") {
                 section = name;
@@ -361,6 +373,24 @@ void check_vtk_header(const std::string& path) {
             continue;
         }
         if (closing) continue;
+        // How many values VTK will allocate for it, before it reads any: tuples (from its section
+        // or, in field data, its own NumberOfTuples) x components. The checks below hold that to
+        // what the file stores; a self-closing ASCII element stores nothing (found by fuzzing:
+        // NumberOfComponents="50000000" on two points is 800 MB).
+        const long long components = count_of(element, "NumberOfComponents", 1);
+        if (components < 1 || components > 4096)
+            throw std::runtime_error(path + ": array \"" + attribute_of(element, "Name").value_or("").substr(0, 40) +
+                                     "\" has NumberOfComponents=\"" + std::to_string(components) +
+                                     "\", expected 1 to 4096");
+        const std::string array_name = attribute_of(element, "Name").value_or("");
+        const bool cell_section = section == "Verts" || section == "Lines" || section == "Strips" || section == "Polys";
+        long long tuples = -1;
+        if (section == "FieldData") tuples = count_of(element, "NumberOfTuples", -1);
+        if (section == "PointData" || section == "Points") tuples = piece["NumberOfPoints"];
+        if (section == "CellData")
+            tuples = piece["NumberOfVerts"] + piece["NumberOfLines"] + piece["NumberOfStrips"] + piece["NumberOfPolys"];
+        if (cell_section && array_name == "offsets") tuples = piece["NumberOf" + section];
+        const long long values = tuples < 0 ? 0 : tuples * components;  // at most 2^42 x 4096
         const auto type = attribute_of(element, "type");
         if (!type) throw std::runtime_error(path + ": an array element has no type attribute");
         const auto known =
@@ -379,24 +409,20 @@ void check_vtk_header(const std::string& path) {
         if (format == "ascii") {
             // VTK reads the values an element holds and pads or drops the rest silently: the
             // count must be what the element declares.
-            long long tuples = -1;
-            if (section == "FieldData") tuples = count_of(element, "NumberOfTuples", -1);
-            if (section == "PointData" || section == "Points") tuples = piece["NumberOfPoints"];
-            const long long components = count_of(element, "NumberOfComponents", 1);
-            if (tuples >= 0 && known->second > 0 && close != std::string::npos && element.back() != '/') {
-                long long values = 0;
-                bool in_token = false;
-                for (std::size_t k = close + 1; k < xml.size() && xml[k] != '<'; ++k) {
-                    const bool space = std::isspace(static_cast<unsigned char>(xml[k]));
-                    if (!space && !in_token) ++values;
-                    in_token = !space;
-                }
-                if (values != tuples * components)
-                    throw std::runtime_error(path + ": ASCII array \"" +
-                                             attribute_of(element, "Name").value_or("").substr(0, 40) + "\" holds " +
-                                             std::to_string(values) + " values, its element declares " +
-                                             std::to_string(tuples * components));
+            long long held = 0;
+            bool in_token = false;
+            const bool self_closing = close == std::string::npos || element.back() == '/';
+            for (std::size_t k = close + 1; !self_closing && k < xml.size() && xml[k] != '<'; ++k) {
+                const bool space = std::isspace(static_cast<unsigned char>(xml[k]));
+                if (!space && !in_token) ++held;
+                in_token = !space;
             }
+            // A string array's values are character codes, one string per run; a count of them
+            // cannot be checked, but it cannot exceed the characters the element holds.
+            if (tuples >= 0 && (known->second > 0 ? held != values : values > held))
+                throw std::runtime_error(path + ": ASCII array \"" + array_name.substr(0, 40) + "\" holds " +
+                                         std::to_string(held) + " values, its element declares " +
+                                         std::to_string(values));
             continue;
         }
         // Where its data begins: at its offset into <AppendedData>, or (inline binary) in the
@@ -424,22 +450,18 @@ void check_vtk_header(const std::string& path) {
             while (data_at < xml.size() && std::isspace(static_cast<unsigned char>(xml[data_at]))) ++data_at;
         }
         // What the array must hold, where that is known.
-        const long long components = count_of(element, "NumberOfComponents", 1);
-        long long tuples = -1;
-        const std::string array_name = attribute_of(element, "Name").value_or("");
-        if (section == "FieldData") tuples = count_of(element, "NumberOfTuples", -1);
-        if (section == "PointData" || section == "Points") tuples = piece["NumberOfPoints"];
-        if ((section == "Verts" || section == "Lines" || section == "Strips" || section == "Polys") &&
-            array_name == "offsets")
-            tuples = piece["NumberOf" + section];
-        const bool cells_empty =
-            (section == "Verts" || section == "Lines" || section == "Strips" || section == "Polys") &&
-            piece["NumberOf" + section] == 0;
+        const bool cells_empty = cell_section && piece["NumberOf" + section] == 0;
         const std::uint64_t stored = check_block(data_at, b64, tuples == 0 || cells_empty);
-        if (known->second > 0 && tuples >= 0 && stored != std::uint64_t(tuples * components * known->second))
+        if (known->second > 0 && tuples >= 0 && stored != std::uint64_t(values * known->second))
             throw std::runtime_error(path + ": array \"" + array_name.substr(0, 40) + "\" holds " +
                                      std::to_string(stored) + " bytes, its element declares " +
-                                     std::to_string(tuples * components * known->second));
+                                     std::to_string(values * known->second));
+        // Strings have no fixed size: each stored byte (its terminator) ends at most one; a byte
+        // holds 8 bits.
+        const std::uint64_t most_values = *type == "Bit" ? 8 * stored + 8 : stored + 1;
+        if (known->second == 0 && std::uint64_t(values) > most_values)
+            throw std::runtime_error(path + ": array \"" + array_name.substr(0, 40) + "\" declares " +
+                                     std::to_string(values) + " values in " + std::to_string(stored) + " bytes");
     }
 }
 

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets with clang, AddressSanitizer and UBSan, and runs each over
 # its corpus in fuzz/corpus/ for SECONDS (default 30), or with `ci`: a fixed seed and a
-# fixed number of inputs (about 20 s each here), so that CI is repeatable. New inputs that
-# add coverage go to build-fuzz/corpus-*; a crash leaves crash-* files in build-fuzz/ and
-# fails the script.
+# fixed number of inputs (about 20 s each here). That is repeatable on one machine only:
+# libFuzzer orders inputs of equal size as the directory lists them, so CI on another file
+# system mutates other inputs (CI of stop 37 found an out-of-memory that runs here missed).
+# New inputs that add coverage go to build-fuzz/corpus-*; a failure leaves TARGET-crash-*
+# (or -oom-, -timeout-) in build-fuzz/, prints the report and the input as base64, and fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-30}
@@ -25,6 +27,19 @@ for target in scene snapshot figure_set calibration checkpoint cached_result; do
   runs=()
   if [ "$seconds" = ci ]; then runs=(-runs=$(case $target in scene) echo 150000;; snapshot) echo 20000;; calibration) echo 50000;; checkpoint) echo 20000;; cached_result) echo 50000;; *) echo 20000;; esac)); fi
   # New inputs go to a scratch corpus; the committed seeds in fuzz/corpus are read only.
-  "./fuzz/fuzz_$target" "${limits[@]}" "${runs[@]}" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
-      -print_final_stats=1 "corpus-$target" "../fuzz/corpus/$target" 2>&1 | tail -n 12
+  # A failure prints the report from its start (the stack of an out-of-memory or crash) and
+  # the input as base64, so that a CI log alone is enough to reproduce it.
+  if ! "./fuzz/fuzz_$target" "${limits[@]}" "${runs[@]}" -timeout=10 -rss_limit_mb=2048 -max_len=8192 \
+      -artifact_prefix="./$target-" -print_final_stats=1 "corpus-$target" "../fuzz/corpus/$target" \
+      >"fuzz-$target.log" 2>&1; then
+    sed -n '/^==[0-9]*==/,$p' "fuzz-$target.log" | head -n 80
+    tail -n 5 "fuzz-$target.log"
+    for input in "./$target-"crash-* "./$target-"oom-* "./$target-"timeout-* "./$target-"leak-*; do
+      [ -f "$input" ] || continue
+      echo "input $input as base64 (base64 -d > input; ./fuzz/fuzz_$target input):"
+      base64 -w 100 "$input" | head -n 120
+    done
+    exit 1
+  fi
+  tail -n 12 "fuzz-$target.log"
 done

@@ -123,6 +123,52 @@ TEST_CASE("an ASCII snapshot must hold the values it declares, and no more point
     CHECK_THROWS_WITH(read_snapshot_vtp(path), Catch::Contains("more than a file of"));
 }
 
+TEST_CASE("what VTK would allocate for an array is held to what the file stores", "[unit][io]") {
+    // Found by CI's fuzzing: VTK allocates tuples x components for an array before it reads a
+    // value, so a self-closing ASCII element on a few points could claim gigabytes.
+    const std::string path = temp_path("array_sizes.vtp");
+    write_snapshot_vtp(sample_snapshot(20), path, VtpEncoding::ascii);
+    const std::string good = slurp(path);
+    const std::regex diameter("<DataArray type=\"Float64\" Name=\"diameter\" format=\"ascii\"[^>]*>[^<]*</DataArray>");
+    REQUIRE(std::regex_search(good, diameter));
+    // Components past any field VTK stores.
+    spit(path, std::regex_replace(good, diameter,
+                                  "<DataArray type=\"Float64\" Name=\"diameter\" NumberOfComponents=\"50000000\" "
+                                  "format=\"ascii\"/>"));
+    CHECK_THROWS_WITH(read_snapshot_vtp(path), Catch::Contains("NumberOfComponents") && Catch::Contains("1 to 4096"));
+    // A self-closing ASCII element stores no value for what its section declares.
+    spit(path, std::regex_replace(good, diameter,
+                                  "<DataArray type=\"Float64\" Name=\"diameter\" NumberOfComponents=\"4000\" "
+                                  "format=\"ascii\"/>"));
+    CHECK_THROWS_WITH(read_snapshot_vtp(path), Catch::Contains("holds 0 values") && Catch::Contains("80000"));
+    // Cells, like points, cannot outnumber what the file could hold.
+    spit(path, std::regex_replace(good, std::regex("NumberOfVerts=\"20\""), "NumberOfVerts=\"1000000000\""));
+    CHECK_THROWS_WITH(read_snapshot_vtp(path),
+                      Catch::Contains("NumberOfVerts") && Catch::Contains("more than a file of"));
+    // VTK reads appended data from the character after the first non-blank one that follows
+    // <AppendedData ...>, '_' or not: anything else there is refused (found by fuzzing: an
+    // element's text read as a block table of 1.9e9 entries).
+    write_snapshot_vtp(sample_snapshot(20), path, VtpEncoding::appended_raw_zlib);
+    std::string appended = slurp(path);
+    const auto tag = appended.find("<AppendedData");
+    REQUIRE(tag != std::string::npos);
+    appended.insert(appended.find('>', tag) + 1, "\n  <DataArray type=\"Int64\" Name=\"connectivity\"/>");
+    spit(path, appended);
+    CHECK_THROWS_WITH(read_snapshot_vtp(path), Catch::Contains("'_' marker"));
+    // Many pieces, each within bounds, that VTK would allocate together.
+    std::string pieces;
+    for (int k = 0; k < 300; ++k) pieces += "<Piece NumberOfPoints=\"4000\"></Piece>";
+    std::string many = good;
+    many.insert(many.find("<Piece"), pieces);
+    spit(path, many);
+    CHECK_THROWS_WITH(read_snapshot_vtp(path), Catch::Contains("in all pieces so far"));
+    // A string array cannot hold more strings than it has characters.
+    const std::regex phase("<Array type=\"String\" Name=\"phase\" NumberOfTuples=\"1\"");
+    REQUIRE(std::regex_search(good, phase));
+    spit(path, std::regex_replace(good, phase, "<Array type=\"String\" Name=\"phase\" NumberOfTuples=\"100000000\""));
+    CHECK_THROWS_WITH(read_snapshot_vtp(path), Catch::Contains("phase") && Catch::Contains("declares"));
+}
+
 TEST_CASE("a snapshot path that is not a regular file is refused without reading it", "[unit][io]") {
     CHECK_THROWS_WITH(read_snapshot_vtp("/dev/zero"), Catch::Contains("not a regular file"));
     CHECK_THROWS_WITH(read_snapshot_vtp(fs::temp_directory_path().string()), Catch::Contains("not a regular file"));
