@@ -138,11 +138,18 @@ if(EXISTS ${PRESETS_MEASURED_JSON})
   file(READ ${PRESETS_MEASURED_JSON} PRESETS_MEASURED)
 endif()
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PRESETS_MEASURED_JSON})
-configure_file(app/presets_measured.cpp.in ${CMAKE_BINARY_DIR}/generated/presets_measured.cpp @ONLY)
+configure_file(run/presets_measured.cpp.in ${CMAKE_BINARY_DIR}/generated/presets_measured.cpp @ONLY)
 
-add_executable(repose app/main.cpp app/run_command.cpp app/preset_report.cpp ${CMAKE_BINARY_DIR}/generated/presets_measured.cpp app/bench_command.cpp app/presets_command.cpp app/describe.cpp app/memory.cpp app/analysis_commands.cpp app/render_command.cpp app/figures_command.cpp app/calibrate_command.cpp)
+# One run of a scene as library code (run/run_session.hpp): observers, checkpoints, result.json.
+add_library(repose_run STATIC run/run_session.cpp run/describe.cpp run/preset_report.cpp
+            ${CMAKE_BINARY_DIR}/generated/presets_measured.cpp)
+target_include_directories(repose_run PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(repose_run PUBLIC repose_render repose_report_data repose_io repose_analysis repose_engine)
+add_dependencies(repose_run repose_version)
+
+add_executable(repose app/main.cpp app/run_command.cpp app/bench_command.cpp app/presets_command.cpp app/memory.cpp app/analysis_commands.cpp app/render_command.cpp app/figures_command.cpp app/calibrate_command.cpp)
 target_include_directories(repose PRIVATE ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(repose PRIVATE repose_gl_shim repose_calibration repose_report repose_render repose_io repose_analysis CLI11::CLI11)
+target_link_libraries(repose PRIVATE repose_gl_shim repose_run repose_calibration repose_report repose_render repose_io repose_analysis CLI11::CLI11)
 set_target_properties(repose PROPERTIES ENABLE_EXPORTS ON)
 add_dependencies(repose repose_version)
 vtk_module_autoinit(TARGETS repose MODULES VTK::IOXML)

@@ -11,7 +11,7 @@
 #endif
 
 #include "commands.hpp"
-#include "describe.hpp"
+#include "run/describe.hpp"
 #include "engine/contact_constants.hpp"
 #include "engine/engine.hpp"
 #include "engine/fill.hpp"

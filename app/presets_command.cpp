@@ -6,7 +6,7 @@
 
 #include "commands.hpp"
 #include "engine/presets.hpp"
-#include "preset_report.hpp"
+#include "run/preset_report.hpp"
 
 namespace repose {
 
