@@ -59,11 +59,15 @@ add_library(repose_engine STATIC
   engine/contact_constants.cpp
   engine/neighbour_list.cpp
   engine/fill.cpp engine/run_estimate.cpp
-  engine/engine.cpp
+  engine/engine.cpp engine/force_kernel.cpp
   engine/run_phases.cpp)
 target_include_directories(repose_engine PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}> $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/engine>
                            $<INSTALL_INTERFACE:include/repose> $<INSTALL_INTERFACE:include/repose/engine>)
 target_link_libraries(repose_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+# The pair loop's lanes run on the vector unit only if the compiler may compute a lane's
+# arithmetic before knowing it is a contact (no FP traps are enabled anywhere) and sqrt is an
+# instruction (errno is never read). Neither changes a value: results stay bit-identical.
+set_source_files_properties(engine/engine.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 
 # analysis: angles and fits from snapshots (no VTK, no engine internals).
 add_library(repose_analysis STATIC

@@ -247,6 +247,7 @@ nlohmann::json bench_one(long grains, const BenchOptions& o) {
         {"particles", engine->size()},
         {"steps", steps},
         {"threads", o.threads},
+        {"force_kernel", kernel_name(engine->kernel())},
         {"omp_wait_policy", std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "libgomp default"},
         {"particle_steps_per_second", grain_steps / wall},
         {"ns_per_particle_step", 1e9 * wall / grain_steps},
@@ -287,10 +288,11 @@ int bench_command(const BenchOptions& o) {
             if (o.evict_caches) diagnostics += "  caches evicted before each step";
             std::printf(
                 "%8zu grains  L = %.4f m  %6ld steps  %.3e particle-steps/s  %.1f ns/particle-step  %.0f bytes/grain "
-                "(RSS)  %.0f bytes/grain (arrays)%s\n",
+                "(RSS)  %.0f bytes/grain (arrays)  %s kernel%s\n",
                 r["particles"].get<std::size_t>(), r["drum_length_m"].get<double>(), r["steps"].get<long>(),
                 r["particle_steps_per_second"].get<double>(), r["ns_per_particle_step"].get<double>(),
-                r["bytes_per_grain"].get<double>(), r["engine_bytes_per_grain"].get<double>(), diagnostics.c_str());
+                r["bytes_per_grain"].get<double>(), r["engine_bytes_per_grain"].get<double>(),
+                r["force_kernel"].get<std::string>().c_str(), diagnostics.c_str());
         }
     }
     if (results.size() >= 2 && !o.json) {

@@ -2,6 +2,7 @@
 // the constants the step loop uses (spring, dashpots, dt), and the numbers the engine
 // prints about them. See contact_law.hpp for the law itself.
 #pragma once
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,26 @@ struct DampingTable {
     std::vector<double> gamma_n, gamma_t;
     double normal(double m_eff) const { return lookup(gamma_n, m_eff); }
     double tangential(double m_eff) const { return lookup(gamma_t, m_eff); }
+
+    // The same lookup without branches, equal to lookup() bit for bit, for tables of two or
+    // more entries: what a vectorised loop can run. `padded` is the table with its last entry
+    // repeated once more (n + 1 values), so that no load depends on a select (a masked gather):
+    // below the table uc = at = 0 and an exact zero is added to g[0]; above it at = n - 1 and
+    // the weight is 0. The index is an int: vector units convert a double to int32 in one
+    // instruction, to size_t only with a branch (uc lies in [0, n - 1]: the same truncation).
+    static double lookup_branchless(const double* padded, std::size_t n, double m_lo, double inv_step, double m_eff) {
+        const double u = (m_eff - m_lo) * inv_step;
+        const double top = double(n - 1);
+        const double uc = std::min(std::max(u, 0.0), top);  // +-0 below the table: the same value
+        const int at = static_cast<int>(uc);
+        return padded[at] + (uc - double(at)) * (padded[at + 1] - padded[at]);
+    }
+    // The table as lookup_branchless() reads it.
+    static std::vector<double> padded(const std::vector<double>& g) {
+        std::vector<double> p = g;
+        p.push_back(g.back());
+        return p;
+    }
 
 private:
     double lookup(const std::vector<double>& g, double m_eff) const {

@@ -24,7 +24,8 @@ void permute(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::ve
 }
 }  // namespace
 
-Engine::Engine(const Scene& scene, const std::vector<InitialGrain>* initial) : scene_(scene) {
+Engine::Engine(const Scene& scene, const std::vector<InitialGrain>* initial)
+    : scene_(scene), kernel_(default_force_kernel()) {
     std::vector<InitialGrain> made;  // only when the caller gives none (a copy of a million costs 64 MB)
     if (!initial && scene_.explicit_particles()) {
         for (std::size_t i = 0; i < scene_.particles.size(); ++i) {
@@ -45,6 +46,8 @@ Engine::Engine(const Scene& scene, const std::vector<InitialGrain>* initial) : s
     }
     d_mean_ = d_sum / double(start.size());
     constants_ = derive_contact_constants(scene_, d_min, d_mean_, d_max);
+    padded_gamma_n_ = DampingTable::padded(constants_.pair.gamma_n);
+    padded_gamma_t_ = DampingTable::padded(constants_.pair.gamma_t);
 
     // Resolve the derived defaults so that result.json echoes concrete numbers.
     const double g = norm(scene_.gravity_m_s2);
@@ -110,15 +113,64 @@ void Engine::rebuild_neighbours() {
 // The forces on grains [lo, hi) and their pair partners, added into `f`. The axial
 // boundary is a template parameter so that the drum with caps pays nothing per pair for
 // the periodic one's nearest image (2.5 % of the step when it was a run-time test).
+// One damping constant (monodisperse grains) needs no table lookup per pair. The kernel is
+// the same body compiled twice, for the baseline x86-64 and for AVX2 (engine/force_kernel.hpp).
 void Engine::force_range(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair, double& max_wall) {
-    if (period_m_ > 0)
-        force_range_for<true>(lo, hi, f, max_pair, max_wall);
+    const bool mono = constants_.pair.gamma_n.size() == 1, periodic = period_m_ > 0;
+    if (kernel_ == ForceKernel::avx512) {
+        if (periodic)
+            mono ? force_range_avx512<true, true>(lo, hi, f, max_pair, max_wall)
+                 : force_range_avx512<true, false>(lo, hi, f, max_pair, max_wall);
+        else
+            mono ? force_range_avx512<false, true>(lo, hi, f, max_pair, max_wall)
+                 : force_range_avx512<false, false>(lo, hi, f, max_pair, max_wall);
+        return;
+    }
+    if (kernel_ == ForceKernel::avx2) {
+        if (periodic)
+            mono ? force_range_avx2<true, true>(lo, hi, f, max_pair, max_wall)
+                 : force_range_avx2<true, false>(lo, hi, f, max_pair, max_wall);
+        else
+            mono ? force_range_avx2<false, true>(lo, hi, f, max_pair, max_wall)
+                 : force_range_avx2<false, false>(lo, hi, f, max_pair, max_wall);
+        return;
+    }
+    if (periodic)
+        mono ? force_range_portable<true, true>(lo, hi, f, max_pair, max_wall)
+             : force_range_portable<true, false>(lo, hi, f, max_pair, max_wall);
     else
-        force_range_for<false>(lo, hi, f, max_pair, max_wall);
+        mono ? force_range_portable<false, true>(lo, hi, f, max_pair, max_wall)
+             : force_range_portable<false, false>(lo, hi, f, max_pair, max_wall);
 }
 
-template <bool periodic>
-void Engine::force_range_for(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair, double& max_wall) {
+template <bool periodic, bool monodisperse>
+void Engine::force_range_portable(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair, double& max_wall) {
+    force_range_body<periodic, monodisperse, false>(lo, hi, f, max_pair, max_wall);
+}
+
+// The functions of contact_law.hpp inline into it (a callee of the baseline target may
+// inline into an AVX2 caller); no AVX2 copy of a shared inline function is emitted.
+template <bool periodic, bool monodisperse>
+REPOSE_TARGET_AVX2 void Engine::force_range_avx2(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair,
+                                                 double& max_wall) {
+    force_range_body<periodic, monodisperse, true>(lo, hi, f, max_pair, max_wall);
+}
+
+template <bool periodic, bool monodisperse>
+REPOSE_TARGET_AVX512 void Engine::force_range_avx512(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair,
+                                                     double& max_wall) {
+    force_range_body<periodic, monodisperse, true>(lo, hi, f, max_pair, max_wall);
+}
+
+void Engine::set_kernel(ForceKernel kernel) {
+    if (!cpu_runs(kernel))
+        throw std::runtime_error(std::string("this CPU cannot run the ") + kernel_name(kernel) + " force kernel");
+    kernel_ = kernel;
+}
+
+template <bool periodic, bool monodisperse, bool chunked>
+[[gnu::always_inline]] inline void Engine::force_range_body(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair,
+                                                            double& max_wall) {
     const Vec3* x = grains_.position.data();
     const Vec3* v = grains_.velocity.data();
     const double* r = grains_.radius.data();
@@ -126,33 +178,125 @@ void Engine::force_range_for(std::size_t lo, std::size_t hi, Vec3* f, double& ma
     const std::uint32_t* partner = neighbours_.partners().data();
     const ContactConstants& c = constants_;
 
+    const double period = period_m_, inv_period = inv_period_;
+    const DampingTable& damping = c.pair;
+    const double gamma_n0 = damping.gamma_n.front(), gamma_t0 = damping.gamma_t.front();
+    const double *table_n = padded_gamma_n_.data(), *table_t = padded_gamma_t_.data();
+    const std::size_t table_size = damping.gamma_n.size();
+    const double m_lo = damping.m_lo, inv_step = damping.inv_step;
+    // The pair forces in chunks of the neighbour list that span several grains: every entry's
+    // force is computed (branch-free, so the compiler runs the lanes on the vector unit, and
+    // long enough that the lanes stay full), then each grain's contacts are added in list
+    // order. Each lane's arithmetic is the scalar law's, and every sum is taken in the order a
+    // loop over contacts takes it: the result is bit-identical to that loop, whichever kernel
+    // runs (tests/test_force_kernels.cpp). A grain with more entries than a chunk holds gets chunks
+    // of its own.
+    constexpr std::uint32_t kChunk = 128;
+    alignas(64) double fx[kChunk], fy[kChunk], fz[kChunk], ov[kChunk];
+    constexpr std::uint32_t kOwnerRun = 16;
+    alignas(64) std::uint32_t owner[kChunk + kOwnerRun];
+    // always_inline: a lambda is a function of its own, and it must take the caller's target.
+    auto pair_forces = [&](std::uint32_t k0, std::uint32_t m) __attribute__((always_inline)) {
+        const std::uint32_t* pj = partner + k0;
+        REPOSE_IVDEP
+        for (std::uint32_t l = 0; l < m; ++l) {
+            const std::uint32_t i = owner[l], j = pj[l];
+            Vec3 d = x[i] - x[j];
+            if constexpr (periodic) d.z -= period * std::nearbyint(d.z * inv_period);  // nearest image across the seam
+            const double reach = r[i] + r[j];
+            const double dist2 = norm2(d);
+            const bool touch = dist2 < reach * reach;
+            const double dist = std::sqrt(dist2);
+            double gamma_n = gamma_n0, gamma_t = gamma_t0;
+            if constexpr (!monodisperse) {
+                const double m_eff = 1.0 / (inv_m[i] + inv_m[j]);
+                gamma_n = DampingTable::lookup_branchless(table_n, table_size, m_lo, inv_step, m_eff);
+                gamma_t = DampingTable::lookup_branchless(table_t, table_size, m_lo, inv_step, m_eff);
+            }
+            ContactGeometry g{reach - dist, (1.0 / dist) * d, v[i] - v[j]};
+            double f_n;
+            const Vec3 fij = pair_contact_force(g, c.k_n, gamma_n, gamma_t, c.mu_pp, c.dt_s, f_n);
+            fx[l] = touch ? fij.x : 0.0;
+            fy[l] = touch ? fij.y : 0.0;
+            fz[l] = touch ? fij.z : 0.0;
+            ov[l] = touch ? g.overlap / reach : -1.0;  // -1: no contact
+        }
+    };
+    // Adds the forces of entries [k, e) of a grain's list (chunk starting at k0) into fi and
+    // their reactions into f, without a branch on whether each is a contact: which entries
+    // touch is a coin toss in a large bed, and a mispredicted branch costs more than adding
+    // a zero. That is exact: a non-contact's force is +0, fi starts at +0 and so is never -0
+    // (x + +0 == x for every other x), f[j] - +0 == f[j] always, and its ov of -1 never
+    // raises max_pair (>= 0).
+    auto add_contacts = [&](std::uint32_t k, std::uint32_t e, std::uint32_t k0, Vec3 & fi)
+        __attribute__((always_inline)) {
+        for (; k < e; ++k) {
+            const std::uint32_t l = k - k0;
+            const Vec3 fij{fx[l], fy[l], fz[l]};
+            fi += fij;
+            f[partner[k]] -= fij;
+            max_pair = std::max(max_pair, ov[l]);
+        }
+    };
+    std::uint32_t k0 = 0;        // where the current chunk begins in the list
+    std::size_t chunk_end = lo;  // grains before it have their pairs computed
     for (std::size_t i = lo; i < hi; ++i) {
         const Vec3 xi = x[i], vi = v[i];
         const double ri = r[i];
         Vec3 fi{};
-        for (std::uint32_t k = neighbours_.begin(i), e = neighbours_.end(i); k < e; ++k) {
-            const std::uint32_t j = partner[k];
-            Vec3 d = xi - x[j];
-            if constexpr (periodic)
-                d.z -= period_m_ * std::nearbyint(d.z * inv_period_);  // nearest image across the seam
-            const double reach = ri + r[j];
-            const double dist2 = norm2(d);
-            if (dist2 >= reach * reach) continue;
-            const double dist = std::sqrt(dist2);
-            const double m_eff = 1.0 / (inv_m[i] + inv_m[j]);
-            ContactGeometry g{reach - dist, (1.0 / dist) * d, vi - v[j]};
-            double f_n;
-            Vec3 fij =
-                pair_contact_force(g, c.k_n, c.pair.normal(m_eff), c.pair.tangential(m_eff), c.mu_pp, c.dt_s, f_n);
-            fi += fij;
-            f[j] -= fij;
-            max_pair = std::max(max_pair, g.overlap / reach);
+        const std::uint32_t b = neighbours_.begin(i), e = neighbours_.end(i);
+        if constexpr (!chunked) {
+            // The reference: a loop over the list that skips what does not touch. Faster than
+            // the chunks without vector units (measured: 1.07x on the 29,000-grain drum).
+            for (std::uint32_t k = b; k < e; ++k) {
+                const std::uint32_t j = partner[k];
+                Vec3 d = xi - x[j];
+                if constexpr (periodic)
+                    d.z -= period * std::nearbyint(d.z * inv_period);  // nearest image across the seam
+                const double reach = ri + r[j];
+                const double dist2 = norm2(d);
+                if (dist2 >= reach * reach) continue;
+                const double dist = std::sqrt(dist2);
+                const double m_eff = 1.0 / (inv_m[i] + inv_m[j]);
+                ContactGeometry g{reach - dist, (1.0 / dist) * d, vi - v[j]};
+                double f_n;
+                const Vec3 fij =
+                    pair_contact_force(g, c.k_n, c.pair.normal(m_eff), c.pair.tangential(m_eff), c.mu_pp, c.dt_s, f_n);
+                fi += fij;
+                f[j] -= fij;
+                max_pair = std::max(max_pair, g.overlap / reach);
+            }
+        } else if (e - b > kChunk) {  // a long list: chunks of its own
+            for (std::uint32_t c0 = b; c0 < e; c0 += kChunk) {
+                const std::uint32_t m = std::min(kChunk, e - c0);
+                for (std::uint32_t l = 0; l < m; ++l) owner[l] = std::uint32_t(i);
+                pair_forces(c0, m);
+                add_contacts(c0, c0 + m, c0, fi);
+            }
+            chunk_end = i + 1;
+        } else {
+            if (i >= chunk_end) {  // the next chunk: as many whole grains as fit
+                k0 = b;
+                std::size_t g = i;
+                while (g < hi && neighbours_.end(g) - k0 <= kChunk) {
+                    // A fixed-length store (the next grain overwrites the excess): a loop to
+                    // each list's own end mispredicts its exit once a grain (11 % of a step).
+                    const std::uint32_t gb = neighbours_.begin(g), ge = neighbours_.end(g);
+                    for (std::uint32_t t = 0; t < kOwnerRun; ++t) owner[gb - k0 + t] = std::uint32_t(g);
+                    for (std::uint32_t k = gb + kOwnerRun; k < ge; ++k) owner[k - k0] = std::uint32_t(g);
+                    ++g;
+                }
+                chunk_end = g;
+                pair_forces(k0, neighbours_.begin(g) - k0);
+            }
+            add_contacts(b, e, k0, fi);
         }
-        // Walls: partners of infinite mass; m_eff is the grain's own mass.
+        // Walls: partners of infinite mass; m_eff is the grain's own mass, divided out only
+        // for a grain that touches one (a division every grain was 5 % of a step).
         ContactGeometry g;
-        const double m_i = 1.0 / inv_m[i];
         double f_n;
         if (walls_.cylinder(xi, ri, vi, g)) {
+            const double m_i = 1.0 / inv_m[i];
             fi += wall_contact_force(g, c.k_n, c.wall.normal(m_i), c.k_s, c.mu_pw, c.dt_s,
                                      grains_.wall_spring[kCylinderSlot][i], f_n);
             max_wall = std::max(max_wall, g.overlap / ri);
@@ -163,6 +307,7 @@ void Engine::force_range_for(std::size_t lo, std::size_t hi, Vec3* f, double& ma
             // The mirror cap (z = L of a half drum) is frictionless: grains slide along the
             // symmetry plane as they would past their mirror images.
             const double mu_cap = mirror_ && g.normal.z < 0 ? 0.0 : c.mu_pw;
+            const double m_i = 1.0 / inv_m[i];
             fi += wall_contact_force(g, c.k_n, c.wall.normal(m_i), c.k_s, mu_cap, c.dt_s,
                                      grains_.wall_spring[kCapSlot][i], f_n);
             max_wall = std::max(max_wall, g.overlap / ri);

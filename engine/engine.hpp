@@ -9,6 +9,7 @@
 #include "contact_constants.hpp"
 #include "grains.hpp"
 #include "neighbour_list.hpp"
+#include "force_kernel.hpp"
 #include "scene.hpp"
 #include "snapshot.hpp"
 
@@ -81,6 +82,9 @@ public:
     // Threads for the step loop (OpenMP). Results are bit-identical for a given count.
     void set_threads(int threads);
     int threads() const { return threads_; }
+    // The build of the force loop (engine/force_kernel.hpp); results are the same with either.
+    ForceKernel kernel() const { return kernel_; }
+    void set_kernel(ForceKernel kernel);  // throws std::runtime_error if this CPU cannot run it
     EngineState state() const;
     // Continues from `state` (taken from an engine of the same scene); throws ConfigError
     // when it does not fit.
@@ -92,8 +96,17 @@ public:
 private:
     void compute_forces();  // adds to grains_.force, which the caller has zeroed
     void force_range(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair, double& max_wall);
-    template <bool periodic>
-    void force_range_for(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair, double& max_wall);
+    template <bool periodic, bool monodisperse, bool chunked>
+    [[gnu::always_inline]] inline void force_range_body(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair,
+                                                        double& max_wall);
+    template <bool periodic, bool monodisperse>
+    void force_range_portable(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair, double& max_wall);
+    template <bool periodic, bool monodisperse>
+    REPOSE_TARGET_AVX2 void force_range_avx2(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair,
+                                             double& max_wall);
+    template <bool periodic, bool monodisperse>
+    REPOSE_TARGET_AVX512 void force_range_avx512(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair,
+                                                 double& max_wall);
     void rebuild_neighbours();
     void reorder(const std::vector<std::uint32_t>& order);
     [[noreturn]] void fail_unstable() const;
@@ -101,6 +114,7 @@ private:
 
     Scene scene_;
     ContactConstants constants_;
+    std::vector<double> padded_gamma_n_, padded_gamma_t_;  // the pair damping tables as the force loop reads them
     DrumWalls walls_;
     Grains grains_;
     NeighbourList neighbours_;
@@ -115,6 +129,7 @@ private:
     double max_pair_overlap_ = 0, max_wall_overlap_ = 0;
     double d_mean_ = 0;
     int threads_ = 1;
+    ForceKernel kernel_ = ForceKernel::portable;
     double period_m_ = 0, inv_period_ = 0;         // periodic axis (0: end caps)
     bool mirror_ = false;                          // frictionless cap at z = L
     std::vector<std::vector<Vec3>> thread_force_;  // one force buffer per thread beyond the first

@@ -38,7 +38,8 @@ nlohmann::json derived_json(const Engine& e) {
 
 void print_constants(const Engine& e, std::FILE* out) {
     const ContactConstants& c = e.constants();
-    std::fprintf(out, "repose: %zu grains, mean d = %.4g m\n", e.size(), e.mean_diameter_m());
+    std::fprintf(out, "repose: %zu grains, mean d = %.4g m; force kernel %s\n", e.size(), e.mean_diameter_m(),
+                 kernel_name(e.kernel()));
     std::fprintf(out,
                  "repose: k_n = %.4g N/m, k_s = %.4g N/m; e_pp = %.3g (zeta %.4f, %.4f after the dt correction), "
                  "e_pw = %.3g (zeta %.4f, %.4f)\n",

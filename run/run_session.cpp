@@ -285,6 +285,7 @@ nlohmann::json RunSession::write_results(const RunReport& report, const Observer
           {"neighbour_rebuilds", engine_->neighbour_rebuilds()},
           {"resumed", resumed_},
           {"threads", options_.threads},
+          {"force_kernel", kernel_name(engine_->kernel())},
           {"omp_wait_policy", std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "libgomp default"},
           {"rendering", render_cost}}},
     };

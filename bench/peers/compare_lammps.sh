@@ -51,4 +51,8 @@ med = lambda xs: statistics.median(xs)
 print(f"  median repose / LAMMPS: 1 thread/rank {med([r[0] / r[1] for r in rows]):.2f}, "
       f"2 threads/ranks {med([r[2] / r[3] for r in rows]):.2f}; "
       f"repose 1 -> 2 threads {med([r[2] / r[0] for r in rows]):.2f}x, LAMMPS 1 -> 2 ranks {med([r[3] / r[1] for r in rows]):.2f}x")
+# LAMMPS here is bimodal from one run to the next (about 5.4e6 or 7.3e6 at 29,000 grains):
+# judged against its fastest run as well, so that a slow LAMMPS run cannot flatter repose.
+print(f"  median repose / fastest LAMMPS run: 1 thread/rank {med([r[0] for r in rows]) / max(r[1] for r in rows):.2f}, "
+      f"2 threads/ranks {med([r[2] for r in rows]) / max(r[3] for r in rows):.2f}")
 PY
