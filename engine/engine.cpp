@@ -11,6 +11,8 @@
 
 #include <omp.h>
 
+#include <exception>
+
 namespace repose {
 
 namespace {
@@ -368,7 +370,100 @@ void Engine::set_threads(int threads) {
     thread_force_.assign(std::size_t(threads - 1), std::vector<Vec3>(grains_.size()));
 }
 
+// The step on T > 1 threads in one parallel region: each thread kicks and drifts its block,
+// a barrier, one thread does the bookkeeping (clock, watchdog, rebuild), each computes its
+// block's forces into its buffer, a barrier, and each sums the buffers for its block and
+// kicks it. The same arithmetic as three regions (kick-drift, forces, kick) with two fewer
+// fork/join points a step, each a futex sleep and wake under the passive wait policy.
+void Engine::step_threaded() {
+    const std::size_t n = grains_.size();
+    const double dt = constants_.dt_s, half = 0.5 * dt;
+    const Vec3 g = scene_.gravity_m_s2;
+    const double period = period_m_, inv_period = inv_period_;
+    const int T = threads_;
+    std::vector<double>& maxima = thread_max_;  // 4 per thread: speed^2 max and sum, overlaps
+    maxima.assign(4 * std::size_t(T), 0.0);
+    bool stop = false;  // unstable, or a grain escaped: thrown after the region
+    bool unstable = false;
+    std::exception_ptr error;
+#pragma omp parallel num_threads(T)
+    {
+        const int t = omp_get_thread_num();
+        const std::size_t lo = n * std::size_t(t) / std::size_t(T), hi = n * std::size_t(t + 1) / std::size_t(T);
+        {
+            Vec3* x = grains_.position.data();
+            Vec3* v = grains_.velocity.data();
+            Vec3* f = grains_.force.data();
+            const double* inv_m = grains_.inv_mass.data();
+            double max_speed2 = 0.0, sum_speed2 = 0.0;  // the sum carries any NaN to the watchdog
+            for (std::size_t i = lo; i < hi; ++i) {
+                v[i] += half * (inv_m[i] * f[i] + g);
+                x[i] += dt * v[i];
+                if (period > 0) x[i].z -= period * std::floor(x[i].z * inv_period);  // back into [0, L)
+                f[i] = {};
+                const double v2 = norm2(v[i]);
+                max_speed2 = std::max(max_speed2, v2);
+                sum_speed2 += v2;
+            }
+            maxima[4 * std::size_t(t)] = max_speed2;
+            maxima[4 * std::size_t(t) + 1] = sum_speed2;
+        }
+#pragma omp barrier
+#pragma omp single
+        {
+            double max_speed2 = 0.0, sum_speed2 = 0.0;
+            for (int b = 0; b < T; ++b) {
+                max_speed2 = std::max(max_speed2, maxima[4 * std::size_t(b)]);
+                sum_speed2 += maxima[4 * std::size_t(b) + 1];
+            }
+            time_s_ += dt;
+            drum_angle_rad_ += walls_.omega_rad_s * dt;
+            ++steps_;
+            if (!(max_speed2 <= 1e12) || !(sum_speed2 <= 1e12 * double(n))) {
+                unstable = stop = true;
+            } else {
+                travel_since_build_ += dt * std::sqrt(max_speed2);
+                if (travel_since_build_ > half_skin_) try {
+                        rebuild_neighbours();
+                    } catch (...) {
+                        error = std::current_exception();
+                        stop = true;
+                    }
+            }
+        }  // implicit barrier: every thread sees `stop` and the rebuilt arrays
+        if (!stop) {
+            Vec3* own = t == 0 ? grains_.force.data() : thread_force_[std::size_t(t - 1)].data();
+            double mp = 0, mw = 0;
+            force_range(lo, hi, own, mp, mw);
+            maxima[4 * std::size_t(t) + 2] = mp;
+            maxima[4 * std::size_t(t) + 3] = mw;
+#pragma omp barrier
+            Vec3* total = grains_.force.data();
+            Vec3* v = grains_.velocity.data();
+            const double* inv_m = grains_.inv_mass.data();
+            for (std::size_t i = lo; i < hi; ++i) {
+                for (int b = 0; b + 1 < T; ++b) {
+                    Vec3& part = thread_force_[std::size_t(b)][i];
+                    total[i] += part;
+                    part = {};  // zeroed for the next step while it is in cache
+                }
+                v[i] += half * (inv_m[i] * total[i] + g);
+            }
+        }
+    }
+    if (error) std::rethrow_exception(error);
+    if (unstable) fail_unstable();
+    for (int t = 0; t < T; ++t) {
+        max_pair_overlap_ = std::max(max_pair_overlap_, maxima[4 * std::size_t(t) + 2]);
+        max_wall_overlap_ = std::max(max_wall_overlap_, maxima[4 * std::size_t(t) + 3]);
+    }
+}
+
 void Engine::step() {
+    if (threads_ > 1) {
+        step_threaded();
+        return;
+    }
     // Velocity Verlet (kick-drift-kick). Forces depend on velocity through the dashpots;
     // they see the half-step velocity, and the damping calibration accounts for that lag.
     const std::size_t n = grains_.size();

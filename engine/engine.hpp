@@ -95,6 +95,7 @@ public:
 
 private:
     void compute_forces();  // adds to grains_.force, which the caller has zeroed
+    void step_threaded();   // step() on more than one thread
     void force_range(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair, double& max_wall);
     template <bool periodic, bool monodisperse, bool chunked>
     [[gnu::always_inline]] inline void force_range_body(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair,
