@@ -5,6 +5,7 @@
 
 #include "engine/json_reader.hpp"
 #include "report/json_numbers.hpp"
+#include "report/run_result.hpp"
 #include "version.hpp"
 
 namespace repose {
@@ -56,7 +57,7 @@ nlohmann::json measured_presets(const ReportInput& in) {
                                  {"runs", 1},
                                  {"settings", knobs(r)},
                                  {"particle_steps", row["particle_steps"]},
-                                 {"scene", scene_summary(r, number_at(kept, {"derived", "particles"}))},
+                                 {"scene", scene_summary(r, read_run_result(kept).particles_number())},
                                  {"values", nlohmann::json::object()}};
                 }
                 reference["values"][q] = {{"value", row["value"]}, {"err", row["err"]}};

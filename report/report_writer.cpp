@@ -12,6 +12,7 @@
 #include "io/atomic_file.hpp"
 #include "report/json_numbers.hpp"
 #include "report/measured_presets.hpp"
+#include "report/run_result.hpp"
 #include "version.hpp"
 
 namespace repose {
@@ -186,17 +187,15 @@ nlohmann::json report_values(const ReportInput& in) {
     for (std::size_t i = 0; i < plan.points.size(); ++i) {
         const PointOutcome& o = in.points[i];
         points.push_back(point_values(plan.points[i], o));
-        const auto& r = o.result;
-        cost_points.push_back(
-            {{"key", plan.points[i].key},
-             {"label", plan.points[i].label},
-             {"cached", o.cached},
-             {"wall_seconds", o.wall_s},
-             {"particles", json_number(number_at(r, {"derived", "particles"}))},
-             {"steps", json_number(number_at(r, {"observed", "steps"}))},
-             {"particle_steps_per_second", json_number(number_at(r, {"cost", "particle_steps_per_second"}))},
-             {"run_wall_seconds",
-              r.is_object() && r.contains("cost") ? r["cost"]["wall_seconds"] : nlohmann::json(nullptr)}});
+        const RunResult r = read_run_result(o.result);
+        cost_points.push_back({{"key", plan.points[i].key},
+                               {"label", plan.points[i].label},
+                               {"cached", o.cached},
+                               {"wall_seconds", o.wall_s},
+                               {"particles", json_number(r.particles_number())},
+                               {"steps", json_number(r.steps_number())},
+                               {"particle_steps_per_second", json_number(r.particle_steps_per_second)},
+                               {"run_wall_seconds", r.phase_wall_seconds}});
     }
     for (std::size_t b = 0; b < plan.beds.size(); ++b)
         cost_beds.push_back({{"key", plan.beds[b].key},

@@ -56,6 +56,8 @@ RunResult read_run_result(const nlohmann::json& r) {
             out.fit.zeta_note = f.value("zeta_note", std::string());
         }
     }
+    out.particle_steps_per_second = number_at(r, {"cost", "particle_steps_per_second"});
+    out.phase_wall_seconds = raw(r, "cost", "wall_seconds");
     out.regime = r.value("regime", nlohmann::json(nullptr));
     out.warnings = r.value("warnings", nlohmann::json::array());
     if (r.contains("theta_profile") && r["theta_profile"].is_object()) {

@@ -51,6 +51,10 @@ struct RunResult {
     };
     std::vector<ProfilePoint> profile_raw;
     std::vector<ResultRender> renders;
+    // What the run cost on its machine (result.json "cost"): not physics, but the report's
+    // cost table quotes it.
+    double particle_steps_per_second = NAN;
+    nlohmann::json phase_wall_seconds;  // {"settle": s, ...}, null when absent
 
     double particles_number() const { return particles.is_number() ? particles.get<double>() : NAN; }
     double steps_number() const { return steps.is_number() ? steps.get<double>() : NAN; }
