@@ -149,6 +149,10 @@ int calibrate_command(const CalibrateOptions& o, int* argc, char*** argv) {
     }
     std::fprintf(stderr, "repose calibrate: %s (%s); report %s/report.html, scene %s/calibrated_scene.json\n",
                  search_state_name(search.state()), search.reason().c_str(), out.c_str(), out.c_str());
+    const nlohmann::json written = calibration_values(in);
+    if (written.contains("verification_warning"))
+        std::fprintf(stderr, "repose calibrate: warning: %s\n",
+                     written["verification_warning"].get<std::string>().c_str());
     return search.state() == SearchState::converged || search.state() == SearchState::screened ? 0
            : search.state() == SearchState::budget_spent                                       ? 3
                                                                                                : 4;

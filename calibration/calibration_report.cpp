@@ -63,6 +63,27 @@ nlohmann::json calibrated_scene(const CalibrationReportInput& in) {
     return doc;
 }
 
+std::string verification_warning(double chi2_measured, int targets, double chi2_surface, int dof) {
+    if (targets <= 0 || !(chi2_measured > targets + 4 * std::sqrt(2.0 * targets))) return "";
+    char buf[600];
+    if (std::isfinite(chi2_surface) && chi2_surface < dof + 4 * std::sqrt(2.0 * std::max(dof, 1)))
+        std::snprintf(buf, sizeof buf,
+                      "the verifying run misses the targets by more than their errors allow (chi^2 = %.3g over %d "
+                      "targets, where the response surface predicted %.3g for %d degrees of freedom): the surface, "
+                      "linear in each parameter over the star, does not describe the response here, so the "
+                      "calibration is not converged whatever the search's criterion says; evaluate around the "
+                      "verified point with a smaller step, or free a parameter that changes the targets' shape",
+                      chi2_measured, targets, chi2_surface, dof);
+    else
+        std::snprintf(buf, sizeof buf,
+                      "the verifying run misses the targets by more than their errors allow (chi^2 = %.3g over %d "
+                      "targets) and so does the response surface (chi^2 = %.3g for %d degrees of freedom): no "
+                      "values of the free parameters fit these targets within their errors; free another "
+                      "parameter, or state larger errors if the targets' scatter says so",
+                      chi2_measured, targets, chi2_surface, dof);
+    return buf;
+}
+
 nlohmann::json calibration_values(const CalibrationReportInput& in) {
     const CalibrationSpec& spec = *in.spec;
     const ResponseSurfaceSearch& s = *in.search;
@@ -151,8 +172,12 @@ nlohmann::json calibration_values(const CalibrationReportInput& in) {
         }
         v["targets"].push_back(e);
     }
-    if (n_measured)
+    if (n_measured) {
         v["chi2_measured_at_calibration"] = chi2_measured, v["targets_measured_at_calibration"] = n_measured;
+        const std::string warning =
+            verification_warning(chi2_measured, n_measured, s.has_fit() ? fit.chi2 : NAN, s.has_fit() ? fit.dof : 0);
+        if (!warning.empty()) v["verification_warning"] = warning;
+    }
     v["evaluations"] = nlohmann::json::array();
     double core_s = 0;
     std::size_t runs = 0, cached = 0;
@@ -376,6 +401,8 @@ void write_calibration_report(const CalibrationReportInput& in, const std::strin
                            std::to_string(values["targets_measured_at_calibration"].get<int>()) + " targets."
                      : "the calibrated values were not run (the search did not reach its verification)."));
         std::vector<std::string> open;
+        if (values.contains("verification_warning"))
+            open.push_back("**Warning:** " + values["verification_warning"].get<std::string>());
         for (const auto& u : fit.unidentified) open.push_back("Not identified by these targets: " + u);
         summary.bullets(open);
         if (P > 1) {

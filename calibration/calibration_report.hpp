@@ -25,6 +25,13 @@ struct CalibrationReportInput {
 };
 
 nlohmann::json calibration_values(const CalibrationReportInput& in);
+// "" when the verifying run's own chi^2 over n targets is within what n targets with the
+// stated errors give (below n + 4 sqrt(2 n), about the 99.9 % point); otherwise why the
+// calibration is not to be trusted although the search converged: the response surface (linear
+// in each parameter over the star) did not describe the response there, or no parameter
+// values fit the targets within their errors. calibration.json carries it as
+// "verification_warning".
+std::string verification_warning(double chi2_measured, int targets, double chi2_surface, int dof);
 // The base scene at the calibrated values (the last fit's where it did not converge).
 nlohmann::json calibrated_scene(const CalibrationReportInput& in);
 void write_calibration_report(const CalibrationReportInput& in, const std::string& dir);

@@ -5,6 +5,7 @@
 #include <functional>
 #include <random>
 
+#include "calibration/calibration_report.hpp"
 #include "calibration/response_surface_search.hpp"
 
 using namespace repose;
@@ -190,4 +191,16 @@ TEST_CASE("calibration search: identifiability is right in nearly every seeded r
     CHECK(idle_right >= 95);
     CHECK(sum_right >= 95);
     CHECK(both_identified >= 95);
+}
+
+TEST_CASE("calibration report: a verifying run far off its targets is flagged, whatever the search says",
+          "[unit][calibration]") {
+    // chi^2 of 8 targets with honest errors stays below 8 + 4 sqrt(16) = 24 but for 0.1 %.
+    CHECK(verification_warning(6.0, 8, 5.0, 6).empty());
+    CHECK(verification_warning(23.0, 8, 5.0, 6).empty());
+    // The paper calibration's stage 2 verify: 50.6 measured where the surface said 12.6.
+    CHECK_THAT(verification_warning(50.6, 8, 12.6, 7), Catch::Contains("does not describe the response"));
+    // Both far off: no parameter values fit.
+    CHECK_THAT(verification_warning(50.0, 8, 45.0, 7), Catch::Contains("no values of the free parameters"));
+    CHECK(verification_warning(50.0, 0, 45.0, 7).empty());
 }
