@@ -198,8 +198,10 @@ expect_fail "does not fit the snapshots" "$repose" measure "$work/win_short" --w
 echo "ok: measure windows"
 
 # Without a terminal a run prints plain progress lines (a log of a long run shows how far it is).
+# The engine reports at most every 0.5 s of wall time: the measure phase must last longer than
+# that (0.01 revolutions took 0.5 s once the force loop was vectorised, and printed none).
 "$repose" run "${configs[0]}" --out "$work/progress" --set phases.settle_max_s=0.05 --set phases.transient_rev=0.005 \
-   --set phases.measure_rev=0.01 --set 'output.renders=[]' --progress-every-minutes 0.0001 2> "$work/progress.err" || fail "progress run"
+   --set phases.measure_rev=0.05 --set 'output.renders=[]' --progress-every-minutes 0.0001 2> "$work/progress.err" || fail "progress run"
 grep -q '^repose: \[measure\] .* s simulated (.* %), .* steps/s, phase ETA ' "$work/progress.err" || { cat "$work/progress.err"; fail "no progress line"; }
 if grep -q $'\033' "$work/progress.err"; then fail "terminal escapes in a log"; fi
 echo "ok: progress lines"
