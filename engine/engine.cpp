@@ -116,33 +116,24 @@ void Engine::rebuild_neighbours() {
 // boundary is a template parameter so that the drum with caps pays nothing per pair for
 // the periodic one's nearest image (2.5 % of the step when it was a run-time test).
 // One damping constant (monodisperse grains) needs no table lookup per pair. The kernel is
-// the same body compiled twice, for the baseline x86-64 and for AVX2 (engine/force_kernel.hpp).
+// one body built three times (engine/force_kernel.hpp), chosen here once a call.
 void Engine::force_range(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair, double& max_wall) {
-    const bool mono = constants_.pair.gamma_n.size() == 1, periodic = period_m_ > 0;
-    if (kernel_ == ForceKernel::avx512) {
-        if (periodic)
-            mono ? force_range_avx512<true, true>(lo, hi, f, max_pair, max_wall)
-                 : force_range_avx512<true, false>(lo, hi, f, max_pair, max_wall);
-        else
-            mono ? force_range_avx512<false, true>(lo, hi, f, max_pair, max_wall)
-                 : force_range_avx512<false, false>(lo, hi, f, max_pair, max_wall);
-        return;
-    }
-    if (kernel_ == ForceKernel::avx2) {
-        if (periodic)
-            mono ? force_range_avx2<true, true>(lo, hi, f, max_pair, max_wall)
-                 : force_range_avx2<true, false>(lo, hi, f, max_pair, max_wall);
-        else
-            mono ? force_range_avx2<false, true>(lo, hi, f, max_pair, max_wall)
-                 : force_range_avx2<false, false>(lo, hi, f, max_pair, max_wall);
-        return;
-    }
-    if (periodic)
-        mono ? force_range_portable<true, true>(lo, hi, f, max_pair, max_wall)
-             : force_range_portable<true, false>(lo, hi, f, max_pair, max_wall);
+    const bool mono = constants_.pair.gamma_n.size() == 1;
+    if (period_m_ > 0)
+        mono ? force_range_kernel<true, true>(lo, hi, f, max_pair, max_wall)
+             : force_range_kernel<true, false>(lo, hi, f, max_pair, max_wall);
     else
-        mono ? force_range_portable<false, true>(lo, hi, f, max_pair, max_wall)
-             : force_range_portable<false, false>(lo, hi, f, max_pair, max_wall);
+        mono ? force_range_kernel<false, true>(lo, hi, f, max_pair, max_wall)
+             : force_range_kernel<false, false>(lo, hi, f, max_pair, max_wall);
+}
+
+template <bool periodic, bool monodisperse>
+void Engine::force_range_kernel(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair, double& max_wall) {
+    switch (kernel_) {
+        case ForceKernel::avx512: return force_range_avx512<periodic, monodisperse>(lo, hi, f, max_pair, max_wall);
+        case ForceKernel::avx2: return force_range_avx2<periodic, monodisperse>(lo, hi, f, max_pair, max_wall);
+        default: return force_range_portable<periodic, monodisperse>(lo, hi, f, max_pair, max_wall);
+    }
 }
 
 template <bool periodic, bool monodisperse>

@@ -101,6 +101,8 @@ private:
     [[gnu::always_inline]] inline void force_range_body(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair,
                                                         double& max_wall);
     template <bool periodic, bool monodisperse>
+    void force_range_kernel(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair, double& max_wall);
+    template <bool periodic, bool monodisperse>
     void force_range_portable(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair, double& max_wall);
     template <bool periodic, bool monodisperse>
     REPOSE_TARGET_AVX2 void force_range_avx2(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair,
