@@ -38,7 +38,7 @@ int calibrate_command(const CalibrateOptions& o, int* argc, char*** argv) {
     const std::string out = fs::absolute(o.out_dir).lexically_normal().string();
     CalibrationSessionOptions so;
     so.cache_dir = fs::absolute(o.cache_dir.empty() ? out + "/cache" : o.cache_dir).lexically_normal().string();
-    so.revision = REPOSE_RESULTS_REVISION;
+    so.revision = o.adopt_revision.empty() ? std::string(REPOSE_RESULTS_REVISION) : o.adopt_revision;
     so.dry_run = o.dry_run;
     so.runner.program = fs::read_symlink("/proc/self/exe").string();
     so.runner.jobs = o.jobs > 0 ? o.jobs : default_jobs(world.local_size);
@@ -57,6 +57,11 @@ int calibrate_command(const CalibrateOptions& o, int* argc, char*** argv) {
         if (std::isfinite(spec.search.max_core_s))
             std::fprintf(stderr, ", %.3g core-hours", spec.search.max_core_s / 3600);
         std::fprintf(stderr, "; cache %s\n", so.cache_dir.c_str());
+        if (so.revision != REPOSE_RESULTS_REVISION)
+            std::fprintf(stderr,
+                         "repose calibrate: runs keyed under results revision %s (--adopt-revision), made or continued "
+                         "by this build of results revision %s\n",
+                         so.revision.c_str(), REPOSE_RESULTS_REVISION);
     }
     if (!o.dry_run && root) {
         std::error_code ec;
@@ -153,9 +158,13 @@ int calibrate_command(const CalibrateOptions& o, int* argc, char*** argv) {
     if (written.contains("verification_warning"))
         std::fprintf(stderr, "repose calibrate: warning: %s\n",
                      written["verification_warning"].get<std::string>().c_str());
-    return search.state() == SearchState::converged || search.state() == SearchState::screened ? 0
-           : search.state() == SearchState::budget_spent                                       ? 3
-                                                                                               : 4;
+    switch (search.state()) {
+        case SearchState::converged:
+        case SearchState::screened: return 0;
+        case SearchState::budget_spent: return 3;
+        case SearchState::unverified: return 5;
+        default: return 4;
+    }
 }
 
 }  // namespace repose

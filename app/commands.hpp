@@ -111,6 +111,7 @@ struct CalibrateOptions {
     bool retry_failed = false;
     bool dry_run = false;
     bool quiet = false;
+    std::string adopt_revision;  // key the runs under this results revision (a cache of an earlier build, continued)
 };
 int calibrate_command(const CalibrateOptions& options, int* argc, char*** argv);
 

@@ -285,6 +285,16 @@ int main(int argc, char** argv) {
         "--dry-run", calibrate.dry_run,
         "Check the file, replay what the cache holds, print the next runs and the cost estimate; run nothing");
     calibrate_cmd->add_flag("--quiet,-q", calibrate.quiet, "Only errors and the report's path");
+    calibrate_cmd
+        ->add_option("--adopt-revision", calibrate.adopt_revision,
+                     "Continue a cache made by a build of this results revision (16 hex digits): its runs are reused "
+                     "and this build's new runs are keyed under it. Only for a build whose results are known to be "
+                     "the same (re-run one cached point and compare: docs/calibration.md); the report names both")
+        ->check([](const std::string& s) {
+            return s.size() == 16 && s.find_first_not_of("0123456789abcdef") == std::string::npos
+                       ? std::string()
+                       : "expected 16 lower-case hex digits, e.g. " + std::string(REPOSE_RESULTS_REVISION);
+        });
 
     // Where each command's full story is (the docs ship with the source and the install).
     const std::pair<CLI::App*, const char*> docs[] = {

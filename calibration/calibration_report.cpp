@@ -64,15 +64,14 @@ nlohmann::json calibrated_scene(const CalibrationReportInput& in) {
 }
 
 std::string verification_warning(double chi2_measured, int targets, double chi2_surface, int dof) {
-    if (targets <= 0 || !(chi2_measured > targets + 4 * std::sqrt(2.0 * targets))) return "";
+    if (targets <= 0 || verification_agrees(chi2_measured, targets)) return "";
     char buf[600];
     if (std::isfinite(chi2_surface) && chi2_surface < dof + 4 * std::sqrt(2.0 * std::max(dof, 1)))
         std::snprintf(buf, sizeof buf,
                       "the verifying run misses the targets by more than their errors allow (chi^2 = %.3g over %d "
-                      "targets, where the response surface predicted %.3g for %d degrees of freedom): the surface, "
-                      "linear in each parameter over the star, does not describe the response here, so the "
-                      "calibration is not converged whatever the search's criterion says; evaluate around the "
-                      "verified point with a smaller step, or free a parameter that changes the targets' shape",
+                      "targets, where the response surface predicted %.3g for %d degrees of freedom): the surface "
+                      "does not describe the response here, so the calibration is not converged; evaluate around "
+                      "the verified point with a smaller step, or free a parameter that changes the targets' shape",
                       chi2_measured, targets, chi2_surface, dof);
     else
         std::snprintf(buf, sizeof buf,
@@ -95,11 +94,15 @@ nlohmann::json calibration_values(const CalibrationReportInput& in) {
     v["repose_version"] = REPOSE_VERSION;
     v["git_revision"] = REPOSE_GIT_REVISION;
     v["results_revision"] = in.results_revision;
+    if (in.results_revision != REPOSE_RESULTS_REVISION)
+        v["adopted_by_results_revision"] = REPOSE_RESULTS_REVISION;  // --adopt-revision: this build continued it
     v["status"] = search_state_name(s.state());
     v["reason"] = s.reason();
     v["method"] =
-        "sequential response surface: star screen, local linear fit per target, Gauss-Newton on chi2 in the identified "
-        "directions, verify";
+        "sequential response surface: star screen, local linear fit per target (pure quadratic terms where the linear "
+        "one lacks fit), Gauss-Newton on chi2 in the identified directions, verify (a new star at half the step where "
+        "the verifying run misses)";
+    v["restarts"] = s.restarts();
     v["preset"] = spec.preset.empty() ? nlohmann::json(nullptr) : nlohmann::json(spec.preset);
     v["parameters"] = nlohmann::json::array();
     for (std::size_t j = 0; j < spec.parameters.size(); ++j) {
@@ -132,6 +135,12 @@ nlohmann::json calibration_values(const CalibrationReportInput& in) {
         v["dof"] = fit.dof;
         v["chi2_per_dof"] = fit.dof > 0 ? json_number(fit.chi2 / fit.dof) : nlohmann::json(nullptr);
         v["fit_points"] = fit.points;
+        nlohmann::json quadratic = nlohmann::json::array();
+        for (std::size_t j = 0; j < spec.parameters.size() && j < fit.quadratic.size(); ++j)
+            if (fit.quadratic[j]) quadratic.push_back(spec.parameters[j].key);
+        v["surface"] = {{"quadratic_in", quadratic},
+                        {"linear_lack_of_fit_chi2", json_number(fit.linear_chi2)},
+                        {"linear_lack_of_fit_dof", fit.linear_dof}};
     }
     if (s.screened()) {
         const auto& sens = s.sensitivity();
@@ -372,7 +381,11 @@ void write_calibration_report(const CalibrationReportInput& in, const std::strin
     ReportDocument doc;
     doc.title = "repose calibration: " + spec.name;
     doc.provenance = std::string("repose ") + REPOSE_VERSION + ", git " + REPOSE_GIT_REVISION + ", results revision " +
-                     in.results_revision + ", " + utc_now() + (spec.source.empty() ? "" : ", from " + spec.source);
+                     in.results_revision +
+                     (in.results_revision != REPOSE_RESULTS_REVISION
+                          ? std::string(" (adopted by this build, results revision ") + REPOSE_RESULTS_REVISION + ")"
+                          : std::string()) +
+                     ", " + utc_now() + (spec.source.empty() ? "" : ", from " + spec.source);
     auto& summary = doc.section("Result");
     summary.paragraph(std::string("Status: ") + search_state_name(s.state()) + " (" + s.reason() + "). " +
                       std::to_string(s.history().size()) + " evaluations of " + std::to_string(spec.groups.size()) +
@@ -404,6 +417,18 @@ void write_calibration_report(const CalibrationReportInput& in, const std::strin
         if (values.contains("verification_warning"))
             open.push_back("**Warning:** " + values["verification_warning"].get<std::string>());
         for (const auto& u : fit.unidentified) open.push_back("Not identified by these targets: " + u);
+        if (!values["surface"]["quadratic_in"].empty()) {
+            std::string keys;
+            for (const auto& k : values["surface"]["quadratic_in"])
+                keys += (keys.empty() ? "" : ", ") + k.get<std::string>();
+            open.push_back("The response surface is quadratic in " + keys + ": the linear one missed its " +
+                           std::to_string(fit.points) + " points by chi^2 = " + fmt(fit.linear_chi2, "%.3g") + " for " +
+                           std::to_string(fit.linear_dof) + " degrees of freedom.");
+        }
+        if (s.restarts())
+            open.push_back(std::to_string(s.restarts()) +
+                           " verifying run(s) missed the targets, and the search started a new star at half the step "
+                           "around the best point measured so far each time.");
         summary.bullets(open);
         if (P > 1) {
             DocTable cor{{"correlation"}, {}};
@@ -504,9 +529,12 @@ void write_calibration_report(const CalibrationReportInput& in, const std::strin
         "wherever a step "
         "goes more than half a star width, and the end when a new estimate lies within the previous one's 1-sigma "
         "ellipsoid; the "
-        "estimate is then run once to be measured. Uncertainties: the targets' errors and the surface's own through "
-        "the Fisher matrix, "
-        "plus the slopes' errors acting on the residuals.");
+        "estimate is then run once to be measured. Where the linear surface misses its own points by more than their "
+        "errors allow (chi^2 > dof + 3 sqrt(2 dof)), it gets a u_j^2 term in each parameter sampled at three levels "
+        "or more. A verifying run whose chi^2 over its n targets exceeds n + 4 sqrt(2 n) is not a result: the search "
+        "starts a new star at half the step around the best point measured (as often as the file's "
+        "search.restarts allows) and otherwise ends as not verified. Uncertainties: the targets' errors and the "
+        "surface's own through the Fisher matrix, plus the slopes' errors acting on the residuals.");
 
     // The result as a material a scene can name: copy it to data/materials/NAME.json.
     {

@@ -70,6 +70,12 @@ CalibrationOutcome run_calibration(const CalibrationSpec& spec, ResponseSurfaceS
                     "next: %s of %zu evaluation(s) at %zu condition(s), %zu evaluation(s) done before it (from the "
                     "cache)\n",
                     search.proposed_stage().c_str(), batch.size(), spec.groups.size(), first);
+                for (std::size_t k = 0; k < batch.size(); ++k) {
+                    std::printf("  evaluation %zu:", first + k);
+                    for (std::size_t j = 0; j < spec.parameters.size(); ++j)
+                        std::printf(" %s = %.6g", spec.parameters[j].key.c_str(), batch[k][j]);
+                    std::printf("\n");
+                }
                 print_plan(plan, jobs, {});
             }
             out.dry_run_stopped = true;

@@ -350,6 +350,12 @@ CalibrationSpec parse_calibration(const nlohmann::json& document, const std::str
     if (r.has("search")) {
         JsonReader q = r.object("search");
         spec.search.screen_only = q.boolean("screen_only", false);
+        if (q.has("restarts")) {
+            spec.search.restarts = std::size_t(q.unsigned_integer("restarts", 1));
+            if (spec.search.restarts > 10)
+                throw ConfigError("search.restarts = " + std::to_string(spec.search.restarts) +
+                                  ": expected 0 to 10 new stars after a verifying run misses");
+        }
         q.reject_unknown_keys();
     }
     // A screen measures sensitivities and may have fewer targets; a calibration may not.

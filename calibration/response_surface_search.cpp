@@ -8,9 +8,10 @@ namespace repose {
 
 namespace {
 
-constexpr double kStepLimitStars = 4;  // a step goes at most this many star widths
-constexpr double kOutsideStars = 0.5;  // a step farther than this many star widths starts a new star
-constexpr double kMinChi2Scale = 1;    // regressions are never trusted beyond their errors
+constexpr double kStepLimitStars = 4;           // a step goes at most this many star widths
+constexpr double kQuadraticStepLimitStars = 2;  // ... on a curved surface
+constexpr double kOutsideStars = 0.5;           // a step farther than this many star widths starts a new star
+constexpr double kMinChi2Scale = 1;             // regressions are never trusted beyond their errors
 
 std::string fmt(double v) {
     char b[32];
@@ -20,12 +21,15 @@ std::string fmt(double v) {
 
 }  // namespace
 
+bool verification_agrees(double chi2, int n) { return n > 0 && chi2 <= n + 4 * std::sqrt(2.0 * n); }
+
 const char* search_state_name(SearchState s) {
     switch (s) {
         case SearchState::evaluate: return "running";
         case SearchState::converged: return "converged";
         case SearchState::budget_spent: return "budget spent";
         case SearchState::screened: return "screened";
+        case SearchState::unverified: return "not verified";
         default: return "failed";
     }
 }
@@ -104,106 +108,238 @@ void ResponseSurfaceSearch::compute_sensitivity() {
     }
 }
 
+namespace {
+
+// The response surface's basis in the scaled offset u: 1, u_j, and u_j^2 where the parameter
+// has a quadratic term.
+struct SurfaceBasis {
+    std::vector<Eigen::Index> quad_col;  // per parameter: the column of u_j^2, or -1
+    Eigen::Index cols = 0;
+
+    explicit SurfaceBasis(std::size_t p) : quad_col(p, -1), cols(Eigen::Index(p) + 1) {}
+    bool quadratic() const {
+        return std::any_of(quad_col.begin(), quad_col.end(), [](Eigen::Index c) { return c >= 0; });
+    }
+    Eigen::VectorXd x(const Eigen::VectorXd& u) const {
+        Eigen::VectorXd v = Eigen::VectorXd::Zero(cols);
+        v(0) = 1;
+        v.segment(1, u.size()) = u;
+        for (std::size_t j = 0; j < quad_col.size(); ++j)
+            if (quad_col[j] >= 0) v(quad_col[j]) = u(Eigen::Index(j)) * u(Eigen::Index(j));
+        return v;
+    }
+    // d x / d u, cols x P.
+    Eigen::MatrixXd dx(const Eigen::VectorXd& u) const {
+        const Eigen::Index P = u.size();
+        Eigen::MatrixXd d = Eigen::MatrixXd::Zero(cols, P);
+        d.block(1, 0, P, P).setIdentity();
+        for (std::size_t j = 0; j < quad_col.size(); ++j)
+            if (quad_col[j] >= 0) d(quad_col[j], Eigen::Index(j)) = 2 * u(Eigen::Index(j));
+        return d;
+    }
+};
+
+struct TargetSurface {
+    Eigen::VectorXd beta;
+    Eigen::MatrixXd cov;
+    bool usable = false;
+};
+
+}  // namespace
+
 bool ResponseSurfaceSearch::fit_local(CalibrationFit& out, std::vector<double>& estimate,
                                       const std::vector<double>* report_at) {
     const std::size_t m = targets_.size(), p = parameters_.size();
     const Eigen::Index P = Eigen::Index(p);
-    std::vector<Eigen::VectorXd> beta(m);
-    std::vector<Eigen::MatrixXd> cov(m);
-    std::vector<bool> usable(m, false);
-    double pooled_chi2 = 0, pooled_dof = 0;
-    for (std::size_t i = 0; i < m; ++i) {
-        std::vector<std::size_t> rows;
-        for (std::size_t k : local_)
-            if (history_[k].values[i].ok()) rows.push_back(k);
-        if (rows.size() < p + 1) continue;
-        Eigen::MatrixXd X(Eigen::Index(rows.size()), P + 1);
-        Eigen::VectorXd y(X.rows()), w(X.rows());
-        for (std::size_t r = 0; r < rows.size(); ++r) {
-            const Evaluation& e = history_[rows[r]];
-            X(Eigen::Index(r), 0) = 1;
-            for (std::size_t j = 0; j < p; ++j)
-                X(Eigen::Index(r), Eigen::Index(j) + 1) = (e.theta[j] - centre_[j]) / range_[j];
-            y(Eigen::Index(r)) = e.values[i].value;
-            w(Eigen::Index(r)) = 1 / (e.values[i].error * e.values[i].error);
+    auto u_of = [&](const Evaluation& e) {
+        Eigen::VectorXd u(P);
+        for (std::size_t j = 0; j < p; ++j) u(Eigen::Index(j)) = (e.theta[j] - centre_[j]) / range_[j];
+        return u;
+    };
+    // Weighted least squares per target on the evaluations of the current fit.
+    auto fit_all = [&](const SurfaceBasis& basis, std::vector<TargetSurface>& surfaces, double& pooled_chi2,
+                       double& pooled_dof) {
+        surfaces.assign(m, {});
+        pooled_chi2 = pooled_dof = 0;
+        for (std::size_t i = 0; i < m; ++i) {
+            std::vector<std::size_t> rows;
+            for (std::size_t k : local_)
+                if (history_[k].values[i].ok()) rows.push_back(k);
+            if (Eigen::Index(rows.size()) < basis.cols) continue;
+            Eigen::MatrixXd X(Eigen::Index(rows.size()), basis.cols);
+            Eigen::VectorXd y(X.rows()), w(X.rows());
+            for (std::size_t r = 0; r < rows.size(); ++r) {
+                const Evaluation& e = history_[rows[r]];
+                X.row(Eigen::Index(r)) = basis.x(u_of(e)).transpose();
+                y(Eigen::Index(r)) = e.values[i].value;
+                w(Eigen::Index(r)) = 1 / (e.values[i].error * e.values[i].error);
+            }
+            const Eigen::MatrixXd A = X.transpose() * w.asDiagonal() * X;
+            Eigen::FullPivLU<Eigen::MatrixXd> lu(A);
+            if (lu.rank() < basis.cols) continue;  // the design does not span the surface for this target
+            const Eigen::MatrixXd Ainv = lu.inverse();
+            TargetSurface& s = surfaces[i];
+            s.beta = Ainv * X.transpose() * w.asDiagonal() * y;
+            const Eigen::VectorXd resid = y - X * s.beta;
+            pooled_chi2 += resid.dot(w.asDiagonal() * resid);
+            pooled_dof += double(rows.size()) - double(basis.cols);
+            s.cov = Ainv;
+            s.usable = true;
         }
-        const Eigen::MatrixXd A = X.transpose() * w.asDiagonal() * X;
-        Eigen::FullPivLU<Eigen::MatrixXd> lu(A);
-        if (lu.rank() < P + 1) continue;  // the design does not span the parameters for this target
-        const Eigen::MatrixXd Ainv = lu.inverse();
-        beta[i] = Ainv * X.transpose() * w.asDiagonal() * y;
-        const Eigen::VectorXd resid = y - X * beta[i];
-        const double chi2 = resid.dot(w.asDiagonal() * resid);
-        const double dof = double(rows.size()) - double(p + 1);
-        cov[i] = Ainv;
-        pooled_chi2 += chi2;
-        pooled_dof += dof;
-        usable[i] = true;
+    };
+
+    SurfaceBasis basis(p);
+    std::vector<TargetSurface> surf;
+    double pooled_chi2 = 0, pooled_dof = 0;
+    fit_all(basis, surf, pooled_chi2, pooled_dof);
+    out.quadratic.assign(p, false);
+    out.linear_chi2 = pooled_dof > 0 ? pooled_chi2 : NAN;
+    out.linear_dof = int(pooled_dof);
+    // Curvature: the linear surface misses its own points by more than their errors allow.
+    if (pooled_dof > 0 && pooled_chi2 > pooled_dof + 3 * std::sqrt(2 * pooled_dof)) {
+        SurfaceBasis second(p);
+        for (std::size_t j = 0; j < p; ++j) {
+            std::vector<double> levels;
+            for (std::size_t k : local_) {
+                const double u = (history_[k].theta[j] - centre_[j]) / range_[j];
+                if (std::none_of(levels.begin(), levels.end(), [&](double l) { return std::abs(l - u) < 1e-9; }))
+                    levels.push_back(u);
+            }
+            if (levels.size() >= 3) second.quad_col[j] = second.cols++;
+        }
+        if (second.quadratic()) {
+            std::vector<TargetSurface> s2;
+            double c2 = 0, d2 = 0;
+            fit_all(second, s2, c2, d2);
+            auto usable_count = [](const std::vector<TargetSurface>& v) {
+                return std::count_if(v.begin(), v.end(), [](const TargetSurface& s) { return s.usable; });
+            };
+            // Only where every target the line could fit keeps a surface.
+            if (usable_count(s2) == usable_count(surf)) {
+                basis = second, surf = std::move(s2), pooled_chi2 = c2, pooled_dof = d2;
+                for (std::size_t j = 0; j < p; ++j) out.quadratic[j] = basis.quad_col[j] >= 0;
+            }
+        }
     }
     // Lack of fit (curvature, errors that understate the scatter) pooled over the targets,
     // which share the design: one factor, steadier than each target's few degrees of freedom.
     const double scale = pooled_dof > 0 ? std::max(kMinChi2Scale, pooled_chi2 / pooled_dof) : 1.0;
-    for (std::size_t i = 0; i < m; ++i)
-        if (usable[i]) cov[i] *= scale;
     std::size_t n_usable = 0;
-    for (bool u : usable) n_usable += u;
+    for (auto& s : surf)
+        if (s.usable) s.cov *= scale, ++n_usable;
     if (n_usable == 0) return false;
+    const bool second_order = basis.quadratic();
 
-    auto x_of = [&](const Eigen::VectorXd& u) {
-        Eigen::VectorXd x(P + 1);
-        x(0) = 1;
-        x.tail(P) = u;
-        return x;
+    // The surface's slope in u at u, and that slope's covariance; on the linear surface exactly
+    // the fitted coefficients.
+    auto slope = [&](const TargetSurface& s, const Eigen::VectorXd& u) -> Eigen::VectorXd {
+        if (!second_order) return s.beta.tail(P);
+        return basis.dx(u).transpose() * s.beta;
     };
-    // Gauss-Newton through the Fisher matrix's eigenvectors; V depends on u through the
-    // surface's own error, so iterate a few times.
-    Eigen::VectorXd u = Eigen::VectorXd::Zero(P);
+    auto slope_cov = [&](const TargetSurface& s, const Eigen::VectorXd& u) -> Eigen::MatrixXd {
+        if (!second_order) return s.cov.bottomRightCorner(P, P);
+        const Eigen::MatrixXd d = basis.dx(u);
+        return d.transpose() * s.cov * d;
+    };
+    auto variance = [&](std::size_t i, const Eigen::VectorXd& u) {
+        const Eigen::VectorXd x = basis.x(u);
+        return targets_[i].error * targets_[i].error + x.dot(surf[i].cov * x);
+    };
+    // The Fisher matrix at u and which of its eigenvectors the targets identify: they pin the
+    // direction within a fraction of the box, and they respond along it beyond the noise of
+    // the fitted slopes (a slope fitted to noise alone would otherwise look like information):
+    // sum_i (J_i q)^2 / var(J_i q) against its chi-square mean under no response, m, plus 3
+    // standard deviations. g is the Gauss-Newton gradient (residuals of the surface at u on
+    // the curved surface; targets minus intercept on the linear one, whose step is solved from 0).
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig;
     std::vector<bool> direction_ok(p, false);
-    for (int iteration = 0; iteration < 4; ++iteration) {
+    auto fisher = [&](const Eigen::VectorXd& u, Eigen::VectorXd& g) {
         Eigen::MatrixXd F = Eigen::MatrixXd::Zero(P, P);
-        Eigen::VectorXd g = Eigen::VectorXd::Zero(P);
+        g = Eigen::VectorXd::Zero(P);
         for (std::size_t i = 0; i < m; ++i) {
-            if (!usable[i]) continue;
-            const Eigen::VectorXd x = x_of(u);
-            const double V = targets_[i].error * targets_[i].error + x.dot(cov[i] * x);
-            const Eigen::VectorXd J = beta[i].tail(P);
+            if (!surf[i].usable) continue;
+            const double V = variance(i, u);
+            const Eigen::VectorXd J = slope(surf[i], u);
             F += J * J.transpose() / V;
-            g += J * (targets_[i].value - beta[i](0)) / V;
+            const double r =
+                second_order ? targets_[i].value - surf[i].beta.dot(basis.x(u)) : targets_[i].value - surf[i].beta(0);
+            g += J * r / V;
         }
         eig.compute(F);
-        Eigen::VectorXd next = Eigen::VectorXd::Zero(P);
         for (Eigen::Index k = 0; k < P; ++k) {
             const double lambda = eig.eigenvalues()(k);
-            // Identified: the targets pin the direction within a fraction of the box, and
-            // they respond along it beyond the noise of the fitted slopes (a slope fitted to
-            // noise alone would otherwise look like information): sum_i (J_i q)^2 / var(J_i q)
-            // against its chi-square mean under no response, m, plus 3 standard deviations.
             const Eigen::VectorXd q = eig.eigenvectors().col(k);
             double response = 0;
             for (std::size_t i = 0; i < m; ++i) {
-                if (!usable[i]) continue;
-                const double along = beta[i].tail(P).dot(q);
-                const double var = q.dot(cov[i].bottomRightCorner(P, P) * q);
+                if (!surf[i].usable) continue;
+                const double along = slope(surf[i], u).dot(q);
+                const double var = q.dot(slope_cov(surf[i], u) * q);
                 response += var > 0 ? along * along / var : 0;
             }
             const double null_mean = double(n_usable);
             direction_ok[std::size_t(k)] = lambda > 0 && 1 / std::sqrt(lambda) < settings_.identifiable_fraction &&
                                            response > null_mean + 3 * std::sqrt(2 * null_mean);
-            if (direction_ok[std::size_t(k)])
-                next += eig.eigenvectors().col(k) * (eig.eigenvectors().col(k).dot(g) / lambda);
         }
-        // A trust region of a few star widths, then the box.
+    };
+    auto identified_step = [&](const Eigen::VectorXd& g) {
+        Eigen::VectorXd step = Eigen::VectorXd::Zero(P);
+        for (Eigen::Index k = 0; k < P; ++k)
+            if (direction_ok[std::size_t(k)])
+                step += eig.eigenvectors().col(k) * (eig.eigenvectors().col(k).dot(g) / eig.eigenvalues()(k));
+        return step;
+    };
+    // A trust region of a few star widths (fewer on a curved surface, which extrapolates
+    // worse), then the box.
+    auto confine = [&](Eigen::VectorXd next) {
+        const double limit = second_order ? kQuadraticStepLimitStars : kStepLimitStars;
         double worst = 0;
         for (std::size_t j = 0; j < p; ++j)
             worst = std::max(worst, std::abs(next(Eigen::Index(j))) * range_[j] / h_[j]);
-        if (worst > kStepLimitStars) next *= kStepLimitStars / worst;
+        if (worst > limit) next *= limit / worst;
         for (std::size_t j = 0; j < p; ++j) {
             const double lo = (parameters_[j].min - centre_[j]) / range_[j],
                          hi = (parameters_[j].max - centre_[j]) / range_[j];
             next(Eigen::Index(j)) = std::clamp(next(Eigen::Index(j)), lo, hi);
         }
-        u = next;
+        return next;
+    };
+
+    Eigen::VectorXd u = Eigen::VectorXd::Zero(P), g;
+    if (!second_order) {
+        // Gauss-Newton on the linear surface; V depends on u through the surface's own error,
+        // so iterate a few times.
+        for (int iteration = 0; iteration < 4; ++iteration) {
+            fisher(u, g);
+            u = confine(identified_step(g));
+        }
+    } else {
+        // Gauss-Newton on the curved surface, each step halved until chi2 falls.
+        auto chi2_at = [&](const Eigen::VectorXd& v) {
+            double c = 0;
+            for (std::size_t i = 0; i < m; ++i) {
+                if (!surf[i].usable) continue;
+                const double r = targets_[i].value - surf[i].beta.dot(basis.x(v));
+                c += r * r / variance(i, v);
+            }
+            return c;
+        };
+        double here = chi2_at(u);
+        for (int iteration = 0; iteration < 50; ++iteration) {
+            fisher(u, g);
+            const Eigen::VectorXd step = identified_step(g);
+            bool moved = false;
+            for (double f = 1; f > 1e-3; f /= 2) {
+                const Eigen::VectorXd candidate = confine(u + f * step);
+                const double there = chi2_at(candidate);
+                if (there < here) {
+                    moved = (candidate - u).norm() > 1e-10;
+                    u = candidate, here = there;
+                    break;
+                }
+            }
+            if (!moved) break;
+        }
+        fisher(u, g);  // identification and errors where the search ends
     }
 
     // Covariance in the identified subspace, back in the parameters' units.
@@ -248,11 +384,10 @@ bool ResponseSurfaceSearch::fit_local(CalibrationFit& out, std::vector<double>& 
     {
         Eigen::MatrixXd B = Eigen::MatrixXd::Zero(P, P);
         for (std::size_t i = 0; i < m; ++i) {
-            if (!usable[i]) continue;
-            const Eigen::VectorXd x = x_of(u);
-            const double V = targets_[i].error * targets_[i].error + x.dot(cov[i] * x);
-            const double r = targets_[i].value - beta[i].dot(x);
-            B += cov[i].bottomRightCorner(P, P) * (r * r / (V * V));
+            if (!surf[i].usable) continue;
+            const double V = variance(i, u);
+            const double r = targets_[i].value - surf[i].beta.dot(basis.x(u));
+            B += slope_cov(surf[i], u) * (r * r / (V * V));
         }
         Cu += Cu * B * Cu;
     }
@@ -281,14 +416,15 @@ bool ResponseSurfaceSearch::fit_local(CalibrationFit& out, std::vector<double>& 
     if (report_at)
         for (std::size_t j = 0; j < p; ++j) u_report(Eigen::Index(j)) = ((*report_at)[j] - centre_[j]) / range_[j];
     for (std::size_t i = 0; i < m; ++i) {
-        if (!usable[i]) continue;
-        const Eigen::VectorXd x = x_of(u_report);
-        out.predicted[i] = beta[i].dot(x);
-        out.predicted_err[i] = std::sqrt(std::max(0.0, x.dot(cov[i] * x)));
+        if (!surf[i].usable) continue;
+        const Eigen::VectorXd x = basis.x(u_report);
+        out.predicted[i] = surf[i].beta.dot(x);
+        out.predicted_err[i] = std::sqrt(std::max(0.0, x.dot(surf[i].cov * x)));
         out.pull[i] = (targets_[i].value - out.predicted[i]) / std::hypot(targets_[i].error, out.predicted_err[i]);
         out.chi2 += out.pull[i] * out.pull[i];
+        const Eigen::VectorXd J = slope(surf[i], u_report);
         for (std::size_t j = 0; j < p; ++j)
-            out.jacobian(Eigen::Index(i), Eigen::Index(j)) = beta[i](Eigen::Index(j) + 1) / range_[j];
+            out.jacobian(Eigen::Index(i), Eigen::Index(j)) = J(Eigen::Index(j)) / range_[j];
     }
     out.dof = int(n_usable) - int(n_identified_directions);
     out.points = local_.size();
@@ -363,8 +499,35 @@ void ResponseSurfaceSearch::observe(const std::vector<Evaluation>& evaluations) 
         // The calibration is the estimate that was run; its uncertainty is the fit that made
         // it (refitting with the verifying run would shrink the error of an estimate that
         // run took no part in).
-        return finish(SearchState::converged,
-                      "the estimate moved less than its 1-sigma ellipsoid; verified by a run at it");
+        const Evaluation& v = history_.back();
+        int n = 0;
+        for (const auto& value : v.values) n += value.ok();
+        const double chi2 = objective(v);
+        if (verification_agrees(chi2, n))
+            return finish(SearchState::converged,
+                          "the estimate moved less than its 1-sigma ellipsoid; verified by a run at it (chi^2 " +
+                              fmt(chi2) + " over " + std::to_string(n) + " targets)");
+        const std::string missed = "the verifying run at the estimate missed the targets (chi^2 " + fmt(chi2) +
+                                   " over " + std::to_string(n) + " targets, more than " +
+                                   fmt(n + 4 * std::sqrt(2.0 * n)) + " allows)";
+        if (restarts_ >= settings_.restarts)
+            return finish(SearchState::unverified,
+                          missed +
+                              (restarts_ ? " after " + std::to_string(restarts_) + " new star(s) at a smaller step"
+                                         : std::string()) +
+                              ": the surface does not describe the response there, or no values of these parameters "
+                              "fit the targets within their errors");
+        // The surface was wrong there: measure it again, closer, around the best point so far.
+        ++restarts_;
+        std::size_t best = 0;
+        for (std::size_t k = 1; k < history_.size(); ++k)
+            if (objective(history_[k]) < objective(history_[best])) best = k;
+        for (auto& h : h_) h /= 2;
+        centre_ = history_[best].theta;
+        local_ = {best};
+        previous_estimate_ = centre_;
+        phase_ = Phase::screen;
+        return;
     }
     CalibrationFit fit;
     std::vector<double> estimate;

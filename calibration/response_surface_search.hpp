@@ -10,8 +10,12 @@
 //     parameter that moves no target by 2 sigma across its star is reported as such.
 //  2. Fit: per target, a linear response y_i(theta) = a_i + J_i (theta - c) by weighted least
 //     squares (weights 1/s^2, s the model's own error bar) on the evaluations of the current
-//     star and every step since; when the regression scatters more than its errors say (curvature),
-//     its covariance is scaled by chi2/dof.
+//     star and every step since. When the linear surface scatters more than its errors allow
+//     (pooled chi2 > dof + 3 sqrt(2 dof): curvature, as friction showed on the paper's drum,
+//     where the star's centre stood 1.8 deg off the line through its arms), the surface gets a
+//     pure quadratic term u_j^2 in every parameter the design holds at three levels or more
+//     (a second-order surface without cross terms: the star cannot see those); what
+//     scatter remains scales its covariance by chi2/dof.
 //  3. Step: Gauss-Newton on chi2(theta) = sum_i (y_i - a_i - J_i u)^2 / (sigma_i^2 + var a_i(u)),
 //     u the scaled offset (theta - c)/(max - min), through the eigenvectors of the Fisher matrix
 //     F = J^T V^-1 J: a direction whose 1-sigma length exceeds `identifiable_fraction` of the box
@@ -24,6 +28,11 @@
 //     its own 1-sigma ellipsoid ((d theta)^T C^-1 d theta < 1) from the previous one; it then
 //     runs the estimate once more ("verify"), so the calibrated point is measured, not only
 //     predicted.
+//  5. The verifying run must agree with the targets: chi2 over its n measured targets at most
+//     n + 4 sqrt(2 n) (the same test the report states). One that misses says the surface was
+//     wrong there, not that the search is done: the search starts a new star at half the
+//     step around the best point measured so far, at most `restarts` times, and then ends
+//     as "not verified" with the best estimate it has.
 // Everything is a function of the evaluations told so far, so replaying them (a resumed
 // calibration, whose runs are all in the cache) proposes the same points again.
 #pragma once
@@ -58,7 +67,12 @@ struct SearchSettings {
     double max_core_s = std::numeric_limits<double>::infinity();
     double identifiable_fraction = 0.5;
     bool screen_only = false;  // end after the screen (its sensitivities and the first estimate, not run)
+    std::size_t restarts = 1;  // new stars at half the step after verifying runs that miss the targets
 };
+
+// Does a verifying run agree with its targets? chi2 over n measured targets (the targets' and
+// the run's errors in quadrature) within n + 4 sqrt(2 n), exceeded by honest errors 0.1 % of the time.
+bool verification_agrees(double chi2, int n);
 
 struct Sensitivity {
     Eigen::MatrixXd slope, slope_err;  // targets x parameters: d target / d parameter, per unit of it
@@ -77,9 +91,12 @@ struct CalibrationFit {
     int dof = 0;
     std::size_t points = 0;  // evaluations in the fit
     std::vector<double> centre;
+    std::vector<bool> quadratic;  // per parameter: the surface has a u_j^2 term (the linear one lacked fit)
+    double linear_chi2 = NAN;     // the linear surface's pooled lack of fit on the same points, when tested
+    int linear_dof = 0;
 };
 
-enum class SearchState { evaluate, converged, budget_spent, screened, failed };
+enum class SearchState { evaluate, converged, budget_spent, screened, unverified, failed };
 const char* search_state_name(SearchState s);
 
 class ResponseSurfaceSearch {
@@ -106,6 +123,7 @@ public:
     double spent_core_s() const;
     const std::vector<FreeParameter>& parameters() const { return parameters_; }
     const std::vector<Measured>& targets() const { return targets_; }
+    std::size_t restarts() const { return restarts_; }
 
 private:
     std::vector<std::vector<double>> star(const std::vector<double>& centre, bool with_centre) const;
@@ -123,6 +141,7 @@ private:
     std::vector<double> centre_, previous_estimate_, next_;
     enum class Phase { screen, step, verify, done } phase_ = Phase::screen;
     bool step_outside_ = false, screened_ = false, has_fit_ = false;
+    std::size_t restarts_ = 0;  // new stars after a verifying run missed
     std::vector<std::vector<double>> pending_;
     std::string proposed_stage_, reason_;
     SearchState state_ = SearchState::evaluate;

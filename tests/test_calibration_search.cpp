@@ -1,6 +1,7 @@
 // The calibration's search on stand-in models with known answers: an analytic function of
 // the parameters plus Gaussian noise of a stated size, in place of drum runs.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <random>
@@ -191,6 +192,104 @@ TEST_CASE("calibration search: identifiability is right in nearly every seeded r
     CHECK(idle_right >= 95);
     CHECK(sum_right >= 95);
     CHECK(both_identified >= 95);
+}
+
+TEST_CASE("calibration search: a curved response gets a quadratic surface and is still found", "[unit][calibration]") {
+    // The level saturates in mu as the paper drum's angle does in wall friction: steep below
+    // 0.3, flat above, so a line through a star of +-0.09 around 0.3 misses its centre by
+    // 0.9 deg against 0.05 deg of noise.
+    auto saturating = [](double omega, const std::vector<double>& t) {
+        const double mu = t[0], e = t[1];
+        return 30 - 100 * std::max(0.0, 0.32 - mu) * std::max(0.0, 0.32 - mu) + 20 * mu + (0.15 + 0.4 * e) * omega;
+    };
+    const std::vector<FreeParameter> params = {{"mu", 0.05, 0.6, 0.3, 0.09}, {"e", 0.0, 1.0, 0.5, 0}};
+    int quadratic = 0, found = 0;
+    const int repeats = 20;
+    for (int k = 0; k < repeats; ++k) {
+        std::mt19937 rng(70 + k);
+        auto r = calibrate(rng, params, {0.27, 0.35}, saturating, 0.05, 0.05);
+        if (r.search.state() != SearchState::converged) continue;
+        const auto& fit = r.search.fit();
+        bool any = false;
+        for (const auto& e : r.search.history()) any = any || e.stage == "verify";
+        quadratic += std::find(fit.quadratic.begin(), fit.quadratic.end(), true) != fit.quadratic.end();
+        found += fit.identified[0] && std::abs(fit.theta[0] - 0.27) < 4 * fit.err[0] &&
+                 std::abs(fit.theta[1] - 0.35) < 4 * fit.err[1] && any;
+    }
+    INFO("quadratic " << quadratic << ", found " << found << " of " << repeats);
+    CHECK(found >= repeats * 9 / 10);
+    // The first fit, on the star alone, is the curved one.
+    std::mt19937 rng(70);
+    std::normal_distribution<double> n(0, 1);
+    std::vector<Measured> targets;
+    for (double w : kOmega) targets.push_back({saturating(w, {0.27, 0.35}), 0.05});
+    ResponseSurfaceSearch s(params, targets);
+    const auto star = s.propose();
+    std::vector<Evaluation> out;
+    for (const auto& theta : star) {
+        Evaluation e;
+        for (double w : kOmega) e.values.push_back({saturating(w, theta) + 0.05 * n(rng), 0.05});
+        out.push_back(e);
+    }
+    s.observe(out);
+    REQUIRE(s.has_fit());
+    CHECK(s.fit().quadratic[0]);
+    CHECK(s.fit().linear_chi2 > s.fit().linear_dof + 3 * std::sqrt(2.0 * s.fit().linear_dof));
+}
+
+TEST_CASE("calibration search: a verifying run that misses starts a new star, then ends as not verified",
+          "[unit][calibration]") {
+    // Targets no parameters reach: a slope of 0.9 deg/rpm where the model's is 0.15-0.55.
+    std::mt19937 rng(4);
+    std::vector<Measured> targets;
+    for (double w : kOmega) targets.push_back({20 + 0.9 * w, 0.1});
+    SearchSettings settings;
+    settings.max_evaluations = 40;
+    ResponseSurfaceSearch s(kTwo, targets, settings);
+    std::normal_distribution<double> n(0, 1);
+    std::vector<std::string> stages;
+    for (;;) {
+        const auto batch = s.propose();
+        if (batch.empty()) break;
+        std::vector<Evaluation> out;
+        for (const auto& theta : batch) {
+            Evaluation e;
+            for (double w : kOmega) e.values.push_back({stand_in(w, theta) + 0.1 * n(rng), 0.1});
+            out.push_back(e);
+            stages.push_back(s.proposed_stage());
+        }
+        s.observe(out);
+    }
+    CHECK(s.state() == SearchState::unverified);
+    CHECK(s.restarts() == 1);
+    CHECK(std::count(stages.begin(), stages.end(), "verify") == 2);
+    // After the first verifying run, a star of half the step: 2p points, the centre known.
+    const auto first_verify = std::find(stages.begin(), stages.end(), "verify") - stages.begin();
+    REQUIRE(std::size_t(first_verify + 5) <= stages.size());
+    for (int k = 1; k <= 4; ++k) CHECK(stages[std::size_t(first_verify + k)] == "screen");
+    const auto& h = s.history();
+    CHECK(std::abs(h[std::size_t(first_verify + 1)].theta[0] - h[std::size_t(first_verify + 2)].theta[0]) ==
+          Approx((0.6 - 0.05) / 6).epsilon(1e-9));
+    CHECK_THAT(s.reason(), Catch::Matchers::Contains("missed the targets"));
+
+    // Told to make no new star, it ends at the first miss.
+    settings.restarts = 0;
+    ResponseSurfaceSearch once(kTwo, targets, settings);
+    std::size_t verifies = 0;
+    for (;;) {
+        const auto batch = once.propose();
+        if (batch.empty()) break;
+        verifies += once.proposed_stage() == "verify";
+        std::vector<Evaluation> out;
+        for (const auto& theta : batch) {
+            Evaluation e;
+            for (double w : kOmega) e.values.push_back({stand_in(w, theta) + 0.1 * n(rng), 0.1});
+            out.push_back(e);
+        }
+        once.observe(out);
+    }
+    CHECK(once.state() == SearchState::unverified);
+    CHECK(verifies == 1);
 }
 
 TEST_CASE("calibration report: a verifying run far off its targets is flagged, whatever the search says",

@@ -113,6 +113,17 @@ assert a == b
 PY
 "$repose" calibrate "$work/cal.json" --out "$work/out" --dry-run 2>/dev/null | grep -q "the search has ended" || fail "dry run of a finished calibration"
 
+# ---- --adopt-revision: the cache is read under the revision named, not this build's. Its
+# own revision replays everything (and the report says nothing was adopted); another
+# finds none of these runs; a malformed one is refused.
+own=$(python3 -c "import json; print(json.load(open('$work/first.json'))['results_revision'])")
+"$repose" calibrate "$work/cal.json" --out "$work/out" --adopt-revision "$own" --dry-run 2>/dev/null | grep -q "the search has ended" || fail "--adopt-revision of this build's own revision does not replay the cache"
+"$repose" calibrate "$work/cal.json" --out "$work/out" --adopt-revision 0123456789abcdef --dry-run >"$work/adopt.txt" 2>&1 || fail "--adopt-revision dry run exited $?"
+grep -q "keyed under results revision 0123456789abcdef" "$work/adopt.txt" || fail "--adopt-revision does not say which revision keys the runs: $(cat "$work/adopt.txt")"
+grep -q "^next: screen" "$work/adopt.txt" || fail "--adopt-revision of another revision still found this build's runs: $(cat "$work/adopt.txt")"
+rc=0; "$repose" calibrate "$work/cal.json" --out "$work/out" --adopt-revision 12345 --dry-run >/dev/null 2>&1 || rc=$?
+[ $rc -eq 2 ] || fail "--adopt-revision 12345: exit $rc, expected 2"
+
 # ---- Two MPI ranks replay the same calibration from the same cache, to the same numbers
 # (every batch's outcomes are gathered and handed to both ranks, which must agree).
 command -v mpirun >/dev/null || fail "mpirun not found (scripts/setup.sh installs OpenMPI)"
