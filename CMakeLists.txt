@@ -48,17 +48,14 @@ foreach(m ${MATERIAL_JSONS})
   string(APPEND MATERIALS_EMBEDDED "        {\"${stem}.json\", R\"json(${content})json\"},\n")
 endforeach()
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${MATERIAL_JSONS})
-configure_file(engine/materials_embedded.cpp.in ${CMAKE_BINARY_DIR}/generated/materials_embedded.cpp @ONLY)
+configure_file(scene/materials_embedded.cpp.in ${CMAKE_BINARY_DIR}/generated/materials_embedded.cpp @ONLY)
 
-# engine: physics only (no VTK, no files).
+# engine: physics only (no VTK, no files, no JSON scenes): the physics scene, the step loop, phases.
 add_library(repose_engine STATIC
-  engine/materials.cpp ${CMAKE_BINARY_DIR}/generated/materials_embedded.cpp
-  engine/json_reader.cpp
-  engine/scene_json.cpp
-  engine/presets.cpp
+  engine/physics_scene.cpp
   engine/contact_constants.cpp
   engine/neighbour_list.cpp
-  engine/fill.cpp engine/run_estimate.cpp
+  engine/fill.cpp
   engine/engine.cpp engine/force_kernel.cpp
   engine/run_phases.cpp)
 target_include_directories(repose_engine PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}> $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/engine>
@@ -68,6 +65,18 @@ target_link_libraries(repose_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann
 # arithmetic before knowing it is a contact (no FP traps are enabled anywhere) and sqrt is an
 # instruction (errno is never read). Neither changes a value: results stay bit-identical.
 set_source_files_properties(engine/engine.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+
+# scene: a JSON scene checked, echoed and hashed, presets, materials, the derived defaults
+# (resolve_scene) and the limits checked before anything is allocated (run_estimate).
+add_library(repose_scene STATIC
+  scene/materials.cpp ${CMAKE_BINARY_DIR}/generated/materials_embedded.cpp
+  scene/json_reader.cpp
+  scene/scene_json.cpp
+  scene/presets.cpp
+  scene/resolve_scene.cpp
+  scene/run_estimate.cpp)
+target_include_directories(repose_scene PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}> $<INSTALL_INTERFACE:include/repose>)
+target_link_libraries(repose_scene PUBLIC repose_engine nlohmann_json::nlohmann_json)
 
 # analysis: angles and fits from snapshots (no VTK, no engine internals).
 add_library(repose_analysis STATIC
@@ -81,7 +90,7 @@ target_link_libraries(repose_analysis PUBLIC Eigen3::Eigen nlohmann_json::nlohma
 # io: snapshot files (VTK XML), atomic writes.
 add_library(repose_io STATIC io/atomic_file.cpp io/snapshot_vtp.cpp io/snapshot_writer.cpp io/run_directory.cpp io/checkpoint.cpp io/out_dir_guard.cpp)
 target_include_directories(repose_io PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}> $<INSTALL_INTERFACE:include/repose>)
-target_link_libraries(repose_io PUBLIC repose_engine ZLIB::ZLIB VTK::CommonCore VTK::CommonDataModel VTK::CommonMisc VTK::IOXML)
+target_link_libraries(repose_io PUBLIC repose_scene repose_engine ZLIB::ZLIB VTK::CommonCore VTK::CommonDataModel VTK::CommonMisc VTK::IOXML)
 
 # render: images and videos from snapshots, off screen through OSMesa (no X, no GPU).
 # OSMesa is linked ahead of VTK so that the gl* symbols resolve to it.
@@ -111,7 +120,7 @@ add_library(repose_report_data STATIC
   report/figure_set.cpp report/point_plan.cpp report/paper_data.cpp ${CMAKE_BINARY_DIR}/generated/paper_data_embedded.cpp
   report/figure_data.cpp report/tradeoff_figure.cpp report/measured_presets.cpp report/cached_result.cpp report/run_result.cpp)
 target_include_directories(repose_report_data PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(repose_report_data PUBLIC repose_analysis repose_engine)
+target_link_libraries(repose_report_data PUBLIC repose_analysis repose_scene repose_engine)
 add_dependencies(repose_report_data repose_version)
 add_library(repose_report STATIC
   report/point_runner.cpp report/figure_plot.cpp report/report_writer.cpp report/mpi_world.cpp report/plan_runs.cpp report/report_document.cpp)
@@ -125,7 +134,7 @@ add_dependencies(repose_report repose_version)
 add_library(repose_calibration_spec STATIC calibration/response_surface_search.cpp calibration/target_quantities.cpp
   calibration/calibration_spec.cpp)
 target_include_directories(repose_calibration_spec PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(repose_calibration_spec PUBLIC repose_report_data repose_engine Eigen3::Eigen)
+target_link_libraries(repose_calibration_spec PUBLIC repose_report_data repose_scene repose_engine Eigen3::Eigen)
 add_library(repose_calibration STATIC calibration/calibration_session.cpp calibration/calibration_report.cpp)
 target_include_directories(repose_calibration PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(repose_calibration PUBLIC repose_calibration_spec repose_report Eigen3::Eigen)
@@ -148,7 +157,7 @@ configure_file(run/presets_measured.cpp.in ${CMAKE_BINARY_DIR}/generated/presets
 add_library(repose_run STATIC run/run_session.cpp run/describe.cpp run/preset_report.cpp
             ${CMAKE_BINARY_DIR}/generated/presets_measured.cpp)
 target_include_directories(repose_run PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(repose_run PUBLIC repose_render repose_report_data repose_io repose_analysis repose_engine)
+target_link_libraries(repose_run PUBLIC repose_render repose_report_data repose_io repose_analysis repose_scene repose_engine)
 add_dependencies(repose_run repose_version)
 
 add_executable(repose app/main.cpp app/run_command.cpp app/bench_command.cpp app/presets_command.cpp app/memory.cpp app/analysis_commands.cpp app/render_command.cpp app/figures_command.cpp app/calibrate_command.cpp)
@@ -159,19 +168,20 @@ add_dependencies(repose repose_version)
 vtk_module_autoinit(TARGETS repose MODULES VTK::IOXML)
 
 
-# The library a user's own program builds on: engine (scene, step loop, phases), analysis
-# (angle meter, fits) and io (snapshots, checkpoints), installed with their headers under
-# include/repose and a CMake package: find_package(repose) gives repose::engine,
-# repose::analysis and repose::io (examples/ builds against it; examples/README.md). The
+# The library a user's own program builds on: engine (physics, step loop, phases), scene
+# (JSON scenes, presets, materials), analysis (angle meter, fits) and io (snapshots,
+# checkpoints), installed with their headers under include/repose and a CMake package:
+# find_package(repose) gives repose::engine, repose::scene, repose::analysis and repose::io (examples/ builds against it; examples/README.md). The
 # command-line program goes to bin/, the built-in docs and configs to share/repose.
-foreach(lib engine analysis io)
+foreach(lib engine scene analysis io)
   add_library(repose::${lib} ALIAS repose_${lib})
   set_target_properties(repose_${lib} PROPERTIES EXPORT_NAME ${lib})
 endforeach()
 include(CMakePackageConfigHelpers)
-install(TARGETS repose_engine repose_analysis repose_io EXPORT reposeTargets ARCHIVE DESTINATION lib)
+install(TARGETS repose_engine repose_scene repose_analysis repose_io EXPORT reposeTargets ARCHIVE DESTINATION lib)
 install(TARGETS repose RUNTIME DESTINATION bin)
-install(DIRECTORY engine analysis io DESTINATION include/repose FILES_MATCHING PATTERN "*.hpp")
+install(DIRECTORY engine scene analysis io DESTINATION include/repose FILES_MATCHING PATTERN "*.hpp")
+install(FILES render/render_request.hpp DESTINATION include/repose/render)  # a scene's render requests: plain data
 install(EXPORT reposeTargets NAMESPACE repose:: DESTINATION lib/cmake/repose)
 configure_package_config_file(cmake/reposeConfig.cmake.in ${CMAKE_BINARY_DIR}/reposeConfig.cmake INSTALL_DESTINATION lib/cmake/repose)
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/reposeConfigVersion.cmake COMPATIBILITY SameMinorVersion)

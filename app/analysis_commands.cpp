@@ -12,8 +12,9 @@
 #include "analysis/window_meter.hpp"
 #include "analysis/profile_fit.hpp"
 #include "analysis/theory.hpp"
+#include "analysis/analysis_spec.hpp"
 #include "commands.hpp"
-#include "engine/json_reader.hpp"
+#include "scene/json_reader.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/run_directory.hpp"
@@ -72,8 +73,8 @@ int measure_command(const MeasureOptions& o) {
     Snapshot first = read_snapshot_vtp(files.front());
     double d_mean = 0;
     for (double d : first.diameter_m) d_mean += d / double(first.size());
-    spec.slice_width_m = scene_analysis.value("slice_width_m", 2.0 * d_mean);
-    spec.slice.column_width_m = scene_analysis.value("column_width_m", d_mean);
+    spec.slice_width_m = scene_analysis.value("slice_width_m", default_slice_width_m(d_mean));
+    spec.slice.column_width_m = scene_analysis.value("column_width_m", default_column_width_m(d_mean));
     spec.slice.chord_fraction = scene_analysis.value("chord_fraction", 0.6);
     spec.slice.s_shape_threshold_deg = scene_analysis.value("s_shape_threshold_deg", 5.0);
     if (o.slice_width_m > 0) spec.slice_width_m = o.slice_width_m;

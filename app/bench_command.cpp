@@ -16,7 +16,7 @@
 #include "engine/engine.hpp"
 #include "engine/fill.hpp"
 #include "engine/run_phases.hpp"
-#include "engine/scene_json.hpp"
+#include "scene/scene_json.hpp"
 #include "io/atomic_file.hpp"
 #include "io/snapshot_vtp.hpp"
 #include "memory.hpp"
@@ -99,12 +99,12 @@ std::string default_cache() {
 // The bed and the constants in LAMMPS's terms (bench/peers/drum.lmp reads them): atom_style
 // sphere data, and `variable` lines. LAMMPS's gran dashpots are per unit effective mass
 // (1/s); ours are N s/m, so they are divided by the pair's and the wall contact's m_eff.
-void export_lammps(const Engine& e, const std::string& dir) {
+void export_lammps(const Engine& e, const std::string& name, const std::string& dir) {
     fs::create_directories(dir);
-    const Scene& s = e.scene();
+    const PhysicsScene& s = e.scene();
     const Snapshot bed = e.snapshot("bench");
     std::string data =
-        "repose settled bed (" + s.name + ")\n\n" + std::to_string(bed.size()) + " atoms\n1 atom types\n\n";
+        "repose settled bed (" + name + ")\n\n" + std::to_string(bed.size()) + " atoms\n1 atom types\n\n";
     char line[256];
     const double R = s.drum.radius_m, L = s.drum.length_m;
     std::snprintf(line, sizeof line,
@@ -241,7 +241,7 @@ nlohmann::json bench_one(long grains, const BenchOptions& o) {
     const double n = double(engine->size()), grain_steps = n * double(steps) * double(engines.size());
     if (!o.export_lammps.empty()) {  // the bed as it was before the timed steps
         Engine fresh(scene, &start_copy);
-        export_lammps(fresh, o.export_lammps);
+        export_lammps(fresh, scene.name, o.export_lammps);
     }
     return {
         {"particles", engine->size()},
@@ -299,7 +299,7 @@ int bench_command(const BenchOptions& o) {
         const double first = results[0]["ns_per_particle_step"];
         for (std::size_t k = 1; k < results.size(); ++k)
             std::printf(
-                "cost per particle-step, %zu / %zu grains: %.2f (O(N) means near 1; the target is within 1.5x)\n",
+                "cost per particle-step, %zu / %zu grains: %.2f (O(N) means near 1; the target is within 1.3x)\n",
                 results[k]["particles"].get<std::size_t>(), results[0]["particles"].get<std::size_t>(),
                 results[k]["ns_per_particle_step"].get<double>() / first);
     }

@@ -10,7 +10,7 @@
 #include "calibration/calibration_session.hpp"
 #include "calibration/calibration_spec.hpp"
 #include "commands.hpp"
-#include "engine/json_reader.hpp"
+#include "scene/json_reader.hpp"
 #include "render/offscreen_canvas.hpp"
 #include "report/mpi_world.hpp"
 #include "report/plan_runs.hpp"

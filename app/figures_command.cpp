@@ -9,8 +9,8 @@
 #include <set>
 
 #include "commands.hpp"
-#include "engine/json_reader.hpp"
-#include "engine/scene_json.hpp"
+#include "scene/json_reader.hpp"
+#include "scene/scene_json.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "render/offscreen_canvas.hpp"

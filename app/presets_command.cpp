@@ -5,7 +5,7 @@
 #include <cstdio>
 
 #include "commands.hpp"
-#include "engine/presets.hpp"
+#include "scene/presets.hpp"
 #include "run/preset_report.hpp"
 
 namespace repose {

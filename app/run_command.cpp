@@ -11,7 +11,7 @@
 #include <functional>
 
 #include "commands.hpp"
-#include "engine/json_reader.hpp"
+#include "scene/json_reader.hpp"
 #include "run/describe.hpp"
 #include "run/preset_report.hpp"
 #include "run/run_session.hpp"
@@ -52,7 +52,7 @@ void print_summary(const RunSession& session, const RunSessionOutcome& done) {
                  report.settle_ran && !report.settled ? " (settle hit settle_max_s before rest)" : "",
                  done.snapshots_written, report.particle_steps_per_second, 100 * engine.max_pair_overlap(),
                  100 * engine.max_wall_overlap());
-    if (engine.scene().analysis.enabled && result.contains("theta_middle_deg")) {
+    if (session.scene().analysis.enabled && result.contains("theta_middle_deg")) {
         auto show = [](const nlohmann::json& e) {
             char buf[64];
             if (e.is_null() || e["value"].is_null()) return std::string("n/a");
@@ -108,7 +108,7 @@ int run_command(const RunOptions& options) {
         return 2;
     }
     session->claim_directory();
-    const Scene& sc = session->engine().scene();
+    const Scene& sc = session->scene();
     if (!options.quiet) {
         print_constants(session->engine(), stderr);
         print_preset_and_model(preset_json(sc), model_json(sc), stderr);

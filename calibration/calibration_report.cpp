@@ -5,7 +5,7 @@
 #include <ctime>
 #include <filesystem>
 
-#include "engine/scene_json.hpp"
+#include "scene/scene_json.hpp"
 #include "io/atomic_file.hpp"
 #include "render/chart_file.hpp"
 #include "render/offscreen_canvas.hpp"

@@ -7,8 +7,8 @@
 #include <map>
 #include <sstream>
 
-#include "engine/json_reader.hpp"
-#include "engine/scene_json.hpp"
+#include "scene/json_reader.hpp"
+#include "scene/scene_json.hpp"
 #include "report/figure_set.hpp"
 
 namespace repose {

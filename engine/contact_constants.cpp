@@ -6,7 +6,7 @@
 #include <cstdio>
 
 #include "contact_law.hpp"
-#include "json_reader.hpp"
+#include "config_error.hpp"
 
 namespace repose {
 
@@ -127,7 +127,7 @@ double stability_limit_h(double zeta, double zeta_t) {
     return lo;
 }
 
-ContactConstants derive_contact_constants(const Scene& scene, double d_min, double d_mean, double d_max) {
+ContactConstants derive_contact_constants(const PhysicsScene& scene, double d_min, double d_mean, double d_max) {
     const ContactSpec& c = scene.contact;
     ContactConstants k;
     const double rho = scene.grains.density_kg_m3;

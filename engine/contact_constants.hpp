@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "scene.hpp"
+#include "physics_scene.hpp"
 
 namespace repose {
 
@@ -103,6 +103,6 @@ struct ContactConstants {
 double grain_mass(double diameter_m, double density_kg_m3);
 
 // Throws ConfigError (naming the key) for targets the explicit integrator cannot honour.
-ContactConstants derive_contact_constants(const Scene& scene, double d_min_m, double d_mean_m, double d_max_m);
+ContactConstants derive_contact_constants(const PhysicsScene& scene, double d_min_m, double d_mean_m, double d_max_m);
 
 }  // namespace repose

@@ -7,7 +7,7 @@
 
 #include "contact_law.hpp"
 #include "fill.hpp"
-#include "json_reader.hpp"
+#include "config_error.hpp"
 
 #include <omp.h>
 
@@ -26,7 +26,7 @@ void permute(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::ve
 }
 }  // namespace
 
-Engine::Engine(const Scene& scene, const std::vector<InitialGrain>* initial)
+Engine::Engine(const PhysicsScene& scene, const std::vector<InitialGrain>* initial)
     : scene_(scene), kernel_(default_force_kernel()) {
     std::vector<InitialGrain> made;  // only when the caller gives none (a copy of a million costs 64 MB)
     if (!initial && scene_.explicit_particles()) {
@@ -50,18 +50,6 @@ Engine::Engine(const Scene& scene, const std::vector<InitialGrain>* initial)
     constants_ = derive_contact_constants(scene_, d_min, d_mean_, d_max);
     padded_gamma_n_ = DampingTable::padded(constants_.pair.gamma_n);
     padded_gamma_t_ = DampingTable::padded(constants_.pair.gamma_t);
-
-    // Resolve the derived defaults so that result.json echoes concrete numbers.
-    const double g = norm(scene_.gravity_m_s2);
-    if (scene_.phases.settle_rms_speed_m_s == 0.0)
-        scene_.phases.settle_rms_speed_m_s = 0.01 * std::sqrt(std::max(g, 1e-12) * d_mean_);
-    if (scene_.output.snapshot_interval_s == 0.0) {
-        double rev = scene_.drum.omega_rpm != 0.0 ? 60.0 / std::abs(scene_.drum.omega_rpm) : 1.0;
-        scene_.output.snapshot_interval_s = rev / 10.0;
-    }
-
-    if (scene_.analysis.slice_width_m == 0.0) scene_.analysis.slice_width_m = 2.0 * d_mean_;
-    if (scene_.analysis.column_width_m == 0.0) scene_.analysis.column_width_m = d_mean_;
 
     walls_.radius_m = scene_.drum.radius_m;
     walls_.length_m = scene_.drum.length_m;
@@ -576,7 +564,7 @@ EngineState Engine::state() const {
     return s;
 }
 
-void check_saved_grains(const Grains& g, const Scene& scene) {
+void check_saved_grains(const Grains& g, const PhysicsScene& scene) {
     const std::size_t n = g.size();
     if (g.velocity.size() != n || g.force.size() != n || g.radius.size() != n || g.inv_mass.size() != n ||
         g.id.size() != n || g.wall_spring[0].size() != n || g.wall_spring[1].size() != n)

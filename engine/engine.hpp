@@ -7,19 +7,13 @@
 #include <vector>
 
 #include "contact_constants.hpp"
+#include "fill.hpp"
 #include "grains.hpp"
 #include "neighbour_list.hpp"
 #include "force_kernel.hpp"
-#include "scene.hpp"
 #include "snapshot.hpp"
 
 namespace repose {
-
-struct InitialGrain {
-    std::uint32_t id;
-    Vec3 position_m, velocity_m_s;
-    double diameter_m;
-};
 
 // Everything the engine needs to continue a run bit-identically: the grains in their
 // current (cell-sorted) order, the Verlet list as built, and the counters.
@@ -44,7 +38,7 @@ class Engine {
 public:
     // Grains come from the scene (explicit list or filling) unless `initial` is given (a
     // saved bed). Throws ConfigError for scenes that cannot be simulated.
-    explicit Engine(const Scene& scene, const std::vector<InitialGrain>* initial = nullptr);
+    explicit Engine(const PhysicsScene& scene, const std::vector<InitialGrain>* initial = nullptr);
 
     // One velocity-Verlet step. Throws SimulationError when a grain's velocity is not
     // finite, or (checked at each neighbour rebuild) a grain's centre has left the drum.
@@ -59,7 +53,7 @@ public:
     double dt() const { return constants_.dt_s; }
     std::size_t size() const { return grains_.size(); }
 
-    const Scene& scene() const { return scene_; }
+    const PhysicsScene& scene() const { return scene_; }
     const ContactConstants& constants() const { return constants_; }
     const Grains& grains() const { return grains_; }
 
@@ -115,7 +109,7 @@ private:
     [[noreturn]] void fail_unstable() const;
     void check_inside() const;
 
-    Scene scene_;
+    PhysicsScene scene_;
     ContactConstants constants_;
     std::vector<double> padded_gamma_n_, padded_gamma_t_;  // the pair damping tables as the force loop reads them
     DrumWalls walls_;
@@ -142,7 +136,7 @@ private:
 // Throws ConfigError when saved grains cannot be `scene`'s: an id twice, a size or a mass
 // its density does not give, a non-finite number, a grain outside the drum. A checkpoint's
 // grains are checked before an engine is built from them, and again by Engine::restore.
-void check_saved_grains(const Grains& grains, const Scene& scene);
+void check_saved_grains(const Grains& grains, const PhysicsScene& scene);
 
 // Throws ConfigError when a saved state cannot be a run of `engine`'s scene: a clock that is
 // not finite or disagrees with the step count, an omega beyond the scene's, and the grain

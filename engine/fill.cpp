@@ -5,7 +5,7 @@
 #include <map>
 
 #include "contact_constants.hpp"
-#include "json_reader.hpp"
+#include "config_error.hpp"
 #include "random.hpp"
 
 namespace repose {
@@ -26,7 +26,7 @@ double draw_one(const GrainSpec& g, Random& rng) {
 }
 }  // namespace
 
-std::vector<double> draw_diameters(const Scene& scene) {
+std::vector<double> draw_diameters(const PhysicsScene& scene) {
     const auto& drum = scene.drum;
     const double target_volume =
         scene.fill.fraction * kPi * drum.radius_m * drum.radius_m * drum.length_m * scene.fill.packing_fraction;
@@ -46,10 +46,10 @@ std::vector<double> draw_diameters(const Scene& scene) {
 }
 
 namespace {
-std::vector<Vec3> lattice_sites(const Scene& scene, std::size_t wanted, double spacing_factor);
+std::vector<Vec3> lattice_sites(const PhysicsScene& scene, std::size_t wanted, double spacing_factor);
 }
 
-std::vector<InitialGrain> lattice_fill(const Scene& scene) {
+std::vector<InitialGrain> lattice_fill(const PhysicsScene& scene) {
     const auto diameters = draw_diameters(scene);
     if (diameters.empty())
         throw ConfigError("fill.fraction = " + std::to_string(scene.fill.fraction) +
@@ -74,7 +74,7 @@ std::vector<InitialGrain> lattice_fill(const Scene& scene) {
 }
 
 namespace {
-std::vector<Vec3> lattice_sites(const Scene& scene, std::size_t wanted, double spacing_factor) {
+std::vector<Vec3> lattice_sites(const PhysicsScene& scene, std::size_t wanted, double spacing_factor) {
     const double R = scene.drum.radius_m, L = scene.drum.length_m;
     const double d_max = scene.grains.max_diameter_m();
     const double spacing = spacing_factor * d_max;

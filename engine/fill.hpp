@@ -2,15 +2,23 @@
 // they start (a loose lattice with per-layer random offsets, so that the bed they settle
 // into is random rather than crystalline).
 #pragma once
+#include <cstdint>
 #include <vector>
 
-#include "engine.hpp"
-#include "scene.hpp"
+#include "physics_scene.hpp"
+#include "snapshot.hpp"
 
 namespace repose {
 
-std::vector<double> draw_diameters(const Scene& scene);      // for the fill fraction
-std::vector<InitialGrain> lattice_fill(const Scene& scene);  // throws ConfigError if it does not fit
+// A grain as a run starts from it: filled, read from a settled bed or given in the scene.
+struct InitialGrain {
+    std::uint32_t id;
+    Vec3 position_m, velocity_m_s;
+    double diameter_m;
+};
+
+std::vector<double> draw_diameters(const PhysicsScene& scene);      // for the fill fraction
+std::vector<InitialGrain> lattice_fill(const PhysicsScene& scene);  // throws ConfigError if it does not fit
 
 // The fraction of the drum's cross-section below the settled bed's surface, from the
 // centre of the top grain of each axial-horizontal column (columns 2 d wide, central 80 %

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "fill.hpp"
-#include "json_reader.hpp"
+#include "config_error.hpp"
 
 namespace repose {
 
@@ -46,7 +46,7 @@ struct PhaseTimer {
 };
 }  // namespace
 
-void check_cursor(const RunCursor& c, const Engine& engine) {
+void check_cursor(const RunCursor& c, const Engine& engine, double snapshot_interval_s) {
     auto refuse = [](const std::string& what) { throw ConfigError("checkpoint: the run's cursor " + what); };
     const double t = engine.time_s(), dt = engine.constants().dt_s;
     for (double v : {c.phase_start_s, c.phase_wall_s, c.settle_peak_rms_m_s, c.next_snapshot_s,
@@ -58,7 +58,7 @@ void check_cursor(const RunCursor& c, const Engine& engine) {
     if (std::abs(phase_time - (t - c.phase_start_s)) > 1e-9 * t + 2 * dt)
         refuse("counts " + std::to_string(c.phase_step) + " steps in a phase of " +
                std::to_string(t - c.phase_start_s) + " s");
-    const double interval = engine.scene().output.snapshot_interval_s;
+    const double interval = snapshot_interval_s;
     if (c.phase == RunCursor::measure &&
         (c.next_snapshot_s < t - interval - dt || c.next_snapshot_s > t + interval + dt))
         refuse("schedules the next snapshot at " + std::to_string(c.next_snapshot_s) +
@@ -78,9 +78,11 @@ double phase_wall_so_far_s(const RunCursor& cursor) {
 
 double revolution_s(double omega_rpm) { return omega_rpm != 0.0 ? 60.0 / std::abs(omega_rpm) : 1.0; }
 
+double default_snapshot_interval_s(double omega_rpm) { return revolution_s(omega_rpm) / 10.0; }
+
 RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& observers, const RunHooks& hooks,
-                     RunCursor& cur) {
-    const Scene& scene = engine.scene();
+                     RunCursor& cur, double snapshot_interval_s) {
+    const PhysicsScene& scene = engine.scene();
     RunReport& report = cur.report;
     const double dt = engine.dt();
     auto stop_here = [&] { return hooks.at_boundary && hooks.at_boundary(cur); };
@@ -113,7 +115,7 @@ RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& obser
             engine.set_omega(0.0);
             PhaseTimer timer("settle", engine, cur);
             const auto check_every = std::uint64_t(std::max(1.0, std::round(1e-3 / dt)));  // every simulated ms
-            const double threshold = scene.phases.settle_rms_speed_m_s;
+            const double threshold = settle_rms_threshold_m_s(scene, engine.mean_diameter_m());
             while (engine.time_s() - cur.phase_start_s < scene.phases.settle_max_s) {
                 if (stop_here()) return interrupted(timer);
                 engine.step();
@@ -170,7 +172,7 @@ RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& obser
             Snapshot s = engine.snapshot("measure");
             for (auto* o : observers) o->on_snapshot(s);
             ++report.snapshots;
-            cur.next_snapshot_s += scene.output.snapshot_interval_s;
+            cur.next_snapshot_s += snapshot_interval_s;
         });
         if (!done) return report;
         enter(RunCursor::done);
@@ -189,11 +191,13 @@ RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& obser
 }
 
 RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& observers,
-                     const std::function<void(const Progress&)>& progress) {
+                     const std::function<void(const Progress&)>& progress, double snapshot_interval_s) {
     RunCursor cursor;
     RunHooks hooks;
     hooks.progress = progress;
-    return run_phases(engine, observers, hooks, cursor);
+    return run_phases(
+        engine, observers, hooks, cursor,
+        snapshot_interval_s > 0 ? snapshot_interval_s : default_snapshot_interval_s(engine.scene().drum.omega_rpm));
 }
 
 }  // namespace repose

@@ -1,6 +1,6 @@
 // The phases of a drum run: settle (no rotation, until the bed is at rest), transient
 // (spinning, revolutions discarded) and measure (spinning, snapshots published to the
-// observers at the scene's interval).
+// observers at the interval the caller gives: the scene's output.snapshot_interval_s).
 #pragma once
 #include <functional>
 #include <string>
@@ -59,10 +59,12 @@ double phase_wall_so_far_s(const RunCursor& cursor);
 // Throws ConfigError when a cursor read from a checkpoint cannot belong to `engine`'s state:
 // a clock that disagrees with the step count, a snapshot time far from now (a snapshot
 // every step), a non-finite or negative number anywhere.
-void check_cursor(const RunCursor& cursor, const Engine& engine);
+void check_cursor(const RunCursor& cursor, const Engine& engine, double snapshot_interval_s);
 
 // One revolution in seconds; a scene at omega = 0 counts a "revolution" as one second.
 double revolution_s(double omega_rpm);
+// The snapshot interval a scene that names none gets: a tenth of a revolution.
+double default_snapshot_interval_s(double omega_rpm);
 
 struct RunHooks {
     std::function<void(const Progress&)> progress;
@@ -74,8 +76,9 @@ struct RunHooks {
 // Runs (or continues, from `cursor`) the phases; on_finish goes to the observers only when
 // the run completes.
 RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& observers, const RunHooks& hooks,
-                     RunCursor& cursor);
+                     RunCursor& cursor, double snapshot_interval_s);
+// A whole run from the start, a snapshot every snapshot_interval_s (0: a tenth of a revolution).
 RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& observers,
-                     const std::function<void(const Progress&)>& progress);
+                     const std::function<void(const Progress&)>& progress, double snapshot_interval_s = 0);
 
 }  // namespace repose

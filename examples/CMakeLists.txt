@@ -11,8 +11,8 @@ endif()
 
 # 1. A scene built in code, the engine through its phases, an observer of one's own.
 add_executable(energy_observer energy_observer.cpp)
-target_link_libraries(energy_observer PRIVATE repose::engine)
+target_link_libraries(energy_observer PRIVATE repose::scene repose::engine)
 
 # 2. A sweep driver: a few scenes run in turn, their angles fitted with the analysis library.
 add_executable(sweep_fit sweep_fit.cpp)
-target_link_libraries(sweep_fit PRIVATE repose::engine repose::analysis)
+target_link_libraries(sweep_fit PRIVATE repose::scene repose::engine repose::analysis)

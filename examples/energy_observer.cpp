@@ -13,7 +13,7 @@
 
 #include "engine/engine.hpp"
 #include "engine/run_phases.hpp"
-#include "engine/scene_json.hpp"
+#include "scene/scene_json.hpp"
 
 namespace {
 
@@ -71,7 +71,8 @@ int main(int argc, char** argv) {
         if (argc > 1) file.open(argv[1]);
         std::ostream& out = argc > 1 ? static_cast<std::ostream&>(file) : std::cout;
         EnergyAndCentre observer(out, scene.grains.density_kg_m3);
-        const repose::RunReport report = repose::run_phases(engine, {&observer}, nullptr);
+        const repose::RunReport report =
+            repose::run_phases(engine, {&observer}, nullptr, scene.output.snapshot_interval_s);
         std::cerr << "energy_observer: fill level " << report.fill_level << ", " << report.particle_steps_per_second
                   << " particle-steps/s\n";
         return out ? 0 : 1;

@@ -15,7 +15,8 @@
 #include "analysis/curve_fits.hpp"
 #include "engine/engine.hpp"
 #include "engine/run_phases.hpp"
-#include "engine/scene_json.hpp"
+#include "scene/resolve_scene.hpp"
+#include "scene/scene_json.hpp"
 
 int main(int argc, char** argv) {
     std::vector<double> omegas;
@@ -34,11 +35,12 @@ int main(int argc, char** argv) {
             };
             const repose::Scene scene = repose::parse_scene(doc);
             repose::Engine engine(scene);
-            // The engine resolves the analysis defaults (slice width 2 d, column width d).
-            const auto& a = engine.scene().analysis;
+            // The defaults that depend on the grains (slice width 2 d, column width d), filled in.
+            const repose::Scene resolved = repose::resolved_for(scene, engine);
+            const auto& a = resolved.analysis;
             repose::AngleMeterSpec spec{a.slice_width_m, {a.column_width_m, a.chord_fraction, a.s_shape_threshold_deg}};
             repose::AngleMeter meter(spec);
-            repose::run_phases(engine, {&meter}, nullptr);
+            repose::run_phases(engine, {&meter}, nullptr, resolved.output.snapshot_interval_s);
             const nlohmann::json r = meter.results();
             const auto& middle = r["theta_middle_deg"];
             if (!middle.is_object() || !middle["value"].is_number()) {

@@ -5,7 +5,7 @@ foreach(target fuzz_scene fuzz_snapshot fuzz_figure_set fuzz_calibration fuzz_ch
   target_include_directories(${target} PRIVATE ${CMAKE_SOURCE_DIR})
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
 endforeach()
-target_link_libraries(fuzz_scene PRIVATE repose_engine)
+target_link_libraries(fuzz_scene PRIVATE repose_scene)
 target_link_libraries(fuzz_snapshot PRIVATE repose_io)
 vtk_module_autoinit(TARGETS fuzz_snapshot MODULES VTK::IOXML)
 # The planner only: no renderer.

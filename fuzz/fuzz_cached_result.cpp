@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string>
 
-#include "engine/json_reader.hpp"
+#include "scene/json_reader.hpp"
 #include "report/cached_result.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -8,7 +8,7 @@
 
 #include "calibration/calibration_spec.hpp"
 #include "calibration/response_surface_search.hpp"
-#include "engine/json_reader.hpp"
+#include "scene/json_reader.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const std::string text(reinterpret_cast<const char*>(data), size);

@@ -13,7 +13,7 @@
 #include <string>
 
 #include "engine/engine.hpp"
-#include "engine/scene_json.hpp"
+#include "scene/scene_json.hpp"
 #include "io/checkpoint.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

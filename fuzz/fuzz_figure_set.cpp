@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string>
 
-#include "engine/json_reader.hpp"
+#include "scene/json_reader.hpp"
 #include "report/figure_data.hpp"
 #include "report/figure_set.hpp"
 #include "report/point_plan.hpp"

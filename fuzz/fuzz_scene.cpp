@@ -6,8 +6,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "engine/json_reader.hpp"
-#include "engine/scene_json.hpp"
+#include "scene/json_reader.hpp"
+#include "scene/scene_json.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const std::string text(reinterpret_cast<const char*>(data), size);

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <map>
 
-#include "engine/scene.hpp"
+#include "scene/scene.hpp"
 #include "io/vtk_lock.hpp"
 #include "render/offscreen_canvas.hpp"
 #include "render/video_encoder.hpp"

@@ -4,8 +4,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "analysis/analysis_spec.hpp"
 #include "analysis/angle_meter.hpp"
 #include "render/offscreen_canvas.hpp"
+#include "render/render_request.hpp"
 
 namespace repose {
 
@@ -31,7 +33,14 @@ std::string view_name(View view) {
     return "?";
 }
 
-const char* view_names() { return "endcap, middle, 3d, profile"; }
+const char* view_names() {
+    static const std::string text = [] {
+        std::string t;
+        for (const auto& n : render_view_names()) t += (t.empty() ? "" : ", ") + n;
+        return t;
+    }();
+    return text.c_str();
+}
 
 SurfaceLine rotated(const SurfaceLine& line, double degrees) {
     SurfaceLine out = line;
@@ -52,8 +61,8 @@ ViewStyle resolved_style(const ViewStyle& style, const Snapshot& s) {
     const double d = mean_diameter_m(s) > 0 ? mean_diameter_m(s) : 0.05 * s.drum_radius_m;
     if (out.endcap_depth_m <= 0) out.endcap_depth_m = 3 * d;
     if (out.middle_thickness_m <= 0) out.middle_thickness_m = 4 * d;
-    if (out.slice_width_m <= 0) out.slice_width_m = 2 * d;
-    if (out.slice.column_width_m <= 0) out.slice.column_width_m = d;
+    if (out.slice_width_m <= 0) out.slice_width_m = default_slice_width_m(d);
+    if (out.slice.column_width_m <= 0) out.slice.column_width_m = default_column_width_m(d);
     if (out.speed_max_m_s <= 0) out.speed_max_m_s = speed_range_m_s(s);
     return out;
 }

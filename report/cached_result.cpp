@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "engine/json_reader.hpp"
-#include "engine/scene_json.hpp"
+#include "scene/json_reader.hpp"
+#include "scene/scene_json.hpp"
 #include "report/run_result.hpp"
 
 namespace repose {

@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <set>
 
-#include "engine/json_reader.hpp"
+#include "scene/json_reader.hpp"
 
 namespace repose {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/json_reader.hpp"
+#include "scene/json_reader.hpp"
 #include "report/json_numbers.hpp"
 #include "report/run_result.hpp"
 #include "version.hpp"

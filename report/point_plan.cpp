@@ -1,6 +1,6 @@
 #include "point_plan.hpp"
 
-#include "engine/run_estimate.hpp"
+#include "scene/run_estimate.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,9 +8,9 @@
 
 #include "engine/contact_constants.hpp"
 #include "engine/fill.hpp"
-#include "engine/json_reader.hpp"
+#include "scene/json_reader.hpp"
 #include "engine/run_phases.hpp"
-#include "engine/scene_json.hpp"
+#include "scene/scene_json.hpp"
 
 namespace repose {
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/scene.hpp"
+#include "scene/scene.hpp"
 #include "report/figure_set.hpp"
 
 namespace repose {

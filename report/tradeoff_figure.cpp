@@ -12,8 +12,8 @@
 #include <map>
 #include <set>
 
-#include "engine/json_reader.hpp"
-#include "engine/scene_json.hpp"
+#include "scene/json_reader.hpp"
+#include "scene/scene_json.hpp"
 #include "report/figure_data.hpp"
 #include "report/json_numbers.hpp"
 #include "report/run_result.hpp"

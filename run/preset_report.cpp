@@ -3,8 +3,8 @@
 #include <cmath>
 #include <string>
 
-#include "engine/presets.hpp"
-#include "engine/scene_json.hpp"
+#include "scene/presets.hpp"
+#include "scene/scene_json.hpp"
 
 namespace repose {
 

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
-#include "engine/scene.hpp"
+#include "scene/scene.hpp"
 
 namespace repose {
 

@@ -8,9 +8,10 @@
 
 #include "analysis/angle_meter.hpp"
 #include "analysis/window_meter.hpp"
-#include "engine/json_reader.hpp"
-#include "engine/run_estimate.hpp"
-#include "engine/scene_json.hpp"
+#include "scene/json_reader.hpp"
+#include "scene/resolve_scene.hpp"
+#include "scene/run_estimate.hpp"
+#include "scene/scene_json.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "io/out_dir_guard.hpp"
@@ -163,25 +164,27 @@ RunSession::RunSession(const RunSessionOptions& options) : options_(options) {
         for (std::size_t i = 0; i < g.size(); ++i)
             grains[i] = {g.id[i], g.position[i], g.velocity[i], 2.0 * g.radius[i]};
         engine_ = std::make_unique<Engine>(scene_, &grains);
-        if (scene_hash(engine_->scene()) != ck.header.value("scene_hash", ""))
+        resolve_derived_defaults(scene_, engine_->mean_diameter_m());
+        if (scene_hash(scene_) != ck.header.value("scene_hash", ""))
             throw ConfigError("--resume " + dir_ +
                               ": the checkpoint's scene resolves differently in this build of repose "
                               "(scene_hash " +
-                              scene_hash(engine_->scene()) + ", checkpoint " + ck.header.value("scene_hash", "") + ")");
+                              scene_hash(scene_) + ", checkpoint " + ck.header.value("scene_hash", "") + ")");
         check_saved_state(ck.engine, *engine_);
         engine_->restore(ck.engine);
         cursor_ = cursor_from_json(ck.header.at("cursor"));
-        check_cursor(cursor_, *engine_);
+        check_cursor(cursor_, *engine_, scene_.output.snapshot_interval_s);
         threads_history_ = ck.header.value("threads_history", nlohmann::json::array());
         resume_observers_ = ck.header.value("observers", nlohmann::json::object());
         amendments_ = ck.header.value("amendments", nlohmann::json::array());
         amendments_carried_ = amendments_.size();
         if (options.measure_rev > 0) {
-            for (const auto& change : amend_measure_rev(document_, resume_observers_, engine_->scene(), cursor_,
+            for (const auto& change : amend_measure_rev(document_, resume_observers_, scene_, cursor_,
                                                         engine_->time_s(), options.measure_rev, dir_))
                 amendments_.push_back(change);
             scene_ = resumed_scene(document_);
             engine_ = std::make_unique<Engine>(scene_, &grains);
+            resolve_derived_defaults(scene_, engine_->mean_diameter_m());
             engine_->restore(ck.engine);
         }
     } else {
@@ -198,8 +201,10 @@ RunSession::RunSession(const RunSessionOptions& options) : options_(options) {
         } else {
             engine_ = std::make_unique<Engine>(scene_);
         }
+        resolve_derived_defaults(scene_, engine_->mean_diameter_m());
     }
-    hash_ = scene_hash(engine_->scene());
+    // The scene as it is echoed: every default that depends on the grains filled in.
+    hash_ = scene_hash(scene_);
 }
 
 RunSession::~RunSession() = default;
@@ -236,7 +241,7 @@ void RunSession::claim_directory() {
 // result.json (with theta_profile.csv and windows/*.json beside it), written last: its
 // presence is what marks the run complete.
 nlohmann::json RunSession::write_results(const RunReport& report, const Observers& o, bool& no_angle) const {
-    const Scene& sc = engine_->scene();
+    const Scene& sc = scene_;
     const std::string& dir = dir_;
     const AnalysisSpec& an = sc.analysis;
     const nlohmann::json preset = preset_json(sc), model = model_json(sc);
@@ -334,7 +339,7 @@ nlohmann::json RunSession::write_results(const RunReport& report, const Observer
 
 RunSessionOutcome RunSession::run() {
     RunSessionOutcome outcome;
-    const Scene& sc = engine_->scene();
+    const Scene& sc = scene_;
     const std::string& dir = dir_;
     // A checkpoint carries the meters' state; only the renderer rebuilds its state (its
     // video frames) from the snapshots published so far, so a scene with renders and
@@ -454,7 +459,7 @@ RunSessionOutcome RunSession::run() {
     };
 
     try {
-        outcome.report = run_phases(*engine_, o.all, hooks, cursor_);
+        outcome.report = run_phases(*engine_, o.all, hooks, cursor_, scene_.output.snapshot_interval_s);
     } catch (const SimulationError& e) {
         outcome.status = RunSessionOutcome::simulation_stopped;
         outcome.message = e.what();

@@ -18,7 +18,7 @@
 
 #include "engine/engine.hpp"
 #include "engine/run_phases.hpp"
-#include "engine/scene.hpp"
+#include "scene/scene.hpp"
 
 namespace repose {
 
@@ -74,6 +74,8 @@ public:
     const std::string& dir() const { return dir_; }
     std::string checkpoint_path() const;
     const Engine& engine() const { return *engine_; }
+    // The scene the run echoes and hashes: as given, with the defaults its grains decide filled in.
+    const Scene& scene() const { return scene_; }
     const RunCursor& cursor() const { return cursor_; }
     // The scene amendments this session made (--measure-rev), in words.
     std::vector<std::string> new_amendments() const;

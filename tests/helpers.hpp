@@ -2,7 +2,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/engine.hpp"
-#include "engine/scene_json.hpp"
+#include "scene/scene_json.hpp"
 
 namespace repose::test {
 

@@ -6,6 +6,7 @@
 #include "analysis/angle_meter.hpp"
 #include "engine/run_phases.hpp"
 #include "helpers.hpp"
+#include "scene/resolve_scene.hpp"
 
 using namespace repose;
 using namespace repose::test;
@@ -33,11 +34,13 @@ json small_scene(const json& extra) {
 }
 
 SmallRun run_small(const json& scene) {
-    Engine e(parse_scene(scene));
-    const AnalysisSpec& an = e.scene().analysis;
+    const Scene s = parse_scene(scene);
+    Engine e(s);
+    const Scene resolved = resolved_for(s, e);
+    const AnalysisSpec& an = resolved.analysis;
     AngleMeter meter({an.slice_width_m, {an.column_width_m, an.chord_fraction, an.s_shape_threshold_deg}});
     SmallRun r;
-    r.report = run_phases(e, {&meter}, nullptr);
+    r.report = run_phases(e, {&meter}, nullptr, resolved.output.snapshot_interval_s);
     r.angles = meter.results();
     r.max_pair = e.max_pair_overlap();
     r.max_wall = e.max_wall_overlap();

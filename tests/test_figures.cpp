@@ -8,7 +8,7 @@
 #include <map>
 
 #include "analysis/curve_fits.hpp"
-#include "engine/json_reader.hpp"
+#include "scene/json_reader.hpp"
 #include "image_baseline.hpp"
 #include "io/atomic_file.hpp"
 #include "render/chart_file.hpp"

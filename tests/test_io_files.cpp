@@ -176,7 +176,7 @@ TEST_CASE("a snapshot path that is not a regular file is refused without reading
 
 // ---- cached results ----------------------------------------------------------------------
 
-#include "engine/json_reader.hpp"
+#include "scene/json_reader.hpp"
 #include "report/cached_result.hpp"
 
 TEST_CASE("every cached result committed with the studies passes the cache check against the scene it was run for",

@@ -6,6 +6,7 @@
 #include "analysis/angle_meter.hpp"
 #include "engine/run_phases.hpp"
 #include "helpers.hpp"
+#include "scene/resolve_scene.hpp"
 #include "render/synthetic_snapshot.hpp"
 
 using namespace repose;
@@ -75,10 +76,12 @@ TEST_CASE("periodic axis: a slab settles, turns and measures a middle angle with
               {"contact", {{"stiffness_n_m", 1000}}},
               {"phases", {{"settle_max_s", 0.3}, {"transient_rev", 0.15}, {"measure_rev", 0.25}}},
               {"output", {{"snapshot_interval_s", 0.04}}}};
-    Engine e(parse_scene(j));
-    const AnalysisSpec& an = e.scene().analysis;
+    const Scene s = parse_scene(j);
+    Engine e(s);
+    const Scene resolved = resolved_for(s, e);
+    const AnalysisSpec& an = resolved.analysis;
     AngleMeter meter({an.slice_width_m, {an.column_width_m, an.chord_fraction, an.s_shape_threshold_deg}});
-    RunReport r = run_phases(e, {&meter}, nullptr);
+    RunReport r = run_phases(e, {&meter}, nullptr, resolved.output.snapshot_interval_s);
     CHECK(r.settled);
     const json angles = meter.results();
     INFO(angles["theta_middle_deg"] << " " << angles["regime"]);

@@ -2,8 +2,8 @@
 // analysis needs (engine/scene_json.cpp).
 #include <catch2/catch.hpp>
 
-#include "engine/presets.hpp"
-#include "engine/scene_json.hpp"
+#include "scene/presets.hpp"
+#include "scene/scene_json.hpp"
 
 using namespace repose;
 using nlohmann::json;

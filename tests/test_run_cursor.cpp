@@ -27,7 +27,7 @@ TEST_CASE("a checkpoint written mid-phase carries the wall seconds the phase has
         return false;
     };
     RunCursor cursor;
-    run_phases(e, {}, hooks, cursor);
+    run_phases(e, {}, hooks, cursor, default_snapshot_interval_s(e.scene().drum.omega_rpm));
     REQUIRE(saved.is_object());
     const double saved_wall_s = saved.at("phase_wall_s").get<double>();
     INFO("phase_wall_s saved at step 20 of the transient: " << saved_wall_s << " s, after a " << pause_s << " s pause");

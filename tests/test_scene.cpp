@@ -3,7 +3,7 @@
 
 #include "engine/contact_constants.hpp"
 #include "engine/engine.hpp"
-#include "engine/scene_json.hpp"
+#include "scene/scene_json.hpp"
 
 using namespace repose;
 using nlohmann::json;

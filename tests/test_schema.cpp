@@ -11,8 +11,8 @@
 #include <map>
 #include <set>
 
-#include "engine/json_reader.hpp"
-#include "engine/scene_json.hpp"
+#include "scene/json_reader.hpp"
+#include "scene/scene_json.hpp"
 
 using namespace repose;
 using nlohmann::json;

@@ -184,7 +184,7 @@ void parse_renders(const JsonReader& out, std::vector<RenderRequest>& renders) {
     for (std::size_t i = 0; i < list.size(); ++i) {
         JsonReader r(list[i], out.path_of("renders") + "[" + std::to_string(i) + "]");
         RenderRequest q;
-        q.view = r.choice("view", q.view, {"endcap", "middle", "3d", "profile"});
+        q.view = r.choice("view", q.view, render_view_names());
         for (const char* key : {"width_px", "height_px"}) {
             const auto v = r.unsigned_integer(key, key[0] == 'w' ? q.width_px : q.height_px);
             if (v < 16 || v > 8192) r.fail(key, "a whole number of pixels in [16, 8192]");

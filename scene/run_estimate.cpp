@@ -6,9 +6,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "contact_constants.hpp"
+#include "engine/contact_constants.hpp"
 #include "json_reader.hpp"
-#include "run_phases.hpp"
+#include "engine/run_phases.hpp"
 
 namespace repose {
 

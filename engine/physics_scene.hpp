@@ -1,6 +1,7 @@
-// The resolved scene: every number in SI units, every default filled in.
-// It is what a JSON scene becomes after scene_json.cpp has checked it, and what
-// result.json echoes. The engine reads nothing else.
+// The physics of a scene: the drum, the grains, their contacts, gravity, the time step, the
+// fill and the phases, every number in SI units. It is what the engine is built from and all
+// it reads; the rest of a scene (what to measure, what to write and draw) is scene/scene.hpp's,
+// which extends this struct. scene/scene_json.cpp checks and fills it from JSON.
 #pragma once
 #include <cstdint>
 #include <optional>
@@ -80,52 +81,7 @@ struct PhaseSpec {
     double measure_rev = 2.0;
 };
 
-// An image series or video that the renderer makes from the snapshot stream during the
-// run (render/render_observer.hpp). Plain data: the engine never draws.
-struct RenderRequest {
-    std::string view = "endcap";  // endcap, middle, 3d, profile
-    int width_px = 1280, height_px = 720;
-    std::string images = "last";  // "every" snapshot, the "last" one, or "none"
-    bool video = false;           // an H.264 MP4 of every snapshot
-    double fps = 10;
-    bool caption = true;
-};
-
-struct OutputSpec {
-    double snapshot_interval_s = 0.0;  // 0: derived, a tenth of a revolution
-    bool snapshots = true;
-    bool settled_bed = true;
-    std::vector<RenderRequest> renders;
-};
-
-// How the angle meter reads the bed (analysis/angle_meter.hpp).
-// A window of the measurement measured on its own (analysis.windows), for the study of
-// what a shorter averaging window, a longer transient or another slice width would give.
-struct AnalysisWindow {
-    std::string name;            // its results: DIR/windows/<name>.json
-    double skip_rev = 0.0;       // revolutions of the measurement skipped first
-    double window_rev = 0.0;     // revolutions it spans; 0: to the end of the measurement
-    double slice_width_m = 0.0;  // 0: the scene's slice width
-};
-
-struct AnalysisSpec {
-    double slice_width_m = 0.0;   // 0: derived, 2 mean diameters
-    double column_width_m = 0.0;  // 0: derived, 1 mean diameter
-    double chord_fraction = 0.6;  // central part of the surface chord used by the line fit
-    double s_shape_threshold_deg = 5.0;
-    bool enabled = true;
-    // What the scene needs measured; drum.axial_boundary "auto" models only that.
-    bool needs_theta_middle = true;
-    bool needs_theta_endcap = true;
-    bool needs_profile = true;    // Theta(z) and its fit (zeta)
-    bool needs_both_caps = true;  // each end cap on its own (else a symmetric profile will do)
-    std::vector<AnalysisWindow> windows;
-};
-
-struct Scene {
-    std::string name = "scene";
-    std::string preset = "balanced";  // engine/presets.hpp: fast, balanced, accurate
-    std::string material;             // engine/materials.hpp: a built-in material, "" for none
+struct PhysicsScene {
     std::uint64_t seed = 1;
     DrumSpec drum;
     GrainSpec grains;
@@ -135,10 +91,12 @@ struct Scene {
     FillSpec fill;
     std::vector<ExplicitParticle> particles;  // non-empty: no filling, used as given
     PhaseSpec phases;
-    OutputSpec output;
-    AnalysisSpec analysis;
 
     bool explicit_particles() const { return !particles.empty(); }
 };
+
+// The settle phase ends below this rms speed: the scene's, or 1 % of sqrt(g d) for mean
+// diameter d when it leaves it 0.
+double settle_rms_threshold_m_s(const PhysicsScene& scene, double mean_diameter_m);
 
 }  // namespace repose

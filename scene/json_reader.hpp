@@ -7,14 +7,10 @@
 #include <stdexcept>
 #include <string>
 
-#include "vec3.hpp"
+#include "engine/config_error.hpp"
+#include "engine/vec3.hpp"
 
 namespace repose {
-
-// Thrown for any bad config; what() is the whole user-facing message.
-struct ConfigError : std::runtime_error {
-    using std::runtime_error::runtime_error;
-};
 
 // Parses text as JSON, reporting syntax errors with line and column.
 nlohmann::json parse_json_text(const std::string& text, const std::string& source_name);
