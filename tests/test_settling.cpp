@@ -35,7 +35,7 @@ TEST_CASE("a half-filled drum settles to a fill level near 0.5 with every grain 
         REQUIRE(x.z + g.radius[i] <= s.drum.length_m + slack);
         REQUIRE(std::isfinite(norm(g.velocity[i])));
     }
-    CHECK(e.rms_speed_m_s() < e.scene().phases.settle_rms_speed_m_s);
+    CHECK(e.rms_speed_m_s() < settle_rms_threshold_m_s(e.scene(), e.mean_diameter_m()));
 }
 
 TEST_CASE("same scene and seed give bit-identical states; another seed does not", "[physics]") {
