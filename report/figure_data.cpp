@@ -358,10 +358,13 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
             const RunResult r = read_run_result(outcomes[i].result);
             const ValueErr e = value_of(r.theta_endcap_deg), m = value_of(r.theta_middle_deg);
             const bool fit_ok = usable_regime(r);
-            if (std::isfinite(e.value))
+            // A point stands for what its scene asks to measure: a shortened half drum run for
+            // its end cap does not stand for the middle of the drum, nor a slab for an end cap.
+            const AnalysisSpec& asked = plan.points[i].scene.analysis;
+            if (std::isfinite(e.value) && asked.needs_theta_endcap)
                 endcap.x.push_back(x), endcap.y.push_back(e.value), endcap.err.push_back(e.err),
                     endcap.in_fit.push_back(fit_ok);
-            if (std::isfinite(m.value))
+            if (std::isfinite(m.value) && asked.needs_theta_middle)
                 middle.x.push_back(x), middle.y.push_back(m.value), middle.err.push_back(m.err),
                     middle.in_fit.push_back(fit_ok);
             if (!fit_ok)

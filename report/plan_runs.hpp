@@ -23,7 +23,11 @@ PlanJobs plan_jobs(const Plan& plan, const std::string& cache_dir);
 
 // Particle-steps the jobs not yet in the cache would take (all of them with `all`).
 double plan_cost(const PlanJobs& jobs, bool all);
-constexpr double kPlanningParticleStepsPerCoreSecond = 1e7;  // the planner's cost model
+// The planner's cost model: the pace of one core of this project's machine (AMD EPYC, the
+// AVX-512 force kernel), measured 2.0e7 at a million grains and 2.2e7 at 29,000 by repose
+// bench and 2.0-2.8e7 by the runs of the paper calibration (2,822-grain slabs): the low end,
+// so that a plan is not optimistic. docs/performance.md has the measurements.
+constexpr double kPlanningParticleStepsPerCoreSecond = 2e7;
 
 // The dry run's listing: every job, what the cache holds of it, the estimated total.
 void print_plan(const Plan& plan, const PlanJobs& jobs, const std::vector<std::string>& warnings);

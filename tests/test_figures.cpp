@@ -192,6 +192,39 @@ TEST_CASE("figure data: the quadratic fit of Theta(Omega) recovers a known law",
     CHECK(theory);
 }
 
+TEST_CASE("figure data: a point stands only for the angles its scene asks for", "[unit][figures]") {
+    // The paper's sets: middle angles from periodic slabs, end caps from shortened half
+    // drums, whose own middle slice (at the mirror) is no middle of the drum.
+    const nlohmann::json sweeps = {
+        {{"name", "middle"},
+         {"vary", {{"drum.omega_rpm", {10, 20, 30}}}},
+         {"set", {{"analysis.needs", {"theta_middle"}}}}},
+        {{"name", "caps"},
+         {"vary", {{"drum.omega_rpm", {10, 20, 30}}}},
+         {"set", {{"drum.axial_boundary", "mirror"}, {"analysis.needs", {"theta_endcap", "profile"}}}}}};
+    const FigureSet fs = parse(tiny_set(sweeps, {{{"kind", "theta_omega"}, {"sweep", {"middle", "caps"}}}}));
+    const Plan plan = plan_points(fs, "r");
+    REQUIRE(plan.points.size() == 6);
+    std::vector<PointOutcome> out(plan.points.size());
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        out[i].ok = true;
+        // Every point's result holds both angles; the slab's end cap and the half drum's
+        // middle are values no figure may draw (99 deg, to be seen if drawn).
+        const bool slab = plan.points[i].scene.drum.periodic_axis;
+        out[i].result = result_with(slab ? 99 : 40, slab ? 35 : 99, 0.2);
+    }
+    const FigureData d = figure_data(fs.figures[0], plan, out);
+    std::size_t endcap_points = 0, middle_points = 0;
+    for (const auto& series : d.series) {
+        if (series.role != "simulation") continue;
+        for (double y : series.y) CHECK(y < 90);
+        if (series.name.find("end caps") != std::string::npos) endcap_points += series.y.size();
+        if (series.name.find("middle") != std::string::npos) middle_points += series.y.size();
+    }
+    CHECK(endcap_points == 3);
+    CHECK(middle_points == 3);
+}
+
 TEST_CASE("figure data: arctan fit of Theta(d) and zeta/R per radius with the piecewise fit", "[unit][figures]") {
     nlohmann::json doc = tiny_set(
         {{{"name", "a"}, {"vary", {{"grains.diameter_m", {0.001, 0.0015, 0.002, 0.0025, 0.003}}}}},
