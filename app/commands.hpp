@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "analysis/measure_window.hpp"
+#include "report/figure_set_session.hpp"
 
 namespace repose {
 
@@ -87,18 +88,7 @@ struct RenderBenchOptions {
 };
 int render_bench_command(const RenderBenchOptions& options);
 
-struct FiguresOptions {
-    std::string path;  // the figure-set JSON
-    std::string out_dir;
-    std::string cache_dir;  // default OUT/cache
-    int jobs = 0;           // runs at once per rank; 0: the CPUs this process may use
-    double checkpoint_every_minutes = 2;
-    bool retry_failed = false;
-    bool dry_run = false;
-    bool quiet = false;
-    std::vector<std::string> overrides;  // "key.path=JSON value" for every point (after the set's own "set")
-    std::string results_revision;        // draw from another build's runs (its results revision); runs nothing
-};
+using FiguresOptions = FigureSetSessionOptions;
 // argc/argv: for MPI_Init when a launcher (mpirun, srun) started the process.
 int figures_command(const FiguresOptions& options, int* argc, char*** argv);
 

@@ -1,0 +1,173 @@
+// A figure set from its file to its report: plan (every point checked before anything
+// runs) -> runs (cached by key, in parallel, over MPI ranks) -> figures -> report.
+#include "figure_set_session.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
+#include "render/offscreen_canvas.hpp"
+#include "report/figure_data.hpp"
+#include "report/figure_plot.hpp"
+#include "report/figure_set.hpp"
+#include "report/plan_runs.hpp"
+#include "report/point_plan.hpp"
+#include "report/point_runner.hpp"
+#include "report/report_writer.hpp"
+#include "scene/json_reader.hpp"
+#include "scene/scene_json.hpp"
+#include "version.hpp"
+
+namespace fs = std::filesystem;
+
+namespace repose {
+
+int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool root = world.rank == 0;
+    const std::string prefix = world.size > 1 ? "[rank " + std::to_string(world.rank) + "] " : "";
+
+    // Keys name the build whose code made the results: this one, or the one asked for.
+    const std::string revision = o.results_revision.empty() ? std::string(REPOSE_RESULTS_REVISION) : o.results_revision;
+    FigureSet set;
+    Plan plan;
+    std::vector<std::string> warnings;
+    try {
+        set = load_figure_set(o.path);
+        for (const auto& assignment : o.overrides) {
+            const auto [path, value] = parse_assignment(assignment);
+            set.set[path] = value;  // after the set's own "set": the command line wins
+        }
+        plan = plan_points(set, revision);  // the code that decides results, not the docs
+        warnings = check_figure_needs(set, plan);
+    } catch (const ConfigError& e) {
+        std::string what = e.what();
+        if (what.rfind(o.path, 0) != 0 && what.rfind("--set", 0) != 0) what = o.path + ": " + what;
+        if (root) std::fprintf(stderr, "repose: figure-set error: %s\n", what.c_str());
+        return 2;
+    }
+    const std::string out = fs::absolute(o.out_dir).lexically_normal().string();
+    const std::string cache =
+        fs::absolute(o.cache_dir.empty() ? out + "/cache" : o.cache_dir).lexically_normal().string();
+
+    const PlanJobs plan_jobs_ = plan_jobs(plan, cache);
+    const auto& jobs = plan_jobs_.jobs;
+    if (o.dry_run) {
+        if (root) print_plan(plan, plan_jobs_, warnings);
+        return 0;
+    }
+    if (revision != REPOSE_RESULTS_REVISION) {
+        // This build's code is not the one that made them: it may draw its runs, never add to them.
+        const std::size_t missing = jobs_missing(plan_jobs_);
+        if (missing) {
+            if (root)
+                std::fprintf(
+                    stderr,
+                    "repose: error: --results-revision %s: %zu of %zu runs are not in the cache %s for that revision, "
+                    "and "
+                    "this build (results revision %s) cannot make them; run the set with a build of that revision "
+                    "(--dry-run lists them)\n",
+                    revision.c_str(), missing, jobs.size(), cache.c_str(), REPOSE_RESULTS_REVISION);
+            return 1;
+        }
+    }
+    if (root) {
+        for (const auto& w : warnings) std::fprintf(stderr, "repose figures: warning: %s\n", w.c_str());
+        std::error_code ec;
+        fs::create_directories(out + "/figures", ec);
+        if (ec) {
+            std::fprintf(stderr, "repose: error: --out %s: cannot create the directory (%s)\n", out.c_str(),
+                         ec.message().c_str());
+            world.active ? (void)mpi_broadcast(world, 1) : (void)0;
+            return 1;
+        }
+        // An interrupted session must not leave an earlier report that looks complete.
+        for (const char* f : {"report.html", "report.md", "values.json", "measured_presets.json"})
+            fs::remove(out + "/" + f, ec);
+        if (!o.quiet)
+            std::fprintf(stderr, "repose figures: %s: %zu points, %zu shared beds; cache %s\n", set.name.c_str(),
+                         plan.points.size(), plan.beds.size(), cache.c_str());
+    }
+    if (mpi_broadcast(world, 0) != 0) return 1;
+
+    RunnerOptions ro;
+    ro.program = o.program.empty() ? fs::read_symlink("/proc/self/exe").string() : o.program;
+    ro.jobs = o.jobs > 0 ? o.jobs : default_jobs(world.local_size);
+    ro.checkpoint_every_minutes = o.checkpoint_every_minutes;
+    ro.retry_failed = o.retry_failed;
+    ro.quiet = o.quiet;
+    ro.prefix = prefix;
+
+    PlanOutcomes ran = run_plan(plan_jobs_, ro, world);
+    if (!root) return 0;
+    std::vector<PointOutcome>& points = ran.points;
+    const std::vector<PointOutcome>& beds = ran.beds;
+    const int signal = ran.signal;
+    const std::size_t interrupted = ran.unfinished;
+    if (signal || interrupted) {
+        std::fprintf(
+            stderr,
+            "repose figures: stopped%s with %zu runs unfinished (their checkpoints are in %s); no report written.\n"
+            "repose figures: continue with the same command; finished runs are not run again\n",
+            signal ? (signal == 15 ? " by SIGTERM" : " by SIGINT") : "", interrupted, cache.c_str());
+        return signal ? 128 + signal : 1;
+    }
+
+    ReportInput in;
+    in.set = &set;
+    in.plan = &plan;
+    in.points = points;
+    in.beds = beds;
+    in.warnings = warnings;
+    in.ranks = world.size;
+    in.jobs = ro.jobs;
+    in.cache_dir = cache;
+    in.results_revision = revision;
+    try {
+        for (const FigureSpec& f : set.figures) {
+            FigureData d = figure_data(f, plan, points);
+            FigureFiles files;
+            if (f.kind == FigureKind::images) {
+                int n = 0;
+                for (const auto& im : d.images) {
+                    const std::string name = "figures/" + f.id + "_" + std::to_string(n++) + "_" + im.view + ".png";
+                    std::error_code ec;
+                    fs::copy_file(im.source, out + "/" + name, fs::copy_options::overwrite_existing, ec);
+                    if (ec) {
+                        d.notes.push_back("image missing: " + im.source + " (" + ec.message() + ")");
+                        continue;
+                    }
+                    files.images.emplace_back(im.point + ": " + im.view + " view", name);
+                }
+            } else {
+                for (const auto& file :
+                     write_figure_files(d, set.chart_width_px, set.chart_height_px, out + "/figures"))
+                    files.charts.push_back("figures/" + file);
+            }
+            in.figures.push_back(std::move(d));
+            in.files.push_back(std::move(files));
+        }
+    } catch (const RenderError& e) {
+        std::fprintf(stderr, "repose: error: drawing the figures: %s\n", e.what());
+        return 1;
+    }
+    in.session_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    write_report(in, out);
+    std::size_t failed = 0, empty = 0;
+    for (const auto& p : points) failed += !p.ok;
+    for (const auto& f : in.figures) empty += f.empty;
+    if (!o.quiet && failed)
+        std::fprintf(stderr, "repose figures: %zu of %zu points failed (see the report)\n", failed, points.size());
+    if (!o.quiet && empty)
+        std::fprintf(stderr, "repose figures: %zu figures have no simulated data (see the report)\n", empty);
+    std::fprintf(stderr, "repose figures: report %s/report.html (also report.md, values.json)\n", out.c_str());
+    return failed ? 4 : 0;
+}
+
+}  // namespace repose

@@ -1,0 +1,30 @@
+// `repose figures` as library code: a figure set from its file to its report, through the
+// plan, the runs (cache, jobs, MPI ranks, checkpoints, resume), the figures and the report.
+// Its messages go to stderr as the command's do; the result is the command's exit status.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "report/mpi_world.hpp"
+
+namespace repose {
+
+struct FigureSetSessionOptions {
+    std::string path;  // the figure-set JSON
+    std::string out_dir;
+    std::string cache_dir;  // default OUT/cache
+    int jobs = 0;           // runs at once per rank; 0: the CPUs this process may use
+    double checkpoint_every_minutes = 2;
+    bool retry_failed = false;
+    bool dry_run = false;
+    bool quiet = false;
+    std::vector<std::string> overrides;  // "key.path=JSON value" for every point (after the set's own "set")
+    std::string results_revision;        // draw from another build's runs (its results revision); runs nothing
+    std::string program;                 // the repose executable each run starts; "": this process's own
+};
+
+// 0 done; 1 an I/O error or runs missing for --results-revision; 2 a bad set; 4 points
+// failed or a figure has no data; 128 + N stopped by signal N (the same call continues).
+int run_figure_set(const FigureSetSessionOptions& options, const MpiWorld& world);
+
+}  // namespace repose
