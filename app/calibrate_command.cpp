@@ -138,8 +138,9 @@ int calibrate_command(const CalibrateOptions& o, int* argc, char*** argv) {
     in.results_revision = so.revision;
     in.cache_dir = so.cache_dir;
     in.session_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    nlohmann::json written;
     try {
-        write_calibration_report(in, out);
+        written = write_calibration_report(in, out);
     } catch (const RenderError& e) {
         std::fprintf(stderr, "repose: error: drawing the calibration's figures: %s\n", e.what());
         return 1;
@@ -154,7 +155,6 @@ int calibrate_command(const CalibrateOptions& o, int* argc, char*** argv) {
     }
     std::fprintf(stderr, "repose calibrate: %s (%s); report %s/report.html, scene %s/calibrated_scene.json\n",
                  search_state_name(search.state()), search.reason().c_str(), out.c_str(), out.c_str());
-    const nlohmann::json written = calibration_values(in);
     if (written.contains("verification_warning"))
         std::fprintf(stderr, "repose calibrate: warning: %s\n",
                      written["verification_warning"].get<std::string>().c_str());

@@ -40,6 +40,12 @@ void wait_passively_with_threads(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    // A results revision as values.json and calibration.json give it.
+    const auto results_revision_check = [](const std::string& s) {
+        return s.size() == 16 && s.find_first_not_of("0123456789abcdef") == std::string::npos
+                   ? std::string()
+                   : "expected 16 lower-case hex digits, e.g. " + std::string(REPOSE_RESULTS_REVISION);
+    };
     wait_passively_with_threads(argc, argv);
     CLI::App app{
         "repose: granular flow in rotating drums (DEM), headless.\n"
@@ -248,11 +254,7 @@ int main(int argc, char** argv) {
             "--results-revision", figures.results_revision,
             "Draw the report from the cache's runs made by a build of this results revision (16 hex digits, as "
             "values.json gives it) instead of this build's own: runs nothing, so every run must be in the cache")
-        ->check([](const std::string& s) {
-            return s.size() == 16 && s.find_first_not_of("0123456789abcdef") == std::string::npos
-                       ? std::string()
-                       : "expected 16 lower-case hex digits, e.g. " + std::string(REPOSE_RESULTS_REVISION);
-        });
+        ->check(results_revision_check);
     figures_cmd->add_option(
         "--set", figures.overrides,
         "Override a scene value of every point, e.g. --set phases.measure_rev=0.5 (JSON value; repeatable; "
@@ -290,11 +292,7 @@ int main(int argc, char** argv) {
                      "Continue a cache made by a build of this results revision (16 hex digits): its runs are reused "
                      "and this build's new runs are keyed under it. Only for a build whose results are known to be "
                      "the same (re-run one cached point and compare: docs/calibration.md); the report names both")
-        ->check([](const std::string& s) {
-            return s.size() == 16 && s.find_first_not_of("0123456789abcdef") == std::string::npos
-                       ? std::string()
-                       : "expected 16 lower-case hex digits, e.g. " + std::string(REPOSE_RESULTS_REVISION);
-        });
+        ->check(results_revision_check);
 
     // Where each command's full story is (the docs ship with the source and the install).
     const std::pair<CLI::App*, const char*> docs[] = {

@@ -215,7 +215,7 @@ nlohmann::json calibration_values(const CalibrationReportInput& in) {
     return v;
 }
 
-void write_calibration_report(const CalibrationReportInput& in, const std::string& dir) {
+nlohmann::json write_calibration_report(const CalibrationReportInput& in, const std::string& dir) {
     namespace fs = std::filesystem;
     const CalibrationSpec& spec = *in.spec;
     const ResponseSurfaceSearch& s = *in.search;
@@ -557,6 +557,7 @@ void write_calibration_report(const CalibrationReportInput& in, const std::strin
     write_file_atomic(dir + "/calibrated_scene.json", calibrated_scene(in).dump(2) + "\n");
     write_file_atomic(dir + "/report.md", to_markdown(doc));
     write_file_atomic(dir + "/report.html", to_html(doc));
+    return values;
 }
 
 }  // namespace repose

@@ -34,6 +34,7 @@ nlohmann::json calibration_values(const CalibrationReportInput& in);
 std::string verification_warning(double chi2_measured, int targets, double chi2_surface, int dof);
 // The base scene at the calibrated values (the last fit's where it did not converge).
 nlohmann::json calibrated_scene(const CalibrationReportInput& in);
-void write_calibration_report(const CalibrationReportInput& in, const std::string& dir);
+// Writes every output; returns calibration.json's values.
+nlohmann::json write_calibration_report(const CalibrationReportInput& in, const std::string& dir);
 
 }  // namespace repose

@@ -21,7 +21,9 @@ std::string fmt(double v) {
 
 }  // namespace
 
-bool verification_agrees(double chi2, int n) { return n > 0 && chi2 <= n + 4 * std::sqrt(2.0 * n); }
+double verification_chi2_limit(int n) { return n + 4 * std::sqrt(2.0 * n); }
+
+bool verification_agrees(double chi2, int n) { return n > 0 && chi2 <= verification_chi2_limit(n); }
 
 const char* search_state_name(SearchState s) {
     switch (s) {
@@ -230,14 +232,12 @@ bool ResponseSurfaceSearch::fit_local(CalibrationFit& out, std::vector<double>& 
     if (n_usable == 0) return false;
     const bool second_order = basis.quadratic();
 
-    // The surface's slope in u at u, and that slope's covariance; on the linear surface exactly
-    // the fitted coefficients.
+    // The surface's slope in u at u, and that slope's covariance (on the linear surface the
+    // fitted coefficients and their covariance, exactly: dx/du is 0 and 1 there).
     auto slope = [&](const TargetSurface& s, const Eigen::VectorXd& u) -> Eigen::VectorXd {
-        if (!second_order) return s.beta.tail(P);
         return basis.dx(u).transpose() * s.beta;
     };
     auto slope_cov = [&](const TargetSurface& s, const Eigen::VectorXd& u) -> Eigen::MatrixXd {
-        if (!second_order) return s.cov.bottomRightCorner(P, P);
         const Eigen::MatrixXd d = basis.dx(u);
         return d.transpose() * s.cov * d;
     };
@@ -509,7 +509,7 @@ void ResponseSurfaceSearch::observe(const std::vector<Evaluation>& evaluations) 
                               fmt(chi2) + " over " + std::to_string(n) + " targets)");
         const std::string missed = "the verifying run at the estimate missed the targets (chi^2 " + fmt(chi2) +
                                    " over " + std::to_string(n) + " targets, more than " +
-                                   fmt(n + 4 * std::sqrt(2.0 * n)) + " allows)";
+                                   fmt(verification_chi2_limit(n)) + " allows)";
         if (restarts_ >= settings_.restarts)
             return finish(SearchState::unverified,
                           missed +

@@ -73,6 +73,7 @@ struct SearchSettings {
 // Does a verifying run agree with its targets? chi2 over n measured targets (the targets' and
 // the run's errors in quadrature) within n + 4 sqrt(2 n), exceeded by honest errors 0.1 % of the time.
 bool verification_agrees(double chi2, int n);
+double verification_chi2_limit(int n);  // n + 4 sqrt(2 n)
 
 struct Sensitivity {
     Eigen::MatrixXd slope, slope_err;  // targets x parameters: d target / d parameter, per unit of it

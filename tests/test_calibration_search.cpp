@@ -27,29 +27,45 @@ struct Outcome {
     std::size_t evaluations;
 };
 
+using Model = std::function<double(double, const std::vector<double>&)>;
+
+// The model at each proposed vector, with noise sigma (and that error bar), at every speed.
+std::vector<Evaluation> evaluate(const std::vector<std::vector<double>>& batch, const Model& model, double sigma,
+                                 std::mt19937& rng, std::normal_distribution<double>& n) {
+    std::vector<Evaluation> out;
+    for (const auto& theta : batch) {
+        Evaluation e;
+        for (double w : kOmega) e.values.push_back({model(w, theta) + sigma * n(rng), sigma});
+        e.cost_core_s = 1;
+        out.push_back(e);
+    }
+    return out;
+}
+
+// Runs a search to its end; the stage of every evaluation, in order.
+std::vector<std::string> run_to_end(ResponseSurfaceSearch& s, const Model& model, double sigma, std::mt19937& rng,
+                                    std::normal_distribution<double>& n) {
+    std::vector<std::string> stages;
+    for (;;) {
+        const auto batch = s.propose();
+        if (batch.empty()) break;
+        stages.insert(stages.end(), batch.size(), s.proposed_stage());
+        s.observe(evaluate(batch, model, sigma, rng, n));
+    }
+    return stages;
+}
+
 // Runs a whole search: targets from `truth` with noise sigma_target, every evaluation with
 // noise sigma_model (and that error bar).
 Outcome calibrate(std::mt19937& rng, const std::vector<FreeParameter>& params, const std::vector<double>& truth,
-                  const std::function<double(double, const std::vector<double>&)>& model, double sigma_target,
-                  double sigma_model, std::size_t max_evaluations = 40) {
+                  const Model& model, double sigma_target, double sigma_model, std::size_t max_evaluations = 40) {
     std::normal_distribution<double> n(0, 1);
     std::vector<Measured> targets;
     for (double w : kOmega) targets.push_back({model(w, truth) + sigma_target * n(rng), sigma_target});
     SearchSettings settings;
     settings.max_evaluations = max_evaluations;
     ResponseSurfaceSearch s(params, targets, settings);
-    for (;;) {
-        const auto batch = s.propose();
-        if (batch.empty()) break;
-        std::vector<Evaluation> out;
-        for (const auto& theta : batch) {
-            Evaluation e;
-            for (double w : kOmega) e.values.push_back({model(w, theta) + sigma_model * n(rng), sigma_model});
-            e.cost_core_s = 1;
-            out.push_back(e);
-        }
-        s.observe(out);
-    }
+    run_to_end(s, model, sigma_model, rng, n);
     const std::size_t evaluations = s.history().size();
     return {std::move(s), evaluations};
 }
@@ -224,14 +240,7 @@ TEST_CASE("calibration search: a curved response gets a quadratic surface and is
     std::vector<Measured> targets;
     for (double w : kOmega) targets.push_back({saturating(w, {0.27, 0.35}), 0.05});
     ResponseSurfaceSearch s(params, targets);
-    const auto star = s.propose();
-    std::vector<Evaluation> out;
-    for (const auto& theta : star) {
-        Evaluation e;
-        for (double w : kOmega) e.values.push_back({saturating(w, theta) + 0.05 * n(rng), 0.05});
-        out.push_back(e);
-    }
-    s.observe(out);
+    s.observe(evaluate(s.propose(), saturating, 0.05, rng, n));
     REQUIRE(s.has_fit());
     CHECK(s.fit().quadratic[0]);
     CHECK(s.fit().linear_chi2 > s.fit().linear_dof + 3 * std::sqrt(2.0 * s.fit().linear_dof));
@@ -247,19 +256,7 @@ TEST_CASE("calibration search: a verifying run that misses starts a new star, th
     settings.max_evaluations = 40;
     ResponseSurfaceSearch s(kTwo, targets, settings);
     std::normal_distribution<double> n(0, 1);
-    std::vector<std::string> stages;
-    for (;;) {
-        const auto batch = s.propose();
-        if (batch.empty()) break;
-        std::vector<Evaluation> out;
-        for (const auto& theta : batch) {
-            Evaluation e;
-            for (double w : kOmega) e.values.push_back({stand_in(w, theta) + 0.1 * n(rng), 0.1});
-            out.push_back(e);
-            stages.push_back(s.proposed_stage());
-        }
-        s.observe(out);
-    }
+    const std::vector<std::string> stages = run_to_end(s, stand_in, 0.1, rng, n);
     CHECK(s.state() == SearchState::unverified);
     CHECK(s.restarts() == 1);
     CHECK(std::count(stages.begin(), stages.end(), "verify") == 2);
@@ -275,21 +272,9 @@ TEST_CASE("calibration search: a verifying run that misses starts a new star, th
     // Told to make no new star, it ends at the first miss.
     settings.restarts = 0;
     ResponseSurfaceSearch once(kTwo, targets, settings);
-    std::size_t verifies = 0;
-    for (;;) {
-        const auto batch = once.propose();
-        if (batch.empty()) break;
-        verifies += once.proposed_stage() == "verify";
-        std::vector<Evaluation> out;
-        for (const auto& theta : batch) {
-            Evaluation e;
-            for (double w : kOmega) e.values.push_back({stand_in(w, theta) + 0.1 * n(rng), 0.1});
-            out.push_back(e);
-        }
-        once.observe(out);
-    }
+    const std::vector<std::string> once_stages = run_to_end(once, stand_in, 0.1, rng, n);
     CHECK(once.state() == SearchState::unverified);
-    CHECK(verifies == 1);
+    CHECK(std::count(once_stages.begin(), once_stages.end(), "verify") == 1);
 }
 
 TEST_CASE("calibration report: a verifying run far off its targets is flagged, whatever the search says",
