@@ -89,10 +89,32 @@ void csv_targets(const nlohmann::json& doc, const std::string& path, const std::
         "an object that maps \"value\" (and optionally \"error\") and scene key paths to CSV columns, e.g. "
         "{\"drum.omega_rpm\": \"x\", \"value\": \"y\", \"error\": \"y_err_low\"}";
     if (!r.has("columns") || !r.raw("columns").is_object()) r.fail("columns", columns_expected);
+    // A column is its name, or {"column": name, "scale": factor} for a table in other units
+    // (the paper's fig_angle.csv gives d in mm: {"column": "x", "scale": 0.001} makes metres).
+    struct ColumnSpec {
+        std::string name;
+        double scale = 1;
+    };
+    std::map<std::string, ColumnSpec> column_specs;
     const nlohmann::json& columns = r.raw("columns");
-    for (auto it = columns.begin(); it != columns.end(); ++it)
-        if (!it.value().is_string())
-            JsonReader(columns, r.path_of("columns")).fail(it.key(), "a CSV column name (a string)");
+    for (auto it = columns.begin(); it != columns.end(); ++it) {
+        JsonReader cr(columns, r.path_of("columns"));
+        const char* column_expected = "a CSV column name (a string) or {\"column\": name, \"scale\": factor}";
+        if (it.value().is_string()) {
+            column_specs[it.key()] = {it.value().get<std::string>(), 1};
+        } else if (it.value().is_object()) {
+            JsonReader sr(it.value(), cr.path_of(it.key()));
+            ColumnSpec c;
+            c.name = sr.string("column", "");
+            if (c.name.empty()) sr.fail("column", "a CSV column name (a string)");
+            c.scale = sr.number("scale", 1);
+            if (!std::isfinite(c.scale) || c.scale == 0) sr.fail("scale", "a finite non-zero factor");
+            sr.reject_unknown_keys();
+            column_specs[it.key()] = c;
+        } else {
+            cr.fail(it.key(), column_expected);
+        }
+    }
     if (!columns.contains("value")) r.fail("columns", std::string(columns_expected) + " (\"value\" is missing)");
     const double fallback_error = r.has("error") ? r.positive("error", NAN) : NAN;
     nlohmann::json rows = nlohmann::json::object(), range = nlohmann::json::object();
@@ -142,7 +164,7 @@ void csv_targets(const nlohmann::json& doc, const std::string& path, const std::
         if (header.empty()) {
             header = cells;
             for (std::size_t k = 0; k < header.size(); ++k) index[header[k]] = k;
-            for (auto it = columns.begin(); it != columns.end(); ++it) column(it.value().get<std::string>(), it.key());
+            for (const auto& [role, c] : column_specs) column(c.name, role);
             for (auto it = rows.begin(); it != rows.end(); ++it) column(it.key(), "(rows)");
             for (auto it = range.begin(); it != range.end(); ++it) column(it.key(), "(range)");
             continue;
@@ -168,25 +190,28 @@ void csv_targets(const nlohmann::json& doc, const std::string& path, const std::
         t.quantity = &quantity;
         t.at = fixed;
         t.origin = where;
-        for (auto it = columns.begin(); it != columns.end(); ++it) {
-            const std::string text = cell(it.value().get<std::string>());
-            const nlohmann::json v = cell_value(text);
-            if (it.key() == "value") {
+        for (const auto& [role, c] : column_specs) {
+            const std::string text = cell(c.name);
+            nlohmann::json v = cell_value(text);
+            if (c.scale != 1 && v.is_number()) v = v.get<double>() * c.scale;
+            if (role == "value") {
                 if (!v.is_number())
-                    throw ConfigError(where + ": column \"" + it.value().get<std::string>() + "\" = \"" + text +
+                    throw ConfigError(where + ": column \"" + c.name + "\" = \"" + text +
                                       "\": expected a number (the value)");
                 t.measured.value = v.get<double>();
-            } else if (it.key() == "error") {
+            } else if (role == "error") {
                 if (v.is_number() && v.get<double>() > 0)
-                    t.measured.error = v.get<double>();
+                    t.measured.error = std::abs(v.get<double>());
                 else if (!v.is_null() && !(v.is_number() && v.get<double>() == 0))
-                    throw ConfigError(where + ": column \"" + it.value().get<std::string>() + "\" = \"" + text +
+                    throw ConfigError(where + ": column \"" + c.name + "\" = \"" + text +
                                       "\": expected a positive number or nothing (the error)");
             } else {
                 if (v.is_null())
-                    throw ConfigError(where + ": column \"" + it.value().get<std::string>() +
-                                      "\" is empty: expected a value of " + it.key());
-                t.at[it.key()] = v;
+                    throw ConfigError(where + ": column \"" + c.name + "\" is empty: expected a value of " + role);
+                if (c.scale != 1 && !v.is_number())
+                    throw ConfigError(where + ": column \"" + c.name + "\" = \"" + text +
+                                      "\": expected a number (it has a scale)");
+                t.at[role] = v;
             }
         }
         if (!std::isfinite(t.measured.error)) t.measured.error = fallback_error;

@@ -1,0 +1,66 @@
+// The calibration file's CSV targets: column mappings, units, and the errors for bad ones.
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+
+#include "calibration/calibration_spec.hpp"
+#include "engine/config_error.hpp"
+
+using namespace repose;
+
+namespace {
+
+// A calibration of friction_pp against a two-row table whose diameters are in mm.
+nlohmann::json calibration_with_columns(const nlohmann::json& columns) {
+    return {{"name", "units"},
+            {"scene", {{"drum", {{"radius_m", 0.035}, {"length_m", 0.05}}}, {"grains", {{"diameter_m", 0.0025}}}}},
+            {"parameters", {{{"key", "contact.friction_pp"}, {"min", 0.05}, {"max", 0.5}, {"start", 0.2}}}},
+            {"targets",
+             {{{"csv", "angles.csv"}, {"quantity", "theta_middle_deg"}, {"columns", columns}, {"error", 0.3}}}}};
+}
+
+std::string table_dir() {
+    const auto dir = std::filesystem::temp_directory_path() / "repose_test_calibration_spec";
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / "angles.csv") << "# d in mm, rpm\nd_mm,rpm,theta,err\n2.5,10,31.0,0.2\n3.0,20,35.5,\n";
+    return dir.string();
+}
+
+}  // namespace
+
+TEST_CASE("calibration file: a CSV column with a scale converts its units", "[unit][calibration]") {
+    const auto spec = parse_calibration(
+        calibration_with_columns({{"grains.diameter_m", {{"column", "d_mm"}, {"scale", 0.001}}},
+                                  {"drum.omega_rpm", "rpm"},
+                                  {"value", "theta"},
+                                  {"error", "err"}}),
+        "units.json", table_dir());
+    REQUIRE(spec.targets.size() == 2);
+    CHECK(spec.targets[0].at["grains.diameter_m"].get<double>() == Approx(0.0025).epsilon(1e-12));
+    CHECK(spec.targets[1].at["grains.diameter_m"].get<double>() == Approx(0.003).epsilon(1e-12));
+    CHECK(spec.targets[0].at["drum.omega_rpm"].get<double>() == 10);
+    CHECK(spec.targets[0].measured.value == 31.0);
+    CHECK(spec.targets[0].measured.error == 0.2);
+    CHECK(spec.targets[1].measured.error == 0.3);  // the row has none: the target's "error"
+    CHECK(spec.groups.size() == 2);                // two conditions, two runs per evaluation
+}
+
+TEST_CASE("calibration file: a bad column mapping names its key", "[unit][calibration]") {
+    const std::string dir = table_dir();
+    auto message = [&](const nlohmann::json& columns) {
+        try {
+            parse_calibration(calibration_with_columns(columns), "units.json", dir);
+        } catch (const ConfigError& e) {
+            return std::string(e.what());
+        }
+        return std::string("(no error)");
+    };
+    using Catch::Matchers::Contains;
+    CHECK_THAT(message({{"grains.diameter_m", {{"column", "d_mm"}, {"scale", 0}}}, {"value", "theta"}}),
+               Contains("columns.grains.diameter_m.scale") && Contains("non-zero"));
+    CHECK_THAT(message({{"grains.diameter_m", {{"scale", 0.001}}}, {"value", "theta"}}),
+               Contains("columns.grains.diameter_m.column"));
+    CHECK_THAT(message({{"grains.diameter_m", {{"column", "d_cm"}, {"scale", 0.01}}}, {"value", "theta"}}),
+               Contains("d_cm") && Contains("d_mm"));
+    CHECK_THAT(message({{"grains.diameter_m", 3}, {"value", "theta"}}), Contains("columns.grains.diameter_m"));
+}
