@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "analysis/measure_window.hpp"
+#include "calibration/calibration_session.hpp"
 #include "report/figure_set_session.hpp"
 
 namespace repose {
@@ -92,17 +93,7 @@ using FiguresOptions = FigureSetSessionOptions;
 // argc/argv: for MPI_Init when a launcher (mpirun, srun) started the process.
 int figures_command(const FiguresOptions& options, int* argc, char*** argv);
 
-struct CalibrateOptions {
-    std::string path;  // the calibration JSON
-    std::string out_dir;
-    std::string cache_dir;  // default OUT/cache
-    int jobs = 0;
-    double checkpoint_every_minutes = 2;
-    bool retry_failed = false;
-    bool dry_run = false;
-    bool quiet = false;
-    std::string adopt_revision;  // key the runs under this results revision (a cache of an earlier build, continued)
-};
+using CalibrateOptions = CalibrationFileOptions;
 int calibrate_command(const CalibrateOptions& options, int* argc, char*** argv);
 
 }  // namespace repose

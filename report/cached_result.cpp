@@ -64,7 +64,7 @@ std::string cached_result_problem(const nlohmann::json& result, const nlohmann::
     } catch (const std::exception&) {
         return "";  // the plan's scene does not parse here: the run itself will say why
     }
-    const std::string d = first_difference(expected, result["scene"], "");
+    const std::string d = first_difference(expected, read_run_result(result).scene, "");
     if (!d.empty()) return "it is the result of another scene (" + d + ")";
     return "";
 }

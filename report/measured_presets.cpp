@@ -51,13 +51,13 @@ nlohmann::json measured_presets(const ReportInput& in) {
             if (row.value("reference", false) && row.contains("reference_result")) {
                 // A kept reference run: its own result.json gives its knobs and scene.
                 if (reference.is_null()) {
-                    const nlohmann::json kept = read_json_file(spec.reference_result);
-                    const nlohmann::json& r = kept["scene"];
+                    const RunResult kept = read_run_result(read_json_file(spec.reference_result));
+                    const nlohmann::json& r = kept.scene;
                     reference = {{"result", spec.reference_result},
                                  {"runs", 1},
                                  {"settings", knobs(r)},
                                  {"particle_steps", row["particle_steps"]},
-                                 {"scene", scene_summary(r, read_run_result(kept).particles_number())},
+                                 {"scene", scene_summary(r, kept.particles_number())},
                                  {"values", nlohmann::json::object()}};
                 }
                 reference["values"][q] = {{"value", row["value"]}, {"err", row["err"]}};

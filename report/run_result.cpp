@@ -65,6 +65,13 @@ RunResult read_run_result(const nlohmann::json& r) {
         for (const auto& p : r["theta_profile"].value("raw", nlohmann::json::array()))
             out.profile_raw.push_back({number_at(p, {"z_m"}), number_at(p, {"theta_deg"}), number_at(p, {"err_deg"})});
     }
+    if (r.contains("window") && r["window"].is_object()) {
+        const nlohmann::json& w = r["window"];
+        out.window.present = true;
+        out.window.skip_rev = w.value("skip_rev", 0.0);
+        out.window.length_rev = number_at(w, {"length_rev"});
+        out.window.slice_width_m = number_at(r, {"analysis", "slice_width_m"});
+    }
     if (r.contains("outputs") && r["outputs"].is_object() && r["outputs"].contains("renders"))
         for (const auto& rr : r["outputs"]["renders"]) {
             ResultRender render;
@@ -96,6 +103,14 @@ std::string run_result_shape_problem(const nlohmann::json& r) {
         return "its result_version is not a format number";
     if (r.contains("result_version") && r["result_version"].get<int>() > kResultVersion)
         return "it is of format " + std::to_string(r["result_version"].get<int>()) + ", newer than this build reads";
+    return "";
+}
+
+std::string kept_result_problem(const nlohmann::json& r, bool need_scene) {
+    const bool scene_ok = r.is_object() && r.contains("scene") && r["scene"].is_object();
+    if (!r.is_object() || (need_scene && !scene_ok) || !r.contains("derived") || !r.contains("observed"))
+        return need_scene ? "expected a repose result.json (with scene, derived and observed)"
+                          : "expected a repose result.json or angles.json (with derived and observed)";
     return "";
 }
 

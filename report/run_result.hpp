@@ -55,6 +55,13 @@ struct RunResult {
     // cost table quotes it.
     double particle_steps_per_second = NAN;
     nlohmann::json phase_wall_seconds;  // {"settle": s, ...}, null when absent
+    // A window of a kept run's snapshots (`repose measure`'s angles.json, the same keys as a
+    // result.json plus these): which revolutions it averaged and its slice width.
+    struct Window {
+        bool present = false;
+        double skip_rev = 0, length_rev = NAN;  // NaN length: to the end
+        double slice_width_m = NAN;
+    } window;
 
     double particles_number() const { return particles.is_number() ? particles.get<double>() : NAN; }
     double steps_number() const { return steps.is_number() ? steps.get<double>() : NAN; }
@@ -68,5 +75,9 @@ RunResult read_run_result(const nlohmann::json& document);
 // Why `document` is not a result.json `repose run` writes (its required keys and their types),
 // or "" when it is.
 std::string run_result_shape_problem(const nlohmann::json& document);
+
+// Why `document` cannot serve as a kept reference (a result.json, or with need_scene false
+// also an angles.json of `repose measure`: both with derived and observed), or "".
+std::string kept_result_problem(const nlohmann::json& document, bool need_scene);
 
 }  // namespace repose

@@ -132,29 +132,23 @@ nlohmann::json load_reference(const std::string& path, std::string& why, bool ne
         why = e.what();
         return nullptr;
     }
-    const bool scene_ok = r.is_object() && r.contains("scene") && r["scene"].is_object();
-    if (!r.is_object() || (need_scene && !scene_ok) || !r.contains("derived") || !r.contains("observed")) {
-        why = need_scene ? "expected a repose result.json (with scene, derived and observed)"
-                         : "expected a repose result.json or angles.json (with derived and observed)";
-        return nullptr;
-    }
+    why = kept_result_problem(r, need_scene);
+    if (!why.empty()) return nullptr;
     return r;
 }
 
 // A kept entry's label: the window of snapshots it averaged (repose measure), else its file.
-std::string kept_label(const nlohmann::json& r, const std::string& path) {
-    if (!r.contains("window") || !r["window"].is_object()) return path;
-    const nlohmann::json& w = r["window"];
+std::string kept_label(const nlohmann::json& document, const std::string& path) {
+    const RunResult::Window w = read_run_result(document).window;
+    if (!w.present) return path;
     char buf[160];
-    const double skip = w.value("skip_rev", 0.0);
-    if (w.contains("length_rev") && w["length_rev"].is_number())
-        std::snprintf(buf, sizeof buf, "%g rev averaged after %g more of transient", w["length_rev"].get<double>(),
-                      skip);
+    if (std::isfinite(w.length_rev))
+        std::snprintf(buf, sizeof buf, "%g rev averaged after %g more of transient", w.length_rev, w.skip_rev);
     else
-        std::snprintf(buf, sizeof buf, "to the end after %g more rev of transient", skip);
+        std::snprintf(buf, sizeof buf, "to the end after %g more rev of transient", w.skip_rev);
     std::string label = buf;
-    if (r.contains("analysis") && r["analysis"].is_object() && r["analysis"].contains("slice_width_m")) {
-        std::snprintf(buf, sizeof buf, ", slices %g mm", 1000 * number_at(r, {"analysis", "slice_width_m"}));
+    if (std::isfinite(w.slice_width_m)) {
+        std::snprintf(buf, sizeof buf, ", slices %g mm", 1000 * w.slice_width_m);
         label += buf;
     }
     return label;
@@ -195,7 +189,7 @@ std::vector<std::string> check_reference_result(const FigureSpec& f, const Plan&
                 "result.json is there");
         return warnings;
     }
-    const nlohmann::json& scene = r["scene"];
+    const nlohmann::json scene = read_run_result(r).scene;
     const nlohmann::json* enabled = find_path(scene, "analysis.enabled");
     if (enabled && enabled->is_boolean() && !enabled->get<bool>())
         throw ConfigError(key + ": its run did not run the angle meter (analysis.enabled = false)");
@@ -383,8 +377,9 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
         ref_row["particle_steps"] = ref.cost;
         ref_row["reference_result"] = f.reference_result;
         ref_row["runs"] = 1;
-        const nlohmann::json* preset = find_path(kept["scene"], "preset");
-        const nlohmann::json* boundary = find_path(kept["scene"], "drum.axial_boundary");
+        const nlohmann::json kept_scene = read_run_result(kept).scene;
+        const nlohmann::json* preset = find_path(kept_scene, "preset");
+        const nlohmann::json* boundary = find_path(kept_scene, "drum.axial_boundary");
         ref_row["preset"] = preset ? *preset : nlohmann::json(nullptr);
         ref_row["axial_boundary"] = boundary ? *boundary : nlohmann::json(nullptr);
     }
