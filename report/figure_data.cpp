@@ -154,8 +154,8 @@ FigureSeries curve(const std::string& name, const std::string& role, double x0, 
 }
 
 void add_paper(FigureData& d, const std::string& file, const std::map<std::string, std::string>& names,
-               double y_scale = 1.0) {
-    int k = 0;
+               double y_scale = 1.0, int first_colour = 0) {
+    int k = first_colour;
     for (const PaperSeries& ps : paper_series(file)) {
         auto it = names.find(ps.name);
         if (it == names.end()) continue;
@@ -169,6 +169,76 @@ void add_paper(FigureData& d, const std::string& file, const std::map<std::strin
     }
 }
 
+std::string fmt(double v, int digits = 3) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    return buf;
+}
+
+// How close in x a repose point must be to a paper point to be compared with it: 1 % (the
+// digitized x are good to about 0.1 %; the paper's speeds are 0.5-3.25 rad/s, 4.77-31.0 rpm,
+// so a point at 20 rpm is not compared with the paper's 19.1).
+constexpr double kCompareRelativeX = 0.01;
+
+// Each simulated series against the paper's series that shows the same quantity, point by
+// point: the difference, in sigma of both errors combined (the paper's where it gives one),
+// and chi^2 over the compared points. pairs: simulated series name -> paper series names.
+void compare_with_paper(FigureData& d, const std::vector<std::pair<std::string, std::string>>& pairs) {
+    auto find = [&](const std::string& name) -> const FigureSeries* {
+        for (const auto& s : d.series)
+            if (s.name == name) return &s;
+        return nullptr;
+    };
+    for (const auto& [sim_name, paper_name] : pairs) {
+        const FigureSeries* sim = find(sim_name);
+        const FigureSeries* paper = find(paper_name);
+        if (!sim || !paper || paper->line) continue;
+        nlohmann::json rows = nlohmann::json::array();
+        double chi2 = 0;
+        std::size_t n = 0;
+        std::vector<bool> used(paper->x.size(), false);
+        for (std::size_t i = 0; i < sim->x.size(); ++i) {
+            std::size_t best = paper->x.size();
+            for (std::size_t j = 0; j < paper->x.size(); ++j) {
+                const double dx = std::abs(paper->x[j] - sim->x[i]);
+                if (dx <= kCompareRelativeX * std::abs(paper->x[j]) &&
+                    (best == paper->x.size() || dx < std::abs(paper->x[best] - sim->x[i])))
+                    best = j;
+            }
+            if (best == paper->x.size()) continue;
+            used[best] = true;
+            const double pe = best < paper->err.size() ? paper->err[best] : 0.0;
+            const double re = i < sim->err.size() ? sim->err[i] : NAN;
+            const double diff = sim->y[i] - paper->y[best];
+            const double sigma_total = std::sqrt((std::isfinite(re) ? re * re : 0.0) + pe * pe);
+            const double sigma = sigma_total > 0 ? diff / sigma_total : NAN;
+            if (std::isfinite(sigma)) chi2 += sigma * sigma, ++n;
+            rows.push_back({{"x", sim->x[i]},
+                            {"x_paper", paper->x[best]},
+                            {"paper", paper->y[best]},
+                            {"paper_err", pe > 0 ? nlohmann::json(pe) : nlohmann::json(nullptr)},
+                            {"repose", sim->y[i]},
+                            {"repose_err", std::isfinite(re) ? nlohmann::json(re) : nlohmann::json(nullptr)},
+                            {"difference", diff},
+                            {"sigma", std::isfinite(sigma) ? nlohmann::json(sigma) : nlohmann::json(nullptr)}});
+        }
+        std::size_t unmatched = 0;
+        for (bool u : used) unmatched += !u;
+        if (rows.empty()) {
+            d.notes.push_back("no point of \"" + sim_name + "\" lies within " + fmt(100 * kCompareRelativeX) +
+                              " % in x of a point of \"" + paper_name + "\": not compared");
+            continue;
+        }
+        d.comparisons.push_back({{"series", sim_name},
+                                 {"paper", paper_name},
+                                 {"rows", rows},
+                                 {"n", n},
+                                 {"chi2", n ? nlohmann::json(chi2) : nlohmann::json(nullptr)},
+                                 {"paper_unmatched", unmatched},
+                                 {"x_tolerance_relative", kCompareRelativeX}});
+    }
+}
+
 std::pair<double, double> x_span(const FigureData& d) {
     double lo = INFINITY, hi = -INFINITY;
     for (const auto& s : d.series)
@@ -176,12 +246,6 @@ std::pair<double, double> x_span(const FigureData& d) {
             for (double x : s.x)
                 if (std::isfinite(x)) lo = std::min(lo, x), hi = std::max(hi, x);
     return {lo, hi};
-}
-
-std::string fmt(double v, int digits = 3) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-    return buf;
 }
 
 }  // namespace
@@ -499,11 +563,17 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
                 add_paper(d, "fig_fit",
                           {{"simulation", "paper: simulation (fig. fit)"},
                            {"experiment_MRI", "paper: MRI experiment (fig. fit)"}});
+                add_paper(d, "fig_mri", {{"nonMRI_endcap", "paper: experiment, end cap (fig. mri)"}}, 1.0, 2);
+                compare_with_paper(d, {{"simulation: middle", "paper: simulation (fig. fit)"},
+                                       {"simulation: middle", "paper: MRI experiment (fig. fit)"},
+                                       {"simulation: end caps", "paper: experiment, end cap (fig. mri)"}});
                 break;
             case FigureKind::theta_d:
                 add_paper(d, "fig_angle",
                           {{"end_cap", "paper: simulation, end cap (fig. angle)"},
                            {"middle", "paper: simulation, middle (fig. angle)"}});
+                compare_with_paper(d, {{"simulation: end caps", "paper: simulation, end cap (fig. angle)"},
+                                       {"simulation: middle", "paper: simulation, middle (fig. angle)"}});
                 break;
             case FigureKind::zeta_r_vs_d_r:
                 add_paper(d, "fig_range",
@@ -511,6 +581,9 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
                            {"R_7cm", "paper: R = 7 cm"},
                            {"R_10.5cm", "paper: R = 10.5 cm"},
                            {"line_zeta_0.28R", "paper: zeta = 0.28 R"}});
+                compare_with_paper(d, {{"simulation: R = 3.5 cm", "paper: R = 3.5 cm"},
+                                       {"simulation: R = 7 cm", "paper: R = 7 cm"},
+                                       {"simulation: R = 10.5 cm", "paper: R = 10.5 cm"}});
                 break;
             case FigureKind::zeta_d_vs_d_r:
                 // The paper's axis is labelled 10x too small (see data/paper/README.md): drawn x 10.
@@ -522,6 +595,9 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
                           10.0);
                 d.notes.push_back(
                     "the paper's zeta/d points are drawn x 10: its axis label is 10x too small (data/paper/README.md)");
+                compare_with_paper(d, {{"simulation: R = 3.5 cm", "paper x 10: R = 3.5 cm"},
+                                       {"simulation: R = 7 cm", "paper x 10: R = 7 cm"},
+                                       {"simulation: R = 10.5 cm", "paper x 10: R = 10.5 cm"}});
                 break;
             case FigureKind::theta_g:
             case FigureKind::zeta_r_vs_g: {
@@ -531,6 +607,7 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
                     s.y.push_back(f.kind == FigureKind::theta_g ? row.theta_deg : row.zeta_over_r);
                 }
                 d.series.push_back(s);
+                compare_with_paper(d, {{"simulation: middle", s.name}, {"simulation", s.name}});
                 break;
             }
             default: break;

@@ -42,6 +42,9 @@ struct FigureData {
     std::vector<std::string> notes;                  // what is missing and why
     std::vector<FigureImage> images;                 // "images" figures
     nlohmann::json table = nlohmann::json::array();  // rows of a figure that also tabulates (tradeoff)
+    // Point by point against the paper: [{series, paper, rows: [{x, x_paper, paper, paper_err,
+    // repose, repose_err, difference, sigma}], n, chi2, paper_unmatched}] (figure_data.cpp).
+    nlohmann::json comparisons = nlohmann::json::array();
     int points = 0, points_failed = 0;
     bool empty = true;  // nothing simulated to show
 };

@@ -86,6 +86,9 @@ std::string cell_text(const nlohmann::json& v) {
 }
 
 std::string fit_params_text(const nlohmann::json& fit) {
+    // A degenerate fit's parameters trade off against each other: numbers that mean nothing
+    // are not shown (values.json keeps them, marked).
+    if (fit.value("degenerate", false)) return "degenerate: no meaningful parameters (see the notes)";
     std::string s;
     for (auto it = fit["params"].begin(); it != fit["params"].end(); ++it) {
         const double v = it.value()["value"].is_number() ? it.value()["value"].get<double>() : NAN;
@@ -93,6 +96,33 @@ std::string fit_params_text(const nlohmann::json& fit) {
         s += (s.empty() ? "" : ", ") + it.key() + " = " + pm(v, e, "%.4g");
     }
     return s;
+}
+
+// A figure's point-by-point comparison with one paper series: its caption and rows.
+struct ComparisonText {
+    std::string caption;
+    std::vector<std::string> columns;
+    std::vector<std::vector<std::string>> rows;
+};
+
+ComparisonText comparison_text(const nlohmann::json& c, const std::string& x_title) {
+    ComparisonText t;
+    const double chi2 = number_at(c, {"chi2"}), n = number_at(c, {"n"}), unmatched = number_at(c, {"paper_unmatched"});
+    t.caption = c["series"].get<std::string>() + " against " + c["paper"].get<std::string>() +
+                ": chi^2 = " + fmt(chi2, "%.3g") + " over " + fmt(n, "%.0f") + " points";
+    if (unmatched > 0)
+        t.caption += fmt(unmatched, "; %.0f paper points have no repose point within ") +
+                     fmt(100 * number_at(c, {"x_tolerance_relative"}), "%g %% in x");
+    t.columns = {x_title, "paper", "repose", "repose - paper", "sigma"};
+    for (const auto& r : c["rows"]) {
+        const double x = number_at(r, {"x"}), xp = number_at(r, {"x_paper"});
+        std::string xs = fmt(x, "%.4g");
+        if (std::abs(x - xp) > 1e-9 * std::abs(xp)) xs += " (paper " + fmt(xp, "%.4g") + ")";
+        t.rows.push_back({xs, pm(number_at(r, {"paper"}), number_at(r, {"paper_err"}), "%.4g"),
+                          pm(number_at(r, {"repose"}), number_at(r, {"repose_err"}), "%.4g"),
+                          fmt(number_at(r, {"difference"}), "%+.3g"), fmt(number_at(r, {"sigma"}), "%+.2f")});
+    }
+    return t;
 }
 
 // Every tradeoff figure of the set side by side, one quantity a column: a row per entry in
@@ -226,6 +256,7 @@ nlohmann::json report_values(const ReportInput& in) {
                            {"notes", f.notes},
                            {"fits", f.fits},
                            {"table", f.table},
+                           {"comparisons", f.comparisons},
                            {"series", series},
                            {"files", in.files[k].charts},
                            {"images", images}});
@@ -311,6 +342,19 @@ void write_report(const ReportInput& in, const std::string& dir) {
                   << md(fit_params_text(fit)) << " | "
                   << fmt(fit["reduced_chi2"].is_number() ? fit["reduced_chi2"].get<double>() : NAN) << " | "
                   << fit["points"] << " |\n";
+            m << "\n";
+        }
+        for (const auto& c : f.comparisons) {
+            const ComparisonText t = comparison_text(c, f.x_title);
+            m << "Point by point: " << md(t.caption) << "\n\n";
+            for (const auto& col : t.columns) m << "| " << md(col) << " ";
+            m << "|\n";
+            for (std::size_t k = 0; k < t.columns.size(); ++k) m << "|---";
+            m << "|\n";
+            for (const auto& row : t.rows) {
+                for (const auto& cell : row) m << "| " << md(cell) << " ";
+                m << "|\n";
+            }
             m << "\n";
         }
         if (!f.table.empty()) {
@@ -401,6 +445,18 @@ void write_report(const ReportInput& in, const std::string& dir) {
                   << html(fit["model"].get<std::string>()) << "</td><td>" << html(fit_params_text(fit)) << "</td><td>"
                   << fmt(fit["reduced_chi2"].is_number() ? fit["reduced_chi2"].get<double>() : NAN) << "</td><td>"
                   << fit["points"] << "</td></tr>\n";
+            h << "</table>\n";
+        }
+        for (const auto& c : f.comparisons) {
+            const ComparisonText t = comparison_text(c, f.x_title);
+            h << "<p>Point by point: " << html(t.caption) << "</p>\n<table><tr>";
+            for (const auto& col : t.columns) h << "<th>" << html(col) << "</th>";
+            h << "</tr>\n";
+            for (const auto& row : t.rows) {
+                h << "<tr>";
+                for (const auto& cell : row) h << "<td>" << html(cell) << "</td>";
+                h << "</tr>\n";
+            }
             h << "</table>\n";
         }
         if (!f.table.empty()) {

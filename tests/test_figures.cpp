@@ -674,3 +674,105 @@ TEST_CASE("tradeoff figure averaged over seeds: a run that knows little counts f
     CHECK_THAT(md, Contains(" (2 of 3 runs) |"));
     CHECK_THAT(md, Contains("| half (mean of 3) | 0.1 | 0.05 | 20 |"));  // the seeds' mean wall time: 10, 20, 30 s
 }
+
+TEST_CASE("figure data: each point compared with the paper's at the same x, in sigma of both errors",
+          "[unit][figures]") {
+    const FigureSet fs = parse(tiny_set({{{"name", "a"}, {"vary", {{"grains.diameter_m", {0.001, 0.0012, 0.0025}}}}}},
+                                        {{{"kind", "theta_d"}, {"sweep", "a"}}}));
+    const Plan plan = plan_points(fs, "r");
+    std::map<std::string, const PaperSeries*> paper;
+    const auto angle = paper_series("fig_angle");
+    for (const auto& s : angle) paper[s.name] = &s;
+    REQUIRE(paper.count("end_cap"));
+    REQUIRE(paper.count("middle"));
+    // The paper's value at the nearest d (within 1 %) plus a known offset; 1.2 mm has no paper point.
+    auto paper_at = [&](const PaperSeries& s, double dmm, double* err) {
+        for (std::size_t j = 0; j < s.x.size(); ++j)
+            if (std::abs(s.x[j] - dmm) <= 0.01 * s.x[j]) {
+                *err = s.err[j];
+                return s.y[j];
+            }
+        *err = 0;
+        return 40.0;
+    };
+    std::vector<PointOutcome> out(plan.points.size());
+    std::vector<double> cap_err(out.size());
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        const double dmm = 1000 * plan.points[i].scene.grains.diameter_m;
+        double middle_err = 0;
+        const double cap = paper_at(*paper["end_cap"], dmm, &cap_err[i]);
+        const double middle = paper_at(*paper["middle"], dmm, &middle_err);
+        out[i].ok = true;
+        out[i].result = result_with(cap + 0.5, middle, 0.2);
+        out[i].result["derived"] = {{"particles", 1000}, {"dt_over_contact_time", 0.05}};
+        out[i].result["observed"] = {{"steps", 1e6}};
+        out[i].result["scene"] = plan.points[i].resolved;
+    }
+    const FigureData d = figure_data(fs.figures[0], plan, out);
+    REQUIRE(d.comparisons.size() == 2);
+    const nlohmann::json& caps = d.comparisons[0];
+    CHECK(caps["series"] == "simulation: end caps");
+    REQUIRE(caps["rows"].size() == 2);  // 1 and 2.5 mm; 1.2 mm lies 20 % from the nearest paper d
+    CHECK(caps["paper_unmatched"].get<int>() == int(paper["end_cap"]->x.size()) - 2);
+    double chi2 = 0;
+    for (const auto& row : caps["rows"]) {
+        const double pe = row["paper_err"].is_number() ? row["paper_err"].get<double>() : 0.0;
+        CHECK(row["difference"].get<double>() == Approx(0.5).margin(1e-9));
+        const double sigma = 0.5 / std::sqrt(0.04 + pe * pe);
+        CHECK(row["sigma"].get<double>() == Approx(sigma).epsilon(1e-9));
+        chi2 += sigma * sigma;
+    }
+    CHECK(caps["chi2"].get<double>() == Approx(chi2).epsilon(1e-9));
+    const nlohmann::json& middle = d.comparisons[1];
+    CHECK(middle["series"] == "simulation: middle");
+    for (const auto& row : middle["rows"]) CHECK(row["difference"].get<double>() == Approx(0).margin(1e-9));
+    CHECK(middle["chi2"].get<double>() == Approx(0).margin(1e-12));
+
+    ReportInput in;
+    in.set = &fs;
+    in.plan = &plan;
+    in.points = out;
+    in.figures.push_back(d);
+    in.files.resize(1);
+    in.beds.resize(plan.beds.size());
+    const std::string md = report_md(in, "paper_comparison");
+    char caption[160];
+    std::snprintf(caption, sizeof caption,
+                  "Point by point: simulation: end caps against paper: simulation, end cap (fig. angle): chi^2 = %.3g "
+                  "over 2 points",
+                  chi2);
+    CHECK_THAT(md, Contains(caption));
+    CHECK_THAT(md, Contains("| d, grain diameter (mm) | paper | repose | repose - paper | sigma |"));
+    CHECK_THAT(md, Contains("| 2.5 (paper 2.499) |"));
+}
+
+TEST_CASE("report: a degenerate fit shows no parameter values", "[unit][figures]") {
+    // Theta linear in d: no saturation, so the arctan's knee runs off and its parameters mean nothing.
+    const FigureSet fs =
+        parse(tiny_set({{{"name", "a"}, {"vary", {{"grains.diameter_m", {0.001, 0.0015, 0.002, 0.0025, 0.003}}}}}},
+                       {{{"kind", "theta_d"}, {"sweep", "a"}}}));
+    const Plan plan = plan_points(fs, "r");
+    std::vector<PointOutcome> out(plan.points.size());
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        const double dmm = 1000 * plan.points[i].scene.grains.diameter_m;
+        out[i].ok = true;
+        out[i].result = result_with(30 + 2 * dmm, 26 + 2 * dmm, 0.05);
+        out[i].result["derived"] = {{"particles", 1000}, {"dt_over_contact_time", 0.05}};
+        out[i].result["observed"] = {{"steps", 1e6}};
+        out[i].result["scene"] = plan.points[i].resolved;
+    }
+    ReportInput in;
+    in.set = &fs;
+    in.plan = &plan;
+    in.points = out;
+    in.figures.push_back(figure_data(fs.figures[0], plan, out));
+    REQUIRE(!in.figures[0].fits.empty());
+    bool any_degenerate = false;
+    for (const auto& fit : in.figures[0].fits) any_degenerate = any_degenerate || fit.value("degenerate", false);
+    REQUIRE(any_degenerate);
+    in.files.resize(1);
+    in.beds.resize(plan.beds.size());
+    const std::string md = report_md(in, "degenerate_fit");
+    CHECK_THAT(md, Contains("degenerate: no meaningful parameters"));
+    CHECK(md.find("a_deg =") == std::string::npos);
+}
