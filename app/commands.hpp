@@ -89,7 +89,9 @@ struct RenderBenchOptions {
 };
 int render_bench_command(const RenderBenchOptions& options);
 
-using FiguresOptions = FigureSetSessionOptions;
+struct FiguresOptions : FigureSetSessionOptions {
+    std::vector<std::string> paths;  // one figure set, or several sharing one cache (each to OUT/<its name>)
+};
 // argc/argv: for MPI_Init when a launcher (mpirun, srun) started the process.
 int figures_command(const FiguresOptions& options, int* argc, char*** argv);
 

@@ -1,4 +1,4 @@
-// `repose figures`: the MPI world around one figure-set session (report/figure_set_session.hpp).
+// `repose figures`: the MPI world around figure-set sessions (report/figure_set_session.hpp).
 #include "commands.hpp"
 #include "report/figure_set_session.hpp"
 #include "report/mpi_world.hpp"
@@ -11,7 +11,7 @@ int figures_command(const FiguresOptions& o, int* argc, char*** argv) {
         MpiWorld& w;
         ~Finish() { mpi_finish(w); }
     } finish{world};
-    return run_figure_set(o, world);
+    return run_figure_sets(o.paths, o, world);
 }
 
 }  // namespace repose

@@ -231,10 +231,16 @@ int main(int argc, char** argv) {
         "figures",
         "Run a figure set (sweeps of scenes, cached by scene hash, in parallel; under mpirun over the ranks) "
         "and draw its figures and report");
-    figures_cmd->add_option("figure_set", figures.path, "Figure-set JSON (see configs/figures/)")
+    figures_cmd
+        ->add_option("figure_set", figures.paths,
+                     "Figure-set JSON (see configs/figures/); several run one after another, each to OUT/<its name>, "
+                     "sharing one cache, and the dry run adds up their cost with shared runs counted once")
         ->required()
         ->check(CLI::ExistingFile);
-    figures_cmd->add_option("--out", figures.out_dir, "Output directory: report.html, report.md, values.json, figures/")
+    figures_cmd
+        ->add_option("--out", figures.out_dir,
+                     "Output directory: report.html, report.md, values.json, figures/ (with several sets, one "
+                     "directory per set in it)")
         ->required();
     figures_cmd->add_option("--cache", figures.cache_dir, "Run cache, shared between figure sets (default OUT/cache)");
     figures_cmd

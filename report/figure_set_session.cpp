@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 
 #include "io/atomic_file.hpp"
@@ -168,6 +169,69 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
         std::fprintf(stderr, "repose figures: %zu figures have no simulated data (see the report)\n", empty);
     std::fprintf(stderr, "repose figures: report %s/report.html (also report.md, values.json)\n", out.c_str());
     return failed ? 4 : 0;
+}
+
+int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessionOptions& o, const MpiWorld& world) {
+    if (paths.size() == 1) {
+        FigureSetSessionOptions one = o;
+        one.path = paths[0];
+        return run_figure_set(one, world);
+    }
+    const bool root = world.rank == 0;
+    const std::string out = fs::absolute(o.out_dir).lexically_normal().string();
+    const std::string cache =
+        fs::absolute(o.cache_dir.empty() ? out + "/cache" : o.cache_dir).lexically_normal().string();
+    std::set<std::string> stems;
+    for (const auto& path : paths)
+        if (!stems.insert(fs::path(path).stem().string()).second) {
+            if (root)
+                std::fprintf(stderr,
+                             "repose: error: two figure sets named %s: each writes to OUT/<file name>, so the names "
+                             "must differ\n",
+                             fs::path(path).stem().c_str());
+            return 2;
+        }
+    // The dry run's total: every run once, whichever sets share it (its cache directory is its key).
+    std::map<std::string, std::pair<double, bool>> runs;  // dir -> (estimate, cached)
+    int status = 0;
+    for (const auto& path : paths) {
+        FigureSetSessionOptions one = o;
+        one.path = path;
+        one.out_dir = out + "/" + fs::path(path).stem().string();
+        one.cache_dir = cache;
+        if (root && o.dry_run) std::printf("== %s\n", path.c_str());
+        const int rc = run_figure_set(one, world);
+        if (rc >= 128) return rc;  // stopped: the same command continues
+        if (rc != 0 && status == 0) status = rc;
+        if (!o.dry_run || rc != 0) continue;
+        try {
+            FigureSet set = load_figure_set(path);
+            for (const auto& assignment : o.overrides) {
+                const auto [key, value] = parse_assignment(assignment);
+                set.set[key] = value;
+            }
+            const std::string revision =
+                o.results_revision.empty() ? std::string(REPOSE_RESULTS_REVISION) : o.results_revision;
+            const PlanJobs pj = plan_jobs(plan_points(set, revision), cache);
+            for (const auto& job : pj.jobs)
+                runs[job.dir] = {job.cost_estimate, outcome_on_disk(job, false).status == JobOutcome::cached};
+        } catch (const ConfigError&) {
+            // run_figure_set has said why
+        }
+    }
+    if (root && o.dry_run) {
+        double total = 0, left = 0;
+        for (const auto& [dir, r] : runs) {
+            total += r.first;
+            if (!r.second) left += r.first;
+        }
+        std::printf(
+            "== all %zu sets together: %zu runs and beds, each counted once: %.3g particle-steps, about %.3g "
+            "core-hours at %.0e particle-steps/s per core (%.3g core-hours not in the cache %s)\n",
+            paths.size(), runs.size(), total, total / kPlanningParticleStepsPerCoreSecond / 3600,
+            kPlanningParticleStepsPerCoreSecond, left / kPlanningParticleStepsPerCoreSecond / 3600, cache.c_str());
+    }
+    return status;
 }
 
 }  // namespace repose

@@ -27,4 +27,12 @@ struct FigureSetSessionOptions {
 // failed or a figure has no data; 128 + N stopped by signal N (the same call continues).
 int run_figure_set(const FigureSetSessionOptions& options, const MpiWorld& world);
 
+// Several figure sets in one call (a campaign): one after another, each to OUT/<its file's
+// stem>, all sharing one cache (default OUT/cache), so a run two sets share runs once. The dry
+// run prints each set's plan and then their total, every run counted once. One path is
+// run_figure_set itself (its report in OUT). Stops at the first set stopped by a signal; else
+// the first non-zero status of the sets (after running them all).
+int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessionOptions& options,
+                    const MpiWorld& world);
+
 }  // namespace repose

@@ -12,11 +12,11 @@ namespace {
 
 // A calibration of friction_pp against a two-row table whose diameters are in mm.
 nlohmann::json calibration_with_columns(const nlohmann::json& columns) {
-    return {{"name", "units"},
-            {"scene", {{"drum", {{"radius_m", 0.035}, {"length_m", 0.05}}}, {"grains", {{"diameter_m", 0.0025}}}}},
-            {"parameters", {{{"key", "contact.friction_pp"}, {"min", 0.05}, {"max", 0.5}, {"start", 0.2}}}},
-            {"targets",
-             {{{"csv", "angles.csv"}, {"quantity", "theta_middle_deg"}, {"columns", columns}, {"error", 0.3}}}}};
+    return {
+        {"name", "units"},
+        {"scene", {{"drum", {{"radius_m", 0.035}, {"length_m", 0.05}}}, {"grains", {{"diameter_m", 0.0025}}}}},
+        {"parameters", {{{"key", "contact.friction_pp"}, {"min", 0.05}, {"max", 0.5}, {"start", 0.2}}}},
+        {"targets", {{{"csv", "angles.csv"}, {"quantity", "theta_middle_deg"}, {"columns", columns}, {"error", 0.3}}}}};
 }
 
 std::string table_dir() {
@@ -29,12 +29,12 @@ std::string table_dir() {
 }  // namespace
 
 TEST_CASE("calibration file: a CSV column with a scale converts its units", "[unit][calibration]") {
-    const auto spec = parse_calibration(
-        calibration_with_columns({{"grains.diameter_m", {{"column", "d_mm"}, {"scale", 0.001}}},
-                                  {"drum.omega_rpm", "rpm"},
-                                  {"value", "theta"},
-                                  {"error", "err"}}),
-        "units.json", table_dir());
+    const auto spec =
+        parse_calibration(calibration_with_columns({{"grains.diameter_m", {{"column", "d_mm"}, {"scale", 0.001}}},
+                                                    {"drum.omega_rpm", "rpm"},
+                                                    {"value", "theta"},
+                                                    {"error", "err"}}),
+                          "units.json", table_dir());
     REQUIRE(spec.targets.size() == 2);
     CHECK(spec.targets[0].at["grains.diameter_m"].get<double>() == Approx(0.0025).epsilon(1e-12));
     CHECK(spec.targets[1].at["grains.diameter_m"].get<double>() == Approx(0.003).epsilon(1e-12));

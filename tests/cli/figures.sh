@@ -119,6 +119,20 @@ n=$(grep -c "started" "$work/b.err" || true)
 grep -q "started omega: drum.omega_rpm = 35" "$work/b.err" || fail "the wrong point ran"
 echo "ok: one changed value runs one point"
 
+# ---- 3a. Two sets in one call share the cache: the dry run counts their shared runs once
+# (tiny's 3 points and 2 beds, and the changed set's one new point), and the run writes one
+# report per set, OUT/<set's file name>, running nothing that is cached.
+"$repose" figures "$tiny" "$work/changed.json" --out "$work/two" --cache "$work/a/cache" --dry-run >"$work/two_dry.txt" 2>&1 \
+  || fail "two sets, dry run, exited $?: $(cat "$work/two_dry.txt")"
+grep -q "== all 2 sets together: 6 runs and beds, each counted once" "$work/two_dry.txt" || fail "the total does not count shared runs once: $(grep '^==' "$work/two_dry.txt")"
+grep -q "(0 core-hours not in the cache" "$work/two_dry.txt" || fail "cached runs counted as to run: $(grep '^==' "$work/two_dry.txt")"
+[ ! -e "$work/two" ] || fail "the dry run wrote $work/two"
+"$repose" figures "$tiny" "$work/changed.json" --out "$work/two" --cache "$work/a/cache" 2>"$work/two.err" || fail "two sets exited $?: $(cat "$work/two.err")"
+if grep -q "started" "$work/two.err"; then fail "two cached sets ran something: $(cat "$work/two.err")"; fi
+[ -s "$work/two/tiny/report.html" ] && [ -s "$work/two/changed/report.html" ] || fail "no report per set in $work/two"
+same_values "$work/a_values.json" "$work/two/tiny/values.json" || fail "the first set of two drew other values"
+echo "ok: two sets in one call, one cache, a report each"
+
 # ---- 4. Stopped sessions resume. A longer single point (~25 s) is stopped a few seconds in.
 variant "$work/long.json" 'd["sweeps"] = [{"name": "omega", "vary": {"drum.omega_rpm": [40]}}]; d["scene"]["phases"]["measure_rev"] = 2.5; d["figures"] = [{"kind": "profiles"}]'
 stop_and_resume() {  # $1 = signal, $2 = out dir

@@ -255,6 +255,13 @@ for set in "$root"/configs/figures/*.json; do
   "$repose" figures "$set" --out "$work/fs-$name" --dry-run > "$work/dry-$name.txt" || fail "figure set $name: --dry-run exited $?"
   grep -q "points" "$work/dry-$name.txt" || fail "figure set $name: no plan printed"
 done
+# Every shipped calibration plans its first batch (nothing runs).
+for cal in "$root"/configs/calibration/*.json; do
+  name=$(basename "$cal" .json)
+  "$repose" calibrate "$cal" --out "$work/cal-$name" --cache "$work/cal-cache-$name" --dry-run > "$work/dry-cal-$name.txt" 2>&1 \
+    || fail "calibration $name: --dry-run exited $?: $(tail -3 "$work/dry-cal-$name.txt")"
+  grep -q "core-hours per evaluation" "$work/dry-cal-$name.txt" || fail "calibration $name: no cost estimate printed"
+done
 "$repose" figures "$root/configs/figures/quick.json" --out "$work/quick" --quiet \
    --set phases.settle_max_s=0.05 --set phases.transient_rev=0.01 --set phases.measure_rev=0.03 \
    --set output.snapshot_interval_s=0.01 || fail "quick.json (shortened) exited $?"
