@@ -53,18 +53,29 @@ std::string utc_now() {
     return buf;
 }
 
-DocSection& DocSection::paragraph(std::string text) {
+DocSection& DocSection::paragraph(std::string text, bool alert) {
     DocBlock b;
     b.kind = DocBlock::paragraph;
     b.text = std::move(text);
+    b.alert = alert;
     blocks.push_back(std::move(b));
     return *this;
 }
-DocSection& DocSection::bullets(std::vector<std::string> items) {
+DocSection& DocSection::bullets(std::vector<std::string> items, bool alert) {
     DocBlock b;
     b.kind = DocBlock::bullets;
     b.items = std::move(items);
+    b.alert = alert;
     if (!b.items.empty()) blocks.push_back(std::move(b));
+    return *this;
+}
+DocSection& DocSection::code_block(std::string summary, std::string code, std::string language) {
+    DocBlock b;
+    b.kind = DocBlock::code;
+    b.text = std::move(summary);
+    b.code_text = std::move(code);
+    b.language = std::move(language);
+    blocks.push_back(std::move(b));
     return *this;
 }
 DocSection& DocSection::table(DocTable t) {
@@ -84,7 +95,17 @@ DocSection& DocSection::figure(std::string caption, std::string png, std::string
     return *this;
 }
 DocSection& ReportDocument::section(std::string title) {
-    sections.push_back({std::move(title), {}});
+    DocSection s;
+    s.title = std::move(title);
+    sections.push_back(std::move(s));
+    return sections.back();
+}
+DocSection& ReportDocument::subsection(std::string title, std::string anchor) {
+    DocSection s;
+    s.title = std::move(title);
+    s.level = 3;
+    s.anchor = std::move(anchor);
+    sections.push_back(std::move(s));
     return sections.back();
 }
 
@@ -92,10 +113,13 @@ std::string to_markdown(const ReportDocument& doc) {
     std::ostringstream m;
     m << "# " << doc.title << "\n\n" << doc.provenance << "\n\n";
     for (const auto& s : doc.sections) {
-        m << "## " << s.title << "\n\n";
+        if (!s.title.empty()) m << std::string(s.level, '#') << " " << s.title << "\n\n";
         for (const auto& b : s.blocks) {
             switch (b.kind) {
-                case DocBlock::paragraph: m << b.text << "\n\n"; break;
+                case DocBlock::paragraph: m << (b.alert ? "**" + b.text + "**" : b.text) << "\n\n"; break;
+                case DocBlock::code:
+                    m << b.text << "\n\n```" << b.language << "\n" << b.code_text << "\n```\n\n";
+                    break;
                 case DocBlock::bullets:
                     for (const auto& i : b.items) m << "- " << i << "\n";
                     m << "\n";
@@ -127,15 +151,24 @@ std::string to_html(const ReportDocument& doc) {
     h << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" << html_escape(doc.title) << "</title>\n"
       << "<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}"
          "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:3px 8px;text-align:left}"
-         "th{background:#eee}img{max-width:100%}figure{margin:1em 0}figcaption{color:#555}</style></head><body>\n"
+         "th{background:#eee}img{max-width:100%}figure{margin:1em 0}figcaption{color:#555}.alert{color:#a40}"
+         "pre{background:#f7f7f7;padding:8px;overflow:auto;font-size:85%}</style></head><body>\n"
       << "<h1>" << html_escape(doc.title) << "</h1>\n<p>" << html_escape(doc.provenance) << "</p>\n";
     for (const auto& s : doc.sections) {
-        h << "<h2>" << html_escape(s.title) << "</h2>\n";
+        if (!s.title.empty())
+            h << "<h" << s.level << (s.anchor.empty() ? "" : " id=\"" + html_escape(s.anchor) + "\"") << ">"
+              << html_escape(s.title) << "</h" << s.level << ">\n";
         for (const auto& b : s.blocks) {
             switch (b.kind) {
-                case DocBlock::paragraph: h << "<p>" << html_escape(b.text) << "</p>\n"; break;
+                case DocBlock::paragraph:
+                    h << (b.alert ? "<p class=\"alert\">" : "<p>") << html_escape(b.text) << "</p>\n";
+                    break;
+                case DocBlock::code:
+                    h << "<details><summary>" << html_escape(b.text) << "</summary><pre>" << html_escape(b.code_text)
+                      << "</pre></details>\n";
+                    break;
                 case DocBlock::bullets:
-                    h << "<ul>\n";
+                    h << (b.alert ? "<ul class=\"alert\">\n" : "<ul>\n");
                     for (const auto& i : b.items) h << "<li>" << html_escape(i) << "</li>\n";
                     h << "</ul>\n";
                     break;

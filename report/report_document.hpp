@@ -1,7 +1,6 @@
-// A report as one document (sections of paragraphs, lists, tables and figures), written
+// A report as one document (sections of paragraphs, lists, tables, figures and code), written
 // out as Markdown and as self-contained HTML from the same model, so that the two cannot
-// drift apart. The calibration report is built on it; the figure-set report still writes
-// its two forms by hand (report_writer.cpp) and is to move here.
+// drift apart. The calibration report and the figure-set report are built on it.
 #pragma once
 #include <string>
 #include <vector>
@@ -14,26 +13,32 @@ struct DocTable {
 };
 
 struct DocBlock {
-    enum Kind { paragraph, bullets, table, figure } kind = paragraph;
-    std::string text;                 // paragraph; figure: caption
+    enum Kind { paragraph, bullets, table, figure, code } kind = paragraph;
+    std::string text;                 // paragraph; figure: caption; code: its summary line
     std::vector<std::string> items;   // bullets
     DocTable rows;                    // table
     std::string image, vector_image;  // figure: paths relative to the report
+    std::string code_text, language;  // code: the text, shown as is (HTML: folded under its summary)
+    bool alert = false;               // paragraph, bullets: what the reader must not miss (a failure, a warning)
 };
 
 struct DocSection {
-    std::string title;
+    std::string title;   // "": no heading (the text under the title)
+    int level = 2;       // 2: a section, 3: a subsection
+    std::string anchor;  // HTML id, optional
     std::vector<DocBlock> blocks;
-    DocSection& paragraph(std::string text);
-    DocSection& bullets(std::vector<std::string> items);
+    DocSection& paragraph(std::string text, bool alert = false);
+    DocSection& bullets(std::vector<std::string> items, bool alert = false);
     DocSection& table(DocTable t);
     DocSection& figure(std::string caption, std::string png, std::string svg = "");
+    DocSection& code_block(std::string summary, std::string code, std::string language = "");
 };
 
 struct ReportDocument {
     std::string title, provenance;
     std::vector<DocSection> sections;
     DocSection& section(std::string title);
+    DocSection& subsection(std::string title, std::string anchor = "");
 };
 
 std::string to_markdown(const ReportDocument& doc);

@@ -23,10 +23,6 @@ std::string fmt(double v, const char* f = "%.3g") { return number_text(v, f); }
 
 std::string pm(double v, double e, const char* f = "%.2f") { return plus_minus_text(v, e, f); }
 
-std::string html(const std::string& s) { return html_escape(s); }
-
-std::string md(const std::string& s) { return markdown_cell(s); }
-
 // One row per point of what the report's tables show.
 struct Row {
     std::string label, status;
@@ -300,218 +296,78 @@ void write_report(const ReportInput& in, const std::string& dir) {
                                               " (this build's is " + REPOSE_RESULTS_REVISION + ")"
                                         : std::string());
 
-    // ---- Markdown
-    std::ostringstream m;
-    m << "# " << title << "\n\n" << provenance << "\n\n" << summary << "\n\n";
-    if (!in.warnings.empty()) {
-        m << "## Warnings\n\n";
-        for (const auto& w : in.warnings) m << "- " << md(w) << "\n";
-        m << "\n";
-    }
+    ReportDocument doc;
+    doc.title = title;
+    doc.provenance = provenance;
+    doc.section("").paragraph(summary);
+    if (!in.warnings.empty()) doc.section("Warnings").bullets(in.warnings, true);
     const SummaryTable summary_table = tradeoff_summary(in, rows);
-    if (!summary_table.rows.empty()) {
-        m << "## Speed against accuracy: every quantity\n\nErrors are |value - reference| ± the combined error bar; * "
-             "marks "
-             "that quantity's Pareto front; a reference row shows its own values.\n\n";
-        for (const auto& c : summary_table.columns) m << "| " << md(c) << " ";
-        m << "|\n";
-        for (std::size_t c = 0; c < summary_table.columns.size(); ++c) m << "|---";
-        m << "|\n";
-        for (const auto& row : summary_table.rows) {
-            for (const auto& cell : row) m << "| " << md(cell) << " ";
-            m << "|\n";
-        }
-        m << "\n";
-    }
-    m << "## Figures\n\n";
+    if (!summary_table.rows.empty())
+        doc.section("Speed against accuracy: every quantity")
+            .paragraph(
+                "Errors are |value - reference| ± the combined error bar; * marks that quantity's Pareto front; a "
+                "reference row shows its own values.")
+            .table({summary_table.columns, summary_table.rows});
+    doc.section("Figures");
     for (std::size_t k = 0; k < in.figures.size(); ++k) {
         const FigureData& f = in.figures[k];
-        m << "### " << md(f.title) << " (`" << f.id << "`)\n\n";
-        if (f.empty) m << "**No simulated data in this figure.**\n\n";
-        if (!in.files[k].charts.empty())
-            m << "![" << md(f.title) << "](" << in.files[k].charts[0] << ")  \nVector: [" << in.files[k].charts[1]
-              << "](" << in.files[k].charts[1] << ")\n\n";
-        for (const auto& im : in.files[k].images)
-            m << "![" << md(im.first) << "](" << im.second << ")  \n" << md(im.first) << "\n\n";
-        for (const auto& n : f.notes) m << "- " << md(n) << "\n";
-        if (!f.notes.empty()) m << "\n";
+        DocSection& s = doc.subsection(f.title + " (" + f.id + ")", f.id);
+        if (f.empty) s.paragraph("No simulated data in this figure.", true);
+        if (!in.files[k].charts.empty()) s.figure(f.title, in.files[k].charts[0], in.files[k].charts[1]);
+        for (const auto& im : in.files[k].images) s.figure(im.first, im.second);
+        s.bullets(f.notes, true);
         if (!f.fits.empty()) {
-            m << "| fit | model | parameters | reduced chi^2 | points |\n|---|---|---|---|---|\n";
+            DocTable t{{"fit", "model", "parameters", "reduced chi^2", "points"}, {}};
             for (const auto& fit : f.fits)
-                m << "| " << md(fit["name"].get<std::string>()) << " | " << md(fit["model"].get<std::string>()) << " | "
-                  << md(fit_params_text(fit)) << " | "
-                  << fmt(fit["reduced_chi2"].is_number() ? fit["reduced_chi2"].get<double>() : NAN) << " | "
-                  << fit["points"] << " |\n";
-            m << "\n";
+                t.rows.push_back({fit["name"].get<std::string>(), fit["model"].get<std::string>(), fit_params_text(fit),
+                                  fmt(fit["reduced_chi2"].is_number() ? fit["reduced_chi2"].get<double>() : NAN),
+                                  fit["points"].dump()});
+            s.table(std::move(t));
         }
         for (const auto& c : f.comparisons) {
             const ComparisonText t = comparison_text(c, f.x_title);
-            m << "Point by point: " << md(t.caption) << "\n\n";
-            for (const auto& col : t.columns) m << "| " << md(col) << " ";
-            m << "|\n";
-            for (std::size_t k = 0; k < t.columns.size(); ++k) m << "|---";
-            m << "|\n";
-            for (const auto& row : t.rows) {
-                for (const auto& cell : row) m << "| " << md(cell) << " ";
-                m << "|\n";
-            }
-            m << "\n";
+            s.paragraph("Point by point: " + t.caption).table({t.columns, t.rows});
         }
         if (!f.table.empty()) {
-            const auto cols = table_columns(f.table);
-            for (const auto& c : cols) m << "| " << c << " ";
-            m << "|\n";
-            for (std::size_t c = 0; c < cols.size(); ++c) m << "|---";
-            m << "|\n";
+            DocTable t{table_columns(f.table), {}};
             for (const auto& row : f.table) {
-                for (const auto& c : cols) m << "| " << md(cell_text(row.value(c, nlohmann::json(nullptr)))) << " ";
-                m << "|\n";
+                std::vector<std::string> cells;
+                for (const auto& c : t.columns) cells.push_back(cell_text(row.value(c, nlohmann::json(nullptr))));
+                t.rows.push_back(std::move(cells));
             }
-            m << "\n";
+            s.table(std::move(t));
         }
     }
-    m << "## Points: measured values\n\n| point | Theta end caps (deg) | Theta middle (deg) | dTheta (deg) | zeta (cm) "
-         "| Theta_inf (deg) | regime | status |\n|---|---|---|---|---|---|---|---|\n";
-    for (const Row& w : rows)
-        m << "| " << md(w.label) << " | " << pm(w.endcap, w.endcap_err) << " | " << pm(w.middle, w.middle_err) << " | "
-          << pm(w.dtheta, w.dtheta_err) << " | " << pm(w.zeta_cm, w.zeta_err_cm, "%.3g") << " | "
-          << pm(w.inf, w.inf_err) << " | " << w.regime << " | " << md(w.status) << " |\n";
-    m << "\n## Speed and accuracy settings\n\n| point | k_n (N/m) | dt / t_c | transient (rev) | measured (rev) | "
-         "slice (mm) | L (cm) | axial boundary | shared bed |\n|---|---|---|---|---|---|---|---|---|\n";
-    for (const Row& w : rows)
-        m << "| " << md(w.label) << " | " << fmt(w.k_n) << " | " << fmt(w.dt_over_tc) << " | " << fmt(w.transient_rev)
-          << " | " << fmt(w.measure_rev) << " | " << fmt(w.slice_mm) << " | " << fmt(w.length_cm) << " | " << w.boundary
-          << " | " << (w.shared_bed ? "yes" : "no") << " |\n";
-    m << "\n## Cost\n\n| point | grains | steps | wall (s) | cached |\n|---|---|---|---|---|\n";
-    for (const Row& w : rows)
-        m << "| " << md(w.label) << " | " << fmt(w.particles, "%.0f") << " | " << fmt(w.steps, "%.0f") << " | "
-          << fmt(w.wall_s, "%.1f") << " | " << (w.cached ? "yes" : "no") << " |\n";
-    m << "\n## Resolved scenes\n\n";
+    DocTable measured{{"point", "Theta end caps (deg)", "Theta middle (deg)", "dTheta (deg)", "zeta (cm)",
+                       "Theta_inf (deg)", "regime", "status"},
+                      {}};
+    DocTable settings{{"point", "k_n (N/m)", "dt / t_c", "transient (rev)", "measured (rev)", "slice (mm)", "L (cm)",
+                       "axial boundary", "shared bed"},
+                      {}};
+    DocTable cost{{"point", "grains", "steps", "wall (s)", "cached"}, {}};
+    for (const Row& w : rows) {
+        measured.rows.push_back({w.label, pm(w.endcap, w.endcap_err), pm(w.middle, w.middle_err),
+                                 pm(w.dtheta, w.dtheta_err), pm(w.zeta_cm, w.zeta_err_cm, "%.3g"), pm(w.inf, w.inf_err),
+                                 w.regime, w.status});
+        settings.rows.push_back({w.label, fmt(w.k_n), fmt(w.dt_over_tc), fmt(w.transient_rev), fmt(w.measure_rev),
+                                 fmt(w.slice_mm), fmt(w.length_cm), w.boundary, w.shared_bed ? "yes" : "no"});
+        cost.rows.push_back(
+            {w.label, fmt(w.particles, "%.0f"), fmt(w.steps, "%.0f"), fmt(w.wall_s, "%.1f"), w.cached ? "yes" : "no"});
+    }
+    doc.section("Points: measured values").table(std::move(measured));
+    doc.section("Speed and accuracy settings").table(std::move(settings));
+    doc.section("Cost").table(std::move(cost));
+    DocSection& scenes = doc.section("Resolved scenes");
     for (std::size_t i = 0; i < plan.points.size(); ++i)
-        m << "### " << md(plan.points[i].label) << "\n\nkey `" << plan.points[i].key << "`, run directory `"
-          << in.points[i].dir << "`\n\n```json\n"
-          << plan.points[i].resolved.dump(2) << "\n```\n\n";
-    m << "Every number above is in values.json.\n";
-
-    // ---- HTML
-    std::ostringstream h;
-    h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>" << html(title) << "</title>\n"
-      << "<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}"
-         "table{border-collapse:collapse;margin:1em 0;font-size:90%}td,th{border:1px solid #ccc;padding:3px "
-         "6px;text-align:left}"
-         "th{background:#f0f0f0}img{max-width:100%;border:1px solid "
-         "#ddd}.warn{color:#a40}.empty{color:#b00;font-weight:bold}"
-         "pre{background:#f7f7f7;padding:8px;overflow:auto;font-size:85%}figure{margin:1.5em 0}</style></head><body>\n";
-    h << "<h1>" << html(title) << "</h1>\n<p>" << html(provenance) << "</p>\n<p>" << html(summary) << "</p>\n";
-    if (!in.warnings.empty()) {
-        h << "<h2>Warnings</h2><ul>";
-        for (const auto& w : in.warnings) h << "<li class=\"warn\">" << html(w) << "</li>";
-        h << "</ul>\n";
-    }
-    if (!summary_table.rows.empty()) {
-        h << "<h2>Speed against accuracy: every quantity</h2>\n<p>Errors are |value - reference| &plusmn; the combined "
-             "error "
-             "bar; * marks that quantity's Pareto front; a reference row shows its own values.</p>\n<table><tr>";
-        for (const auto& c : summary_table.columns) h << "<th>" << html(c) << "</th>";
-        h << "</tr>\n";
-        for (const auto& row : summary_table.rows) {
-            h << "<tr>";
-            for (const auto& cell : row) h << "<td>" << html(cell) << "</td>";
-            h << "</tr>\n";
-        }
-        h << "</table>\n";
-    }
-    h << "<h2>Figures</h2>\n";
-    for (std::size_t k = 0; k < in.figures.size(); ++k) {
-        const FigureData& f = in.figures[k];
-        h << "<figure id=\"" << f.id << "\"><h3>" << html(f.title) << "</h3>\n";
-        if (f.empty) h << "<p class=\"empty\">No simulated data in this figure.</p>\n";
-        if (!in.files[k].charts.empty())
-            h << "<img src=\"" << in.files[k].charts[0] << "\" alt=\"" << html(f.title) << "\"><br><a href=\""
-              << in.files[k].charts[1] << "\">SVG</a> &middot; <a href=\"" << in.files[k].charts[0] << "\">PNG</a>\n";
-        for (const auto& im : in.files[k].images)
-            h << "<figure><img src=\"" << im.second << "\" alt=\"" << html(im.first) << "\"><figcaption>"
-              << html(im.first) << "</figcaption></figure>\n";
-        if (!f.notes.empty()) {
-            h << "<ul>";
-            for (const auto& n : f.notes) h << "<li class=\"warn\">" << html(n) << "</li>";
-            h << "</ul>\n";
-        }
-        if (!f.fits.empty()) {
-            h << "<table><tr><th>fit</th><th>model</th><th>parameters</th><th>reduced "
-                 "&chi;&sup2;</th><th>points</th></tr>\n";
-            for (const auto& fit : f.fits)
-                h << "<tr><td>" << html(fit["name"].get<std::string>()) << "</td><td>"
-                  << html(fit["model"].get<std::string>()) << "</td><td>" << html(fit_params_text(fit)) << "</td><td>"
-                  << fmt(fit["reduced_chi2"].is_number() ? fit["reduced_chi2"].get<double>() : NAN) << "</td><td>"
-                  << fit["points"] << "</td></tr>\n";
-            h << "</table>\n";
-        }
-        for (const auto& c : f.comparisons) {
-            const ComparisonText t = comparison_text(c, f.x_title);
-            h << "<p>Point by point: " << html(t.caption) << "</p>\n<table><tr>";
-            for (const auto& col : t.columns) h << "<th>" << html(col) << "</th>";
-            h << "</tr>\n";
-            for (const auto& row : t.rows) {
-                h << "<tr>";
-                for (const auto& cell : row) h << "<td>" << html(cell) << "</td>";
-                h << "</tr>\n";
-            }
-            h << "</table>\n";
-        }
-        if (!f.table.empty()) {
-            const auto cols = table_columns(f.table);
-            h << "<table><tr>";
-            for (const auto& c : cols) h << "<th>" << html(c) << "</th>";
-            h << "</tr>\n";
-            for (const auto& row : f.table) {
-                h << "<tr>";
-                for (const auto& c : cols)
-                    h << "<td>" << html(cell_text(row.value(c, nlohmann::json(nullptr)))) << "</td>";
-                h << "</tr>\n";
-            }
-            h << "</table>\n";
-        }
-        h << "</figure>\n";
-    }
-    h << "<h2>Points: measured values</h2>\n<table><tr><th>point</th><th>&Theta; end caps (deg)</th><th>&Theta; middle "
-         "(deg)</th>"
-         "<th>&Delta;&Theta; (deg)</th><th>&zeta; (cm)</th><th>&Theta;<sub>&infin;</sub> "
-         "(deg)</th><th>regime</th><th>status</th></tr>\n";
-    for (const Row& w : rows)
-        h << "<tr><td>" << html(w.label) << "</td><td>" << pm(w.endcap, w.endcap_err) << "</td><td>"
-          << pm(w.middle, w.middle_err) << "</td><td>" << pm(w.dtheta, w.dtheta_err) << "</td><td>"
-          << pm(w.zeta_cm, w.zeta_err_cm, "%.3g") << "</td><td>" << pm(w.inf, w.inf_err) << "</td><td>"
-          << html(w.regime) << "</td><td" << (w.status.rfind("FAILED", 0) == 0 ? " class=\"empty\"" : "") << ">"
-          << html(w.status) << "</td></tr>\n";
-    h << "</table>\n<h2>Speed and accuracy settings</h2>\n<table><tr><th>point</th><th>k<sub>n</sub> (N/m)</th><th>dt "
-         "/ t<sub>c</sub></th>"
-         "<th>transient (rev)</th><th>measured (rev)</th><th>slice (mm)</th><th>L (cm)</th><th>axial "
-         "boundary</th><th>shared bed</th></tr>\n";
-    for (const Row& w : rows)
-        h << "<tr><td>" << html(w.label) << "</td><td>" << fmt(w.k_n) << "</td><td>" << fmt(w.dt_over_tc) << "</td><td>"
-          << fmt(w.transient_rev) << "</td><td>" << fmt(w.measure_rev) << "</td><td>" << fmt(w.slice_mm) << "</td><td>"
-          << fmt(w.length_cm) << "</td><td>" << w.boundary << "</td><td>" << (w.shared_bed ? "yes" : "no")
-          << "</td></tr>\n";
-    h << "</table>\n<h2>Cost</h2>\n<table><tr><th>point</th><th>grains</th><th>steps</th><th>wall "
-         "(s)</th><th>cached</th></tr>\n";
-    for (const Row& w : rows)
-        h << "<tr><td>" << html(w.label) << "</td><td>" << fmt(w.particles, "%.0f") << "</td><td>"
-          << fmt(w.steps, "%.0f") << "</td><td>" << fmt(w.wall_s, "%.1f") << "</td><td>" << (w.cached ? "yes" : "no")
-          << "</td></tr>\n";
-    h << "</table>\n<h2>Resolved scenes</h2>\n";
-    for (std::size_t i = 0; i < plan.points.size(); ++i)
-        h << "<details><summary>" << html(plan.points[i].label) << " &mdash; key " << plan.points[i].key
-          << "</summary><p>run directory " << html(in.points[i].dir) << "</p><pre>"
-          << html(plan.points[i].resolved.dump(2)) << "</pre></details>\n";
-    h << "<p>Every number in this report is in <a href=\"values.json\">values.json</a>; also as <a "
-         "href=\"report.md\">Markdown</a>.</p>\n</body></html>\n";
+        scenes.code_block(plan.points[i].label + ": key " + plan.points[i].key + ", run directory " + in.points[i].dir,
+                          plan.points[i].resolved.dump(2), "json");
+    scenes.paragraph("Every number in this report is in values.json (also as report.md and report.html).");
 
     write_file_atomic(dir + "/values.json", values.dump(2) + "\n");
-    write_file_atomic(dir + "/report.md", m.str());
+    write_file_atomic(dir + "/report.md", to_markdown(doc));
     const nlohmann::json presets = measured_presets(in);
     if (!presets.is_null()) write_file_atomic(dir + "/measured_presets.json", presets.dump(2) + "\n");
-    write_file_atomic(dir + "/report.html", h.str());  // last: its presence means the report is complete
+    write_file_atomic(dir + "/report.html", to_html(doc));  // last: its presence means the report is complete
 }
 
 }  // namespace repose
