@@ -261,6 +261,13 @@ int main(int argc, char** argv) {
             "Draw the report from the cache's runs made by a build of this results revision (16 hex digits, as "
             "values.json gives it) instead of this build's own: runs nothing, so every run must be in the cache")
         ->check(results_revision_check);
+    figures_cmd
+        ->add_option("--adopt-revision", figures.adopt_revision,
+                     "Continue a cache made by a build of this results revision (16 hex digits): this build first "
+                     "re-runs the plan's cheapest cached point and goes on, keying its runs under that revision, "
+                     "only if the result is identical bit for bit")
+        ->check(results_revision_check)
+        ->excludes("--results-revision");
     figures_cmd->add_option(
         "--set", figures.overrides,
         "Override a scene value of every point, e.g. --set phases.measure_rev=0.5 (JSON value; repeatable; "

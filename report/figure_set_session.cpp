@@ -35,7 +35,10 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
     const std::string prefix = world.size > 1 ? "[rank " + std::to_string(world.rank) + "] " : "";
 
     // Keys name the build whose code made the results: this one, or the one asked for.
-    const std::string revision = o.results_revision.empty() ? std::string(REPOSE_RESULTS_REVISION) : o.results_revision;
+    const bool adopting = !o.adopt_revision.empty();
+    const std::string revision = adopting                     ? o.adopt_revision
+                                 : o.results_revision.empty() ? std::string(REPOSE_RESULTS_REVISION)
+                                                              : o.results_revision;
     FigureSet set;
     Plan plan;
     std::vector<std::string> warnings;
@@ -63,7 +66,7 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
         if (root) print_plan(plan, plan_jobs_, warnings);
         return 0;
     }
-    if (revision != REPOSE_RESULTS_REVISION) {
+    if (revision != REPOSE_RESULTS_REVISION && !adopting) {
         // This build's code is not the one that made them: it may draw its runs, never add to them.
         const std::size_t missing = jobs_missing(plan_jobs_);
         if (missing) {
@@ -105,6 +108,30 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
     ro.quiet = o.quiet;
     ro.prefix = prefix;
 
+    if (adopting) {
+        // Another build's runs, continued by this one: only once a re-run shows the same bits.
+        int verdict = 0;
+        if (root) {
+            int stop = 0;
+            if (!o.quiet)
+                std::fprintf(stderr, "repose figures: --adopt-revision %s: re-running its cheapest cached point\n",
+                             revision.c_str());
+            const AdoptionCheck check = verify_adoption(plan_jobs_, cache, revision, REPOSE_RESULTS_REVISION, ro, stop);
+            if (stop) {
+                verdict = 128 + stop;
+            } else if (!check.ok) {
+                std::fprintf(stderr, "repose: error: --adopt-revision %s: %s\n", revision.c_str(),
+                             check.message.c_str());
+                verdict = 1;
+            } else {
+                if (!o.quiet) std::fprintf(stderr, "repose figures: %s\n", check.message.c_str());
+                warnings.push_back("runs keyed under results revision " + revision +
+                                   " (--adopt-revision): " + check.message);
+            }
+        }
+        verdict = mpi_broadcast(world, verdict);
+        if (verdict) return verdict;
+    }
     PlanOutcomes ran = run_plan(plan_jobs_, ro, world);
     if (!root) return 0;
     std::vector<PointOutcome>& points = ran.points;

@@ -20,10 +20,12 @@ struct FigureSetSessionOptions {
     bool quiet = false;
     std::vector<std::string> overrides;  // "key.path=JSON value" for every point (after the set's own "set")
     std::string results_revision;        // draw from another build's runs (its results revision); runs nothing
+    std::string adopt_revision;          // continue another build's runs under its revision, once verify_adoption
+                                         // shows this build gives the same bits (report/plan_runs.hpp)
     std::string program;                 // the repose executable each run starts; "": this process's own
 };
 
-// 0 done; 1 an I/O error or runs missing for --results-revision; 2 a bad set; 4 points
+// 0 done; 1 an I/O error, runs missing for --results-revision, or an adoption refused; 2 a bad set; 4 points
 // failed or a figure has no data; 128 + N stopped by signal N (the same call continues).
 int run_figure_set(const FigureSetSessionOptions& options, const MpiWorld& world);
 

@@ -5,9 +5,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "engine/run_phases.hpp"
 #include "io/checkpoint.hpp"
+#include "scene/json_reader.hpp"
 
 namespace fs = std::filesystem;
 
@@ -234,6 +236,96 @@ PlanOutcomes run_plan(const PlanJobs& pj, const RunnerOptions& ro, const MpiWorl
         }
     }
     return out;
+}
+
+namespace {
+
+// The first place where two JSON documents differ at all (numbers bit for bit), or "".
+std::string exact_difference(const nlohmann::json& a, const nlohmann::json& b, const std::string& path) {
+    if (a.type() != b.type()) return path + ": " + a.dump().substr(0, 60) + " vs " + b.dump().substr(0, 60);
+    if (a.is_object()) {
+        for (auto it = a.begin(); it != a.end(); ++it) {
+            if (!b.contains(it.key())) return path + "/" + it.key() + ": absent from the re-run";
+            const std::string d = exact_difference(*it, b[it.key()], path + "/" + it.key());
+            if (!d.empty()) return d;
+        }
+        for (auto it = b.begin(); it != b.end(); ++it)
+            if (!a.contains(it.key())) return path + "/" + it.key() + ": only in the re-run";
+        return "";
+    }
+    if (a.is_array()) {
+        if (a.size() != b.size())
+            return path + ": " + std::to_string(a.size()) + " vs " + std::to_string(b.size()) + " entries";
+        for (std::size_t k = 0; k < a.size(); ++k) {
+            const std::string d = exact_difference(a[k], b[k], path + "/" + std::to_string(k));
+            if (!d.empty()) return d;
+        }
+        return "";
+    }
+    return a == b ? "" : path + ": " + a.dump() + " vs " + b.dump();
+}
+
+std::string file_text(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+}  // namespace
+
+AdoptionCheck verify_adoption(const PlanJobs& pj, const std::string& cache_dir, const std::string& adopted,
+                              const std::string& own, const RunnerOptions& runner, int& stop_signal) {
+    AdoptionCheck check;
+    std::size_t pick = pj.jobs.size();
+    for (std::size_t k = pj.bed_jobs; k < pj.jobs.size(); ++k)
+        if (outcome_on_disk(pj.jobs[k], false).status == JobOutcome::cached &&
+            (pick == pj.jobs.size() || pj.jobs[k].cost_estimate < pj.jobs[pick].cost_estimate))
+            pick = k;
+    if (pick == pj.jobs.size()) {
+        check.message = "no point of this plan is in the cache " + cache_dir + " under results revision " + adopted +
+                        ": nothing to verify this build (results revision " + own + ") against";
+        return check;
+    }
+    RunJob job = pj.jobs[pick];
+    const std::string original = job.dir;
+    job.dir = cache_dir + "/verify/" + adopted + "-by-" + own + "/" + fs::path(original).filename().string();
+    job.depends = -1;
+    check.point_label = job.label;
+    if (outcome_on_disk(job, false).status != JobOutcome::cached) {
+        std::error_code ec;
+        fs::create_directories(job.dir, ec);
+        const std::vector<JobOutcome> ran = run_jobs({job}, runner, stop_signal);
+        if (stop_signal) {
+            check.message = "stopped while re-running " + job.label;
+            return check;
+        }
+        if (ran.empty() || ran[0].status == JobOutcome::failed || ran[0].status == JobOutcome::not_run) {
+            check.message = "the re-run of " + job.label + " in " + job.dir + " did not finish" +
+                            (ran.empty() || ran[0].message.empty() ? std::string() : ": " + ran[0].message);
+            return check;
+        }
+    }
+    nlohmann::json a = read_json_file(original + "/result.json"), b = read_json_file(job.dir + "/result.json");
+    // Not physics: the machine's cost, the build's provenance, and where the settled bed lay
+    // (a cache that moved, say a committed one, names it elsewhere, and so does the scene hash;
+    // the rest of the scene is compared).
+    for (const char* k : {"cost", "git_revision", "repose_version", "scene_hash"}) a.erase(k), b.erase(k);
+    for (nlohmann::json* r : {&a, &b})
+        if (r->contains("scene") && (*r)["scene"].contains("fill")) (*r)["scene"]["fill"].erase("from_bed");
+    std::string d = exact_difference(a, b, "");
+    if (d.empty() && fs::exists(original + "/theta_profile.csv") &&
+        file_text(original + "/theta_profile.csv") != file_text(job.dir + "/theta_profile.csv"))
+        d = "theta_profile.csv differs";
+    if (!d.empty()) {
+        check.message = "this build's re-run of " + job.label + " (" + job.dir + ") differs from the run of revision " +
+                        adopted + " (" + original + "): " + d +
+                        ": not the same physics, so its runs cannot be continued by this build";
+        return check;
+    }
+    check.ok = true;
+    check.message =
+        "re-ran " + job.label + " with this build (results revision " + own + ") into " + job.dir +
+        ": result.json (outside cost and provenance) and theta_profile.csv identical to the run of revision " + adopted;
+    return check;
 }
 
 }  // namespace repose

@@ -47,4 +47,17 @@ PlanOutcomes run_plan(const PlanJobs& jobs, const RunnerOptions& options, const 
 // Wall seconds a result's own cost record says its run took (all phases).
 double result_wall_s(const nlohmann::json& result);
 
+// --adopt-revision: before a build adds runs to a cache keyed by another build's results
+// revision, it re-runs the cheapest finished point of the plan into
+// CACHE/verify/ADOPTED-by-OWN/KEY and requires the same result.json (outside cost and
+// provenance) and the same theta_profile.csv, bit for bit: the same physics, shown, not
+// assumed. A verification done before is compared again, not re-run. Root only.
+struct AdoptionCheck {
+    bool ok = false;
+    std::string message;      // what was compared, or why adoption is refused
+    std::string point_label;  // the point re-run
+};
+AdoptionCheck verify_adoption(const PlanJobs& jobs, const std::string& cache_dir, const std::string& adopted_revision,
+                              const std::string& own_revision, const RunnerOptions& runner, int& stop_signal);
+
 }  // namespace repose

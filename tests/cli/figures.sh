@@ -111,6 +111,35 @@ grep -q "5 of 5 runs are not in the cache" "$work/a4.err" || fail "refusal does 
 [ ! -e "$work/a4" ] || fail "a refused session wrote $work/a4"
 echo "ok: --results-revision draws the runs of the revision it names, and runs nothing"
 
+# ---- 2c. Continuing another build's cache: --adopt-revision re-runs the cheapest cached point
+# and goes on only if this build gives the same bits (here this build's own revision: the
+# re-run must match); a cached result whose number was edited is refused, naming the key.
+cp -r "$work/a/cache" "$work/adopt_cache"
+"$repose" figures "$tiny" --out "$work/adopt" --cache "$work/adopt_cache" --adopt-revision "$own" 2>"$work/adopt.err" \
+  || fail "--adopt-revision of identical runs exited $?: $(tail -4 "$work/adopt.err")"
+grep -q "identical to the run of revision $own" "$work/adopt.err" || fail "--adopt-revision did not verify: $(cat "$work/adopt.err")"
+[ "$(grep -c "started" "$work/adopt.err")" = 1 ] || fail "--adopt-revision should run one point (the check): $(cat "$work/adopt.err")"
+python3 - "$work/adopt/values.json" <<'PY' || fail "values.json does not record the adoption"
+import json, sys
+v = json.load(open(sys.argv[1]))
+assert any("--adopt-revision" in w for w in v["warnings"]), v["warnings"]
+PY
+verified=$(ls -d "$work/adopt_cache"/verify/*/*/ | head -1)
+python3 - "$work/adopt_cache/points/$(basename "$verified")/result.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+r["theta_middle_deg"]["value"] += 0.25
+json.dump(r, open(sys.argv[1], "w"))
+PY
+set +e
+"$repose" figures "$tiny" --out "$work/adopt2" --cache "$work/adopt_cache" --adopt-revision "$own" 2>"$work/adopt2.err"
+rc=$?
+set -e
+[ $rc = 1 ] || fail "an edited cached result was adopted (exit $rc): $(cat "$work/adopt2.err")"
+grep -q "theta_middle_deg/value" "$work/adopt2.err" || fail "the refusal does not name the key: $(cat "$work/adopt2.err")"
+if grep -q "started" "$work/adopt2.err"; then fail "the second check re-ran instead of comparing the kept re-run"; fi
+echo "ok: --adopt-revision continues a cache only after a bit-identical re-run"
+
 # ---- 3. One sweep value changed: one point runs (its bed is shared with the other speed).
 variant "$work/changed.json" 'd["sweeps"][0]["vary"]["drum.omega_rpm"] = [35, 50]; d["figures"][2]["at"] = {"drum.omega_rpm": 35}'
 "$repose" figures "$work/changed.json" --out "$work/b" --cache "$work/a/cache" 2>"$work/b.err" || fail "changed set exited $?"
