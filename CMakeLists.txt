@@ -3,17 +3,13 @@ project(repose VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
-if(NOT CMAKE_BUILD_TYPE)
-  set(CMAKE_BUILD_TYPE Release)
-endif()
+include(cmake/results_flags.cmake)  # the build type and the flags that decide results (hashed)
 option(REPOSE_FUZZ "Build the libFuzzer targets (clang) with sanitizers instead of the program" OFF)
 if(REPOSE_FUZZ)
   # Everything is instrumented for coverage and checked by AddressSanitizer and UBSan.
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
-# -ffp-contract=off keeps results independent of FMA contraction choices.
-set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG -ffp-contract=off")
 # Plain structs are built by aggregate initialisation that leaves trailing defaulted members out.
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
 

@@ -2,12 +2,15 @@
 # carry the revision of an older configure:
 #   REPOSE_GIT_REVISION      git describe of the checkout ("-dirty" with uncommitted changes)
 #   REPOSE_RESULTS_REVISION  a hash of the code that decides a run's results (the engine,
-#                            scene, analysis, io, render and run folders and the build flags), committed state plus any uncommitted diff of it. Figure-set
+#                            scene, analysis, io, render and run folders and the build flags
+#                            in cmake/results_flags.cmake; not CMakeLists.txt, whose source
+#                            lists change with every new file), committed state plus any
+#                            uncommitted diff of it. Figure-set
 #                            cache keys use it, so a change to the docs, the tests or the
 #                            report code does not throw away finished runs, and an uncommitted
 #                            edit of the physics does.
 # configure_file rewrites the header only when its text changes: no needless rebuilds.
-set(results_paths engine scene analysis io render run CMakeLists.txt)
+set(results_paths engine scene analysis io render run cmake/results_flags.cmake)
 execute_process(COMMAND git describe --always --dirty --abbrev=12 WORKING_DIRECTORY ${SRC}
                 OUTPUT_VARIABLE REPOSE_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE git_failed)
 if(git_failed OR NOT REPOSE_GIT_REVISION)
