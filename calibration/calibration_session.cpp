@@ -94,6 +94,27 @@ CalibrationOutcome run_calibration(const CalibrationSpec& spec, ResponseSurfaceS
             out.next_batch_size = batch.size();
             return out;
         }
+        if (!o.dry_run && !o.own_revision.empty() && o.revision != o.own_revision && out.adoption.empty()) {
+            // Another build's cache, continued: the first batch (replayed from it) shows
+            // whether this build gives the same bits before it adds a run under that revision.
+            int verdict = 0;
+            if (root) {
+                int stop = 0;
+                const AdoptionCheck check =
+                    verify_adoption(jobs, o.cache_dir, o.revision, o.own_revision, o.runner, stop);
+                out.adoption = check.message;
+                verdict = stop ? 128 + stop : check.ok ? 0 : 1;
+            }
+            verdict = mpi_broadcast(world, verdict);
+            if (verdict >= 128) {
+                out.signal = verdict - 128;
+                return out;
+            }
+            if (verdict) {
+                out.adoption_refused = true;
+                return out;
+            }
+        }
         // Everything is cached here (a dry run stopped above otherwise), so this runs
         // nothing: it reads the cache through the same path as a real session.
         const PlanOutcomes ran = run_plan(jobs, o.runner, world);
@@ -156,6 +177,7 @@ int run_calibration_file(const CalibrationFileOptions& o, const MpiWorld& world)
     CalibrationSessionOptions so;
     so.cache_dir = fs::absolute(o.cache_dir.empty() ? out + "/cache" : o.cache_dir).lexically_normal().string();
     so.revision = o.adopt_revision.empty() ? std::string(REPOSE_RESULTS_REVISION) : o.adopt_revision;
+    so.own_revision = REPOSE_RESULTS_REVISION;
     so.dry_run = o.dry_run;
     so.runner.program = o.program.empty() ? fs::read_symlink("/proc/self/exe").string() : o.program;
     so.runner.jobs = o.jobs > 0 ? o.jobs : default_jobs(world.local_size);
@@ -211,7 +233,14 @@ int run_calibration_file(const CalibrationFileOptions& o, const MpiWorld& world)
         if (root) std::fprintf(stderr, "repose: calibration error: %s: %s\n", o.path.c_str(), e.what());
         return 2;
     }
-    if (!root) return 0;
+    if (!root) return outcome.adoption_refused ? 1 : 0;
+    if (outcome.adoption_refused) {
+        std::fprintf(stderr, "repose: error: --adopt-revision %s: %s\n", so.revision.c_str(), outcome.adoption.c_str());
+        return 1;
+    }
+    if (!outcome.adoption.empty() && !o.quiet)
+        std::fprintf(stderr, "repose calibrate: --adopt-revision %s: %s\n", so.revision.c_str(),
+                     outcome.adoption.c_str());
     if (o.dry_run) {
         const std::size_t done = search.history().size();
         if (outcome.dry_run_stopped) {

@@ -18,8 +18,9 @@ namespace repose {
 struct CalibrationSessionOptions {
     std::string cache_dir;
     RunnerOptions runner;
-    std::string revision;  // the results revision in every key
-    bool dry_run = false;  // replay what the cache holds, print the next batch's plan, run nothing
+    std::string revision;      // the results revision in every key
+    std::string own_revision;  // this build's: another `revision` is adopted only after verify_adoption
+    bool dry_run = false;      // replay what the cache holds, print the next batch's plan, run nothing
 };
 
 // What one evaluation ran: a point per condition group.
@@ -39,6 +40,8 @@ struct CalibrationOutcome {
     double estimated_core_s_next = 0;            // the dry run: that batch's estimate (what the cache lacks of it)
     double estimated_core_s_per_evaluation = 0;  // the dry run: that batch's estimate per evaluation, cached or not
     std::size_t next_batch_size = 0;
+    std::string adoption;  // --adopt-revision: what the verifying re-run showed
+    bool adoption_refused = false;
 };
 
 CalibrationOutcome run_calibration(const CalibrationSpec& spec, ResponseSurfaceSearch& search,

@@ -121,6 +121,12 @@ own=$(python3 -c "import json; print(json.load(open('$work/first.json'))['result
 "$repose" calibrate "$work/cal.json" --out "$work/out" --adopt-revision 0123456789abcdef --dry-run >"$work/adopt.txt" 2>&1 || fail "--adopt-revision dry run exited $?"
 grep -q "keyed under results revision 0123456789abcdef" "$work/adopt.txt" || fail "--adopt-revision does not say which revision keys the runs: $(cat "$work/adopt.txt")"
 grep -q "^next: screen" "$work/adopt.txt" || fail "--adopt-revision of another revision still found this build's runs: $(cat "$work/adopt.txt")"
+# A real session never adds runs under another revision before a re-run of one of them
+# matches bit for bit: with none of that revision's runs in the cache, it refuses at once.
+rc=0; "$repose" calibrate "$work/cal.json" --out "$work/adopt_out" --adopt-revision 0123456789abcdef >"$work/adopt_run.txt" 2>&1 || rc=$?
+[ $rc -eq 1 ] || fail "--adopt-revision of a revision with no runs: exit $rc, expected 1: $(tail -3 "$work/adopt_run.txt")"
+grep -q "nothing to verify this build" "$work/adopt_run.txt" || fail "--adopt-revision refusal does not say why: $(tail -3 "$work/adopt_run.txt")"
+if grep -q "started" "$work/adopt_run.txt"; then fail "--adopt-revision ran before verifying"; fi
 rc=0; "$repose" calibrate "$work/cal.json" --out "$work/out" --adopt-revision 12345 --dry-run >/dev/null 2>&1 || rc=$?
 [ $rc -eq 2 ] || fail "--adopt-revision 12345: exit $rc, expected 2"
 
