@@ -157,9 +157,15 @@ target_include_directories(repose_run PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${CMAKE
 target_link_libraries(repose_run PUBLIC repose_render repose_report_data repose_io repose_analysis repose_scene repose_engine)
 add_dependencies(repose_run repose_version)
 
-add_executable(repose app/main.cpp app/run_command.cpp app/bench_command.cpp app/presets_command.cpp app/memory.cpp app/analysis_commands.cpp app/render_command.cpp app/figures_command.cpp app/calibrate_command.cpp)
+# `repose bench` as library code (bench/bench_session.hpp).
+add_library(repose_bench STATIC bench/bench_session.cpp bench/memory.cpp)
+target_include_directories(repose_bench PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(repose_bench PUBLIC repose_run repose_io repose_scene repose_engine)
+add_dependencies(repose_bench repose_version)
+
+add_executable(repose app/main.cpp app/run_command.cpp app/bench_command.cpp app/presets_command.cpp app/analysis_commands.cpp app/render_command.cpp app/figures_command.cpp app/calibrate_command.cpp)
 target_include_directories(repose PRIVATE ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(repose PRIVATE repose_gl_shim repose_run repose_calibration repose_report repose_render repose_io repose_analysis CLI11::CLI11)
+target_link_libraries(repose PRIVATE repose_gl_shim repose_bench repose_run repose_calibration repose_report repose_render repose_io repose_analysis CLI11::CLI11)
 set_target_properties(repose PROPERTIES ENABLE_EXPORTS ON)
 add_dependencies(repose repose_version)
 vtk_module_autoinit(TARGETS repose MODULES VTK::IOXML)

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "analysis/measure_window.hpp"
+#include "bench/bench_session.hpp"
 #include "calibration/calibration_session.hpp"
 #include "report/figure_set_session.hpp"
 
@@ -25,20 +26,8 @@ struct RunOptions {
 };
 int run_command(const RunOptions& options);
 
-struct BenchOptions {
-    std::vector<long> grains;   // empty: the two fixed scenes, 3,500 and 29,000
-    double particle_steps = 0;  // > 0: each size runs this many particle-steps (steps = this / grains), not `steps`
-    int threads = 1;
-    long steps = 2000;
+struct BenchOptions : BenchSettings {
     bool json = false;
-    std::string cache_dir;
-    std::string export_lammps;  // write the bed and the contact constants for LAMMPS here
-    bool unsettled = false;     // time the freshly filled lattice (no settling, no cache): for memory at scale
-    bool tiled = false;         // the bed: copies of one settled periodic slab along the axis (any size, settled once)
-    // Diagnostics of what a size's cost comes from (docs/performance.md):
-    long warm_steps = 0;        // untimed steps first (the drum turning: a bed that has started to flow)
-    int mirrored_copies = 1;    // step this many copies of the bed in turn, mirrored in x and/or z (1, 2 or 4)
-    bool evict_caches = false;  // flush the engines' arrays from every cache level before each timed step
 };
 int bench_command(const BenchOptions& options);
 
