@@ -79,7 +79,7 @@ add_library(repose_analysis STATIC
   analysis/slice_angle.cpp analysis/statistics.cpp analysis/least_squares.cpp analysis/profile_fit.cpp
   analysis/angle_meter.cpp analysis/theory.cpp analysis/curve_fits.cpp
   analysis/concentration_map.cpp analysis/height_field.cpp analysis/measure_window.cpp
-  analysis/window_meter.cpp)
+  analysis/window_meter.cpp analysis/profile_csv.cpp)
 target_include_directories(repose_analysis PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}> $<INSTALL_INTERFACE:include/repose>)
 target_link_libraries(repose_analysis PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 
@@ -151,7 +151,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PRESETS_MEASURE
 configure_file(run/presets_measured.cpp.in ${CMAKE_BINARY_DIR}/generated/presets_measured.cpp @ONLY)
 
 # One run of a scene as library code (run/run_session.hpp): observers, checkpoints, result.json.
-add_library(repose_run STATIC run/run_session.cpp run/describe.cpp run/preset_report.cpp
+add_library(repose_run STATIC run/run_session.cpp run/describe.cpp run/preset_report.cpp run/measure_saved_run.cpp run/render_saved_run.cpp
             ${CMAKE_BINARY_DIR}/generated/presets_measured.cpp)
 target_include_directories(repose_run PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(repose_run PUBLIC repose_render repose_report_data repose_io repose_analysis repose_scene repose_engine)

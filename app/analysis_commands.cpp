@@ -1,188 +1,42 @@
-// `repose measure`, `repose fit`, `repose theory`: the analysis on saved data.
-#include <algorithm>
-#include <cmath>
+// `repose measure`, `repose fit`, `repose theory`: the analysis on saved data, through
+// run/measure_saved_run, analysis/profile_csv and analysis/theory; here only where the
+// results go.
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "analysis/angle_meter.hpp"
-#include "analysis/measure_window.hpp"
-#include "analysis/window_meter.hpp"
+#include "analysis/profile_csv.hpp"
 #include "analysis/profile_fit.hpp"
 #include "analysis/theory.hpp"
-#include "analysis/analysis_spec.hpp"
 #include "commands.hpp"
-#include "scene/json_reader.hpp"
 #include "io/atomic_file.hpp"
-#include "io/checkpoint.hpp"
-#include "io/run_directory.hpp"
-#include "io/snapshot_vtp.hpp"
+#include "run/measure_saved_run.hpp"
 
 namespace fs = std::filesystem;
 
 namespace repose {
 
-namespace {
-
-// A run in progress that keeps no snapshots: its checkpoint carries the angle meter, and
-// this is what it has measured so far (result.json's angles, were the run to end now).
-int measure_checkpoint(const MeasureOptions& o, const std::string& checkpoint) {
-    if (o.slice_width_m > 0 || o.chord_fraction > 0 || !o.window.whole())
-        throw std::runtime_error(o.path +
-                                 ": the run keeps no snapshots, so only its own measurement (no --slice-width-m, "
-                                 "--chord-fraction, --skip-rev or --window-rev) can be read from its checkpoint");
-    const Checkpoint c = read_checkpoint(checkpoint);
-    if (!c.header.contains("observers") || !c.header["observers"].contains("angle_meter"))
-        throw std::runtime_error(checkpoint +
-                                 ": the checkpoint carries no angle meter (the run's analysis is off, or an "
-                                 "older repose wrote it)");
-    nlohmann::json r = AngleMeter::from_state(c.header["observers"]["angle_meter"]).results();
-    r["source"] = checkpoint;
-    r["in_progress"] = {{"step", c.header.value("step", 0ull)}, {"time_s", c.header.value("time_s", 0.0)}};
-    r["scene"] = c.header.value("scene", nlohmann::json::object());
-    const std::string text = r.dump(2) + "\n";
-    if (!o.out_dir.empty()) {
-        fs::create_directories(o.out_dir);
-        write_file_atomic(o.out_dir + "/angles.json", text);
-        write_file_atomic(o.out_dir + "/theta_profile.csv", AngleMeter::profile_csv(r));
-    } else {
-        std::printf("%s", text.c_str());
-    }
-    return 0;
-}
-
-}  // namespace
-
 int measure_command(const MeasureOptions& o) {
-    const std::string checkpoint = o.path + "/checkpoint/state.ckpt";
-    if (fs::is_directory(o.path) && fs::exists(checkpoint)) {
-        bool any = false;
-        if (fs::is_directory(o.path + "/snapshots"))
-            for (const auto& e : fs::directory_iterator(o.path + "/snapshots"))
-                any = any || e.path().extension() == ".vtp";
-        if (!any) return measure_checkpoint(o, checkpoint);
-    }
-    const auto files = snapshot_files(o.path);
-    AngleMeterSpec spec;
-    // A run directory's scene says how it was measured; options override.
-    const nlohmann::json scene = run_scene(o.path);
-    nlohmann::json scene_analysis = scene.value("analysis", nlohmann::json::object());
-    spec.mirror = scene.value("drum", nlohmann::json::object()).value("axial_boundary", "caps") == "mirror";
-    Snapshot first = read_snapshot_vtp(files.front());
-    double d_mean = 0;
-    for (double d : first.diameter_m) d_mean += d / double(first.size());
-    spec.slice_width_m = scene_analysis.value("slice_width_m", default_slice_width_m(d_mean));
-    spec.slice.column_width_m = scene_analysis.value("column_width_m", default_column_width_m(d_mean));
-    spec.slice.chord_fraction = scene_analysis.value("chord_fraction", 0.6);
-    spec.slice.s_shape_threshold_deg = scene_analysis.value("s_shape_threshold_deg", 5.0);
-    if (o.slice_width_m > 0) spec.slice_width_m = o.slice_width_m;
-    if (o.chord_fraction > 0) spec.slice.chord_fraction = o.chord_fraction;
-    if (first.size() == 0) throw std::runtime_error(files.front() + ": the snapshot has no grains");
-
-    // A window reads every snapshot's time first (a second read of the files it keeps is
-    // cheaper than holding a long run's snapshots in memory).
-    std::vector<std::size_t> kept;
-    if (o.window.whole()) {
-        for (std::size_t i = 0; i < files.size(); ++i) kept.push_back(i);
-    } else {
-        std::vector<double> times;
-        for (std::size_t i = 0; i < files.size(); ++i) {
-            if (i == 0) {
-                times.push_back(first.time_s);
-                continue;
-            }
-            const Snapshot s = read_snapshot_vtp(files[i]);
-            check_same_series(first, s, files.front(), files[i]);
-            times.push_back(s.time_s);
-        }
-        const double period = first.omega_rad_s != 0 ? 2 * M_PI / std::abs(first.omega_rad_s) : 0.0;
-        try {
-            kept = window_snapshots(times, period, o.window);
-        } catch (const std::invalid_argument& e) {
-            throw std::runtime_error("--skip-rev " + std::to_string(o.window.skip_rev) + " --window-rev " +
-                                     std::to_string(o.window.length_rev) + ": " + e.what());
-        }
-    }
-    AngleMeter meter(spec);
-    Snapshot last;
-    double first_time_s = 0;
-    for (std::size_t i : kept) {
-        last = i == 0 ? first : read_snapshot_vtp(files[i]);
-        if (i != 0) check_same_series(first, last, files.front(), files[i]);
-        if (i == kept.front()) first_time_s = last.time_s;
-        meter.on_snapshot(last);
-    }
-    nlohmann::json r = meter.results();
-    r["source"] = o.path;
-    // What a run that ended at the window's last snapshot would have cost (the engine counts
-    // steps from the filling, settling included), so that a window is a point of a tradeoff.
-    r["derived"] = {{"particles", first.size()}};
-    r["observed"] = {{"steps", last.step}, {"simulated_s", last.time_s}};
-    r["window"] = window_json(o.window, kept.size(), files.size(), first_time_s, last.time_s);
-    if (!scene.empty()) r["scene"] = scene;
-    r["analysis"] = analysis_json(spec);
-    if (!o.out_dir.empty()) {
-        std::error_code ec;
-        fs::create_directories(o.out_dir, ec);
-        if (ec) throw std::runtime_error("--out " + o.out_dir + ": cannot create the directory (" + ec.message() + ")");
-        write_file_atomic(o.out_dir + "/theta_profile.csv", AngleMeter::profile_csv(r));
-        write_file_atomic(o.out_dir + "/angles.json", r.dump(2) + "\n");
-        std::fprintf(stderr, "repose: wrote %s/angles.json and theta_profile.csv (%zu of %zu snapshots)\n",
-                     o.out_dir.c_str(), kept.size(), files.size());
-    } else {
+    const nlohmann::json r = measure_saved_run({o.path, o.slice_width_m, o.chord_fraction, o.window});
+    if (o.out_dir.empty()) {
         std::printf("%s\n", r.dump(2).c_str());
+        return 0;
     }
+    std::error_code ec;
+    fs::create_directories(o.out_dir, ec);
+    if (ec) throw std::runtime_error("--out " + o.out_dir + ": cannot create the directory (" + ec.message() + ")");
+    write_file_atomic(o.out_dir + "/theta_profile.csv", AngleMeter::profile_csv(r));
+    write_file_atomic(o.out_dir + "/angles.json", r.dump(2) + "\n");
+    if (r.contains("window"))
+        std::fprintf(stderr, "repose: wrote %s/angles.json and theta_profile.csv (%zu of %zu snapshots)\n",
+                     o.out_dir.c_str(), r["window"]["snapshots"].get<std::size_t>(),
+                     r["window"]["of_snapshots"].get<std::size_t>());
     return 0;
 }
 
 int fit_command(const FitOptions& o) {
-    std::ifstream in(o.csv_path);
-    if (!in) throw std::runtime_error(o.csv_path + ": cannot open");
-    std::string line;
-    std::vector<std::string> header;
-    std::vector<ProfilePoint> points;
-    int iz = -1, it = -1, ie = -1, line_no = 0;
-    while (std::getline(in, line)) {
-        ++line_no;
-        if (line.empty() || line[0] == '#') continue;
-        std::vector<std::string> cells;
-        std::stringstream ss(line);
-        std::string c;
-        while (std::getline(ss, c, ',')) cells.push_back(c);
-        if (header.empty()) {
-            header = cells;
-            for (std::size_t k = 0; k < cells.size(); ++k) {
-                if (cells[k] == "z_m") iz = int(k);
-                if (cells[k] == "theta_deg") it = int(k);
-                if (cells[k] == "err_deg") ie = int(k);
-            }
-            if (iz < 0 || it < 0 || ie < 0)
-                throw std::runtime_error(o.csv_path + ":" + std::to_string(line_no) +
-                                         ": expected a header with columns z_m, theta_deg, err_deg");
-            continue;
-        }
-        auto value = [&](int k, const char* name) -> double {
-            if (k >= int(cells.size()) || cells[k].empty()) return NAN;
-            try {
-                return std::stod(cells[k]);
-            } catch (...) {
-                throw std::runtime_error(o.csv_path + ":" + std::to_string(line_no) + ": " + name + " = \"" + cells[k] +
-                                         "\": expected a number");
-            }
-        };
-        double z = value(iz, "z_m"), t = value(it, "theta_deg"), e = value(ie, "err_deg");
-        if (!std::isfinite(z) || !std::isfinite(t)) continue;  // slices without a surface
-        if (!(e > 0))
-            throw std::runtime_error(o.csv_path + ":" + std::to_string(line_no) + ": err_deg must be > 0 (got " +
-                                     (std::isfinite(e) ? std::to_string(e) : std::string("nothing")) + ")");
-        if (z < 0 || z > o.length_m)
-            throw std::runtime_error(o.csv_path + ":" + std::to_string(line_no) + ": z_m = " + std::to_string(z) +
-                                     " lies outside [0, --length-m]");
-        points.push_back({z, t, e});
-    }
-    ProfileFit f = fit_profile(points, o.length_m);
+    const ProfileFit f = fit_profile(read_profile_csv(o.csv_path, o.length_m), o.length_m);
     nlohmann::json j = profile_fit_json(f);
     j["length_m"] = o.length_m;
     std::printf("%s\n", j.dump(2).c_str());

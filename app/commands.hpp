@@ -7,6 +7,7 @@
 #include "bench/bench_session.hpp"
 #include "calibration/calibration_session.hpp"
 #include "report/figure_set_session.hpp"
+#include "run/render_saved_run.hpp"
 
 namespace repose {
 
@@ -57,23 +58,11 @@ struct TheoryOptions {
 };
 int theory_command(const TheoryOptions& options);
 
-struct RenderOptions {
-    std::string path;  // a run directory or one snapshot .vtp
-    std::string view = "endcap";
-    std::string size = "1280x720";
-    std::string out_path;  // .png (render) or .mp4 (video)
-    bool no_caption = false;
-    long index = -1;  // render: which snapshot of a run (default the last)
-    double fps = 10;  // video
-    bool quiet = false;
-};
+using RenderOptions = SavedRunRender;
 int render_command(const RenderOptions& options);
 int video_command(const RenderOptions& options);
 
-struct RenderBenchOptions {
-    long grains = 30000;
-    std::string size = "1280x720";
-    int frames = 10;
+struct RenderBenchOptions : RenderBenchSettings {
     bool json = false;
 };
 int render_bench_command(const RenderBenchOptions& options);
