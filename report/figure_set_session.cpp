@@ -63,7 +63,27 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
     const PlanJobs plan_jobs_ = plan_jobs(plan, cache);
     const auto& jobs = plan_jobs_.jobs;
     if (o.dry_run) {
-        if (root) print_plan(plan, plan_jobs_, warnings);
+        if (root) {
+            print_plan(plan, plan_jobs_, warnings);
+            if (adopting) {
+                // What a real session does first: the check verify_adoption makes.
+                const RunJob* pick = nullptr;
+                for (std::size_t k = plan_jobs_.bed_jobs; k < plan_jobs_.jobs.size(); ++k)
+                    if (outcome_on_disk(plan_jobs_.jobs[k], false).status == JobOutcome::cached &&
+                        (!pick || plan_jobs_.jobs[k].cost_estimate < pick->cost_estimate))
+                        pick = &plan_jobs_.jobs[k];
+                if (pick)
+                    std::printf(
+                        "--adopt-revision %s: a session first re-runs %s (~%.3g particle-steps) with this build "
+                        "(results revision %s) and goes on only if it is identical\n",
+                        revision.c_str(), pick->label.c_str(), pick->cost_estimate, REPOSE_RESULTS_REVISION);
+                else
+                    std::printf(
+                        "--adopt-revision %s: no point of this plan is in the cache under that revision: a "
+                        "session would refuse (nothing to verify against)\n",
+                        revision.c_str());
+            }
+        }
         return 0;
     }
     if (revision != REPOSE_RESULTS_REVISION && !adopting) {

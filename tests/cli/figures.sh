@@ -115,6 +115,8 @@ echo "ok: --results-revision draws the runs of the revision it names, and runs n
 # and goes on only if this build gives the same bits (here this build's own revision: the
 # re-run must match); a cached result whose number was edited is refused, naming the key.
 cp -r "$work/a/cache" "$work/adopt_cache"
+"$repose" figures "$tiny" --out "$work/adopt" --cache "$work/adopt_cache" --adopt-revision "$own" --dry-run 2>/dev/null \
+  | grep -q "a session first re-runs size: grains.diameter_m = 0.0025" || fail "the dry run does not say which point the check re-runs"
 "$repose" figures "$tiny" --out "$work/adopt" --cache "$work/adopt_cache" --adopt-revision "$own" 2>"$work/adopt.err" \
   || fail "--adopt-revision of identical runs exited $?: $(tail -4 "$work/adopt.err")"
 grep -q "identical to the run of revision $own" "$work/adopt.err" || fail "--adopt-revision did not verify: $(cat "$work/adopt.err")"
