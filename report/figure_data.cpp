@@ -12,6 +12,7 @@
 #include "scene/scene_json.hpp"
 #include "report/json_numbers.hpp"
 #include "report/run_result.hpp"
+#include "analysis/anchored_profile_fit.hpp"
 #include "report/paper_data.hpp"
 
 namespace repose {
@@ -248,6 +249,35 @@ std::pair<double, double> x_span(const FigureData& d) {
     return {lo, hi};
 }
 
+// The points of a zeta figure's theta_inf_from sweep.
+std::vector<std::size_t> anchor_points(const FigureSpec& f, const Plan& plan) {
+    FigureSpec a = f;
+    a.sweeps = {f.theta_inf_from};
+    a.at = nlohmann::json::object();
+    return figure_points(a, plan);
+}
+
+// The physics a slab must share with a half drum to stand for its Theta_inf: all but the
+// drum's model (length, axial boundary), the numerical preset and what is measured.
+constexpr const char* kAnchorPhysics[] = {"drum.radius_m",          "drum.omega_rpm",         "grains.diameter_m",
+                                          "grains.density_kg_m3",   "grains.size_spread",     "contact.stiffness_n_m",
+                                          "contact.restitution_pp", "contact.restitution_pw", "contact.friction_pp",
+                                          "contact.friction_pw",    "fill.fraction",          "gravity_m_s2"};
+
+// The anchor point for point i: the one of `anchors` whose physics match, or -1.
+long anchor_for(std::size_t i, const std::vector<std::size_t>& anchors, const Plan& plan) {
+    for (std::size_t j : anchors) {
+        bool same = true;
+        for (const char* key : kAnchorPhysics) {
+            const nlohmann::json* a = find_path(plan.points[i].resolved, key);
+            const nlohmann::json* b = find_path(plan.points[j].resolved, key);
+            if ((a == nullptr) != (b == nullptr) || (a && !json_values_match(*a, *b))) same = false;
+        }
+        if (same) return long(j);
+    }
+    return -1;
+}
+
 }  // namespace
 
 std::vector<std::string> check_figure_needs(const FigureSet& set, const Plan& plan) {
@@ -301,6 +331,14 @@ std::vector<std::string> check_figure_needs(const FigureSet& set, const Plan& pl
                               ": needs zeta from the end-cap profile, which none of its points measures "
                               "(drum.axial_boundary = \"periodic\" has no end caps): expected points with end caps "
                               "(\"caps\" or \"mirror\")");
+        if (!f.theta_inf_from.empty()) {
+            for (auto j : anchor_points(f, plan))
+                if (!plan.points[j].scene.analysis.enabled || !plan.points[j].scene.analysis.needs_theta_middle)
+                    throw ConfigError(where + ".theta_inf_from = \"" + f.theta_inf_from + "\": its point " +
+                                      plan.points[j].label +
+                                      " does not measure theta_middle: expected a sweep of slabs with "
+                                      "analysis.needs [\"theta_middle\"]");
+        }
         if (f.kind != FigureKind::profiles && xs.size() < 2)
             warnings.push_back(where + ": its points share one value of " + figure_kind_x(f.kind) +
                                ", so it shows one x");
@@ -442,10 +480,42 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
     } else {
         // zeta: one series per drum radius (d/R figures) or one series (g).
         std::map<double, FigureSeries> by_r;
+        const std::vector<std::size_t> anchors =
+            f.theta_inf_from.empty() ? std::vector<std::size_t>{} : anchor_points(f, plan);
+        if (!f.theta_inf_from.empty())
+            d.notes.push_back("zeta from the profile fitted with Theta_inf anchored at the middle angle of sweep \"" +
+                              f.theta_inf_from +
+                              "\"'s slab of the same physics (its chi^2 + 1 interval, the anchor's error added)");
         for (auto i : good) {
             const PlannedPoint& p = plan.points[i];
             std::string why;
-            const ValueErr z = zeta_of(read_run_result(outcomes[i].result), &why);
+            ValueErr z = zeta_of(read_run_result(outcomes[i].result), &why);
+            if (!f.theta_inf_from.empty()) {
+                z = {NAN, NAN};
+                const long j = anchor_for(i, anchors, plan);
+                const RunResult r = read_run_result(outcomes[i].result);
+                const RunResult slab = j >= 0 && outcomes[std::size_t(j)].ok
+                                           ? read_run_result(outcomes[std::size_t(j)].result)
+                                           : RunResult{};
+                std::vector<ProfilePoint> slices;
+                for (const auto& q : r.profile_raw)
+                    if (std::isfinite(q.theta_deg) && q.err_deg > 0) slices.push_back({q.z_m, q.theta_deg, q.err_deg});
+                if (j < 0)
+                    why = "no point of sweep \"" + f.theta_inf_from + "\" has its physics";
+                else if (!std::isfinite(slab.theta_middle_deg.value))
+                    why = "its slab (" + plan.points[std::size_t(j)].label + ") has no middle angle";
+                else if (!std::isfinite(r.fit.length_m))
+                    why = "no profile fit length in its result";
+                else {
+                    const AnchoredProfileFit a = fit_profile_anchored(
+                        slices, r.fit.length_m, slab.theta_middle_deg.value,
+                        std::isfinite(slab.theta_middle_deg.err) ? slab.theta_middle_deg.err : 0.0);
+                    if (a.ok)
+                        z = {a.zeta_m, a.zeta_err_m};
+                    else
+                        why = "the anchored fit: " + a.note;
+                }
+            }
             if (!std::isfinite(z.value)) {
                 d.notes.push_back(p.label + ": zeta not drawn: " + why);
                 continue;

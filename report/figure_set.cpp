@@ -153,6 +153,15 @@ FigureSpec parse_figure(const nlohmann::json& doc, const std::string& path, cons
                 r.fail(key,
                        "no such key: only a \"tradeoff\" figure has a reference, a quantity and average_each_sweep");
     }
+    if (r.has("theta_inf_from")) {
+        if (f.kind != FigureKind::zeta_r_vs_d_r && f.kind != FigureKind::zeta_d_vs_d_r &&
+            f.kind != FigureKind::zeta_r_vs_g)
+            r.fail("theta_inf_from",
+                   "no such key: only a zeta figure (zeta_r_vs_d_r, zeta_d_vs_d_r, zeta_r_vs_g) "
+                   "anchors its profile fit");
+        f.theta_inf_from = r.string("theta_inf_from", "");
+        if (f.theta_inf_from.empty()) r.fail("theta_inf_from", "the name of a sweep of periodic slabs");
+    }
     r.reject_unknown_keys();
     return f;
 }
@@ -222,12 +231,15 @@ FigureSet parse_figure_set(const nlohmann::json& document, const std::string& so
             throw ConfigError(path + ".id = \"" + f.id + "\": expected an id no other figure has");
         std::vector<std::string> named = f.sweeps;
         if (!f.reference.empty()) named.push_back(f.reference);
+        if (!f.theta_inf_from.empty()) named.push_back(f.theta_inf_from);
         for (const auto& s : named)
             if (!sweep_names.count(s)) {
                 std::string names;
                 for (const auto& n : sweep_names) names += (names.empty() ? "" : ", ") + n;
-                throw ConfigError(path + (s == f.reference ? ".reference" : ".sweep") + " = \"" + s +
-                                  "\": expected the name of a sweep (" + names + ")");
+                const char* key = s == f.reference        ? ".reference"
+                                  : s == f.theta_inf_from ? ".theta_inf_from"
+                                                          : ".sweep";
+                throw ConfigError(path + key + " = \"" + s + "\": expected the name of a sweep (" + names + ")");
             }
     }
     auto size = [&](const char* key, int fallback) {

@@ -60,6 +60,10 @@ struct FigureSpec {
     std::vector<std::pair<std::string, std::vector<std::string>>> kept_results;
     std::string quantity;             // tradeoff: theta_middle, theta_endcap, delta_theta or zeta
     bool average_each_sweep = false;  // tradeoff: one entry per sweep, the mean over its runs (seeds)
+    // zeta figures: the sweep whose periodic slabs give Theta_inf, so that zeta comes from
+    // the profile fitted with Theta_inf anchored there (analysis/anchored_profile_fit.hpp):
+    // each point is paired with the slab of the same physics.
+    std::string theta_inf_from;
 };
 
 struct FigureSet {

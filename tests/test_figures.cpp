@@ -8,6 +8,7 @@
 #include <map>
 
 #include "analysis/curve_fits.hpp"
+#include "analysis/profile_fit.hpp"
 #include "scene/json_reader.hpp"
 #include "image_baseline.hpp"
 #include "io/atomic_file.hpp"
@@ -775,4 +776,56 @@ TEST_CASE("report: a degenerate fit shows no parameter values", "[unit][figures]
     const std::string md = report_md(in, "degenerate_fit");
     CHECK_THAT(md, Contains("degenerate: no meaningful parameters"));
     CHECK(md.find("a_deg =") == std::string::npos);
+}
+
+TEST_CASE("figure data: zeta with Theta_inf anchored at the slab of the same physics", "[unit][figures]") {
+    nlohmann::json doc =
+        tiny_set({{{"name", "caps"},
+                   {"vary", {{"grains.diameter_m", {0.001, 0.0015}}}},
+                   {"set", {{"drum.axial_boundary", "mirror"}, {"analysis.needs", {"theta_endcap", "profile"}}}}},
+                  {{"name", "slabs"},
+                   {"vary", {{"grains.diameter_m", {0.001}}}},
+                   {"set", {{"drum.axial_boundary", "periodic"}, {"analysis.needs", {"theta_middle"}}}}}},
+                 {{{"kind", "zeta_r_vs_d_r"}, {"sweep", "caps"}, {"theta_inf_from", "slabs"}}});
+    const FigureSet fs = parse(doc);
+    const Plan plan = plan_points(fs, "r");
+    REQUIRE(plan.points.size() == 3);
+    const double law_l = 0.032, zeta = 0.004, theta_inf = 38.0;
+    std::vector<PointOutcome> out(plan.points.size());
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        out[i].ok = true;
+        // The free fit's zeta is wrong on purpose (half the truth): the figure must not use it.
+        out[i].result = result_with(44, theta_inf, 0.1, zeta / 2, 0.0001);
+        out[i].result["fit"]["length_m"] = law_l;
+        nlohmann::json raw = nlohmann::json::array();
+        for (int k = 0; k < 8; ++k) {
+            const double z = 0.001 + 0.002 * k;
+            raw.push_back({{"z_m", z}, {"theta_deg", profile_model(z, law_l, theta_inf, 5.0, zeta)}, {"err_deg", 0.2}});
+        }
+        out[i].result["theta_profile"] = {{"raw", raw}};
+    }
+    const FigureData d = figure_data(fs.figures[0], plan, out);
+    std::vector<const FigureSeries*> sim;
+    for (const auto& s : d.series)
+        if (s.role == "simulation") sim.push_back(&s);
+    REQUIRE(sim.size() == 1);
+    REQUIRE(sim[0]->y.size() == 1);                             // the 1.5 mm half drum has no slab of its physics
+    CHECK(sim[0]->y[0] * 0.012 == Approx(zeta).epsilon(1e-5));  // zeta / R, R = 1.2 cm
+    bool says_anchored = false, says_missing = false;
+    for (const auto& n : d.notes) {
+        says_anchored = says_anchored || n.find("anchored at the middle angle of sweep \"slabs\"") != std::string::npos;
+        says_missing = says_missing || n.find("no point of sweep \"slabs\" has its physics") != std::string::npos;
+    }
+    CHECK(says_anchored);
+    CHECK(says_missing);
+    // An anchor sweep that does not measure the middle, and the key on a figure that has no zeta.
+    doc["sweeps"][1]["set"] = {{"drum.axial_boundary", "mirror"}, {"analysis.needs", {"theta_endcap"}}};
+    CHECK_THAT(error_of(doc), Contains("theta_inf_from = \"slabs\"") && Contains("does not measure theta_middle"));
+    doc["sweeps"][1]["set"] = {{"drum.axial_boundary", "periodic"}, {"analysis.needs", {"theta_middle"}}};
+    doc["figures"][0]["kind"] = "theta_d";
+    CHECK_THAT(error_of(doc), Contains("theta_inf_from") && Contains("only a zeta figure"));
+    doc["figures"][0]["kind"] = "zeta_r_vs_d_r";
+    doc["figures"][0]["theta_inf_from"] = "slab";
+    CHECK_THAT(error_of(doc),
+               Contains("figures[0].theta_inf_from = \"slab\"") && Contains("expected the name of a sweep"));
 }
