@@ -15,7 +15,7 @@
 namespace repose {
 
 struct AnchoredProfileFit {
-    bool ok = false;  // a minimum inside (0, L) with its chi^2 + 1 interval found
+    bool ok = false;                                  // a minimum inside (0, L) with its chi^2 + 1 interval found
     double theta_inf_deg = 0, theta_inf_err_deg = 0;  // as given
     double delta_theta_deg = 0, delta_theta_err_deg = 0;
     double zeta_m = 0;
@@ -26,7 +26,7 @@ struct AnchoredProfileFit {
     std::string note;  // why it is not ok
 };
 
-AnchoredProfileFit fit_profile_anchored(const std::vector<ProfilePoint>& points, double length_m,
-                                        double theta_inf_deg, double theta_inf_err_deg);
+AnchoredProfileFit fit_profile_anchored(const std::vector<ProfilePoint>& points, double length_m, double theta_inf_deg,
+                                        double theta_inf_err_deg);
 
 }  // namespace repose
