@@ -67,11 +67,7 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
             print_plan(plan, plan_jobs_, warnings);
             if (adopting) {
                 // What a real session does first: the check verify_adoption makes.
-                const RunJob* pick = nullptr;
-                for (std::size_t k = plan_jobs_.bed_jobs; k < plan_jobs_.jobs.size(); ++k)
-                    if (outcome_on_disk(plan_jobs_.jobs[k], false).status == JobOutcome::cached &&
-                        (!pick || plan_jobs_.jobs[k].cost_estimate < pick->cost_estimate))
-                        pick = &plan_jobs_.jobs[k];
+                const RunJob* pick = cheapest_cached_point(plan_jobs_);
                 if (pick)
                     std::printf(
                         "--adopt-revision %s: a session first re-runs %s (~%.3g particle-steps) with this build "

@@ -272,20 +272,25 @@ std::string file_text(const std::string& path) {
 
 }  // namespace
 
+const RunJob* cheapest_cached_point(const PlanJobs& pj) {
+    const RunJob* pick = nullptr;
+    for (std::size_t k = pj.bed_jobs; k < pj.jobs.size(); ++k)
+        if (outcome_on_disk(pj.jobs[k], false).status == JobOutcome::cached &&
+            (!pick || pj.jobs[k].cost_estimate < pick->cost_estimate))
+            pick = &pj.jobs[k];
+    return pick;
+}
+
 AdoptionCheck verify_adoption(const PlanJobs& pj, const std::string& cache_dir, const std::string& adopted,
                               const std::string& own, const RunnerOptions& runner, int& stop_signal) {
     AdoptionCheck check;
-    std::size_t pick = pj.jobs.size();
-    for (std::size_t k = pj.bed_jobs; k < pj.jobs.size(); ++k)
-        if (outcome_on_disk(pj.jobs[k], false).status == JobOutcome::cached &&
-            (pick == pj.jobs.size() || pj.jobs[k].cost_estimate < pj.jobs[pick].cost_estimate))
-            pick = k;
-    if (pick == pj.jobs.size()) {
+    const RunJob* cheapest = cheapest_cached_point(pj);
+    if (!cheapest) {
         check.message = "no point of this plan is in the cache " + cache_dir + " under results revision " + adopted +
                         ": nothing to verify this build (results revision " + own + ") against";
         return check;
     }
-    RunJob job = pj.jobs[pick];
+    RunJob job = *cheapest;
     const std::string original = job.dir;
     job.dir = cache_dir + "/verify/" + adopted + "-by-" + own + "/" + fs::path(original).filename().string();
     job.depends = -1;

@@ -57,6 +57,8 @@ struct AdoptionCheck {
     std::string message;      // what was compared, or why adoption is refused
     std::string point_label;  // the point re-run
 };
+// The plan's cheapest point whose run is in the cache (the one verify_adoption re-runs), or null.
+const RunJob* cheapest_cached_point(const PlanJobs& jobs);
 AdoptionCheck verify_adoption(const PlanJobs& jobs, const std::string& cache_dir, const std::string& adopted_revision,
                               const std::string& own_revision, const RunnerOptions& runner, int& stop_signal);
 
