@@ -11,6 +11,7 @@
 #include "calibration/calibration_spec.hpp"
 #include "calibration/response_surface_search.hpp"
 #include "report/mpi_world.hpp"
+#include "report/plan_runs.hpp"
 #include "report/point_runner.hpp"
 
 namespace repose {
@@ -50,18 +51,7 @@ CalibrationOutcome run_calibration(const CalibrationSpec& spec, ResponseSurfaceS
 // `repose calibrate` as library code: a calibration file to its outputs in OUT
 // (calibrated_scene.json, calibration.json, report.md/html), through the search, the runs
 // and the report; messages go to stderr as the command's do.
-struct CalibrationFileOptions {
-    std::string path;  // the calibration JSON
-    std::string out_dir;
-    std::string cache_dir;  // default OUT/cache
-    int jobs = 0;           // runs at once per rank; 0: the CPUs this process may use
-    double checkpoint_every_minutes = 2;
-    bool retry_failed = false;
-    bool dry_run = false;
-    bool quiet = false;
-    std::string adopt_revision;  // key the runs under this results revision (a cache of an earlier build, continued)
-    std::string program;         // the repose executable each run starts; "": this process's own
-};
+using CalibrationFileOptions = CachedSessionOptions;
 
 // 0 converged or screened; 1 an I/O error or unfinished runs; 2 a bad file; 3 the budget
 // spent; 4 failed; 5 not verified; 128 + N stopped by signal N (the same call continues).

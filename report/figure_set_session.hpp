@@ -6,23 +6,13 @@
 #include <vector>
 
 #include "report/mpi_world.hpp"
+#include "report/plan_runs.hpp"
 
 namespace repose {
 
-struct FigureSetSessionOptions {
-    std::string path;  // the figure-set JSON
-    std::string out_dir;
-    std::string cache_dir;  // default OUT/cache
-    int jobs = 0;           // runs at once per rank; 0: the CPUs this process may use
-    double checkpoint_every_minutes = 2;
-    bool retry_failed = false;
-    bool dry_run = false;
-    bool quiet = false;
+struct FigureSetSessionOptions : CachedSessionOptions {
     std::vector<std::string> overrides;  // "key.path=JSON value" for every point (after the set's own "set")
     std::string results_revision;        // draw from another build's runs (its results revision); runs nothing
-    std::string adopt_revision;          // continue another build's runs under its revision, once verify_adoption
-                                         // shows this build gives the same bits (report/plan_runs.hpp)
-    std::string program;                 // the repose executable each run starts; "": this process's own
 };
 
 // 0 done; 1 an I/O error, runs missing for --results-revision, or an adoption refused; 2 a bad set; 4 points

@@ -13,6 +13,22 @@
 
 namespace repose {
 
+// What a session over a cache takes from its command line, for `repose figures` and
+// `repose calibrate` alike.
+struct CachedSessionOptions {
+    std::string path;  // the figure-set or calibration JSON
+    std::string out_dir;
+    std::string cache_dir;  // default OUT/cache
+    int jobs = 0;           // runs at once per rank; 0: the CPUs this process may use
+    double checkpoint_every_minutes = 2;
+    bool retry_failed = false;
+    bool dry_run = false;
+    bool quiet = false;
+    std::string adopt_revision;  // continue another build's runs under its revision, once verify_adoption
+                                 // shows this build gives the same bits (below)
+    std::string program;         // the repose executable each run starts; "": this process's own
+};
+
 struct PlanJobs {
     std::vector<RunJob> jobs;  // the beds first (they unblock points), then the points
     std::size_t bed_jobs = 0;
