@@ -257,18 +257,11 @@ std::vector<std::size_t> anchor_points(const FigureSpec& f, const Plan& plan) {
     return figure_points(a, plan);
 }
 
-// The physics a slab must share with a half drum to stand for its Theta_inf: all but the
-// drum's model (length, axial boundary), the numerical preset and what is measured.
-constexpr const char* kAnchorPhysics[] = {"drum.radius_m",          "drum.omega_rpm",         "grains.diameter_m",
-                                          "grains.density_kg_m3",   "grains.size_spread",     "contact.stiffness_n_m",
-                                          "contact.restitution_pp", "contact.restitution_pw", "contact.friction_pp",
-                                          "contact.friction_pw",    "fill.fraction",          "gravity_m_s2"};
-
 // The anchor point for point i: the one of `anchors` whose physics match, or -1.
 long anchor_for(std::size_t i, const std::vector<std::size_t>& anchors, const Plan& plan) {
     for (std::size_t j : anchors) {
         bool same = true;
-        for (const char* key : kAnchorPhysics) {
+        for (const char* key : kPhysicsKeys) {
             const nlohmann::json* a = find_path(plan.points[i].resolved, key);
             const nlohmann::json* b = find_path(plan.points[j].resolved, key);
             if ((a == nullptr) != (b == nullptr) || (a && !json_values_match(*a, *b))) same = false;
@@ -276,6 +269,28 @@ long anchor_for(std::size_t i, const std::vector<std::size_t>& anchors, const Pl
         if (same) return long(j);
     }
     return -1;
+}
+
+// zeta of a half drum's profile with Theta_inf fixed at its slab's middle angle, with why not.
+ValueErr anchored_zeta(const RunResult& r, const RunResult& slab, const std::string& slab_label, std::string* why) {
+    if (!std::isfinite(slab.theta_middle_deg.value)) {
+        *why = "its slab (" + slab_label + ") has no middle angle";
+        return {NAN, NAN};
+    }
+    if (!std::isfinite(r.fit.length_m)) {
+        *why = "no profile fit length in its result";
+        return {NAN, NAN};
+    }
+    std::vector<ProfilePoint> slices;
+    for (const auto& q : r.profile_raw)
+        if (std::isfinite(q.theta_deg) && q.err_deg > 0) slices.push_back({q.z_m, q.theta_deg, q.err_deg});
+    const double anchor_err = std::isfinite(slab.theta_middle_deg.err) ? slab.theta_middle_deg.err : 0.0;
+    const AnchoredProfileFit a = fit_profile_anchored(slices, r.fit.length_m, slab.theta_middle_deg.value, anchor_err);
+    if (!a.ok) {
+        *why = "the anchored fit: " + a.note;
+        return {NAN, NAN};
+    }
+    return {a.zeta_m, a.zeta_err_m};
 }
 
 }  // namespace
@@ -488,33 +503,20 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
                               "\"'s slab of the same physics (its chi^2 + 1 interval, the anchor's error added)");
         for (auto i : good) {
             const PlannedPoint& p = plan.points[i];
+            const RunResult result = read_run_result(outcomes[i].result);
             std::string why;
-            ValueErr z = zeta_of(read_run_result(outcomes[i].result), &why);
-            if (!f.theta_inf_from.empty()) {
-                z = {NAN, NAN};
+            ValueErr z{NAN, NAN};
+            if (f.theta_inf_from.empty()) {
+                z = zeta_of(result, &why);
+            } else {
                 const long j = anchor_for(i, anchors, plan);
-                const RunResult r = read_run_result(outcomes[i].result);
-                const RunResult slab = j >= 0 && outcomes[std::size_t(j)].ok
-                                           ? read_run_result(outcomes[std::size_t(j)].result)
-                                           : RunResult{};
-                std::vector<ProfilePoint> slices;
-                for (const auto& q : r.profile_raw)
-                    if (std::isfinite(q.theta_deg) && q.err_deg > 0) slices.push_back({q.z_m, q.theta_deg, q.err_deg});
                 if (j < 0)
                     why = "no point of sweep \"" + f.theta_inf_from + "\" has its physics";
-                else if (!std::isfinite(slab.theta_middle_deg.value))
-                    why = "its slab (" + plan.points[std::size_t(j)].label + ") has no middle angle";
-                else if (!std::isfinite(r.fit.length_m))
-                    why = "no profile fit length in its result";
-                else {
-                    const AnchoredProfileFit a = fit_profile_anchored(
-                        slices, r.fit.length_m, slab.theta_middle_deg.value,
-                        std::isfinite(slab.theta_middle_deg.err) ? slab.theta_middle_deg.err : 0.0);
-                    if (a.ok)
-                        z = {a.zeta_m, a.zeta_err_m};
-                    else
-                        why = "the anchored fit: " + a.note;
-                }
+                else if (!outcomes[std::size_t(j)].ok)
+                    why = "its slab (" + plan.points[std::size_t(j)].label + ") failed";
+                else
+                    z = anchored_zeta(result, read_run_result(outcomes[std::size_t(j)].result),
+                                      plan.points[std::size_t(j)].label, &why);
             }
             if (!std::isfinite(z.value)) {
                 d.notes.push_back(p.label + ": zeta not drawn: " + why);
@@ -533,7 +535,6 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
             it->second.x.push_back(x_of(f.kind, p));
             it->second.y.push_back(z.value / scale);
             it->second.err.push_back(std::isfinite(z.err) ? z.err / scale : NAN);
-            const RunResult result = read_run_result(outcomes[i].result);
             it->second.in_fit.push_back(usable_regime(result));
             if (!usable_regime(result))
                 d.notes.push_back(p.label + ": regime \"" + result.regime_text() + "\": drawn, left out of the fits");

@@ -49,6 +49,14 @@ struct FigureData {
     bool empty = true;  // nothing simulated to show
 };
 
+// The scene keys that make two runs the same physics, the drum's model (length, axial
+// boundary), the numerical knobs and what is measured aside: a tradeoff's reference must share
+// them with its points, and a slab stands for a half drum's Theta_inf only where it shares them.
+inline constexpr const char* kPhysicsKeys[] = {
+    "drum.radius_m",       "drum.omega_rpm",        "grains.diameter_m",      "grains.density_kg_m3",
+    "grains.spread",       "contact.stiffness_n_m", "contact.restitution_pp", "contact.restitution_pw",
+    "contact.friction_pp", "contact.friction_pw",   "fill.fraction",          "gravity_m_s2"};
+
 // Refuses, before anything runs, figures that would measure nothing: no matching points, or
 // a quantity none of their points measures (throws ConfigError naming the figure).
 // Returns warnings (for example a figure whose points share one x value).

@@ -154,14 +154,6 @@ std::string kept_label(const nlohmann::json& document, const std::string& path) 
     return label;
 }
 
-// The physics a reference must share with the runs it judges (the numerical knobs, the
-// length and the axial boundary are what a tradeoff varies).
-constexpr const char* kSharedPhysics[] = {"drum.radius_m",          "drum.omega_rpm",
-                                          "grains.diameter_m",      "grains.density_kg_m3",
-                                          "contact.stiffness_n_m",  "contact.restitution_pp",
-                                          "contact.restitution_pw", "contact.friction_pp",
-                                          "contact.friction_pw",    "gravity_m_s2"};
-
 }  // namespace
 
 std::vector<std::string> check_reference_result(const FigureSpec& f, const Plan& plan, const std::string& where,
@@ -199,7 +191,7 @@ std::vector<std::string> check_reference_result(const FigureSpec& f, const Plan&
                           "\": the reference run has a periodic axis, which has no end caps to measure it");
     // Warn for physics no point of the figure shares with the reference.
     const auto points = figure_points(f, plan);
-    for (const char* path : kSharedPhysics) {
+    for (const char* path : kPhysicsKeys) {
         const nlohmann::json* mine = find_path(scene, path);
         if (!mine) continue;
         bool shared = false;
