@@ -17,7 +17,108 @@ ResultEstimate estimate(const nlohmann::json& j, const char* key) {
     return {number_at(j, {key, "value"}), number_at(j, {key, "err"})};
 }
 
+// The file's own top-level keys; every other top-level key is the angle meter's.
+constexpr const char* kOwnKeys[] = {"result_version", "repose_version", "git_revision", "scene_hash", "scene", "preset",
+                                    "model",          "derived",        "observed",     "outputs",    "cost"};
+
+bool own_key(const std::string& key) {
+    for (const char* k : kOwnKeys)
+        if (key == k) return true;
+    return false;
+}
+
+std::string text(const nlohmann::json& j, const char* object, const char* key) {
+    const nlohmann::json v = raw(j, object, key);
+    return v.is_string() ? v.get<std::string>() : std::string();
+}
+
+void put_if(nlohmann::json& j, const char* key, const std::string& value) {
+    if (!value.empty()) j[key] = value;
+}
+
+void put_if(nlohmann::json& j, const char* key, const nlohmann::json& value) {
+    if (!value.is_null()) j[key] = value;
+}
+
 }  // namespace
+
+nlohmann::json run_result_json(const RunResult& r) {
+    nlohmann::json out = {
+        {"result_version", kResultVersion},
+        {"repose_version", r.repose_version},
+        {"git_revision", r.git_revision},
+        {"scene_hash", r.scene_hash},
+        {"observed",
+         {{"max_overlap_pair_fraction", json_number(r.max_overlap_pair_fraction)},
+          {"max_overlap_wall_fraction", json_number(r.max_overlap_wall_fraction)},
+          {"simulated_s", r.simulated_s},
+          {"steps", r.steps}}},
+    };
+    put_if(out, "scene", r.scene);
+    put_if(out, "preset", r.preset);
+    put_if(out, "model", r.model);
+    put_if(out, "derived", r.derived);
+
+    nlohmann::json outputs = {{"snapshots", r.outputs.snapshots}};
+    put_if(outputs, "snapshot_index", r.outputs.snapshot_index);
+    put_if(outputs, "settled_bed", r.outputs.settled_bed);
+    put_if(outputs, "theta_profile_csv", r.outputs.theta_profile_csv);
+    if (r.outputs.has_renders) {
+        nlohmann::json list = nlohmann::json::array();
+        for (const ResultRender& rr : r.renders) {
+            nlohmann::json one = {{"view", rr.view}, {"files", rr.files}};
+            put_if(one, "frames", rr.frames);
+            put_if(one, "video_frames", rr.video_frames);
+            put_if(one, "width_px", rr.width_px);
+            put_if(one, "height_px", rr.height_px);
+            list.push_back(one);
+        }
+        outputs["renders"] = list;
+    }
+    if (!r.outputs.windows.empty()) outputs["windows"] = r.outputs.windows;
+    out["outputs"] = outputs;
+
+    const RunResult::Cost& c = r.cost;
+    nlohmann::json cost = {{"wall_seconds", c.wall_seconds},
+                           {"steps", c.steps},
+                           {"particle_steps_per_second", json_number(c.particle_steps_per_second)},
+                           {"neighbour_rebuilds", c.neighbour_rebuilds},
+                           {"resumed", c.resumed},
+                           {"threads", c.threads},
+                           {"rendering", c.rendering}};
+    put_if(cost, "force_kernel", c.force_kernel);
+    put_if(cost, "omp_wait_policy", c.omp_wait_policy);
+    put_if(cost, "amended_on_resume", c.amended_on_resume);
+    put_if(cost, "threads_history", c.threads_history);
+    out["cost"] = cost;
+
+    if (r.analysis.is_object())
+        for (auto it = r.analysis.begin(); it != r.analysis.end(); ++it) {
+            if (own_key(it.key()))
+                throw std::logic_error("run_result_json: the angle meter's results name the file's own key \"" +
+                                       it.key() + "\"");
+            out[it.key()] = it.value();
+        }
+    return out;
+}
+
+std::vector<ResultRender> read_result_renders(const nlohmann::json& list) {
+    std::vector<ResultRender> out;
+    if (!list.is_array()) return out;
+    for (const auto& rr : list) {
+        if (!rr.is_object()) continue;
+        ResultRender render;
+        render.view = rr.value("view", "");
+        for (const auto& file : rr.value("files", nlohmann::json::array()))
+            if (file.is_string()) render.files.push_back(file.get<std::string>());
+        render.frames = rr.value("frames", nlohmann::json(nullptr));
+        render.video_frames = rr.value("video_frames", nlohmann::json(nullptr));
+        render.width_px = rr.value("width_px", nlohmann::json(nullptr));
+        render.height_px = rr.value("height_px", nlohmann::json(nullptr));
+        out.push_back(render);
+    }
+    return out;
+}
 
 RunResult read_run_result(const nlohmann::json& r) {
     RunResult out;
@@ -33,12 +134,47 @@ RunResult read_run_result(const nlohmann::json& r) {
     out.git_revision = r.value("git_revision", "");
     out.scene_hash = r.value("scene_hash", "");
     out.scene = r.value("scene", nlohmann::json(nullptr));
+    out.preset = r.value("preset", nlohmann::json(nullptr));
+    out.model = r.value("model", nlohmann::json(nullptr));
+    out.derived = r.value("derived", nlohmann::json(nullptr));
+    for (auto it = r.begin(); it != r.end(); ++it)
+        if (!own_key(it.key())) out.analysis[it.key()] = it.value();
+
     out.drum_radius_m = number_at(r, {"scene", "drum", "radius_m"});
     out.particles = raw(r, "derived", "particles");
-    out.simulated_s = raw(r, "observed", "simulated_s");
-    out.steps = raw(r, "observed", "steps");
     out.stiffness_n_m = number_at(r, {"derived", "stiffness_n_m"});
     out.dt_over_contact_time = number_at(r, {"derived", "dt_over_contact_time"});
+
+    out.max_overlap_pair_fraction = number_at(r, {"observed", "max_overlap_pair_fraction"});
+    out.max_overlap_wall_fraction = number_at(r, {"observed", "max_overlap_wall_fraction"});
+    out.simulated_s = raw(r, "observed", "simulated_s");
+    out.steps = raw(r, "observed", "steps");
+
+    out.outputs.snapshots = raw(r, "outputs", "snapshots");
+    out.outputs.snapshot_index = text(r, "outputs", "snapshot_index");
+    out.outputs.settled_bed = text(r, "outputs", "settled_bed");
+    out.outputs.theta_profile_csv = text(r, "outputs", "theta_profile_csv");
+    for (const auto& w : raw(r, "outputs", "windows"))
+        if (w.is_string()) out.outputs.windows.push_back(w.get<std::string>());
+    const nlohmann::json renders = raw(r, "outputs", "renders");
+    out.outputs.has_renders = renders.is_array();
+    out.renders = read_result_renders(renders);
+
+    RunResult::Cost& c = out.cost;
+    c.wall_seconds = raw(r, "cost", "wall_seconds");
+    c.steps = raw(r, "cost", "steps");
+    c.particle_steps_per_second = number_at(r, {"cost", "particle_steps_per_second"});
+    c.neighbour_rebuilds = raw(r, "cost", "neighbour_rebuilds");
+    const nlohmann::json resumed = raw(r, "cost", "resumed"), threads = raw(r, "cost", "threads");
+    c.resumed = resumed.is_boolean() && resumed.get<bool>();
+    c.threads = threads.is_number_integer() ? threads.get<int>() : 1;
+    c.force_kernel = text(r, "cost", "force_kernel");
+    c.omp_wait_policy = text(r, "cost", "omp_wait_policy");
+    c.rendering = raw(r, "cost", "rendering");
+    c.amended_on_resume = raw(r, "cost", "amended_on_resume");
+    c.threads_history = raw(r, "cost", "threads_history");
+
+    // The angle meter's results.
     out.slice_width_m = number_at(r, {"slice_width_m"});
     out.theta_endcap_deg = estimate(r, "theta_endcap_deg");
     out.theta_middle_deg = estimate(r, "theta_middle_deg");
@@ -56,8 +192,6 @@ RunResult read_run_result(const nlohmann::json& r) {
             out.fit.zeta_note = f.value("zeta_note", std::string());
         }
     }
-    out.particle_steps_per_second = number_at(r, {"cost", "particle_steps_per_second"});
-    out.phase_wall_seconds = raw(r, "cost", "wall_seconds");
     out.regime = r.value("regime", nlohmann::json(nullptr));
     out.warnings = r.value("warnings", nlohmann::json::array());
     if (r.contains("theta_profile") && r["theta_profile"].is_object()) {
@@ -72,14 +206,6 @@ RunResult read_run_result(const nlohmann::json& r) {
         out.window.length_rev = number_at(w, {"length_rev"});
         out.window.slice_width_m = number_at(r, {"analysis", "slice_width_m"});
     }
-    if (r.contains("outputs") && r["outputs"].is_object() && r["outputs"].contains("renders"))
-        for (const auto& rr : r["outputs"]["renders"]) {
-            ResultRender render;
-            render.view = rr.value("view", "");
-            for (const auto& file : rr.value("files", nlohmann::json::array()))
-                if (file.is_string()) render.files.push_back(file.get<std::string>());
-            out.renders.push_back(render);
-        }
     return out;
 }
 

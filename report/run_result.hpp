@@ -1,7 +1,14 @@
-// result.json as its readers see it. `repose run` writes the file (app/run_command.cpp); every
-// reader (figures, the tradeoff figure, calibration targets, the cache check) reads it through
-// read_run_result(), so the paths into the file live here and nowhere else: a renamed key
-// breaks this file's test, not a figure at run time.
+// result.json, the one record of a run: `repose run` fills a RunResult and writes it with
+// run_result_json() (run/run_session.cpp); every reader (figures, the tradeoff figure,
+// calibration targets, the cache check, the report) reads it back with read_run_result(). The
+// paths into the file live in this pair of functions and nowhere else, and
+// run_result_json(read_run_result(j)) == j holds for every file a build of this format wrote
+// (tests/test_io_files.cpp), so a renamed key breaks that test, not a figure at run time.
+//
+// Sections that their owners produce as documents are kept whole: the scene's echo (scene/),
+// the preset's and the model's accounts (run/preset_report), the derived constants
+// (run/describe) and the angle meter's results (analysis/angle_meter, written at the top
+// level). The numbers the readers use are typed fields parsed from them.
 #pragma once
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -29,17 +36,24 @@ struct ResultFit {
 
 struct ResultRender {
     std::string view;
-    std::vector<std::string> files;  // relative to the run directory
+    std::vector<std::string> files;                            // relative to the run directory
+    nlohmann::json frames, video_frames, width_px, height_px;  // integers, as the renderer counted them
 };
 
 struct RunResult {
     bool present = false;  // false: no result (a failed or missing run); every number NaN
-    int version = 0;
+    int version = 0;       // read: the file's format; written: always kResultVersion
     std::string repose_version, git_revision, scene_hash;
-    nlohmann::json scene;  // the resolved scene's echo
+    nlohmann::json scene;                   // the resolved scene's echo
+    nlohmann::json preset, model, derived;  // the owners' documents (see above); null when absent
+    // The angle meter's results (theta_*_deg, fit, theta_profile, regime, warnings, ...), the
+    // top-level keys of the file other than this struct's own; null without analysis.
+    nlohmann::json analysis;
+
+    // Typed numbers, parsed from the sections above by read_run_result(); run_result_json()
+    // writes the sections, not these.
     double drum_radius_m = NAN;
-    // Numbers as written (integers stay integers in echoes), null when absent.
-    nlohmann::json particles, simulated_s, steps;
+    nlohmann::json particles;  // derived.particles as written (integers stay integers in echoes)
     double stiffness_n_m = NAN, dt_over_contact_time = NAN, slice_width_m = NAN;
     ResultEstimate theta_endcap_deg, theta_middle_deg;
     ResultFit fit;
@@ -50,11 +64,35 @@ struct RunResult {
         double z_m, theta_deg, err_deg;
     };
     std::vector<ProfilePoint> profile_raw;
-    std::vector<ResultRender> renders;
-    // What the run cost on its machine (result.json "cost"): not physics, but the report's
-    // cost table quotes it.
-    double particle_steps_per_second = NAN;
-    nlohmann::json phase_wall_seconds;  // {"settle": s, ...}, null when absent
+
+    // What the engine saw ("observed"), written and read as typed fields.
+    double max_overlap_pair_fraction = NAN, max_overlap_wall_fraction = NAN;
+    nlohmann::json simulated_s, steps;  // numbers as written, null when absent
+
+    // The files the run wrote beside result.json ("outputs"); an empty name: not written.
+    struct Outputs {
+        nlohmann::json snapshots = 0;  // how many (an integer)
+        std::string snapshot_index, settled_bed, theta_profile_csv;
+        bool has_renders = false;  // the run had a renderer (its list may still be empty)
+        std::vector<std::string> windows;
+    } outputs;
+    std::vector<ResultRender> renders;  // outputs.renders
+
+    // What the run cost on its machine ("cost"): not physics, but the report's cost table
+    // quotes it. Everything that depends on the machine's speed, or on how the run was split
+    // into sessions, lives here.
+    struct Cost {
+        nlohmann::json wall_seconds, steps;  // {"settle": s, ...} and {"settle": steps, ...}; null when absent
+        double particle_steps_per_second = NAN;
+        nlohmann::json neighbour_rebuilds;  // an integer
+        bool resumed = false;
+        int threads = 1;
+        std::string force_kernel, omp_wait_policy;
+        nlohmann::json rendering;          // {"render_seconds", "engine_wait_seconds"}, or null
+        nlohmann::json amended_on_resume;  // an array of amendments, null when none
+        nlohmann::json threads_history;    // an array, null unless the thread count changed
+    } cost;
+
     // A window of a kept run's snapshots (`repose measure`'s angles.json, the same keys as a
     // result.json plus these): which revolutions it averaged and its slice width.
     struct Window {
@@ -67,6 +105,13 @@ struct RunResult {
     double steps_number() const { return steps.is_number() ? steps.get<double>() : NAN; }
     std::string regime_text() const { return regime.is_string() ? regime.get<std::string>() : std::string(); }
 };
+
+// result.json's document for `result`: its sections and typed observed, outputs and cost, at
+// format kResultVersion.
+nlohmann::json run_result_json(const RunResult& result);
+
+// outputs.renders' list (as the renderer writes it) as typed renders.
+std::vector<ResultRender> read_result_renders(const nlohmann::json& list);
 
 // null (a failed run) gives a RunResult with present = false. Throws std::runtime_error for a
 // result of a newer format than this build reads.

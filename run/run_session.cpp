@@ -244,58 +244,51 @@ nlohmann::json RunSession::write_results(const RunReport& report, const Observer
     const Scene& sc = scene_;
     const std::string& dir = dir_;
     const AnalysisSpec& an = sc.analysis;
-    const nlohmann::json preset = preset_json(sc), model = model_json(sc);
-    nlohmann::json outputs = {{"snapshots", sc.output.snapshots ? o.writer->count() : 0}};
-    if (sc.output.snapshots && o.writer->count()) outputs["snapshot_index"] = "snapshots.pvd";
-    nlohmann::json render_cost = nullptr;
-    if (o.renderer) {
-        nlohmann::json r = o.renderer->outputs();
-        outputs["renders"] = r["renders"];
-        render_cost = {{"render_seconds", r["render_seconds"]}, {"engine_wait_seconds", r["engine_wait_seconds"]}};
-    }
+    RunResult result;
+    result.repose_version = REPOSE_VERSION;
+    result.git_revision = REPOSE_GIT_REVISION;
+    result.scene_hash = hash_;
+    result.scene = scene_to_json(sc);
+    result.preset = preset_json(sc);
+    result.model = model_json(sc);
+    result.derived = derived_json(*engine_);
+    result.derived["fill_level"] = report.fill_level;
+    result.derived["settled"] = report.settle_ran ? nlohmann::json(report.settled) : nlohmann::json(nullptr);
+    result.derived["settle_rms_speed_m_s"] = report.settle_rms_speed_m_s;
+
+    result.max_overlap_pair_fraction = engine_->max_pair_overlap();
+    result.max_overlap_wall_fraction = engine_->max_wall_overlap();
+    result.simulated_s = engine_->time_s();
+    result.steps = engine_->steps();
+
+    result.outputs.snapshots = sc.output.snapshots ? o.writer->count() : 0;
+    if (sc.output.snapshots && o.writer->count()) result.outputs.snapshot_index = "snapshots.pvd";
     if (report.settle_ran && sc.output.settled_bed && fs::exists(dir + "/settled_bed.vtp"))
-        outputs["settled_bed"] = "settled_bed.vtp";
-
-    nlohmann::json derived = derived_json(*engine_);
-    derived["fill_level"] = report.fill_level;
-    derived["settled"] = report.settle_ran ? nlohmann::json(report.settled) : nlohmann::json(nullptr);
-    derived["settle_rms_speed_m_s"] = report.settle_rms_speed_m_s;
-
-    nlohmann::json wall = nlohmann::json::object(), steps = nlohmann::json::object();
-    for (const auto& p : report.phases) {
-        wall[p.name] = p.wall_seconds;
-        steps[p.name] = p.steps;
+        result.outputs.settled_bed = "settled_bed.vtp";
+    RunResult::Cost& cost = result.cost;
+    cost.rendering = nullptr;
+    if (o.renderer) {
+        const nlohmann::json r = o.renderer->outputs();
+        result.outputs.has_renders = true;
+        result.renders = read_result_renders(r["renders"]);
+        cost.rendering = {{"render_seconds", r["render_seconds"]}, {"engine_wait_seconds", r["engine_wait_seconds"]}};
     }
-    nlohmann::json result = {
-        {"result_version", kResultVersion},  // report/run_result.hpp reads it
-        {"repose_version", REPOSE_VERSION},
-        {"git_revision", REPOSE_GIT_REVISION},
-        {"scene_hash", hash_},
-        {"scene", scene_to_json(sc)},
-        {"preset", preset},
-        {"model", model},
-        {"derived", derived},
-        {"observed",
-         {{"max_overlap_pair_fraction", engine_->max_pair_overlap()},
-          {"max_overlap_wall_fraction", engine_->max_wall_overlap()},
-          {"simulated_s", engine_->time_s()},
-          {"steps", engine_->steps()}}},
-        {"outputs", outputs},
-        // Everything that depends on the machine's speed (or on how the run was split into
-        // sessions) lives here, apart from the physics.
-        {"cost",
-         {{"wall_seconds", wall},
-          {"steps", steps},
-          {"particle_steps_per_second", report.particle_steps_per_second},
-          {"neighbour_rebuilds", engine_->neighbour_rebuilds()},
-          {"resumed", resumed_},
-          {"threads", options_.threads},
-          {"force_kernel", kernel_name(engine_->kernel())},
-          {"omp_wait_policy", std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "libgomp default"},
-          {"rendering", render_cost}}},
-    };
-    if (!amendments_.empty()) result["cost"]["amended_on_resume"] = amendments_;
-    if (threads_history_.size() > 1) result["cost"]["threads_history"] = threads_history_;
+
+    cost.wall_seconds = nlohmann::json::object();
+    cost.steps = nlohmann::json::object();
+    for (const auto& p : report.phases) {
+        cost.wall_seconds[p.name] = p.wall_seconds;
+        cost.steps[p.name] = p.steps;
+    }
+    cost.particle_steps_per_second = report.particle_steps_per_second;
+    cost.neighbour_rebuilds = engine_->neighbour_rebuilds();
+    cost.resumed = resumed_;
+    cost.threads = options_.threads;
+    cost.force_kernel = kernel_name(engine_->kernel());
+    cost.omp_wait_policy = std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "libgomp default";
+    if (!amendments_.empty()) cost.amended_on_resume = amendments_;
+    if (threads_history_.size() > 1) cost.threads_history = threads_history_;
+
     auto periodic_patch = [&](nlohmann::json& angles) {
         if (!sc.drum.periodic_axis) return;  // a slab of an endless drum has no end caps to measure
         angles["theta_endcap_deg"] = nullptr;
@@ -316,25 +309,24 @@ nlohmann::json RunSession::write_results(const RunReport& report, const Observer
             angles["regime"] = nullptr;
             angles["warnings"].push_back("no angle was measured: the run has no regime and exits with status 5");
         }
-        for (auto it = angles.begin(); it != angles.end(); ++it) result[it.key()] = it.value();
         write_file_atomic(dir + "/theta_profile.csv", AngleMeter::profile_csv(angles));
-        result["outputs"]["theta_profile_csv"] = "theta_profile.csv";
+        result.outputs.theta_profile_csv = "theta_profile.csv";
+        result.analysis = std::move(angles);
     }
     if (an.enabled && !o.windows.empty()) {
         fs::create_directories(fs::path(dir) / "windows");
-        nlohmann::json names = nlohmann::json::array();
         for (const auto& w : o.windows) {
             nlohmann::json r = w->results(engine_->size());
             periodic_patch(r);
-            r["scene"] = result["scene"];
+            r["scene"] = result.scene;
             r["scene_hash"] = hash_;
             write_file_atomic(dir + "/windows/" + w->name() + ".json", r.dump(2) + "\n");
-            names.push_back("windows/" + w->name() + ".json");
+            result.outputs.windows.push_back("windows/" + w->name() + ".json");
         }
-        result["outputs"]["windows"] = names;
     }
-    write_file_atomic(dir + "/result.json", result.dump(2) + "\n");
-    return result;
+    const nlohmann::json document = run_result_json(result);
+    write_file_atomic(dir + "/result.json", document.dump(2) + "\n");
+    return document;
 }
 
 RunSessionOutcome RunSession::run() {

@@ -269,6 +269,48 @@ TEST_CASE("a snapshot whose drum or grains cannot be a run's is refused, and a s
 
 #include "report/run_result.hpp"
 
+// Every result.json committed under data/ (slabs, half drums, resumed runs, runs with windows
+// and renders, from several builds) reads and writes back as the same document: the reader and
+// the writer name the same paths. Files from before result_version existed gain only that key.
+TEST_CASE("run_result_json(read_run_result(j)) == j for every committed result.json", "[unit][io]") {
+    std::size_t files = 0, with_renders = 0, with_windows = 0, resumed = 0;
+    for (const auto& e : fs::recursive_directory_iterator(fs::path(REPOSE_SOURCE_DIR) / "data")) {
+        if (e.path().filename() != "result.json") continue;
+        nlohmann::json doc = read_json_file(e.path().string());
+        if (!doc.is_object() || run_result_shape_problem(doc) != "") continue;
+        if (!doc.contains("result_version")) doc["result_version"] = 1;
+        if (!doc["cost"].contains("rendering")) doc["cost"]["rendering"] = nullptr;  // before 2026-12-08
+        const RunResult r = read_run_result(doc);
+        const nlohmann::json back = run_result_json(r);
+        INFO(e.path().string() << "\n" << nlohmann::json::diff(doc, back).dump(1));
+        CHECK(back == doc);
+        ++files;
+        with_renders += r.outputs.has_renders && !r.renders.empty();
+        with_windows += !r.outputs.windows.empty();
+        resumed += r.cost.resumed;
+    }
+    INFO(files << " files, " << with_renders << " with renders, " << with_windows << " with windows, " << resumed
+               << " resumed");
+    CHECK(files >= 20);
+    CHECK(resumed >= 1);
+    CHECK(with_windows >= 1);
+    // None committed has renders (their images are not kept): one as the renderer lists them.
+    nlohmann::json doc = read_json_file((fs::path(REPOSE_SOURCE_DIR) / "data" / "studies" / "paper" / "cache" /
+                                         "points" / "527961a93d352e43" / "result.json")
+                                            .string());
+    doc["outputs"]["renders"] = {{{"view", "endcap"},
+                                  {"files", {"renders/endcap.png", "renders/endcap.mp4"}},
+                                  {"frames", 12},
+                                  {"video_frames", 12},
+                                  {"width_px", 640},
+                                  {"height_px", 480}}};
+    doc["cost"]["rendering"] = {{"render_seconds", 1.5}, {"engine_wait_seconds", 0.25}};
+    const RunResult r = read_run_result(doc);
+    REQUIRE(r.renders.size() == 1);
+    CHECK(r.renders[0].files.size() == 2);
+    CHECK(run_result_json(r) == doc);
+}
+
 TEST_CASE("read_run_result reads a committed result.json's numbers, and refuses a newer format", "[unit][io]") {
     const fs::path points =
         fs::path(REPOSE_SOURCE_DIR) / "data" / "studies" / "paper_calibration" / "screen" / "cache" / "points";
