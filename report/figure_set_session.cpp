@@ -29,10 +29,49 @@ namespace fs = std::filesystem;
 
 namespace repose {
 
+namespace {
+
+RunnerOptions runner_options(const FigureSetSessionOptions& o, const MpiWorld& world) {
+    RunnerOptions ro;
+    ro.program = o.program.empty() ? fs::read_symlink("/proc/self/exe").string() : o.program;
+    ro.jobs = o.jobs > 0 ? o.jobs : default_jobs(world.local_size);
+    ro.checkpoint_every_minutes = o.checkpoint_every_minutes;
+    ro.retry_failed = o.retry_failed;
+    ro.quiet = o.quiet;
+    ro.prefix = world.size > 1 ? "[rank " + std::to_string(world.rank) + "] " : "";
+    return ro;
+}
+
+// verify_adoption on the root, its verdict on every rank: 0 (adopted: message says how), 1
+// (refused, said on stderr) or 128 + N (stopped by signal N).
+int adopt_or_refuse(const PlanJobs& pj, const std::string& cache, const std::string& revision,
+                    const FigureSetSessionOptions& o, const RunnerOptions& ro, const MpiWorld& world,
+                    std::string& message) {
+    int verdict = 0;
+    if (world.rank == 0) {
+        int stop = 0;
+        if (!o.quiet)
+            std::fprintf(stderr, "repose figures: --adopt-revision %s: re-running its cheapest cached point\n",
+                         revision.c_str());
+        const AdoptionCheck check = verify_adoption(pj, cache, revision, REPOSE_RESULTS_REVISION, ro, stop);
+        if (stop) {
+            verdict = 128 + stop;
+        } else if (!check.ok) {
+            std::fprintf(stderr, "repose: error: --adopt-revision %s: %s\n", revision.c_str(), check.message.c_str());
+            verdict = 1;
+        } else {
+            if (!o.quiet) std::fprintf(stderr, "repose figures: %s\n", check.message.c_str());
+            message = check.message;
+        }
+    }
+    return mpi_broadcast(world, verdict);
+}
+
+}  // namespace
+
 int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
     const auto t0 = std::chrono::steady_clock::now();
     const bool root = world.rank == 0;
-    const std::string prefix = world.size > 1 ? "[rank " + std::to_string(world.rank) + "] " : "";
 
     // Keys name the build whose code made the results: this one, or the one asked for.
     const bool adopting = !o.adopt_revision.empty();
@@ -62,10 +101,11 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
 
     const PlanJobs plan_jobs_ = plan_jobs(plan, cache);
     const auto& jobs = plan_jobs_.jobs;
+    const bool verified = !o.adoption_verified.empty();
     if (o.dry_run) {
         if (root) {
             print_plan(plan, plan_jobs_, warnings);
-            if (adopting) {
+            if (adopting && !verified) {
                 // What a real session does first: the check verify_adoption makes.
                 const RunJob* pick = cheapest_cached_point(plan_jobs_);
                 if (pick)
@@ -116,37 +156,16 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
     }
     if (mpi_broadcast(world, 0) != 0) return 1;
 
-    RunnerOptions ro;
-    ro.program = o.program.empty() ? fs::read_symlink("/proc/self/exe").string() : o.program;
-    ro.jobs = o.jobs > 0 ? o.jobs : default_jobs(world.local_size);
-    ro.checkpoint_every_minutes = o.checkpoint_every_minutes;
-    ro.retry_failed = o.retry_failed;
-    ro.quiet = o.quiet;
-    ro.prefix = prefix;
-
-    if (adopting) {
+    const RunnerOptions ro = runner_options(o, world);
+    if (adopting && verified) {
+        warnings.push_back("runs keyed under results revision " + revision +
+                           " (--adopt-revision): " + o.adoption_verified);
+    } else if (adopting) {
         // Another build's runs, continued by this one: only once a re-run shows the same bits.
-        int verdict = 0;
-        if (root) {
-            int stop = 0;
-            if (!o.quiet)
-                std::fprintf(stderr, "repose figures: --adopt-revision %s: re-running its cheapest cached point\n",
-                             revision.c_str());
-            const AdoptionCheck check = verify_adoption(plan_jobs_, cache, revision, REPOSE_RESULTS_REVISION, ro, stop);
-            if (stop) {
-                verdict = 128 + stop;
-            } else if (!check.ok) {
-                std::fprintf(stderr, "repose: error: --adopt-revision %s: %s\n", revision.c_str(),
-                             check.message.c_str());
-                verdict = 1;
-            } else {
-                if (!o.quiet) std::fprintf(stderr, "repose figures: %s\n", check.message.c_str());
-                warnings.push_back("runs keyed under results revision " + revision +
-                                   " (--adopt-revision): " + check.message);
-            }
-        }
-        verdict = mpi_broadcast(world, verdict);
+        std::string message;
+        const int verdict = adopt_or_refuse(plan_jobs_, cache, revision, o, ro, world, message);
         if (verdict) return verdict;
+        warnings.push_back("runs keyed under results revision " + revision + " (--adopt-revision): " + message);
     }
     PlanOutcomes ran = run_plan(plan_jobs_, ro, world);
     if (!root) return 0;
@@ -234,33 +253,63 @@ int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessio
                              fs::path(path).stem().c_str());
             return 2;
         }
-    // The dry run's total: every run once, whichever sets share it (its cache directory is its key).
-    std::map<std::string, std::pair<double, bool>> runs;  // dir -> (estimate, cached)
-    int status = 0;
-    for (const auto& path : paths) {
-        FigureSetSessionOptions one = o;
-        one.path = path;
-        one.out_dir = out + "/" + fs::path(path).stem().string();
-        one.cache_dir = cache;
-        if (root && o.dry_run) std::printf("== %s\n", path.c_str());
-        const int rc = run_figure_set(one, world);
-        if (rc >= 128) return rc;  // stopped: the same command continues
-        if (rc != 0 && status == 0) status = rc;
-        if (!o.dry_run || rc != 0) continue;
+    // Every set's plan under the revision its keys carry, for the dry run's total (every run
+    // once, whichever sets share it: its cache directory is its key) and the one adoption check.
+    const bool adopting = !o.adopt_revision.empty();
+    const std::string revision = adopting                     ? o.adopt_revision
+                                 : o.results_revision.empty() ? std::string(REPOSE_RESULTS_REVISION)
+                                                              : o.results_revision;
+    std::vector<PlanJobs> plans(paths.size());
+    std::vector<bool> planned(paths.size(), false);
+    for (std::size_t i = 0; i < paths.size(); ++i) {
         try {
-            FigureSet set = load_figure_set(path);
+            FigureSet set = load_figure_set(paths[i]);
             for (const auto& assignment : o.overrides) {
                 const auto [key, value] = parse_assignment(assignment);
                 set.set[key] = value;
             }
-            const std::string revision =
-                o.results_revision.empty() ? std::string(REPOSE_RESULTS_REVISION) : o.results_revision;
-            const PlanJobs pj = plan_jobs(plan_points(set, revision), cache);
-            for (const auto& job : pj.jobs)
-                runs[job.dir] = {job.cost_estimate, outcome_on_disk(job, false).status == JobOutcome::cached};
+            plans[i] = plan_jobs(plan_points(set, revision), cache);
+            planned[i] = true;
         } catch (const ConfigError&) {
-            // run_figure_set has said why
+            // run_figure_set says why, in its turn
         }
+    }
+    // The campaign's cheapest cached point, in the set that holds it.
+    int pick = -1;
+    for (std::size_t i = 0; i < paths.size(); ++i) {
+        const RunJob* job = planned[i] ? cheapest_cached_point(plans[i]) : nullptr;
+        if (job && (pick < 0 || job->cost_estimate < cheapest_cached_point(plans[pick])->cost_estimate))
+            pick = static_cast<int>(i);
+    }
+    std::string adoption;
+    if (adopting && !o.dry_run) {
+        if (pick < 0) {
+            if (root)
+                std::fprintf(stderr,
+                             "repose: error: --adopt-revision %s: no point of these %zu sets is in the cache %s under "
+                             "that revision: nothing to verify this build (results revision %s) against\n",
+                             revision.c_str(), paths.size(), cache.c_str(), REPOSE_RESULTS_REVISION);
+            return 1;
+        }
+        const int verdict = adopt_or_refuse(plans[pick], cache, revision, o, runner_options(o, world), world, adoption);
+        if (verdict) return verdict;
+    }
+
+    std::map<std::string, std::pair<double, bool>> runs;  // dir -> (estimate, cached)
+    int status = 0;
+    for (std::size_t i = 0; i < paths.size(); ++i) {
+        FigureSetSessionOptions one = o;
+        one.path = paths[i];
+        one.out_dir = out + "/" + fs::path(paths[i]).stem().string();
+        one.cache_dir = cache;
+        one.adoption_verified = adopting ? (o.dry_run ? std::string("(dry run)") : adoption) : std::string();
+        if (root && o.dry_run) std::printf("== %s\n", paths[i].c_str());
+        const int rc = run_figure_set(one, world);
+        if (rc >= 128) return rc;  // stopped: the same command continues
+        if (rc != 0 && status == 0) status = rc;
+        if (!o.dry_run || rc != 0 || !planned[i]) continue;
+        for (const auto& job : plans[i].jobs)
+            runs[job.dir] = {job.cost_estimate, outcome_on_disk(job, false).status == JobOutcome::cached};
     }
     if (root && o.dry_run) {
         double total = 0, left = 0;
@@ -273,6 +322,18 @@ int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessio
             "core-hours at %.0e particle-steps/s per core (%.3g core-hours not in the cache %s)\n",
             paths.size(), runs.size(), total, total / kPlanningParticleStepsPerCoreSecond / 3600,
             kPlanningParticleStepsPerCoreSecond, left / kPlanningParticleStepsPerCoreSecond / 3600, cache.c_str());
+        if (adopting && pick >= 0) {
+            const RunJob* job = cheapest_cached_point(plans[pick]);
+            std::printf(
+                "--adopt-revision %s: a session first re-runs %s of %s (~%.3g particle-steps) with this build "
+                "(results revision %s) and goes on only if it is identical\n",
+                revision.c_str(), job->label.c_str(), paths[pick].c_str(), job->cost_estimate, REPOSE_RESULTS_REVISION);
+        } else if (adopting) {
+            std::printf(
+                "--adopt-revision %s: no point of these sets is in the cache under that revision: a session would "
+                "refuse (nothing to verify against)\n",
+                revision.c_str());
+        }
     }
     return status;
 }

@@ -13,6 +13,10 @@ namespace repose {
 struct FigureSetSessionOptions : CachedSessionOptions {
     std::vector<std::string> overrides;  // "key.path=JSON value" for every point (after the set's own "set")
     std::string results_revision;        // draw from another build's runs (its results revision); runs nothing
+    // Set by run_figure_sets for each set of a campaign under --adopt-revision: the adoption was
+    // verified once over all the sets (the message says how), so the set does not verify again
+    // (a set with no cached point of its own may then add runs under the adopted revision).
+    std::string adoption_verified;
 };
 
 // 0 done; 1 an I/O error, runs missing for --results-revision, or an adoption refused; 2 a bad set; 4 points
@@ -21,7 +25,9 @@ int run_figure_set(const FigureSetSessionOptions& options, const MpiWorld& world
 
 // Several figure sets in one call (a campaign): one after another, each to OUT/<its file's
 // stem>, all sharing one cache (default OUT/cache), so a run two sets share runs once. The dry
-// run prints each set's plan and then their total, every run counted once. One path is
+// run prints each set's plan and then their total, every run counted once. Under
+// --adopt-revision the campaign re-runs the cheapest cached point of all the sets once, before
+// the first set runs (a set without a cached point of its own is covered by it). One path is
 // run_figure_set itself (its report in OUT). Stops at the first set stopped by a signal; else
 // the first non-zero status of the sets (after running them all).
 int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessionOptions& options,

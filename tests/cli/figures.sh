@@ -164,6 +164,28 @@ if grep -q "started" "$work/two.err"; then fail "two cached sets ran something: 
 same_values "$work/a_values.json" "$work/two/tiny/values.json" || fail "the first set of two drew other values"
 echo "ok: two sets in one call, one cache, a report each"
 
+# ---- 3b. A campaign under --adopt-revision verifies once, over all its sets: a set with no
+# cached point of its own (a new speed) runs under the adopted revision once the other set's
+# cheapest point has re-run bit for bit; the dry run names that point and its set.
+cp -r "$work/a/cache" "$work/adopt3_cache"
+variant "$work/fresh.json" 'd["sweeps"] = [{"name": "omega", "vary": {"drum.omega_rpm": [60]}}]; d["figures"] = [{"kind": "profiles"}]'
+"$repose" figures "$tiny" "$work/fresh.json" --out "$work/adopt3" --cache "$work/adopt3_cache" --adopt-revision "$own" \
+  --dry-run >"$work/adopt3_dry.txt" 2>&1 || fail "campaign adoption dry run exited $?: $(cat "$work/adopt3_dry.txt")"
+grep -q "a session first re-runs size: grains.diameter_m = 0.0025 of $tiny" "$work/adopt3_dry.txt" \
+  || fail "the campaign dry run does not name the check's point and set: $(cat "$work/adopt3_dry.txt")"
+if grep -q "would refuse" "$work/adopt3_dry.txt"; then fail "the dry run refuses a set the campaign's check covers"; fi
+"$repose" figures "$tiny" "$work/fresh.json" --out "$work/adopt3" --cache "$work/adopt3_cache" --adopt-revision "$own" \
+  2>"$work/adopt3.err" || fail "campaign adoption exited $?: $(tail -4 "$work/adopt3.err")"
+[ "$(grep -c "re-running its cheapest cached point" "$work/adopt3.err")" = 1 ] || fail "the campaign verified more than once: $(cat "$work/adopt3.err")"
+[ "$(grep -c "started" "$work/adopt3.err")" = 2 ] || fail "expected the check and the new point to run: $(cat "$work/adopt3.err")"
+grep -q "started omega: drum.omega_rpm = 60" "$work/adopt3.err" || fail "the new set's point did not run: $(cat "$work/adopt3.err")"
+python3 - "$work/adopt3/fresh/values.json" <<'PY' || fail "the new set's values.json does not record the adoption"
+import json, sys
+v = json.load(open(sys.argv[1]))
+assert any("--adopt-revision" in w and "identical" in w for w in v["warnings"]), v["warnings"]
+PY
+echo "ok: a campaign under --adopt-revision verifies once and covers a set with no cached point"
+
 # ---- 4. Stopped sessions resume. A longer single point (~25 s) is stopped a few seconds in.
 variant "$work/long.json" 'd["sweeps"] = [{"name": "omega", "vary": {"drum.omega_rpm": [40]}}]; d["scene"]["phases"]["measure_rev"] = 2.5; d["figures"] = [{"kind": "profiles"}]'
 stop_and_resume() {  # $1 = signal, $2 = out dir
