@@ -257,15 +257,18 @@ std::vector<std::size_t> anchor_points(const FigureSpec& f, const Plan& plan) {
     return figure_points(a, plan);
 }
 
-// The anchor point for point i: the one of `anchors` whose physics match, or -1.
+// The anchor point for point i: the one of `anchors` whose physics match, and whose time step
+// too (a slab at another preset's t_c/N reads another angle: fast's t_c/10 about 0.6 deg
+// high on the calibrated material, which would move zeta by about 0.5 cm), or -1.
 long anchor_for(std::size_t i, const std::vector<std::size_t>& anchors, const Plan& plan) {
+    auto same_at = [&](std::size_t j, const char* key) {
+        const nlohmann::json* a = find_path(plan.points[i].resolved, key);
+        const nlohmann::json* b = find_path(plan.points[j].resolved, key);
+        return (a == nullptr) == (b == nullptr) && (!a || json_values_match(*a, *b));
+    };
     for (std::size_t j : anchors) {
-        bool same = true;
-        for (const char* key : kPhysicsKeys) {
-            const nlohmann::json* a = find_path(plan.points[i].resolved, key);
-            const nlohmann::json* b = find_path(plan.points[j].resolved, key);
-            if ((a == nullptr) != (b == nullptr) || (a && !json_values_match(*a, *b))) same = false;
-        }
+        bool same = same_at(j, "time.steps_per_contact");
+        for (const char* key : kPhysicsKeys) same = same && same_at(j, key);
         if (same) return long(j);
     }
     return -1;
@@ -511,7 +514,7 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
             } else {
                 const long j = anchor_for(i, anchors, plan);
                 if (j < 0)
-                    why = "no point of sweep \"" + f.theta_inf_from + "\" has its physics";
+                    why = "no point of sweep \"" + f.theta_inf_from + "\" has its physics and its time step";
                 else if (!outcomes[std::size_t(j)].ok)
                     why = "its slab (" + plan.points[std::size_t(j)].label + ") failed";
                 else

@@ -818,6 +818,22 @@ TEST_CASE("figure data: zeta with Theta_inf anchored at the slab of the same phy
     }
     CHECK(says_anchored);
     CHECK(says_missing);
+    // A slab of the same physics at another time step (another preset's t_c/N) is no anchor.
+    {
+        nlohmann::json other = doc;
+        other["sweeps"][1]["set"]["time.steps_per_contact"] = 10;
+        const FigureSet fs2 = parse(other);
+        const Plan plan2 = plan_points(fs2, "r");
+        REQUIRE(plan2.points.size() == 3);
+        const FigureData d2 = figure_data(fs2.figures[0], plan2, out);
+        std::size_t drawn = 0;
+        for (const auto& s : d2.series)
+            if (s.role == "simulation") drawn += s.y.size();
+        CHECK(drawn == 0);
+        bool says_time_step = false;
+        for (const auto& n : d2.notes) says_time_step = says_time_step || n.find("its time step") != std::string::npos;
+        CHECK(says_time_step);
+    }
     // An anchor sweep that does not measure the middle, and the key on a figure that has no zeta.
     doc["sweeps"][1]["set"] = {{"drum.axial_boundary", "mirror"}, {"analysis.needs", {"theta_endcap"}}};
     CHECK_THAT(error_of(doc), Contains("theta_inf_from = \"slabs\"") && Contains("does not measure theta_middle"));
