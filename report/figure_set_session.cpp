@@ -295,6 +295,38 @@ int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessio
         if (verdict) return verdict;
     }
 
+    if (!o.dry_run) {
+        // Every set's runs as one pool, each once, the longest first over the whole campaign,
+        // so that no core waits at the end of one set for its last run while the next sets'
+        // runs are ready; then each set draws its figures from the cache.
+        PlanJobs pool;
+        std::map<std::string, std::size_t> at;  // cache directory -> index in the pool
+        for (std::size_t i = 0; i < paths.size(); ++i)
+            for (std::size_t k = 0; planned[i] && k < plans[i].bed_jobs; ++k)
+                if (at.emplace(plans[i].jobs[k].dir, pool.jobs.size()).second) pool.jobs.push_back(plans[i].jobs[k]);
+        pool.bed_jobs = pool.jobs.size();
+        for (std::size_t i = 0; i < paths.size(); ++i)
+            for (std::size_t k = plans[i].bed_jobs; planned[i] && k < plans[i].jobs.size(); ++k) {
+                RunJob job = plans[i].jobs[k];
+                if (job.depends >= 0) job.depends = int(at.at(plans[i].jobs[std::size_t(job.depends)].dir));
+                if (at.emplace(job.dir, pool.jobs.size()).second) pool.jobs.push_back(job);
+            }
+        if (root && !o.quiet)
+            std::fprintf(stderr, "repose figures: %zu sets: %zu runs and beds, each once, in one pool; cache %s\n",
+                         paths.size(), pool.jobs.size(), cache.c_str());
+        const PlanOutcomes ran = run_plan(pool, runner_options(o, world), world);
+        if (ran.signal || ran.unfinished) {
+            if (root)
+                std::fprintf(stderr,
+                             "repose figures: stopped%s with %zu runs unfinished (their checkpoints are in %s); no "
+                             "report written.\n"
+                             "repose figures: continue with the same command; finished runs are not run again\n",
+                             ran.signal ? (ran.signal == 15 ? " by SIGTERM" : " by SIGINT") : "", ran.unfinished,
+                             cache.c_str());
+            return ran.signal ? 128 + ran.signal : 1;
+        }
+    }
+
     std::map<std::string, std::pair<double, bool>> runs;  // dir -> (estimate, cached)
     int status = 0;
     for (std::size_t i = 0; i < paths.size(); ++i) {
@@ -303,6 +335,7 @@ int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessio
         one.out_dir = out + "/" + fs::path(paths[i]).stem().string();
         one.cache_dir = cache;
         one.adoption_verified = adopting ? (o.dry_run ? std::string("(dry run)") : adoption) : std::string();
+        if (!o.dry_run) one.retry_failed = false;  // the pool has retried them
         if (root && o.dry_run) std::printf("== %s\n", paths[i].c_str());
         const int rc = run_figure_set(one, world);
         if (rc >= 128) return rc;  // stopped: the same command continues

@@ -23,8 +23,9 @@ struct FigureSetSessionOptions : CachedSessionOptions {
 // failed or a figure has no data; 128 + N stopped by signal N (the same call continues).
 int run_figure_set(const FigureSetSessionOptions& options, const MpiWorld& world);
 
-// Several figure sets in one call (a campaign): one after another, each to OUT/<its file's
-// stem>, all sharing one cache (default OUT/cache), so a run two sets share runs once. The dry
+// Several figure sets in one call (a campaign): their runs first, as one pool (each run once,
+// however many sets share it; the longest first), then each set's figures and report, to
+// OUT/<its file's stem>, all sharing one cache (default OUT/cache). The dry
 // run prints each set's plan and then their total, every run counted once. Under
 // --adopt-revision the campaign re-runs the cheapest cached point of all the sets once, before
 // the first set runs (a set without a cached point of its own is covered by it). One path is

@@ -179,6 +179,7 @@ if grep -q "would refuse" "$work/adopt3_dry.txt"; then fail "the dry run refuses
 [ "$(grep -c "re-running its cheapest cached point" "$work/adopt3.err")" = 1 ] || fail "the campaign verified more than once: $(cat "$work/adopt3.err")"
 [ "$(grep -c "started" "$work/adopt3.err")" = 2 ] || fail "expected the check and the new point to run: $(cat "$work/adopt3.err")"
 grep -q "started omega: drum.omega_rpm = 60" "$work/adopt3.err" || fail "the new set's point did not run: $(cat "$work/adopt3.err")"
+grep -q "2 sets: 6 runs and beds, each once, in one pool" "$work/adopt3.err" || fail "the two sets' runs were not pooled: $(cat "$work/adopt3.err")"
 python3 - "$work/adopt3/fresh/values.json" <<'PY' || fail "the new set's values.json does not record the adoption"
 import json, sys
 v = json.load(open(sys.argv[1]))
