@@ -296,19 +296,24 @@ int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessio
     }
 
     if (!o.dry_run) {
-        // Every set's runs as one pool, each once, the longest first over the whole campaign,
-        // so that no core waits at the end of one set for its last run while the next sets'
-        // runs are ready; then each set draws its figures from the cache.
+        // Every set's runs as one pool, each once: set by set in the order given (each set's
+        // beds, then its longest runs first), a core that the set cannot use taking the next
+        // set's runs, so that no core waits at the end of a set for its last run; then each set
+        // draws its figures from the cache.
         PlanJobs pool;
         std::map<std::string, std::size_t> at;  // cache directory -> index in the pool
         for (std::size_t i = 0; i < paths.size(); ++i)
             for (std::size_t k = 0; planned[i] && k < plans[i].bed_jobs; ++k)
-                if (at.emplace(plans[i].jobs[k].dir, pool.jobs.size()).second) pool.jobs.push_back(plans[i].jobs[k]);
+                if (at.emplace(plans[i].jobs[k].dir, pool.jobs.size()).second) {
+                    pool.jobs.push_back(plans[i].jobs[k]);
+                    pool.jobs.back().priority = -int(i);
+                }
         pool.bed_jobs = pool.jobs.size();
         for (std::size_t i = 0; i < paths.size(); ++i)
             for (std::size_t k = plans[i].bed_jobs; planned[i] && k < plans[i].jobs.size(); ++k) {
                 RunJob job = plans[i].jobs[k];
                 if (job.depends >= 0) job.depends = int(at.at(plans[i].jobs[std::size_t(job.depends)].dir));
+                job.priority = -int(i);
                 if (at.emplace(job.dir, pool.jobs.size()).second) pool.jobs.push_back(job);
             }
         if (root && !o.quiet)
@@ -316,6 +321,18 @@ int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessio
                          paths.size(), pool.jobs.size(), cache.c_str());
         const PlanOutcomes ran = run_plan(pool, runner_options(o, world), world);
         if (ran.signal || ran.unfinished) {
+            // The sets whose runs are all done still get their reports (from the cache, in
+            // seconds): a session stopped at its end keeps what it finished.
+            for (std::size_t i = 0; i < paths.size(); ++i) {
+                if (!planned[i] || jobs_missing(plans[i]) != 0) continue;
+                FigureSetSessionOptions one = o;
+                one.path = paths[i];
+                one.out_dir = out + "/" + fs::path(paths[i]).stem().string();
+                one.cache_dir = cache;
+                one.adoption_verified = adoption;
+                one.retry_failed = false;
+                run_figure_set(one, world);
+            }
             if (root)
                 std::fprintf(stderr,
                              "repose figures: stopped%s with %zu runs unfinished (their checkpoints are in %s); no "

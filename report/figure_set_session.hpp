@@ -24,8 +24,10 @@ struct FigureSetSessionOptions : CachedSessionOptions {
 int run_figure_set(const FigureSetSessionOptions& options, const MpiWorld& world);
 
 // Several figure sets in one call (a campaign): their runs first, as one pool (each run once,
-// however many sets share it; the longest first), then each set's figures and report, to
-// OUT/<its file's stem>, all sharing one cache (default OUT/cache). The dry
+// however many sets share it; set by set in the order given, a core a set cannot use taking
+// the next set's runs), then each set's figures and report, to OUT/<its file's stem>, all
+// sharing one cache (default OUT/cache). Stopped by a signal, it still writes the reports of
+// the sets whose runs are all done. The dry
 // run prints each set's plan and then their total, every run counted once. Under
 // --adopt-revision the campaign re-runs the cheapest cached point of all the sets once, before
 // the first set runs (a set without a cached point of its own is covered by it). One path is

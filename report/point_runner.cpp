@@ -21,6 +21,8 @@
 #include <map>
 #include <sstream>
 #include <thread>
+#include <tuple>
+#include <tuple>
 
 #include "io/atomic_file.hpp"
 
@@ -184,8 +186,8 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
         bool waiting_for_lock = false;
         std::vector<bool> busy(jobs.size(), false);  // locked by another session this round
         while (!g_signal && int(running.size()) < o.jobs) {
-            // Of the jobs that can start: first those others wait for (beds), then the costliest,
-            // so that the longest run does not start last.
+            // Of the jobs that can start: the highest priority, then those others wait for
+            // (beds), then the costliest, so that the longest run does not start last.
             std::size_t next = jobs.size();
             for (std::size_t k = 0; k < jobs.size(); ++k) {
                 if (!pending[k] || busy[k]) continue;
@@ -206,8 +208,9 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
                     ++done;
                     continue;
                 }
-                if (next == jobs.size() || std::make_pair(awaited[k], jobs[k].cost_estimate) >
-                                               std::make_pair(awaited[next], jobs[next].cost_estimate))
+                if (next == jobs.size() ||
+                    std::make_tuple(jobs[k].priority, awaited[k], jobs[k].cost_estimate) >
+                        std::make_tuple(jobs[next].priority, awaited[next], jobs[next].cost_estimate))
                     next = k;
             }
             if (next == jobs.size()) break;

@@ -17,6 +17,7 @@ struct RunJob {
     double cost_estimate = 0;
     int depends = -1;        // index of a job that must succeed first (its settled bed)
     std::string needs_file;  // a file that must exist before it starts (a bed made elsewhere)
+    int priority = 0;        // higher starts first (a campaign's earlier sets), then beds, then the costliest
 };
 
 struct JobOutcome {

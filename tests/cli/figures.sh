@@ -220,6 +220,24 @@ stop_and_resume KILL "$work/k" >/dev/null
 same_values "$work/t/values.json" "$work/k/values.json" || fail "SIGTERM- and SIGKILL-interrupted sessions disagree"
 echo "ok: SIGKILL, then resume (same values as after SIGTERM)"
 
+# ---- 4a. A campaign stopped while a later set's run is on: the sets whose runs are all
+# done still get their reports; the stopped set gets none, and the same command finishes it.
+cp -r "$work/a/cache" "$work/camp_cache"
+"$repose" figures "$tiny" "$work/long.json" --out "$work/camp" --cache "$work/camp_cache" 2>"$work/camp.err" &
+pid=$!
+for _ in $(seq 100); do grep -q "started omega" "$work/camp.err" 2>/dev/null && break; sleep 0.2; done
+sleep 3
+kill -TERM "$pid"
+rc=0
+wait "$pid" || rc=$?
+[ "$rc" = 143 ] || fail "stopped campaign: exit status $rc, expected 143: $(cat "$work/camp.err")"
+[ -s "$work/camp/tiny/report.html" ] || fail "the finished set has no report after the stop: $(cat "$work/camp.err")"
+[ -e "$work/camp/long/report.html" ] && fail "the stopped set left a report"
+"$repose" figures "$tiny" "$work/long.json" --out "$work/camp" --cache "$work/camp_cache" 2>"$work/camp2.err" \
+  || fail "the resumed campaign exited $?: $(cat "$work/camp2.err")"
+[ -s "$work/camp/long/report.html" ] || fail "no report for the resumed set"
+echo "ok: a stopped campaign keeps the reports of its finished sets"
+
 # ---- 5. Two MPI ranks: the same values.json as one process.
 if command -v mpirun >/dev/null; then
   export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
