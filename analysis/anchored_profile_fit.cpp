@@ -105,4 +105,24 @@ AnchoredProfileFit fit_profile_anchored(const std::vector<ProfilePoint>& points,
     return f;
 }
 
+nlohmann::json anchored_profile_fit_json(const AnchoredProfileFit& f) {
+    nlohmann::json j = {{"ok", f.ok},
+                        {"anchored", true},
+                        {"theta_inf_deg", f.theta_inf_deg},
+                        {"theta_inf_err_deg", f.theta_inf_err_deg},
+                        {"points", f.points},
+                        {"dof", f.dof}};
+    if (!f.ok) {
+        j["note"] = f.note;
+        return j;
+    }
+    j["delta_theta_deg"] = f.delta_theta_deg;
+    j["delta_theta_err_deg"] = f.delta_theta_err_deg;
+    j["zeta_m"] = f.zeta_m;
+    j["zeta_err_m"] = f.zeta_err_m;
+    j["zeta_chi2_plus_1_m"] = {f.zeta_low_m, f.zeta_high_m};
+    j["chi2"] = f.chi2;
+    return j;
+}
+
 }  // namespace repose

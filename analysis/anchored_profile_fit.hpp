@@ -8,6 +8,7 @@
 // zeta's interval is where chi^2 (minimised over dTheta, which is linear) stays within 1 of
 // its minimum, widened in quadrature by how far zeta moves when theta_inf moves by its error.
 #pragma once
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "analysis/profile_fit.hpp"
@@ -25,6 +26,9 @@ struct AnchoredProfileFit {
     int points = 0, dof = 0;
     std::string note;  // why it is not ok
 };
+
+// As `repose fit --theta-inf-deg` prints it (the free fit's keys, and the interval).
+nlohmann::json anchored_profile_fit_json(const AnchoredProfileFit& fit);
 
 AnchoredProfileFit fit_profile_anchored(const std::vector<ProfilePoint>& points, double length_m, double theta_inf_deg,
                                         double theta_inf_err_deg);

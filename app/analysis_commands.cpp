@@ -1,10 +1,12 @@
 // `repose measure`, `repose fit`, `repose theory`: the analysis on saved data, through
 // run/measure_saved_run, analysis/profile_csv and analysis/theory; here only where the
 // results go.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 
+#include "analysis/anchored_profile_fit.hpp"
 #include "analysis/angle_meter.hpp"
 #include "analysis/profile_csv.hpp"
 #include "analysis/profile_fit.hpp"
@@ -36,6 +38,14 @@ int measure_command(const MeasureOptions& o) {
 }
 
 int fit_command(const FitOptions& o) {
+    if (std::isfinite(o.theta_inf_deg)) {
+        const AnchoredProfileFit a = fit_profile_anchored(read_profile_csv(o.csv_path, o.length_m), o.length_m,
+                                                          o.theta_inf_deg, o.theta_inf_err_deg);
+        nlohmann::json j = anchored_profile_fit_json(a);
+        j["length_m"] = o.length_m;
+        std::printf("%s\n", j.dump(2).c_str());
+        return a.ok ? 0 : 3;
+    }
     const ProfileFit f = fit_profile(read_profile_csv(o.csv_path, o.length_m), o.length_m);
     nlohmann::json j = profile_fit_json(f);
     j["length_m"] = o.length_m;

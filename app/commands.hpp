@@ -1,5 +1,6 @@
 // The subcommands of `repose`; each returns the process exit code.
 #pragma once
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,7 @@ int measure_command(const MeasureOptions& options);
 struct FitOptions {
     std::string csv_path;
     double length_m = 0;
+    double theta_inf_deg = NAN, theta_inf_err_deg = 0;  // given: Theta_inf fixed there (the anchored fit)
 };
 int fit_command(const FitOptions& options);
 

@@ -179,6 +179,14 @@ int main(int argc, char** argv) {
         ->required()
         ->check(CLI::ExistingFile);
     fit_cmd->add_option("--length-m", fit.length_m, "Drum length L (m)")->required()->check(CLI::PositiveNumber);
+    fit_cmd->add_option("--theta-inf-deg", fit.theta_inf_deg,
+                        "Fix Theta_inf there (say a periodic slab's middle angle) and fit dTheta and zeta only: "
+                        "for a profile too short to show its plateau");
+    fit_cmd
+        ->add_option("--theta-inf-err-deg", fit.theta_inf_err_deg,
+                     "The fixed Theta_inf's error, added to zeta's in quadrature (default 0)")
+        ->check(CLI::NonNegativeNumber)
+        ->needs("--theta-inf-deg");
 
     repose::TheoryOptions theory;
     auto* theory_cmd = app.add_subcommand("theory", "Theory curves");

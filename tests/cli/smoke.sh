@@ -138,6 +138,19 @@ PY
 python3 -c "
 import json; f=json.load(open('$work/fit.json'))
 assert abs(f['zeta_m'] - 0.01) < 1e-4 and abs(f['theta_inf_deg'] - 35) < 0.01, f" || fail "fit values"
+# Anchored: Theta_inf fixed at the truth, on the first 12 slices only (a short drum, no plateau).
+head -13 "$work/profile.csv" > "$work/short.csv"
+"$repose" fit "$work/short.csv" --length-m 0.2 --theta-inf-deg 35 --theta-inf-err-deg 0.05 > "$work/anchored.json" \
+  || fail "anchored fit"
+python3 -c "
+import json; f=json.load(open('$work/anchored.json'))
+assert f['anchored'] and f['ok'] and f['theta_inf_deg'] == 35, f
+assert abs(f['zeta_m'] - 0.01) < 1e-4 and abs(f['delta_theta_deg'] - 4) < 0.01, f
+lo, hi = f['zeta_chi2_plus_1_m']
+assert lo < 0.01 < hi and f['zeta_err_m'] > 0, f" || fail "anchored fit values: $(cat "$work/anchored.json")"
+if "$repose" fit "$work/profile.csv" --length-m 0.2 --theta-inf-err-deg 0.1 2>"$work/err"; then
+  fail "fit took --theta-inf-err-deg without --theta-inf-deg"
+fi
 printf 'z_m,theta\n0.1,35\n' > "$work/bad.csv"
 if "$repose" fit "$work/bad.csv" --length-m 0.2 2>"$work/err"; then fail "fit accepted a CSV without err_deg"; fi
 grep -q "z_m, theta_deg, err_deg" "$work/err" || fail "fit error: $(cat "$work/err")"
