@@ -345,6 +345,7 @@ int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessio
     }
 
     std::map<std::string, std::pair<double, bool>> runs;  // dir -> (estimate, cached)
+    std::map<std::string, const RunJob*> run_jobs_by_dir;
     int status = 0;
     for (std::size_t i = 0; i < paths.size(); ++i) {
         FigureSetSessionOptions one = o;
@@ -358,8 +359,10 @@ int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessio
         if (rc >= 128) return rc;  // stopped: the same command continues
         if (rc != 0 && status == 0) status = rc;
         if (!o.dry_run || rc != 0 || !planned[i]) continue;
-        for (const auto& job : plans[i].jobs)
+        for (const auto& job : plans[i].jobs) {
             runs[job.dir] = {job.cost_estimate, outcome_on_disk(job, false).status == JobOutcome::cached};
+            run_jobs_by_dir.emplace(job.dir, &job);
+        }
     }
     if (root && o.dry_run) {
         double total = 0, left = 0;
@@ -372,6 +375,10 @@ int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessio
             "core-hours at %.0e particle-steps/s per core (%.3g core-hours not in the cache %s)\n",
             paths.size(), runs.size(), total, total / kPlanningParticleStepsPerCoreSecond / 3600,
             kPlanningParticleStepsPerCoreSecond, left / kPlanningParticleStepsPerCoreSecond / 3600, cache.c_str());
+        std::vector<const RunJob*> all;
+        for (const auto& [dir, job] : run_jobs_by_dir) all.push_back(job);
+        const std::string measured = measured_cost_line(measured_cost(all), left);
+        if (!measured.empty()) std::printf("== %s\n", measured.c_str());
         if (adopting && pick >= 0) {
             const RunJob* job = cheapest_cached_point(plans[pick]);
             std::printf(

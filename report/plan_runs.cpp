@@ -9,6 +9,7 @@
 
 #include "engine/run_phases.hpp"
 #include "io/checkpoint.hpp"
+#include "report/run_result.hpp"
 #include "scene/json_reader.hpp"
 
 namespace fs = std::filesystem;
@@ -76,13 +77,49 @@ std::string checkpoint_state(const std::string& path, const Scene* scene) {
 
 }  // namespace
 
-double result_wall_s(const nlohmann::json& r) {
+namespace {
+
+double wall_of(const RunResult& r) {
     double s = 0;
-    if (r.is_object() && r.contains("cost") && r["cost"].is_object() && r["cost"].contains("wall_seconds") &&
-        r["cost"]["wall_seconds"].is_object())
-        for (const auto& [k, v] : r["cost"]["wall_seconds"].items())
+    if (r.cost.wall_seconds.is_object())
+        for (const auto& [k, v] : r.cost.wall_seconds.items())
             if (v.is_number()) s += v.get<double>();
     return s;
+}
+
+}  // namespace
+
+double result_wall_s(const nlohmann::json& r) { return wall_of(read_run_result(r)); }
+
+MeasuredCost measured_cost(const std::vector<const RunJob*>& jobs) {
+    MeasuredCost m;
+    for (const RunJob* job : jobs) {
+        if (outcome_on_disk(*job, false).status != JobOutcome::cached) continue;
+        RunResult r;
+        try {
+            r = read_run_result(read_json_file(job->dir + "/result.json"));
+        } catch (const std::exception&) {
+            continue;  // outcome_on_disk read it; a file changed since is not counted
+        }
+        const double core_s = wall_of(r) * std::max(1, r.cost.threads);
+        const double steps = r.particles_number() * r.steps_number();
+        if (!(core_s > 0) || !std::isfinite(steps)) continue;
+        ++m.runs;
+        m.core_seconds += core_s;
+        m.particle_steps += steps;
+    }
+    return m;
+}
+
+std::string measured_cost_line(const MeasuredCost& m, double left_particle_steps) {
+    if (m.runs == 0) return "";
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "measured: %zu finished runs took %.3g core-hours by their own cost records (%.3g particle-steps, "
+                  "%.2g particle-steps/s per core); what is left would take about %.3g core-hours at that pace",
+                  m.runs, m.core_seconds / 3600, m.particle_steps, m.particle_steps / m.core_seconds,
+                  left_particle_steps / (m.particle_steps / m.core_seconds) / 3600);
+    return line;
 }
 
 PlanJobs plan_jobs(const Plan& plan, const std::string& cache) {
@@ -153,6 +190,10 @@ void print_plan(const Plan& plan, const PlanJobs& pj, const std::vector<std::str
         "core-hours not in the cache)\n",
         total, total / kPlanningParticleStepsPerCoreSecond / 3600, kPlanningParticleStepsPerCoreSecond,
         left / kPlanningParticleStepsPerCoreSecond / 3600);
+    std::vector<const RunJob*> all;
+    for (const auto& j : jobs) all.push_back(&j);
+    const std::string measured = measured_cost_line(measured_cost(all), left);
+    if (!measured.empty()) std::printf("%s\n", measured.c_str());
     for (const auto& w : warnings) std::printf("warning: %s\n", w.c_str());
 }
 

@@ -63,6 +63,18 @@ PlanOutcomes run_plan(const PlanJobs& jobs, const RunnerOptions& options, const 
 // Wall seconds a result's own cost record says its run took (all phases).
 double result_wall_s(const nlohmann::json& result);
 
+// What the finished runs among `jobs` cost by their own records: core-seconds (wall seconds of
+// every phase, summed over the sessions that worked on a run, times the run's threads) and
+// particle-steps (grains times steps).
+struct MeasuredCost {
+    std::size_t runs = 0;
+    double core_seconds = 0, particle_steps = 0;
+};
+MeasuredCost measured_cost(const std::vector<const RunJob*>& jobs);
+// The dry run's line for it, with what `left_particle_steps` would take at that pace; "" when
+// no run is finished.
+std::string measured_cost_line(const MeasuredCost& cost, double left_particle_steps);
+
 // --adopt-revision: before a build adds runs to a cache keyed by another build's results
 // revision, it re-runs the cheapest finished point of the plan into
 // CACHE/verify/ADOPTED-by-OWN/KEY and requires the same result.json (outside cost and

@@ -157,6 +157,8 @@ echo "ok: one changed value runs one point"
   || fail "two sets, dry run, exited $?: $(cat "$work/two_dry.txt")"
 grep -q "== all 2 sets together: 6 runs and beds, each counted once" "$work/two_dry.txt" || fail "the total does not count shared runs once: $(grep '^==' "$work/two_dry.txt")"
 grep -q "(0 core-hours not in the cache" "$work/two_dry.txt" || fail "cached runs counted as to run: $(grep '^==' "$work/two_dry.txt")"
+grep -Eq "^== measured: 6 finished runs took [0-9.e+-]+ core-hours by their own cost records" "$work/two_dry.txt" \
+  || fail "the dry run does not add up the finished runs' own cost: $(grep '^==' "$work/two_dry.txt")"
 [ ! -e "$work/two" ] || fail "the dry run wrote $work/two"
 "$repose" figures "$tiny" "$work/changed.json" --out "$work/two" --cache "$work/a/cache" 2>"$work/two.err" || fail "two sets exited $?: $(cat "$work/two.err")"
 if grep -q "started" "$work/two.err"; then fail "two cached sets ran something: $(cat "$work/two.err")"; fi
