@@ -107,7 +107,7 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
             print_plan(plan, plan_jobs_, warnings);
             if (adopting && !verified) {
                 // What a real session does first: the check verify_adoption makes.
-                const RunJob* pick = cheapest_cached_point(plan_jobs_);
+                const RunJob* pick = adoption_point(plan_jobs_, cache, revision, REPOSE_RESULTS_REVISION);
                 if (pick)
                     std::printf(
                         "--adopt-revision %s: a session first re-runs %s (~%.3g particle-steps) with this build "
@@ -274,12 +274,19 @@ int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessio
             // run_figure_set says why, in its turn
         }
     }
-    // The campaign's cheapest cached point, in the set that holds it.
+    // The campaign's adoption point (one this build checked before, else the cheapest cached
+    // point), in the set that holds it.
     int pick = -1;
+    bool pick_verified = false;
+    auto point_of = [&](int i) { return adoption_point(plans[i], cache, revision, REPOSE_RESULTS_REVISION); };
     for (std::size_t i = 0; i < paths.size(); ++i) {
-        const RunJob* job = planned[i] ? cheapest_cached_point(plans[i]) : nullptr;
-        if (job && (pick < 0 || job->cost_estimate < cheapest_cached_point(plans[pick])->cost_estimate))
-            pick = static_cast<int>(i);
+        const RunJob* job = planned[i] ? point_of(int(i)) : nullptr;
+        if (!job) continue;
+        const bool verified = job != cheapest_cached_point(plans[i]) ||
+                              fs::exists(verify_dir(*job, cache, revision, REPOSE_RESULTS_REVISION) + "/result.json");
+        if (pick < 0 || (verified && !pick_verified) ||
+            (verified == pick_verified && job->cost_estimate < point_of(pick)->cost_estimate))
+            pick = static_cast<int>(i), pick_verified = verified;
     }
     std::string adoption;
     if (adopting && !o.dry_run) {
@@ -380,7 +387,7 @@ int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessio
         const std::string measured = measured_cost_line(measured_cost(all), left);
         if (!measured.empty()) std::printf("== %s\n", measured.c_str());
         if (adopting && pick >= 0) {
-            const RunJob* job = cheapest_cached_point(plans[pick]);
+            const RunJob* job = point_of(pick);
             std::printf(
                 "--adopt-revision %s: a session first re-runs %s of %s (~%.3g particle-steps) with this build "
                 "(results revision %s) and goes on only if it is identical\n",

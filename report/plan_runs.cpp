@@ -322,10 +322,27 @@ const RunJob* cheapest_cached_point(const PlanJobs& pj) {
     return pick;
 }
 
+std::string verify_dir(const RunJob& job, const std::string& cache_dir, const std::string& adopted,
+                       const std::string& own) {
+    return cache_dir + "/verify/" + adopted + "-by-" + own + "/" + fs::path(job.dir).filename().string();
+}
+
+const RunJob* adoption_point(const PlanJobs& pj, const std::string& cache_dir, const std::string& adopted,
+                             const std::string& own) {
+    for (std::size_t k = pj.bed_jobs; k < pj.jobs.size(); ++k) {
+        RunJob kept = pj.jobs[k];
+        kept.dir = verify_dir(pj.jobs[k], cache_dir, adopted, own);
+        if (outcome_on_disk(pj.jobs[k], false).status == JobOutcome::cached &&
+            outcome_on_disk(kept, false).status == JobOutcome::cached)
+            return &pj.jobs[k];
+    }
+    return cheapest_cached_point(pj);
+}
+
 AdoptionCheck verify_adoption(const PlanJobs& pj, const std::string& cache_dir, const std::string& adopted,
                               const std::string& own, const RunnerOptions& runner, int& stop_signal) {
     AdoptionCheck check;
-    const RunJob* cheapest = cheapest_cached_point(pj);
+    const RunJob* cheapest = adoption_point(pj, cache_dir, adopted, own);
     if (!cheapest) {
         check.message = "no point of this plan is in the cache " + cache_dir + " under results revision " + adopted +
                         ": nothing to verify this build (results revision " + own + ") against";
@@ -333,7 +350,7 @@ AdoptionCheck verify_adoption(const PlanJobs& pj, const std::string& cache_dir, 
     }
     RunJob job = *cheapest;
     const std::string original = job.dir;
-    job.dir = cache_dir + "/verify/" + adopted + "-by-" + own + "/" + fs::path(original).filename().string();
+    job.dir = verify_dir(*cheapest, cache_dir, adopted, own);
     job.depends = -1;
     check.point_label = job.label;
     if (outcome_on_disk(job, false).status != JobOutcome::cached) {
