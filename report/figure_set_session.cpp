@@ -274,19 +274,20 @@ int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessio
             // run_figure_set says why, in its turn
         }
     }
-    // The campaign's adoption point (one this build checked before, else the cheapest cached
-    // point), in the set that holds it.
+    // The set that holds the campaign's adoption point: one this build checked before (it is
+    // compared again, not re-run), else the cheapest cached point of all the sets.
     int pick = -1;
-    bool pick_verified = false;
-    auto point_of = [&](int i) { return adoption_point(plans[i], cache, revision, REPOSE_RESULTS_REVISION); };
-    for (std::size_t i = 0; i < paths.size(); ++i) {
-        const RunJob* job = planned[i] ? point_of(int(i)) : nullptr;
-        if (!job) continue;
-        const bool verified = job != cheapest_cached_point(plans[i]) ||
-                              fs::exists(verify_dir(*job, cache, revision, REPOSE_RESULTS_REVISION) + "/result.json");
-        if (pick < 0 || (verified && !pick_verified) ||
-            (verified == pick_verified && job->cost_estimate < point_of(pick)->cost_estimate))
-            pick = static_cast<int>(i), pick_verified = verified;
+    for (std::size_t i = 0; i < paths.size() && pick < 0; ++i) {
+        const RunJob* job = planned[i] ? adoption_point(plans[i], cache, revision, REPOSE_RESULTS_REVISION) : nullptr;
+        if (job && fs::exists(verify_dir(*job, cache, revision, REPOSE_RESULTS_REVISION) + "/result.json"))
+            pick = int(i);
+    }
+    if (pick < 0) {
+        const RunJob* cheapest = nullptr;
+        for (std::size_t i = 0; i < paths.size(); ++i) {
+            const RunJob* job = planned[i] ? cheapest_cached_point(plans[i]) : nullptr;
+            if (job && (!cheapest || job->cost_estimate < cheapest->cost_estimate)) pick = int(i), cheapest = job;
+        }
     }
     std::string adoption;
     if (adopting && !o.dry_run) {
@@ -302,6 +303,17 @@ int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessio
         if (verdict) return verdict;
     }
 
+    // Set i's own session: its report in OUT/<its file's stem>, the campaign's cache, the
+    // adoption already checked, and the failed runs the pool has retried not retried again.
+    auto set_options = [&](std::size_t i) {
+        FigureSetSessionOptions one = o;
+        one.path = paths[i];
+        one.out_dir = out + "/" + fs::path(paths[i]).stem().string();
+        one.cache_dir = cache;
+        one.adoption_verified = adopting ? (o.dry_run ? std::string("(dry run)") : adoption) : std::string();
+        if (!o.dry_run) one.retry_failed = false;
+        return one;
+    };
     if (!o.dry_run) {
         // Every set's runs as one pool, each once: set by set in the order given (each set's
         // beds, then its longest runs first), a core that the set cannot use taking the next
@@ -330,16 +342,8 @@ int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessio
         if (ran.signal || ran.unfinished) {
             // The sets whose runs are all done still get their reports (from the cache, in
             // seconds): a session stopped at its end keeps what it finished.
-            for (std::size_t i = 0; i < paths.size(); ++i) {
-                if (!planned[i] || jobs_missing(plans[i]) != 0) continue;
-                FigureSetSessionOptions one = o;
-                one.path = paths[i];
-                one.out_dir = out + "/" + fs::path(paths[i]).stem().string();
-                one.cache_dir = cache;
-                one.adoption_verified = adoption;
-                one.retry_failed = false;
-                run_figure_set(one, world);
-            }
+            for (std::size_t i = 0; i < paths.size(); ++i)
+                if (planned[i] && jobs_missing(plans[i]) == 0) run_figure_set(set_options(i), world);
             if (root)
                 std::fprintf(stderr,
                              "repose figures: stopped%s with %zu runs unfinished (their checkpoints are in %s); no "
@@ -355,14 +359,8 @@ int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessio
     std::map<std::string, const RunJob*> run_jobs_by_dir;
     int status = 0;
     for (std::size_t i = 0; i < paths.size(); ++i) {
-        FigureSetSessionOptions one = o;
-        one.path = paths[i];
-        one.out_dir = out + "/" + fs::path(paths[i]).stem().string();
-        one.cache_dir = cache;
-        one.adoption_verified = adopting ? (o.dry_run ? std::string("(dry run)") : adoption) : std::string();
-        if (!o.dry_run) one.retry_failed = false;  // the pool has retried them
         if (root && o.dry_run) std::printf("== %s\n", paths[i].c_str());
-        const int rc = run_figure_set(one, world);
+        const int rc = run_figure_set(set_options(i), world);
         if (rc >= 128) return rc;  // stopped: the same command continues
         if (rc != 0 && status == 0) status = rc;
         if (!o.dry_run || rc != 0 || !planned[i]) continue;
@@ -387,7 +385,7 @@ int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessio
         const std::string measured = measured_cost_line(measured_cost(all), left);
         if (!measured.empty()) std::printf("== %s\n", measured.c_str());
         if (adopting && pick >= 0) {
-            const RunJob* job = point_of(pick);
+            const RunJob* job = adoption_point(plans[pick], cache, revision, REPOSE_RESULTS_REVISION);
             std::printf(
                 "--adopt-revision %s: a session first re-runs %s of %s (~%.3g particle-steps) with this build "
                 "(results revision %s) and goes on only if it is identical\n",

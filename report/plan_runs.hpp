@@ -87,11 +87,11 @@ struct AdoptionCheck {
 };
 // The plan's cheapest point whose run is in the cache, or null.
 const RunJob* cheapest_cached_point(const PlanJobs& jobs);
-// The point verify_adoption checks: one this build has re-run before (compared again, not
-// re-run: the cheapest cached point moves as cheaper points finish), else the cheapest, or null.
 // CACHE/verify/ADOPTED-by-OWN/KEY: where verify_adoption re-runs `job`.
 std::string verify_dir(const RunJob& job, const std::string& cache_dir, const std::string& adopted_revision,
                        const std::string& own_revision);
+// The point verify_adoption checks: one this build has re-run before (compared again, not
+// re-run: the cheapest cached point moves as cheaper points finish), else the cheapest, or null.
 const RunJob* adoption_point(const PlanJobs& jobs, const std::string& cache_dir, const std::string& adopted_revision,
                              const std::string& own_revision);
 AdoptionCheck verify_adoption(const PlanJobs& jobs, const std::string& cache_dir, const std::string& adopted_revision,
