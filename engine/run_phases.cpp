@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
 
 #include "fill.hpp"
 #include "config_error.hpp"
@@ -14,15 +15,26 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 double clock_s() { return std::chrono::duration<double>(Clock::now().time_since_epoch()).count(); }
+}  // namespace
+
+double process_cpu_s() {
+    timespec ts{};
+    if (::clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts) != 0) return NAN;
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+namespace {
 
 struct PhaseTimer {
     PhaseCost cost;
     Clock::time_point t0 = Clock::now(), last_report = Clock::now();
+    double cpu0 = process_cpu_s();
     std::uint64_t step0;
     double sim0;
     PhaseTimer(const char* name, const Engine& e, RunCursor& cur) : step0(e.steps()), sim0(e.time_s()) {
         cost.name = name;
         cur.phase_taken_up_s = clock_s();
+        cur.phase_taken_up_cpu_s = cpu0;
     }
     // `phase_start_s`: when the phase began, before any resume; the rate is this session's.
     void report(const Engine& e, double phase_start_s, double duration,
@@ -39,6 +51,7 @@ struct PhaseTimer {
     }
     PhaseCost finish(const Engine& e) {
         cost.wall_seconds = seconds_since(t0);
+        cost.cpu_seconds = process_cpu_s() - cpu0;
         cost.simulated_s = e.time_s() - sim0;
         cost.steps = e.steps() - step0;
         return cost;
@@ -49,6 +62,7 @@ struct PhaseTimer {
 void check_cursor(const RunCursor& c, const Engine& engine, double snapshot_interval_s) {
     auto refuse = [](const std::string& what) { throw ConfigError("checkpoint: the run's cursor " + what); };
     const double t = engine.time_s(), dt = engine.constants().dt_s;
+    if (c.phase_cpu_s < 0 || std::isinf(c.phase_cpu_s)) refuse("holds a negative or infinite CPU time");
     for (double v : {c.phase_start_s, c.phase_wall_s, c.settle_peak_rms_m_s, c.next_snapshot_s,
                      c.report.settle_rms_speed_m_s, c.report.fill_level})
         if (!std::isfinite(v) || v < 0) refuse("holds a negative or non-finite number");
@@ -66,14 +80,19 @@ void check_cursor(const RunCursor& c, const Engine& engine, double snapshot_inte
     if (c.report.phases.size() > 3 || c.report.phases.size() > std::size_t(c.phase))
         refuse("lists more finished phases than it has run");
     for (const auto& p : c.report.phases)
-        if (!std::isfinite(p.wall_seconds) || p.wall_seconds < 0 || !std::isfinite(p.simulated_s) ||
-            p.simulated_s < 0 || p.simulated_s > t + dt)
+        if (!std::isfinite(p.wall_seconds) || p.wall_seconds < 0 || p.cpu_seconds < 0 || std::isinf(p.cpu_seconds) ||
+            !std::isfinite(p.simulated_s) || p.simulated_s < 0 || p.simulated_s > t + dt)
             refuse("holds an impossible phase record (" + p.name + ")");
 }
 
 double phase_wall_so_far_s(const RunCursor& cursor) {
     if (cursor.phase_taken_up_s == 0) return cursor.phase_wall_s;  // no process is working on it now
     return cursor.phase_wall_s + (clock_s() - cursor.phase_taken_up_s);
+}
+
+double phase_cpu_so_far_s(const RunCursor& cursor) {
+    if (cursor.phase_taken_up_s == 0) return cursor.phase_cpu_s;
+    return cursor.phase_cpu_s + (process_cpu_s() - cursor.phase_taken_up_cpu_s);
 }
 
 double revolution_s(double omega_rpm) { return omega_rpm != 0.0 ? 60.0 / std::abs(omega_rpm) : 1.0; }
@@ -91,18 +110,22 @@ RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& obser
         cur.phase_step = 0;
         cur.phase_start_s = engine.time_s();
         cur.phase_wall_s = 0;
+        cur.phase_cpu_s = 0;
         cur.phase_taken_up_s = 0;
     };
     auto finish = [&](PhaseTimer& timer) {
         PhaseCost c = timer.finish(engine);
         c.wall_seconds += cur.phase_wall_s;
+        c.cpu_seconds += cur.phase_cpu_s;
         c.steps = cur.phase_step;
         c.simulated_s = engine.time_s() - cur.phase_start_s;
         report.phases.push_back(c);
     };
     // A stop keeps the wall time spent so far with the cursor.
     auto interrupted = [&](PhaseTimer& timer) {
-        cur.phase_wall_s += timer.finish(engine).wall_seconds;
+        const PhaseCost here = timer.finish(engine);
+        cur.phase_wall_s += here.wall_seconds;
+        cur.phase_cpu_s += here.cpu_seconds;
         cur.phase_taken_up_s = 0;
         report.interrupted = true;
         return report;

@@ -14,6 +14,10 @@ namespace repose {
 struct PhaseCost {
     std::string name;
     double wall_seconds = 0;
+    // CPU seconds of the process (all its threads) while it worked on the phase: the core
+    // time it had, which a paused or descheduled process does not add to, unlike its wall
+    // time. NaN when unknown (a phase resumed from a checkpoint that predates the count).
+    double cpu_seconds = 0;
     double simulated_s = 0;
     std::uint64_t steps = 0;
 };
@@ -37,10 +41,12 @@ struct RunCursor {
     std::uint64_t phase_step = 0;  // steps taken in the current phase
     double phase_start_s = 0;      // simulated time when it began
     double phase_wall_s = 0;       // wall seconds it used before a resume
+    double phase_cpu_s = 0;        // CPU seconds likewise (NaN: unknown, see PhaseCost)
     // Steady-clock seconds when this process took the phase up, 0 while none works on it
     // (not saved): a checkpoint written mid-phase records phase_wall_s plus the time since,
     // so a run killed after it and resumed still counts every process that worked on it.
     double phase_taken_up_s = 0;
+    double phase_taken_up_cpu_s = 0;  // the process's CPU clock then
     double settle_peak_rms_m_s = 0;
     double next_snapshot_s = 0;
     RunReport report;
@@ -55,6 +61,10 @@ struct Progress {
 
 // The wall seconds the current phase has used so far, across resumes: what a checkpoint saves.
 double phase_wall_so_far_s(const RunCursor& cursor);
+// The CPU seconds likewise (NaN when unknown).
+double phase_cpu_so_far_s(const RunCursor& cursor);
+// This process's CPU clock (all threads), in seconds.
+double process_cpu_s();
 
 // Throws ConfigError when a cursor read from a checkpoint cannot belong to `engine`'s state:
 // a clock that disagrees with the step count, a snapshot time far from now (a snapshot

@@ -1,5 +1,6 @@
 #include "checkpoint.hpp"
 
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
@@ -164,16 +165,29 @@ Checkpoint read_checkpoint(const std::string& path) {
     return c;
 }
 
+namespace {
+// Checkpoints written before the CPU time was counted lack it: unknown (NaN), not zero, so
+// that the run's cost falls back on its wall time rather than under-counting.
+double cpu_seconds_of(const nlohmann::json& j, const char* key) {
+    const auto it = j.find(key);
+    return it != j.end() && it->is_number() ? it->get<double>() : NAN;
+}
+}  // namespace
+
 nlohmann::json cursor_to_json(const RunCursor& c) {
     nlohmann::json phases = nlohmann::json::array();
     for (const auto& p : c.report.phases)
-        phases.push_back(
-            {{"name", p.name}, {"wall_seconds", p.wall_seconds}, {"simulated_s", p.simulated_s}, {"steps", p.steps}});
+        phases.push_back({{"name", p.name},
+                          {"wall_seconds", p.wall_seconds},
+                          {"cpu_seconds", p.cpu_seconds},  // NaN (unknown) writes null
+                          {"simulated_s", p.simulated_s},
+                          {"steps", p.steps}});
     const RunReport& r = c.report;
     return {{"phase", c.phase},
             {"phase_step", c.phase_step},
             {"phase_start_s", c.phase_start_s},
             {"phase_wall_s", phase_wall_so_far_s(c)},
+            {"phase_cpu_s", phase_cpu_so_far_s(c)},
             {"settle_peak_rms_m_s", c.settle_peak_rms_m_s},
             {"next_snapshot_s", c.next_snapshot_s},
             {"report",
@@ -193,12 +207,14 @@ RunCursor cursor_from_json(const nlohmann::json& j) {
         c.phase_step = j.at("phase_step").get<std::uint64_t>();
         c.phase_start_s = j.at("phase_start_s").get<double>();
         c.phase_wall_s = j.at("phase_wall_s").get<double>();
+        c.phase_cpu_s = cpu_seconds_of(j, "phase_cpu_s");
         c.settle_peak_rms_m_s = j.at("settle_peak_rms_m_s").get<double>();
         c.next_snapshot_s = j.at("next_snapshot_s").get<double>();
         const auto& r = j.at("report");
         for (const auto& p : r.at("phases"))
             c.report.phases.push_back({p.at("name").get<std::string>(), p.at("wall_seconds").get<double>(),
-                                       p.at("simulated_s").get<double>(), p.at("steps").get<std::uint64_t>()});
+                                       cpu_seconds_of(p, "cpu_seconds"), p.at("simulated_s").get<double>(),
+                                       p.at("steps").get<std::uint64_t>()});
         c.report.settle_ran = r.at("settle_ran").get<bool>();
         c.report.settled = r.at("settled").get<bool>();
         c.report.settle_rms_speed_m_s = r.at("settle_rms_speed_m_s").get<double>();

@@ -87,7 +87,26 @@ double wall_of(const RunResult& r) {
     return s;
 }
 
+// NaN unless every phase the record times has its CPU seconds.
+double cpu_of(const RunResult& r) {
+    if (!r.cost.cpu_seconds.is_object() || !r.cost.wall_seconds.is_object()) return NAN;
+    double s = 0;
+    for (const auto& [k, v] : r.cost.wall_seconds.items()) {
+        const auto it = r.cost.cpu_seconds.find(k);
+        if (it == r.cost.cpu_seconds.end() || !it->is_number()) return NAN;
+        s += it->get<double>();
+    }
+    return s;
+}
+
 }  // namespace
+
+double result_core_s(const RunResult& r) {
+    const double cpu = cpu_of(r);
+    if (std::isfinite(cpu)) return cpu;
+    const double wall = wall_of(r) * std::max(1, r.cost.threads);
+    return wall > 0 ? wall : NAN;
+}
 
 double result_wall_s(const nlohmann::json& r) { return wall_of(read_run_result(r)); }
 
@@ -101,10 +120,11 @@ MeasuredCost measured_cost(const std::vector<const RunJob*>& jobs) {
         } catch (const std::exception&) {
             continue;  // outcome_on_disk read it; a file changed since is not counted
         }
-        const double core_s = wall_of(r) * std::max(1, r.cost.threads);
+        const double core_s = result_core_s(r);
         const double steps = r.particles_number() * r.steps_number();
         if (!(core_s > 0) || !std::isfinite(steps)) continue;
         ++m.runs;
+        if (!std::isfinite(cpu_of(r))) ++m.runs_by_wall;
         m.core_seconds += core_s;
         m.particle_steps += steps;
     }
@@ -113,11 +133,20 @@ MeasuredCost measured_cost(const std::vector<const RunJob*>& jobs) {
 
 std::string measured_cost_line(const MeasuredCost& m, double left_particle_steps) {
     if (m.runs == 0) return "";
-    char line[512];
+    char how[128] = "";
+    if (m.runs_by_wall == m.runs)
+        std::snprintf(how, sizeof how, "wall time x threads");
+    else if (m.runs_by_wall == 0)
+        std::snprintf(how, sizeof how, "CPU time");
+    else
+        std::snprintf(how, sizeof how, "CPU time; %zu by wall time x threads, from before it was counted",
+                      m.runs_by_wall);
+    char line[640];
     std::snprintf(line, sizeof line,
-                  "measured: %zu finished runs took %.3g core-hours by their own cost records (%.3g particle-steps, "
-                  "%.2g particle-steps/s per core); what is left would take about %.3g core-hours at that pace",
-                  m.runs, m.core_seconds / 3600, m.particle_steps, m.particle_steps / m.core_seconds,
+                  "measured: %zu finished runs took %.3g core-hours by their own cost records (%s; %.3g "
+                  "particle-steps, %.2g particle-steps/s per core); what is left would take about %.3g core-hours "
+                  "at that pace",
+                  m.runs, m.core_seconds / 3600, how, m.particle_steps, m.particle_steps / m.core_seconds,
                   left_particle_steps / (m.particle_steps / m.core_seconds) / 3600);
     return line;
 }

@@ -10,6 +10,7 @@
 #include "report/mpi_world.hpp"
 #include "report/point_plan.hpp"
 #include "report/point_runner.hpp"
+#include "report/run_result.hpp"
 
 namespace repose {
 
@@ -63,13 +64,18 @@ PlanOutcomes run_plan(const PlanJobs& jobs, const RunnerOptions& options, const 
 // Wall seconds a result's own cost record says its run took (all phases).
 double result_wall_s(const nlohmann::json& result);
 
-// What the finished runs among `jobs` cost by their own records: core-seconds (wall seconds of
-// every phase, summed over the sessions that worked on a run, times the run's threads) and
-// particle-steps (grains times steps).
+// What the finished runs among `jobs` cost by their own records: core-seconds and
+// particle-steps (grains times steps). A run's core-seconds are its process's CPU seconds,
+// summed over every phase and every session that worked on it, where its record has them all;
+// otherwise (a result written before they were counted, or resumed from such a checkpoint)
+// the wall seconds of every phase times the run's threads, which also counts the time it
+// waited for a core.
 struct MeasuredCost {
-    std::size_t runs = 0;
+    std::size_t runs = 0, runs_by_wall = 0;  // runs_by_wall: of `runs`, those counted by wall time
     double core_seconds = 0, particle_steps = 0;
 };
+// A result's core-seconds as measured_cost counts them (NaN when its record has neither).
+double result_core_s(const RunResult& result);
 MeasuredCost measured_cost(const std::vector<const RunJob*>& jobs);
 // The dry run's line for it, with what `left_particle_steps` would take at that pace; "" when
 // no run is finished.

@@ -86,6 +86,7 @@ nlohmann::json run_result_json(const RunResult& r) {
                            {"resumed", c.resumed},
                            {"threads", c.threads},
                            {"rendering", c.rendering}};
+    put_if(cost, "cpu_seconds", c.cpu_seconds);
     put_if(cost, "force_kernel", c.force_kernel);
     put_if(cost, "omp_wait_policy", c.omp_wait_policy);
     put_if(cost, "amended_on_resume", c.amended_on_resume);
@@ -162,6 +163,7 @@ RunResult read_run_result(const nlohmann::json& r) {
 
     RunResult::Cost& c = out.cost;
     c.wall_seconds = raw(r, "cost", "wall_seconds");
+    c.cpu_seconds = raw(r, "cost", "cpu_seconds");
     c.steps = raw(r, "cost", "steps");
     c.particle_steps_per_second = number_at(r, {"cost", "particle_steps_per_second"});
     c.neighbour_rebuilds = raw(r, "cost", "neighbour_rebuilds");

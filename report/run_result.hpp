@@ -83,6 +83,9 @@ struct RunResult {
     // into sessions, lives here.
     struct Cost {
         nlohmann::json wall_seconds, steps;  // {"settle": s, ...} and {"settle": steps, ...}; null when absent
+        // {"settle": s, ...}: the process's CPU seconds per phase (null for a phase resumed from
+        // an older checkpoint); the whole key is null in results written before it existed.
+        nlohmann::json cpu_seconds;
         double particle_steps_per_second = NAN;
         nlohmann::json neighbour_rebuilds;  // an integer
         bool resumed = false;

@@ -18,6 +18,7 @@
 #include "io/snapshot_vtp.hpp"
 #include "io/snapshot_writer.hpp"
 #include "render/render_observer.hpp"
+#include "report/json_numbers.hpp"
 #include "report/run_result.hpp"
 #include "run/describe.hpp"
 #include "run/preset_report.hpp"
@@ -275,9 +276,11 @@ nlohmann::json RunSession::write_results(const RunReport& report, const Observer
     }
 
     cost.wall_seconds = nlohmann::json::object();
+    cost.cpu_seconds = nlohmann::json::object();
     cost.steps = nlohmann::json::object();
     for (const auto& p : report.phases) {
         cost.wall_seconds[p.name] = p.wall_seconds;
+        cost.cpu_seconds[p.name] = json_number(p.cpu_seconds);
         cost.steps[p.name] = p.steps;
     }
     cost.particle_steps_per_second = report.particle_steps_per_second;

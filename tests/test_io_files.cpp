@@ -345,3 +345,22 @@ TEST_CASE("read_run_result reads a committed result.json's numbers, and refuses 
     CHECK_THROWS_WITH(read_run_result(newer), Catch::Contains("newer than the format"));
     CHECK_THAT(run_result_shape_problem(newer), Catch::Contains("newer than this build reads"));
 }
+
+#include "report/plan_runs.hpp"
+
+// A run's core-seconds: its CPU seconds where every phase has them, else wall x threads.
+TEST_CASE("result_core_s counts CPU time where the record has it for every phase, else wall time x threads",
+          "[unit][io]") {
+    RunResult r;
+    r.cost.threads = 2;
+    r.cost.wall_seconds = {{"settle", 10.0}, {"transient", 20.0}, {"measure", 30.0}};
+    CHECK(result_core_s(r) == 120.0);  // a record from before CPU time: wall x threads
+    r.cost.cpu_seconds = {{"settle", 9.0}, {"transient", 18.0}, {"measure", 28.0}};
+    CHECK(result_core_s(r) == 55.0);
+    r.cost.cpu_seconds["transient"] = nullptr;  // resumed from an older checkpoint
+    CHECK(result_core_s(r) == 120.0);
+    r.cost.cpu_seconds.erase("transient");
+    CHECK(result_core_s(r) == 120.0);
+    r.cost.wall_seconds = nullptr;
+    CHECK(std::isnan(result_core_s(r)));
+}
