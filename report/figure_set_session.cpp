@@ -67,6 +67,25 @@ int adopt_or_refuse(const PlanJobs& pj, const std::string& cache, const std::str
     return mpi_broadcast(world, verdict);
 }
 
+// The dry run's line for the check a session makes first: the re-run of `job` (of the set
+// `set_path` when a campaign has several), or, where this build re-ran it before, the
+// comparison of that kept re-run.
+void print_adoption_check(const RunJob& job, const std::string& set_path, const std::string& cache,
+                          const std::string& revision) {
+    const std::string of = set_path.empty() ? std::string() : " of " + set_path;
+    const std::string kept = verify_dir(job, cache, revision, REPOSE_RESULTS_REVISION);
+    if (fs::exists(kept + "/result.json"))
+        std::printf(
+            "--adopt-revision %s: a session first compares this build's re-run of %s%s, kept in %s, with the cached "
+            "run again, and goes on only if it is identical\n",
+            revision.c_str(), job.label.c_str(), of.c_str(), kept.c_str());
+    else
+        std::printf(
+            "--adopt-revision %s: a session first re-runs %s%s (~%.3g particle-steps) with this build (results "
+            "revision %s) and goes on only if it is identical\n",
+            revision.c_str(), job.label.c_str(), of.c_str(), job.cost_estimate, REPOSE_RESULTS_REVISION);
+}
+
 }  // namespace
 
 int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
@@ -109,10 +128,7 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
                 // What a real session does first: the check verify_adoption makes.
                 const RunJob* pick = adoption_point(plan_jobs_, cache, revision, REPOSE_RESULTS_REVISION);
                 if (pick)
-                    std::printf(
-                        "--adopt-revision %s: a session first re-runs %s (~%.3g particle-steps) with this build "
-                        "(results revision %s) and goes on only if it is identical\n",
-                        revision.c_str(), pick->label.c_str(), pick->cost_estimate, REPOSE_RESULTS_REVISION);
+                    print_adoption_check(*pick, "", cache, revision);
                 else
                     std::printf(
                         "--adopt-revision %s: no point of this plan is in the cache under that revision: a "
@@ -385,11 +401,8 @@ int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessio
         const std::string measured = measured_cost_line(measured_cost(all), left);
         if (!measured.empty()) std::printf("== %s\n", measured.c_str());
         if (adopting && pick >= 0) {
-            const RunJob* job = adoption_point(plans[pick], cache, revision, REPOSE_RESULTS_REVISION);
-            std::printf(
-                "--adopt-revision %s: a session first re-runs %s of %s (~%.3g particle-steps) with this build "
-                "(results revision %s) and goes on only if it is identical\n",
-                revision.c_str(), job->label.c_str(), paths[pick].c_str(), job->cost_estimate, REPOSE_RESULTS_REVISION);
+            print_adoption_check(*adoption_point(plans[pick], cache, revision, REPOSE_RESULTS_REVISION), paths[pick],
+                                 cache, revision);
         } else if (adopting) {
             std::printf(
                 "--adopt-revision %s: no point of these sets is in the cache under that revision: a session would "

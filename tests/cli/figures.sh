@@ -189,6 +189,34 @@ assert any("--adopt-revision" in w and "identical" in w for w in v["warnings"]),
 PY
 echo "ok: a campaign under --adopt-revision verifies once and covers a set with no cached point"
 
+# ---- 3c. Later sessions of that campaign compare the point they checked before again, even
+# once a cheaper point is in the cache (re-running a new cheapest point every session would
+# cost a check each time for nothing). Session 2 runs the set with a point added (60 rpm,
+# 2.5 mm) that is cheaper than the checked one, in the same set; session 3 finds it cached.
+variant "$work/fresher.json" 'd["sweeps"].append({"name": "fast", "vary": {"drum.omega_rpm": [60]}, "set": {"grains.diameter_m": 0.0025}})'
+for session in 2 3; do
+  "$repose" figures "$work/fresher.json" "$work/fresh.json" --out "$work/adopt3" --cache "$work/adopt3_cache" \
+    --adopt-revision "$own" --dry-run >"$work/campaign${session}_dry.txt" 2>&1 \
+    || fail "session $session's dry run exited $?: $(cat "$work/campaign${session}_dry.txt")"
+  grep -q "a session first compares this build's re-run of size: grains.diameter_m = 0.0025 of $work/fresher.json" \
+    "$work/campaign${session}_dry.txt" || fail "session $session's dry run does not name the point checked before: $(grep -i adopt "$work/campaign${session}_dry.txt")"
+  "$repose" figures "$work/fresher.json" "$work/fresh.json" --out "$work/adopt3" --cache "$work/adopt3_cache" \
+    --adopt-revision "$own" 2>"$work/campaign${session}.err" || fail "session $session exited $?: $(tail -4 "$work/campaign${session}.err")"
+  grep -q "identical to the run of revision $own" "$work/campaign${session}.err" || fail "session $session did not verify: $(cat "$work/campaign${session}.err")"
+done
+[ "$(grep -c "started" "$work/campaign2.err")" = 1 ] && grep -q "started fast: drum.omega_rpm = 60" "$work/campaign2.err" \
+  || fail "session 2 should run only the new point: $(grep started "$work/campaign2.err")"
+python3 - "$work/adopt3_cache" <<'PY' || fail "the test needs the new point to be the cheapest cached one"
+import json, pathlib, sys
+cost = {}
+for r in pathlib.Path(sys.argv[1], "points").glob("*/result.json"):
+    j = json.load(open(r))
+    cost[j["scene"]["drum"]["omega_rpm"], j["scene"]["grains"]["diameter_m"]] = j["derived"]["particles"] * j["observed"]["steps"]
+assert min(cost, key=cost.get) == (60.0, 0.0025), cost
+PY
+if grep -q "started" "$work/campaign3.err"; then fail "session 3 re-ran a point: $(grep started "$work/campaign3.err")"; fi
+echo "ok: a campaign's later sessions compare the point they checked before instead of re-running a new cheapest one"
+
 # ---- 4. Stopped sessions resume. A longer single point (~25 s) is stopped a few seconds in.
 variant "$work/long.json" 'd["sweeps"] = [{"name": "omega", "vary": {"drum.omega_rpm": [40]}}]; d["scene"]["phases"]["measure_rev"] = 2.5; d["figures"] = [{"kind": "profiles"}]'
 stop_and_resume() {  # $1 = signal, $2 = out dir
