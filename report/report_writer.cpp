@@ -12,6 +12,7 @@
 #include "io/atomic_file.hpp"
 #include "report/json_numbers.hpp"
 #include "report/measured_presets.hpp"
+#include "report/plan_runs.hpp"
 #include "report/run_result.hpp"
 #include "version.hpp"
 
@@ -28,7 +29,7 @@ struct Row {
     std::string label, status;
     double endcap, endcap_err, middle, middle_err, dtheta, dtheta_err, zeta_cm, zeta_err_cm, inf, inf_err;
     std::string regime;
-    double particles, steps, wall_s, k_n, dt_over_tc, transient_rev, measure_rev, slice_mm, length_cm;
+    double particles, steps, wall_s, core_s, k_n, dt_over_tc, transient_rev, measure_rev, slice_mm, length_cm;
     std::string boundary;
     bool cached, shared_bed;
 };
@@ -48,6 +49,7 @@ Row row_of(const nlohmann::json& v, const PointOutcome& o) {
     w.particles = number_at(v, {"particles"});
     w.steps = number_at(v, {"steps"});
     w.wall_s = o.wall_s;
+    w.core_s = result_core_s(read_run_result(o.result));
     const nlohmann::json& st = v["settings"];
     w.k_n = number_at(st, {"stiffness_n_m"});
     w.dt_over_tc = number_at(st, {"dt_over_contact_time"});
@@ -218,6 +220,7 @@ nlohmann::json report_values(const ReportInput& in) {
                                {"label", plan.points[i].label},
                                {"cached", o.cached},
                                {"wall_seconds", o.wall_s},
+                               {"core_seconds", json_number(result_core_s(r))},
                                {"particles", json_number(r.particles_number())},
                                {"steps", json_number(r.steps_number())},
                                {"particle_steps_per_second", json_number(r.cost.particle_steps_per_second)},
@@ -344,19 +347,32 @@ void write_report(const ReportInput& in, const std::string& dir) {
     DocTable settings{{"point", "k_n (N/m)", "dt / t_c", "transient (rev)", "measured (rev)", "slice (mm)", "L (cm)",
                        "axial boundary", "shared bed"},
                       {}};
-    DocTable cost{{"point", "grains", "steps", "wall (s)", "cached"}, {}};
+    DocTable cost{{"point", "grains", "steps", "wall (s)", "core (s)", "cached"}, {}};
+    double core_total_s = 0;
+    std::size_t core_counted = 0;
     for (const Row& w : rows) {
         measured.rows.push_back({w.label, pm(w.endcap, w.endcap_err), pm(w.middle, w.middle_err),
                                  pm(w.dtheta, w.dtheta_err), pm(w.zeta_cm, w.zeta_err_cm, "%.3g"), pm(w.inf, w.inf_err),
                                  w.regime, w.status});
         settings.rows.push_back({w.label, fmt(w.k_n), fmt(w.dt_over_tc), fmt(w.transient_rev), fmt(w.measure_rev),
                                  fmt(w.slice_mm), fmt(w.length_cm), w.boundary, w.shared_bed ? "yes" : "no"});
-        cost.rows.push_back(
-            {w.label, fmt(w.particles, "%.0f"), fmt(w.steps, "%.0f"), fmt(w.wall_s, "%.1f"), w.cached ? "yes" : "no"});
+        cost.rows.push_back({w.label, fmt(w.particles, "%.0f"), fmt(w.steps, "%.0f"), fmt(w.wall_s, "%.1f"),
+                             fmt(w.core_s, "%.1f"), w.cached ? "yes" : "no"});
+        if (std::isfinite(w.core_s)) core_total_s += w.core_s, ++core_counted;
     }
     doc.section("Points: measured values").table(std::move(measured));
     doc.section("Speed and accuracy settings").table(std::move(settings));
-    doc.section("Cost").table(std::move(cost));
+    DocSection& cost_section = doc.section("Cost");
+    cost_section.table(std::move(cost));
+    if (core_counted > 0) {
+        char line[256];
+        std::snprintf(line, sizeof line,
+                      "The %zu points with a cost record took %.3g core-hours by their own records (core: the run's "
+                      "CPU seconds where its record has them, else its wall seconds times its threads; shared "
+                      "settled beds not included).",
+                      core_counted, core_total_s / 3600);
+        cost_section.paragraph(line);
+    }
     DocSection& scenes = doc.section("Resolved scenes");
     for (std::size_t i = 0; i < plan.points.size(); ++i)
         scenes.code_block(plan.points[i].label + ": key " + plan.points[i].key + ", run directory " + in.points[i].dir,
