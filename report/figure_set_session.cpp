@@ -51,7 +51,7 @@ int adopt_or_refuse(const PlanJobs& pj, const std::string& cache, const std::str
     if (world.rank == 0) {
         int stop = 0;
         if (!o.quiet)
-            std::fprintf(stderr, "repose figures: --adopt-revision %s: re-running its cheapest cached point\n",
+            std::fprintf(stderr, "repose figures: --adopt-revision %s: checking this build on one cached point\n",
                          revision.c_str());
         const AdoptionCheck check = verify_adoption(pj, cache, revision, REPOSE_RESULTS_REVISION, ro, stop);
         if (stop) {

@@ -382,7 +382,8 @@ AdoptionCheck verify_adoption(const PlanJobs& pj, const std::string& cache_dir, 
     job.dir = verify_dir(*cheapest, cache_dir, adopted, own);
     job.depends = -1;
     check.point_label = job.label;
-    if (outcome_on_disk(job, false).status != JobOutcome::cached) {
+    const bool rerun = outcome_on_disk(job, false).status != JobOutcome::cached;
+    if (rerun) {
         std::error_code ec;
         fs::create_directories(job.dir, ec);
         const std::vector<JobOutcome> ran = run_jobs({job}, runner, stop_signal);
@@ -415,7 +416,9 @@ AdoptionCheck verify_adoption(const PlanJobs& pj, const std::string& cache_dir, 
     }
     check.ok = true;
     check.message =
-        "re-ran " + job.label + " with this build (results revision " + own + ") into " + job.dir +
+        (rerun ? "re-ran " + job.label + " with this build (results revision " + own + ") into " + job.dir
+               : "compared this build's earlier re-run of " + job.label + " (results revision " + own + ", " + job.dir +
+                     ") again") +
         ": result.json (outside cost and provenance) and theta_profile.csv identical to the run of revision " + adopted;
     return check;
 }

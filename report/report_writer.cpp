@@ -35,7 +35,7 @@ struct Row {
 };
 
 // From the point's entry in values.json, so that the tables show exactly what values.json
-// holds; only the status and the wall time come from the outcome.
+// holds; only the status, the wall time and the core time come from the outcome.
 Row row_of(const nlohmann::json& v, const PointOutcome& o) {
     Row w{};
     w.label = v["label"].get<std::string>();

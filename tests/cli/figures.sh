@@ -178,7 +178,7 @@ grep -q "a session first re-runs size: grains.diameter_m = 0.0025 of $tiny" "$wo
 if grep -q "would refuse" "$work/adopt3_dry.txt"; then fail "the dry run refuses a set the campaign's check covers"; fi
 "$repose" figures "$tiny" "$work/fresh.json" --out "$work/adopt3" --cache "$work/adopt3_cache" --adopt-revision "$own" \
   2>"$work/adopt3.err" || fail "campaign adoption exited $?: $(tail -4 "$work/adopt3.err")"
-[ "$(grep -c "re-running its cheapest cached point" "$work/adopt3.err")" = 1 ] || fail "the campaign verified more than once: $(cat "$work/adopt3.err")"
+[ "$(grep -c "checking this build on one cached point" "$work/adopt3.err")" = 1 ] || fail "the campaign verified more than once: $(cat "$work/adopt3.err")"
 [ "$(grep -c "started" "$work/adopt3.err")" = 2 ] || fail "expected the check and the new point to run: $(cat "$work/adopt3.err")"
 grep -q "started omega: drum.omega_rpm = 60" "$work/adopt3.err" || fail "the new set's point did not run: $(cat "$work/adopt3.err")"
 grep -q "2 sets: 6 runs and beds, each once, in one pool" "$work/adopt3.err" || fail "the two sets' runs were not pooled: $(cat "$work/adopt3.err")"
@@ -215,6 +215,8 @@ for r in pathlib.Path(sys.argv[1], "points").glob("*/result.json"):
 assert min(cost, key=cost.get) == (60.0, 0.0025), cost
 PY
 if grep -q "started" "$work/campaign3.err"; then fail "session 3 re-ran a point: $(grep started "$work/campaign3.err")"; fi
+grep -q "compared this build's earlier re-run of size: grains.diameter_m = 0.0025" "$work/campaign3.err" \
+  || fail "session 3 does not say it compared its earlier re-run: $(grep -i adopt "$work/campaign3.err")"
 echo "ok: a campaign's later sessions compare the point they checked before instead of re-running a new cheapest one"
 
 # ---- 4. Stopped sessions resume. A longer single point (~25 s) is stopped a few seconds in.
