@@ -260,8 +260,15 @@ int main(int argc, char** argv) {
         ->check(CLI::NonNegativeNumber);
     figures_cmd->add_flag("--retry-failed", figures.retry_failed,
                           "Run again the points that failed in an earlier session");
-    figures_cmd->add_flag("--dry-run", figures.dry_run,
-                          "Check the set and print its points and what the cache holds; run nothing");
+    auto* dry_run_flag = figures_cmd->add_flag(
+        "--dry-run", figures.dry_run, "Check the set and print its points and what the cache holds; run nothing");
+    figures_cmd
+        ->add_flag("--so-far", figures.so_far,
+                   "Draw the report from the runs finished so far, while a long set is still running or between "
+                   "its sessions: runs nothing, into OUT/so_far (OUT/<set>/so_far with several sets), the "
+                   "points not finished listed with how far each is and left out of the figures and fits; the "
+                   "complete report replaces it")
+        ->excludes(dry_run_flag);
     figures_cmd->add_flag("--quiet,-q", figures.quiet, "Only errors and the report's path");
     figures_cmd
         ->add_option(
@@ -272,8 +279,8 @@ int main(int argc, char** argv) {
     figures_cmd
         ->add_option("--adopt-revision", figures.adopt_revision,
                      "Continue a cache made by a build of this results revision (16 hex digits): this build first "
-                     "re-runs the plan's cheapest cached point and goes on, keying its runs under that revision, "
-                     "only if the result is identical bit for bit")
+                     "re-runs one cached point (the cheapest, or compares again the one it re-ran before) and goes "
+                     "on, keying its runs under that revision, only if the result is identical bit for bit")
         ->check(results_revision_check)
         ->excludes("--results-revision");
     figures_cmd->add_option(

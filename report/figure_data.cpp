@@ -377,6 +377,10 @@ nlohmann::json point_values(const PlannedPoint& point, const PointOutcome& o) {
                      {"slice_width_m", json_number(r.slice_width_m)},
                      {"length_m", point.scene.drum.length_m},
                      {"axial_boundary", axial_boundary_name(point.scene.drum)}};
+    if (o.pending) {
+        v["pending"] = o.message;  // how far it is: a report --so-far
+        return v;
+    }
     if (!o.ok) {
         v["error"] = o.message;
         return v;
@@ -405,16 +409,31 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
     const auto pts = figure_points(f, plan);
     d.points = int(pts.size());
     std::vector<std::size_t> good;
+    std::vector<std::string> pending;
     for (auto i : pts) {
         if (outcomes[i].ok)
             good.push_back(i);
-        else {
+        else if (outcomes[i].pending) {
+            ++d.points_pending;
+            pending.push_back("not finished yet, not drawn: " + plan.points[i].label + " (" + outcomes[i].message +
+                              ")");
+        } else {
             ++d.points_failed;
             d.notes.push_back("point failed, not drawn: " + plan.points[i].label + ": " + outcomes[i].message);
         }
     }
+    // A long set's report --so-far names a few pending points; the points table says how far each is.
+    if (pending.size() <= 3)
+        d.notes.insert(d.notes.end(), pending.begin(), pending.end());
+    else
+        d.notes.push_back(std::to_string(pending.size()) + " of " + std::to_string(pts.size()) +
+                          " points not finished yet, not drawn (the points table says how far each is)");
     if (good.empty()) {
-        d.notes.insert(d.notes.begin(), "every point of this figure failed: nothing simulated to draw");
+        d.notes.insert(d.notes.begin(), d.points_pending == 0 ? "every point of this figure failed: nothing simulated to draw"
+                                        : d.points_failed == 0
+                                            ? "no point of this figure has finished yet: nothing simulated to draw"
+                                            : "no point of this figure finished (some failed, the others have not "
+                                              "finished yet): nothing simulated to draw");
         return d;
     }
 
@@ -516,7 +535,8 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
                 if (j < 0)
                     why = "no point of sweep \"" + f.theta_inf_from + "\" has its physics and its time step";
                 else if (!outcomes[std::size_t(j)].ok)
-                    why = "its slab (" + plan.points[std::size_t(j)].label + ") failed";
+                    why = "its slab (" + plan.points[std::size_t(j)].label +
+                          (outcomes[std::size_t(j)].pending ? ") has not finished yet" : ") failed");
                 else
                     z = anchored_zeta(result, read_run_result(outcomes[std::size_t(j)].result),
                                       plan.points[std::size_t(j)].label, &why);

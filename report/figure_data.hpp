@@ -16,7 +16,8 @@ namespace repose {
 struct PointOutcome {
     bool ok = false;
     bool cached = false;    // the result was in the cache before this session
-    std::string message;    // why it failed
+    bool pending = false;   // not finished yet (a report --so-far): not drawn, not failed
+    std::string message;    // why it failed; how far a pending run is
     double wall_s = 0;      // wall seconds of the run that made the result
     nlohmann::json result;  // the run's result.json (null when it failed)
     std::string dir;        // where the run lies (its renders, its log)
@@ -45,7 +46,7 @@ struct FigureData {
     // Point by point against the paper: [{series, paper, rows: [{x, x_paper, paper, paper_err,
     // repose, repose_err, difference, sigma}], n, chi2, paper_unmatched}] (figure_data.cpp).
     nlohmann::json comparisons = nlohmann::json::array();
-    int points = 0, points_failed = 0;
+    int points = 0, points_failed = 0, points_pending = 0;
     bool empty = true;  // nothing simulated to show
 };
 

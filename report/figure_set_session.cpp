@@ -118,6 +118,9 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
     const std::string cache =
         fs::absolute(o.cache_dir.empty() ? out + "/cache" : o.cache_dir).lexically_normal().string();
 
+    // A report --so-far goes beside the complete one, never in its place.
+    const std::string report_dir = o.so_far ? out + "/so_far" : out;
+
     const PlanJobs plan_jobs_ = plan_jobs(plan, cache);
     const auto& jobs = plan_jobs_.jobs;
     const bool verified = !o.adoption_verified.empty();
@@ -138,7 +141,7 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
         }
         return 0;
     }
-    if (revision != REPOSE_RESULTS_REVISION && !adopting) {
+    if (revision != REPOSE_RESULTS_REVISION && !adopting && !o.so_far) {
         // This build's code is not the one that made them: it may draw its runs, never add to them.
         const std::size_t missing = jobs_missing(plan_jobs_);
         if (missing) {
@@ -156,16 +159,16 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
     if (root) {
         for (const auto& w : warnings) std::fprintf(stderr, "repose figures: warning: %s\n", w.c_str());
         std::error_code ec;
-        fs::create_directories(out + "/figures", ec);
+        fs::create_directories(report_dir + "/figures", ec);
         if (ec) {
-            std::fprintf(stderr, "repose: error: --out %s: cannot create the directory (%s)\n", out.c_str(),
+            std::fprintf(stderr, "repose: error: --out %s: cannot create the directory (%s)\n", report_dir.c_str(),
                          ec.message().c_str());
             world.active ? (void)mpi_broadcast(world, 1) : (void)0;
             return 1;
         }
         // An interrupted session must not leave an earlier report that looks complete.
         for (const char* f : {"report.html", "report.md", "values.json", "measured_presets.json"})
-            fs::remove(out + "/" + f, ec);
+            fs::remove(report_dir + "/" + f, ec);
         if (!o.quiet)
             std::fprintf(stderr, "repose figures: %s: %zu points, %zu shared beds; cache %s\n", set.name.c_str(),
                          plan.points.size(), plan.beds.size(), cache.c_str());
@@ -173,7 +176,9 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
     if (mpi_broadcast(world, 0) != 0) return 1;
 
     const RunnerOptions ro = runner_options(o, world);
-    if (adopting && verified) {
+    if (o.so_far) {
+        // Runs nothing and checks nothing: it only reads what the cache holds.
+    } else if (adopting && verified) {
         warnings.push_back("runs keyed under results revision " + revision +
                            " (--adopt-revision): " + o.adoption_verified);
     } else if (adopting) {
@@ -183,13 +188,13 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
         if (verdict) return verdict;
         warnings.push_back("runs keyed under results revision " + revision + " (--adopt-revision): " + message);
     }
-    PlanOutcomes ran = run_plan(plan_jobs_, ro, world);
+    PlanOutcomes ran = o.so_far ? outcomes_so_far(plan, plan_jobs_) : run_plan(plan_jobs_, ro, world);
     if (!root) return 0;
     std::vector<PointOutcome>& points = ran.points;
     const std::vector<PointOutcome>& beds = ran.beds;
     const int signal = ran.signal;
     const std::size_t interrupted = ran.unfinished;
-    if (signal || interrupted) {
+    if (!o.so_far && (signal || interrupted)) {
         std::fprintf(
             stderr,
             "repose figures: stopped%s with %zu runs unfinished (their checkpoints are in %s); no report written.\n"
@@ -208,6 +213,7 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
     in.jobs = ro.jobs;
     in.cache_dir = cache;
     in.results_revision = revision;
+    in.so_far = o.so_far;
     try {
         for (const FigureSpec& f : set.figures) {
             FigureData d = figure_data(f, plan, points);
@@ -217,7 +223,7 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
                 for (const auto& im : d.images) {
                     const std::string name = "figures/" + f.id + "_" + std::to_string(n++) + "_" + im.view + ".png";
                     std::error_code ec;
-                    fs::copy_file(im.source, out + "/" + name, fs::copy_options::overwrite_existing, ec);
+                    fs::copy_file(im.source, report_dir + "/" + name, fs::copy_options::overwrite_existing, ec);
                     if (ec) {
                         d.notes.push_back("image missing: " + im.source + " (" + ec.message() + ")");
                         continue;
@@ -226,7 +232,7 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
                 }
             } else {
                 for (const auto& file :
-                     write_figure_files(d, set.chart_width_px, set.chart_height_px, out + "/figures"))
+                     write_figure_files(d, set.chart_width_px, set.chart_height_px, report_dir + "/figures"))
                     files.charts.push_back("figures/" + file);
             }
             in.figures.push_back(std::move(d));
@@ -237,15 +243,29 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
         return 1;
     }
     in.session_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    write_report(in, out);
-    std::size_t failed = 0, empty = 0;
-    for (const auto& p : points) failed += !p.ok;
+    write_report(in, report_dir);
+    if (!o.so_far) {
+        // The complete report replaces any report of the runs finished so far.
+        std::error_code ec;
+        fs::remove_all(out + "/so_far", ec);
+    }
+    std::size_t failed = 0, empty = 0, pending = 0;
+    for (const auto& p : points) failed += !p.ok && !p.pending, pending += p.pending;
     for (const auto& f : in.figures) empty += f.empty;
     if (!o.quiet && failed)
         std::fprintf(stderr, "repose figures: %zu of %zu points failed (see the report)\n", failed, points.size());
     if (!o.quiet && empty)
         std::fprintf(stderr, "repose figures: %zu figures have no simulated data (see the report)\n", empty);
-    std::fprintf(stderr, "repose figures: report %s/report.html (also report.md, values.json)\n", out.c_str());
+    if (o.so_far && pending)
+        std::fprintf(stderr, "repose figures: %s: %zu of %zu points not finished yet (not drawn)\n", set.name.c_str(),
+                     pending, points.size());
+    else if (o.so_far)
+        std::fprintf(stderr,
+                     "repose figures: %s: every point has finished: the same command without --so-far writes the "
+                     "complete report\n",
+                     set.name.c_str());
+    std::fprintf(stderr, "repose figures: report %s/report.html (also report.md, values.json)\n",
+                 report_dir.c_str());
     return failed ? 4 : 0;
 }
 
@@ -306,7 +326,7 @@ int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessio
         }
     }
     std::string adoption;
-    if (adopting && !o.dry_run) {
+    if (adopting && !o.dry_run && !o.so_far) {
         if (pick < 0) {
             if (root)
                 std::fprintf(stderr,
@@ -330,7 +350,7 @@ int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessio
         if (!o.dry_run) one.retry_failed = false;
         return one;
     };
-    if (!o.dry_run) {
+    if (!o.dry_run && !o.so_far) {
         // Every set's runs as one pool, each once: set by set in the order given (each set's
         // beds, then its longest runs first), a core that the set cannot use taking the next
         // set's runs, so that no core waits at the end of a set for its last run; then each set
@@ -364,7 +384,8 @@ int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessio
                 std::fprintf(stderr,
                              "repose figures: stopped%s with %zu runs unfinished (their checkpoints are in %s); no "
                              "report written.\n"
-                             "repose figures: continue with the same command; finished runs are not run again\n",
+                             "repose figures: continue with the same command; finished runs are not run again "
+                             "(--so-far draws each set's report from the runs finished so far)\n",
                              ran.signal ? (ran.signal == 15 ? " by SIGTERM" : " by SIGINT") : "", ran.unfinished,
                              cache.c_str());
             return ran.signal ? 128 + ran.signal : 1;

@@ -13,6 +13,9 @@ namespace repose {
 struct FigureSetSessionOptions : CachedSessionOptions {
     std::vector<std::string> overrides;  // "key.path=JSON value" for every point (after the set's own "set")
     std::string results_revision;        // draw from another build's runs (its results revision); runs nothing
+    // Draw the report from the runs finished so far, into OUT/so_far: runs nothing, checks nothing;
+    // the points not finished are listed (how far each is) and left out of figures and fits.
+    bool so_far = false;
     // Set by run_figure_sets for each set of a campaign under --adopt-revision: the adoption was
     // verified once over all the sets (the message says how), so the set does not verify again
     // (a set with no cached point of its own may then add runs under the adopted revision).

@@ -180,6 +180,55 @@ double plan_cost(const PlanJobs& jobs, bool all) {
     return total;
 }
 
+namespace {
+
+// What the cache holds of job k, in the dry run's words: "cached", "failed before", "cache
+// rejected", "checkpoint: ..." (how far) or "to run".
+std::string job_state(const Plan& plan, const PlanJobs& pj, std::size_t k, const JobOutcome& o) {
+    const std::string checkpoint = pj.jobs[k].dir + "/checkpoint/state.ckpt";
+    return o.status == JobOutcome::cached   ? "cached"
+           : o.status == JobOutcome::failed ? "failed before"
+           : !o.message.empty()             ? "cache rejected"
+           : fs::exists(checkpoint)
+               ? checkpoint_state(checkpoint, k < pj.bed_jobs ? nullptr : &plan.points[k - pj.bed_jobs].scene)
+               : "to run";
+}
+
+}  // namespace
+
+PlanOutcomes outcomes_so_far(const Plan& plan, const PlanJobs& pj) {
+    PlanOutcomes out;
+    out.points.resize(pj.jobs.size() - pj.bed_jobs);
+    out.beds.resize(pj.bed_jobs);
+    for (std::size_t k = 0; k < pj.jobs.size(); ++k) {
+        const JobOutcome o = outcome_on_disk(pj.jobs[k], false);
+        PointOutcome po;
+        po.dir = pj.jobs[k].dir;
+        if (o.status == JobOutcome::cached && k >= pj.bed_jobs) {
+            try {
+                po.result = read_json_file(po.dir + "/result.json");
+                po.ok = po.cached = true;
+                po.wall_s = result_wall_s(po.result);
+            } catch (const std::exception& e) {
+                // outcome_on_disk read it; a file changed since is not drawn
+                po.pending = true;
+                po.message = std::string("result.json changed while it was read: ") + e.what();
+            }
+        } else if (o.status == JobOutcome::cached) {
+            po.ok = po.cached = true;
+        } else if (o.status == JobOutcome::failed) {
+            po.message = o.message;
+        } else {
+            po.pending = true;
+            po.message = job_state(plan, pj, k, o);
+            if (po.message == "to run") po.message = "not run yet";
+            ++out.unfinished;
+        }
+        (k < pj.bed_jobs ? out.beds[k] : out.points[k - pj.bed_jobs]) = std::move(po);
+    }
+    return out;
+}
+
 void print_plan(const Plan& plan, const PlanJobs& pj, const std::vector<std::string>& warnings) {
     const auto& jobs = pj.jobs;
     const std::size_t bed_jobs = pj.bed_jobs;
@@ -188,14 +237,7 @@ void print_plan(const Plan& plan, const PlanJobs& pj, const std::vector<std::str
     for (std::size_t k = 0; k < jobs.size(); ++k) {
         const JobOutcome o = outcome_on_disk(jobs[k], false);
         if (o.status == JobOutcome::not_run && !o.message.empty()) rejected.push_back(jobs[k].dir + ": " + o.message);
-        const std::string checkpoint = jobs[k].dir + "/checkpoint/state.ckpt";
-        const std::string state =
-            o.status == JobOutcome::cached   ? "cached"
-            : o.status == JobOutcome::failed ? "failed before"
-            : !o.message.empty()             ? "cache rejected"
-            : fs::exists(checkpoint)
-                ? checkpoint_state(checkpoint, k < bed_jobs ? nullptr : &plan.points[k - bed_jobs].scene)
-                : "to run";
+        const std::string state = job_state(plan, pj, k, o);
         if (k < bed_jobs)
             std::printf("  bed   %-16s %-20s ~%.3g particle-steps\n", fs::path(jobs[k].dir).filename().c_str(),
                         state.c_str(), jobs[k].cost_estimate);

@@ -60,6 +60,11 @@ struct PlanOutcomes {
 
 // Runs what the cache lacks and returns every job's outcome, on every rank.
 PlanOutcomes run_plan(const PlanJobs& jobs, const RunnerOptions& options, const MpiWorld& world);
+// Every job's outcome as the cache holds it now, running nothing (`repose figures --so-far`):
+// finished runs with their result.json, failed ones as failed, and the rest pending, with
+// how far each is ("checkpoint: measure 12 % (2.2 of 18 s)", "not run yet"); `unfinished`
+// counts the pending jobs.
+PlanOutcomes outcomes_so_far(const Plan& plan, const PlanJobs& jobs);
 
 // Wall seconds a result's own cost record says its run took (all phases).
 double result_wall_s(const nlohmann::json& result);

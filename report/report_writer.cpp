@@ -39,7 +39,7 @@ struct Row {
 Row row_of(const nlohmann::json& v, const PointOutcome& o) {
     Row w{};
     w.label = v["label"].get<std::string>();
-    w.status = o.ok ? (o.cached ? "ok (cached)" : "ok") : "FAILED: " + o.message;
+    w.status = o.ok ? (o.cached ? "ok (cached)" : "ok") : o.pending ? "not finished: " + o.message : "FAILED: " + o.message;
     w.endcap = number_at(v, {"theta_endcap_deg", "value"}), w.endcap_err = number_at(v, {"theta_endcap_deg", "err"});
     w.middle = number_at(v, {"theta_middle_deg", "value"}), w.middle_err = number_at(v, {"theta_middle_deg", "err"});
     w.dtheta = number_at(v, {"fit", "delta_theta_deg"}), w.dtheta_err = number_at(v, {"fit", "delta_theta_err_deg"});
@@ -192,6 +192,12 @@ SummaryTable tradeoff_summary(const ReportInput& in, const std::vector<Row>& poi
 
 }  // namespace
 
+std::size_t pending_points(const ReportInput& in) {
+    std::size_t n = 0;
+    for (const auto& p : in.points) n += p.pending;
+    return n;
+}
+
 std::string results_revision_of(const ReportInput& in) {
     return in.results_revision.empty() ? std::string(REPOSE_RESULTS_REVISION) : in.results_revision;
 }
@@ -251,6 +257,7 @@ nlohmann::json report_values(const ReportInput& in) {
                            {"y_title", f.y_title},
                            {"points", f.points},
                            {"points_failed", f.points_failed},
+                           {"points_pending", f.points_pending},
                            {"empty", f.empty},
                            {"notes", f.notes},
                            {"fits", f.fits},
@@ -266,6 +273,9 @@ nlohmann::json report_values(const ReportInput& in) {
             {"git_revision", REPOSE_GIT_REVISION},
             {"results_revision", results_revision_of(in)},
             {"warnings", in.warnings},
+            // A report --so-far: drawn from the finished runs while others are not done.
+            {"partial", in.so_far},
+            {"points_pending", pending_points(in)},
             {"points", points},
             {"figures", figures},
             {"cost",
@@ -281,17 +291,20 @@ void write_report(const ReportInput& in, const std::string& dir) {
     const nlohmann::json values = report_values(in);
     std::vector<Row> rows;
     std::size_t failed = 0, cached = 0;
+    const std::size_t pending = pending_points(in);
     for (std::size_t i = 0; i < plan.points.size(); ++i) {
         rows.push_back(row_of(values["points"][i], in.points[i]));
-        failed += !in.points[i].ok;
+        failed += !in.points[i].ok && !in.points[i].pending;
         cached += in.points[i].cached;
     }
-    const std::string title = "repose figure set: " + in.set->name;
+    const std::string title = "repose figure set: " + in.set->name + (in.so_far ? " (so far)" : "");
     char summary[512];
     std::snprintf(summary, sizeof summary,
-                  "%zu points (%zu from the cache, %zu failed), %zu shared settled beds; %d rank(s) x %d runs at once; "
-                  "this session %.0f s wall",
-                  plan.points.size(), cached, failed, plan.beds.size(), in.ranks, in.jobs, in.session_wall_s);
+                  "%zu points (%zu from the cache, %zu failed%s), %zu shared settled beds; %d rank(s) x %d runs at "
+                  "once; this session %.0f s wall",
+                  plan.points.size(), cached, failed,
+                  in.so_far ? (", " + std::to_string(pending) + " not finished yet").c_str() : "", plan.beds.size(),
+                  in.ranks, in.jobs, in.session_wall_s);
     const std::string provenance = std::string("repose ") + REPOSE_VERSION + ", git " + REPOSE_GIT_REVISION + ", " +
                                    now_utc() + (in.set->source.empty() ? std::string() : ", from " + in.set->source) +
                                    (results_revision_of(in) != REPOSE_RESULTS_REVISION
@@ -302,7 +315,17 @@ void write_report(const ReportInput& in, const std::string& dir) {
     ReportDocument doc;
     doc.title = title;
     doc.provenance = provenance;
-    doc.section("").paragraph(summary);
+    DocSection& top = doc.section("");
+    top.paragraph(summary);
+    if (in.so_far) {
+        char partial[512];
+        std::snprintf(partial, sizeof partial,
+                      "A report of the runs finished so far (--so-far): %zu of %zu points have not finished and are "
+                      "not drawn; the fits and the comparisons with the paper use the finished points only. The "
+                      "complete report is written beside this directory when every run is done.",
+                      pending, plan.points.size());
+        top.paragraph(partial, true);
+    }
     if (!in.warnings.empty()) doc.section("Warnings").bullets(in.warnings, true);
     const SummaryTable summary_table = tradeoff_summary(in, rows);
     if (!summary_table.rows.empty())
@@ -381,7 +404,8 @@ void write_report(const ReportInput& in, const std::string& dir) {
 
     write_file_atomic(dir + "/values.json", values.dump(2) + "\n");
     write_file_atomic(dir + "/report.md", to_markdown(doc));
-    const nlohmann::json presets = measured_presets(in);
+    // Presets are measured from a whole study, never from part of one.
+    const nlohmann::json presets = in.so_far ? nlohmann::json(nullptr) : measured_presets(in);
     if (!presets.is_null()) write_file_atomic(dir + "/measured_presets.json", presets.dump(2) + "\n");
     write_file_atomic(dir + "/report.html", to_html(doc));  // last: its presence means the report is complete
 }

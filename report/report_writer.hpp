@@ -29,7 +29,11 @@ struct ReportInput {
     int ranks = 1, jobs = 1;
     std::string cache_dir;
     std::string results_revision;  // of the build whose runs these are (empty: this build's)
+    bool so_far = false;           // drawn from the runs finished so far (others pending)
 };
+
+// How many points have not finished (a report --so-far).
+std::size_t pending_points(const ReportInput& in);
 
 // The results revision the report's runs were made by.
 std::string results_revision_of(const ReportInput& in);

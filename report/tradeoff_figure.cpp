@@ -234,7 +234,9 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
         ref.points = figure_points(ref_spec, plan);
         for (std::size_t i : ref.points)
             if (!outcomes[i].ok) {
-                d.notes.push_back("a reference run failed: no errors to show: " + outcomes[i].message);
+                d.notes.push_back(std::string(outcomes[i].pending ? "a reference run has not finished yet"
+                                                                  : "a reference run failed") +
+                                  ": no errors to show: " + outcomes[i].message);
                 return d;
             }
         if (ref.points.empty()) {
@@ -262,6 +264,11 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
                 knob = s;
                 break;
             }
+        if (outcomes[i].pending) {
+            d.notes.push_back("not finished yet, not drawn: " + p.label + " (" + outcomes[i].message + ")");
+            ++d.points_pending;
+            continue;
+        }
         if (!outcomes[i].ok) {
             d.notes.push_back("point failed, not drawn: " + p.label + ": " + outcomes[i].message);
             ++d.points_failed;

@@ -278,6 +278,38 @@ TEST_CASE("figure data: a figure whose points all failed says so", "[unit][figur
     CHECK(half.points_failed == 1);
 }
 
+TEST_CASE("figure data: points not finished yet are left out, counted apart from failures", "[unit][figures]") {
+    const FigureSet fs = parse(tiny_set({{{"name", "a"}, {"vary", {{"drum.omega_rpm", {30, 40, 50}}}}}}, kFit));
+    const Plan plan = plan_points(fs, "r");
+    std::vector<PointOutcome> out(plan.points.size());
+    for (auto& o : out) o.pending = true, o.message = "not run yet";
+    out[1].message = "checkpoint: measure 40 % (1.2 of 3 s)";
+    const FigureData none = figure_data(fs.figures[0], plan, out);
+    CHECK(none.empty);
+    CHECK(none.points_pending == 3);
+    CHECK(none.points_failed == 0);
+    REQUIRE_FALSE(none.notes.empty());
+    CHECK_THAT(none.notes[0], Contains("no point of this figure has finished yet"));
+    // One finished, one failed, one pending: the finished point alone is drawn, the pending
+    // one named with how far it is.
+    out[0] = PointOutcome{};
+    out[0].ok = true;
+    out[0].result = result_with(40, 36, 0.5);
+    out[2] = PointOutcome{};
+    out[2].message = "simulation stopped";
+    const FigureData some = figure_data(fs.figures[0], plan, out);
+    CHECK_FALSE(some.empty);
+    CHECK(some.points_pending == 1);
+    CHECK(some.points_failed == 1);
+    bool named = false;
+    for (const auto& n : some.notes) named |= n.find("not finished yet, not drawn") != std::string::npos &&
+                                              n.find("measure 40 %") != std::string::npos;
+    CHECK(named);
+    const nlohmann::json v = point_values(plan.points[1], out[1]);
+    CHECK(v["pending"] == "checkpoint: measure 40 % (1.2 of 3 s)");
+    CHECK_FALSE(v.contains("error"));
+}
+
 TEST_CASE("paper data: the built-in CSVs hold the paper's series", "[unit][figures]") {
     const auto fit = paper_series("fig_fit");
     std::size_t sim = 0;

@@ -265,10 +265,35 @@ wait "$pid" || rc=$?
 [ "$rc" = 143 ] || fail "stopped campaign: exit status $rc, expected 143: $(cat "$work/camp.err")"
 [ -s "$work/camp/tiny/report.html" ] || fail "the finished set has no report after the stop: $(cat "$work/camp.err")"
 [ -e "$work/camp/long/report.html" ] && fail "the stopped set left a report"
+# --so-far draws each set from what is finished, into OUT/<set>/so_far, running nothing: the
+# stopped point is listed with how far it is, and the report says it is partial.
+ckpt=$(ls "$work"/camp_cache/points/*/checkpoint/state.ckpt | head -1)
+ckpt_sum=$(md5sum < "$ckpt")
+"$repose" figures "$tiny" "$work/long.json" --out "$work/camp" --cache "$work/camp_cache" --so-far 2>"$work/sofar.err" \
+  || fail "--so-far exited $?: $(cat "$work/sofar.err")"
+[ "$(md5sum < "$ckpt")" = "$ckpt_sum" ] || fail "--so-far touched the stopped run's checkpoint"
+[ -e "$work/camp/long/report.html" ] && fail "--so-far wrote the stopped set's complete report"
+grep -q "not finished: checkpoint: \(transient\|measure\) [0-9]* %" "$work/camp/long/so_far/report.md" \
+  || fail "--so-far does not say how far the stopped point is: $(cat "$work/camp/long/so_far/report.md")"
+grep -q "(so far)" "$work/camp/long/so_far/report.md" || fail "--so-far's report does not say it is partial"
+python3 - "$work/camp" <<'PY' || fail "--so-far's values.json"
+import json, sys
+long = json.load(open(sys.argv[1] + "/long/so_far/values.json"))
+assert long["partial"] is True and long["points_pending"] == 1, (long["partial"], long["points_pending"])
+assert long["points"][0]["pending"].startswith("checkpoint:"), long["points"][0]
+tiny = json.load(open(sys.argv[1] + "/tiny/so_far/values.json"))
+assert tiny["partial"] is True and tiny["points_pending"] == 0
+full = json.load(open(sys.argv[1] + "/tiny/values.json"))
+assert full["partial"] is False
+# a finished set's report so far has the complete report's numbers
+assert [p.get("theta_endcap_deg") for p in tiny["points"]] == [p.get("theta_endcap_deg") for p in full["points"]]
+assert [(f["series"], f["fits"]) for f in tiny["figures"]] == [(f["series"], f["fits"]) for f in full["figures"]]
+PY
 "$repose" figures "$tiny" "$work/long.json" --out "$work/camp" --cache "$work/camp_cache" 2>"$work/camp2.err" \
   || fail "the resumed campaign exited $?: $(cat "$work/camp2.err")"
 [ -s "$work/camp/long/report.html" ] || fail "no report for the resumed set"
-echo "ok: a stopped campaign keeps the reports of its finished sets"
+[ -e "$work/camp/long/so_far" ] && fail "the complete report left the --so-far one beside it"
+echo "ok: a stopped campaign keeps the reports of its finished sets; --so-far draws what is finished, running nothing"
 
 # ---- 5. Two MPI ranks: the same values.json as one process.
 if command -v mpirun >/dev/null; then
