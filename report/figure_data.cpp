@@ -14,6 +14,7 @@
 #include "report/run_result.hpp"
 #include "analysis/anchored_profile_fit.hpp"
 #include "report/paper_data.hpp"
+#include "report/shortcut_bias.hpp"
 
 namespace repose {
 
@@ -361,7 +362,14 @@ std::vector<std::string> check_figure_needs(const FigureSet& set, const Plan& pl
             warnings.push_back(where + ": its points share one value of " + figure_kind_x(f.kind) +
                                ", so it shows one x");
     }
+    for (auto& w : check_shortcuts(set, plan)) warnings.push_back(std::move(w));
     return warnings;
+}
+
+std::pair<double, double> anchored_zeta_m(const RunResult& half_drum, const RunResult& slab,
+                                          const std::string& slab_label, std::string* why) {
+    const ValueErr z = anchored_zeta(half_drum, slab, slab_label, why);
+    return {z.value, z.err};
 }
 
 nlohmann::json point_values(const PlannedPoint& point, const PointOutcome& o) {

@@ -10,6 +10,7 @@
 
 #include "report/figure_set.hpp"
 #include "report/point_plan.hpp"
+#include "report/run_result.hpp"
 
 namespace repose {
 
@@ -59,7 +60,8 @@ inline constexpr const char* kPhysicsKeys[] = {
     "contact.friction_pp", "contact.friction_pw",   "fill.fraction",          "gravity_m_s2"};
 
 // Refuses, before anything runs, figures that would measure nothing: no matching points, or
-// a quantity none of their points measures (throws ConfigError naming the figure).
+// a quantity none of their points measures (throws ConfigError naming the figure); and
+// shortcuts that do not name one point each (check_shortcuts, report/shortcut_bias.hpp).
 // Returns warnings (for example a figure whose points share one x value).
 std::vector<std::string> check_figure_needs(const FigureSet& set, const Plan& plan);
 
@@ -74,6 +76,11 @@ FigureData tradeoff_figure(const FigureSpec& figure, const Plan& plan, const std
 // `missing`: the files already reported missing (each is reported once per set).
 std::vector<std::string> check_reference_result(const FigureSpec& figure, const Plan& plan, const std::string& where,
                                                 std::set<std::string>& missing);
+
+// zeta (m, with its error) of a half drum's profile fitted with Theta_inf fixed at its slab's
+// middle angle (analysis/anchored_profile_fit.hpp); NaN with *why set when there is none.
+std::pair<double, double> anchored_zeta_m(const RunResult& half_drum, const RunResult& slab,
+                                          const std::string& slab_label, std::string* why);
 
 // The numbers of one point's result that the report shows.
 nlohmann::json point_values(const PlannedPoint& point, const PointOutcome& outcome);

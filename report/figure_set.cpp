@@ -166,6 +166,73 @@ FigureSpec parse_figure(const nlohmann::json& doc, const std::string& path, cons
     return f;
 }
 
+PointSelection parse_selection(const JsonReader& parent, const std::string& key, const std::string& path) {
+    const nlohmann::json& doc = parent.raw(key);
+    const std::string where = path + "." + key;
+    if (!doc.is_object())
+        throw ConfigError(where + " = " + describe_value(doc) +
+                          ": expected a point selection {\"sweep\": NAME, \"at\": {KEY: VALUE}}");
+    JsonReader r(doc, where);
+    PointSelection s;
+    s.sweep = r.string("sweep", "");
+    if (s.sweep.empty()) r.fail("sweep", "the name of the sweep that holds the point");
+    if (r.has("at")) {
+        s.at = r.raw("at");
+        if (!s.at.is_object()) r.fail("at", "an object of scene key paths and values that selects one point");
+    }
+    r.reject_unknown_keys();
+    return s;
+}
+
+ShortcutSpec parse_shortcut(const nlohmann::json& doc, const std::string& path, const std::string& base_dir) {
+    if (!doc.is_object())
+        throw ConfigError(path + " = " + describe_value(doc) +
+                          ": expected a shortcut object {\"name\": ..., \"quantity\": ..., \"shortcut\": {...}, "
+                          "\"reference\": {...}, \"affects\": [...]}");
+    JsonReader r(doc, path);
+    ShortcutSpec s;
+    s.name = r.string("name", "");
+    if (s.name.empty()) r.fail("name", "what the shortcut is, e.g. \"softened contacts\"");
+    if (!r.has("quantity")) r.fail("quantity", "theta_endcap, theta_middle, delta_theta, zeta or zeta_anchored");
+    s.quantity = r.choice("quantity", "", {"theta_endcap", "theta_middle", "delta_theta", "zeta", "zeta_anchored"});
+    if (!r.has("shortcut")) r.fail("shortcut", "the point that takes the shortcut, {\"sweep\": NAME, \"at\": {...}}");
+    s.shortcut = parse_selection(r, "shortcut", path);
+    if (r.has("reference") == r.has("reference_result"))
+        r.fail(r.has("reference") ? "reference" : "reference_result",
+               "exactly one of \"reference\" (the point without the shortcut, {\"sweep\": NAME, \"at\": {...}}) and "
+               "\"reference_result\" (a kept run's result.json, relative to the figure set)");
+    if (r.has("reference")) s.reference = parse_selection(r, "reference", path);
+    if (r.has("reference_result")) {
+        const std::string written = r.string("reference_result", "");
+        if (written.empty()) r.fail("reference_result", "a result.json path");
+        s.reference_result = relative_to(base_dir, written);
+    }
+    if (r.has("reference_quantity")) {
+        if (s.quantity != "zeta_anchored")
+            r.fail("reference_quantity", "no reference_quantity: only a zeta_anchored shortcut has one (\"zeta\")");
+        s.reference_quantity = r.choice("reference_quantity", "zeta", {"zeta", "zeta_anchored"});
+        if (s.reference_quantity == "zeta_anchored") s.reference_quantity.clear();
+    }
+    if (s.quantity == "zeta_anchored") {
+        if (!r.has("anchor")) r.fail("anchor", "for zeta_anchored, the slab whose middle angle anchors both fits");
+        if (!s.reference_result.empty() && s.reference_quantity.empty())
+            r.fail("reference_result",
+                   "a reference point of the set: zeta_anchored refits its profile (or \"reference_quantity\": "
+                   "\"zeta\", its free fit)");
+        if (!s.reference_quantity.empty() && r.has("reference_anchor"))
+            r.fail("reference_anchor", "no reference_anchor: the reference's zeta is its free fit");
+        s.anchor = parse_selection(r, "anchor", path);
+        if (r.has("reference_anchor")) s.reference_anchor = parse_selection(r, "reference_anchor", path);
+    } else {
+        for (const char* key : {"anchor", "reference_anchor"})
+            if (r.has(key)) r.fail(key, "no anchor: only quantity \"zeta_anchored\" has one");
+    }
+    s.affects = string_list(r, "affects");
+    if (s.affects.empty()) r.fail("affects", "the names of the sweeps whose points take the shortcut");
+    r.reject_unknown_keys();
+    return s;
+}
+
 }  // namespace
 
 const char* figure_kind_name(FigureKind kind) {
@@ -241,6 +308,27 @@ FigureSet parse_figure_set(const nlohmann::json& document, const std::string& so
                                                           : ".sweep";
                 throw ConfigError(path + key + " = \"" + s + "\": expected the name of a sweep (" + names + ")");
             }
+    }
+    if (r.has("shortcuts")) {
+        const auto& shortcuts = r.raw("shortcuts");
+        if (!shortcuts.is_array()) r.fail("shortcuts", "a list of shortcuts whose bias the set measures");
+        for (std::size_t k = 0; k < shortcuts.size(); ++k) {
+            const std::string path = "shortcuts[" + std::to_string(k) + "]";
+            fs.shortcuts.push_back(parse_shortcut(shortcuts[k], path, base_dir));
+            const ShortcutSpec& sc = fs.shortcuts.back();
+            std::vector<std::pair<std::string, std::string>> named = {{".shortcut.sweep", sc.shortcut.sweep}};
+            if (sc.reference_result.empty()) named.push_back({".reference.sweep", sc.reference.sweep});
+            if (!sc.anchor.sweep.empty()) named.push_back({".anchor.sweep", sc.anchor.sweep});
+            if (!sc.reference_anchor.sweep.empty())
+                named.push_back({".reference_anchor.sweep", sc.reference_anchor.sweep});
+            for (const auto& a : sc.affects) named.push_back({".affects", a});
+            for (const auto& [key, s] : named)
+                if (!sweep_names.count(s)) {
+                    std::string names;
+                    for (const auto& n : sweep_names) names += (names.empty() ? "" : ", ") + n;
+                    throw ConfigError(path + key + " = \"" + s + "\": expected the name of a sweep (" + names + ")");
+                }
+        }
     }
     auto size = [&](const char* key, int fallback) {
         return int(r.in_range(key, fallback, 64, 8192, "a size in pixels in [64, 8192]"));

@@ -66,6 +66,29 @@ struct FigureSpec {
     std::string theta_inf_from;
 };
 
+// One point of a set, picked by a sweep and an optional "at" filter (as a figure picks).
+struct PointSelection {
+    std::string sweep;
+    nlohmann::json at = nlohmann::json::object();
+};
+
+// A shortcut's bias, measured inside the set (report/shortcut_bias.hpp): where a cheaper
+// model stands in for the full one (a periodic slab, a shortened half drum, softened
+// contacts, fewer revolutions), one point with the shortcut and one without it (a point of
+// the set, or a kept run's result.json), and the sweeps whose points take the shortcut.
+struct ShortcutSpec {
+    std::string name;      // what the shortcut is, in the report's words
+    std::string quantity;  // theta_endcap, theta_middle, delta_theta, zeta or zeta_anchored
+    // The reference's own quantity when it differs: "zeta" for a zeta_anchored shortcut measured
+    // against the free fit of the full model (the paper's way); empty: quantity.
+    std::string reference_quantity;
+    PointSelection shortcut, reference;
+    std::string reference_result;      // instead of reference: a kept run's result.json (path as resolved)
+    PointSelection anchor;             // zeta_anchored: the slab whose middle angle anchors the fits
+    PointSelection reference_anchor;   // zeta_anchored: the reference's own slab (empty sweep: anchor)
+    std::vector<std::string> affects;  // sweeps whose points take the shortcut
+};
+
 struct FigureSet {
     std::string name;
     std::string source;   // the file it was read from ("" when built in code)
@@ -73,6 +96,7 @@ struct FigureSet {
     nlohmann::json set = nlohmann::json::object();
     std::vector<SweepSpec> sweeps;
     std::vector<FigureSpec> figures;
+    std::vector<ShortcutSpec> shortcuts;
     int chart_width_px = 960, chart_height_px = 640;
     int image_width_px = 960, image_height_px = 540;
 };

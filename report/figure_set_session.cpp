@@ -214,9 +214,11 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
     in.cache_dir = cache;
     in.results_revision = revision;
     in.so_far = o.so_far;
+    in.shortcuts = shortcut_biases(set, plan, points);
     try {
         for (const FigureSpec& f : set.figures) {
             FigureData d = figure_data(f, plan, points);
+            for (auto& note : shortcut_notes(f, plan, in.shortcuts)) d.notes.push_back(std::move(note));
             FigureFiles files;
             if (f.kind == FigureKind::images) {
                 int n = 0;

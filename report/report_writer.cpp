@@ -237,6 +237,8 @@ nlohmann::json report_values(const ReportInput& in) {
                              {"cached", in.beds[b].cached},
                              {"ok", in.beds[b].ok},
                              {"wall_seconds", in.beds[b].wall_s}});
+    nlohmann::json shortcuts = nlohmann::json::array();
+    for (const auto& b : in.shortcuts) shortcuts.push_back(shortcut_json(b));
     nlohmann::json figures = nlohmann::json::array();
     for (std::size_t k = 0; k < in.figures.size(); ++k) {
         const FigureData& f = in.figures[k];
@@ -277,6 +279,7 @@ nlohmann::json report_values(const ReportInput& in) {
             {"partial", in.so_far},
             {"points_pending", pending_points(in)},
             {"points", points},
+            {"shortcuts", shortcuts},
             {"figures", figures},
             {"cost",
              {{"session_wall_seconds", in.session_wall_s},
@@ -334,6 +337,26 @@ void write_report(const ReportInput& in, const std::string& dir) {
                 "Errors are |value - reference| ± the combined error bar; * marks that quantity's Pareto front; a "
                 "reference row shows its own values.")
             .table({summary_table.columns, summary_table.rows});
+    if (!in.shortcuts.empty()) {
+        DocTable t{{"shortcut", "quantity", "with it", "without it", "bias", "sigma", "points that take it"}, {}};
+        for (const auto& b : in.shortcuts) {
+            auto value = [&](double v, double e, const std::string& label) {
+                return std::isfinite(v) ? fmt(v) + " +- " + fmt(e) + " " + b.unit + " (" + label + ")" : label;
+            };
+            std::string affects;
+            for (const auto& a : b.affects) affects += (affects.empty() ? "" : ", ") + a;
+            t.rows.push_back({b.name, b.quantity, value(b.shortcut, b.shortcut_err, b.shortcut_label),
+                              value(b.reference, b.reference_err, b.reference_label),
+                              b.state == "measured" ? fmt(b.bias) + " +- " + fmt(b.bias_err) + " " + b.unit : b.state,
+                              fmt(b.sigma), affects});
+        }
+        doc.section("Shortcuts: their bias, measured")
+            .paragraph(
+                "Each shortcut the set takes for a cheaper run, measured at one point against the model without it "
+                "(bias = with - without; the error combines both runs'). Each figure that draws a point taking a "
+                "shortcut repeats its bias in its notes.")
+            .table(std::move(t));
+    }
     doc.section("Figures");
     for (std::size_t k = 0; k < in.figures.size(); ++k) {
         const FigureData& f = in.figures[k];

@@ -21,6 +21,7 @@
 #include "report/paper_data.hpp"
 #include "report/point_plan.hpp"
 #include "report/report_writer.hpp"
+#include "report/shortcut_bias.hpp"
 
 using namespace repose;
 using Catch::Matchers::Contains;
@@ -308,6 +309,113 @@ TEST_CASE("figure data: points not finished yet are left out, counted apart from
     const nlohmann::json v = point_values(plan.points[1], out[1]);
     CHECK(v["pending"] == "checkpoint: measure 40 % (1.2 of 3 s)");
     CHECK_FALSE(v.contains("error"));
+}
+
+namespace {
+
+// Three sweeps: the full model at two speeds, the shortcut (softer contacts) at one, and the
+// points that take it.
+nlohmann::json shortcut_set(const nlohmann::json& shortcut) {
+    nlohmann::json doc = tiny_set({{{"name", "full"}, {"vary", {{"drum.omega_rpm", {30, 40}}}}},
+                                   {{"name", "soft"},
+                                    {"vary", {{"drum.omega_rpm", {40}}}},
+                                    {"set", {{"contact.stiffness_n_m", 500}}}},
+                                   {{"name", "soft_small"},
+                                    {"vary", {{"grains.diameter_m", {0.0015}}}},
+                                    {"set", {{"contact.stiffness_n_m", 300}}}}},
+                                  {{{"kind", "theta_omega"}, {"sweep", "full"}, {"id", "plain"}},
+                                   {{"kind", "theta_d"}, {"sweep", {"full", "soft_small"}}, {"id", "with_soft"}}});
+    doc["shortcuts"] = nlohmann::json::array({shortcut});
+    return doc;
+}
+
+const nlohmann::json kSoftShortcut = {{"name", "softened contacts"},
+                                      {"quantity", "theta_endcap"},
+                                      {"shortcut", {{"sweep", "soft"}}},
+                                      {"reference", {{"sweep", "full"}, {"at", {{"drum.omega_rpm", 40}}}}},
+                                      {"affects", "soft_small"}};
+
+std::size_t point_of(const Plan& plan, const std::string& sweep, double omega) {
+    for (std::size_t i = 0; i < plan.points.size(); ++i)
+        if (plan.points[i].sweeps[0] == sweep && plan.points[i].scene.drum.omega_rpm == omega) return i;
+    FAIL("no point of " << sweep << " at " << omega);
+    return 0;
+}
+
+}  // namespace
+
+TEST_CASE("shortcuts: the bias of a shortcut is measured from its two points and noted beside its takers",
+          "[unit][figures]") {
+    const FigureSet fs = parse(shortcut_set(kSoftShortcut));
+    const Plan plan = plan_points(fs, "r");
+    CHECK(check_figure_needs(fs, plan).empty());
+    std::vector<PointOutcome> out(plan.points.size());
+    for (auto& o : out) o.ok = true, o.result = result_with(30, 28, 0.2);
+    out[point_of(plan, "soft", 40)].result = result_with(41.0, 30, 0.3);
+    out[point_of(plan, "full", 40)].result = result_with(40.0, 30, 0.4);
+    const auto biases = shortcut_biases(fs, plan, out);
+    REQUIRE(biases.size() == 1);
+    CHECK(biases[0].state == "measured");
+    CHECK(biases[0].bias == Approx(1.0));
+    CHECK(biases[0].bias_err == Approx(0.5));  // sqrt(0.3^2 + 0.4^2)
+    CHECK(biases[0].sigma == Approx(2.0));
+    CHECK(biases[0].unit == "deg");
+    // The figure that draws soft_small's point says so; the one that does not, says nothing.
+    CHECK(shortcut_notes(fs.figures[0], plan, biases).empty());
+    const auto notes = shortcut_notes(fs.figures[1], plan, biases);
+    REQUIRE(notes.size() == 1);
+    CHECK_THAT(notes[0], Contains("softened contacts") && Contains("+1 +- 0.5 deg") && Contains("+2.0 sigma"));
+    const nlohmann::json j = shortcut_json(biases[0]);
+    CHECK(j["bias"].get<double>() == Approx(1.0));
+    CHECK(j["reference"]["value"].get<double>() == Approx(40.0));
+
+    // A reference not finished yet: no number, and the note says why.
+    out[point_of(plan, "full", 40)] = PointOutcome{};
+    out[point_of(plan, "full", 40)].pending = true;
+    out[point_of(plan, "full", 40)].message = "not run yet";
+    const auto pending = shortcut_biases(fs, plan, out);
+    CHECK_FALSE(std::isfinite(pending[0].bias));
+    CHECK_THAT(pending[0].state, Contains("not finished yet"));
+    CHECK_THAT(shortcut_notes(fs.figures[1], plan, pending)[0], Contains("not measured yet"));
+
+    // zeta in cm: 1.0 against 1.2 cm.
+    nlohmann::json zeta = kSoftShortcut;
+    zeta["quantity"] = "zeta";
+    const FigureSet fz = parse(shortcut_set(zeta));
+    std::vector<PointOutcome> oz(plan.points.size());
+    for (auto& o : oz) o.ok = true, o.result = result_with(30, 28, 0.2, 0.011, 0.001);
+    oz[point_of(plan, "soft", 40)].result = result_with(30, 28, 0.2, 0.010, 0.0003);
+    oz[point_of(plan, "full", 40)].result = result_with(30, 28, 0.2, 0.012, 0.0004);
+    const auto bz = shortcut_biases(fz, plan, oz);
+    CHECK(bz[0].unit == "cm");
+    CHECK(bz[0].bias == Approx(-0.2));
+    CHECK(bz[0].bias_err == Approx(0.05));
+}
+
+TEST_CASE("shortcuts: a selection of more or less than one point, or a slab for an end-cap bias, is refused",
+          "[unit][figures]") {
+    nlohmann::json two = kSoftShortcut;
+    two["reference"] = {{"sweep", "full"}};
+    CHECK_THAT(error_of(shortcut_set(two)), Contains("shortcuts[0]") && Contains(".reference") &&
+                                                Contains("selects 2 points") && Contains("expected exactly one"));
+    nlohmann::json none = kSoftShortcut;
+    none["shortcut"] = {{"sweep", "soft"}, {"at", {{"drum.omega_rpm", 99}}}};
+    CHECK_THAT(error_of(shortcut_set(none)), Contains("shortcuts[0]") && Contains("selects 0 points"));
+    nlohmann::json unknown = kSoftShortcut;
+    unknown["affects"] = "nope";
+    CHECK_THAT(error_of(shortcut_set(unknown)), Contains("shortcuts[0].affects = \"nope\""));
+    nlohmann::json self = kSoftShortcut;
+    self["reference"] = {{"sweep", "soft"}};
+    CHECK_THAT(error_of(shortcut_set(self)), Contains("the shortcut's own point"));
+    nlohmann::json slab = shortcut_set(kSoftShortcut);
+    slab["sweeps"][1]["set"]["drum.axial_boundary"] = "periodic";
+    CHECK_THAT(error_of(slab), Contains("periodic slab") && Contains("theta_endcap"));
+    nlohmann::json anchorless = kSoftShortcut;
+    anchorless["quantity"] = "zeta_anchored";
+    CHECK_THAT(error_of(shortcut_set(anchorless)), Contains("anchor"));
+    nlohmann::json free_fit = kSoftShortcut;
+    free_fit["reference_quantity"] = "zeta";
+    CHECK_THAT(error_of(shortcut_set(free_fit)), Contains("reference_quantity") && Contains("zeta_anchored"));
 }
 
 TEST_CASE("paper data: the built-in CSVs hold the paper's series", "[unit][figures]") {

@@ -308,6 +308,39 @@ TEST_CASE("the figure-set schema and the parser agree on keys, kinds, choices an
         doc["figures"][0] = {{"kind", "tradeoff"}, {"sweep", "omega"}, {"reference", "omega"}, {"quantity", q}};
         CHECK(set_refusal(doc) == "");
     }
+    // Shortcuts: every key the schema lists is one the parser knows, and each quantity parses.
+    const json& shortcut = top["shortcuts"]["items"]["properties"];
+    const json good_shortcut = {{"name", "slab"},
+                                {"quantity", "theta_endcap"},
+                                {"shortcut", {{"sweep", "omega"}}},
+                                {"reference", {{"sweep", "omega"}}},
+                                {"affects", "omega"}};
+    {
+        json doc = minimal_set();
+        doc["shortcuts"] = json::array({good_shortcut});
+        CHECK(set_refusal(doc) == "");
+    }
+    for (auto it = shortcut.begin(); it != shortcut.end(); ++it) {
+        json doc = minimal_set();
+        doc["shortcuts"] = json::array({good_shortcut});
+        doc["shortcuts"][0][it.key()] = nullptr;
+        INFO("shortcut key " << it.key());
+        CHECK_THAT(set_refusal(doc), !Catch::Contains("unknown key"));
+    }
+    for (const auto& q : shortcut["quantity"]["enum"]) {
+        json doc = minimal_set();
+        doc["shortcuts"] = json::array({good_shortcut});
+        doc["shortcuts"][0]["quantity"] = q;
+        if (q == "zeta_anchored") doc["shortcuts"][0]["anchor"] = {{"sweep", "omega"}};
+        INFO("shortcut quantity " << q);
+        CHECK(set_refusal(doc) == "");
+    }
+    {
+        json doc = minimal_set();
+        doc["shortcuts"] = json::array({good_shortcut});
+        doc["shortcuts"][0]["no_such_key"] = 1;
+        CHECK_THAT(set_refusal(doc), Catch::Contains("no_such_key"));
+    }
     for (const char* key : {"chart_width_px", "chart_height_px", "image_width_px", "image_height_px"}) {
         INFO(key);
         for (const auto& [value, ok] : {std::pair<int, bool>{top[key]["minimum"].get<int>(), true},

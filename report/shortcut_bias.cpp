@@ -1,0 +1,224 @@
+#include "shortcut_bias.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "report/json_numbers.hpp"
+#include "report/run_result.hpp"
+#include "scene/json_reader.hpp"
+
+namespace repose {
+
+namespace {
+
+std::vector<std::size_t> selected(const PointSelection& s, const Plan& plan) {
+    FigureSpec f;
+    f.sweeps = {s.sweep};
+    f.at = s.at;
+    return figure_points(f, plan);
+}
+
+std::string selection_text(const PointSelection& s) {
+    return "sweep \"" + s.sweep + "\"" + (s.at.empty() ? std::string() : " at " + s.at.dump());
+}
+
+// The one point a selection names, or ConfigError naming `where`.
+std::size_t one_point(const PointSelection& s, const Plan& plan, const std::string& where) {
+    const auto pts = selected(s, plan);
+    if (pts.size() == 1) return pts[0];
+    std::string labels;
+    for (std::size_t k = 0; k < pts.size() && k < 4; ++k) labels += (k ? "; " : "") + plan.points[pts[k]].label;
+    if (pts.size() > 4) labels += "; ...";
+    throw ConfigError(where + ": " + selection_text(s) + " selects " + std::to_string(pts.size()) + " points" +
+                      (pts.empty() ? std::string() : " (" + labels + ")") +
+                      ": expected exactly one (narrow it with \"at\")");
+}
+
+bool needs_caps(const std::string& quantity) { return quantity != "theta_middle"; }
+
+void check_measures(const PlannedPoint& p, const std::string& quantity, const std::string& where) {
+    if (!p.scene.analysis.enabled)
+        throw ConfigError(where + ": its point " + p.label + " does not run the angle meter (analysis.enabled = false)");
+    if (needs_caps(quantity) && p.scene.drum.periodic_axis)
+        throw ConfigError(where + ": its point " + p.label + " is a periodic slab, which has no end caps to measure " +
+                          quantity + ": expected a drum with caps or a mirrored half drum");
+}
+
+struct Measured {
+    double value = NAN, err = NAN;
+    std::string why;  // when value is NaN
+};
+
+// q of one result, in the unit the report shows (deg, or cm for zeta).
+Measured quantity_of(const RunResult& r, const std::string& q, const RunResult* slab, const std::string& slab_label) {
+    Measured m;
+    const ResultEstimate* e = q == "theta_endcap"   ? &r.theta_endcap_deg
+                              : q == "theta_middle" ? &r.theta_middle_deg
+                              : q == "delta_theta"  ? &r.fit.delta_theta_deg
+                              : q == "zeta"         ? &r.fit.zeta_m
+                                                    : nullptr;
+    if (e) {
+        const double scale = q == "zeta" ? 100.0 : 1.0;
+        m.value = scale * e->value, m.err = scale * e->err;
+    } else if (slab) {
+        const auto [z, z_err] = anchored_zeta_m(r, *slab, slab_label, &m.why);
+        m.value = 100 * z, m.err = 100 * z_err;
+    }
+    if (!std::isfinite(m.value) && m.why.empty()) m.why = "its result has no " + q;
+    return m;
+}
+
+// Why an outcome gives no number: "not finished yet: ...", "failed: ...", or "".
+std::string unusable(const PointOutcome& o) {
+    if (o.ok) return "";
+    return o.pending ? "not finished yet: " + o.message : "failed: " + o.message;
+}
+
+}  // namespace
+
+std::vector<std::string> check_shortcuts(const FigureSet& set, const Plan& plan) {
+    std::vector<std::string> warnings;
+    for (std::size_t k = 0; k < set.shortcuts.size(); ++k) {
+        const ShortcutSpec& s = set.shortcuts[k];
+        const std::string where = "shortcuts[" + std::to_string(k) + "] (\"" + s.name + "\")";
+        const std::size_t i = one_point(s.shortcut, plan, where + ".shortcut");
+        check_measures(plan.points[i], s.quantity, where + ".shortcut");
+        if (s.reference_result.empty()) {
+            const std::size_t j = one_point(s.reference, plan, where + ".reference");
+            check_measures(plan.points[j], s.quantity, where + ".reference");
+            if (i == j)
+                throw ConfigError(where + ".reference: selects the shortcut's own point (" + plan.points[i].label +
+                                  "): expected the point without the shortcut");
+        } else {
+            const std::string key = where + ".reference_result = \"" + s.reference_result + "\"";
+            std::error_code ec;
+            if (!std::filesystem::exists(s.reference_result, ec)) {
+                warnings.push_back(key + ": not there yet: the bias is shown once its run has finished");
+            } else {
+                const std::string why = kept_result_problem(read_json_file(s.reference_result), true);
+                if (!why.empty()) throw ConfigError(key + ": " + why);
+            }
+        }
+        if (s.quantity == "zeta_anchored") {
+            std::vector<std::pair<const PointSelection*, std::string>> anchors = {{&s.anchor, ".anchor"}};
+            if (!s.reference_anchor.sweep.empty()) anchors.push_back({&s.reference_anchor, ".reference_anchor"});
+            for (const auto& [selection, key] : anchors) {
+                const PlannedPoint& a = plan.points[one_point(*selection, plan, where + key)];
+                if (!a.scene.drum.periodic_axis || !a.scene.analysis.enabled || !a.scene.analysis.needs_theta_middle)
+                    throw ConfigError(where + key + ": its point " + a.label +
+                                      " is not a periodic slab that measures theta_middle: expected one");
+            }
+        }
+    }
+    return warnings;
+}
+
+std::vector<ShortcutBias> shortcut_biases(const FigureSet& set, const Plan& plan,
+                                          const std::vector<PointOutcome>& outcomes) {
+    std::vector<ShortcutBias> out;
+    for (const ShortcutSpec& s : set.shortcuts) {
+        ShortcutBias b;
+        b.name = s.name, b.affects = s.affects;
+        b.quantity = s.quantity + (s.reference_quantity.empty() ? "" : " against " + s.reference_quantity);
+        b.unit = s.quantity == "zeta" || s.quantity == "zeta_anchored" ? "cm" : "deg";
+        const std::size_t i = selected(s.shortcut, plan).at(0);  // check_shortcuts: exactly one
+        b.shortcut_label = plan.points[i].label;
+        std::string why = unusable(outcomes[i]);
+        nlohmann::json reference_doc;
+        if (s.reference_result.empty()) {
+            const std::size_t j = selected(s.reference, plan).at(0);
+            b.reference_label = plan.points[j].label;
+            if (why.empty()) why = unusable(outcomes[j]).empty() ? "" : "its reference " + unusable(outcomes[j]);
+            reference_doc = outcomes[j].result;
+        } else {
+            b.reference_label = s.reference_result;
+            try {
+                reference_doc = read_json_file(s.reference_result);
+            } catch (const ConfigError& e) {
+                if (why.empty()) why = std::string("its reference result: ") + e.what();
+            }
+        }
+        // zeta_anchored: the slab of each side (the reference's is the shortcut's unless named).
+        RunResult slab, reference_slab;
+        std::string slab_label, reference_slab_label;
+        const std::string& reference_quantity = s.reference_quantity.empty() ? s.quantity : s.reference_quantity;
+        if (why.empty() && s.quantity == "zeta_anchored") {
+            const std::size_t a = selected(s.anchor, plan).at(0);
+            const std::size_t ra =
+                s.reference_anchor.sweep.empty() ? a : selected(s.reference_anchor, plan).at(0);
+            slab_label = plan.points[a].label, reference_slab_label = plan.points[ra].label;
+            if (!unusable(outcomes[a]).empty())
+                why = "its anchor " + unusable(outcomes[a]);
+            else if (!unusable(outcomes[ra]).empty())
+                why = "its reference's anchor " + unusable(outcomes[ra]);
+            else
+                slab = read_run_result(outcomes[a].result), reference_slab = read_run_result(outcomes[ra].result);
+        }
+        if (why.empty()) {
+            const bool anchored = s.quantity == "zeta_anchored";
+            const Measured m = quantity_of(read_run_result(outcomes[i].result), s.quantity, anchored ? &slab : nullptr,
+                                           slab_label);
+            const Measured r = quantity_of(read_run_result(reference_doc), reference_quantity,
+                                           anchored ? &reference_slab : nullptr, reference_slab_label);
+            b.shortcut = m.value, b.shortcut_err = m.err, b.reference = r.value, b.reference_err = r.err;
+            if (!std::isfinite(m.value))
+                why = "not measured: the shortcut's point: " + m.why;
+            else if (!std::isfinite(r.value))
+                why = "not measured: the reference: " + r.why;
+        }
+        if (why.empty()) {
+            b.bias = b.shortcut - b.reference;
+            const double e2 = (std::isfinite(b.shortcut_err) ? b.shortcut_err * b.shortcut_err : 0) +
+                              (std::isfinite(b.reference_err) ? b.reference_err * b.reference_err : 0);
+            b.bias_err = e2 > 0 ? std::sqrt(e2) : NAN;
+            b.sigma = e2 > 0 ? b.bias / b.bias_err : NAN;
+            b.state = "measured";
+        } else {
+            b.state = why;
+        }
+        out.push_back(std::move(b));
+    }
+    return out;
+}
+
+nlohmann::json shortcut_json(const ShortcutBias& b) {
+    return {{"name", b.name},
+            {"quantity", b.quantity},
+            {"unit", b.unit},
+            {"shortcut", {{"point", b.shortcut_label}, {"value", json_number(b.shortcut)}, {"err", json_number(b.shortcut_err)}}},
+            {"reference",
+             {{"point", b.reference_label}, {"value", json_number(b.reference)}, {"err", json_number(b.reference_err)}}},
+            {"bias", json_number(b.bias)},
+            {"bias_err", json_number(b.bias_err)},
+            {"sigma", json_number(b.sigma)},
+            {"state", b.state},
+            {"affects", b.affects}};
+}
+
+std::vector<std::string> shortcut_notes(const FigureSpec& f, const Plan& plan, const std::vector<ShortcutBias>& biases) {
+    std::vector<std::string> notes;
+    const auto pts = figure_points(f, plan);
+    for (const ShortcutBias& b : biases) {
+        std::string takers;
+        for (const auto& sweep : b.affects) {
+            bool drawn = false;
+            for (std::size_t i : pts)
+                for (const auto& s : plan.points[i].sweeps) drawn = drawn || s == sweep;
+            if (drawn) takers += (takers.empty() ? "" : ", ") + sweep;
+        }
+        if (takers.empty()) continue;
+        char text[256];
+        if (b.state == "measured")
+            std::snprintf(text, sizeof text, "%+.3g +- %.2g %s (%+.1f sigma)", b.bias, b.bias_err, b.unit.c_str(),
+                          b.sigma);
+        std::string note = "shortcut \"" + b.name + "\" (points of " + takers + "): bias of " + b.quantity + " " +
+                           (b.state == "measured" ? std::string(text) + ", measured at " + b.shortcut_label +
+                                                        " against " + b.reference_label
+                                                  : "not measured yet (" + b.state + ")");
+        notes.push_back(note);
+    }
+    return notes;
+}
+
+}  // namespace repose

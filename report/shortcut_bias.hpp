@@ -1,0 +1,46 @@
+// A figure set's shortcuts and their measured bias (issue 31: "every shortcut's bias
+// measured, not assumed"). Where a cheaper model stands in for the full one (a periodic slab
+// for the middle angle, a shortened half drum for the end cap, softened contacts for small
+// grains, fewer revolutions), the set names one point that takes the shortcut and one that
+// does not (a point of the set or a kept run's result.json); the report puts the difference,
+// with its error, in a table and beside every figure that draws a point taking the shortcut.
+//
+//   bias = q(shortcut) - q(reference),  bias_err = sqrt(err_shortcut^2 + err_reference^2)
+//
+// (the two runs are independent), sigma = bias / bias_err. zeta_anchored refits both profiles
+// with Theta_inf fixed at the same slab, as the zeta figures with theta_inf_from do.
+#pragma once
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "report/figure_data.hpp"
+#include "report/figure_set.hpp"
+#include "report/point_plan.hpp"
+
+namespace repose {
+
+// Refuses, before anything runs, a shortcut whose selection does not name exactly one point,
+// or whose points cannot measure its quantity (ConfigError naming shortcuts[k]); warns when a
+// reference_result is not there yet.
+std::vector<std::string> check_shortcuts(const FigureSet& set, const Plan& plan);
+
+struct ShortcutBias {
+    std::string name, quantity, unit;  // unit: "deg" or "cm"
+    std::string shortcut_label, reference_label;
+    double shortcut = NAN, shortcut_err = NAN, reference = NAN, reference_err = NAN;
+    double bias = NAN, bias_err = NAN, sigma = NAN;
+    std::string state;  // "measured", or why not: "not finished yet: ...", "failed: ...", "not measured: ..."
+    std::vector<std::string> affects;
+};
+
+std::vector<ShortcutBias> shortcut_biases(const FigureSet& set, const Plan& plan,
+                                          const std::vector<PointOutcome>& outcomes);
+
+nlohmann::json shortcut_json(const ShortcutBias& bias);
+
+// The notes a figure gets for the shortcuts its points take (its sweeps meet `affects`).
+std::vector<std::string> shortcut_notes(const FigureSpec& figure, const Plan& plan,
+                                        const std::vector<ShortcutBias>& biases);
+
+}  // namespace repose
