@@ -74,6 +74,25 @@ python3 -c "import json, sys; assert all(p['cached'] for p in json.load(open(sys
 cp "$work/a/values.json" "$work/a_values.json"
 echo "ok: cache hit"
 
+# ---- 2d. A set's shortcut: its bias is drawn from two cached points (30 rpm standing in for
+# 50), tabulated and noted under the figure that draws its takers; nothing runs.
+variant "$work/shortcut.json" 'd["shortcuts"] = [{"name": "a slower drum", "quantity": "theta_endcap", "shortcut": {"sweep": "omega", "at": {"drum.omega_rpm": 30}}, "reference": {"sweep": "omega", "at": {"drum.omega_rpm": 50}}, "affects": ["omega"]}]'
+"$repose" figures "$work/shortcut.json" --out "$work/sc" --cache "$work/a/cache" 2>"$work/sc.err" || fail "the set with a shortcut exited $?: $(cat "$work/sc.err")"
+if grep -q "started" "$work/sc.err"; then fail "the shortcut ran something: $(cat "$work/sc.err")"; fi
+grep -q "Shortcuts: their bias, measured" "$work/sc/report.md" || fail "no shortcut table in the report"
+grep -q 'shortcut "a slower drum" (points of omega): bias of theta_endcap' "$work/sc/report.md" || fail "no shortcut note under the figure"
+python3 - "$work/sc/values.json" <<'PY' || fail "the shortcut's bias in values.json"
+import json, math, sys
+v = json.load(open(sys.argv[1]))
+sc = v["shortcuts"][0]
+by = {p["label"]: p for p in v["points"]}
+a, b = by["omega: drum.omega_rpm = 30"]["theta_endcap_deg"], by["omega: drum.omega_rpm = 50"]["theta_endcap_deg"]
+assert sc["state"] == "measured", sc
+assert abs(sc["bias"] - (a["value"] - b["value"])) < 1e-12, (sc, a, b)
+assert abs(sc["bias_err"] - math.hypot(a["err"], b["err"])) < 1e-12
+PY
+echo "ok: a shortcut's bias from two cached points, in the table and beside its figure"
+
 # ---- 2a. A cache entry that cannot be believed is set aside and run again: an empty
 # result.json, and one point's result copied over another's.
 cp -r "$work/a/cache" "$work/c_cache"
