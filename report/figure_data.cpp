@@ -109,6 +109,8 @@ bool needs_zeta(FigureKind k) {
     return k == FigureKind::zeta_r_vs_d_r || k == FigureKind::zeta_d_vs_d_r || k == FigureKind::zeta_r_vs_g;
 }
 
+}  // namespace
+
 nlohmann::json fit_json(const std::string& name, const std::string& model, const std::vector<std::string>& params,
                         const FitResult& f, std::size_t points) {
     nlohmann::json p = nlohmann::json::object();
@@ -143,6 +145,8 @@ Series fit_input(const FigureSeries& s) {
     if (!errors) out.err.clear();
     return out;
 }
+
+namespace {
 
 FigureSeries curve(const std::string& name, const std::string& role, double x0, double x1, Colour c,
                    const std::function<double(double)>& f) {
@@ -714,6 +718,7 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
             }
             default: break;
         }
+        add_paper_fit_comparisons(d, f.kind, measured);
     }
     return d;
 }

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/curve_fits.hpp"
 #include "report/figure_set.hpp"
 #include "report/point_plan.hpp"
 #include "report/run_result.hpp"
@@ -47,6 +48,10 @@ struct FigureData {
     // Point by point against the paper: [{series, paper, rows: [{x, x_paper, paper, paper_err,
     // repose, repose_err, difference, sigma}], n, chi2, paper_unmatched}] (figure_data.cpp).
     nlohmann::json comparisons = nlohmann::json::array();
+    // The paper's fits made again on its own points beside repose's, parameter by parameter:
+    // [{fit, model, paper_points, params: [{name, repose, repose_err, paper, paper_err,
+    // paper_text, difference, sigma}], note}] (report/paper_fits.cpp).
+    nlohmann::json fit_comparisons = nlohmann::json::array();
     int points = 0, points_failed = 0, points_pending = 0;
     bool empty = true;  // nothing simulated to show
 };
@@ -81,6 +86,16 @@ std::vector<std::string> check_reference_result(const FigureSpec& figure, const 
 // middle angle (analysis/anchored_profile_fit.hpp); NaN with *why set when there is none.
 std::pair<double, double> anchored_zeta_m(const RunResult& half_drum, const RunResult& slab,
                                           const std::string& slab_label, std::string* why);
+
+// A series' finite points (those in its fit), sorted by x, as a curve-fit Series.
+Series fit_input(const FigureSeries& s);
+// A fit as values.json and the report hold it.
+nlohmann::json fit_json(const std::string& name, const std::string& model, const std::vector<std::string>& params,
+                        const FitResult& f, std::size_t points);
+// Each fit the paper made, on repose's series (those it lacks, like Rajchenbach's exponent, are
+// added to d.fits) and again on the paper's own digitized points, compared parameter by
+// parameter into d.fit_comparisons (report/paper_fits.cpp). `measured`: the simulated series.
+void add_paper_fit_comparisons(FigureData& d, FigureKind kind, const std::vector<FigureSeries>& measured);
 
 // The numbers of one point's result that the report shows.
 nlohmann::json point_values(const PlannedPoint& point, const PointOutcome& outcome);

@@ -265,6 +265,7 @@ nlohmann::json report_values(const ReportInput& in) {
                            {"fits", f.fits},
                            {"table", f.table},
                            {"comparisons", f.comparisons},
+                           {"fit_comparisons", f.fit_comparisons},
                            {"series", series},
                            {"files", in.files[k].charts},
                            {"images", images}});
@@ -376,6 +377,22 @@ void write_report(const ReportInput& in, const std::string& dir) {
         for (const auto& c : f.comparisons) {
             const ComparisonText t = comparison_text(c, f.x_title);
             s.paragraph("Point by point: " + t.caption).table({t.columns, t.rows});
+        }
+        for (const auto& c : f.fit_comparisons) {
+            DocTable t{{"parameter", "repose", "paper (its points refitted)", "paper (its text)", "repose - paper",
+                        "sigma"},
+                       {}};
+            auto num = [](const nlohmann::json& v) { return v.is_number() ? v.get<double>() : NAN; };
+            for (const auto& p : c["params"])
+                t.rows.push_back({p["name"].get<std::string>(), pm(num(p["repose"]), num(p["repose_err"]), "%.4g"),
+                                  pm(num(p["paper"]), num(p["paper_err"]), "%.4g"), fmt(num(p["paper_text"]), "%.3g"),
+                                  fmt(num(p["difference"]), "%+.3g"), fmt(num(p["sigma"]), "%+.2g")});
+            std::string caption = "The paper's fit \"" + c["fit"].get<std::string>() + "\" (" +
+                                  c["model"].get<std::string>() + "), parameter by parameter; the paper's side: " +
+                                  c["paper_points"].get<std::string>();
+            if (c.contains("note")) caption += ". " + c["note"].get<std::string>();
+            s.paragraph(caption + ".");
+            if (!t.rows.empty()) s.table(std::move(t));
         }
         if (!f.table.empty()) {
             DocTable t{table_columns(f.table), {}};

@@ -260,6 +260,72 @@ TEST_CASE("figure data: arctan fit of Theta(d) and zeta/R per radius with the pi
     CHECK(zd.fits[0]["params"]["dc_over_R"]["value"].get<double>() == Approx(0.12).margin(1e-4));
 }
 
+TEST_CASE("figure data: the paper's fits refitted on its own points, beside repose's, parameter by parameter",
+          "[unit][figures]") {
+    // zeta/R on the paper's own piecewise law (its text: alpha 0.28, beta 3.13, d_c 0.14 R):
+    // repose's fit finds it, and the refit of the paper's digitized points finds about the same.
+    nlohmann::json doc = tiny_set(
+        {{{"name", "b"},
+          {"vary", {{"drum.radius_m", {0.012, 0.016}}, {"grains.diameter_m", {0.001, 0.0015, 0.002, 0.0025, 0.003}}}}}},
+        {{{"kind", "zeta_r_vs_d_r"}, {"sweep", "b"}}});
+    doc["set"] = {{"drum.length_m", 0.02}};
+    const FigureSet fs = parse(doc);
+    const Plan plan = plan_points(fs, "r");
+    std::vector<PointOutcome> out(plan.points.size());
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        const double r = plan.points[i].scene.drum.radius_m;
+        const double zr = zeta_piecewise_model(plan.points[i].scene.grains.diameter_m / r, {0.28, 3.13, 0.14});
+        out[i].ok = true;
+        out[i].result = result_with(40, 36, 0.1, zr * r, 0.01 * r);
+    }
+    const FigureData zd = figure_data(fs.figures[0], plan, out);
+    REQUIRE(zd.fit_comparisons.size() == 1);
+    const auto& c = zd.fit_comparisons[0];
+    CHECK(c["fit"] == "piecewise");
+    REQUIRE(c["params"].size() == 3);
+    std::map<std::string, nlohmann::json> by;
+    for (const auto& p : c["params"]) by[p["name"].get<std::string>()] = p;
+    CHECK(by["alpha"]["repose"].get<double>() == Approx(0.28).margin(1e-4));
+    CHECK(by["alpha"]["paper_text"].get<double>() == 0.28);
+    CHECK(by["beta"]["paper_text"].get<double>() == 3.13);
+    INFO("paper refit: alpha " << by["alpha"]["paper"] << " +- " << by["alpha"]["paper_err"] << ", beta "
+                               << by["beta"]["paper"] << " +- " << by["beta"]["paper_err"] << ", d_c/R "
+                               << by["dc_over_R"]["paper"] << " +- " << by["dc_over_R"]["paper_err"]);
+    // The refit is the paper's fit: within its errors of the printed values (alpha to 0.02).
+    CHECK(by["alpha"]["paper"].get<double>() == Approx(0.28).margin(0.02));
+    CHECK(std::abs(by["beta"]["paper"].get<double>() - 3.13) < 3 * by["beta"]["paper_err"].get<double>() + 0.3);
+    CHECK(std::abs(by["dc_over_R"]["paper"].get<double>() - 0.14) <
+          3 * by["dc_over_R"]["paper_err"].get<double>() + 0.02);
+    // difference and sigma are repose - paper over both errors
+    const double diff = by["alpha"]["repose"].get<double>() - by["alpha"]["paper"].get<double>();
+    CHECK(by["alpha"]["difference"].get<double>() == Approx(diff));
+}
+
+TEST_CASE("figure data: Rajchenbach's exponent on repose's end caps, the paper's way, against its 0.87",
+          "[unit][figures]") {
+    // End caps on Theta = 34.1 + a Omega^(1/m) with m = 0.87: the fit finds m, and the paper's
+    // refitted end caps (fig. mustard) give its printed 0.87 back.
+    const FigureSet fs = parse(tiny_set({{{"name", "a"}, {"vary", {{"drum.omega_rpm", {5, 10, 15, 20, 25, 30}}}}}},
+                                        nlohmann::json::array({{{"kind", "theta_omega"}, {"sweep", "a"}}})));
+    const Plan plan = plan_points(fs, "r");
+    std::vector<PointOutcome> out(plan.points.size());
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        const double w = plan.points[i].scene.drum.omega_rpm;
+        out[i].ok = true;
+        out[i].result = result_with(34.1 + 0.2 * std::pow(w, 1 / 0.87), 33 + 0.003 * w * w, 0.1);
+    }
+    const FigureData d = figure_data(fs.figures[0], plan, out);
+    const nlohmann::json* raj = nullptr;
+    for (const auto& c : d.fit_comparisons)
+        if (c["fit"] == "Rajchenbach, end caps") raj = &c;
+    REQUIRE(raj != nullptr);
+    const auto& m = (*raj)["params"][1];
+    CHECK(m["name"] == "m");
+    CHECK(m["repose"].get<double>() == Approx(0.87).margin(1e-3));
+    CHECK(m["paper_text"].get<double>() == 0.87);
+    CHECK(m["paper"].get<double>() == Approx(0.87).margin(0.05));
+}
+
 TEST_CASE("figure data: a figure whose points all failed says so", "[unit][figures]") {
     const FigureSet fs = parse(tiny_set({{{"name", "a"}, {"vary", {{"drum.omega_rpm", {30, 40}}}}}}, kFit));
     const Plan plan = plan_points(fs, "r");

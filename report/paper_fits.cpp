@@ -1,0 +1,150 @@
+// The paper's fits, made on repose's points and again on the paper's own digitized points by
+// the same code, so that the two can be compared parameter by parameter (issue 31, point 4).
+// The paper prints few of its fits' parameters: zeta/R = alpha + beta max(0, d/R - d_c/R)
+// with alpha = 0.28, beta = 3.13, d_c = 0.14 R, and Rajchenbach's Omega ~ |Theta - Theta_c|^m
+// with m = 0.87 at Theta_c = 34.1 deg on its 2.5 mm end-cap experiments (fig. mustard); the
+// quadratic and arctan curves it draws come without numbers. Refitting its points gives each
+// parameter of the paper an error bar, and the printed values check that the refit is the
+// paper's own fit (the Rajchenbach refit gives 0.87 back: tests/test_analysis.cpp).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "analysis/curve_fits.hpp"
+#include "report/figure_data.hpp"
+#include "report/paper_data.hpp"
+
+namespace repose {
+
+namespace {
+
+// The paper's Theta_c for Rajchenbach's law (its text, for the 2.5 mm end caps).
+constexpr double kPaperRajchenbachThetaC = 34.1;
+
+struct PaperFit {
+    std::string fit;                  // the name of repose's fit it stands beside
+    std::string file;                 // the digitized figure
+    std::vector<std::string> series;  // its series, pooled
+    std::vector<std::string> params;
+    std::vector<double> text;  // the values the paper prints (NaN: none)
+    std::string note;
+};
+
+Series pooled(const std::string& file, const std::vector<std::string>& names) {
+    std::vector<std::pair<double, std::pair<double, double>>> points;
+    for (const PaperSeries& s : paper_series(file))
+        for (const auto& n : names)
+            if (s.name == n)
+                for (std::size_t k = 0; k < s.x.size(); ++k)
+                    points.push_back({s.x[k], {s.y[k], k < s.err.size() ? s.err[k] : 0.0}});
+    std::sort(points.begin(), points.end());
+    Series out;
+    bool errors = !points.empty();
+    for (const auto& [x, ye] : points) {
+        out.x.push_back(x), out.y.push_back(ye.first), out.err.push_back(ye.second);
+        errors = errors && ye.second > 0;
+    }
+    if (!errors) out.err.clear();
+    return out;
+}
+
+FitResult fit_by_name(const std::string& fit, const Series& s) {
+    if (fit.rfind("quadratic", 0) == 0) return fit_quadratic(s);
+    if (fit.rfind("arctan", 0) == 0) return fit_arctan(s);
+    if (fit.rfind("piecewise", 0) == 0) return fit_zeta_piecewise(s);
+    // Rajchenbach's as the paper made it: Theta_c fixed, unweighted (its 0.87 comes back so).
+    return fit_rajchenbach({s.x, s.y, {}}, kPaperRajchenbachThetaC);
+}
+
+const nlohmann::json* fit_named(const FigureData& d, const std::string& name) {
+    for (const auto& f : d.fits)
+        if (f.value("name", "") == name) return &f;
+    return nullptr;
+}
+
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+}  // namespace
+
+void add_paper_fit_comparisons(FigureData& d, FigureKind kind, const std::vector<FigureSeries>& measured) {
+    std::vector<PaperFit> wanted;
+    const double none = NAN;
+    if (kind == FigureKind::theta_omega) {
+        // Rajchenbach's exponent on repose's end caps, the paper's way (Theta_c fixed, unweighted).
+        for (const auto& s : measured) {
+            if (s.name != "simulation: end caps") continue;
+            Series in = fit_input(s);
+            Series above;
+            for (std::size_t k = 0; k < in.x.size(); ++k)
+                if (in.y[k] > kPaperRajchenbachThetaC && in.x[k] > 0) above.x.push_back(in.x[k]), above.y.push_back(in.y[k]);
+            if (above.x.size() < 3) {
+                d.notes.push_back("Rajchenbach fit of \"" + s.name + "\" needs 3 speeds above Theta_c = 34.1 deg, has " +
+                                  std::to_string(above.x.size()));
+                continue;
+            }
+            const FitResult fr = fit_rajchenbach(above, kPaperRajchenbachThetaC);
+            if (fr.value.size() != 2) continue;
+            d.fits.push_back(fit_json("Rajchenbach, end caps",
+                                      "Theta - Theta_c = a Omega^(1/m), Theta_c = 34.1 deg fixed, unweighted (the "
+                                      "paper's way)",
+                                      {"a_deg", "m"}, fr, above.x.size()));
+        }
+        wanted.push_back({"quadratic, middle", "fig_fit", {"simulation"}, {"Theta_c_deg", "alpha_deg_per_rpm2"},
+                          {none, none}, "the paper's simulated middle angles (fig. fit), refitted"});
+        wanted.push_back({"Rajchenbach, end caps", "fig_mustard", {"yellow_2.5mm"}, {"a_deg", "m"}, {none, 0.87},
+                          "the paper's experimental 2.5 mm end caps (fig. mustard), refitted as its text did; it "
+                          "fitted no simulated end caps"});
+    } else if (kind == FigureKind::theta_d) {
+        wanted.push_back({"arctan, end caps", "fig_angle", {"end_cap"}, {"a_deg", "b_deg", "d0_mm"}, {none, none, none},
+                          "the paper's simulated end caps (fig. angle), refitted"});
+        wanted.push_back({"arctan, middle", "fig_angle", {"middle"}, {"a_deg", "b_deg", "d0_mm"}, {none, none, none},
+                          "the paper's simulated middle angles (fig. angle), refitted"});
+    } else if (kind == FigureKind::zeta_r_vs_d_r) {
+        wanted.push_back({"piecewise", "fig_range", {"R_3.5cm", "R_7cm", "R_10.5cm"}, {"alpha", "beta", "dc_over_R"},
+                          {0.28, 3.13, 0.14}, "the paper's points of all three radii (fig. range), refitted"});
+    }
+
+    for (const PaperFit& w : wanted) {
+        const nlohmann::json* mine = fit_named(d, w.fit);
+        if (!mine) continue;  // repose has no such fit here (too few points): its note says why
+        nlohmann::json entry = {{"fit", w.fit},
+                                {"model", (*mine)["model"]},
+                                {"paper_points", w.note},
+                                {"params", nlohmann::json::array()}};
+        if (mine->value("degenerate", false)) {
+            entry["note"] = "repose's fit is degenerate: its parameters mean nothing, none compared";
+            d.fit_comparisons.push_back(entry);
+            continue;
+        }
+        const Series paper = pooled(w.file, w.series);
+        const FitResult pf = fit_by_name(w.fit, paper);
+        if (pf.value.size() != w.params.size() || !pf.converged) {
+            entry["note"] = "the refit of the paper's points did not converge: only its printed values are shown";
+        } else if (w.fit.rfind("arctan", 0) == 0) {
+            const double d0 = std::abs(pf.value[2]);
+            if (!(d0 >= paper.x.front() / 3 && d0 <= 3 * paper.x.back()))
+                entry["note"] = "the refit of the paper's points is degenerate (no saturation in d)";
+        }
+        const bool paper_ok = !entry.contains("note");
+        for (std::size_t k = 0; k < w.params.size(); ++k) {
+            const nlohmann::json& p = (*mine)["params"].value(w.params[k], nlohmann::json(nullptr));
+            const double v = p.is_object() && p["value"].is_number() ? p["value"].get<double>() : NAN;
+            const double e = p.is_object() && p["err"].is_number() ? p["err"].get<double>() : NAN;
+            const double pv = paper_ok ? pf.value[k] : NAN;
+            const double pe = paper_ok && k < pf.error.size() ? pf.error[k] : NAN;
+            const double diff = v - pv;
+            const double both = std::sqrt((std::isfinite(e) ? e * e : 0) + (std::isfinite(pe) ? pe * pe : 0));
+            entry["params"].push_back({{"name", w.params[k]},
+                                       {"repose", number_or_null(v)},
+                                       {"repose_err", number_or_null(e)},
+                                       {"paper", number_or_null(pv)},
+                                       {"paper_err", number_or_null(pe)},
+                                       {"paper_text", number_or_null(w.text[k])},
+                                       {"difference", number_or_null(diff)},
+                                       {"sigma", number_or_null(both > 0 ? diff / both : NAN)}});
+        }
+        d.fit_comparisons.push_back(entry);
+    }
+}
+
+}  // namespace repose
