@@ -180,7 +180,8 @@ TEST_CASE("figure data: the quadratic fit of Theta(Omega) recovers a known law",
     }
     const FigureData d = figure_data(fs.figures[0], plan, out);
     CHECK_FALSE(d.empty);
-    REQUIRE(d.fits.size() == 2);
+    REQUIRE(d.fits.size() == 3);  // quadratic at the caps and in the middle, Rajchenbach at the caps
+    CHECK(d.fits[2]["name"] == "Rajchenbach, end caps");
     const auto& middle = d.fits[1];
     CHECK_THAT(middle["name"].get<std::string>(), Contains("middle"));
     CHECK(middle["params"]["Theta_c_deg"]["value"].get<double>() == Approx(30).margin(1e-6));
