@@ -245,6 +245,51 @@ void compare_with_paper(FigureData& d, const std::vector<std::pair<std::string, 
     }
 }
 
+// The series `name` of d, or null.
+const FigureSeries* series_named(const FigureData& d, const std::string& name) {
+    for (const auto& s : d.series)
+        if (s.name == name) return &s;
+    return nullptr;
+}
+
+// a - b at each x where both have a point (within the comparison's 1 %), errors in quadrature.
+FigureSeries difference_series(const std::string& name, const FigureSeries& a, const FigureSeries& b) {
+    FigureSeries out{name, a.role, {}, {}, {}, false, a.colour};
+    for (std::size_t i = 0; i < a.x.size(); ++i)
+        for (std::size_t j = 0; j < b.x.size(); ++j) {
+            if (!(std::abs(a.x[i] - b.x[j]) <= kCompareRelativeX * std::abs(b.x[j]))) continue;
+            if (!std::isfinite(a.y[i]) || !std::isfinite(b.y[j])) continue;
+            const double ea = i < a.err.size() ? a.err[i] : 0.0, eb = j < b.err.size() ? b.err[j] : 0.0;
+            out.x.push_back(a.x[i]);
+            out.y.push_back(a.y[i] - b.y[j]);
+            out.err.push_back(std::sqrt((std::isfinite(ea) ? ea * ea : 0) + (std::isfinite(eb) ? eb * eb : 0)));
+            break;
+        }
+    return out;
+}
+
+// Delta Theta as the paper's fig. angle shows it, end cap minus middle at each d, against the
+// paper's own end cap minus middle: the comparison the "Delta Theta within 1 deg" means
+// where the profile's fitted Delta Theta depends on the slices (data/studies/paper/README.md).
+void compare_delta_theta_with_paper(FigureData& d) {
+    const FigureSeries* caps = series_named(d, "simulation: end caps");
+    const FigureSeries* middle = series_named(d, "simulation: middle");
+    const FigureSeries* paper_caps = series_named(d, "paper: simulation, end cap (fig. angle)");
+    const FigureSeries* paper_middle = series_named(d, "paper: simulation, middle (fig. angle)");
+    if (!caps || !middle || !paper_caps || !paper_middle) return;
+    FigureData both;
+    both.series.push_back(difference_series("simulation: end caps - middle", *caps, *middle));
+    both.series.push_back(
+        difference_series("paper: simulation, end cap - middle (fig. angle)", *paper_caps, *paper_middle));
+    if (both.series[0].x.empty()) {
+        d.notes.push_back("Delta Theta (end cap - middle) not compared: no diameter has both angles yet");
+        return;
+    }
+    compare_with_paper(both, {{both.series[0].name, both.series[1].name}});
+    for (auto& c : both.comparisons) d.comparisons.push_back(std::move(c));
+    for (auto& n : both.notes) d.notes.push_back(std::move(n));
+}
+
 std::pair<double, double> x_span(const FigureData& d) {
     double lo = INFINITY, hi = -INFINITY;
     for (const auto& s : d.series)
@@ -680,6 +725,7 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
                            {"middle", "paper: simulation, middle (fig. angle)"}});
                 compare_with_paper(d, {{"simulation: end caps", "paper: simulation, end cap (fig. angle)"},
                                        {"simulation: middle", "paper: simulation, middle (fig. angle)"}});
+                compare_delta_theta_with_paper(d);
                 break;
             case FigureKind::zeta_r_vs_d_r:
                 add_paper(d, "fig_range",

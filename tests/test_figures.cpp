@@ -302,6 +302,32 @@ TEST_CASE("figure data: the paper's fits refitted on its own points, beside repo
     CHECK(by["alpha"]["difference"].get<double>() == Approx(diff));
 }
 
+TEST_CASE("figure data: Delta Theta as end cap minus middle, against the paper's, diameter by diameter",
+          "[unit][figures]") {
+    // The paper's fig. angle at 2 and 2.5 mm: end caps 38.600 and 39.611, middles 33.608 and
+    // 35.004. repose's end caps 1 deg higher, middles the paper's: Delta Theta +1 at each d.
+    const FigureSet fs = parse(tiny_set({{{"name", "a"}, {"vary", {{"grains.diameter_m", {0.002, 0.0025}}}}}},
+                                        nlohmann::json::array({{{"kind", "theta_d"}, {"sweep", "a"}}})));
+    const Plan plan = plan_points(fs, "r");
+    std::vector<PointOutcome> out(plan.points.size());
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        const bool small = plan.points[i].scene.grains.diameter_m < 0.00225;
+        out[i].ok = true;
+        out[i].result = small ? result_with(39.600, 33.608, 0.3) : result_with(40.611, 35.004, 0.3);
+    }
+    const FigureData d = figure_data(fs.figures[0], plan, out);
+    const nlohmann::json* delta = nullptr;
+    for (const auto& c : d.comparisons)
+        if (c["series"] == "simulation: end caps - middle") delta = &c;
+    REQUIRE(delta != nullptr);
+    REQUIRE((*delta)["rows"].size() == 2);
+    for (const auto& row : (*delta)["rows"]) {
+        CHECK(row["difference"].get<double>() == Approx(1.0).margin(1e-9));
+        CHECK(row["repose_err"].get<double>() == Approx(0.3 * std::sqrt(2.0)));
+        CHECK(row["paper_err"].get<double>() > 0);  // the paper's two bars in quadrature
+    }
+}
+
 TEST_CASE("figure data: Rajchenbach's exponent on repose's end caps, the paper's way, against its 0.87",
           "[unit][figures]") {
     // End caps on Theta = 34.1 + a Omega^(1/m) with m = 0.87: the fit finds m, and the paper's
@@ -917,7 +943,7 @@ TEST_CASE("figure data: each point compared with the paper's at the same x, in s
         out[i].result["scene"] = plan.points[i].resolved;
     }
     const FigureData d = figure_data(fs.figures[0], plan, out);
-    REQUIRE(d.comparisons.size() == 2);
+    REQUIRE(d.comparisons.size() == 3);  // end caps, middle, and end cap - middle
     const nlohmann::json& caps = d.comparisons[0];
     CHECK(caps["series"] == "simulation: end caps");
     REQUIRE(caps["rows"].size() == 2);  // 1 and 2.5 mm; 1.2 mm lies 20 % from the nearest paper d
