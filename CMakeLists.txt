@@ -120,7 +120,7 @@ target_link_libraries(repose_report_data PUBLIC repose_analysis repose_scene rep
 add_dependencies(repose_report_data repose_version)
 add_library(repose_report STATIC
   report/point_runner.cpp report/figure_plot.cpp report/report_writer.cpp report/mpi_world.cpp report/plan_runs.cpp report/report_document.cpp
-  report/figure_set_session.cpp)
+  report/figure_set_session.cpp report/campaign_summary.cpp)
 target_include_directories(repose_report PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(repose_report PUBLIC repose_report_data repose_render repose_io repose_analysis repose_engine MPI::MPI_C)
 add_dependencies(repose_report repose_version)

@@ -14,6 +14,7 @@
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
 #include "render/offscreen_canvas.hpp"
+#include "report/campaign_summary.hpp"
 #include "report/figure_data.hpp"
 #include "report/figure_plot.hpp"
 #include "report/figure_set.hpp"
@@ -352,6 +353,20 @@ int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessio
         if (!o.dry_run) one.retry_failed = false;
         return one;
     };
+    // OUT/campaign.*: what each set's report (complete or so far) says, side by side.
+    auto write_summary = [&] {
+        std::vector<CampaignSet> sets;
+        for (const auto& path : paths)
+            sets.push_back({fs::path(path).stem().string(), out + "/" + fs::path(path).stem().string()});
+        try {
+            const std::size_t complete = write_campaign_summary(sets, out);
+            if (!o.quiet)
+                std::fprintf(stderr, "repose figures: campaign summary %s/campaign.html (%zu of %zu sets complete)\n",
+                             out.c_str(), complete, sets.size());
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "repose: error: the campaign summary in %s: %s\n", out.c_str(), e.what());
+        }
+    };
     if (!o.dry_run && !o.so_far) {
         // Every set's runs as one pool, each once: set by set in the order given (each set's
         // beds, then its longest runs first), a core that the set cannot use taking the next
@@ -382,6 +397,7 @@ int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessio
             // seconds): a session stopped at its end keeps what it finished.
             for (std::size_t i = 0; i < paths.size(); ++i)
                 if (planned[i] && jobs_missing(plans[i]) == 0) run_figure_set(set_options(i), world);
+            if (root) write_summary();
             if (root)
                 std::fprintf(stderr,
                              "repose figures: stopped%s with %zu runs unfinished (their checkpoints are in %s); no "
@@ -408,6 +424,7 @@ int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessio
             run_jobs_by_dir.emplace(job.dir, &job);
         }
     }
+    if (root && !o.dry_run) write_summary();
     if (root && o.dry_run) {
         double total = 0, left = 0;
         for (const auto& [dir, r] : runs) {

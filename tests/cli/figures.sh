@@ -183,7 +183,20 @@ grep -Eq "^== measured: 6 finished runs took [0-9.e+-]+ core-hours by their own 
 if grep -q "started" "$work/two.err"; then fail "two cached sets ran something: $(cat "$work/two.err")"; fi
 [ -s "$work/two/tiny/report.html" ] && [ -s "$work/two/changed/report.html" ] || fail "no report per set in $work/two"
 same_values "$work/a_values.json" "$work/two/tiny/values.json" || fail "the first set of two drew other values"
-echo "ok: two sets in one call, one cache, a report each"
+# The campaign's summary: both sets complete, each set's comparisons as its values.json has them.
+[ -s "$work/two/campaign.md" ] && [ -s "$work/two/campaign.html" ] || fail "no campaign summary in $work/two"
+python3 - "$work/two" <<'PY' || fail "the campaign summary"
+import json, sys
+c = json.load(open(sys.argv[1] + "/campaign.json"))
+assert [s["name"] for s in c["sets"]] == ["tiny", "changed"], c["sets"]
+assert all(s["report"] == "complete" and s["pending"] == 0 for s in c["sets"]), c["sets"]
+v = json.load(open(sys.argv[1] + "/tiny/values.json"))
+mine = [(f["id"], x["series"], x["chi2"]) for f in v["figures"] for x in f["comparisons"]]
+assert [(x["figure"], x["series"], x["chi2"]) for x in c["sets"][0]["comparisons"]] == mine
+once = {p["key"]: p["core_seconds"] for s in ("tiny", "changed") for p in json.load(open(f"{sys.argv[1]}/{s}/values.json"))["cost"]["points"]}
+assert abs(c["core_seconds_points_once"] - sum(once.values())) < 1e-6
+PY
+echo "ok: two sets in one call, one cache, a report each and a campaign summary"
 
 # ---- 3b. A campaign under --adopt-revision verifies once, over all its sets: a set with no
 # cached point of its own (a new speed) runs under the adopted revision once the other set's
@@ -295,6 +308,8 @@ ckpt_sum=$(md5sum < "$ckpt")
 grep -q "not finished: checkpoint: \(transient\|measure\) [0-9]* %" "$work/camp/long/so_far/report.md" \
   || fail "--so-far does not say how far the stopped point is: $(cat "$work/camp/long/so_far/report.md")"
 grep -q "(so far)" "$work/camp/long/so_far/report.md" || fail "--so-far's report does not say it is partial"
+python3 -c "import json, sys; c = json.load(open(sys.argv[1])); assert [s['report'] for s in c['sets']] == ['complete', 'so far'] and c['sets'][1]['pending'] == 1, c" \
+  "$work/camp/campaign.json" || fail "the summary does not tell the finished set from the one so far"
 python3 - "$work/camp" <<'PY' || fail "--so-far's values.json"
 import json, sys
 long = json.load(open(sys.argv[1] + "/long/so_far/values.json"))
@@ -312,6 +327,8 @@ PY
   || fail "the resumed campaign exited $?: $(cat "$work/camp2.err")"
 [ -s "$work/camp/long/report.html" ] || fail "no report for the resumed set"
 [ -e "$work/camp/long/so_far" ] && fail "the complete report left the --so-far one beside it"
+python3 -c "import json, sys; c = json.load(open(sys.argv[1])); assert [s['report'] for s in c['sets']] == ['complete', 'complete'], c" \
+  "$work/camp/campaign.json" || fail "the finished campaign's summary does not say both sets are complete"
 echo "ok: a stopped campaign keeps the reports of its finished sets; --so-far draws what is finished, running nothing"
 
 # ---- 5. Two MPI ranks: the same values.json as one process.

@@ -1,0 +1,160 @@
+#include "campaign_summary.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "io/atomic_file.hpp"
+#include "report/report_document.hpp"
+#include "scene/json_reader.hpp"
+
+namespace repose {
+
+namespace {
+
+double num(const nlohmann::json& v) { return v.is_number() ? v.get<double>() : NAN; }
+
+std::string fmt(double v, const char* f = "%.3g") { return number_text(v, f); }
+
+std::string pm(double v, double e) { return plus_minus_text(v, e, "%.4g"); }
+
+struct SetState {
+    std::string name, source;  // source: "complete", "so far", "not drawn yet"
+    nlohmann::json values;     // null when not drawn yet
+    std::size_t points = 0, finished = 0, pending = 0, failed = 0;
+    double core_s = 0;
+};
+
+SetState read_set(const CampaignSet& s) {
+    SetState st;
+    st.name = s.name;
+    st.source = "not drawn yet";
+    for (const auto& [file, source] : {std::pair<std::string, std::string>{s.report_dir + "/values.json", "complete"},
+                                       {s.report_dir + "/so_far/values.json", "so far"}}) {
+        // report.html is written last: a values.json without it is a report cut short.
+        const std::string html = std::filesystem::path(file).parent_path().string() + "/report.html";
+        if (!std::filesystem::exists(file) || !std::filesystem::exists(html)) continue;
+        try {
+            st.values = read_json_file(file);
+        } catch (const std::exception&) {
+            continue;
+        }
+        st.source = source;
+        break;
+    }
+    if (st.values.is_null()) return st;
+    for (const auto& p : st.values["points"]) {
+        ++st.points;
+        if (p.value("ok", false))
+            ++st.finished;
+        else if (p.contains("pending"))
+            ++st.pending;
+        else
+            ++st.failed;
+    }
+    for (const auto& c : st.values["cost"]["points"])
+        if (c["core_seconds"].is_number()) st.core_s += c["core_seconds"].get<double>();
+    return st;
+}
+
+}  // namespace
+
+std::size_t write_campaign_summary(const std::vector<CampaignSet>& sets, const std::string& out_dir) {
+    std::vector<SetState> states;
+    for (const auto& s : sets) states.push_back(read_set(s));
+    std::size_t complete = 0;
+    std::map<std::string, double> core_by_key;  // each run once, however many sets share it
+    for (const auto& st : states) {
+        complete += st.source == "complete";
+        if (!st.values.is_null())
+            for (const auto& c : st.values["cost"]["points"])
+                if (c["core_seconds"].is_number()) core_by_key[c.value("key", "")] = c["core_seconds"].get<double>();
+    }
+    double core_total_s = 0;
+    for (const auto& [key, s] : core_by_key) core_total_s += s;
+
+    ReportDocument doc;
+    doc.title = "repose campaign: " + std::to_string(sets.size()) + " figure sets (" + std::to_string(complete) +
+                " complete)";
+    doc.provenance = "drawn from each set's values.json, " + utc_now();
+    DocSection& top = doc.section("");
+    top.paragraph(
+        "Each number here is one of a set's reports (its complete report, else its report of the runs finished so "
+        "far, --so-far); a set not drawn yet shows nothing. Core-hours are the finished points' own cost records "
+        "(CPU time where they have it); the total counts a point shared by several sets once, and leaves out the "
+        "settled beds (`repose figures ... --dry-run` adds them).");
+    DocTable overview{{"set", "report", "points finished", "not finished", "failed", "core-hours (its points)"}, {}};
+    for (const auto& st : states)
+        overview.rows.push_back({st.name, st.source, std::to_string(st.finished) + " of " + std::to_string(st.points),
+                                 std::to_string(st.pending), std::to_string(st.failed), fmt(st.core_s / 3600)});
+    overview.rows.push_back({"all, each point once", "", "", "", "", fmt(core_total_s / 3600)});
+    top.table(std::move(overview));
+
+    nlohmann::json summary = {{"format", "repose campaign summary"},
+                              {"sets", nlohmann::json::array()},
+                              {"core_seconds_points_once", core_total_s}};
+    for (const auto& st : states) {
+        nlohmann::json js = {{"name", st.name},           {"report", st.source},   {"points", st.points},
+                             {"finished", st.finished},   {"pending", st.pending}, {"failed", st.failed},
+                             {"core_seconds", st.core_s}, {"comparisons", nlohmann::json::array()},
+                             {"fit_comparisons", nlohmann::json::array()},
+                             {"shortcuts", nlohmann::json::array()}};
+        if (st.values.is_null()) {
+            summary["sets"].push_back(js);
+            continue;
+        }
+        DocSection& s = doc.section(st.name + " (" + st.source + ")");
+        DocTable cmp{{"figure", "repose", "against the paper's", "points", "chi^2 / n", "largest |sigma|"}, {}};
+        DocTable fits{{"figure", "fit", "parameter", "repose", "paper (refit)", "paper (text)", "sigma"}, {}};
+        for (const auto& f : st.values["figures"]) {
+            for (const auto& c : f.value("comparisons", nlohmann::json::array())) {
+                double worst = 0;
+                for (const auto& row : c["rows"])
+                    if (row["sigma"].is_number()) worst = std::max(worst, std::abs(row["sigma"].get<double>()));
+                const double n = num(c["n"]), chi2 = num(c["chi2"]);
+                cmp.rows.push_back({f.value("id", ""), c.value("series", ""), c.value("paper", ""), fmt(n, "%.0f"),
+                                    fmt(n > 0 ? chi2 / n : NAN, "%.3g"), fmt(n > 0 ? worst : NAN, "%.2g")});
+                js["comparisons"].push_back({{"figure", f.value("id", "")},
+                                             {"series", c["series"]},
+                                             {"paper", c["paper"]},
+                                             {"n", c["n"]},
+                                             {"chi2", c["chi2"]},
+                                             {"largest_abs_sigma", n > 0 ? nlohmann::json(worst) : nlohmann::json()}});
+            }
+            for (const auto& c : f.value("fit_comparisons", nlohmann::json::array())) {
+                js["fit_comparisons"].push_back(c);
+                if (c["params"].empty())
+                    fits.rows.push_back({f.value("id", ""), c.value("fit", ""), "-", c.value("note", ""), "", "", ""});
+                for (const auto& p : c["params"])
+                    fits.rows.push_back({f.value("id", ""), c.value("fit", ""), p.value("name", ""),
+                                         pm(num(p["repose"]), num(p["repose_err"])),
+                                         pm(num(p["paper"]), num(p["paper_err"])), fmt(num(p["paper_text"])),
+                                         fmt(num(p["sigma"]), "%+.2g")});
+            }
+        }
+        DocTable shortcuts{{"shortcut", "quantity", "bias", "sigma"}, {}};
+        for (const auto& b : st.values.value("shortcuts", nlohmann::json::array())) {
+            js["shortcuts"].push_back(b);
+            const bool measured = b.value("state", "") == "measured";
+            shortcuts.rows.push_back(
+                {b.value("name", ""), b.value("quantity", ""),
+                 measured ? pm(num(b["bias"]), num(b["bias_err"])) + " " + b.value("unit", "") : b.value("state", ""),
+                 fmt(num(b["sigma"]), "%+.2g")});
+        }
+        if (cmp.rows.empty() && fits.rows.empty() && shortcuts.rows.empty())
+            s.paragraph("Nothing to compare with the paper yet.");
+        if (!cmp.rows.empty()) s.paragraph("Point by point against the paper:").table(std::move(cmp));
+        if (!fits.rows.empty()) s.paragraph("Fits against the paper's, parameter by parameter:").table(std::move(fits));
+        if (!shortcuts.rows.empty()) s.paragraph("Shortcuts, their measured bias:").table(std::move(shortcuts));
+        summary["sets"].push_back(js);
+    }
+    std::filesystem::create_directories(out_dir);
+    write_file_atomic(out_dir + "/campaign.json", summary.dump(2) + "\n");
+    write_file_atomic(out_dir + "/campaign.md", to_markdown(doc));
+    write_file_atomic(out_dir + "/campaign.html", to_html(doc));
+    return complete;
+}
+
+}  // namespace repose
