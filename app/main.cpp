@@ -266,8 +266,8 @@ int main(int argc, char** argv) {
         ->add_flag("--so-far", figures.so_far,
                    "Draw the report from the runs finished so far, while a long set is still running or between "
                    "its sessions: runs nothing, into OUT/so_far (OUT/<set>/so_far with several sets), the "
-                   "points not finished listed with how far each is and left out of the figures and fits; the "
-                   "complete report replaces it")
+                   "points not finished listed with how far each is and left out of the figures and fits (a set "
+                   "whose runs are all done gets its complete report); the complete report replaces it")
         ->excludes(dry_run_flag);
     figures_cmd->add_flag("--quiet,-q", figures.quiet, "Only errors and the report's path");
     figures_cmd

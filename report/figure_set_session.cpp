@@ -119,10 +119,12 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
     const std::string cache =
         fs::absolute(o.cache_dir.empty() ? out + "/cache" : o.cache_dir).lexically_normal().string();
 
-    // A report --so-far goes beside the complete one, never in its place.
-    const std::string report_dir = o.so_far ? out + "/so_far" : out;
-
     const PlanJobs plan_jobs_ = plan_jobs(plan, cache);
+    // A report --so-far goes beside the complete one, never in its place; a set whose runs
+    // are all done gets its complete report (drawn, like --results-revision's, from the cache).
+    const bool so_far = o.so_far && !o.dry_run && jobs_missing(plan_jobs_) > 0;
+    const std::string report_dir = so_far ? out + "/so_far" : out;
+
     const auto& jobs = plan_jobs_.jobs;
     const bool verified = !o.adoption_verified.empty();
     if (o.dry_run) {
@@ -142,7 +144,7 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
         }
         return 0;
     }
-    if (revision != REPOSE_RESULTS_REVISION && !adopting && !o.so_far) {
+    if (revision != REPOSE_RESULTS_REVISION && !adopting && !o.so_far) {  // --so-far: nothing is missing or run
         // This build's code is not the one that made them: it may draw its runs, never add to them.
         const std::size_t missing = jobs_missing(plan_jobs_);
         if (missing) {
@@ -179,6 +181,9 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
     const RunnerOptions ro = runner_options(o, world);
     if (o.so_far) {
         // Runs nothing and checks nothing: it only reads what the cache holds.
+        if (revision != REPOSE_RESULTS_REVISION)
+            warnings.push_back("drawn by --so-far from the cache's runs of results revision " + revision +
+                               ", which this build (" + REPOSE_RESULTS_REVISION + ") did not check again");
     } else if (adopting && verified) {
         warnings.push_back("runs keyed under results revision " + revision +
                            " (--adopt-revision): " + o.adoption_verified);
@@ -214,7 +219,7 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
     in.jobs = ro.jobs;
     in.cache_dir = cache;
     in.results_revision = revision;
-    in.so_far = o.so_far;
+    in.so_far = so_far;
     in.shortcuts = shortcut_biases(set, plan, points);
     try {
         for (const FigureSpec& f : set.figures) {
@@ -247,7 +252,7 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
     }
     in.session_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     write_report(in, report_dir);
-    if (!o.so_far) {
+    if (!so_far) {
         // The complete report replaces any report of the runs finished so far.
         std::error_code ec;
         fs::remove_all(out + "/so_far", ec);
@@ -259,14 +264,11 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
         std::fprintf(stderr, "repose figures: %zu of %zu points failed (see the report)\n", failed, points.size());
     if (!o.quiet && empty)
         std::fprintf(stderr, "repose figures: %zu figures have no simulated data (see the report)\n", empty);
-    if (o.so_far && pending)
+    if (so_far)
         std::fprintf(stderr, "repose figures: %s: %zu of %zu points not finished yet (not drawn)\n", set.name.c_str(),
                      pending, points.size());
     else if (o.so_far)
-        std::fprintf(stderr,
-                     "repose figures: %s: every point has finished: the same command without --so-far writes the "
-                     "complete report\n",
-                     set.name.c_str());
+        std::fprintf(stderr, "repose figures: %s: every run has finished: its complete report\n", set.name.c_str());
     std::fprintf(stderr, "repose figures: report %s/report.html (also report.md, values.json)\n",
                  report_dir.c_str());
     return failed ? 4 : 0;

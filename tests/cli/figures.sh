@@ -299,6 +299,7 @@ wait "$pid" || rc=$?
 [ -e "$work/camp/long/report.html" ] && fail "the stopped set left a report"
 # --so-far draws each set from what is finished, into OUT/<set>/so_far, running nothing: the
 # stopped point is listed with how far it is, and the report says it is partial.
+cp "$work/camp/tiny/values.json" "$work/camp/tiny_before_so_far.json"
 ckpt=$(ls "$work"/camp_cache/points/*/checkpoint/state.ckpt | head -1)
 ckpt_sum=$(md5sum < "$ckpt")
 "$repose" figures "$tiny" "$work/long.json" --out "$work/camp" --cache "$work/camp_cache" --so-far 2>"$work/sofar.err" \
@@ -315,13 +316,14 @@ import json, sys
 long = json.load(open(sys.argv[1] + "/long/so_far/values.json"))
 assert long["partial"] is True and long["points_pending"] == 1, (long["partial"], long["points_pending"])
 assert long["points"][0]["pending"].startswith("checkpoint:"), long["points"][0]
-tiny = json.load(open(sys.argv[1] + "/tiny/so_far/values.json"))
-assert tiny["partial"] is True and tiny["points_pending"] == 0
+# a set whose runs are all done gets its complete report, with the same numbers
+import os
+assert not os.path.exists(sys.argv[1] + "/tiny/so_far")
 full = json.load(open(sys.argv[1] + "/tiny/values.json"))
-assert full["partial"] is False
-# a finished set's report so far has the complete report's numbers
-assert [p.get("theta_endcap_deg") for p in tiny["points"]] == [p.get("theta_endcap_deg") for p in full["points"]]
-assert [(f["series"], f["fits"]) for f in tiny["figures"]] == [(f["series"], f["fits"]) for f in full["figures"]]
+assert full["partial"] is False and full["points_pending"] == 0
+before = json.load(open(sys.argv[1] + "/tiny_before_so_far.json"))
+assert [p.get("theta_endcap_deg") for p in before["points"]] == [p.get("theta_endcap_deg") for p in full["points"]]
+assert [(f["series"], f["fits"]) for f in before["figures"]] == [(f["series"], f["fits"]) for f in full["figures"]]
 PY
 "$repose" figures "$tiny" "$work/long.json" --out "$work/camp" --cache "$work/camp_cache" 2>"$work/camp2.err" \
   || fail "the resumed campaign exited $?: $(cat "$work/camp2.err")"
