@@ -76,8 +76,8 @@ std::size_t write_campaign_summary(const std::vector<CampaignSet>& sets, const s
     for (const auto& [key, s] : core_by_key) core_total_s += s;
 
     ReportDocument doc;
-    doc.title = "repose campaign: " + std::to_string(sets.size()) + " figure sets (" + std::to_string(complete) +
-                " complete)";
+    doc.title =
+        "repose campaign: " + std::to_string(sets.size()) + " figure sets (" + std::to_string(complete) + " complete)";
     doc.provenance = "drawn from each set's values.json, " + utc_now();
     DocSection& top = doc.section("");
     top.paragraph(
@@ -96,9 +96,14 @@ std::size_t write_campaign_summary(const std::vector<CampaignSet>& sets, const s
                               {"sets", nlohmann::json::array()},
                               {"core_seconds_points_once", core_total_s}};
     for (const auto& st : states) {
-        nlohmann::json js = {{"name", st.name},           {"report", st.source},   {"points", st.points},
-                             {"finished", st.finished},   {"pending", st.pending}, {"failed", st.failed},
-                             {"core_seconds", st.core_s}, {"comparisons", nlohmann::json::array()},
+        nlohmann::json js = {{"name", st.name},
+                             {"report", st.source},
+                             {"points", st.points},
+                             {"finished", st.finished},
+                             {"pending", st.pending},
+                             {"failed", st.failed},
+                             {"core_seconds", st.core_s},
+                             {"comparisons", nlohmann::json::array()},
                              {"fit_comparisons", nlohmann::json::array()},
                              {"shortcuts", nlohmann::json::array()}};
         if (st.values.is_null()) {

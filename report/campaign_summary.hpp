@@ -11,8 +11,8 @@
 namespace repose {
 
 struct CampaignSet {
-    std::string name;         // the set's name (its file's stem)
-    std::string report_dir;   // OUT/<name>
+    std::string name;        // the set's name (its file's stem)
+    std::string report_dir;  // OUT/<name>
 };
 
 // Writes the summary into out_dir; returns how many of the sets have a complete report.

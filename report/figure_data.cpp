@@ -486,11 +486,11 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
         d.notes.push_back(std::to_string(pending.size()) + " of " + std::to_string(pts.size()) +
                           " points not finished yet, not drawn (the points table says how far each is)");
     if (good.empty()) {
-        d.notes.insert(d.notes.begin(), d.points_pending == 0 ? "every point of this figure failed: nothing simulated to draw"
-                                        : d.points_failed == 0
-                                            ? "no point of this figure has finished yet: nothing simulated to draw"
-                                            : "no point of this figure finished (some failed, the others have not "
-                                              "finished yet): nothing simulated to draw");
+        d.notes.insert(d.notes.begin(),
+                       d.points_pending == 0  ? "every point of this figure failed: nothing simulated to draw"
+                       : d.points_failed == 0 ? "no point of this figure has finished yet: nothing simulated to draw"
+                                              : "no point of this figure finished (some failed, the others have not "
+                                                "finished yet): nothing simulated to draw");
         return d;
     }
 

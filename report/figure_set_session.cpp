@@ -269,8 +269,7 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
                      pending, points.size());
     else if (o.so_far)
         std::fprintf(stderr, "repose figures: %s: every run has finished: its complete report\n", set.name.c_str());
-    std::fprintf(stderr, "repose figures: report %s/report.html (also report.md, values.json)\n",
-                 report_dir.c_str());
+    std::fprintf(stderr, "repose figures: report %s/report.html (also report.md, values.json)\n", report_dir.c_str());
     return failed ? 4 : 0;
 }
 

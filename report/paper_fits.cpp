@@ -76,10 +76,11 @@ void add_paper_fit_comparisons(FigureData& d, FigureKind kind, const std::vector
             Series in = fit_input(s);
             Series above;
             for (std::size_t k = 0; k < in.x.size(); ++k)
-                if (in.y[k] > kPaperRajchenbachThetaC && in.x[k] > 0) above.x.push_back(in.x[k]), above.y.push_back(in.y[k]);
+                if (in.y[k] > kPaperRajchenbachThetaC && in.x[k] > 0)
+                    above.x.push_back(in.x[k]), above.y.push_back(in.y[k]);
             if (above.x.size() < 3) {
-                d.notes.push_back("Rajchenbach fit of \"" + s.name + "\" needs 3 speeds above Theta_c = 34.1 deg, has " +
-                                  std::to_string(above.x.size()));
+                d.notes.push_back("Rajchenbach fit of \"" + s.name +
+                                  "\" needs 3 speeds above Theta_c = 34.1 deg, has " + std::to_string(above.x.size()));
                 continue;
             }
             const FitResult fr = fit_rajchenbach(above, kPaperRajchenbachThetaC);
@@ -89,28 +90,46 @@ void add_paper_fit_comparisons(FigureData& d, FigureKind kind, const std::vector
                                       "paper's way)",
                                       {"a_deg", "m"}, fr, above.x.size()));
         }
-        wanted.push_back({"quadratic, middle", "fig_fit", {"simulation"}, {"Theta_c_deg", "alpha_deg_per_rpm2"},
-                          {none, none}, "the paper's simulated middle angles (fig. fit), refitted"});
-        wanted.push_back({"Rajchenbach, end caps", "fig_mustard", {"yellow_2.5mm"}, {"a_deg", "m"}, {none, 0.87},
+        wanted.push_back({"quadratic, middle",
+                          "fig_fit",
+                          {"simulation"},
+                          {"Theta_c_deg", "alpha_deg_per_rpm2"},
+                          {none, none},
+                          "the paper's simulated middle angles (fig. fit), refitted"});
+        wanted.push_back({"Rajchenbach, end caps",
+                          "fig_mustard",
+                          {"yellow_2.5mm"},
+                          {"a_deg", "m"},
+                          {none, 0.87},
                           "the paper's experimental 2.5 mm end caps (fig. mustard), refitted as its text did; it "
                           "fitted no simulated end caps"});
     } else if (kind == FigureKind::theta_d) {
-        wanted.push_back({"arctan, end caps", "fig_angle", {"end_cap"}, {"a_deg", "b_deg", "d0_mm"}, {none, none, none},
+        wanted.push_back({"arctan, end caps",
+                          "fig_angle",
+                          {"end_cap"},
+                          {"a_deg", "b_deg", "d0_mm"},
+                          {none, none, none},
                           "the paper's simulated end caps (fig. angle), refitted"});
-        wanted.push_back({"arctan, middle", "fig_angle", {"middle"}, {"a_deg", "b_deg", "d0_mm"}, {none, none, none},
+        wanted.push_back({"arctan, middle",
+                          "fig_angle",
+                          {"middle"},
+                          {"a_deg", "b_deg", "d0_mm"},
+                          {none, none, none},
                           "the paper's simulated middle angles (fig. angle), refitted"});
     } else if (kind == FigureKind::zeta_r_vs_d_r) {
-        wanted.push_back({"piecewise", "fig_range", {"R_3.5cm", "R_7cm", "R_10.5cm"}, {"alpha", "beta", "dc_over_R"},
-                          {0.28, 3.13, 0.14}, "the paper's points of all three radii (fig. range), refitted"});
+        wanted.push_back({"piecewise",
+                          "fig_range",
+                          {"R_3.5cm", "R_7cm", "R_10.5cm"},
+                          {"alpha", "beta", "dc_over_R"},
+                          {0.28, 3.13, 0.14},
+                          "the paper's points of all three radii (fig. range), refitted"});
     }
 
     for (const PaperFit& w : wanted) {
         const nlohmann::json* mine = fit_named(d, w.fit);
         if (!mine) continue;  // repose has no such fit here (too few points): its note says why
-        nlohmann::json entry = {{"fit", w.fit},
-                                {"model", (*mine)["model"]},
-                                {"paper_points", w.note},
-                                {"params", nlohmann::json::array()}};
+        nlohmann::json entry = {
+            {"fit", w.fit}, {"model", (*mine)["model"]}, {"paper_points", w.note}, {"params", nlohmann::json::array()}};
         if (mine->value("degenerate", false)) {
             entry["note"] = "repose's fit is degenerate: its parameters mean nothing, none compared";
             d.fit_comparisons.push_back(entry);

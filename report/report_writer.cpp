@@ -39,7 +39,9 @@ struct Row {
 Row row_of(const nlohmann::json& v, const PointOutcome& o) {
     Row w{};
     w.label = v["label"].get<std::string>();
-    w.status = o.ok ? (o.cached ? "ok (cached)" : "ok") : o.pending ? "not finished: " + o.message : "FAILED: " + o.message;
+    w.status = o.ok        ? (o.cached ? "ok (cached)" : "ok")
+               : o.pending ? "not finished: " + o.message
+                           : "FAILED: " + o.message;
     w.endcap = number_at(v, {"theta_endcap_deg", "value"}), w.endcap_err = number_at(v, {"theta_endcap_deg", "err"});
     w.middle = number_at(v, {"theta_middle_deg", "value"}), w.middle_err = number_at(v, {"theta_middle_deg", "err"});
     w.dtheta = number_at(v, {"fit", "delta_theta_deg"}), w.dtheta_err = number_at(v, {"fit", "delta_theta_err_deg"});
@@ -379,17 +381,17 @@ void write_report(const ReportInput& in, const std::string& dir) {
             s.paragraph("Point by point: " + t.caption).table({t.columns, t.rows});
         }
         for (const auto& c : f.fit_comparisons) {
-            DocTable t{{"parameter", "repose", "paper (its points refitted)", "paper (its text)", "repose - paper",
-                        "sigma"},
-                       {}};
+            DocTable t{
+                {"parameter", "repose", "paper (its points refitted)", "paper (its text)", "repose - paper", "sigma"},
+                {}};
             auto num = [](const nlohmann::json& v) { return v.is_number() ? v.get<double>() : NAN; };
             for (const auto& p : c["params"])
                 t.rows.push_back({p["name"].get<std::string>(), pm(num(p["repose"]), num(p["repose_err"]), "%.4g"),
                                   pm(num(p["paper"]), num(p["paper_err"]), "%.4g"), fmt(num(p["paper_text"]), "%.3g"),
                                   fmt(num(p["difference"]), "%+.3g"), fmt(num(p["sigma"]), "%+.2g")});
-            std::string caption = "The paper's fit \"" + c["fit"].get<std::string>() + "\" (" +
-                                  c["model"].get<std::string>() + "), parameter by parameter; the paper's side: " +
-                                  c["paper_points"].get<std::string>();
+            std::string caption =
+                "The paper's fit \"" + c["fit"].get<std::string>() + "\" (" + c["model"].get<std::string>() +
+                "), parameter by parameter; the paper's side: " + c["paper_points"].get<std::string>();
             if (c.contains("note")) caption += ". " + c["note"].get<std::string>();
             s.paragraph(caption + ".");
             if (!t.rows.empty()) s.table(std::move(t));

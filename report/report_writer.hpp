@@ -29,8 +29,8 @@ struct ReportInput {
     double session_wall_s = 0;
     int ranks = 1, jobs = 1;
     std::string cache_dir;
-    std::string results_revision;  // of the build whose runs these are (empty: this build's)
-    bool so_far = false;           // drawn from the runs finished so far (others pending)
+    std::string results_revision;         // of the build whose runs these are (empty: this build's)
+    bool so_far = false;                  // drawn from the runs finished so far (others pending)
     std::vector<ShortcutBias> shortcuts;  // the set's shortcuts and their measured bias
 };
 

@@ -39,7 +39,8 @@ bool needs_caps(const std::string& quantity) { return quantity != "theta_middle"
 
 void check_measures(const PlannedPoint& p, const std::string& quantity, const std::string& where) {
     if (!p.scene.analysis.enabled)
-        throw ConfigError(where + ": its point " + p.label + " does not run the angle meter (analysis.enabled = false)");
+        throw ConfigError(where + ": its point " + p.label +
+                          " does not run the angle meter (analysis.enabled = false)");
     if (needs_caps(quantity) && p.scene.drum.periodic_axis)
         throw ConfigError(where + ": its point " + p.label + " is a periodic slab, which has no end caps to measure " +
                           quantity + ": expected a drum with caps or a mirrored half drum");
@@ -145,8 +146,7 @@ std::vector<ShortcutBias> shortcut_biases(const FigureSet& set, const Plan& plan
         const std::string& reference_quantity = s.reference_quantity.empty() ? s.quantity : s.reference_quantity;
         if (why.empty() && s.quantity == "zeta_anchored") {
             const std::size_t a = selected(s.anchor, plan).at(0);
-            const std::size_t ra =
-                s.reference_anchor.sweep.empty() ? a : selected(s.reference_anchor, plan).at(0);
+            const std::size_t ra = s.reference_anchor.sweep.empty() ? a : selected(s.reference_anchor, plan).at(0);
             slab_label = plan.points[a].label, reference_slab_label = plan.points[ra].label;
             if (!unusable(outcomes[a]).empty())
                 why = "its anchor " + unusable(outcomes[a]);
@@ -157,8 +157,8 @@ std::vector<ShortcutBias> shortcut_biases(const FigureSet& set, const Plan& plan
         }
         if (why.empty()) {
             const bool anchored = s.quantity == "zeta_anchored";
-            const Measured m = quantity_of(read_run_result(outcomes[i].result), s.quantity, anchored ? &slab : nullptr,
-                                           slab_label);
+            const Measured m =
+                quantity_of(read_run_result(outcomes[i].result), s.quantity, anchored ? &slab : nullptr, slab_label);
             const Measured r = quantity_of(read_run_result(reference_doc), reference_quantity,
                                            anchored ? &reference_slab : nullptr, reference_slab_label);
             b.shortcut = m.value, b.shortcut_err = m.err, b.reference = r.value, b.reference_err = r.err;
@@ -183,20 +183,23 @@ std::vector<ShortcutBias> shortcut_biases(const FigureSet& set, const Plan& plan
 }
 
 nlohmann::json shortcut_json(const ShortcutBias& b) {
-    return {{"name", b.name},
-            {"quantity", b.quantity},
-            {"unit", b.unit},
-            {"shortcut", {{"point", b.shortcut_label}, {"value", json_number(b.shortcut)}, {"err", json_number(b.shortcut_err)}}},
-            {"reference",
-             {{"point", b.reference_label}, {"value", json_number(b.reference)}, {"err", json_number(b.reference_err)}}},
-            {"bias", json_number(b.bias)},
-            {"bias_err", json_number(b.bias_err)},
-            {"sigma", json_number(b.sigma)},
-            {"state", b.state},
-            {"affects", b.affects}};
+    return {
+        {"name", b.name},
+        {"quantity", b.quantity},
+        {"unit", b.unit},
+        {"shortcut",
+         {{"point", b.shortcut_label}, {"value", json_number(b.shortcut)}, {"err", json_number(b.shortcut_err)}}},
+        {"reference",
+         {{"point", b.reference_label}, {"value", json_number(b.reference)}, {"err", json_number(b.reference_err)}}},
+        {"bias", json_number(b.bias)},
+        {"bias_err", json_number(b.bias_err)},
+        {"sigma", json_number(b.sigma)},
+        {"state", b.state},
+        {"affects", b.affects}};
 }
 
-std::vector<std::string> shortcut_notes(const FigureSpec& f, const Plan& plan, const std::vector<ShortcutBias>& biases) {
+std::vector<std::string> shortcut_notes(const FigureSpec& f, const Plan& plan,
+                                        const std::vector<ShortcutBias>& biases) {
     std::vector<std::string> notes;
     const auto pts = figure_points(f, plan);
     for (const ShortcutBias& b : biases) {

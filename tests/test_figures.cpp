@@ -396,8 +396,9 @@ TEST_CASE("figure data: points not finished yet are left out, counted apart from
     CHECK(some.points_pending == 1);
     CHECK(some.points_failed == 1);
     bool named = false;
-    for (const auto& n : some.notes) named |= n.find("not finished yet, not drawn") != std::string::npos &&
-                                              n.find("measure 40 %") != std::string::npos;
+    for (const auto& n : some.notes)
+        named |=
+            n.find("not finished yet, not drawn") != std::string::npos && n.find("measure 40 %") != std::string::npos;
     CHECK(named);
     const nlohmann::json v = point_values(plan.points[1], out[1]);
     CHECK(v["pending"] == "checkpoint: measure 40 % (1.2 of 3 s)");
@@ -409,15 +410,14 @@ namespace {
 // Three sweeps: the full model at two speeds, the shortcut (softer contacts) at one, and the
 // points that take it.
 nlohmann::json shortcut_set(const nlohmann::json& shortcut) {
-    nlohmann::json doc = tiny_set({{{"name", "full"}, {"vary", {{"drum.omega_rpm", {30, 40}}}}},
-                                   {{"name", "soft"},
-                                    {"vary", {{"drum.omega_rpm", {40}}}},
-                                    {"set", {{"contact.stiffness_n_m", 500}}}},
-                                   {{"name", "soft_small"},
-                                    {"vary", {{"grains.diameter_m", {0.0015}}}},
-                                    {"set", {{"contact.stiffness_n_m", 300}}}}},
-                                  {{{"kind", "theta_omega"}, {"sweep", "full"}, {"id", "plain"}},
-                                   {{"kind", "theta_d"}, {"sweep", {"full", "soft_small"}}, {"id", "with_soft"}}});
+    nlohmann::json doc =
+        tiny_set({{{"name", "full"}, {"vary", {{"drum.omega_rpm", {30, 40}}}}},
+                  {{"name", "soft"}, {"vary", {{"drum.omega_rpm", {40}}}}, {"set", {{"contact.stiffness_n_m", 500}}}},
+                  {{"name", "soft_small"},
+                   {"vary", {{"grains.diameter_m", {0.0015}}}},
+                   {"set", {{"contact.stiffness_n_m", 300}}}}},
+                 {{{"kind", "theta_omega"}, {"sweep", "full"}, {"id", "plain"}},
+                  {{"kind", "theta_d"}, {"sweep", {"full", "soft_small"}}, {"id", "with_soft"}}});
     doc["shortcuts"] = nlohmann::json::array({shortcut});
     return doc;
 }
