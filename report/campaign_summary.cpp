@@ -143,8 +143,16 @@ std::size_t write_campaign_summary(const std::vector<CampaignSet>& sets, const s
         for (const auto& b : st.values.value("shortcuts", nlohmann::json::array())) {
             js["shortcuts"].push_back(b);
             const bool measured = b.value("state", "") == "measured";
+            std::string quantity = b.value("quantity", "");
+            if (b.contains("pairs"))
+                quantity += " (mean of " + std::to_string(b.value("pairs_measured", 0)) + " of " +
+                            std::to_string(b["pairs"].size()) + " pairs" +
+                            (std::isfinite(num(b.value("chi2_per_pair", nlohmann::json())))
+                                 ? "; chi^2 / (n - 1) " + fmt(num(b.value("chi2_per_pair", nlohmann::json())), "%.2g")
+                                 : std::string()) +
+                            ")";
             shortcuts.rows.push_back(
-                {b.value("name", ""), b.value("quantity", ""),
+                {b.value("name", ""), quantity,
                  measured ? pm(num(b["bias"]), num(b["bias_err"])) + " " + b.value("unit", "") : b.value("state", ""),
                  fmt(num(b["sigma"]), "%+.2g")});
         }

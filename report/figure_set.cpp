@@ -193,8 +193,10 @@ ShortcutSpec parse_shortcut(const nlohmann::json& doc, const std::string& path, 
     ShortcutSpec s;
     s.name = r.string("name", "");
     if (s.name.empty()) r.fail("name", "what the shortcut is, e.g. \"softened contacts\"");
-    if (!r.has("quantity")) r.fail("quantity", "theta_endcap, theta_middle, delta_theta, zeta or zeta_anchored");
-    s.quantity = r.choice("quantity", "", {"theta_endcap", "theta_middle", "delta_theta", "zeta", "zeta_anchored"});
+    if (!r.has("quantity"))
+        r.fail("quantity", "theta_endcap, theta_middle, theta_inf, delta_theta, zeta or zeta_anchored");
+    s.quantity =
+        r.choice("quantity", "", {"theta_endcap", "theta_middle", "theta_inf", "delta_theta", "zeta", "zeta_anchored"});
     if (!r.has("shortcut")) r.fail("shortcut", "the point that takes the shortcut, {\"sweep\": NAME, \"at\": {...}}");
     s.shortcut = parse_selection(r, "shortcut", path);
     if (r.has("reference") == r.has("reference_result"))
@@ -207,11 +209,26 @@ ShortcutSpec parse_shortcut(const nlohmann::json& doc, const std::string& path, 
         if (written.empty()) r.fail("reference_result", "a result.json path");
         s.reference_result = relative_to(base_dir, written);
     }
+    // A shortcut may stand for another quantity of the full model: the slab's middle angle for
+    // the whole drum's fitted plateau (the paper's Theta_inf), the anchored zeta for the free fit.
     if (r.has("reference_quantity")) {
-        if (s.quantity != "zeta_anchored")
-            r.fail("reference_quantity", "no reference_quantity: only a zeta_anchored shortcut has one (\"zeta\")");
-        s.reference_quantity = r.choice("reference_quantity", "zeta", {"zeta", "zeta_anchored"});
-        if (s.reference_quantity == "zeta_anchored") s.reference_quantity.clear();
+        if (s.quantity == "theta_middle")
+            s.reference_quantity = r.choice("reference_quantity", "", {"theta_middle", "theta_inf"});
+        else if (s.quantity == "zeta_anchored")
+            s.reference_quantity = r.choice("reference_quantity", "", {"zeta", "zeta_anchored"});
+        else
+            r.fail("reference_quantity",
+                   "no reference_quantity: only a theta_middle shortcut (\"theta_inf\") and a zeta_anchored one "
+                   "(\"zeta\") have one");
+        if (s.reference_quantity == s.quantity) s.reference_quantity.clear();
+    }
+    if (r.has("match")) {
+        s.match = string_list(r, "match");
+        if (s.match.empty()) r.fail("match", "scene keys that pair each shortcut point with its reference point");
+        if (!s.reference_result.empty())
+            r.fail("match", "no match with a reference_result: a kept run is one point; pair points of the set");
+        if (s.quantity == "zeta_anchored")
+            r.fail("match", "no match for zeta_anchored: its anchors are one slab each; name one point");
     }
     if (s.quantity == "zeta_anchored") {
         if (!r.has("anchor")) r.fail("anchor", "for zeta_anchored, the slab whose middle angle anchors both fits");

@@ -78,14 +78,18 @@ struct PointSelection {
 // the set, or a kept run's result.json), and the sweeps whose points take the shortcut.
 struct ShortcutSpec {
     std::string name;      // what the shortcut is, in the report's words
-    std::string quantity;  // theta_endcap, theta_middle, delta_theta, zeta or zeta_anchored
-    // The reference's own quantity when it differs: "zeta" for a zeta_anchored shortcut measured
-    // against the free fit of the full model (the paper's way); empty: quantity.
+    std::string quantity;  // theta_endcap, theta_middle, theta_inf, delta_theta, zeta or zeta_anchored
+    // The reference's own quantity when it differs: "theta_inf" for a slab's middle angle
+    // measured against the full model's fitted plateau, "zeta" for a zeta_anchored shortcut
+    // measured against the full model's free fit (both the paper's way); empty: quantity.
     std::string reference_quantity;
     PointSelection shortcut, reference;
-    std::string reference_result;      // instead of reference: a kept run's result.json (path as resolved)
-    PointSelection anchor;             // zeta_anchored: the slab whose middle angle anchors the fits
-    PointSelection reference_anchor;   // zeta_anchored: the reference's own slab (empty sweep: anchor)
+    std::string reference_result;     // instead of reference: a kept run's result.json (path as resolved)
+    PointSelection anchor;            // zeta_anchored: the slab whose middle angle anchors the fits
+    PointSelection reference_anchor;  // zeta_anchored: the reference's own slab (empty sweep: anchor)
+    // Scene keys that pair several shortcut points each with its reference point (the same
+    // values of every key); empty: the shortcut and the reference are one point each.
+    std::vector<std::string> match;
     std::vector<std::string> affects;  // sweeps whose points take the shortcut
 };
 

@@ -353,12 +353,35 @@ void write_report(const ReportInput& in, const std::string& dir) {
                               b.state == "measured" ? fmt(b.bias) + " +- " + fmt(b.bias_err) + " " + b.unit : b.state,
                               fmt(b.sigma), affects});
         }
-        doc.section("Shortcuts: their bias, measured")
-            .paragraph(
-                "Each shortcut the set takes for a cheaper run, measured at one point against the model without it "
-                "(bias = with - without; the error combines both runs'). Each figure that draws a point taking a "
-                "shortcut repeats its bias in its notes.")
-            .table(std::move(t));
+        DocSection& section =
+            doc.section("Shortcuts: their bias, measured")
+                .paragraph(
+                    "Each shortcut the set takes for a cheaper run, measured at one point against the model without it "
+                    "(bias = with - without; the error combines both runs'), or at each point of a sweep against the "
+                    "point of the same values of its match keys (the bias is then their inverse-variance mean). Each "
+                    "figure that draws a point taking a shortcut repeats its bias in its notes.")
+                .table(std::move(t));
+        for (const auto& b : in.shortcuts) {
+            if (b.pairs.empty()) continue;
+            DocTable pairs{{"with it", "without it", "bias", "sigma"}, {}};
+            for (const auto& p : b.pairs)
+                pairs.rows.push_back(
+                    {p.shortcut_label +
+                         (std::isfinite(p.shortcut) ? ": " + fmt(p.shortcut) + " +- " + fmt(p.shortcut_err) : ""),
+                     p.reference_label +
+                         (std::isfinite(p.reference) ? ": " + fmt(p.reference) + " +- " + fmt(p.reference_err) : ""),
+                     p.state == "measured" ? fmt(p.bias) + " +- " + fmt(p.bias_err) + " " + b.unit : p.state,
+                     fmt(p.sigma)});
+            std::string match;
+            for (const auto& k : b.match) match += (match.empty() ? "" : ", ") + k;
+            section
+                .paragraph("\"" + b.name + "\", pair by pair (" + match + "; " + std::to_string(b.pairs_measured) +
+                           " of " + std::to_string(b.pairs.size()) + " measured" +
+                           (std::isfinite(b.chi2_per_pair) ? "; chi^2 / (n - 1) about the mean " + fmt(b.chi2_per_pair)
+                                                           : std::string()) +
+                           "):")
+                .table(std::move(pairs));
+        }
     }
     doc.section("Figures");
     for (std::size_t k = 0; k < in.figures.size(); ++k) {

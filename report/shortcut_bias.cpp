@@ -6,6 +6,7 @@
 
 #include "report/json_numbers.hpp"
 #include "report/run_result.hpp"
+#include "scene/scene_json.hpp"
 #include "scene/json_reader.hpp"
 
 namespace repose {
@@ -44,6 +45,10 @@ void check_measures(const PlannedPoint& p, const std::string& quantity, const st
     if (needs_caps(quantity) && p.scene.drum.periodic_axis)
         throw ConfigError(where + ": its point " + p.label + " is a periodic slab, which has no end caps to measure " +
                           quantity + ": expected a drum with caps or a mirrored half drum");
+    if (quantity == "theta_inf" && !p.scene.analysis.needs_profile)
+        throw ConfigError(where + ": its point " + p.label +
+                          " does not fit the profile (analysis.needs has no \"profile\"), which theta_inf is the "
+                          "plateau of");
 }
 
 struct Measured {
@@ -56,6 +61,7 @@ Measured quantity_of(const RunResult& r, const std::string& q, const RunResult* 
     Measured m;
     const ResultEstimate* e = q == "theta_endcap"   ? &r.theta_endcap_deg
                               : q == "theta_middle" ? &r.theta_middle_deg
+                              : q == "theta_inf"    ? &r.fit.theta_inf_deg
                               : q == "delta_theta"  ? &r.fit.delta_theta_deg
                               : q == "zeta"         ? &r.fit.zeta_m
                                                     : nullptr;
@@ -78,20 +84,87 @@ std::string unusable(const PointOutcome& o) {
 
 }  // namespace
 
+namespace {
+
+std::string match_text(const std::vector<std::string>& keys) {
+    std::string t;
+    for (const auto& k : keys) t += (t.empty() ? "" : ", ") + k;
+    return t;
+}
+
+// The (shortcut, reference) point pairs of a shortcut: its one point and its reference's, or,
+// with "match", each shortcut point and the one reference point with its values of the keys.
+// Refuses (ConfigError naming `where`) what does not pair exactly.
+std::vector<std::pair<std::size_t, std::size_t>> point_pairs(const ShortcutSpec& s, const Plan& plan,
+                                                             const std::string& where) {
+    if (s.match.empty()) {
+        const std::size_t i = one_point(s.shortcut, plan, where + ".shortcut");
+        const std::size_t j = one_point(s.reference, plan, where + ".reference");
+        if (i == j)
+            throw ConfigError(where + ".reference: selects the shortcut's own point (" + plan.points[i].label +
+                              "): expected the point without the shortcut");
+        return {{i, j}};
+    }
+    const auto takers = selected(s.shortcut, plan), references = selected(s.reference, plan);
+    if (takers.empty()) throw ConfigError(where + ".shortcut: " + selection_text(s.shortcut) + " selects no point");
+    std::vector<std::pair<std::size_t, std::size_t>> pairs;
+    for (std::size_t i : takers) {
+        std::vector<std::size_t> partners;
+        for (std::size_t j : references) {
+            bool same = true;
+            for (const auto& key : s.match) {
+                const nlohmann::json a = scene_value(plan.points[i], key);
+                if (a.is_null())
+                    throw ConfigError(where + ".match: \"" + key + "\" is not a key of the scene of " +
+                                      plan.points[i].label + ": expected a scene key path such as grains.diameter_m");
+                same = same && json_values_match(a, scene_value(plan.points[j], key));
+            }
+            if (same) partners.push_back(j);
+        }
+        if (partners.size() != 1)
+            throw ConfigError(where + ".reference: " + selection_text(s.reference) + " has " +
+                              std::to_string(partners.size()) + " points with the " + match_text(s.match) + " of " +
+                              plan.points[i].label + ": expected exactly one to pair it with");
+        if (partners[0] == i)
+            throw ConfigError(where + ".reference: pairs " + plan.points[i].label +
+                              " with itself: expected the point without the shortcut");
+        pairs.push_back({i, partners[0]});
+    }
+    return pairs;
+}
+
+// One pair's measurement: with - without, errors in quadrature.
+struct PairBias {
+    std::string shortcut_label, reference_label;
+    double shortcut = NAN, shortcut_err = NAN, reference = NAN, reference_err = NAN;
+    double bias = NAN, bias_err = NAN;
+    std::string state;  // "measured" or why not
+};
+
+void take_difference(PairBias& b) {
+    b.bias = b.shortcut - b.reference;
+    const double e2 = (std::isfinite(b.shortcut_err) ? b.shortcut_err * b.shortcut_err : 0) +
+                      (std::isfinite(b.reference_err) ? b.reference_err * b.reference_err : 0);
+    b.bias_err = e2 > 0 ? std::sqrt(e2) : NAN;
+    b.state = "measured";
+}
+
+}  // namespace
+
 std::vector<std::string> check_shortcuts(const FigureSet& set, const Plan& plan) {
     std::vector<std::string> warnings;
     for (std::size_t k = 0; k < set.shortcuts.size(); ++k) {
         const ShortcutSpec& s = set.shortcuts[k];
         const std::string where = "shortcuts[" + std::to_string(k) + "] (\"" + s.name + "\")";
-        const std::size_t i = one_point(s.shortcut, plan, where + ".shortcut");
-        check_measures(plan.points[i], s.quantity, where + ".shortcut");
+        const std::string& reference_quantity = s.reference_quantity.empty() ? s.quantity : s.reference_quantity;
         if (s.reference_result.empty()) {
-            const std::size_t j = one_point(s.reference, plan, where + ".reference");
-            check_measures(plan.points[j], s.quantity, where + ".reference");
-            if (i == j)
-                throw ConfigError(where + ".reference: selects the shortcut's own point (" + plan.points[i].label +
-                                  "): expected the point without the shortcut");
+            for (const auto& [i, j] : point_pairs(s, plan, where)) {
+                check_measures(plan.points[i], s.quantity, where + ".shortcut");
+                check_measures(plan.points[j], reference_quantity, where + ".reference");
+            }
         } else {
+            check_measures(plan.points[one_point(s.shortcut, plan, where + ".shortcut")], s.quantity,
+                           where + ".shortcut");
             const std::string key = where + ".reference_result = \"" + s.reference_result + "\"";
             std::error_code ec;
             if (!std::filesystem::exists(s.reference_result, ec)) {
@@ -115,75 +188,135 @@ std::vector<std::string> check_shortcuts(const FigureSet& set, const Plan& plan)
     return warnings;
 }
 
+namespace {
+
+// The bias of one pair: shortcut point i against reference point j (or the kept run's
+// document when j is npos).
+PairBias pair_bias(const ShortcutSpec& s, const Plan& plan, const std::vector<PointOutcome>& outcomes, std::size_t i,
+                   std::size_t j) {
+    PairBias b;
+    b.shortcut_label = plan.points[i].label;
+    std::string why = unusable(outcomes[i]);
+    nlohmann::json reference_doc;
+    if (j != std::size_t(-1)) {
+        b.reference_label = plan.points[j].label;
+        if (why.empty()) why = unusable(outcomes[j]).empty() ? "" : "its reference " + unusable(outcomes[j]);
+        reference_doc = outcomes[j].result;
+    } else {
+        b.reference_label = s.reference_result;
+        try {
+            reference_doc = read_json_file(s.reference_result);
+        } catch (const ConfigError& e) {
+            if (why.empty()) why = std::string("its reference result: ") + e.what();
+        }
+    }
+    // zeta_anchored: the slab of each side (the reference's is the shortcut's unless named).
+    RunResult slab, reference_slab;
+    std::string slab_label, reference_slab_label;
+    const std::string& reference_quantity = s.reference_quantity.empty() ? s.quantity : s.reference_quantity;
+    const bool anchored = s.quantity == "zeta_anchored";
+    if (why.empty() && anchored) {
+        const std::size_t a = selected(s.anchor, plan).at(0);
+        const std::size_t ra = s.reference_anchor.sweep.empty() ? a : selected(s.reference_anchor, plan).at(0);
+        slab_label = plan.points[a].label, reference_slab_label = plan.points[ra].label;
+        if (!unusable(outcomes[a]).empty())
+            why = "its anchor " + unusable(outcomes[a]);
+        else if (!unusable(outcomes[ra]).empty())
+            why = "its reference's anchor " + unusable(outcomes[ra]);
+        else
+            slab = read_run_result(outcomes[a].result), reference_slab = read_run_result(outcomes[ra].result);
+    }
+    if (why.empty()) {
+        const Measured m =
+            quantity_of(read_run_result(outcomes[i].result), s.quantity, anchored ? &slab : nullptr, slab_label);
+        const Measured r = quantity_of(read_run_result(reference_doc), reference_quantity,
+                                       anchored && reference_quantity == "zeta_anchored" ? &reference_slab : nullptr,
+                                       reference_slab_label);
+        b.shortcut = m.value, b.shortcut_err = m.err, b.reference = r.value, b.reference_err = r.err;
+        if (!std::isfinite(m.value))
+            why = "not measured: the shortcut's point: " + m.why;
+        else if (!std::isfinite(r.value))
+            why = "not measured: the reference: " + r.why;
+    }
+    if (why.empty())
+        take_difference(b);
+    else
+        b.state = why;
+    return b;
+}
+
+}  // namespace
+
 std::vector<ShortcutBias> shortcut_biases(const FigureSet& set, const Plan& plan,
                                           const std::vector<PointOutcome>& outcomes) {
     std::vector<ShortcutBias> out;
     for (const ShortcutSpec& s : set.shortcuts) {
         ShortcutBias b;
-        b.name = s.name, b.affects = s.affects;
+        b.name = s.name, b.affects = s.affects, b.match = s.match;
         b.quantity = s.quantity + (s.reference_quantity.empty() ? "" : " against " + s.reference_quantity);
         b.unit = s.quantity == "zeta" || s.quantity == "zeta_anchored" ? "cm" : "deg";
-        const std::size_t i = selected(s.shortcut, plan).at(0);  // check_shortcuts: exactly one
-        b.shortcut_label = plan.points[i].label;
-        std::string why = unusable(outcomes[i]);
-        nlohmann::json reference_doc;
-        if (s.reference_result.empty()) {
-            const std::size_t j = selected(s.reference, plan).at(0);
-            b.reference_label = plan.points[j].label;
-            if (why.empty()) why = unusable(outcomes[j]).empty() ? "" : "its reference " + unusable(outcomes[j]);
-            reference_doc = outcomes[j].result;
+        if (!s.reference_result.empty()) {
+            const PairBias one = pair_bias(s, plan, outcomes, selected(s.shortcut, plan).at(0), std::size_t(-1));
+            b.shortcut_label = one.shortcut_label, b.reference_label = one.reference_label;
+            b.shortcut = one.shortcut, b.shortcut_err = one.shortcut_err;
+            b.reference = one.reference, b.reference_err = one.reference_err;
+            b.bias = one.bias, b.bias_err = one.bias_err, b.state = one.state;
+        } else if (s.match.empty()) {
+            const auto [i, j] = point_pairs(s, plan, "shortcut \"" + s.name + "\"").at(0);  // check_shortcuts: valid
+            const PairBias one = pair_bias(s, plan, outcomes, i, j);
+            b.shortcut_label = one.shortcut_label, b.reference_label = one.reference_label;
+            b.shortcut = one.shortcut, b.shortcut_err = one.shortcut_err;
+            b.reference = one.reference, b.reference_err = one.reference_err;
+            b.bias = one.bias, b.bias_err = one.bias_err, b.state = one.state;
         } else {
-            b.reference_label = s.reference_result;
-            try {
-                reference_doc = read_json_file(s.reference_result);
-            } catch (const ConfigError& e) {
-                if (why.empty()) why = std::string("its reference result: ") + e.what();
+            // Several pairs: each bias, and their inverse-variance mean (a pair without an error
+            // bar leaves the mean unweighted). chi^2/n about the mean says whether one bias
+            // describes them all.
+            double sw = 0, swb = 0, sum = 0;
+            std::size_t n = 0, n_weighted = 0, not_yet = 0;
+            for (const auto& [i, j] : point_pairs(s, plan, "shortcut \"" + s.name + "\"")) {
+                const PairBias one = pair_bias(s, plan, outcomes, i, j);
+                b.pairs.push_back({one.shortcut_label, one.reference_label, one.shortcut, one.shortcut_err,
+                                   one.reference, one.reference_err, one.bias, one.bias_err,
+                                   std::isfinite(one.bias_err) && one.bias_err > 0 ? one.bias / one.bias_err : NAN,
+                                   one.state});
+                if (one.state != "measured") {
+                    ++not_yet;
+                    continue;
+                }
+                ++n, sum += one.bias;
+                if (std::isfinite(one.bias_err) && one.bias_err > 0) {
+                    const double w = 1 / (one.bias_err * one.bias_err);
+                    sw += w, swb += w * one.bias, ++n_weighted;
+                }
+            }
+            b.shortcut_label = std::to_string(b.pairs.size()) + " points of " + selection_text(s.shortcut);
+            b.reference_label = selection_text(s.reference) + ", paired by " + match_text(s.match);
+            if (n == 0) {
+                b.state = "not measured yet: none of its " + std::to_string(b.pairs.size()) + " pairs has finished";
+            } else {
+                b.pairs_measured = n;
+                if (n_weighted == n) {
+                    b.bias = swb / sw, b.bias_err = 1 / std::sqrt(sw);
+                    double chi2 = 0;
+                    for (const auto& p : b.pairs)
+                        if (p.state == "measured") chi2 += std::pow((p.bias - b.bias) / p.bias_err, 2);
+                    b.chi2_per_pair = n > 1 ? chi2 / double(n - 1) : NAN;
+                } else {
+                    b.bias = sum / double(n);
+                }
+                b.state = "measured";
+                if (not_yet) b.shortcut_label += " (" + std::to_string(n) + " measured so far)";
             }
         }
-        // zeta_anchored: the slab of each side (the reference's is the shortcut's unless named).
-        RunResult slab, reference_slab;
-        std::string slab_label, reference_slab_label;
-        const std::string& reference_quantity = s.reference_quantity.empty() ? s.quantity : s.reference_quantity;
-        if (why.empty() && s.quantity == "zeta_anchored") {
-            const std::size_t a = selected(s.anchor, plan).at(0);
-            const std::size_t ra = s.reference_anchor.sweep.empty() ? a : selected(s.reference_anchor, plan).at(0);
-            slab_label = plan.points[a].label, reference_slab_label = plan.points[ra].label;
-            if (!unusable(outcomes[a]).empty())
-                why = "its anchor " + unusable(outcomes[a]);
-            else if (!unusable(outcomes[ra]).empty())
-                why = "its reference's anchor " + unusable(outcomes[ra]);
-            else
-                slab = read_run_result(outcomes[a].result), reference_slab = read_run_result(outcomes[ra].result);
-        }
-        if (why.empty()) {
-            const bool anchored = s.quantity == "zeta_anchored";
-            const Measured m =
-                quantity_of(read_run_result(outcomes[i].result), s.quantity, anchored ? &slab : nullptr, slab_label);
-            const Measured r = quantity_of(read_run_result(reference_doc), reference_quantity,
-                                           anchored ? &reference_slab : nullptr, reference_slab_label);
-            b.shortcut = m.value, b.shortcut_err = m.err, b.reference = r.value, b.reference_err = r.err;
-            if (!std::isfinite(m.value))
-                why = "not measured: the shortcut's point: " + m.why;
-            else if (!std::isfinite(r.value))
-                why = "not measured: the reference: " + r.why;
-        }
-        if (why.empty()) {
-            b.bias = b.shortcut - b.reference;
-            const double e2 = (std::isfinite(b.shortcut_err) ? b.shortcut_err * b.shortcut_err : 0) +
-                              (std::isfinite(b.reference_err) ? b.reference_err * b.reference_err : 0);
-            b.bias_err = e2 > 0 ? std::sqrt(e2) : NAN;
-            b.sigma = e2 > 0 ? b.bias / b.bias_err : NAN;
-            b.state = "measured";
-        } else {
-            b.state = why;
-        }
+        if (b.state == "measured" && std::isfinite(b.bias_err) && b.bias_err > 0) b.sigma = b.bias / b.bias_err;
         out.push_back(std::move(b));
     }
     return out;
 }
 
 nlohmann::json shortcut_json(const ShortcutBias& b) {
-    return {
+    nlohmann::json j = {
         {"name", b.name},
         {"quantity", b.quantity},
         {"unit", b.unit},
@@ -196,6 +329,26 @@ nlohmann::json shortcut_json(const ShortcutBias& b) {
         {"sigma", json_number(b.sigma)},
         {"state", b.state},
         {"affects", b.affects}};
+    if (!b.match.empty()) {
+        j["match"] = b.match;
+        j["pairs_measured"] = b.pairs_measured;
+        j["chi2_per_pair"] = json_number(b.chi2_per_pair);
+        j["pairs"] = nlohmann::json::array();
+        for (const auto& p : b.pairs)
+            j["pairs"].push_back({{"shortcut",
+                                   {{"point", p.shortcut_label},
+                                    {"value", json_number(p.shortcut)},
+                                    {"err", json_number(p.shortcut_err)}}},
+                                  {"reference",
+                                   {{"point", p.reference_label},
+                                    {"value", json_number(p.reference)},
+                                    {"err", json_number(p.reference_err)}}},
+                                  {"bias", json_number(p.bias)},
+                                  {"bias_err", json_number(p.bias_err)},
+                                  {"sigma", json_number(p.sigma)},
+                                  {"state", p.state}});
+    }
+    return j;
 }
 
 std::vector<std::string> shortcut_notes(const FigureSpec& f, const Plan& plan,

@@ -8,7 +8,9 @@
 //   bias = q(shortcut) - q(reference),  bias_err = sqrt(err_shortcut^2 + err_reference^2)
 //
 // (the two runs are independent), sigma = bias / bias_err. zeta_anchored refits both profiles
-// with Theta_inf fixed at the same slab, as the zeta figures with theta_inf_from do.
+// with Theta_inf fixed at the same slab, as the zeta figures with theta_inf_from do. With
+// "match" a shortcut is measured at every point of a sweep, each against the reference point
+// of the same values of the match keys, and the bias is their inverse-variance mean.
 #pragma once
 #include <nlohmann/json.hpp>
 #include <string>
@@ -32,6 +34,18 @@ struct ShortcutBias {
     double bias = NAN, bias_err = NAN, sigma = NAN;
     std::string state;  // "measured", or why not: "not finished yet: ...", "failed: ...", "not measured: ..."
     std::vector<std::string> affects;
+    // A shortcut measured at several pairs ("match"): each pair's bias; bias is then their
+    // inverse-variance mean and chi2_per_pair the pairs' scatter about it (n - 1 degrees).
+    struct Pair {
+        std::string shortcut_label, reference_label;
+        double shortcut = NAN, shortcut_err = NAN, reference = NAN, reference_err = NAN;
+        double bias = NAN, bias_err = NAN, sigma = NAN;
+        std::string state;
+    };
+    std::vector<std::string> match;
+    std::vector<Pair> pairs;
+    std::size_t pairs_measured = 0;
+    double chi2_per_pair = NAN;
 };
 
 std::vector<ShortcutBias> shortcut_biases(const FigureSet& set, const Plan& plan,

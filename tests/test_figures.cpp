@@ -483,6 +483,80 @@ TEST_CASE("shortcuts: the bias of a shortcut is measured from its two points and
     CHECK(bz[0].unit == "cm");
     CHECK(bz[0].bias == Approx(-0.2));
     CHECK(bz[0].bias_err == Approx(0.05));
+
+    // A middle angle against the full model's fitted plateau: 33.8 +- 0.15 against Theta_inf
+    // 34.1 +- 0.2 (its middle slice, 34.6, is not what is compared).
+    nlohmann::json plateau = kSoftShortcut;
+    plateau["quantity"] = "theta_middle";
+    plateau["reference_quantity"] = "theta_inf";
+    const FigureSet fp = parse(shortcut_set(plateau));
+    std::vector<PointOutcome> op(plan.points.size());
+    for (auto& o : op) o.ok = true, o.result = result_with(40, 34.6, 0.3, 0.01, 0.001);
+    op[point_of(plan, "soft", 40)].result = result_with(40, 33.8, 0.15);
+    op[point_of(plan, "full", 40)].result["fit"]["theta_inf_deg"] = 34.1;
+    op[point_of(plan, "full", 40)].result["fit"]["theta_inf_err_deg"] = 0.2;
+    const auto bp = shortcut_biases(fp, plan, op);
+    CHECK(bp[0].quantity == "theta_middle against theta_inf");
+    CHECK(bp[0].bias == Approx(-0.3));
+    CHECK(bp[0].bias_err == Approx(0.25));
+    // Without a fitted plateau the reference gives no number, and says so.
+    op[point_of(plan, "full", 40)].result["fit"].erase("theta_inf_deg");
+    CHECK_THAT(shortcut_biases(fp, plan, op)[0].state, Contains("the reference") && Contains("theta_inf"));
+}
+
+TEST_CASE("shortcuts: matched pairs give each pair's bias and their inverse-variance mean", "[unit][figures]") {
+    // The shortcut at 30 and 40 rpm against the full model at the same speeds: biases +1 +- 0.5
+    // and +2 +- 0.5 average to +1.5 +- 0.354, chi^2 / (n - 1) = 2.
+    nlohmann::json doc = tiny_set(
+        {{{"name", "full"}, {"vary", {{"drum.omega_rpm", {30, 40}}}}},
+         {{"name", "soft"}, {"vary", {{"drum.omega_rpm", {30, 40}}}}, {"set", {{"contact.stiffness_n_m", 500}}}}},
+        {{{"kind", "theta_omega"}, {"sweep", "full"}, {"id", "plain"}}});
+    doc["shortcuts"] = nlohmann::json::array({{{"name", "softened contacts"},
+                                               {"quantity", "theta_middle"},
+                                               {"shortcut", {{"sweep", "soft"}}},
+                                               {"reference", {{"sweep", "full"}}},
+                                               {"match", {"drum.omega_rpm"}},
+                                               {"affects", "soft"}}});
+    const FigureSet fs = parse(doc);
+    const Plan plan = plan_points(fs, "r");
+    CHECK(check_figure_needs(fs, plan).empty());
+    std::vector<PointOutcome> out(plan.points.size());
+    for (auto& o : out) o.ok = true;
+    out[point_of(plan, "full", 30)].result = result_with(40, 30.0, 0.3);
+    out[point_of(plan, "soft", 30)].result = result_with(40, 31.0, 0.4);
+    out[point_of(plan, "full", 40)].result = result_with(40, 32.0, 0.4);
+    out[point_of(plan, "soft", 40)].result = result_with(40, 34.0, 0.3);
+    const auto b = shortcut_biases(fs, plan, out);
+    REQUIRE(b.size() == 1);
+    REQUIRE(b[0].pairs.size() == 2);
+    CHECK(b[0].state == "measured");
+    CHECK(b[0].pairs_measured == 2);
+    CHECK(b[0].bias == Approx(1.5));
+    CHECK(b[0].bias_err == Approx(0.5 / std::sqrt(2.0)));
+    CHECK(b[0].chi2_per_pair == Approx(2.0));
+    const nlohmann::json j = shortcut_json(b[0]);
+    CHECK(j["pairs"].size() == 2);
+    CHECK(j["pairs_measured"] == 2);
+    // One pair not finished: the mean is the other's, and the label says so.
+    out[point_of(plan, "soft", 40)] = PointOutcome{};
+    out[point_of(plan, "soft", 40)].pending = true;
+    out[point_of(plan, "soft", 40)].message = "not run yet";
+    const auto partial = shortcut_biases(fs, plan, out);
+    CHECK(partial[0].bias == Approx(1.0));
+    CHECK_THAT(partial[0].shortcut_label, Contains("1 measured so far"));
+    CHECK_THAT(partial[0].pairs[1].state, Contains("not finished yet"));
+
+    // A point without its partner, or a key the scene lacks, is refused before anything runs.
+    nlohmann::json lonely = doc;
+    lonely["sweeps"][1]["vary"]["drum.omega_rpm"] = {30, 50};
+    CHECK_THAT(error_of(lonely), Contains("shortcuts[0]") && Contains("0 points with the drum.omega_rpm") &&
+                                     Contains("expected exactly one"));
+    nlohmann::json unknown_key = doc;
+    unknown_key["shortcuts"][0]["match"] = {"drum.spin"};
+    CHECK_THAT(error_of(unknown_key), Contains("match") && Contains("drum.spin"));
+    nlohmann::json anchored = doc;
+    anchored["shortcuts"][0]["quantity"] = "zeta_anchored";
+    CHECK_THAT(error_of(anchored), Contains("match") && Contains("zeta_anchored"));
 }
 
 TEST_CASE("shortcuts: a selection of more or less than one point, or a slab for an end-cap bias, is refused",
@@ -509,6 +583,12 @@ TEST_CASE("shortcuts: a selection of more or less than one point, or a slab for 
     nlohmann::json free_fit = kSoftShortcut;
     free_fit["reference_quantity"] = "zeta";
     CHECK_THAT(error_of(shortcut_set(free_fit)), Contains("reference_quantity") && Contains("zeta_anchored"));
+    nlohmann::json slab_plateau = kSoftShortcut;
+    slab_plateau["quantity"] = "theta_middle";
+    slab_plateau["reference_quantity"] = "theta_inf";
+    nlohmann::json slab_reference = shortcut_set(slab_plateau);
+    slab_reference["sweeps"][0]["set"]["drum.axial_boundary"] = "periodic";
+    CHECK_THAT(error_of(slab_reference), Contains(".reference") && Contains("periodic slab") && Contains("theta_inf"));
 }
 
 TEST_CASE("paper data: the built-in CSVs hold the paper's series", "[unit][figures]") {
