@@ -42,6 +42,15 @@ void put_if(nlohmann::json& j, const char* key, const nlohmann::json& value) {
 
 }  // namespace
 
+ResultEstimate RunResult::quantity(const std::string& name) const {
+    if (name == "theta_endcap") return theta_endcap_deg;
+    if (name == "theta_middle") return theta_middle_deg;
+    if (name == "theta_inf") return fit.theta_inf_deg;
+    if (name == "delta_theta") return fit.delta_theta_deg;
+    if (name == "zeta") return {100 * fit.zeta_m.value, 100 * fit.zeta_m.err};
+    return {};
+}
+
 nlohmann::json run_result_json(const RunResult& r) {
     nlohmann::json out = {
         {"result_version", kResultVersion},

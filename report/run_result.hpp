@@ -104,6 +104,10 @@ struct RunResult {
         double slice_width_m = NAN;
     } window;
 
+    // A quantity the reports compare by name, in the unit they show it in (degrees; zeta in
+    // cm): theta_endcap, theta_middle, theta_inf, delta_theta or zeta. NaN for another name.
+    ResultEstimate quantity(const std::string& name) const;
+
     double particles_number() const { return particles.is_number() ? particles.get<double>() : NAN; }
     double steps_number() const { return steps.is_number() ? steps.get<double>() : NAN; }
     std::string regime_text() const { return regime.is_string() ? regime.get<std::string>() : std::string(); }

@@ -59,18 +59,14 @@ struct Measured {
 // q of one result, in the unit the report shows (deg, or cm for zeta).
 Measured quantity_of(const RunResult& r, const std::string& q, const RunResult* slab, const std::string& slab_label) {
     Measured m;
-    const ResultEstimate* e = q == "theta_endcap"   ? &r.theta_endcap_deg
-                              : q == "theta_middle" ? &r.theta_middle_deg
-                              : q == "theta_inf"    ? &r.fit.theta_inf_deg
-                              : q == "delta_theta"  ? &r.fit.delta_theta_deg
-                              : q == "zeta"         ? &r.fit.zeta_m
-                                                    : nullptr;
-    if (e) {
-        const double scale = q == "zeta" ? 100.0 : 1.0;
-        m.value = scale * e->value, m.err = scale * e->err;
-    } else if (slab) {
-        const auto [z, z_err] = anchored_zeta_m(r, *slab, slab_label, &m.why);
-        m.value = 100 * z, m.err = 100 * z_err;
+    if (q == "zeta_anchored") {
+        if (slab) {
+            const auto [z, z_err] = anchored_zeta_m(r, *slab, slab_label, &m.why);
+            m.value = 100 * z, m.err = 100 * z_err;
+        }
+    } else {
+        const ResultEstimate e = r.quantity(q);
+        m.value = e.value, m.err = e.err;
     }
     if (!std::isfinite(m.value) && m.why.empty()) m.why = "its result has no " + q;
     return m;

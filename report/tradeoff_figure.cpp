@@ -28,11 +28,8 @@ struct Measured {
 
 // A run's result.json or a window's angles.json (the same keys, through read_run_result).
 Measured quantity_of(const nlohmann::json& document, const std::string& q) {
-    const RunResult r = read_run_result(document);
-    if (q == "theta_middle") return {r.theta_middle_deg.value, r.theta_middle_deg.err};
-    if (q == "theta_endcap") return {r.theta_endcap_deg.value, r.theta_endcap_deg.err};
-    if (q == "delta_theta") return {r.fit.delta_theta_deg.value, r.fit.delta_theta_deg.err};
-    return {100 * r.fit.zeta_m.value, 100 * r.fit.zeta_m.err};  // zeta in cm
+    const ResultEstimate e = read_run_result(document).quantity(q);
+    return {e.value, e.err};
 }
 
 const char* quantity_title(const std::string& q) {
