@@ -14,6 +14,7 @@
 #include "io/atomic_file.hpp"
 #include "render/chart_file.hpp"
 #include "render/offscreen_canvas.hpp"
+#include "report/campaign_summary.hpp"
 #include "report/figure_data.hpp"
 #include "report/figure_plot.hpp"
 #include "report/figure_set.hpp"
@@ -557,6 +558,27 @@ TEST_CASE("shortcuts: matched pairs give each pair's bias and their inverse-vari
     nlohmann::json anchored = doc;
     anchored["shortcuts"][0]["quantity"] = "zeta_anchored";
     CHECK_THAT(error_of(anchored), Contains("match") && Contains("zeta_anchored"));
+}
+
+TEST_CASE("campaign summary: a shortcut measured pair by pair shows its mean and how many pairs", "[unit][figures]") {
+    ShortcutBias b;
+    b.name = "preset fast", b.quantity = "theta_middle", b.unit = "deg", b.state = "measured";
+    b.bias = -0.25, b.bias_err = 0.125, b.sigma = -2, b.match = {"grains.diameter_m"};
+    b.pairs.resize(3);
+    b.pairs_measured = 2, b.chi2_per_pair = 0.5;
+    const auto dir = test::output_dir() / "campaign_pairs";
+    std::filesystem::create_directories(dir / "set");
+    write_file_atomic((dir / "set" / "values.json").string(),
+                      nlohmann::json({{"points", nlohmann::json::array()},
+                                      {"cost", {{"points", nlohmann::json::array()}}},
+                                      {"shortcuts", {shortcut_json(b)}}})
+                          .dump());
+    write_file_atomic((dir / "set" / "report.html").string(), "<html></html>\n");
+    write_campaign_summary({{"set", (dir / "set").string()}}, dir.string());
+    std::ifstream file(dir / "campaign.md");
+    const std::string md((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+    CHECK_THAT(md, Contains("preset fast") && Contains("mean of 2 of 3 pairs") && Contains("chi^2 / (n - 1) 0.5") &&
+                       Contains("-0.25"));
 }
 
 TEST_CASE("shortcuts: a selection of more or less than one point, or a slab for an end-cap bias, is refused",
