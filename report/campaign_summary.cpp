@@ -16,6 +16,15 @@ namespace {
 
 double num(const nlohmann::json& v) { return v.is_number() ? v.get<double>() : NAN; }
 
+// A key of a set's values.json, or null where it is missing: const operator[] on a missing key
+// is undefined behaviour in nlohmann::json, and a report of another build may lack one.
+const nlohmann::json& field(const nlohmann::json& j, const char* key) {
+    static const nlohmann::json null_value;
+    if (!j.is_object()) return null_value;
+    const auto it = j.find(key);
+    return it == j.end() ? null_value : *it;
+}
+
 std::string fmt(double v, const char* f = "%.3g") { return number_text(v, f); }
 
 std::string pm(double v, double e) { return plus_minus_text(v, e, "%.4g"); }
@@ -45,7 +54,7 @@ SetState read_set(const CampaignSet& s) {
         break;
     }
     if (st.values.is_null()) return st;
-    for (const auto& p : st.values["points"]) {
+    for (const auto& p : field(st.values, "points")) {
         ++st.points;
         if (p.value("ok", false))
             ++st.finished;
@@ -54,8 +63,8 @@ SetState read_set(const CampaignSet& s) {
         else
             ++st.failed;
     }
-    for (const auto& c : st.values["cost"]["points"])
-        if (c["core_seconds"].is_number()) st.core_s += c["core_seconds"].get<double>();
+    for (const auto& c : field(field(st.values, "cost"), "points"))
+        if (field(c, "core_seconds").is_number()) st.core_s += field(c, "core_seconds").get<double>();
     return st;
 }
 
@@ -69,8 +78,9 @@ std::size_t write_campaign_summary(const std::vector<CampaignSet>& sets, const s
     for (const auto& st : states) {
         complete += st.source == "complete";
         if (!st.values.is_null())
-            for (const auto& c : st.values["cost"]["points"])
-                if (c["core_seconds"].is_number()) core_by_key[c.value("key", "")] = c["core_seconds"].get<double>();
+            for (const auto& c : field(field(st.values, "cost"), "points"))
+                if (field(c, "core_seconds").is_number())
+                    core_by_key[c.value("key", "")] = field(c, "core_seconds").get<double>();
     }
     double core_total_s = 0;
     for (const auto& [key, s] : core_by_key) core_total_s += s;
@@ -113,30 +123,31 @@ std::size_t write_campaign_summary(const std::vector<CampaignSet>& sets, const s
         DocSection& s = doc.section(st.name + " (" + st.source + ")");
         DocTable cmp{{"figure", "repose", "against the paper's", "points", "chi^2 / n", "largest |sigma|"}, {}};
         DocTable fits{{"figure", "fit", "parameter", "repose", "paper (refit)", "paper (text)", "sigma"}, {}};
-        for (const auto& f : st.values["figures"]) {
+        for (const auto& f : field(st.values, "figures")) {
             for (const auto& c : f.value("comparisons", nlohmann::json::array())) {
                 double worst = 0;
-                for (const auto& row : c["rows"])
-                    if (row["sigma"].is_number()) worst = std::max(worst, std::abs(row["sigma"].get<double>()));
-                const double n = num(c["n"]), chi2 = num(c["chi2"]);
+                for (const auto& row : field(c, "rows"))
+                    if (field(row, "sigma").is_number())
+                        worst = std::max(worst, std::abs(field(row, "sigma").get<double>()));
+                const double n = num(field(c, "n")), chi2 = num(field(c, "chi2"));
                 cmp.rows.push_back({f.value("id", ""), c.value("series", ""), c.value("paper", ""), fmt(n, "%.0f"),
                                     fmt(n > 0 ? chi2 / n : NAN, "%.3g"), fmt(n > 0 ? worst : NAN, "%.2g")});
                 js["comparisons"].push_back({{"figure", f.value("id", "")},
-                                             {"series", c["series"]},
-                                             {"paper", c["paper"]},
-                                             {"n", c["n"]},
-                                             {"chi2", c["chi2"]},
+                                             {"series", field(c, "series")},
+                                             {"paper", field(c, "paper")},
+                                             {"n", field(c, "n")},
+                                             {"chi2", field(c, "chi2")},
                                              {"largest_abs_sigma", n > 0 ? nlohmann::json(worst) : nlohmann::json()}});
             }
             for (const auto& c : f.value("fit_comparisons", nlohmann::json::array())) {
                 js["fit_comparisons"].push_back(c);
-                if (c["params"].empty())
+                if (field(c, "params").empty())
                     fits.rows.push_back({f.value("id", ""), c.value("fit", ""), "-", c.value("note", ""), "", "", ""});
-                for (const auto& p : c["params"])
+                for (const auto& p : field(c, "params"))
                     fits.rows.push_back({f.value("id", ""), c.value("fit", ""), p.value("name", ""),
-                                         pm(num(p["repose"]), num(p["repose_err"])),
-                                         pm(num(p["paper"]), num(p["paper_err"])), fmt(num(p["paper_text"])),
-                                         fmt(num(p["sigma"]), "%+.2g")});
+                                         pm(num(field(p, "repose")), num(field(p, "repose_err"))),
+                                         pm(num(field(p, "paper")), num(field(p, "paper_err"))),
+                                         fmt(num(field(p, "paper_text"))), fmt(num(field(p, "sigma")), "%+.2g")});
             }
         }
         DocTable shortcuts{{"shortcut", "quantity", "bias", "sigma"}, {}};
@@ -146,15 +157,16 @@ std::size_t write_campaign_summary(const std::vector<CampaignSet>& sets, const s
             std::string quantity = b.value("quantity", "");
             if (b.contains("pairs"))
                 quantity += " (mean of " + std::to_string(b.value("pairs_measured", 0)) + " of " +
-                            std::to_string(b["pairs"].size()) + " pairs" +
+                            std::to_string(field(b, "pairs").size()) + " pairs" +
                             (std::isfinite(num(b.value("chi2_per_pair", nlohmann::json())))
                                  ? "; chi^2 / (n - 1) " + fmt(num(b.value("chi2_per_pair", nlohmann::json())), "%.2g")
                                  : std::string()) +
                             ")";
             shortcuts.rows.push_back(
                 {b.value("name", ""), quantity,
-                 measured ? pm(num(b["bias"]), num(b["bias_err"])) + " " + b.value("unit", "") : b.value("state", ""),
-                 fmt(num(b["sigma"]), "%+.2g")});
+                 measured ? pm(num(field(b, "bias")), num(field(b, "bias_err"))) + " " + b.value("unit", "")
+                          : b.value("state", ""),
+                 fmt(num(field(b, "sigma")), "%+.2g")});
         }
         if (cmp.rows.empty() && fits.rows.empty() && shortcuts.rows.empty())
             s.paragraph("Nothing to compare with the paper yet.");

@@ -571,7 +571,7 @@ TEST_CASE("campaign summary: a shortcut measured pair by pair shows its mean and
     write_file_atomic((dir / "set" / "values.json").string(),
                       nlohmann::json({{"points", nlohmann::json::array()},
                                       {"cost", {{"points", nlohmann::json::array()}}},
-                                      {"shortcuts", {shortcut_json(b)}}})
+                                      {"shortcuts", nlohmann::json::array({shortcut_json(b)})}})
                           .dump());
     write_file_atomic((dir / "set" / "report.html").string(), "<html></html>\n");
     write_campaign_summary({{"set", (dir / "set").string()}}, dir.string());
