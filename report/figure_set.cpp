@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <set>
 
+#include "report/report_document.hpp"
 #include "scene/json_reader.hpp"
 
 namespace repose {
@@ -318,8 +319,7 @@ FigureSet parse_figure_set(const nlohmann::json& document, const std::string& so
         if (!f.theta_inf_from.empty()) named.push_back(f.theta_inf_from);
         for (const auto& s : named)
             if (!sweep_names.count(s)) {
-                std::string names;
-                for (const auto& n : sweep_names) names += (names.empty() ? "" : ", ") + n;
+                const std::string names = comma_list(sweep_names);
                 const char* key = s == f.reference        ? ".reference"
                                   : s == f.theta_inf_from ? ".theta_inf_from"
                                                           : ".sweep";
@@ -341,8 +341,7 @@ FigureSet parse_figure_set(const nlohmann::json& document, const std::string& so
             for (const auto& a : sc.affects) named.push_back({".affects", a});
             for (const auto& [key, s] : named)
                 if (!sweep_names.count(s)) {
-                    std::string names;
-                    for (const auto& n : sweep_names) names += (names.empty() ? "" : ", ") + n;
+                    const std::string names = comma_list(sweep_names);
                     throw ConfigError(path + key + " = \"" + s + "\": expected the name of a sweep (" + names + ")");
                 }
         }

@@ -346,12 +346,10 @@ void write_report(const ReportInput& in, const std::string& dir) {
             auto value = [&](double v, double e, const std::string& label) {
                 return std::isfinite(v) ? fmt(v) + " +- " + fmt(e) + " " + b.unit + " (" + label + ")" : label;
             };
-            std::string affects;
-            for (const auto& a : b.affects) affects += (affects.empty() ? "" : ", ") + a;
             t.rows.push_back({b.name, b.quantity, value(b.shortcut, b.shortcut_err, b.shortcut_label),
                               value(b.reference, b.reference_err, b.reference_label),
                               b.state == "measured" ? fmt(b.bias) + " +- " + fmt(b.bias_err) + " " + b.unit : b.state,
-                              fmt(b.sigma), affects});
+                              fmt(b.sigma), comma_list(b.affects)});
         }
         DocSection& section =
             doc.section("Shortcuts: their bias, measured")
@@ -372,11 +370,9 @@ void write_report(const ReportInput& in, const std::string& dir) {
                          (std::isfinite(p.reference) ? ": " + fmt(p.reference) + " +- " + fmt(p.reference_err) : ""),
                      p.state == "measured" ? fmt(p.bias) + " +- " + fmt(p.bias_err) + " " + b.unit : p.state,
                      fmt(p.sigma)});
-            std::string match;
-            for (const auto& k : b.match) match += (match.empty() ? "" : ", ") + k;
             section
-                .paragraph("\"" + b.name + "\", pair by pair (" + match + "; " + std::to_string(b.pairs_measured) +
-                           " of " + std::to_string(b.pairs.size()) + " measured" +
+                .paragraph("\"" + b.name + "\", pair by pair (" + comma_list(b.match) + "; " +
+                           std::to_string(b.pairs_measured) + " of " + std::to_string(b.pairs.size()) + " measured" +
                            (std::isfinite(b.chi2_per_pair) ? "; chi^2 / (n - 1) about the mean " + fmt(b.chi2_per_pair)
                                                            : std::string()) +
                            "):")

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "report/json_numbers.hpp"
+#include "report/report_document.hpp"
 #include "report/run_result.hpp"
 #include "scene/scene_json.hpp"
 #include "scene/json_reader.hpp"
@@ -78,16 +79,6 @@ std::string unusable(const PointOutcome& o) {
     return o.pending ? "not finished yet: " + o.message : "failed: " + o.message;
 }
 
-}  // namespace
-
-namespace {
-
-std::string match_text(const std::vector<std::string>& keys) {
-    std::string t;
-    for (const auto& k : keys) t += (t.empty() ? "" : ", ") + k;
-    return t;
-}
-
 // The (shortcut, reference) point pairs of a shortcut: its one point and its reference's, or,
 // with "match", each shortcut point and the one reference point with its values of the keys.
 // Refuses (ConfigError naming `where`) what does not pair exactly.
@@ -119,7 +110,7 @@ std::vector<std::pair<std::size_t, std::size_t>> point_pairs(const ShortcutSpec&
         }
         if (partners.size() != 1)
             throw ConfigError(where + ".reference: " + selection_text(s.reference) + " has " +
-                              std::to_string(partners.size()) + " points with the " + match_text(s.match) + " of " +
+                              std::to_string(partners.size()) + " points with the " + comma_list(s.match) + " of " +
                               plan.points[i].label + ": expected exactly one to pair it with");
         if (partners[0] == i)
             throw ConfigError(where + ".reference: pairs " + plan.points[i].label +
@@ -129,19 +120,15 @@ std::vector<std::pair<std::size_t, std::size_t>> point_pairs(const ShortcutSpec&
     return pairs;
 }
 
-// One pair's measurement: with - without, errors in quadrature.
-struct PairBias {
-    std::string shortcut_label, reference_label;
-    double shortcut = NAN, shortcut_err = NAN, reference = NAN, reference_err = NAN;
-    double bias = NAN, bias_err = NAN;
-    std::string state;  // "measured" or why not
-};
+using PairBias = ShortcutBias::Pair;
 
+// One pair's bias: with - without, the two runs' errors in quadrature (they are independent).
 void take_difference(PairBias& b) {
     b.bias = b.shortcut - b.reference;
     const double e2 = (std::isfinite(b.shortcut_err) ? b.shortcut_err * b.shortcut_err : 0) +
                       (std::isfinite(b.reference_err) ? b.reference_err * b.reference_err : 0);
     b.bias_err = e2 > 0 ? std::sqrt(e2) : NAN;
+    b.sigma = e2 > 0 ? b.bias / b.bias_err : NAN;
     b.state = "measured";
 }
 
@@ -251,14 +238,11 @@ std::vector<ShortcutBias> shortcut_biases(const FigureSet& set, const Plan& plan
         b.name = s.name, b.affects = s.affects, b.match = s.match;
         b.quantity = s.quantity + (s.reference_quantity.empty() ? "" : " against " + s.reference_quantity);
         b.unit = s.quantity == "zeta" || s.quantity == "zeta_anchored" ? "cm" : "deg";
-        if (!s.reference_result.empty()) {
-            const PairBias one = pair_bias(s, plan, outcomes, selected(s.shortcut, plan).at(0), std::size_t(-1));
-            b.shortcut_label = one.shortcut_label, b.reference_label = one.reference_label;
-            b.shortcut = one.shortcut, b.shortcut_err = one.shortcut_err;
-            b.reference = one.reference, b.reference_err = one.reference_err;
-            b.bias = one.bias, b.bias_err = one.bias_err, b.state = one.state;
-        } else if (s.match.empty()) {
-            const auto [i, j] = point_pairs(s, plan, "shortcut \"" + s.name + "\"").at(0);  // check_shortcuts: valid
+        if (s.match.empty()) {  // one point against one point or a kept run (check_shortcuts: valid)
+            const std::size_t i = selected(s.shortcut, plan).at(0);
+            const std::size_t j = s.reference_result.empty()
+                                      ? point_pairs(s, plan, "shortcut \"" + s.name + "\"").at(0).second
+                                      : std::size_t(-1);
             const PairBias one = pair_bias(s, plan, outcomes, i, j);
             b.shortcut_label = one.shortcut_label, b.reference_label = one.reference_label;
             b.shortcut = one.shortcut, b.shortcut_err = one.shortcut_err;
@@ -271,11 +255,8 @@ std::vector<ShortcutBias> shortcut_biases(const FigureSet& set, const Plan& plan
             double sw = 0, swb = 0, sum = 0;
             std::size_t n = 0, n_weighted = 0, not_yet = 0;
             for (const auto& [i, j] : point_pairs(s, plan, "shortcut \"" + s.name + "\"")) {
-                const PairBias one = pair_bias(s, plan, outcomes, i, j);
-                b.pairs.push_back({one.shortcut_label, one.reference_label, one.shortcut, one.shortcut_err,
-                                   one.reference, one.reference_err, one.bias, one.bias_err,
-                                   std::isfinite(one.bias_err) && one.bias_err > 0 ? one.bias / one.bias_err : NAN,
-                                   one.state});
+                b.pairs.push_back(pair_bias(s, plan, outcomes, i, j));
+                const PairBias& one = b.pairs.back();
                 if (one.state != "measured") {
                     ++not_yet;
                     continue;
@@ -287,7 +268,7 @@ std::vector<ShortcutBias> shortcut_biases(const FigureSet& set, const Plan& plan
                 }
             }
             b.shortcut_label = std::to_string(b.pairs.size()) + " points of " + selection_text(s.shortcut);
-            b.reference_label = selection_text(s.reference) + ", paired by " + match_text(s.match);
+            b.reference_label = selection_text(s.reference) + ", paired by " + comma_list(s.match);
             if (n == 0) {
                 b.state = "not measured yet: none of its " + std::to_string(b.pairs.size()) + " pairs has finished";
             } else {
