@@ -27,7 +27,7 @@ const nlohmann::json& field(const nlohmann::json& j, const char* key) {
 
 std::string fmt(double v, const char* f = "%.3g") { return number_text(v, f); }
 
-std::string pm(double v, double e) { return plus_minus_text(v, e, "%.4g"); }
+std::string pm(double v, double e) { return measured_text(v, e); }
 
 struct SetState {
     std::string name, source;  // source: "complete", "so far", "not drawn yet"
@@ -162,11 +162,13 @@ std::size_t write_campaign_summary(const std::vector<CampaignSet>& sets, const s
                                  ? "; chi^2 / (n - 1) " + fmt(num(b.value("chi2_per_pair", nlohmann::json())), "%.2g")
                                  : std::string()) +
                             ")";
-            shortcuts.rows.push_back(
-                {b.value("name", ""), quantity,
-                 measured ? pm(num(field(b, "bias")), num(field(b, "bias_err"))) + " " + b.value("unit", "")
-                          : b.value("state", ""),
-                 fmt(num(field(b, "sigma")), "%+.2g")});
+            const std::string caution = b.value("caution", "");
+            shortcuts.rows.push_back({b.value("name", ""), quantity,
+                                      measured ? measured_text(num(field(b, "bias")), num(field(b, "bias_err")), true) +
+                                                     " " + b.value("unit", "") +
+                                                     (caution.empty() ? "" : " (" + caution + ")")
+                                               : b.value("state", ""),
+                                      fmt(num(field(b, "sigma")), "%+.2g")});
         }
         if (cmp.rows.empty() && fits.rows.empty() && shortcuts.rows.empty())
             s.paragraph("Nothing to compare with the paper yet.");

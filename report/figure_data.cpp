@@ -45,13 +45,6 @@ ValueErr zeta_of(const RunResult& r, std::string* why) {
     return v;
 }
 
-// The angle meter's regimes: "flat" and "S-shaped" surfaces have a dynamic angle of repose;
-// "ill-defined" (too few grains across) and "centrifugal" (no free surface) do not.
-bool usable_regime(const RunResult& r) {
-    const std::string regime = r.regime_text();
-    return regime != "ill-defined" && regime != "centrifugal";
-}
-
 const char* x_title_of(FigureKind k) {
     switch (k) {
         case FigureKind::theta_omega: return "Omega (rpm)";
@@ -553,7 +546,7 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
             const double x = x_of(f.kind, plan.points[i]);
             const RunResult r = read_run_result(outcomes[i].result);
             const ValueErr e = value_of(r.theta_endcap_deg), m = value_of(r.theta_middle_deg);
-            const bool fit_ok = usable_regime(r);
+            const bool fit_ok = r.has_dynamic_angle();
             // A point stands for what its scene asks to measure: a shortened half drum run for
             // its end cap does not stand for the middle of the drum, nor a slab for an end cap.
             const AnalysisSpec& asked = plan.points[i].scene.analysis;
@@ -615,8 +608,8 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
             it->second.x.push_back(x_of(f.kind, p));
             it->second.y.push_back(z.value / scale);
             it->second.err.push_back(std::isfinite(z.err) ? z.err / scale : NAN);
-            it->second.in_fit.push_back(usable_regime(result));
-            if (!usable_regime(result))
+            it->second.in_fit.push_back(result.has_dynamic_angle());
+            if (!result.has_dynamic_angle())
                 d.notes.push_back(p.label + ": regime \"" + result.regime_text() + "\": drawn, left out of the fits");
         }
         for (auto& [r, s] : by_r) d.series.push_back(s);

@@ -1,5 +1,6 @@
 #include "report_document.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -17,6 +18,19 @@ std::string number_text(double v, const char* format) {
 std::string plus_minus_text(double v, double e, const char* format) {
     if (!std::isfinite(v)) return "-";
     return number_text(v, format) + (std::isfinite(e) ? " ± " + number_text(e, format) : std::string());
+}
+
+std::string measured_text(double v, double e, bool sign) {
+    if (!std::isfinite(v)) return "-";
+    if (!std::isfinite(e) || e <= 0) return plus_minus_text(v, e, sign ? "%+.4g" : "%.4g");
+    // The decimal place of the error's second significant digit, kept within printf's range.
+    const int decimals = std::clamp(1 - int(std::floor(std::log10(e))), 0, 12);
+    char value[64], error[64];
+    // A value that rounds to zero prints without a sign ("0.00", not "-0.00").
+    const bool zero = std::abs(v) < 0.5 * std::pow(10.0, -decimals);
+    std::snprintf(value, sizeof value, sign && !zero ? "%+.*f" : "%.*f", decimals, zero ? 0.0 : v);
+    std::snprintf(error, sizeof error, "%.*f", decimals, e);
+    return std::string(value) + " ± " + error;
 }
 
 std::string html_escape(const std::string& s) {

@@ -48,6 +48,10 @@ std::string to_html(const ReportDocument& doc);
 // not finite), value +- error, HTML and Markdown-table escaping, the time of writing.
 std::string number_text(double v, const char* format);
 std::string plus_minus_text(double v, double e, const char* format);
+// A measurement as it is quoted: the error to 2 significant digits and the value to the same
+// decimal place ("-0.36 ± 0.43", "33.8 ± 3.6"); "%.4g" for both when the error is not finite
+// or not positive. `sign`: a + before a positive value (a bias, a difference).
+std::string measured_text(double v, double e, bool sign = false);
 std::string html_escape(const std::string& s);
 std::string markdown_cell(const std::string& s);
 std::string utc_now();

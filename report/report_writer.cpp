@@ -93,7 +93,7 @@ std::string fit_params_text(const nlohmann::json& fit) {
     for (auto it = fit["params"].begin(); it != fit["params"].end(); ++it) {
         const double v = it.value()["value"].is_number() ? it.value()["value"].get<double>() : NAN;
         const double e = it.value()["err"].is_number() ? it.value()["err"].get<double>() : NAN;
-        s += (s.empty() ? "" : ", ") + it.key() + " = " + pm(v, e, "%.4g");
+        s += (s.empty() ? "" : ", ") + it.key() + " = " + measured_text(v, e);
     }
     return s;
 }
@@ -118,8 +118,8 @@ ComparisonText comparison_text(const nlohmann::json& c, const std::string& x_tit
         const double x = number_at(r, {"x"}), xp = number_at(r, {"x_paper"});
         std::string xs = fmt(x, "%.4g");
         if (std::abs(x - xp) > 1e-9 * std::abs(xp)) xs += " (paper " + fmt(xp, "%.4g") + ")";
-        t.rows.push_back({xs, pm(number_at(r, {"paper"}), number_at(r, {"paper_err"}), "%.4g"),
-                          pm(number_at(r, {"repose"}), number_at(r, {"repose_err"}), "%.4g"),
+        t.rows.push_back({xs, measured_text(number_at(r, {"paper"}), number_at(r, {"paper_err"})),
+                          measured_text(number_at(r, {"repose"}), number_at(r, {"repose_err"})),
                           fmt(number_at(r, {"difference"}), "%+.3g"), fmt(number_at(r, {"sigma"}), "%+.2f")});
     }
     return t;
@@ -341,23 +341,31 @@ void write_report(const ReportInput& in, const std::string& dir) {
                 "reference row shows its own values.")
             .table({summary_table.columns, summary_table.rows});
     if (!in.shortcuts.empty()) {
+        // A bias as it is quoted, with the caution of an angle that is not a dynamic angle of
+        // repose beside it.
+        auto bias_text = [](const std::string& state, double bias, double err, const std::string& unit,
+                            const std::string& caution) {
+            if (state != "measured") return state;
+            return measured_text(bias, err, true) + " " + unit + (caution.empty() ? "" : " (" + caution + ")");
+        };
         DocTable t{{"shortcut", "quantity", "with it", "without it", "bias", "sigma", "points that take it"}, {}};
         for (const auto& b : in.shortcuts) {
             auto value = [&](double v, double e, const std::string& label) {
-                return std::isfinite(v) ? fmt(v) + " +- " + fmt(e) + " " + b.unit + " (" + label + ")" : label;
+                return std::isfinite(v) ? measured_text(v, e) + " " + b.unit + " (" + label + ")" : label;
             };
             t.rows.push_back({b.name, b.quantity, value(b.shortcut, b.shortcut_err, b.shortcut_label),
                               value(b.reference, b.reference_err, b.reference_label),
-                              b.state == "measured" ? fmt(b.bias) + " +- " + fmt(b.bias_err) + " " + b.unit : b.state,
-                              fmt(b.sigma), comma_list(b.affects)});
+                              bias_text(b.state, b.bias, b.bias_err, b.unit, b.caution), fmt(b.sigma, "%+.2g"),
+                              comma_list(b.affects)});
         }
         DocSection& section =
             doc.section("Shortcuts: their bias, measured")
                 .paragraph(
                     "Each shortcut the set takes for a cheaper run, measured at one point against the model without it "
                     "(bias = with - without; the error combines both runs'), or at each point of a sweep against the "
-                    "point of the same values of its match keys (the bias is then their inverse-variance mean). Each "
-                    "figure that draws a point taking a shortcut repeats its bias in its notes.")
+                    "point of the same values of its match keys (the bias is then their inverse-variance mean, without "
+                    "the pairs whose angle is not a dynamic angle of repose). Each figure that draws a point taking a "
+                    "shortcut repeats its bias in its notes.")
                 .table(std::move(t));
         for (const auto& b : in.shortcuts) {
             if (b.pairs.empty()) continue;
@@ -365,14 +373,16 @@ void write_report(const ReportInput& in, const std::string& dir) {
             for (const auto& p : b.pairs)
                 pairs.rows.push_back(
                     {p.shortcut_label +
-                         (std::isfinite(p.shortcut) ? ": " + fmt(p.shortcut) + " +- " + fmt(p.shortcut_err) : ""),
+                         (std::isfinite(p.shortcut) ? ": " + measured_text(p.shortcut, p.shortcut_err) : ""),
                      p.reference_label +
-                         (std::isfinite(p.reference) ? ": " + fmt(p.reference) + " +- " + fmt(p.reference_err) : ""),
-                     p.state == "measured" ? fmt(p.bias) + " +- " + fmt(p.bias_err) + " " + b.unit : p.state,
-                     fmt(p.sigma)});
+                         (std::isfinite(p.reference) ? ": " + measured_text(p.reference, p.reference_err) : ""),
+                     bias_text(p.state, p.bias, p.bias_err, b.unit, p.caution) +
+                         (p.caution.empty() || p.state != "measured" ? "" : "; not in the mean"),
+                     fmt(p.sigma, "%+.2g")});
             section
                 .paragraph("\"" + b.name + "\", pair by pair (" + comma_list(b.match) + "; " +
-                           std::to_string(b.pairs_measured) + " of " + std::to_string(b.pairs.size()) + " measured" +
+                           std::to_string(b.pairs_measured) + " of " + std::to_string(b.pairs.size()) + " in the mean" +
+                           (b.pairs_left_out ? ", " + std::to_string(b.pairs_left_out) + " left out" : std::string()) +
                            (std::isfinite(b.chi2_per_pair) ? "; chi^2 / (n - 1) about the mean " + fmt(b.chi2_per_pair)
                                                            : std::string()) +
                            "):")
@@ -405,9 +415,10 @@ void write_report(const ReportInput& in, const std::string& dir) {
                 {}};
             auto num = [](const nlohmann::json& v) { return v.is_number() ? v.get<double>() : NAN; };
             for (const auto& p : c["params"])
-                t.rows.push_back({p["name"].get<std::string>(), pm(num(p["repose"]), num(p["repose_err"]), "%.4g"),
-                                  pm(num(p["paper"]), num(p["paper_err"]), "%.4g"), fmt(num(p["paper_text"]), "%.3g"),
-                                  fmt(num(p["difference"]), "%+.3g"), fmt(num(p["sigma"]), "%+.2g")});
+                t.rows.push_back({p["name"].get<std::string>(), measured_text(num(p["repose"]), num(p["repose_err"])),
+                                  measured_text(num(p["paper"]), num(p["paper_err"])),
+                                  fmt(num(p["paper_text"]), "%.3g"), fmt(num(p["difference"]), "%+.3g"),
+                                  fmt(num(p["sigma"]), "%+.2g")});
             std::string caption =
                 "The paper's fit \"" + c["fit"].get<std::string>() + "\" (" + c["model"].get<std::string>() +
                 "), parameter by parameter; the paper's side: " + c["paper_points"].get<std::string>();

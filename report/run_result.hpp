@@ -111,6 +111,12 @@ struct RunResult {
     double particles_number() const { return particles.is_number() ? particles.get<double>() : NAN; }
     double steps_number() const { return steps.is_number() ? steps.get<double>() : NAN; }
     std::string regime_text() const { return regime.is_string() ? regime.get<std::string>() : std::string(); }
+    // The angle meter's regimes: "flat" and "S-shaped" surfaces have a dynamic angle of repose;
+    // "ill-defined" (too few grains across) and "centrifugal" (no free surface) do not.
+    bool has_dynamic_angle() const {
+        const std::string r = regime_text();
+        return r != "ill-defined" && r != "centrifugal";
+    }
 };
 
 // result.json's document for `result`: its sections and typed observed, outputs and cost, at

@@ -210,12 +210,18 @@ PairBias pair_bias(const ShortcutSpec& s, const Plan& plan, const std::vector<Po
             slab = read_run_result(outcomes[a].result), reference_slab = read_run_result(outcomes[ra].result);
     }
     if (why.empty()) {
-        const Measured m =
-            quantity_of(read_run_result(outcomes[i].result), s.quantity, anchored ? &slab : nullptr, slab_label);
-        const Measured r = quantity_of(read_run_result(reference_doc), reference_quantity,
+        const RunResult with = read_run_result(outcomes[i].result), without = read_run_result(reference_doc);
+        const Measured m = quantity_of(with, s.quantity, anchored ? &slab : nullptr, slab_label);
+        const Measured r = quantity_of(without, reference_quantity,
                                        anchored && reference_quantity == "zeta_anchored" ? &reference_slab : nullptr,
                                        reference_slab_label);
         b.shortcut = m.value, b.shortcut_err = m.err, b.reference = r.value, b.reference_err = r.err;
+        std::vector<std::string> not_repose;
+        if (!with.has_dynamic_angle()) not_repose.push_back("the shortcut's point is " + with.regime_text());
+        if (!without.has_dynamic_angle()) not_repose.push_back("its reference is " + without.regime_text());
+        if (!not_repose.empty())
+            b.caution =
+                comma_list(not_repose) + ": not a dynamic angle of repose, so this bias is not one of the model";
         if (!std::isfinite(m.value))
             why = "not measured: the shortcut's point: " + m.why;
         else if (!std::isfinite(r.value))
@@ -247,7 +253,7 @@ std::vector<ShortcutBias> shortcut_biases(const FigureSet& set, const Plan& plan
             b.shortcut_label = one.shortcut_label, b.reference_label = one.reference_label;
             b.shortcut = one.shortcut, b.shortcut_err = one.shortcut_err;
             b.reference = one.reference, b.reference_err = one.reference_err;
-            b.bias = one.bias, b.bias_err = one.bias_err, b.state = one.state;
+            b.bias = one.bias, b.bias_err = one.bias_err, b.state = one.state, b.caution = one.caution;
         } else {
             // Several pairs: each bias, and their inverse-variance mean (a pair without an error
             // bar leaves the mean unweighted). chi^2/n about the mean says whether one bias
@@ -261,6 +267,10 @@ std::vector<ShortcutBias> shortcut_biases(const FigureSet& set, const Plan& plan
                     ++not_yet;
                     continue;
                 }
+                if (!one.caution.empty()) {
+                    ++b.pairs_left_out;
+                    continue;
+                }
                 ++n, sum += one.bias;
                 if (std::isfinite(one.bias_err) && one.bias_err > 0) {
                     const double w = 1 / (one.bias_err * one.bias_err);
@@ -269,7 +279,12 @@ std::vector<ShortcutBias> shortcut_biases(const FigureSet& set, const Plan& plan
             }
             b.shortcut_label = std::to_string(b.pairs.size()) + " points of " + selection_text(s.shortcut);
             b.reference_label = selection_text(s.reference) + ", paired by " + comma_list(s.match);
-            if (n == 0) {
+            if (b.pairs_left_out)
+                b.caution = std::to_string(b.pairs_left_out) + " measured pair" + (b.pairs_left_out > 1 ? "s" : "") +
+                            " left out of the mean: not a dynamic angle of repose (ill-defined or centrifugal)";
+            if (n == 0 && b.pairs_left_out) {
+                b.state = "not measured: every finished pair is left out (" + b.caution + ")";
+            } else if (n == 0) {
                 b.state = "not measured yet: none of its " + std::to_string(b.pairs.size()) + " pairs has finished";
             } else {
                 b.pairs_measured = n;
@@ -277,7 +292,8 @@ std::vector<ShortcutBias> shortcut_biases(const FigureSet& set, const Plan& plan
                     b.bias = swb / sw, b.bias_err = 1 / std::sqrt(sw);
                     double chi2 = 0;
                     for (const auto& p : b.pairs)
-                        if (p.state == "measured") chi2 += std::pow((p.bias - b.bias) / p.bias_err, 2);
+                        if (p.state == "measured" && p.caution.empty())
+                            chi2 += std::pow((p.bias - b.bias) / p.bias_err, 2);
                     b.chi2_per_pair = n > 1 ? chi2 / double(n - 1) : NAN;
                 } else {
                     b.bias = sum / double(n);
@@ -306,9 +322,11 @@ nlohmann::json shortcut_json(const ShortcutBias& b) {
         {"sigma", json_number(b.sigma)},
         {"state", b.state},
         {"affects", b.affects}};
+    if (!b.caution.empty()) j["caution"] = b.caution;
     if (!b.match.empty()) {
         j["match"] = b.match;
         j["pairs_measured"] = b.pairs_measured;
+        j["pairs_left_out"] = b.pairs_left_out;
         j["chi2_per_pair"] = json_number(b.chi2_per_pair);
         j["pairs"] = nlohmann::json::array();
         for (const auto& p : b.pairs)
@@ -324,6 +342,8 @@ nlohmann::json shortcut_json(const ShortcutBias& b) {
                                   {"bias_err", json_number(p.bias_err)},
                                   {"sigma", json_number(p.sigma)},
                                   {"state", p.state}});
+        for (std::size_t k = 0; k < b.pairs.size(); ++k)
+            if (!b.pairs[k].caution.empty()) j["pairs"][k]["caution"] = b.pairs[k].caution;
     }
     return j;
 }
@@ -349,6 +369,7 @@ std::vector<std::string> shortcut_notes(const FigureSpec& f, const Plan& plan,
                            (b.state == "measured" ? std::string(text) + ", measured at " + b.shortcut_label +
                                                         " against " + b.reference_label
                                                   : "not measured yet (" + b.state + ")");
+        if (b.state == "measured" && !b.caution.empty()) note += " (" + b.caution + ")";
         notes.push_back(note);
     }
     return notes;

@@ -33,6 +33,10 @@ struct ShortcutBias {
     double shortcut = NAN, shortcut_err = NAN, reference = NAN, reference_err = NAN;
     double bias = NAN, bias_err = NAN, sigma = NAN;
     std::string state;  // "measured", or why not: "not finished yet: ...", "failed: ...", "not measured: ..."
+    // Set when a measured side's angle is not a dynamic angle of repose (its regime is
+    // "ill-defined" or "centrifugal"): the number stands, with this beside it, and a pair with
+    // one is left out of a match's mean, as the figures leave such points out of their fits.
+    std::string caution;
     std::vector<std::string> affects;
     // A shortcut measured at several pairs ("match"): each pair's bias; bias is then their
     // inverse-variance mean and chi2_per_pair the pairs' scatter about it (n - 1 degrees).
@@ -40,11 +44,12 @@ struct ShortcutBias {
         std::string shortcut_label, reference_label;
         double shortcut = NAN, shortcut_err = NAN, reference = NAN, reference_err = NAN;
         double bias = NAN, bias_err = NAN, sigma = NAN;
-        std::string state;
+        std::string state, caution;
     };
     std::vector<std::string> match;
     std::vector<Pair> pairs;
-    std::size_t pairs_measured = 0;
+    std::size_t pairs_measured = 0;  // in the mean: measured, without a caution
+    std::size_t pairs_left_out = 0;  // measured, left out of the mean for their caution
     double chi2_per_pair = NAN;
 };
 

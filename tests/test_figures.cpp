@@ -21,6 +21,7 @@
 #include "report/measured_presets.hpp"
 #include "report/paper_data.hpp"
 #include "report/point_plan.hpp"
+#include "report/report_document.hpp"
 #include "report/report_writer.hpp"
 #include "report/shortcut_bias.hpp"
 
@@ -472,6 +473,17 @@ TEST_CASE("shortcuts: the bias of a shortcut is measured from its two points and
     CHECK_THAT(pending[0].state, Contains("not finished yet"));
     CHECK_THAT(shortcut_notes(fs.figures[1], plan, pending)[0], Contains("not measured yet"));
 
+    // One shortcut whose reference is ill-defined: the number stands, with the caution beside it.
+    out[point_of(plan, "full", 40)] = PointOutcome{};
+    out[point_of(plan, "full", 40)].ok = true;
+    out[point_of(plan, "full", 40)].result = result_with(40.0, 30, 0.4);
+    out[point_of(plan, "full", 40)].result["regime"] = "ill-defined";
+    const auto cautious = shortcut_biases(fs, plan, out);
+    CHECK(cautious[0].bias == Approx(1.0));
+    CHECK_THAT(cautious[0].caution, Contains("its reference is ill-defined"));
+    CHECK_THAT(shortcut_notes(fs.figures[1], plan, cautious)[0], Contains("not a dynamic angle of repose"));
+    CHECK(shortcut_json(cautious[0])["caution"].is_string());
+
     // zeta in cm: 1.0 against 1.2 cm.
     nlohmann::json zeta = kSoftShortcut;
     zeta["quantity"] = "zeta";
@@ -503,6 +515,18 @@ TEST_CASE("shortcuts: the bias of a shortcut is measured from its two points and
     // Without a fitted plateau the reference gives no number, and says so.
     op[point_of(plan, "full", 40)].result["fit"].erase("theta_inf_deg");
     CHECK_THAT(shortcut_biases(fp, plan, op)[0].state, Contains("the reference") && Contains("theta_inf"));
+}
+
+TEST_CASE("report cells quote a measurement to the error's two significant digits", "[unit][figures]") {
+    CHECK(measured_text(-0.3582, 0.4331) == "-0.36 ± 0.43");
+    CHECK(measured_text(33.78, 3.621) == "33.8 ± 3.6");
+    CHECK(measured_text(30.76, 0.7176) == "30.76 ± 0.72");
+    CHECK(measured_text(0.1234, 0.2649, true) == "+0.12 ± 0.26");
+    CHECK(measured_text(-0.001, 0.16, true) == "0.00 ± 0.16");  // no sign on a value that rounds to zero
+    CHECK(measured_text(1234.0, 150.0) == "1234 ± 150");
+    CHECK(measured_text(31.26, 0.06185) == "31.260 ± 0.062");
+    CHECK(measured_text(2.5, NAN) == "2.5");
+    CHECK(measured_text(NAN, 0.1) == "-");
 }
 
 TEST_CASE("shortcuts: matched pairs give each pair's bias and their inverse-variance mean", "[unit][figures]") {
@@ -546,6 +570,27 @@ TEST_CASE("shortcuts: matched pairs give each pair's bias and their inverse-vari
     CHECK(partial[0].bias == Approx(1.0));
     CHECK_THAT(partial[0].shortcut_label, Contains("1 measured so far"));
     CHECK_THAT(partial[0].pairs[1].state, Contains("not finished yet"));
+
+    // A pair whose angle is not a dynamic angle of repose (regime "ill-defined", as at R/d = 5)
+    // keeps its number and a caution, and stays out of the mean, as such points stay out of fits.
+    out[point_of(plan, "soft", 40)] = PointOutcome{};
+    out[point_of(plan, "soft", 40)].ok = true;
+    out[point_of(plan, "soft", 40)].result = result_with(40, 34.0, 0.3);
+    out[point_of(plan, "soft", 40)].result["regime"] = "ill-defined";
+    const auto cautious = shortcut_biases(fs, plan, out);
+    CHECK(cautious[0].state == "measured");
+    CHECK(cautious[0].bias == Approx(1.0));
+    CHECK(cautious[0].pairs_measured == 1);
+    CHECK(cautious[0].pairs_left_out == 1);
+    CHECK(cautious[0].pairs[1].bias == Approx(2.0));
+    CHECK_THAT(cautious[0].pairs[1].caution, Contains("shortcut's point is ill-defined"));
+    CHECK_THAT(cautious[0].caution, Contains("1 measured pair left out"));
+    CHECK(shortcut_json(cautious[0])["pairs"][1]["caution"].is_string());
+    // Both pairs so: no mean, and the state says why.
+    out[point_of(plan, "full", 30)].result["regime"] = "centrifugal";
+    const auto none = shortcut_biases(fs, plan, out);
+    CHECK_FALSE(std::isfinite(none[0].bias));
+    CHECK_THAT(none[0].state, Contains("every finished pair is left out"));
 
     // A point without its partner, or a key the scene lacks, is refused before anything runs.
     nlohmann::json lonely = doc;
