@@ -114,7 +114,7 @@ configure_file(report/paper_data_embedded.cpp.in ${CMAKE_BINARY_DIR}/generated/p
 # so that the set's fuzz target builds without the renderer.
 add_library(repose_report_data STATIC
   report/figure_set.cpp report/point_plan.cpp report/paper_data.cpp ${CMAKE_BINARY_DIR}/generated/paper_data_embedded.cpp
-  report/figure_data.cpp report/tradeoff_figure.cpp report/shortcut_bias.cpp report/paper_fits.cpp report/measured_presets.cpp report/cached_result.cpp report/run_result.cpp)
+  report/figure_data.cpp report/tradeoff_figure.cpp report/shortcut_bias.cpp report/repeat_scatter.cpp report/paper_fits.cpp report/measured_presets.cpp report/cached_result.cpp report/run_result.cpp)
 target_include_directories(repose_report_data PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(repose_report_data PUBLIC repose_analysis repose_scene repose_engine)
 add_dependencies(repose_report_data repose_version)

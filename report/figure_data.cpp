@@ -8,12 +8,14 @@
 #include "analysis/curve_fits.hpp"
 #include "analysis/profile_fit.hpp"
 #include "analysis/theory.hpp"
+#include "report/repeat_scatter.hpp"
 #include "scene/json_reader.hpp"
 #include "scene/scene_json.hpp"
 #include "report/json_numbers.hpp"
 #include "report/run_result.hpp"
 #include "analysis/anchored_profile_fit.hpp"
 #include "report/paper_data.hpp"
+#include "report/repeat_scatter.hpp"
 #include "report/shortcut_bias.hpp"
 
 namespace repose {
@@ -405,6 +407,7 @@ std::vector<std::string> check_figure_needs(const FigureSet& set, const Plan& pl
                                ", so it shows one x");
     }
     for (auto& w : check_shortcuts(set, plan)) warnings.push_back(std::move(w));
+    check_repeats(set, plan);
     return warnings;
 }
 

@@ -251,6 +251,22 @@ ShortcutSpec parse_shortcut(const nlohmann::json& doc, const std::string& path, 
     return s;
 }
 
+RepeatSpec parse_repeat(const nlohmann::json& doc, const std::string& path) {
+    if (!doc.is_object())
+        throw ConfigError(path + " = " + describe_value(doc) +
+                          ": expected a repeat object {\"name\": ..., \"quantity\": ..., \"sweep\": [...]}");
+    JsonReader r(doc, path);
+    RepeatSpec s;
+    s.name = r.string("name", "");
+    if (s.name.empty()) r.fail("name", "what is repeated, e.g. \"the fast slab at 2.5 mm, 8 seeds\"");
+    if (!r.has("quantity")) r.fail("quantity", "theta_endcap, theta_middle, theta_inf, delta_theta or zeta");
+    s.quantity = r.choice("quantity", "", {"theta_endcap", "theta_middle", "theta_inf", "delta_theta", "zeta"});
+    s.sweeps = string_list(r, "sweep");
+    if (s.sweeps.empty()) r.fail("sweep", "the sweep(s) whose points are one scene under several seeds");
+    r.reject_unknown_keys();
+    return s;
+}
+
 }  // namespace
 
 const char* figure_kind_name(FigureKind kind) {
@@ -344,6 +360,18 @@ FigureSet parse_figure_set(const nlohmann::json& document, const std::string& so
                     const std::string names = comma_list(sweep_names);
                     throw ConfigError(path + key + " = \"" + s + "\": expected the name of a sweep (" + names + ")");
                 }
+        }
+    }
+    if (r.has("repeats")) {
+        const auto& repeats = r.raw("repeats");
+        if (!repeats.is_array()) r.fail("repeats", "a list of scenes run under several seeds");
+        for (std::size_t k = 0; k < repeats.size(); ++k) {
+            const std::string path = "repeats[" + std::to_string(k) + "]";
+            fs.repeats.push_back(parse_repeat(repeats[k], path));
+            for (const auto& sweep : fs.repeats.back().sweeps)
+                if (!sweep_names.count(sweep))
+                    throw ConfigError(path + ".sweep = \"" + sweep + "\": expected the name of a sweep (" +
+                                      comma_list(sweep_names) + ")");
         }
     }
     auto size = [&](const char* key, int fallback) {

@@ -93,6 +93,14 @@ struct ShortcutSpec {
     std::vector<std::string> affects;  // sweeps whose points take the shortcut
 };
 
+// Repeats (report/repeat_scatter.hpp): one scene under several seeds, whose scatter tests the
+// runs' own error bars.
+struct RepeatSpec {
+    std::string name;                 // what is repeated, in the report's words
+    std::string quantity;             // theta_endcap, theta_middle, theta_inf, delta_theta or zeta
+    std::vector<std::string> sweeps;  // the sweeps whose points are the seeds
+};
+
 struct FigureSet {
     std::string name;
     std::string source;   // the file it was read from ("" when built in code)
@@ -101,6 +109,7 @@ struct FigureSet {
     std::vector<SweepSpec> sweeps;
     std::vector<FigureSpec> figures;
     std::vector<ShortcutSpec> shortcuts;
+    std::vector<RepeatSpec> repeats;
     int chart_width_px = 960, chart_height_px = 640;
     int image_width_px = 960, image_height_px = 540;
 };

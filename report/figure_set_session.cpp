@@ -221,6 +221,7 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
     in.results_revision = revision;
     in.so_far = so_far;
     in.shortcuts = shortcut_biases(set, plan, points);
+    in.repeats = repeat_scatters(set, plan, points);
     try {
         for (const FigureSpec& f : set.figures) {
             FigureData d = figure_data(f, plan, points);

@@ -241,6 +241,8 @@ nlohmann::json report_values(const ReportInput& in) {
                              {"wall_seconds", in.beds[b].wall_s}});
     nlohmann::json shortcuts = nlohmann::json::array();
     for (const auto& b : in.shortcuts) shortcuts.push_back(shortcut_json(b));
+    nlohmann::json repeats = nlohmann::json::array();
+    for (const auto& r : in.repeats) repeats.push_back(repeat_json(r));
     nlohmann::json figures = nlohmann::json::array();
     for (std::size_t k = 0; k < in.figures.size(); ++k) {
         const FigureData& f = in.figures[k];
@@ -283,6 +285,7 @@ nlohmann::json report_values(const ReportInput& in) {
             {"points_pending", pending_points(in)},
             {"points", points},
             {"shortcuts", shortcuts},
+            {"repeats", repeats},
             {"figures", figures},
             {"cost",
              {{"session_wall_seconds", in.session_wall_s},
@@ -387,6 +390,35 @@ void write_report(const ReportInput& in, const std::string& dir) {
                                                            : std::string()) +
                            "):")
                 .table(std::move(pairs));
+        }
+    }
+    if (!in.repeats.empty()) {
+        DocTable t{{"repeat", "quantity", "runs", "weighted mean", "seeds' sd", "rms error bar", "sd / error bar",
+                    "chi^2 / (n - 1)"},
+                   {}};
+        for (const auto& r : in.repeats) {
+            const bool ok = r.state == "measured";
+            t.rows.push_back({r.name, r.quantity, std::to_string(r.measured) + " of " + std::to_string(r.runs.size()),
+                              ok ? measured_text(r.weighted_mean, r.weighted_err) + " " + r.unit : r.state,
+                              ok ? fmt(r.sample_sd) + " " + r.unit : "", ok ? fmt(r.rms_err) + " " + r.unit : "",
+                              ok ? fmt(r.sample_sd / r.rms_err) : "",
+                              ok ? fmt(r.chi2_per_dof) + " (expected 1 +- " +
+                                       fmt(std::sqrt(2.0 / double(r.measured - 1)), "%.2g") + ")"
+                                 : ""});
+        }
+        DocSection& section =
+            doc.section("Repeats: one scene under several seeds")
+                .paragraph(
+                    "The seeds of one scene are independent samples of the same physics, so their scatter tests the "
+                    "runs' own error bars, which every comparison in this report uses: chi^2 / (n - 1) about the "
+                    "weighted mean stays near 1 (within about sqrt(2 / (n - 1))) when the bars are right and rises "
+                    "when they are too small.")
+                .table(std::move(t));
+        for (const auto& r : in.repeats) {
+            DocTable runs{{"run", r.quantity + " (" + r.unit + ")", "state"}, {}};
+            for (const auto& run : r.runs)
+                runs.rows.push_back({run.label, measured_text(run.value, run.err), run.state});
+            section.paragraph("\"" + r.name + "\", run by run:").table(std::move(runs));
         }
     }
     doc.section("Figures");

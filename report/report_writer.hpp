@@ -9,6 +9,7 @@
 #include "report/figure_data.hpp"
 #include "report/figure_set.hpp"
 #include "report/point_plan.hpp"
+#include "report/repeat_scatter.hpp"
 #include "report/shortcut_bias.hpp"
 
 namespace repose {
@@ -32,6 +33,7 @@ struct ReportInput {
     std::string results_revision;         // of the build whose runs these are (empty: this build's)
     bool so_far = false;                  // drawn from the runs finished so far (others pending)
     std::vector<ShortcutBias> shortcuts;  // the set's shortcuts and their measured bias
+    std::vector<RepeatScatter> repeats;   // the set's repeats: seeds of one scene and their scatter
 };
 
 // How many points have not finished (a report --so-far).

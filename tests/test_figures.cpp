@@ -22,6 +22,7 @@
 #include "report/paper_data.hpp"
 #include "report/point_plan.hpp"
 #include "report/report_document.hpp"
+#include "report/repeat_scatter.hpp"
 #include "report/report_writer.hpp"
 #include "report/shortcut_bias.hpp"
 
@@ -515,6 +516,57 @@ TEST_CASE("shortcuts: the bias of a shortcut is measured from its two points and
     // Without a fitted plateau the reference gives no number, and says so.
     op[point_of(plan, "full", 40)].result["fit"].erase("theta_inf_deg");
     CHECK_THAT(shortcut_biases(fp, plan, op)[0].state, Contains("the reference") && Contains("theta_inf"));
+}
+
+TEST_CASE("repeats: the seeds' scatter about their weighted mean tests the runs' error bars", "[unit][figures]") {
+    // Three seeds at 30.0, 30.4 and 29.6 +- 0.2: weighted mean 30.0 +- 0.2 / sqrt(3), chi^2 =
+    // (0 + 4 + 4) / 2 = 4, sample sd 0.4 against the rms bar 0.2: the bars are half the scatter.
+    nlohmann::json doc = tiny_set({{{"name", "seeds"}, {"vary", {{"seed", {1, 2, 3}}}}},
+                                   {{"name", "other"}, {"vary", {{"drum.omega_rpm", {30, 50}}}}}},
+                                  {{{"kind", "theta_omega"}, {"sweep", "other"}}});
+    doc["repeats"] =
+        nlohmann::json::array({{{"name", "three seeds"}, {"quantity", "theta_middle"}, {"sweep", "seeds"}}});
+    const FigureSet fs = parse(doc);
+    const Plan plan = plan_points(fs, "r");
+    CHECK_NOTHROW(check_figure_needs(fs, plan));
+    std::vector<PointOutcome> out(plan.points.size());
+    const double values[] = {30.0, 30.4, 29.6};
+    for (std::size_t i = 0, k = 0; i < plan.points.size(); ++i) {
+        out[i].ok = true;
+        out[i].result = result_with(40, plan.points[i].sweeps[0] == "seeds" ? values[k++] : 99, 0.2);
+    }
+    auto r = repeat_scatters(fs, plan, out);
+    REQUIRE(r.size() == 1);
+    CHECK(r[0].state == "measured");
+    CHECK(r[0].measured == 3);
+    CHECK(r[0].weighted_mean == Approx(30.0));
+    CHECK(r[0].weighted_err == Approx(0.2 / std::sqrt(3.0)));
+    CHECK(r[0].chi2_per_dof == Approx(4.0));
+    CHECK(r[0].sample_sd == Approx(0.4));
+    CHECK(r[0].rms_err == Approx(0.2));
+    CHECK(repeat_json(r[0])["runs"].size() == 3);
+    // A seed whose angle is not a dynamic angle of repose is left out, and one left is too few.
+    for (std::size_t i = 0, k = 0; i < plan.points.size(); ++i)
+        if (plan.points[i].sweeps[0] == "seeds" && k++ < 2) out[i].result["regime"] = "ill-defined";
+    r = repeat_scatters(fs, plan, out);
+    CHECK(r[0].measured == 1);
+    CHECK_THAT(r[0].state, Contains("2 needed"));
+    CHECK_THAT(r[0].runs[0].state, Contains("ill-defined"));
+
+    // Points that differ in more than their seed are not repeats; one point is not either.
+    nlohmann::json mixed = doc;
+    mixed["repeats"][0]["sweep"] = "other";
+    CHECK_THAT(error_of(mixed), Contains("repeats[0]") && Contains("in more than its seed"));
+    nlohmann::json lonely = doc;
+    lonely["sweeps"][0]["vary"]["seed"] = {1};
+    CHECK_THAT(error_of(lonely), Contains("repeats[0]") && Contains("expected 2 or more seeds"));
+    nlohmann::json unknown = doc;
+    unknown["repeats"][0]["sweep"] = "nope";
+    CHECK_THAT(error_of(unknown), Contains("repeats[0].sweep") && Contains("nope"));
+    nlohmann::json slab_cap = doc;
+    slab_cap["repeats"][0]["quantity"] = "zeta";
+    slab_cap["sweeps"][0]["set"] = {{"drum.axial_boundary", "periodic"}};
+    CHECK_THAT(error_of(slab_cap), Contains("periodic slab"));
 }
 
 TEST_CASE("report cells quote a measurement to the error's two significant digits", "[unit][figures]") {

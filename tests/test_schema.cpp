@@ -341,6 +341,29 @@ TEST_CASE("the figure-set schema and the parser agree on keys, kinds, choices an
         doc["shortcuts"][0]["no_such_key"] = 1;
         CHECK_THAT(set_refusal(doc), Catch::Contains("no_such_key"));
     }
+    // Repeats: every key the schema lists is one the parser knows, and each quantity parses.
+    const json& repeat = top["repeats"]["items"]["properties"];
+    const json good_repeat = {{"name", "seeds"}, {"quantity", "theta_endcap"}, {"sweep", "omega"}};
+    for (auto it = repeat.begin(); it != repeat.end(); ++it) {
+        json doc = minimal_set();
+        doc["repeats"] = json::array({good_repeat});
+        doc["repeats"][0][it.key()] = nullptr;
+        INFO("repeat key " << it.key());
+        CHECK_THAT(set_refusal(doc), !Catch::Contains("unknown key"));
+    }
+    for (const auto& q : repeat["quantity"]["enum"]) {
+        json doc = minimal_set();
+        doc["repeats"] = json::array({good_repeat});
+        doc["repeats"][0]["quantity"] = q;
+        INFO("repeat quantity " << q);
+        CHECK_THAT(set_refusal(doc), !Catch::Contains("quantity"));
+    }
+    {
+        json doc = minimal_set();
+        doc["repeats"] = json::array({good_repeat});
+        doc["repeats"][0]["no_such_key"] = 1;
+        CHECK_THAT(set_refusal(doc), Catch::Contains("no_such_key"));
+    }
     for (const char* key : {"chart_width_px", "chart_height_px", "image_width_px", "image_height_px"}) {
         INFO(key);
         for (const auto& [value, ok] : {std::pair<int, bool>{top[key]["minimum"].get<int>(), true},
