@@ -115,7 +115,8 @@ std::size_t write_campaign_summary(const std::vector<CampaignSet>& sets, const s
                              {"core_seconds", st.core_s},
                              {"comparisons", nlohmann::json::array()},
                              {"fit_comparisons", nlohmann::json::array()},
-                             {"shortcuts", nlohmann::json::array()}};
+                             {"shortcuts", nlohmann::json::array()},
+                             {"repeats", nlohmann::json::array()}};
         if (st.values.is_null()) {
             summary["sets"].push_back(js);
             continue;
@@ -170,11 +171,29 @@ std::size_t write_campaign_summary(const std::vector<CampaignSet>& sets, const s
                                                : b.value("state", ""),
                                       fmt(num(field(b, "sigma")), "%+.2g")});
         }
-        if (cmp.rows.empty() && fits.rows.empty() && shortcuts.rows.empty())
+        DocTable repeats{{"repeat", "quantity", "runs", "weighted mean", "seeds' sd / error bar", "chi^2 / (n - 1)"},
+                         {}};
+        for (const auto& r : st.values.value("repeats", nlohmann::json::array())) {
+            js["repeats"].push_back(r);
+            const bool measured = r.value("state", "") == "measured";
+            const double n = num(field(r, "measured"));
+            repeats.rows.push_back({r.value("name", ""), r.value("quantity", ""),
+                                    fmt(n, "%.0f") + " of " + std::to_string(field(r, "runs").size()),
+                                    measured
+                                        ? measured_text(num(field(r, "weighted_mean")), num(field(r, "weighted_err"))) +
+                                              " " + r.value("unit", "")
+                                        : r.value("state", ""),
+                                    measured ? fmt(num(field(r, "sample_sd")) / num(field(r, "rms_err"))) : "",
+                                    measured ? fmt(num(field(r, "chi2_per_dof"))) : ""});
+        }
+        if (cmp.rows.empty() && fits.rows.empty() && shortcuts.rows.empty() && repeats.rows.empty())
             s.paragraph("Nothing to compare with the paper yet.");
         if (!cmp.rows.empty()) s.paragraph("Point by point against the paper:").table(std::move(cmp));
         if (!fits.rows.empty()) s.paragraph("Fits against the paper's, parameter by parameter:").table(std::move(fits));
         if (!shortcuts.rows.empty()) s.paragraph("Shortcuts, their measured bias:").table(std::move(shortcuts));
+        if (!repeats.rows.empty())
+            s.paragraph("Repeats, one scene under several seeds, against the runs' own error bars:")
+                .table(std::move(repeats));
         summary["sets"].push_back(js);
     }
     std::filesystem::create_directories(out_dir);

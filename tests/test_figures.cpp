@@ -657,18 +657,25 @@ TEST_CASE("shortcuts: matched pairs give each pair's bias and their inverse-vari
     CHECK_THAT(error_of(anchored), Contains("match") && Contains("zeta_anchored"));
 }
 
-TEST_CASE("campaign summary: a shortcut measured pair by pair shows its mean and how many pairs", "[unit][figures]") {
+TEST_CASE("campaign summary: a shortcut measured pair by pair shows its mean and how many pairs, a repeat its scatter",
+          "[unit][figures]") {
     ShortcutBias b;
     b.name = "preset fast", b.quantity = "theta_middle", b.unit = "deg", b.state = "measured";
     b.bias = -0.25, b.bias_err = 0.125, b.sigma = -2, b.match = {"grains.diameter_m"};
     b.pairs.resize(3);
     b.pairs_measured = 2, b.chi2_per_pair = 0.5;
+    RepeatScatter r;
+    r.name = "three seeds", r.quantity = "theta_middle", r.unit = "deg", r.state = "measured";
+    r.runs.resize(4);
+    r.measured = 3, r.weighted_mean = 30.0, r.weighted_err = 0.1155, r.sample_sd = 0.4, r.rms_err = 0.2;
+    r.chi2_per_dof = 4;
     const auto dir = test::output_dir() / "campaign_pairs";
     std::filesystem::create_directories(dir / "set");
     write_file_atomic((dir / "set" / "values.json").string(),
                       nlohmann::json({{"points", nlohmann::json::array()},
                                       {"cost", {{"points", nlohmann::json::array()}}},
-                                      {"shortcuts", nlohmann::json::array({shortcut_json(b)})}})
+                                      {"shortcuts", nlohmann::json::array({shortcut_json(b)})},
+                                      {"repeats", nlohmann::json::array({repeat_json(r)})}})
                           .dump());
     write_file_atomic((dir / "set" / "report.html").string(), "<html></html>\n");
     write_campaign_summary({{"set", (dir / "set").string()}}, dir.string());
@@ -676,6 +683,8 @@ TEST_CASE("campaign summary: a shortcut measured pair by pair shows its mean and
     const std::string md((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
     CHECK_THAT(md, Contains("preset fast") && Contains("mean of 2 of 3 pairs") && Contains("chi^2 / (n - 1) 0.5") &&
                        Contains("-0.25"));
+    // The repeat's row: 3 of 4 runs, its weighted mean, sd / bar 2, chi^2 / (n - 1) 4.
+    CHECK_THAT(md, Contains("| three seeds | theta_middle | 3 of 4 | 30.00 ± 0.12 deg | 2 | 4 |"));
 }
 
 TEST_CASE("shortcuts: a selection of more or less than one point, or a slab for an end-cap bias, is refused",
