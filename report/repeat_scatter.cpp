@@ -48,8 +48,8 @@ void check_repeats(const FigureSet& set, const Plan& plan) {
             if (!p.scene.analysis.enabled)
                 throw ConfigError(where + ": its point " + p.label + " does not run the angle meter");
             if (r.quantity != "theta_middle" && p.scene.drum.periodic_axis)
-                throw ConfigError(where + ": its point " + p.label + " is a periodic slab, which has no " +
-                                  r.quantity + ": expected a drum with caps or a mirrored half drum");
+                throw ConfigError(where + ": its point " + p.label + " is a periodic slab, which has no " + r.quantity +
+                                  ": expected a drum with caps or a mirrored half drum");
         }
     }
 }
