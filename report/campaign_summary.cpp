@@ -1,5 +1,6 @@
 #include "campaign_summary.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -70,7 +71,24 @@ SetState read_set(const CampaignSet& s) {
 
 }  // namespace
 
-std::size_t write_campaign_summary(const std::vector<CampaignSet>& sets, const std::string& out_dir) {
+CampaignCounts write_campaign_summary(std::vector<CampaignSet> sets, const std::string& out_dir) {
+    // The other sets reported in out_dir, by their directory's name.
+    std::vector<CampaignSet> others;
+    std::error_code ec;
+    for (const auto& entry : std::filesystem::directory_iterator(out_dir, ec)) {
+        if (!entry.is_directory(ec)) continue;
+        const std::string dir = entry.path().string(), name = entry.path().filename().string();
+        bool listed = false;
+        for (const auto& s : sets)
+            listed = listed || std::filesystem::equivalent(s.report_dir, dir, ec) || s.name == name;
+        const bool reported =
+            (std::filesystem::exists(dir + "/values.json") && std::filesystem::exists(dir + "/report.html")) ||
+            (std::filesystem::exists(dir + "/so_far/values.json") &&
+             std::filesystem::exists(dir + "/so_far/report.html"));
+        if (!listed && reported) others.push_back({name, dir});
+    }
+    std::sort(others.begin(), others.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
+    sets.insert(sets.end(), others.begin(), others.end());
     std::vector<SetState> states;
     for (const auto& s : sets) states.push_back(read_set(s));
     std::size_t complete = 0;
@@ -200,7 +218,7 @@ std::size_t write_campaign_summary(const std::vector<CampaignSet>& sets, const s
     write_file_atomic(out_dir + "/campaign.json", summary.dump(2) + "\n");
     write_file_atomic(out_dir + "/campaign.md", to_markdown(doc));
     write_file_atomic(out_dir + "/campaign.html", to_html(doc));
-    return complete;
+    return {states.size(), complete};
 }
 
 }  // namespace repose

@@ -15,7 +15,14 @@ struct CampaignSet {
     std::string report_dir;  // OUT/<name>
 };
 
-// Writes the summary into out_dir; returns how many of the sets have a complete report.
-std::size_t write_campaign_summary(const std::vector<CampaignSet>& sets, const std::string& out_dir);
+struct CampaignCounts {
+    std::size_t sets = 0, complete = 0;
+};
+
+// Writes the summary into out_dir, of `sets` and, after them, every other set whose report is
+// in out_dir (OUT/<dir>/values.json or its so_far/): so that a second `repose figures` call
+// on the same OUT, a side process with a few of the sets, sums up the whole campaign, not its
+// own sets alone. Returns how many sets it holds and how many have a complete report.
+CampaignCounts write_campaign_summary(std::vector<CampaignSet> sets, const std::string& out_dir);
 
 }  // namespace repose

@@ -361,10 +361,10 @@ int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessio
         for (const auto& path : paths)
             sets.push_back({fs::path(path).stem().string(), out + "/" + fs::path(path).stem().string()});
         try {
-            const std::size_t complete = write_campaign_summary(sets, out);
+            const CampaignCounts counts = write_campaign_summary(sets, out);
             if (!o.quiet)
                 std::fprintf(stderr, "repose figures: campaign summary %s/campaign.html (%zu of %zu sets complete)\n",
-                             out.c_str(), complete, sets.size());
+                             out.c_str(), counts.complete, counts.sets);
         } catch (const std::exception& e) {
             std::fprintf(stderr, "repose: error: the campaign summary in %s: %s\n", out.c_str(), e.what());
         }

@@ -685,6 +685,19 @@ TEST_CASE("campaign summary: a shortcut measured pair by pair shows its mean and
                        Contains("-0.25"));
     // The repeat's row: 3 of 4 runs, its weighted mean, sd / bar 2, chi^2 / (n - 1) 4.
     CHECK_THAT(md, Contains("| three seeds | theta_middle | 3 of 4 | 30.00 ± 0.12 deg | 2 | 4 |"));
+
+    // A second call on the same OUT with another set (a side process) still sums up both.
+    std::filesystem::create_directories(dir / "side" / "so_far");
+    write_file_atomic(
+        (dir / "side" / "so_far" / "values.json").string(),
+        nlohmann::json({{"points", nlohmann::json::array()}, {"cost", {{"points", nlohmann::json::array()}}}}).dump());
+    write_file_atomic((dir / "side" / "so_far" / "report.html").string(), "<html></html>\n");
+    const CampaignCounts counts = write_campaign_summary({{"side", (dir / "side").string()}}, dir.string());
+    CHECK(counts.sets == 2);
+    CHECK(counts.complete == 1);
+    std::ifstream again(dir / "campaign.md");
+    const std::string both((std::istreambuf_iterator<char>(again)), std::istreambuf_iterator<char>());
+    CHECK_THAT(both, Contains("| side | so far") && Contains("| set | complete") && Contains("three seeds"));
 }
 
 TEST_CASE("shortcuts: a selection of more or less than one point, or a slab for an end-cap bias, is refused",
