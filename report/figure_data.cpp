@@ -15,7 +15,6 @@
 #include "report/run_result.hpp"
 #include "analysis/anchored_profile_fit.hpp"
 #include "report/paper_data.hpp"
-#include "report/repeat_scatter.hpp"
 #include "report/shortcut_bias.hpp"
 
 namespace repose {

@@ -5,6 +5,7 @@
 #include "report/json_numbers.hpp"
 #include "report/report_document.hpp"
 #include "report/run_result.hpp"
+#include "report/weighted_mean.hpp"
 #include "scene/json_reader.hpp"
 
 namespace repose {
@@ -60,7 +61,7 @@ std::vector<RepeatScatter> repeat_scatters(const FigureSet& set, const Plan& pla
     for (const RepeatSpec& spec : set.repeats) {
         RepeatScatter r;
         r.name = spec.name, r.quantity = spec.quantity, r.unit = spec.quantity == "zeta" ? "cm" : "deg";
-        double sw = 0, swv = 0;
+        std::vector<ResultEstimate> measured;
         for (std::size_t i : repeat_points(spec, plan)) {
             RepeatScatter::Run run;
             run.label = plan.points[i].label;
@@ -78,32 +79,22 @@ std::vector<RepeatScatter> repeat_scatters(const FigureSet& set, const Plan& pla
                 else
                     run.state = "measured";
             }
-            if (run.state == "measured") {
-                ++r.measured;
-                const double w = 1 / (run.err * run.err);
-                sw += w, swv += w * run.value;
-            }
+            if (run.state == "measured") measured.push_back({run.value, run.err});
             r.runs.push_back(std::move(run));
         }
+        r.measured = measured.size();
         if (r.measured < 2) {
             r.state = "not measured yet: " + std::to_string(r.measured) + " of " + std::to_string(r.runs.size()) +
                       " runs measured, 2 needed";
             out.push_back(std::move(r));
             continue;
         }
-        r.weighted_mean = swv / sw, r.weighted_err = 1 / std::sqrt(sw);
-        double sum = 0, chi2 = 0, e2 = 0;
-        for (const auto& run : r.runs)
-            if (run.state == "measured") sum += run.value;
-        const double n = double(r.measured), mean = sum / n;
-        double ss = 0;
-        for (const auto& run : r.runs)
-            if (run.state == "measured") {
-                chi2 += std::pow((run.value - r.weighted_mean) / run.err, 2);
-                ss += (run.value - mean) * (run.value - mean);
-                e2 += run.err * run.err;
-            }
-        r.chi2_per_dof = chi2 / (n - 1);
+        const WeightedMean m = inverse_variance_mean(measured);
+        r.weighted_mean = m.mean, r.weighted_err = m.err, r.chi2_per_dof = m.chi2_per_dof;
+        const double n = double(r.measured);
+        double sum = 0, ss = 0, e2 = 0;
+        for (const auto& x : measured) sum += x.value, e2 += x.err * x.err;
+        for (const auto& x : measured) ss += (x.value - sum / n) * (x.value - sum / n);
         r.sample_sd = std::sqrt(ss / (n - 1));
         r.rms_err = std::sqrt(e2 / n);
         r.state = "measured";

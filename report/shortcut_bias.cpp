@@ -7,6 +7,7 @@
 #include "report/json_numbers.hpp"
 #include "report/report_document.hpp"
 #include "report/run_result.hpp"
+#include "report/weighted_mean.hpp"
 #include "scene/scene_json.hpp"
 #include "scene/json_reader.hpp"
 
@@ -258,8 +259,9 @@ std::vector<ShortcutBias> shortcut_biases(const FigureSet& set, const Plan& plan
             // Several pairs: each bias, and their inverse-variance mean (a pair without an error
             // bar leaves the mean unweighted). chi^2/n about the mean says whether one bias
             // describes them all.
-            double sw = 0, swb = 0, sum = 0;
-            std::size_t n = 0, n_weighted = 0, not_yet = 0;
+            std::vector<ResultEstimate> weighted;
+            double sum = 0;
+            std::size_t n = 0, not_yet = 0;
             for (const auto& [i, j] : point_pairs(s, plan, "shortcut \"" + s.name + "\"")) {
                 b.pairs.push_back(pair_bias(s, plan, outcomes, i, j));
                 const PairBias& one = b.pairs.back();
@@ -272,10 +274,7 @@ std::vector<ShortcutBias> shortcut_biases(const FigureSet& set, const Plan& plan
                     continue;
                 }
                 ++n, sum += one.bias;
-                if (std::isfinite(one.bias_err) && one.bias_err > 0) {
-                    const double w = 1 / (one.bias_err * one.bias_err);
-                    sw += w, swb += w * one.bias, ++n_weighted;
-                }
+                if (std::isfinite(one.bias_err) && one.bias_err > 0) weighted.push_back({one.bias, one.bias_err});
             }
             b.shortcut_label = std::to_string(b.pairs.size()) + " points of " + selection_text(s.shortcut);
             b.reference_label = selection_text(s.reference) + ", paired by " + comma_list(s.match);
@@ -288,13 +287,9 @@ std::vector<ShortcutBias> shortcut_biases(const FigureSet& set, const Plan& plan
                 b.state = "not measured yet: none of its " + std::to_string(b.pairs.size()) + " pairs has finished";
             } else {
                 b.pairs_measured = n;
-                if (n_weighted == n) {
-                    b.bias = swb / sw, b.bias_err = 1 / std::sqrt(sw);
-                    double chi2 = 0;
-                    for (const auto& p : b.pairs)
-                        if (p.state == "measured" && p.caution.empty())
-                            chi2 += std::pow((p.bias - b.bias) / p.bias_err, 2);
-                    b.chi2_per_pair = n > 1 ? chi2 / double(n - 1) : NAN;
+                if (weighted.size() == n) {
+                    const WeightedMean m = inverse_variance_mean(weighted);
+                    b.bias = m.mean, b.bias_err = m.err, b.chi2_per_pair = m.chi2_per_dof;
                 } else {
                     b.bias = sum / double(n);
                 }
