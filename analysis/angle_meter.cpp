@@ -8,6 +8,7 @@
 
 #include "analysis/profile_fit.hpp"
 #include "analysis/statistics.hpp"
+#include "analysis/wall_slip.hpp"
 
 namespace repose {
 
@@ -37,6 +38,7 @@ void AngleMeter::on_snapshot(const Snapshot& s) {
         cx += m * s.position_m[i].x, cy += m * s.position_m[i].y, mass += m;
     }
     bed_centroid_over_r_.push_back(mass > 0 ? std::hypot(cx, cy) / mass / radius_m_ : 0.0);
+    wall_speed_ratio_.push_back(wall_speed_ratio(s).ratio);
     for (int k = 0; k < slices_; ++k) {
         SliceAngle a = measure_slice(s, members_[k], spec_.slice);
         SliceSeries& ser = series_[k];
@@ -96,6 +98,30 @@ nlohmann::json estimate_json(const Estimate& e) {
 }
 
 }  // namespace
+
+// The wall grains' speed as a fraction of the wall's, averaged over the snapshots that have
+// it (a run resumed from an older build's checkpoint has it for the later ones only).
+nlohmann::json AngleMeter::wall_slip_json() const {
+    std::vector<double> measured;
+    for (double r : wall_speed_ratio_)
+        if (std::isfinite(r)) measured.push_back(r);
+    Estimate e;
+    if (!measured.empty()) {
+        const BlockAverage b = block_average(measured);
+        e.value = b.mean, e.samples = b.samples;
+        e.error = measured.size() >= 2 ? b.error : NAN;
+    }
+    nlohmann::json out = {{"speed_ratio", estimate_json(e)},
+                          {"snapshots", times_.size()},
+                          {"definition",
+                           "the grains touching the cylinder wall: their speed along the drum's rotation over the "
+                           "speed they would have turning rigidly with it (1: carried by the wall; 0: at rest)"}};
+    if (measured.size() < times_.size())
+        out["note"] = std::to_string(times_.size() - measured.size()) + " of " + std::to_string(times_.size()) +
+                      " snapshots have no wall speed (no grain at the wall, a drum at rest, or a checkpoint of an "
+                      "earlier build)";
+    return out;
+}
 
 nlohmann::json AngleMeter::results() const {
     nlohmann::json out;
@@ -184,6 +210,7 @@ nlohmann::json AngleMeter::results() const {
     double centroid_r = 0;
     for (double c : bed_centroid_over_r_) centroid_r += c / double(bed_centroid_over_r_.size());
     out["bed_centroid_over_r"] = centroid_r;
+    out["wall_slip"] = wall_slip_json();
     std::vector<double> mid_fit_err;
     for (const auto& v : mid_err) mid_fit_err.insert(mid_fit_err.end(), v.begin(), v.end());
     double median_fit_err = NAN;
@@ -314,6 +341,7 @@ nlohmann::json AngleMeter::state() const {
             {"radius_m", radius_m_},
             {"times_s", numbers_json(times_)},
             {"bed_centroid_over_r", numbers_json(bed_centroid_over_r_)},
+            {"wall_speed_ratio", numbers_json(wall_speed_ratio_)},
             {"slices", slices}};
 }
 
@@ -322,6 +350,11 @@ void AngleMeter::restore(const nlohmann::json& j) {
         if (j.at("spec") != spec_json(spec_)) throw std::runtime_error("the saved meter read its slices otherwise");
         times_ = numbers_from(j.at("times_s"));
         bed_centroid_over_r_ = numbers_from(j.at("bed_centroid_over_r"));
+        // A checkpoint of a build before the wall speed was measured: its snapshots have none.
+        wall_speed_ratio_ = j.contains("wall_speed_ratio") ? numbers_from(j["wall_speed_ratio"])
+                                                           : std::vector<double>(times_.size(), NAN);
+        if (wall_speed_ratio_.size() != times_.size())
+            throw std::runtime_error("the saved meter has another number of wall speeds than of snapshots");
         slices_ = 0;
         series_.clear();
         if (times_.empty()) return;

@@ -1,7 +1,8 @@
 // The angle meter: an observer of the snapshot stream (or of saved snapshots) that turns
 // each snapshot into Theta per axial slice, and the series into time averages with block
-// errors, the smoothed profile, the end-cap and middle angles, the profile fit, the regime
-// and the mean surface shape of the end and middle slices.
+// errors, the smoothed profile, the end-cap and middle angles, the profile fit, the regime,
+// the mean surface shape of the end and middle slices, and the wall grains' speed against the
+// wall's (analysis/wall_slip.hpp).
 #pragma once
 #include <nlohmann/json.hpp>
 #include <string>
@@ -47,11 +48,13 @@ private:
         std::vector<double> surface_sum, surface_count;  // mean height per column bin
     };
     void ensure_slices(const Snapshot& s);
+    nlohmann::json wall_slip_json() const;
     AngleMeterSpec spec_;
     double length_m_ = 0, radius_m_ = 0;
     int slices_ = 0;
     std::vector<double> times_;
     std::vector<double> bed_centroid_over_r_;  // per snapshot: the whole bed's centroid, distance from the axis / R
+    std::vector<double> wall_speed_ratio_;     // per snapshot; NaN where none was measured
     std::vector<SliceSeries> series_;
     std::vector<std::vector<std::uint32_t>> members_;  // per slice, reused for every snapshot
     double profile_bin_m_ = 0;

@@ -63,6 +63,11 @@ void print_summary(const RunSession& session, const RunSessionOutcome& done) {
         std::fprintf(stderr, "repose: Theta end caps %s, middle %s, regime %s\n",
                      show(result["theta_endcap_deg"]).c_str(), show(result["theta_middle_deg"]).c_str(),
                      result["regime"].is_string() ? result["regime"].get<std::string>().c_str() : "none");
+        const nlohmann::json slip =
+            result.value("wall_slip", nlohmann::json::object()).value("speed_ratio", nlohmann::json());
+        if (slip.is_object() && slip["value"].is_number())
+            std::fprintf(stderr, "repose: grains at the cylinder wall move at %.3f +- %.3f of its speed (wall_slip)\n",
+                         slip["value"].get<double>(), slip["err"].is_null() ? 0.0 : slip["err"].get<double>());
     }
     std::fprintf(stderr, "repose: wrote %s/result.json\n", session.dir().c_str());
 }

@@ -444,6 +444,7 @@ nlohmann::json point_values(const PlannedPoint& point, const PointOutcome& o) {
     v["theta_middle_deg"] = pick(r.theta_middle_deg);
     v["fit"] = r.fit.present ? r.fit.document : nlohmann::json(nullptr);
     v["regime"] = r.regime;
+    v["wall_speed_ratio"] = pick(r.wall_speed_ratio);
     v["warnings"] = r.warnings;
     v["particles"] = r.particles;
     v["simulated_s"] = r.simulated_s;

@@ -353,23 +353,27 @@ PlanOutcomes run_plan(const PlanJobs& pj, const RunnerOptions& ro, const MpiWorl
 namespace {
 
 // The first place where two JSON documents differ at all (numbers bit for bit), or "".
-std::string exact_difference(const nlohmann::json& a, const nlohmann::json& b, const std::string& path) {
+// Keys only the re-run has are a later build's added measurements (say a new observable):
+// they are listed in added and are not a difference, since everything the earlier build
+// wrote must still be identical.
+std::string exact_difference(const nlohmann::json& a, const nlohmann::json& b, const std::string& path,
+                             std::vector<std::string>& added) {
     if (a.type() != b.type()) return path + ": " + a.dump().substr(0, 60) + " vs " + b.dump().substr(0, 60);
     if (a.is_object()) {
         for (auto it = a.begin(); it != a.end(); ++it) {
             if (!b.contains(it.key())) return path + "/" + it.key() + ": absent from the re-run";
-            const std::string d = exact_difference(*it, b[it.key()], path + "/" + it.key());
+            const std::string d = exact_difference(*it, b[it.key()], path + "/" + it.key(), added);
             if (!d.empty()) return d;
         }
         for (auto it = b.begin(); it != b.end(); ++it)
-            if (!a.contains(it.key())) return path + "/" + it.key() + ": only in the re-run";
+            if (!a.contains(it.key())) added.push_back(path + "/" + it.key());
         return "";
     }
     if (a.is_array()) {
         if (a.size() != b.size())
             return path + ": " + std::to_string(a.size()) + " vs " + std::to_string(b.size()) + " entries";
         for (std::size_t k = 0; k < a.size(); ++k) {
-            const std::string d = exact_difference(a[k], b[k], path + "/" + std::to_string(k));
+            const std::string d = exact_difference(a[k], b[k], path + "/" + std::to_string(k), added);
             if (!d.empty()) return d;
         }
         return "";
@@ -446,7 +450,8 @@ AdoptionCheck verify_adoption(const PlanJobs& pj, const std::string& cache_dir, 
     for (const char* k : {"cost", "git_revision", "repose_version", "scene_hash"}) a.erase(k), b.erase(k);
     for (nlohmann::json* r : {&a, &b})
         if (r->contains("scene") && (*r)["scene"].contains("fill")) (*r)["scene"]["fill"].erase("from_bed");
-    std::string d = exact_difference(a, b, "");
+    std::vector<std::string> added;
+    std::string d = exact_difference(a, b, "", added);
     if (d.empty() && fs::exists(original + "/theta_profile.csv") &&
         file_text(original + "/theta_profile.csv") != file_text(job.dir + "/theta_profile.csv"))
         d = "theta_profile.csv differs";
@@ -462,6 +467,12 @@ AdoptionCheck verify_adoption(const PlanJobs& pj, const std::string& cache_dir, 
                : "compared this build's earlier re-run of " + job.label + " (results revision " + own + ", " + job.dir +
                      ") again") +
         ": result.json (outside cost and provenance) and theta_profile.csv identical to the run of revision " + adopted;
+    if (!added.empty()) {
+        std::string keys;
+        for (const auto& k : added) keys += (keys.empty() ? "" : ", ") + k;
+        check.message += "; this build also writes " + keys +
+                         ", which the adopted runs lack (measured by a later build; the rest is the same)";
+    }
     return check;
 }
 

@@ -28,6 +28,7 @@ std::string pm(double v, double e, const char* f = "%.2f") { return plus_minus_t
 struct Row {
     std::string label, status;
     double endcap, endcap_err, middle, middle_err, dtheta, dtheta_err, zeta_cm, zeta_err_cm, inf, inf_err;
+    double wall_speed, wall_speed_err;
     std::string regime;
     double particles, steps, wall_s, core_s, k_n, dt_over_tc, transient_rev, measure_rev, slice_mm, length_cm;
     std::string boundary;
@@ -48,6 +49,8 @@ Row row_of(const nlohmann::json& v, const PointOutcome& o) {
     w.zeta_cm = 100 * number_at(v, {"fit", "zeta_m"}), w.zeta_err_cm = 100 * number_at(v, {"fit", "zeta_err_m"});
     w.inf = number_at(v, {"fit", "theta_inf_deg"}), w.inf_err = number_at(v, {"fit", "theta_inf_err_deg"});
     w.regime = v.contains("regime") && v["regime"].is_string() ? v["regime"].get<std::string>() : "-";
+    w.wall_speed = number_at(v, {"wall_speed_ratio", "value"});
+    w.wall_speed_err = number_at(v, {"wall_speed_ratio", "err"});
     w.particles = number_at(v, {"particles"});
     w.steps = number_at(v, {"steps"});
     w.wall_s = o.wall_s;
@@ -469,7 +472,7 @@ void write_report(const ReportInput& in, const std::string& dir) {
         }
     }
     DocTable measured{{"point", "Theta end caps (deg)", "Theta middle (deg)", "dTheta (deg)", "zeta (cm)",
-                       "Theta_inf (deg)", "regime", "status"},
+                       "Theta_inf (deg)", "regime", "wall grains' speed / wall's", "status"},
                       {}};
     DocTable settings{{"point", "k_n (N/m)", "dt / t_c", "transient (rev)", "measured (rev)", "slice (mm)", "L (cm)",
                        "axial boundary", "shared bed"},
@@ -480,7 +483,7 @@ void write_report(const ReportInput& in, const std::string& dir) {
     for (const Row& w : rows) {
         measured.rows.push_back({w.label, pm(w.endcap, w.endcap_err), pm(w.middle, w.middle_err),
                                  pm(w.dtheta, w.dtheta_err), pm(w.zeta_cm, w.zeta_err_cm, "%.3g"), pm(w.inf, w.inf_err),
-                                 w.regime, w.status});
+                                 w.regime, pm(w.wall_speed, w.wall_speed_err, "%.3f"), w.status});
         settings.rows.push_back({w.label, fmt(w.k_n), fmt(w.dt_over_tc), fmt(w.transient_rev), fmt(w.measure_rev),
                                  fmt(w.slice_mm), fmt(w.length_cm), w.boundary, w.shared_bed ? "yes" : "no"});
         cost.rows.push_back({w.label, fmt(w.particles, "%.0f"), fmt(w.steps, "%.0f"), fmt(w.wall_s, "%.1f"),

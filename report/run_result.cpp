@@ -189,6 +189,8 @@ RunResult read_run_result(const nlohmann::json& r) {
     out.slice_width_m = number_at(r, {"slice_width_m"});
     out.theta_endcap_deg = estimate(r, "theta_endcap_deg");
     out.theta_middle_deg = estimate(r, "theta_middle_deg");
+    out.wall_speed_ratio = {number_at(r, {"wall_slip", "speed_ratio", "value"}),
+                            number_at(r, {"wall_slip", "speed_ratio", "err"})};
     if (r.contains("fit")) {
         const nlohmann::json& f = r["fit"];
         out.fit.present = true;

@@ -56,6 +56,7 @@ struct RunResult {
     nlohmann::json particles;  // derived.particles as written (integers stay integers in echoes)
     double stiffness_n_m = NAN, dt_over_contact_time = NAN, slice_width_m = NAN;
     ResultEstimate theta_endcap_deg, theta_middle_deg;
+    ResultEstimate wall_speed_ratio;  // wall_slip.speed_ratio; NaN from a build before it was measured
     ResultFit fit;
     nlohmann::json regime;    // a string, or null (no angle, or no analysis)
     nlohmann::json warnings;  // an array

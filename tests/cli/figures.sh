@@ -146,6 +146,19 @@ v = json.load(open(sys.argv[1]))
 assert any("--adopt-revision" in w for w in v["warnings"]), v["warnings"]
 PY
 verified=$(ls -d "$work/adopt_cache"/verify/*/*/ | head -1)
+# An earlier build that lacked an observable (its results have no wall_slip): what it wrote is
+# identical, so its runs are adopted, and the check names what this build adds.
+cp -r "$work/adopt_cache" "$work/adopt_older_cache"
+python3 - "$work/adopt_older_cache/points/$(basename "$verified")/result.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+del r["wall_slip"]
+json.dump(r, open(sys.argv[1], "w"))
+PY
+"$repose" figures "$tiny" --out "$work/adopt_older" --cache "$work/adopt_older_cache" --adopt-revision "$own" 2>"$work/adopt_older.err" \
+  || fail "--adopt-revision of a build without wall_slip exited $?: $(tail -4 "$work/adopt_older.err")"
+grep -q "this build also writes /wall_slip" "$work/adopt_older.err" || fail "the adoption does not name the added key: $(cat "$work/adopt_older.err")"
+echo "ok: a build that adds an observable adopts the runs of one without it, and says what it adds"
 python3 - "$work/adopt_cache/points/$(basename "$verified")/result.json" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))

@@ -1,0 +1,105 @@
+// The wall grains' speed against the wall's (analysis/wall_slip.hpp): synthetic beds whose
+// answer is known, and the meter carrying the series through a checkpoint.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "analysis/angle_meter.hpp"
+#include "analysis/wall_slip.hpp"
+
+using namespace repose;
+
+namespace {
+// A ring of grains touching the cylinder wall (rho = R - d/2) and one grain near the axis,
+// each wall grain moving along the rotation at speed_fraction of omega rho; the inner grain
+// moves fast and must not count.
+Snapshot ring(double omega, double speed_fraction, double radius = 0.035, double d = 0.0025) {
+    Snapshot s;
+    s.drum_radius_m = radius;
+    s.drum_length_m = 0.01;
+    s.gravity_m_s2 = {0, -9.81, 0};
+    s.omega_rad_s = omega;
+    const double rho = radius - 0.5 * d;
+    for (int k = 0; k < 24; ++k) {
+        const double phi = -M_PI * (k + 0.5) / 24;  // the lower half of the wall
+        s.id.push_back(std::uint32_t(s.id.size()));
+        s.position_m.push_back({rho * std::cos(phi), rho * std::sin(phi), 0.005});
+        const double v = speed_fraction * omega * rho;
+        s.velocity_m_s.push_back({-v * std::sin(phi), v * std::cos(phi), 0.0});
+        s.diameter_m.push_back(d);
+    }
+    s.id.push_back(std::uint32_t(s.id.size()));
+    s.position_m.push_back({0.0, -0.01, 0.005});
+    s.velocity_m_s.push_back({5.0, 0.0, 0.0});
+    s.diameter_m.push_back(d);
+    return s;
+}
+}  // namespace
+
+TEST_CASE("wall slip: grains carried by the wall read 1, half as fast 0.5, at rest 0", "[unit]") {
+    for (double omega : {2.0, -2.0}) {  // the sign of the rotation does not matter
+        CHECK(wall_speed_ratio(ring(omega, 1.0)).ratio == Approx(1.0).epsilon(1e-12));
+        CHECK(wall_speed_ratio(ring(omega, 0.5)).ratio == Approx(0.5).epsilon(1e-12));
+        CHECK(wall_speed_ratio(ring(omega, 0.0)).ratio == Approx(0.0).margin(1e-12));
+        CHECK(wall_speed_ratio(ring(omega, -0.2)).ratio == Approx(-0.2).epsilon(1e-12));  // sliding backwards
+    }
+    const WallSpeed w = wall_speed_ratio(ring(2.0, 1.0));
+    CHECK(w.grains == 24);  // the grain near the axis is not at the wall
+}
+
+TEST_CASE("wall slip: a grain counts within 5 % of its diameter of the wall, and not beyond", "[unit]") {
+    Snapshot s = ring(2.0, 1.0);
+    const double d = s.diameter_m[0];
+    // Move the first wall grain 4 % and the second 6 % of d away from the wall, both at rest.
+    for (int k : {0, 1}) {
+        const double off = k == 0 ? 0.04 * d : 0.06 * d;
+        Vec3& x = s.position_m[k];
+        const double rho = std::hypot(x.x, x.y);
+        x.x *= (rho - off) / rho, x.y *= (rho - off) / rho;
+        s.velocity_m_s[k] = {};
+    }
+    const WallSpeed w = wall_speed_ratio(s);
+    CHECK(w.grains == 23);
+    CHECK(w.ratio < 1.0);  // the grain at rest 4 % off the wall counted
+}
+
+TEST_CASE("wall slip: no grain at the wall or a drum at rest gives no ratio", "[unit]") {
+    CHECK(std::isnan(wall_speed_ratio(ring(0.0, 1.0)).ratio));
+    Snapshot s = ring(2.0, 1.0);
+    for (auto& x : s.position_m) x = {0.0, -0.01, 0.005};
+    const WallSpeed w = wall_speed_ratio(s);
+    CHECK(w.grains == 0);
+    CHECK(std::isnan(w.ratio));
+}
+
+TEST_CASE("the angle meter averages the wall speed and carries it through its state", "[unit]") {
+    AngleMeterSpec spec;
+    spec.slice = {0.0025, 0.6, 5.0};  // columns of one grain
+    AngleMeter meter(spec);
+    for (int t = 0; t < 8; ++t) {
+        Snapshot s = ring(2.0, t % 2 ? 0.7 : 0.9);
+        s.time_s = 0.1 * t;
+        meter.on_snapshot(s);
+    }
+    const nlohmann::json r = meter.results();
+    CHECK(r["wall_slip"]["speed_ratio"]["value"].get<double>() == Approx(0.8).epsilon(1e-12));
+    CHECK(r["wall_slip"]["speed_ratio"]["samples"].get<int>() == 8);
+    CHECK_FALSE(r["wall_slip"].contains("note"));
+
+    AngleMeter restored = AngleMeter::from_state(meter.state());
+    CHECK(restored.results()["wall_slip"] == r["wall_slip"]);
+
+    // A checkpoint of a build before the wall speed: its 8 snapshots have none; 2 more do.
+    nlohmann::json older = meter.state();
+    older.erase("wall_speed_ratio");
+    AngleMeter resumed = AngleMeter::from_state(older);
+    for (int t = 8; t < 10; ++t) {
+        Snapshot s = ring(2.0, 0.6);
+        s.time_s = 0.1 * t;
+        resumed.on_snapshot(s);
+    }
+    const nlohmann::json later = resumed.results()["wall_slip"];
+    CHECK(later["speed_ratio"]["value"].get<double>() == Approx(0.6).epsilon(1e-12));
+    CHECK(later["speed_ratio"]["samples"].get<int>() == 2);
+    CHECK(later["note"].get<std::string>().rfind("8 of 10 snapshots", 0) == 0);
+}
