@@ -210,7 +210,10 @@ nlohmann::json AngleMeter::results() const {
     double centroid_r = 0;
     for (double c : bed_centroid_over_r_) centroid_r += c / double(bed_centroid_over_r_.size());
     out["bed_centroid_over_r"] = centroid_r;
-    out["wall_slip"] = wall_slip_json();
+    const nlohmann::json wall_slip = wall_slip_json();
+    out["wall_slip"] = wall_slip;
+    const nlohmann::json& slip_value = wall_slip["speed_ratio"]["value"];
+    const double slip_ratio = slip_value.is_number() ? slip_value.get<double>() : NAN;  // NaN compares false
     std::vector<double> mid_fit_err;
     for (const auto& v : mid_err) mid_fit_err.insert(mid_fit_err.end(), v.begin(), v.end());
     double median_fit_err = NAN;
@@ -241,6 +244,16 @@ nlohmann::json AngleMeter::results() const {
                       "the middle slices' surface lines have a median error of %.1f degrees (> 5): too few "
                       "grains across the drum to define an angle",
                       median_fit_err);
+        warnings.push_back(buf);
+    } else if (slip_ratio < kSlippingSpeedRatio) {
+        // The wall does not carry the bed: it slides back against the wall, and the angle it
+        // stands at is set by the wall's friction, not the dynamic angle of a bed in rotation.
+        regime = "slipping";
+        char buf[240];
+        std::snprintf(buf, sizeof buf,
+                      "the bed slips at the cylinder wall (its grains there move at %.2f of the wall's speed, "
+                      "under %.1f): the angle is that of a slipping bed, not a dynamic angle of repose",
+                      slip_ratio, kSlippingSpeedRatio);
         warnings.push_back(buf);
     } else if (mid_seen > 0 && 2 * mid_s_shaped > mid_seen) {
         regime = "S-shaped";

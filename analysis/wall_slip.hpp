@@ -11,6 +11,11 @@
 
 namespace repose {
 
+// Below this ratio the angle meter calls the regime "slipping": the wall no longer carries
+// the bed. A rolling bed reads about 1 and a slipping one a few hundredths (at the paper's
+// scale, docs/measuring.md); the threshold sits between with room on both sides.
+constexpr double kSlippingSpeedRatio = 0.5;
+
 struct WallSpeed {
     // sum over the wall grains of v_theta / sum of omega rho: 1 when they turn with the
     // drum, 0 when they stand still; NaN when no grain touches the wall or the drum is still.

@@ -113,10 +113,11 @@ struct RunResult {
     double steps_number() const { return steps.is_number() ? steps.get<double>() : NAN; }
     std::string regime_text() const { return regime.is_string() ? regime.get<std::string>() : std::string(); }
     // The angle meter's regimes: "flat" and "S-shaped" surfaces have a dynamic angle of repose;
-    // "ill-defined" (too few grains across) and "centrifugal" (no free surface) do not.
+    // "ill-defined" (too few grains across), "centrifugal" (no free surface) and "slipping"
+    // (the bed slides against the cylinder wall) do not.
     bool has_dynamic_angle() const {
         const std::string r = regime_text();
-        return r != "ill-defined" && r != "centrifugal";
+        return r != "ill-defined" && r != "centrifugal" && r != "slipping";
     }
 };
 

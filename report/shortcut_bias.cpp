@@ -279,8 +279,9 @@ std::vector<ShortcutBias> shortcut_biases(const FigureSet& set, const Plan& plan
             b.shortcut_label = std::to_string(b.pairs.size()) + " points of " + selection_text(s.shortcut);
             b.reference_label = selection_text(s.reference) + ", paired by " + comma_list(s.match);
             if (b.pairs_left_out)
-                b.caution = std::to_string(b.pairs_left_out) + " measured pair" + (b.pairs_left_out > 1 ? "s" : "") +
-                            " left out of the mean: not a dynamic angle of repose (ill-defined or centrifugal)";
+                b.caution =
+                    std::to_string(b.pairs_left_out) + " measured pair" + (b.pairs_left_out > 1 ? "s" : "") +
+                    " left out of the mean: not a dynamic angle of repose (ill-defined, centrifugal or slipping)";
             if (n == 0 && b.pairs_left_out) {
                 b.state = "not measured: every finished pair is left out (" + b.caution + ")";
             } else if (n == 0) {

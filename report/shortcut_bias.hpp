@@ -34,7 +34,7 @@ struct ShortcutBias {
     double bias = NAN, bias_err = NAN, sigma = NAN;
     std::string state;  // "measured", or why not: "not finished yet: ...", "failed: ...", "not measured: ..."
     // Set when a measured side's angle is not a dynamic angle of repose (its regime is
-    // "ill-defined" or "centrifugal"): the number stands, with this beside it, and a pair with
+    // "ill-defined", "centrifugal" or "slipping"): the number stands, with this beside it, and a pair with
     // one is left out of a match's mean, as the figures leave such points out of their fits.
     std::string caution;
     std::vector<std::string> affects;

@@ -638,6 +638,11 @@ TEST_CASE("shortcuts: matched pairs give each pair's bias and their inverse-vari
     CHECK_THAT(cautious[0].pairs[1].caution, Contains("shortcut's point is ill-defined"));
     CHECK_THAT(cautious[0].caution, Contains("1 measured pair left out"));
     CHECK(shortcut_json(cautious[0])["pairs"][1]["caution"].is_string());
+    // A slipping bed (the wall does not carry it) is left out in the same way.
+    out[point_of(plan, "soft", 40)].result["regime"] = "slipping";
+    const auto slipping = shortcut_biases(fs, plan, out);
+    CHECK(slipping[0].pairs_left_out == 1);
+    CHECK_THAT(slipping[0].pairs[1].caution, Contains("shortcut's point is slipping"));
     // Both pairs so: no mean, and the state says why.
     out[point_of(plan, "full", 30)].result["regime"] = "centrifugal";
     const auto none = shortcut_biases(fs, plan, out);

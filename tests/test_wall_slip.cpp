@@ -103,3 +103,56 @@ TEST_CASE("the angle meter averages the wall speed and carries it through its st
     CHECK(later["speed_ratio"]["samples"].get<int>() == 2);
     CHECK(later["note"].get<std::string>().rfind("8 of 10 snapshots", 0) == 0);
 }
+
+namespace {
+// A half-filled bed with a flat surface at 30 degrees: grains on a square lattice of spacing
+// d inside the drum and below the surface line, in two axial layers. rigid: every grain turns
+// with the drum (v = omega z^ x x); otherwise the bed stands still while the drum turns.
+Snapshot tilted_bed(bool rigid) {
+    Snapshot s;
+    const double radius = 0.035, d = 0.0025, omega = 2.0, slope = std::tan(30 * M_PI / 180);
+    s.drum_radius_m = radius;
+    s.drum_length_m = 0.01;
+    s.gravity_m_s2 = {0, -9.81, 0};
+    s.omega_rad_s = omega;
+    for (double z : {0.0025, 0.0075})
+        for (double x = -radius; x <= radius; x += d)
+            for (double y = -radius; y <= radius; y += d) {
+                if (std::hypot(x, y) > radius - 0.5 * d || y > slope * x) continue;
+                s.id.push_back(std::uint32_t(s.id.size()));
+                s.position_m.push_back({x, y, z});
+                s.velocity_m_s.push_back(rigid ? Vec3{-omega * y, omega * x, 0.0} : Vec3{});
+                s.diameter_m.push_back(d);
+            }
+    return s;
+}
+
+nlohmann::json meter_results(bool rigid) {
+    AngleMeterSpec spec;
+    spec.slice = {0.0025, 0.6, 5.0};
+    AngleMeter meter(spec);
+    for (int t = 0; t < 4; ++t) {
+        Snapshot s = tilted_bed(rigid);
+        s.time_s = 0.1 * t;
+        meter.on_snapshot(s);
+    }
+    return meter.results();
+}
+}  // namespace
+
+TEST_CASE("a bed the wall carries is a flat surface; one standing still in a turning drum is slipping", "[unit]") {
+    const nlohmann::json carried = meter_results(true);
+    CHECK(carried["regime"] == "flat");
+    CHECK(carried["wall_slip"]["speed_ratio"]["value"].get<double>() == Approx(1.0).epsilon(1e-9));
+    CHECK(carried["theta_middle_deg"]["value"].get<double>() == Approx(30.0).margin(2.0));
+
+    const nlohmann::json slipping = meter_results(false);
+    CHECK(slipping["regime"] == "slipping");
+    CHECK(slipping["wall_slip"]["speed_ratio"]["value"].get<double>() == Approx(0.0).margin(1e-12));
+    bool warned = false;
+    for (const auto& w : slipping["warnings"])
+        warned = warned || w.get<std::string>().find("slips") != std::string::npos;
+    CHECK(warned);
+    // The angle itself still stands, for the reports to show with a caution.
+    CHECK(slipping["theta_middle_deg"]["value"].get<double>() == Approx(30.0).margin(2.0));
+}
