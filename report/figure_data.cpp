@@ -54,6 +54,7 @@ const char* x_title_of(FigureKind k) {
         case FigureKind::zeta_d_vs_d_r: return "d / R";
         case FigureKind::theta_g:
         case FigureKind::zeta_r_vs_g: return "g (m/s^2)";
+        case FigureKind::theta_wall_friction: return "mu_w, grain-wall friction coefficient";
         case FigureKind::profiles: return "z, distance from the end cap at z = 0 (cm)";
         default: return "";
     }
@@ -64,6 +65,7 @@ const char* y_title_of(FigureKind k) {
         case FigureKind::theta_omega:
         case FigureKind::theta_d:
         case FigureKind::theta_g:
+        case FigureKind::theta_wall_friction:
         case FigureKind::profiles: return "Theta, dynamic angle of repose (deg)";
         case FigureKind::zeta_r_vs_d_r:
         case FigureKind::zeta_r_vs_g: return "zeta / R";
@@ -79,6 +81,8 @@ const char* default_title(FigureKind k) {
         case FigureKind::zeta_r_vs_d_r: return "Boundary range zeta / R against d / R";
         case FigureKind::zeta_d_vs_d_r: return "Boundary range zeta / d against d / R";
         case FigureKind::theta_g: return "Angle of repose against gravity";
+        case FigureKind::theta_wall_friction:
+            return "Angle of repose against the grain-wall friction (a slipping bed is marked and left out of fits)";
         case FigureKind::zeta_r_vs_g: return "Boundary range zeta / R against gravity";
         case FigureKind::profiles: return "Theta(z) along the drum axis, with the fitted law";
         case FigureKind::images: return "Surface images";
@@ -95,6 +99,7 @@ double x_of(FigureKind k, const PlannedPoint& p) {
         case FigureKind::zeta_d_vs_d_r: return p.scene.grains.diameter_m / p.scene.drum.radius_m;
         case FigureKind::theta_g:
         case FigureKind::zeta_r_vs_g: return norm(p.scene.gravity_m_s2);
+        case FigureKind::theta_wall_friction: return p.scene.contact.friction_pw;
         default: return NAN;
     }
 }
@@ -540,8 +545,8 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
     }
 
     // Curves against x: the measured series.
-    const bool theta_kind =
-        f.kind == FigureKind::theta_omega || f.kind == FigureKind::theta_d || f.kind == FigureKind::theta_g;
+    const bool theta_kind = f.kind == FigureKind::theta_omega || f.kind == FigureKind::theta_d ||
+                            f.kind == FigureKind::theta_g || f.kind == FigureKind::theta_wall_friction;
     if (theta_kind) {
         FigureSeries endcap{"simulation: end caps", "simulation", {}, {}, {}, false, kEndcap};
         FigureSeries middle{"simulation: middle", "simulation", {}, {}, {}, false, kMiddle};

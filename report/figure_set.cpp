@@ -21,6 +21,7 @@ constexpr KindInfo kKinds[] = {
     {FigureKind::zeta_r_vs_d_r, "zeta_r_vs_d_r", "d/R"},
     {FigureKind::zeta_d_vs_d_r, "zeta_d_vs_d_r", "d/R"},
     {FigureKind::theta_g, "theta_g", "|g|"},
+    {FigureKind::theta_wall_friction, "theta_wall_friction", "contact.friction_pw"},
     {FigureKind::zeta_r_vs_g, "zeta_r_vs_g", "|g|"},
     {FigureKind::profiles, "profiles", ""},
     {FigureKind::images, "images", ""},

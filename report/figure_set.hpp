@@ -38,6 +38,7 @@ enum class FigureKind {
     zeta_r_vs_d_r,
     zeta_d_vs_d_r,
     theta_g,
+    theta_wall_friction,
     zeta_r_vs_g,
     profiles,
     images,

@@ -1304,3 +1304,36 @@ TEST_CASE("figure data: zeta with Theta_inf anchored at the slab of the same phy
     CHECK_THAT(error_of(doc),
                Contains("figures[0].theta_inf_from = \"slab\"") && Contains("expected the name of a sweep"));
 }
+
+TEST_CASE("figure data: Theta against the wall friction, a slipping point drawn and left out of the fits",
+          "[unit][figures]") {
+    const nlohmann::json sweeps = {{{"name", "scan"},
+                                    {"vary", {{"contact.friction_pw", {0.2, 0.3, 0.45}}}},
+                                    {"set", {{"analysis.needs", {"theta_middle"}}}}}};
+    const FigureSet fs = parse(tiny_set(sweeps, {{{"kind", "theta_wall_friction"}, {"sweep", "scan"}}}));
+    const Plan plan = plan_points(fs, "r");
+    REQUIRE(plan.points.size() == 3);
+    CHECK(check_figure_needs(fs, plan).empty());
+    std::vector<PointOutcome> out(plan.points.size());
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        out[i].ok = true;
+        const double mu_w = plan.points[i].scene.contact.friction_pw;
+        out[i].result = result_with(NAN, 30 + 10 * mu_w, 0.2);
+        if (mu_w < 0.25) out[i].result["regime"] = "slipping";
+    }
+    const FigureData d = figure_data(fs.figures[0], plan, out);
+    const FigureSeries* middle = nullptr;
+    for (const auto& s : d.series)
+        if (s.name == "simulation: middle") middle = &s;
+    REQUIRE(middle);
+    REQUIRE(middle->x.size() == 3);
+    std::map<double, std::pair<double, bool>> by_x;
+    for (std::size_t k = 0; k < 3; ++k) by_x[middle->x[k]] = {middle->y[k], bool(middle->in_fit[k])};
+    CHECK(by_x.at(0.3).first == Approx(33.0));
+    CHECK(by_x.at(0.45).second);
+    CHECK_FALSE(by_x.at(0.2).second);
+    bool noted = false;
+    for (const auto& n : d.notes) noted = noted || n.find("regime \"slipping\"") != std::string::npos;
+    CHECK(noted);
+    CHECK(d.x_title.find("friction") != std::string::npos);
+}
