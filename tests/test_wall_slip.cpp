@@ -6,6 +6,10 @@
 
 #include "analysis/angle_meter.hpp"
 #include "analysis/wall_slip.hpp"
+#include "engine/engine.hpp"
+#include "engine/run_phases.hpp"
+#include "scene/resolve_scene.hpp"
+#include "scene/scene_json.hpp"
 
 using namespace repose;
 
@@ -155,4 +159,34 @@ TEST_CASE("a bed the wall carries is a flat surface; one standing still in a tur
     CHECK(warned);
     // The angle itself still stands, for the reports to show with a caution.
     CHECK(slipping["theta_middle_deg"]["value"].get<double>() == Approx(30.0).margin(2.0));
+}
+
+namespace {
+// A small periodic slab turning at 30 rpm, measured for a quarter revolution after a short
+// transient; the angle meter's results.
+nlohmann::json slab_results(double friction_pw) {
+    nlohmann::json j = {
+        {"drum", {{"radius_m", 0.015}, {"length_m", 0.01}, {"omega_rpm", 30}, {"axial_boundary", "periodic"}}},
+        {"grains", {{"diameter_m", 0.002}}},
+        {"contact", {{"stiffness_n_m", 1000}, {"friction_pw", friction_pw}}},
+        {"phases", {{"settle_max_s", 0.3}, {"transient_rev", 0.25}, {"measure_rev", 0.25}}},
+        {"output", {{"snapshot_interval_s", 0.04}}}};
+    const Scene s = parse_scene(j);
+    Engine e(s);
+    const Scene resolved = resolved_for(s, e);
+    const AnalysisSpec& an = resolved.analysis;
+    AngleMeter meter({an.slice_width_m, {an.column_width_m, an.chord_fraction, an.s_shape_threshold_deg}});
+    run_phases(e, {&meter}, nullptr, resolved.output.snapshot_interval_s);
+    return meter.results();
+}
+}  // namespace
+
+TEST_CASE("the wall carries the bed at mu_w = 0.5; at mu_w = 0.02 the bed slips and is called slipping", "[physics]") {
+    const nlohmann::json grip = slab_results(0.5), slip = slab_results(0.02);
+    INFO("mu_w 0.5: " << grip["wall_slip"] << " " << grip["regime"]);
+    INFO("mu_w 0.02: " << slip["wall_slip"] << " " << slip["regime"]);
+    CHECK(grip["wall_slip"]["speed_ratio"]["value"].get<double>() > 0.8);
+    CHECK(grip["regime"] != "slipping");
+    CHECK(slip["wall_slip"]["speed_ratio"]["value"].get<double>() < 0.3);
+    CHECK(slip["regime"] == "slipping");
 }
