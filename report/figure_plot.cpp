@@ -21,14 +21,27 @@ ChartSpec figure_chart(const FigureData& f) {
     for (const FigureSeries& s : f.series) {
         ChartSeries c;
         c.name = s.name;
-        c.x = s.x;
-        c.y = s.y;
-        c.err = s.err;
         c.line = s.line;
         c.colour = {s.colour[0], s.colour[1], s.colour[2]};
         c.width_px = s.role == "paper" ? 1.5 : s.role == "simulation" ? 2.5 : 2.0;
         c.diamond = s.role == "paper";  // the paper's points differ from ours in shape, not only colour
-        spec.series.push_back(std::move(c));
+        // Points left out of the fits (no dynamic angle of repose: ill-defined, centrifugal,
+        // slipping) are drawn apart, paler and as diamonds, with their own legend entry, so
+        // that the figure does not pass them off as the series' data.
+        ChartSeries left_out = c;
+        left_out.name = s.name + ": no dynamic angle, left out of fits";
+        left_out.colour = {0.4 * c.colour[0] + 0.6, 0.4 * c.colour[1] + 0.6, 0.4 * c.colour[2] + 0.6};
+        left_out.diamond = true;
+        for (std::size_t k = 0; k < s.x.size(); ++k) {
+            const bool kept = s.in_fit.empty() || k >= s.in_fit.size() || s.in_fit[k];
+            ChartSeries& to = kept ? c : left_out;
+            to.x.push_back(s.x[k]);
+            to.y.push_back(s.y[k]);
+            if (k < s.err.size()) to.err.push_back(s.err[k]);
+        }
+        const bool any_left_out = !left_out.x.empty();
+        if (!c.x.empty() || !any_left_out) spec.series.push_back(std::move(c));
+        if (any_left_out) spec.series.push_back(std::move(left_out));
     }
     return spec;
 }

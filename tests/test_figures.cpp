@@ -1337,3 +1337,24 @@ TEST_CASE("figure data: Theta against the wall friction, a slipping point drawn 
     CHECK(noted);
     CHECK(d.x_title.find("friction") != std::string::npos);
 }
+
+TEST_CASE("figure charts draw the points left out of the fits apart, with their own legend entry", "[unit][figures]") {
+    FigureData d;
+    d.title = "t";
+    FigureSeries s{"simulation: middle", "simulation", {0.2, 0.3, 0.4}, {28, 33, 34},
+                   {0.3, 0.2, 0.2},      false,        {0, 0, 1}};
+    s.in_fit = {false, true, true};
+    d.series.push_back(s);
+    const ChartSpec spec = figure_chart(d);
+    REQUIRE(spec.series.size() == 2);
+    CHECK(spec.series[0].name == "simulation: middle");
+    CHECK(spec.series[0].x == std::vector<double>{0.3, 0.4});
+    CHECK(spec.series[0].err == std::vector<double>{0.2, 0.2});
+    CHECK_THAT(spec.series[1].name, Contains("left out of fits"));
+    CHECK(spec.series[1].x == std::vector<double>{0.2});
+    CHECK(spec.series[1].y == std::vector<double>{28});
+    CHECK(spec.series[1].diamond);
+    // Every point in the fits: one series, as before.
+    d.series[0].in_fit = {true, true, true};
+    CHECK(figure_chart(d).series.size() == 1);
+}
