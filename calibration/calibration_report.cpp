@@ -203,6 +203,7 @@ nlohmann::json calibration_values(const CalibrationReportInput& in) {
             row["points"] = r.point_keys;
             row["status"] = r.status;
             row["models"] = r.models;
+            row["not_dynamic_regimes"] = r.not_dynamic;
             runs += r.point_keys.size();
             cached += r.from_cache;
         }
@@ -507,13 +508,28 @@ nlohmann::json write_calibration_report(const CalibrationReportInput& in, const 
             row.push_back(fmt(e.cost_core_s, "%.0f"));
             std::string status;
             if (k < in.outcome->records.size())
-                for (std::size_t g = 0; g < in.outcome->records[k].status.size(); ++g)
-                    status += (status.empty() ? "" : "; ") + in.outcome->records[k].models[g] + " " +
-                              in.outcome->records[k].status[g];
+                for (std::size_t g = 0; g < in.outcome->records[k].status.size(); ++g) {
+                    const auto& r = in.outcome->records[k];
+                    status += (status.empty() ? "" : "; ") + r.models[g] + " " + r.status[g];
+                    if (g < r.not_dynamic.size() && !r.not_dynamic[g].empty())
+                        status += " (regime " + r.not_dynamic[g] + ": not a dynamic angle of repose)";
+                }
             row.push_back(status);
             t.rows.push_back(row);
         }
         evals.table(t);
+        std::string cautioned;
+        for (std::size_t k = 0; k < in.outcome->records.size(); ++k)
+            for (const auto& regime : in.outcome->records[k].not_dynamic)
+                if (!regime.empty()) {
+                    cautioned += (cautioned.empty() ? "" : ", ") + std::to_string(k) + " (" + regime + ")";
+                    break;
+                }
+        if (!cautioned.empty())
+            evals.paragraph("**Caution:** in evaluations " + cautioned +
+                            " a run's angle is not a dynamic angle of repose (docs/measuring.md: for example a bed "
+                            "that slips on the wall); the search used its numbers all the same. Keep the parameters' "
+                            "ranges where the regime holds, or read those evaluations with care.");
         evals.paragraph("Each evaluation runs one point per condition group; its runs are cached in " + in.cache_dir +
                         " by resolved scene, so a rerun of the same command replays them without running anything.");
     }

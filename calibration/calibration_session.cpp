@@ -13,6 +13,7 @@
 #include "report/figure_set.hpp"
 #include "report/plan_runs.hpp"
 #include "report/point_plan.hpp"
+#include "report/run_result.hpp"
 #include "scene/json_reader.hpp"
 #include "version.hpp"
 
@@ -136,6 +137,8 @@ CalibrationOutcome run_calibration(const CalibrationSpec& spec, ResponseSurfaceS
                 rec.point_keys.push_back(p.key);
                 rec.point_dirs.push_back(po.dir);
                 rec.status.push_back(po.ok ? (po.cached ? "cached" : "ran") : "failed: " + po.message);
+                const RunResult result = po.ok ? read_run_result(po.result) : RunResult{};
+                rec.not_dynamic.push_back(po.ok && !result.has_dynamic_angle() ? result.regime_text() : "");
                 rec.models.push_back(p.scene.drum.periodic_axis ? "periodic slab"
                                      : p.scene.drum.mirror_axis ? "half drum"
                                                                 : "whole drum");

@@ -28,6 +28,9 @@ struct CalibrationSessionOptions {
 struct EvaluationRecord {
     std::vector<std::string> point_keys, point_dirs, status;  // per group
     std::vector<std::string> models;                          // per group: "periodic slab", "half drum", "whole drum"
+    // per group: the run's regime where its angle is not a dynamic angle of repose
+    // ("ill-defined", "centrifugal", "slipping"), else "": the search used it all the same
+    std::vector<std::string> not_dynamic;
     double core_s = 0;  // the runs' own wall seconds (one thread each), beds it settled included
     double estimated_particle_steps = 0;
     std::size_t from_cache = 0;
