@@ -97,31 +97,35 @@ nlohmann::json estimate_json(const Estimate& e) {
             {"samples", e.samples}};
 }
 
-}  // namespace
-
-// The wall grains' speed as a fraction of the wall's, averaged over the snapshots that have
-// it (a run resumed from an older build's checkpoint has it for the later ones only).
-nlohmann::json AngleMeter::wall_slip_json() const {
+// The mean of a series' finite samples with its blocking error (none from one sample): the
+// wall speed, which a run resumed from an older build's checkpoint has for its later
+// snapshots only.
+Estimate finite_average(const std::vector<double>& series) {
     std::vector<double> measured;
-    for (double r : wall_speed_ratio_)
+    for (double r : series)
         if (std::isfinite(r)) measured.push_back(r);
     Estimate e;
-    if (!measured.empty()) {
-        const BlockAverage b = block_average(measured);
-        e.value = b.mean, e.samples = b.samples;
-        e.error = measured.size() >= 2 ? b.error : NAN;
-    }
-    nlohmann::json out = {{"speed_ratio", estimate_json(e)},
-                          {"snapshots", times_.size()},
+    if (measured.empty()) return e;
+    const BlockAverage b = block_average(measured);
+    e.value = b.mean, e.samples = b.samples;
+    e.error = measured.size() >= 2 ? b.error : NAN;
+    return e;
+}
+
+nlohmann::json wall_slip_json(const Estimate& speed, std::size_t snapshots) {
+    nlohmann::json out = {{"speed_ratio", estimate_json(speed)},
+                          {"snapshots", snapshots},
                           {"definition",
                            "the grains touching the cylinder wall: their speed along the drum's rotation over the "
                            "speed they would have turning rigidly with it (1: carried by the wall; 0: at rest)"}};
-    if (measured.size() < times_.size())
-        out["note"] = std::to_string(times_.size() - measured.size()) + " of " + std::to_string(times_.size()) +
+    if (std::size_t(speed.samples) < snapshots)
+        out["note"] = std::to_string(snapshots - std::size_t(speed.samples)) + " of " + std::to_string(snapshots) +
                       " snapshots have no wall speed (no grain at the wall, a drum at rest, or a checkpoint of an "
                       "earlier build)";
     return out;
 }
+
+}  // namespace
 
 nlohmann::json AngleMeter::results() const {
     nlohmann::json out;
@@ -210,10 +214,9 @@ nlohmann::json AngleMeter::results() const {
     double centroid_r = 0;
     for (double c : bed_centroid_over_r_) centroid_r += c / double(bed_centroid_over_r_.size());
     out["bed_centroid_over_r"] = centroid_r;
-    const nlohmann::json wall_slip = wall_slip_json();
-    out["wall_slip"] = wall_slip;
-    const nlohmann::json& slip_value = wall_slip["speed_ratio"]["value"];
-    const double slip_ratio = slip_value.is_number() ? slip_value.get<double>() : NAN;  // NaN compares false
+    const Estimate wall_speed = finite_average(wall_speed_ratio_);
+    out["wall_slip"] = wall_slip_json(wall_speed, times_.size());
+    const double slip_ratio = wall_speed.value;  // NaN (not measured) compares false below
     std::vector<double> mid_fit_err;
     for (const auto& v : mid_err) mid_fit_err.insert(mid_fit_err.end(), v.begin(), v.end());
     double median_fit_err = NAN;

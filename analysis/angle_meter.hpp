@@ -48,7 +48,6 @@ private:
         std::vector<double> surface_sum, surface_count;  // mean height per column bin
     };
     void ensure_slices(const Snapshot& s);
-    nlohmann::json wall_slip_json() const;
     AngleMeterSpec spec_;
     double length_m_ = 0, radius_m_ = 0;
     int slices_ = 0;
