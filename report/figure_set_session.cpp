@@ -421,8 +421,12 @@ int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessio
         if (rc >= 128) return rc;  // stopped: the same command continues
         if (rc != 0 && status == 0) status = rc;
         if (!o.dry_run || rc != 0 || !planned[i]) continue;
-        for (const auto& job : plans[i].jobs) {
-            runs[job.dir] = {job.cost_estimate, outcome_on_disk(job, false).status == JobOutcome::cached};
+        const std::vector<bool> done = jobs_done(plans[i]);
+        for (std::size_t k = 0; k < plans[i].jobs.size(); ++k) {
+            const RunJob& job = plans[i].jobs[k];
+            // A bed shared by two sets is left while either set still needs it.
+            const auto it = runs.find(job.dir);
+            runs[job.dir] = {job.cost_estimate, done[k] && (it == runs.end() || it->second.second)};
             run_jobs_by_dir.emplace(job.dir, &job);
         }
     }

@@ -39,6 +39,7 @@ const char* status_name(JobOutcome::Status s) {
         case JobOutcome::ran: return "ran";
         case JobOutcome::failed: return "failed";
         case JobOutcome::interrupted: return "interrupted";
+        case JobOutcome::not_needed: return "not_needed";
         default: return "not_run";
     }
 }
@@ -48,6 +49,7 @@ JobOutcome::Status status_of(const std::string& s) {
     if (s == "ran") return JobOutcome::ran;
     if (s == "failed") return JobOutcome::failed;
     if (s == "interrupted") return JobOutcome::interrupted;
+    if (s == "not_needed") return JobOutcome::not_needed;
     return JobOutcome::not_run;
 }
 
@@ -167,17 +169,30 @@ PlanJobs plan_jobs(const Plan& plan, const std::string& cache) {
     return out;
 }
 
+namespace {
+
+bool done_or_not_needed(JobOutcome::Status s) { return s == JobOutcome::cached || s == JobOutcome::not_needed; }
+
+}  // namespace
+
 std::size_t jobs_missing(const PlanJobs& jobs) {
     std::size_t missing = 0;
-    for (const auto& j : jobs.jobs) missing += outcome_on_disk(j, false).status != JobOutcome::cached;
+    for (const auto& o : outcomes_on_disk(jobs.jobs, false)) missing += !done_or_not_needed(o.status);
     return missing;
 }
 
 double plan_cost(const PlanJobs& jobs, bool all) {
+    const std::vector<JobOutcome> on_disk = outcomes_on_disk(jobs.jobs, false);
     double total = 0;
-    for (const auto& j : jobs.jobs)
-        if (all || outcome_on_disk(j, false).status != JobOutcome::cached) total += j.cost_estimate;
+    for (std::size_t k = 0; k < jobs.jobs.size(); ++k)
+        if (all || !done_or_not_needed(on_disk[k].status)) total += jobs.jobs[k].cost_estimate;
     return total;
+}
+
+std::vector<bool> jobs_done(const PlanJobs& jobs) {
+    std::vector<bool> done;
+    for (const auto& o : outcomes_on_disk(jobs.jobs, false)) done.push_back(done_or_not_needed(o.status));
+    return done;
 }
 
 namespace {
@@ -186,9 +201,10 @@ namespace {
 // rejected", "checkpoint: ..." (how far) or "to run".
 std::string job_state(const Plan& plan, const PlanJobs& pj, std::size_t k, const JobOutcome& o) {
     const std::string checkpoint = pj.jobs[k].dir + "/checkpoint/state.ckpt";
-    return o.status == JobOutcome::cached   ? "cached"
-           : o.status == JobOutcome::failed ? "failed before"
-           : !o.message.empty()             ? "cache rejected"
+    return o.status == JobOutcome::cached       ? "cached"
+           : o.status == JobOutcome::not_needed ? "not needed"
+           : o.status == JobOutcome::failed     ? "failed before"
+           : !o.message.empty()                 ? "cache rejected"
            : fs::exists(checkpoint)
                ? checkpoint_state(checkpoint, k < pj.bed_jobs ? nullptr : &plan.points[k - pj.bed_jobs].scene)
                : "to run";
@@ -200,8 +216,9 @@ PlanOutcomes outcomes_so_far(const Plan& plan, const PlanJobs& pj) {
     PlanOutcomes out;
     out.points.resize(pj.jobs.size() - pj.bed_jobs);
     out.beds.resize(pj.bed_jobs);
+    const std::vector<JobOutcome> on_disk = outcomes_on_disk(pj.jobs, false);
     for (std::size_t k = 0; k < pj.jobs.size(); ++k) {
-        const JobOutcome o = outcome_on_disk(pj.jobs[k], false);
+        const JobOutcome& o = on_disk[k];
         PointOutcome po;
         po.dir = pj.jobs[k].dir;
         if (o.status == JobOutcome::cached && k >= pj.bed_jobs) {
@@ -216,6 +233,9 @@ PlanOutcomes outcomes_so_far(const Plan& plan, const PlanJobs& pj) {
             }
         } else if (o.status == JobOutcome::cached) {
             po.ok = po.cached = true;
+        } else if (o.status == JobOutcome::not_needed) {
+            po.ok = true;  // its points are done; it is not settled again
+            po.message = o.message;
         } else if (o.status == JobOutcome::failed) {
             po.message = o.message;
         } else {
@@ -234,8 +254,9 @@ void print_plan(const Plan& plan, const PlanJobs& pj, const std::vector<std::str
     const std::size_t bed_jobs = pj.bed_jobs;
     std::printf("%zu points, %zu shared settled beds\n", plan.points.size(), plan.beds.size());
     std::vector<std::string> rejected;  // "DIR: why", listed after the plan
+    const std::vector<JobOutcome> on_disk = outcomes_on_disk(jobs, false);
     for (std::size_t k = 0; k < jobs.size(); ++k) {
-        const JobOutcome o = outcome_on_disk(jobs[k], false);
+        const JobOutcome& o = on_disk[k];
         if (o.status == JobOutcome::not_run && !o.message.empty()) rejected.push_back(jobs[k].dir + ": " + o.message);
         const std::string state = job_state(plan, pj, k, o);
         if (k < bed_jobs)
@@ -285,8 +306,16 @@ PlanOutcomes run_plan(const PlanJobs& pj, const RunnerOptions& ro, const MpiWorl
         const auto bed_owner = deal(bed_cost, world.size), point_owner = deal(point_cost, world.size);
         std::vector<RunJob> my_beds, my_points;
         std::vector<std::size_t> bed_index, point_index;
-        for (std::size_t k = 0; k < bed_jobs; ++k)
-            if (bed_owner[k] == world.rank) my_beds.push_back(jobs[k]), bed_index.push_back(k), mine[k] = true;
+        // A bed's rank sees none of its points, so whether it is still needed is decided here.
+        const std::vector<JobOutcome> on_disk = outcomes_on_disk(jobs, ro.retry_failed);
+        for (std::size_t k = 0; k < bed_jobs; ++k) {
+            if (bed_owner[k] != world.rank) continue;
+            mine[k] = true;
+            if (on_disk[k].status == JobOutcome::not_needed)
+                outcomes[k] = on_disk[k];
+            else
+                my_beds.push_back(jobs[k]), bed_index.push_back(k);
+        }
         for (std::size_t k = bed_jobs; k < jobs.size(); ++k)
             if (point_owner[k - bed_jobs] == world.rank) {
                 RunJob j = jobs[k];
@@ -337,7 +366,7 @@ PlanOutcomes run_plan(const PlanJobs& pj, const RunnerOptions& ro, const MpiWorl
             const std::size_t k = e["index"].get<std::size_t>();
             const auto status = status_of(e["status"].get<std::string>());
             PointOutcome po;
-            po.ok = status == JobOutcome::ran || status == JobOutcome::cached;
+            po.ok = status == JobOutcome::ran || status == JobOutcome::cached || status == JobOutcome::not_needed;
             po.cached = status == JobOutcome::cached;
             po.message = status == JobOutcome::failed ? e["message"].get<std::string>() : status_name(status);
             po.dir = jobs[k].dir;

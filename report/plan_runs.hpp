@@ -38,7 +38,8 @@ struct PlanJobs {
 // CACHE/beds/KEY and CACHE/points/KEY; a point that shares a bed starts from its settled_bed.vtp.
 PlanJobs plan_jobs(const Plan& plan, const std::string& cache_dir);
 
-// Particle-steps the jobs not yet in the cache would take (all of them with `all`).
+// Particle-steps the jobs not yet in the cache would take (all of them with `all`; a bed not
+// needed counts as done).
 double plan_cost(const PlanJobs& jobs, bool all);
 // The planner's cost model: the pace of one core of this project's machine (AMD EPYC, the
 // AVX-512 force kernel), measured 2.0e7 at a million grains and 2.2e7 at 29,000 by repose
@@ -49,8 +50,11 @@ constexpr double kPlanningParticleStepsPerCoreSecond = 2e7;
 // The dry run's listing: every job, what the cache holds of it, the estimated total.
 void print_plan(const Plan& plan, const PlanJobs& jobs, const std::vector<std::string>& warnings);
 
-// How many of the jobs are not in the cache (a finished result.json).
+// How many of the jobs are not in the cache (a finished result.json), not counting a settled
+// bed whose points are all done (outcomes_on_disk: not needed).
 std::size_t jobs_missing(const PlanJobs& jobs);
+// Per job: in the cache, or a bed not needed.
+std::vector<bool> jobs_done(const PlanJobs& jobs);
 
 struct PlanOutcomes {
     std::vector<PointOutcome> points, beds;

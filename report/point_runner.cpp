@@ -143,12 +143,30 @@ JobOutcome outcome_on_disk(const RunJob& job, bool retry_failed) {
     return o;
 }
 
-std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOptions& o, int& stop_signal) {
+std::vector<JobOutcome> outcomes_on_disk(const std::vector<RunJob>& jobs, bool retry_failed) {
     std::vector<JobOutcome> out(jobs.size());
-    std::vector<bool> pending(jobs.size(), false);
-    std::size_t done = 0, total = jobs.size();
+    for (std::size_t k = 0; k < jobs.size(); ++k) out[k] = outcome_on_disk(jobs[k], retry_failed);
+    std::vector<std::size_t> dependents(jobs.size(), 0), unfinished(jobs.size(), 0);
     for (std::size_t k = 0; k < jobs.size(); ++k) {
-        out[k] = outcome_on_disk(jobs[k], o.retry_failed);
+        const int dep = jobs[k].depends;
+        if (dep < 0) continue;
+        ++dependents[std::size_t(dep)];
+        unfinished[std::size_t(dep)] += out[k].status != JobOutcome::cached;
+    }
+    for (std::size_t k = 0; k < jobs.size(); ++k)
+        if (dependents[k] > 0 && unfinished[k] == 0 && out[k].status == JobOutcome::not_run) {
+            out[k].status = JobOutcome::not_needed;
+            out[k].message = "not needed: every point that starts from it is done";
+        }
+    return out;
+}
+
+std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOptions& o, int& stop_signal) {
+    std::vector<JobOutcome> out = outcomes_on_disk(jobs, o.retry_failed);
+    std::vector<bool> pending(jobs.size(), false);
+    std::size_t done = 0, total = jobs.size(), not_needed = 0;
+    for (std::size_t k = 0; k < jobs.size(); ++k) {
+        not_needed += out[k].status == JobOutcome::not_needed;
         if (out[k].status == JobOutcome::not_run)
             pending[k] = true;
         else
@@ -163,6 +181,8 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
         std::fflush(stderr);
     };
     if (done && !o.quiet) say("%zu of %zu runs done before this session (cache)\n", done, total);
+    if (not_needed && !o.quiet)
+        say("%zu settled bed(s) not settled again: every point that starts from them is done\n", not_needed);
 
     g_signal = 0;
     struct sigaction action {

@@ -21,7 +21,8 @@ struct RunJob {
 };
 
 struct JobOutcome {
-    enum Status { cached, ran, failed, interrupted, not_run } status = not_run;
+    // not_needed: a settled bed that no unfinished point starts from (outcomes_on_disk).
+    enum Status { cached, ran, failed, interrupted, not_run, not_needed } status = not_run;
     double wall_s = 0;    // this session's wall time for the run
     std::string message;  // why it failed
 };
@@ -48,5 +49,12 @@ int default_jobs(int local_ranks);
 // does not pass is not_run, with the reason in `message`; run_jobs sets it aside
 // (rejected_result.json) before running the job again.
 JobOutcome outcome_on_disk(const RunJob& job, bool retry_failed);
+
+// Every job's outcome_on_disk, except that a job other jobs depend on (a settled bed) whose
+// dependents are all cached is not_needed rather than not_run: a bed is only a means to its
+// points, so a cache whose points are done is complete without it (a new checkout of a study
+// that keeps its largest beds out of git does not settle them again). A job list holding a
+// bed without its points (an MPI rank's share) cannot tell, and runs it.
+std::vector<JobOutcome> outcomes_on_disk(const std::vector<RunJob>& jobs, bool retry_failed);
 
 }  // namespace repose

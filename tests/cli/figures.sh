@@ -74,6 +74,31 @@ python3 -c "import json, sys; assert all(p['cached'] for p in json.load(open(sys
 cp "$work/a/values.json" "$work/a_values.json"
 echo "ok: cache hit"
 
+# ---- 2e. A settled bed is only a means to its points: with its points all done, a cache
+# without it (a study that keeps its largest beds out of git, in a new checkout) is complete.
+# The dry run calls it not needed, a session runs nothing and writes the complete report; with
+# one of its points gone it is needed again, and settled before that point.
+cp -r "$work/a/cache" "$work/nb_cache"
+bed=$(python3 -c "import json, sys; print(json.load(open(sys.argv[1]))['cost']['beds'][0]['key'])" "$work/a/values.json")
+rm -rf "$work/nb_cache/beds/$bed"
+"$repose" figures "$tiny" --out "$work/nb" --cache "$work/nb_cache" --dry-run >"$work/nb.dry" 2>&1 || fail "the dry run without a bed exited $?"
+grep -Eq "bed +$bed +not needed" "$work/nb.dry" || fail "the dry run does not call the bed not needed: $(cat "$work/nb.dry")"
+grep -q "(0 core-hours not in the cache)" "$work/nb.dry" || fail "the dry run counts the bed as left: $(cat "$work/nb.dry")"
+"$repose" figures "$tiny" --out "$work/nb" --cache "$work/nb_cache" 2>"$work/nb.err" || fail "the session without a bed exited $?: $(cat "$work/nb.err")"
+if grep -q "started" "$work/nb.err"; then fail "a bed whose points are done was settled again: $(cat "$work/nb.err")"; fi
+grep -q "1 settled bed(s) not settled again" "$work/nb.err" || fail "the session does not say it left the bed: $(cat "$work/nb.err")"
+[ -s "$work/nb/report.html" ] && [ ! -e "$work/nb/so_far" ] || fail "the set without its bed did not get its complete report"
+same_values "$work/a_values.json" "$work/nb/values.json" || fail "the values without the bed differ"
+taker=$(grep -l "$bed" "$work"/nb_cache/points/*/scene.json | head -1)
+rm -rf "$(dirname "$taker")"
+"$repose" figures "$tiny" --out "$work/nb" --cache "$work/nb_cache" --dry-run 2>&1 | grep -Eq "bed +$bed +to run" \
+  || fail "with a point of it gone, the dry run does not list the bed to run"
+"$repose" figures "$tiny" --out "$work/nb" --cache "$work/nb_cache" 2>"$work/nb2.err" || fail "the session re-running a point exited $?"
+[ "$(grep -c "started" "$work/nb2.err")" = 2 ] && grep -q "started settled bed $bed" "$work/nb2.err" \
+  || fail "expected the bed and its point to run: $(cat "$work/nb2.err")"
+same_values "$work/a_values.json" "$work/nb/values.json" || fail "the re-settled bed's point gives other values"
+echo "ok: a bed whose points are done is not settled again; one whose point is gone is"
+
 # ---- 2d. A set's shortcut: its bias is drawn from two cached points (30 rpm standing in for
 # 50), tabulated and noted under the figure that draws its takers; nothing runs.
 variant "$work/shortcut.json" 'd["shortcuts"] = [{"name": "a slower drum", "quantity": "theta_endcap", "shortcut": {"sweep": "omega", "at": {"drum.omega_rpm": 30}}, "reference": {"sweep": "omega", "at": {"drum.omega_rpm": 50}}, "affects": ["omega"]}]'
