@@ -378,6 +378,13 @@ if command -v mpirun >/dev/null; then
   grep -q "\[rank 1\]" "$work/m.err" || fail "rank 1 ran nothing: $(cat "$work/m.err")"
   same_values "$work/a_values.json" "$work/m/values.json" || fail "2 ranks and 1 process disagree"
   python3 -c "import json, sys; assert json.load(open(sys.argv[1]))['cost']['ranks'] == 2" "$work/m/values.json" || fail "ranks not recorded"
+  # A bed's rank sees none of its points: a bed not needed (2e) is not settled over ranks either.
+  for b in $(python3 -c "import json, sys; print(' '.join(b['key'] for b in json.load(open(sys.argv[1]))['cost']['beds']))" "$work/m/values.json"); do
+    rm -rf "$work/m/cache/beds/$b"
+  done
+  mpirun -np 2 "$repose" figures "$tiny" --out "$work/m" 2>"$work/m2.err" || fail "mpirun -np 2 without the beds exited $?: $(cat "$work/m2.err")"
+  if grep -q "started" "$work/m2.err"; then fail "ranks settled beds whose points are done: $(cat "$work/m2.err")"; fi
+  same_values "$work/a_values.json" "$work/m/values.json" || fail "2 ranks without the beds give other values"
   echo "ok: 2 MPI ranks = 1 process"
 else
   fail "mpirun not found (scripts/setup.sh installs OpenMPI)"
