@@ -234,7 +234,7 @@ PlanOutcomes outcomes_so_far(const Plan& plan, const PlanJobs& pj) {
         } else if (o.status == JobOutcome::cached) {
             po.ok = po.cached = true;
         } else if (o.status == JobOutcome::not_needed) {
-            po.ok = true;  // its points are done; it is not settled again
+            po.ok = po.not_needed = true;  // its points are done; it is not settled again
             po.message = o.message;
         } else if (o.status == JobOutcome::failed) {
             po.message = o.message;
@@ -368,6 +368,7 @@ PlanOutcomes run_plan(const PlanJobs& pj, const RunnerOptions& ro, const MpiWorl
             PointOutcome po;
             po.ok = status == JobOutcome::ran || status == JobOutcome::cached || status == JobOutcome::not_needed;
             po.cached = status == JobOutcome::cached;
+            po.not_needed = status == JobOutcome::not_needed;
             po.message = status == JobOutcome::failed ? e["message"].get<std::string>() : status_name(status);
             po.dir = jobs[k].dir;
             po.result = e["result"];

@@ -241,6 +241,7 @@ nlohmann::json report_values(const ReportInput& in) {
         cost_beds.push_back({{"key", plan.beds[b].key},
                              {"cached", in.beds[b].cached},
                              {"ok", in.beds[b].ok},
+                             {"not_needed", in.beds[b].not_needed},
                              {"wall_seconds", in.beds[b].wall_s}});
     nlohmann::json shortcuts = nlohmann::json::array();
     for (const auto& b : in.shortcuts) shortcuts.push_back(shortcut_json(b));

@@ -89,6 +89,12 @@ if grep -q "started" "$work/nb.err"; then fail "a bed whose points are done was 
 grep -q "1 settled bed(s) not settled again" "$work/nb.err" || fail "the session does not say it left the bed: $(cat "$work/nb.err")"
 [ -s "$work/nb/report.html" ] && [ ! -e "$work/nb/so_far" ] || fail "the set without its bed did not get its complete report"
 same_values "$work/a_values.json" "$work/nb/values.json" || fail "the values without the bed differ"
+python3 - "$work/nb/values.json" "$bed" <<'PY' || fail "values.json does not record the bed as not needed"
+import json, sys
+beds = {b["key"]: b for b in json.load(open(sys.argv[1]))["cost"]["beds"]}
+assert beds[sys.argv[2]]["not_needed"] and beds[sys.argv[2]]["ok"] and not beds[sys.argv[2]]["cached"], beds
+assert not any(b["not_needed"] for k, b in beds.items() if k != sys.argv[2]), beds
+PY
 taker=$(grep -l "$bed" "$work"/nb_cache/points/*/scene.json | head -1)
 rm -rf "$(dirname "$taker")"
 "$repose" figures "$tiny" --out "$work/nb" --cache "$work/nb_cache" --dry-run 2>&1 | grep -Eq "bed +$bed +to run" \
