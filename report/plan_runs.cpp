@@ -175,24 +175,23 @@ bool done_or_not_needed(JobOutcome::Status s) { return s == JobOutcome::cached |
 
 }  // namespace
 
-std::size_t jobs_missing(const PlanJobs& jobs) {
-    std::size_t missing = 0;
-    for (const auto& o : outcomes_on_disk(jobs.jobs, false)) missing += !done_or_not_needed(o.status);
-    return missing;
-}
-
-double plan_cost(const PlanJobs& jobs, bool all) {
-    const std::vector<JobOutcome> on_disk = outcomes_on_disk(jobs.jobs, false);
-    double total = 0;
-    for (std::size_t k = 0; k < jobs.jobs.size(); ++k)
-        if (all || !done_or_not_needed(on_disk[k].status)) total += jobs.jobs[k].cost_estimate;
-    return total;
-}
-
 std::vector<bool> jobs_done(const PlanJobs& jobs) {
     std::vector<bool> done;
     for (const auto& o : outcomes_on_disk(jobs.jobs, false)) done.push_back(done_or_not_needed(o.status));
     return done;
+}
+
+std::size_t jobs_missing(const PlanJobs& jobs) {
+    const std::vector<bool> done = jobs_done(jobs);
+    return std::size_t(std::count(done.begin(), done.end(), false));
+}
+
+double plan_cost(const PlanJobs& jobs, bool all) {
+    const std::vector<bool> done = jobs_done(jobs);
+    double total = 0;
+    for (std::size_t k = 0; k < jobs.jobs.size(); ++k)
+        if (all || !done[k]) total += jobs.jobs[k].cost_estimate;
+    return total;
 }
 
 namespace {
