@@ -8,6 +8,7 @@ namespace repose {
 double quadratic_model(double omega, const std::vector<double>& p) { return p[0] + p[1] * omega * omega; }
 double arctan_model(double d, const std::vector<double>& p) { return p[0] + p[1] * std::atan(d / p[2]); }
 double zeta_piecewise_model(double x, const std::vector<double>& p) { return p[0] + p[1] * std::max(0.0, x - p[2]); }
+double log_trend_model(double x, const std::vector<double>& p, double x0) { return p[0] + p[1] * std::log10(x / x0); }
 
 FitResult fit_rajchenbach(const Series& s, double theta_c) {
     std::vector<double> dy;
@@ -36,6 +37,16 @@ FitResult fit_arctan(const Series& s) {
     double lo = *std::min_element(s.y.begin(), s.y.end()), hi = *std::max_element(s.y.begin(), s.y.end());
     double dmid = 0.5 * (s.x.front() + s.x.back());
     return fit_least_squares(arctan_model, {lo, (hi - lo) / 1.2, dmid}, s.x, s.y, s.err);
+}
+
+FitResult fit_log_trend(const Series& s, double x0) {
+    Model m = [x0](double x, const std::vector<double>& p) { return log_trend_model(x, p, x0); };
+    return fit_least_squares(m, {s.y.empty() ? 0.0 : s.y.front(), 0.0}, s.x, s.y, s.err);
+}
+
+FitResult fit_constant(const Series& s) {
+    Model m = [](double, const std::vector<double>& p) { return p[0]; };
+    return fit_least_squares(m, {s.y.empty() ? 0.0 : s.y.front()}, s.x, s.y, s.err);
 }
 
 FitResult fit_zeta_piecewise(const Series& s) {

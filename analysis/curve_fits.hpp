@@ -23,10 +23,18 @@ FitResult fit_arctan(const Series& d_theta);
 // zeta = alpha R (d <= d_c), alpha R + beta (d - d_c) (d > d_c), in units of R:
 // zeta/R = alpha + beta max(0, d/R - dc/R); params {alpha, beta, dc_over_R}.
 FitResult fit_zeta_piecewise(const Series& d_over_r_zeta_over_r);
+// y = c + s log10(x / x0): a level and its change per decade of x, to test whether a quantity
+// depends on x at all (the paper: zeta "did not vary" with Omega, g or rho). x0 is given so
+// that c is the level at the points' centre and two fits over the same x share it;
+// params {c, s}.
+FitResult fit_log_trend(const Series& x_y, double x0);
+// y = c: the weighted mean, whose chi^2 says whether the points are one level; params {c}.
+FitResult fit_constant(const Series& x_y);
 
 // The models the fits above use, for drawing their curves.
 double quadratic_model(double omega, const std::vector<double>& p);
 double arctan_model(double d, const std::vector<double>& p);
 double zeta_piecewise_model(double d_over_r, const std::vector<double>& p);
+double log_trend_model(double x, const std::vector<double>& p, double x0);
 
 }  // namespace repose

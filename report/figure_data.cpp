@@ -48,7 +48,8 @@ ValueErr zeta_of(const RunResult& r, std::string* why) {
 
 const char* x_title_of(FigureKind k) {
     switch (k) {
-        case FigureKind::theta_omega: return "Omega (rpm)";
+        case FigureKind::theta_omega:
+        case FigureKind::zeta_r_vs_omega: return "Omega (rpm)";
         case FigureKind::theta_d: return "d, grain diameter (mm)";
         case FigureKind::zeta_r_vs_d_r:
         case FigureKind::zeta_d_vs_d_r: return "d / R";
@@ -68,7 +69,8 @@ const char* y_title_of(FigureKind k) {
         case FigureKind::theta_wall_friction:
         case FigureKind::profiles: return "Theta, dynamic angle of repose (deg)";
         case FigureKind::zeta_r_vs_d_r:
-        case FigureKind::zeta_r_vs_g: return "zeta / R";
+        case FigureKind::zeta_r_vs_g:
+        case FigureKind::zeta_r_vs_omega: return "zeta / R";
         case FigureKind::zeta_d_vs_d_r: return "zeta / d";
         default: return "";
     }
@@ -84,6 +86,7 @@ const char* default_title(FigureKind k) {
         case FigureKind::theta_wall_friction:
             return "Angle of repose against the grain-wall friction (a slipping bed is marked and left out of fits)";
         case FigureKind::zeta_r_vs_g: return "Boundary range zeta / R against gravity";
+        case FigureKind::zeta_r_vs_omega: return "Boundary range zeta / R against rotation speed";
         case FigureKind::profiles: return "Theta(z) along the drum axis, with the fitted law";
         case FigureKind::images: return "Surface images";
         case FigureKind::tradeoff: return "Speed against accuracy";
@@ -93,7 +96,8 @@ const char* default_title(FigureKind k) {
 
 double x_of(FigureKind k, const PlannedPoint& p) {
     switch (k) {
-        case FigureKind::theta_omega: return p.scene.drum.omega_rpm;
+        case FigureKind::theta_omega:
+        case FigureKind::zeta_r_vs_omega: return p.scene.drum.omega_rpm;
         case FigureKind::theta_d: return 1000 * p.scene.grains.diameter_m;
         case FigureKind::zeta_r_vs_d_r:
         case FigureKind::zeta_d_vs_d_r: return p.scene.grains.diameter_m / p.scene.drum.radius_m;
@@ -105,8 +109,12 @@ double x_of(FigureKind k, const PlannedPoint& p) {
 }
 
 bool needs_zeta(FigureKind k) {
-    return k == FigureKind::zeta_r_vs_d_r || k == FigureKind::zeta_d_vs_d_r || k == FigureKind::zeta_r_vs_g;
+    return k == FigureKind::zeta_r_vs_d_r || k == FigureKind::zeta_d_vs_d_r || k == FigureKind::zeta_r_vs_g ||
+           k == FigureKind::zeta_r_vs_omega;
 }
+
+// A zeta figure of one radius, against a condition the paper found zeta not to depend on.
+bool one_radius_zeta(FigureKind k) { return k == FigureKind::zeta_r_vs_g || k == FigureKind::zeta_r_vs_omega; }
 
 }  // namespace
 
@@ -605,11 +613,11 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
             }
             const double scale =
                 f.kind == FigureKind::zeta_d_vs_d_r ? p.scene.grains.diameter_m : p.scene.drum.radius_m;
-            const double r_key = f.kind == FigureKind::zeta_r_vs_g ? 0.0 : p.scene.drum.radius_m;
+            const double r_key = one_radius_zeta(f.kind) ? 0.0 : p.scene.drum.radius_m;
             auto it = by_r.find(r_key);
             if (it == by_r.end()) {
                 const std::string name =
-                    f.kind == FigureKind::zeta_r_vs_g ? "simulation" : "simulation: R = " + fmt(100 * r_key) + " cm";
+                    one_radius_zeta(f.kind) ? "simulation" : "simulation: R = " + fmt(100 * r_key) + " cm";
                 it = by_r.emplace(r_key, FigureSeries{name, "simulation", {}, {}, {}, false, kPalette[by_r.size() % 6]})
                          .first;
             }
@@ -707,6 +715,43 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
                                              [&](double x) { return zeta_piecewise_model(x, fr.value); }));
                 }
             }
+        } else if (one_radius_zeta(f.kind)) {
+            // The paper: zeta "did not vary when the length of the drum or the rotation speed was
+            // changed" and "did not change when ... the gravitational constant was changed by more
+            // than one order of magnitude". A level and a change per decade test that on repose's
+            // points; one level's chi^2 says whether a constant holds them.
+            const bool by_g = f.kind == FigureKind::zeta_r_vs_g;
+            const std::string xname = by_g ? "g" : "Omega", unit = by_g ? "m/s^2" : "rpm";
+            for (const auto& s : measured) {
+                const Series in = fit_input(s);
+                if (in.x.size() < 3) {
+                    d.notes.push_back("trend fit of zeta/R needs 3 points with zeta, has " +
+                                      std::to_string(in.x.size()));
+                    continue;
+                }
+                double log_sum = 0;
+                for (double x : in.x) log_sum += std::log10(x);
+                const double centre = std::pow(10.0, log_sum / double(in.x.size()));
+                const FitResult trend = fit_log_trend(in, centre);
+                const FitResult level = fit_constant(in);
+                if (trend.value.size() != 2 || level.value.size() != 1) continue;
+                nlohmann::json j = fit_json("trend",
+                                            "zeta/R = c + s log10(" + xname + " / " + fmt(centre) + " " + unit + ") (" +
+                                                fmt(centre) + " " + unit + ": the points' geometric mean)",
+                                            {"c", "s_per_decade"}, trend, in.x.size());
+                j["x0"] = centre;
+                d.fits.push_back(j);
+                d.fits.push_back(fit_json("one level", "zeta/R = c (the weighted mean)", {"c"}, level, in.x.size()));
+                const double s_err = trend.error.size() == 2 ? trend.error[1] : NAN;
+                const double pull = s_err > 0 ? trend.value[1] / s_err : NAN;
+                d.notes.push_back("zeta/R changes by " + fmt(trend.value[1], 2) + " +- " + fmt(s_err, 2) +
+                                  " per decade of " + xname + ", " + fmt(pull, 2) +
+                                  " sigma from no change (the paper found none); one level, " + fmt(level.value[0]) +
+                                  ", has chi^2 " + fmt(level.chi2) + " over " + std::to_string(level.dof) +
+                                  " degrees of freedom");
+                d.series.push_back(curve("fit: c + s log10(" + xname + " / " + fmt(centre) + ")", "fit", x0, x1,
+                                         kTheory, [&](double x) { return log_trend_model(x, trend.value, centre); }));
+            }
         }
     }
     if (f.paper) {
@@ -751,6 +796,18 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
                 compare_with_paper(d, {{"simulation: R = 3.5 cm", "paper x 10: R = 3.5 cm"},
                                        {"simulation: R = 7 cm", "paper x 10: R = 7 cm"},
                                        {"simulation: R = 10.5 cm", "paper x 10: R = 10.5 cm"}});
+                break;
+            case FigureKind::zeta_r_vs_omega:
+                // The paper shows no zeta at other speeds, only says it did not vary: its level
+                // for d < d_c (fig. range's line) drawn across the speeds.
+                for (const PaperSeries& ps : paper_series("fig_range"))
+                    if (ps.name == "line_zeta_0.28R" && !ps.y.empty() && !d.empty) {
+                        const double paper_level = ps.y.front();
+                        d.series.push_back(curve("paper: zeta = " + fmt(paper_level, 2) +
+                                                     " R (fig. range's line, d < d_c; no change with Omega)",
+                                                 "paper", x0, x1, kPaper[0],
+                                                 [paper_level](double) { return paper_level; }));
+                    }
                 break;
             case FigureKind::theta_g:
             case FigureKind::zeta_r_vs_g: {

@@ -23,6 +23,7 @@ constexpr KindInfo kKinds[] = {
     {FigureKind::theta_g, "theta_g", "|g|"},
     {FigureKind::theta_wall_friction, "theta_wall_friction", "contact.friction_pw"},
     {FigureKind::zeta_r_vs_g, "zeta_r_vs_g", "|g|"},
+    {FigureKind::zeta_r_vs_omega, "zeta_r_vs_omega", "drum.omega_rpm"},
     {FigureKind::profiles, "profiles", ""},
     {FigureKind::images, "images", ""},
     {FigureKind::tradeoff, "tradeoff", ""},
@@ -157,9 +158,9 @@ FigureSpec parse_figure(const nlohmann::json& doc, const std::string& path, cons
     }
     if (r.has("theta_inf_from")) {
         if (f.kind != FigureKind::zeta_r_vs_d_r && f.kind != FigureKind::zeta_d_vs_d_r &&
-            f.kind != FigureKind::zeta_r_vs_g)
+            f.kind != FigureKind::zeta_r_vs_g && f.kind != FigureKind::zeta_r_vs_omega)
             r.fail("theta_inf_from",
-                   "no such key: only a zeta figure (zeta_r_vs_d_r, zeta_d_vs_d_r, zeta_r_vs_g) "
+                   "no such key: only a zeta figure (zeta_r_vs_d_r, zeta_d_vs_d_r, zeta_r_vs_g, zeta_r_vs_omega) "
                    "anchors its profile fit");
         f.theta_inf_from = r.string("theta_inf_from", "");
         if (f.theta_inf_from.empty()) r.fail("theta_inf_from", "the name of a sweep of periodic slabs");

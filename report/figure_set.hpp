@@ -40,6 +40,7 @@ enum class FigureKind {
     theta_g,
     theta_wall_friction,
     zeta_r_vs_g,
+    zeta_r_vs_omega,
     profiles,
     images,
     tradeoff

@@ -48,7 +48,16 @@ Series pooled(const std::string& file, const std::vector<std::string>& names) {
     return out;
 }
 
-FitResult fit_by_name(const std::string& fit, const Series& s) {
+// The paper's gravity table, zeta/R against g (it gives no errors).
+Series gravity_table_zeta() {
+    Series out;
+    for (const auto& row : paper_gravity_table()) out.x.push_back(row.g_m_s2), out.y.push_back(row.zeta_over_r);
+    return out;
+}
+
+// x0: the trend's centre, repose's (so that the two levels are at the same x).
+FitResult fit_by_name(const std::string& fit, const Series& s, double x0) {
+    if (fit == "trend") return fit_log_trend(s, x0);
     if (fit.rfind("quadratic", 0) == 0) return fit_quadratic(s);
     if (fit.rfind("arctan", 0) == 0) return fit_arctan(s);
     if (fit.rfind("piecewise", 0) == 0) return fit_zeta_piecewise(s);
@@ -116,6 +125,23 @@ void add_paper_fit_comparisons(FigureData& d, FigureKind kind, const std::vector
                           {"a_deg", "b_deg", "d0_mm"},
                           {none, none, none},
                           "the paper's simulated middle angles (fig. angle), refitted"});
+    } else if (kind == FigureKind::zeta_r_vs_g) {
+        wanted.push_back({"trend",
+                          "table_gravity",
+                          {},
+                          {"c", "s_per_decade"},
+                          {none, none},
+                          "the paper's gravity table (no errors), refitted unweighted about repose's centre; its text: "
+                          "zeta did not change with g"});
+    } else if (kind == FigureKind::zeta_r_vs_omega) {
+        wanted.push_back({"trend",
+                          "",
+                          {},
+                          {"c", "s_per_decade"},
+                          {0.28, 0.0},
+                          "none: the paper shows no zeta against Omega; its text says zeta did not vary with the "
+                          "rotation speed (s = 0) and gives zeta = 0.28 R below d_c (c); repose - paper is against "
+                          "those"});
     } else if (kind == FigureKind::zeta_r_vs_d_r) {
         wanted.push_back({"piecewise",
                           "fig_range",
@@ -135,23 +161,29 @@ void add_paper_fit_comparisons(FigureData& d, FigureKind kind, const std::vector
             d.fit_comparisons.push_back(entry);
             continue;
         }
-        const Series paper = pooled(w.file, w.series);
-        const FitResult pf = fit_by_name(w.fit, paper);
-        if (pf.value.size() != w.params.size() || !pf.converged) {
+        const bool has_points = !w.file.empty();
+        const Series paper = !has_points                 ? Series{}
+                             : w.file == "table_gravity" ? gravity_table_zeta()
+                                                         : pooled(w.file, w.series);
+        const FitResult pf = has_points ? fit_by_name(w.fit, paper, mine->value("x0", 1.0)) : FitResult{};
+        if (!has_points) {
+            // Only the paper's text: compared below with its printed values.
+        } else if (pf.value.size() != w.params.size() || !pf.converged) {
             entry["note"] = "the refit of the paper's points did not converge: only its printed values are shown";
         } else if (w.fit.rfind("arctan", 0) == 0) {
             const double d0 = std::abs(pf.value[2]);
             if (!(d0 >= paper.x.front() / 3 && d0 <= 3 * paper.x.back()))
                 entry["note"] = "the refit of the paper's points is degenerate (no saturation in d)";
         }
-        const bool paper_ok = !entry.contains("note");
+        const bool paper_ok = has_points && !entry.contains("note");
         for (std::size_t k = 0; k < w.params.size(); ++k) {
             const nlohmann::json& p = (*mine)["params"].value(w.params[k], nlohmann::json(nullptr));
             const double v = p.is_object() && p["value"].is_number() ? p["value"].get<double>() : NAN;
             const double e = p.is_object() && p["err"].is_number() ? p["err"].get<double>() : NAN;
             const double pv = paper_ok ? pf.value[k] : NAN;
             const double pe = paper_ok && k < pf.error.size() ? pf.error[k] : NAN;
-            const double diff = v - pv;
+            // Without the paper's points, against what its text prints.
+            const double diff = v - (has_points ? pv : w.text[k]);
             const double both = std::sqrt((std::isfinite(e) ? e * e : 0) + (std::isfinite(pe) ? pe * pe : 0));
             entry["params"].push_back({{"name", w.params[k]},
                                        {"repose", number_or_null(v)},

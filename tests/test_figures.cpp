@@ -1358,3 +1358,73 @@ TEST_CASE("figure charts draw the points left out of the fits apart, with their 
     d.series[0].in_fit = {true, true, true};
     CHECK(figure_chart(d).series.size() == 1);
 }
+
+TEST_CASE("figure data: zeta/R against Omega and g, a level and its change per decade, against the paper's",
+          "[unit][figures]") {
+    // zeta/R = 0.25 + 0.05 log10(Omega / 20 rpm) at 10, 20, 40 rpm (geometric mean 20), each +- 0.01.
+    const FigureSet fs = parse(
+        tiny_set({{{"name", "w"}, {"vary", {{"drum.omega_rpm", {10, 20, 40}}}}},
+                  {{"name", "g"}, {"vary", {{"gravity_m_s2", {1.62, 9.81, 274}}}}, {"set", {{"drum.omega_rpm", 30}}}}},
+                 {{{"kind", "zeta_r_vs_omega"}, {"sweep", "w"}}, {{"kind", "zeta_r_vs_g"}, {"sweep", "g"}}}));
+    const Plan plan = plan_points(fs, "r");
+    std::vector<PointOutcome> out(plan.points.size());
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        const Scene& s = plan.points[i].scene;
+        const bool by_omega = plan.points[i].sweeps.front() == "w";
+        const double zeta_over_r = by_omega ? 0.25 + 0.05 * std::log10(s.drum.omega_rpm / 20.0) : 0.26;
+        out[i].ok = true;
+        out[i].result = result_with(40, 35, 0.1, zeta_over_r * s.drum.radius_m, 0.01 * s.drum.radius_m);
+    }
+    const FigureData w = figure_data(fs.figures[0], plan, out);
+    const nlohmann::json* trend = nullptr;
+    for (const auto& f : w.fits)
+        if (f["name"] == "trend") trend = &f;
+    REQUIRE(trend);
+    CHECK((*trend)["x0"].get<double>() == Approx(20).epsilon(1e-12));
+    CHECK((*trend)["params"]["c"]["value"].get<double>() == Approx(0.25).margin(1e-9));
+    CHECK((*trend)["params"]["s_per_decade"]["value"].get<double>() == Approx(0.05).margin(1e-9));
+    // A straight line's slope error: sigma / sqrt(sum (u - mean u)^2), u = log10 Omega.
+    const double s_err = 0.01 / std::sqrt(2 * std::pow(std::log10(2.0), 2));
+    CHECK((*trend)["params"]["s_per_decade"]["err"].get<double>() == Approx(s_err).epsilon(1e-4));
+    bool noted = false;
+    for (const auto& n : w.notes) noted = noted || n.find("sigma from no change") != std::string::npos;
+    CHECK(noted);
+    bool paper_line = false;
+    for (const auto& s : w.series) paper_line = paper_line || (s.role == "paper" && s.line && s.y.front() > 0.27);
+    CHECK(paper_line);
+    // No paper points: compared with its text, zeta = 0.28 R and no change.
+    REQUIRE(w.fit_comparisons.size() == 1);
+    const nlohmann::json& wc = w.fit_comparisons[0];
+    CHECK(wc["params"][0]["paper"].is_null());
+    CHECK(wc["params"][0]["difference"].get<double>() == Approx(0.25 - 0.28).margin(1e-9));
+    CHECK(wc["params"][1]["sigma"].get<double>() == Approx(0.05 / s_err).epsilon(1e-4));
+
+    // One level of zeta/R over g: no change, chi^2 0; the paper's table refitted the same way.
+    const FigureData g = figure_data(fs.figures[1], plan, out);
+    const nlohmann::json *gt = nullptr, *level = nullptr;
+    for (const auto& f : g.fits) {
+        if (f["name"] == "trend") gt = &f;
+        if (f["name"] == "one level") level = &f;
+    }
+    REQUIRE(gt);
+    REQUIRE(level);
+    CHECK(std::abs((*gt)["params"]["s_per_decade"]["value"].get<double>()) < 1e-9);
+    CHECK((*level)["params"]["c"]["value"].get<double>() == Approx(0.26).margin(1e-9));
+    CHECK((*level)["reduced_chi2"].get<double>() == Approx(0).margin(1e-12));
+    const double x0 = (*gt)["x0"].get<double>();
+    CHECK(x0 == Approx(std::cbrt(1.62 * 9.81 * 274)).epsilon(1e-12));
+    // The table's ordinary least-squares line in u = log10(g / x0), computed here by hand.
+    double su = 0, sy = 0, n = 0;
+    for (const auto& row : paper_gravity_table()) su += std::log10(row.g_m_s2 / x0), sy += row.zeta_over_r, ++n;
+    double suu = 0, suy = 0;
+    for (const auto& row : paper_gravity_table()) {
+        const double u = std::log10(row.g_m_s2 / x0) - su / n;
+        suu += u * u, suy += u * (row.zeta_over_r - sy / n);
+    }
+    const double slope = suy / suu, at_x0 = sy / n - slope * su / n;
+    REQUIRE(g.fit_comparisons.size() == 1);
+    const nlohmann::json& gc = g.fit_comparisons[0];
+    CHECK(gc["params"][0]["paper"].get<double>() == Approx(at_x0).epsilon(1e-6));
+    CHECK(gc["params"][1]["paper"].get<double>() == Approx(slope).margin(1e-6));
+    CHECK(gc["params"][1]["difference"].get<double>() == Approx(-slope).margin(1e-6));
+}
