@@ -104,11 +104,24 @@ void draw_chart(vtkRenderer* renderer, const ChartSpec& spec, int width_px, int 
     }
     // Room above the data for the legend.
     auto set_axis = [&](vtkAxis* axis, const std::string& title, std::optional<std::pair<double, double>> range,
-                        double lo, double hi, double top_pad) {
+                        double lo, double hi, double top_pad, bool log = false) {
         axis->SetTitle(title);
         style_text(axis->GetTitleProperties(), font_px);
         style_text(axis->GetLabelProperties(), int(font_px * 0.9));
         axis->GetGridPen()->SetColor(220, 220, 220, 255);
+        if (log && lo > 0) {
+            // The same margins as a linear axis, as factors: the axis is linear in log10 x.
+            if (!range && std::isfinite(lo) && std::isfinite(hi)) {
+                const double decades = hi > lo ? std::log10(hi / lo) : 0.1;
+                range = std::make_pair(lo / std::pow(10.0, 0.06 * decades), hi * std::pow(10.0, top_pad * decades));
+            }
+            axis->SetLogScale(true);
+            if (range) {
+                axis->SetBehavior(vtkAxis::FIXED);
+                axis->SetUnscaledRange(range->first, range->second);
+            }
+            return;
+        }
         if (!range && std::isfinite(lo) && std::isfinite(hi)) {
             const double span = hi > lo ? hi - lo : std::max(1.0, std::abs(lo) * 0.05);
             range = std::make_pair(lo - 0.06 * span, hi + top_pad * span);
@@ -118,7 +131,7 @@ void draw_chart(vtkRenderer* renderer, const ChartSpec& spec, int width_px, int 
             axis->SetRange(range->first, range->second);
         }
     };
-    set_axis(chart->GetAxis(vtkAxis::BOTTOM), spec.x_title, spec.x_range, x_lo, x_hi, 0.06);
+    set_axis(chart->GetAxis(vtkAxis::BOTTOM), spec.x_title, spec.x_range, x_lo, x_hi, 0.06, spec.x_log);
     set_axis(chart->GetAxis(vtkAxis::LEFT), spec.y_title, spec.y_range, y_lo, y_hi, spec.legend_room);
     vtkNew<vtkContextActor> actor;
     actor->GetScene()->AddItem(chart);

@@ -29,6 +29,7 @@ struct ChartSpec {
     double legend_room = 0.25;   // free space above the data for the legend, as a fraction of the y span
     bool legend_left = false;    // legend in the top-left corner (else top-right)
     double marker_scale = 0.45;  // marker size in units of the font size
+    bool x_log = false;          // a logarithmic x axis (every x must be positive)
 };
 
 // Fills `renderer` (width x height px) with the chart, leaving `bottom_margin_px` free

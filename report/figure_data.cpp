@@ -155,11 +155,12 @@ Series fit_input(const FigureSeries& s) {
 
 namespace {
 
+// log_spaced: samples even in log x, for a logarithmic axis.
 FigureSeries curve(const std::string& name, const std::string& role, double x0, double x1, Colour c,
-                   const std::function<double(double)>& f) {
+                   const std::function<double(double)>& f, bool log_spaced = false) {
     FigureSeries s{name, role, {}, {}, {}, true, c};
     for (int k = 0; k <= 120; ++k) {
-        const double x = x0 + (x1 - x0) * k / 120.0;
+        const double x = log_spaced && x0 > 0 ? x0 * std::pow(x1 / x0, k / 120.0) : x0 + (x1 - x0) * k / 120.0;
         s.x.push_back(x);
         s.y.push_back(f(x));
     }
@@ -472,6 +473,7 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
     d.title = f.title.empty() ? default_title(f.kind) : f.title;
     d.x_title = x_title_of(f.kind);
     d.y_title = y_title_of(f.kind);
+    d.x_log = f.kind == FigureKind::theta_g || f.kind == FigureKind::zeta_r_vs_g;
     const auto pts = figure_points(f, plan);
     d.points = int(pts.size());
     std::vector<std::size_t> good;
@@ -749,8 +751,9 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
                                   " sigma from no change (the paper found none); one level, " + fmt(level.value[0]) +
                                   ", has chi^2 " + fmt(level.chi2) + " over " + std::to_string(level.dof) +
                                   " degrees of freedom");
-                d.series.push_back(curve("fit: c + s log10(" + xname + " / " + fmt(centre) + ")", "fit", x0, x1,
-                                         kTheory, [&](double x) { return log_trend_model(x, trend.value, centre); }));
+                d.series.push_back(curve(
+                    "fit: c + s log10(" + xname + " / " + fmt(centre) + ")", "fit", x0, x1, kTheory,
+                    [&](double x) { return log_trend_model(x, trend.value, centre); }, d.x_log));
             }
         }
     }

@@ -54,7 +54,8 @@ struct FigureData {
     // paper_text, difference, sigma}], note}] (report/paper_fits.cpp).
     nlohmann::json fit_comparisons = nlohmann::json::array();
     int points = 0, points_failed = 0, points_pending = 0;
-    bool empty = true;  // nothing simulated to show
+    bool empty = true;   // nothing simulated to show
+    bool x_log = false;  // x spans decades (g: 1.62-274 m/s^2): a logarithmic axis
 };
 
 // The scene keys that make two runs the same physics, the drum's model (length, axial

@@ -9,6 +9,7 @@ ChartSpec figure_chart(const FigureData& f) {
     ChartSpec spec;
     spec.title = f.empty ? "NO SIMULATED DATA (see the report): " + f.title : f.title;
     spec.x_title = f.x_title;
+    spec.x_log = f.x_log;
     // Angles and ranges mostly rise with x: the legend goes top left, with room above the
     // data that grows with its entries (about 8 % of the plot per line).
     spec.legend_left = true;

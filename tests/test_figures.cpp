@@ -805,8 +805,26 @@ TEST_CASE("figure charts match their baselines", "[render][figures]") {
     for (const auto& ps : paper_series("fig_range"))
         if (ps.name == "R_3.5cm")
             z.series.push_back({"paper: R = 3.5 cm", "paper", ps.x, ps.y, ps.err, false, {0.45, 0.45, 0.45}});
+    // A logarithmic x axis (g over two decades), with the paper's gravity table.
+    FigureData g;
+    g.id = "figure_gravity_log";
+    g.title = "Boundary range zeta / R against gravity";
+    g.x_title = "g (m/s^2)";
+    g.y_title = "zeta / R";
+    g.empty = false;
+    g.x_log = true;
+    g.series.push_back({"simulation",
+                        "simulation",
+                        {1.62, 3.73, 9.81, 13.6, 25.1, 274},
+                        {0.33, 0.28, 0.26, 0.22, 0.22, 0.20},
+                        {0.04, 0.03, 0.04, 0.03, 0.03, 0.05},
+                        false,
+                        {0.12, 0.35, 0.75}});
+    FigureSeries table{"paper: table gravity", "paper", {}, {}, {}, false, {0.45, 0.45, 0.45}};
+    for (const auto& row : paper_gravity_table()) table.x.push_back(row.g_m_s2), table.y.push_back(row.zeta_over_r);
+    g.series.push_back(table);
     OffscreenCanvas canvas(640, 420);
-    for (const FigureData* f : {&t, &z}) {
+    for (const FigureData* f : {&t, &z, &g}) {
         const Image image = render_chart(canvas, figure_chart(*f));
         test::check_against_baseline(f->id, image);
         // The same chart twice: the same pixels.
@@ -818,6 +836,12 @@ TEST_CASE("figure charts match their baselines", "[render][figures]") {
     const Image a = render_chart(canvas, figure_chart(t)), b = render_chart(canvas, figure_chart(moved));
     const auto diff = compare_images(a, b, test::kPixelThreshold);
     CHECK(diff.bad_fraction > test::kMaxBadFraction);
+    // The log axis is drawn as one: the same data on a linear axis differ.
+    FigureData linear = g;
+    linear.x_log = false;
+    CHECK(compare_images(render_chart(canvas, figure_chart(g)), render_chart(canvas, figure_chart(linear)),
+                         test::kPixelThreshold)
+              .bad_fraction > test::kMaxBadFraction);
     // The SVG is written, and holds the drawing.
     const auto svg = test::output_dir() / "figure_theta_omega.svg";
     render_chart(canvas, figure_chart(t), svg.string());
