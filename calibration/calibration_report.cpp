@@ -58,7 +58,9 @@ nlohmann::json calibrated_scene(const CalibrationReportInput& in) {
     nlohmann::json doc = in.spec->base;
     const auto& fit = in.search->fit();
     for (std::size_t j = 0; j < in.spec->parameters.size(); ++j)
-        set_path(doc, in.spec->parameters[j].key, in.search->has_fit() ? fit.theta[j] : in.spec->parameters[j].start);
+        set_path(
+            doc, in.spec->parameters[j].key,
+            in.spec->parameters[j].scene_value(in.search->has_fit() ? fit.theta[j] : in.spec->parameters[j].start));
     doc["name"] = in.spec->name + "-calibrated";
     return doc;
 }
@@ -107,13 +109,25 @@ nlohmann::json calibration_values(const CalibrationReportInput& in) {
     v["parameters"] = nlohmann::json::array();
     for (std::size_t j = 0; j < spec.parameters.size(); ++j) {
         const auto& p = spec.parameters[j];
-        nlohmann::json e = {{"key", p.key}, {"min", p.min}, {"max", p.max}, {"start", p.start}};
+        // A log parameter's numbers are the search's, log10 of the scene's; "scene_value" and its
+        // 1-sigma interval say what they mean in the scene's units.
+        nlohmann::json e = {{"key", p.key},
+                            {"scale", p.log10_scale ? "log10" : "linear"},
+                            {"min", p.min},
+                            {"max", p.max},
+                            {"start", p.start}};
         if (s.screened()) e["screen_step"] = s.sensitivity().step[j];
         if (s.has_fit()) {
             e["value"] = fit.theta[j];
             e["err"] = json_number(fit.err[j]);
             e["identified"] = bool(fit.identified[j]);
             e["at_bound"] = fit.theta[j] <= p.min || fit.theta[j] >= p.max;
+            if (p.log10_scale) {
+                e["scene_value"] = p.scene_value(fit.theta[j]);
+                if (std::isfinite(fit.err[j]))
+                    e["scene_interval"] = {p.scene_value(fit.theta[j] - fit.err[j]),
+                                           p.scene_value(fit.theta[j] + fit.err[j])};
+            }
         }
         v["parameters"].push_back(e);
     }
@@ -241,7 +255,7 @@ nlohmann::json write_calibration_report(const CalibrationReportInput& in, const 
         c.legend_left = true;
         for (std::size_t j = 0; j < P; ++j) {
             ChartSeries ser;
-            ser.name = spec.parameters[j].key + " +- " + fmt(s.sensitivity().step[j], "%.3g");
+            ser.name = spec.parameters[j].name() + " +- " + fmt(s.sensitivity().step[j], "%.3g");
             ser.colour = colour(j);
             for (std::size_t t = 0; t < M; ++t) {
                 const double w = 2 * s.sensitivity().step[j];
@@ -336,10 +350,11 @@ nlohmann::json write_calibration_report(const CalibrationReportInput& in, const 
             C << fit.covariance(a, a), fit.covariance(a, b), fit.covariance(b, a), fit.covariance(b, b);
             Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> e(C);
             ChartSpec c;
-            c.title = "68 % confidence region: " + spec.parameters[std::size_t(a)].key + " and " +
-                      spec.parameters[std::size_t(b)].key + " (correlation " + fmt(fit.correlation(a, b), "%.2f") + ")";
-            c.x_title = spec.parameters[std::size_t(a)].key;
-            c.y_title = spec.parameters[std::size_t(b)].key;
+            c.title = "68 % confidence region: " + spec.parameters[std::size_t(a)].name() + " and " +
+                      spec.parameters[std::size_t(b)].name() + " (correlation " + fmt(fit.correlation(a, b), "%.2f") +
+                      ")";
+            c.x_title = spec.parameters[std::size_t(a)].name();
+            c.y_title = spec.parameters[std::size_t(b)].name();
             ChartSeries ring, centre, evaluated;
             ring.name = "delta chi^2 = 2.30";
             ring.line = true;
@@ -397,11 +412,19 @@ nlohmann::json write_calibration_report(const CalibrationReportInput& in, const 
         DocTable t{{"parameter", "calibrated", "start", "bounds", "identified"}, {}};
         for (std::size_t j = 0; j < P; ++j) {
             const auto& p = spec.parameters[j];
-            t.rows.push_back(
-                {p.key, fit.identified[j] ? pm(fit.theta[j], fit.err[j]) : fmt(fit.theta[j]) + " (not determined)",
-                 fmt(p.start), "[" + fmt(p.min) + ", " + fmt(p.max) + "]",
-                 fit.identified[j] ? (fit.theta[j] <= p.min || fit.theta[j] >= p.max ? "yes, at a bound" : "yes")
-                                   : "no"});
+            std::string value =
+                fit.identified[j] ? pm(fit.theta[j], fit.err[j]) : fmt(fit.theta[j]) + " (not determined)";
+            if (p.log10_scale)
+                value += " (" + p.key + " = " + fmt(p.scene_value(fit.theta[j]), "%.4g") +
+                         (fit.identified[j] && std::isfinite(fit.err[j])
+                              ? ", 1 sigma " + fmt(p.scene_value(fit.theta[j] - fit.err[j]), "%.3g") + "-" +
+                                    fmt(p.scene_value(fit.theta[j] + fit.err[j]), "%.3g")
+                              : std::string()) +
+                         ")";
+            t.rows.push_back({p.name(), value, fmt(p.start), "[" + fmt(p.min) + ", " + fmt(p.max) + "]",
+                              fit.identified[j]
+                                  ? (fit.theta[j] <= p.min || fit.theta[j] >= p.max ? "yes, at a bound" : "yes")
+                                  : "no"});
         }
         summary.table(t);
         if (fit.dof > 0)
@@ -433,9 +456,9 @@ nlohmann::json write_calibration_report(const CalibrationReportInput& in, const 
         summary.bullets(open);
         if (P > 1) {
             DocTable cor{{"correlation"}, {}};
-            for (const auto& p : spec.parameters) cor.columns.push_back(p.key);
+            for (const auto& p : spec.parameters) cor.columns.push_back(p.name());
             for (std::size_t a = 0; a < P; ++a) {
-                std::vector<std::string> row{spec.parameters[a].key};
+                std::vector<std::string> row{spec.parameters[a].name()};
                 for (std::size_t b = 0; b < P; ++b)
                     row.push_back(fit.identified[a] && fit.identified[b]
                                       ? fmt(fit.correlation(Eigen::Index(a), Eigen::Index(b)), "%.2f")
@@ -474,7 +497,7 @@ nlohmann::json write_calibration_report(const CalibrationReportInput& in, const 
     if (s.screened()) {
         auto& screen = doc.section("Sensitivity screen (at the start)");
         DocTable t{{"target"}, {}};
-        for (const auto& p : spec.parameters) t.columns.push_back("d/d " + p.key);
+        for (const auto& p : spec.parameters) t.columns.push_back("d/d " + p.name());
         for (std::size_t k = 0; k < M; ++k) {
             std::vector<std::string> row{std::to_string(k + 1) + ": " + spec.targets[k].quantity->name + " at " +
                                          at_text(spec.targets[k].at)};
@@ -487,7 +510,7 @@ nlohmann::json write_calibration_report(const CalibrationReportInput& in, const 
         std::vector<std::string> idle;
         for (std::size_t j = 0; j < P; ++j)
             if (!s.sensitivity().moves[j])
-                idle.push_back(spec.parameters[j].key + " moves no target by 2 sigma across its screen step of ±" +
+                idle.push_back(spec.parameters[j].name() + " moves no target by 2 sigma across its screen step of ±" +
                                fmt(s.sensitivity().step[j], "%.3g") +
                                ": these targets cannot determine it at this resolution");
         screen.bullets(idle);
@@ -498,7 +521,7 @@ nlohmann::json write_calibration_report(const CalibrationReportInput& in, const 
     auto& evals = doc.section("Evaluations");
     {
         DocTable t{{"#", "stage"}, {}};
-        for (const auto& p : spec.parameters) t.columns.push_back(p.key);
+        for (const auto& p : spec.parameters) t.columns.push_back(p.name());
         t.columns.insert(t.columns.end(), {"chi^2", "core-s", "runs"});
         for (std::size_t k = 0; k < s.history().size(); ++k) {
             const Evaluation& e = s.history()[k];

@@ -41,7 +41,8 @@ FigureSet batch_set(const CalibrationSpec& spec, const std::vector<std::vector<d
             const ConditionGroup& group = spec.groups[g];
             for (auto it = group.at.begin(); it != group.at.end(); ++it) s.set[it.key()] = it.value();
             s.set["analysis.needs"] = group.needs;
-            for (std::size_t j = 0; j < spec.parameters.size(); ++j) s.set[spec.parameters[j].key] = batch[k][j];
+            for (std::size_t j = 0; j < spec.parameters.size(); ++j)
+                s.set[spec.parameters[j].key] = spec.parameters[j].scene_value(batch[k][j]);
             set.sweeps.push_back(std::move(s));  // no "vary": one point, the sweep's scene
         }
     return set;
@@ -83,7 +84,8 @@ CalibrationOutcome run_calibration(const CalibrationSpec& spec, ResponseSurfaceS
                 for (std::size_t k = 0; k < batch.size(); ++k) {
                     std::printf("  evaluation %zu:", first + k);
                     for (std::size_t j = 0; j < spec.parameters.size(); ++j)
-                        std::printf(" %s = %.6g", spec.parameters[j].key.c_str(), batch[k][j]);
+                        std::printf(" %s = %.6g", spec.parameters[j].key.c_str(),
+                                    spec.parameters[j].scene_value(batch[k][j]));
                     std::printf("\n");
                 }
                 print_plan(plan, jobs, {});
@@ -298,7 +300,7 @@ int run_calibration_file(const CalibrationFileOptions& o, const MpiWorld& world)
     if (search.has_fit()) {
         for (std::size_t j = 0; j < spec.parameters.size(); ++j)
             std::fprintf(
-                stderr, "repose calibrate: %s = %.5g %s\n", spec.parameters[j].key.c_str(), fit.theta[j],
+                stderr, "repose calibrate: %s = %.5g %s\n", spec.parameters[j].name().c_str(), fit.theta[j],
                 fit.identified[j] ? ("+- " + std::to_string(fit.err[j])).c_str() : "(not identified by these targets)");
         if (fit.dof > 0) std::fprintf(stderr, "repose calibrate: chi2/dof = %.3g / %d\n", fit.chi2, fit.dof);
     }

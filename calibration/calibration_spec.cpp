@@ -243,9 +243,16 @@ FreeParameter parse_parameter(const nlohmann::json& doc, const std::string& path
     if (!std::isfinite(p.min) || !std::isfinite(p.max) || !(p.min < p.max))
         r.fail("max", "a finite number above min = " + describe_value(doc["min"]));
     if (!(p.start >= p.min && p.start <= p.max)) r.fail("start", "a number within [min, max]");
+    p.log10_scale = r.choice("scale", "linear", {"linear", "log"}) == "log";
+    if (p.log10_scale) {
+        if (!(p.min > 0)) r.fail("min", "a positive number (\"scale\": \"log\" searches log10 of the value)");
+        p.min = std::log10(p.min), p.max = std::log10(p.max), p.start = std::log10(p.start);
+    }
     p.step = r.has("step") ? r.positive("step", 0) : 0;
     if (p.step > (p.max - p.min) / 3)
-        r.fail("step", "at most a third of max - min (the screen puts two points beside the start)");
+        r.fail("step", p.log10_scale ? "at most a third of log10(max / min) decades (with \"scale\": \"log\" the step "
+                                       "is in decades; the screen puts two points beside the start)"
+                                     : "at most a third of max - min (the screen puts two points beside the start)");
     r.reject_unknown_keys();
     return p;
 }
@@ -272,7 +279,8 @@ nlohmann::json evaluation_scene(const CalibrationSpec& spec, const ConditionGrou
     nlohmann::json doc = spec.base;
     for (auto it = group.at.begin(); it != group.at.end(); ++it) set_path(doc, it.key(), it.value());
     set_path(doc, "analysis.needs", group.needs);
-    for (std::size_t j = 0; j < spec.parameters.size(); ++j) set_path(doc, spec.parameters[j].key, theta[j]);
+    for (std::size_t j = 0; j < spec.parameters.size(); ++j)
+        set_path(doc, spec.parameters[j].key, spec.parameters[j].scene_value(theta[j]));
     return doc;
 }
 
@@ -335,7 +343,7 @@ CalibrationSpec parse_calibration(const nlohmann::json& document, const std::str
         // The key must be a number the scene knows: set it and let the scene reader judge.
         nlohmann::json probe = spec.base;
         try {
-            set_path(probe, p.key, p.start);
+            set_path(probe, p.key, p.scene_value(p.start));
         } catch (const ConfigError& e) {
             throw ConfigError(path + ".key = \"" + p.key + "\": " + e.what());
         }
@@ -347,11 +355,12 @@ CalibrationSpec parse_calibration(const nlohmann::json& document, const std::str
                               (v ? describe_value(*v) : std::string("no such key")) + ")");
         for (const char* bound : {"min", "max"}) {
             nlohmann::json at_bound = spec.base;
-            set_path(at_bound, p.key, bound[1] == 'i' ? p.min : p.max);
+            const double scene_bound = p.scene_value(bound[1] == 'i' ? p.min : p.max);
+            set_path(at_bound, p.key, scene_bound);
             try {
                 parse_scene(at_bound);
             } catch (const ConfigError& e) {
-                throw ConfigError(path + "." + bound + " = " + number_text(bound[1] == 'i' ? p.min : p.max) +
+                throw ConfigError(path + "." + bound + " = " + number_text(scene_bound) +
                                   ": the scene checker refuses the parameter there: " + e.what());
             }
         }

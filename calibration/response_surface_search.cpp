@@ -369,7 +369,7 @@ bool ResponseSurfaceSearch::fit_local(CalibrationFit& out, std::vector<double>& 
                      : c < 0      ? " - "
                                   : " + ") +
                     (text.empty() || std::abs(std::abs(c) - 1) < 1e-3 ? "" : fmt(std::abs(c)) + " ") +
-                    parameters_[j].key;
+                    parameters_[j].name();
         }
         const double lambda = eig.eigenvalues()(k);
         out.unidentified.push_back(text + (lambda > 0 ? " (its 1-sigma spans " + fmt(1 / std::sqrt(lambda)) +

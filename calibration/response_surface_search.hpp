@@ -48,6 +48,13 @@ struct FreeParameter {
     std::string key;  // a scene key path ("contact.friction_pp")
     double min = 0, max = 0, start = 0;
     double step = 0;  // the star's half-width; 0: a sixth of max - min
+    // The search moves log10 of the scene's value ("scale": "log" in the file): min, max, start
+    // and step above are then log10 values, the step in decades. For a parameter whose effect
+    // spans decades (a damping ratio), where a linear star would be all one end of the range.
+    bool log10_scale = false;
+    double scene_value(double search_value) const { return log10_scale ? std::pow(10.0, search_value) : search_value; }
+    // What reports call it: the search's own coordinate.
+    std::string name() const { return log10_scale ? "log10(" + key + ")" : key; }
 };
 
 struct Measured {

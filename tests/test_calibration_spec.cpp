@@ -64,3 +64,45 @@ TEST_CASE("calibration file: a bad column mapping names its key", "[unit][calibr
                Contains("d_cm") && Contains("d_mm"));
     CHECK_THAT(message({{"grains.diameter_m", 3}, {"value", "theta"}}), Contains("columns.grains.diameter_m"));
 }
+
+TEST_CASE("calibration file: a parameter on a log scale is searched in log10 and written to the scene as itself",
+          "[unit][calibration]") {
+    auto with_parameter = [](const nlohmann::json& extra) {
+        nlohmann::json p = {{"key", "contact.tangential_damping_ratio"}, {"min", 0.003}, {"max", 0.3}, {"start", 0.03}};
+        if (extra.is_object()) p.update(extra);
+        nlohmann::json doc = calibration_with_columns({});
+        doc["parameters"] = {p};
+        doc["targets"] = {
+            {{"quantity", "theta_middle_deg"}, {"at", {{"drum.omega_rpm", 20}}}, {"value", 35}, {"error", 0.3}}};
+        return doc;
+    };
+    const auto spec = parse_calibration(with_parameter({{"scale", "log"}, {"step", 0.25}}), "log.json", "");
+    REQUIRE(spec.parameters.size() == 1);
+    const FreeParameter& p = spec.parameters[0];
+    CHECK(p.log10_scale);
+    CHECK(p.min == Approx(std::log10(0.003)).epsilon(1e-12));
+    CHECK(p.max == Approx(std::log10(0.3)).epsilon(1e-12));
+    CHECK(p.start == Approx(std::log10(0.03)).epsilon(1e-12));
+    CHECK(p.step == 0.25);  // decades
+    CHECK(p.name() == "log10(contact.tangential_damping_ratio)");
+    // The scene gets the value itself: the search's -1 is a ratio of 0.1.
+    const nlohmann::json scene = evaluation_scene(spec, spec.groups[0], {-1.0});
+    CHECK(scene["contact"]["tangential_damping_ratio"].get<double>() == Approx(0.1).epsilon(1e-12));
+    // Linear stays the default, the value as given.
+    const auto linear = parse_calibration(with_parameter({}), "lin.json", "");
+    CHECK_FALSE(linear.parameters[0].log10_scale);
+    CHECK(linear.parameters[0].start == 0.03);
+
+    auto message = [&](const nlohmann::json& extra) {
+        try {
+            parse_calibration(with_parameter(extra), "log.json", "");
+        } catch (const ConfigError& e) {
+            return std::string(e.what());
+        }
+        return std::string("(no error)");
+    };
+    using Catch::Matchers::Contains;
+    CHECK_THAT(message({{"scale", "log"}, {"min", 0}}), Contains("parameters[0].min") && Contains("positive"));
+    CHECK_THAT(message({{"scale", "log"}, {"step", 1.0}}), Contains("parameters[0].step") && Contains("decades"));
+    CHECK_THAT(message({{"scale", "logarithmic"}}), Contains("parameters[0].scale") && Contains("log"));
+}
