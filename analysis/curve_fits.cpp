@@ -17,6 +17,21 @@ FitResult fit_rajchenbach(const Series& s, double theta_c) {
     return fit_least_squares(m, {0.1, 0.8}, s.x, dy, s.err);
 }
 
+FitResult fit_rajchenbach_free(const Series& s) {
+    FitResult best;
+    if (s.x.empty()) return best;
+    const double lo = *std::min_element(s.y.begin(), s.y.end()), hi = *std::max_element(s.y.begin(), s.y.end());
+    const double x_hi = *std::max_element(s.x.begin(), s.x.end());
+    Model m = [](double omega, const std::vector<double>& p) { return p[0] + p[1] * std::pow(omega, 1.0 / p[2]); };
+    // The surface has long valleys in (Theta_c, m): start from several exponents, keep the best.
+    for (double m0 : {0.5, 0.87, 1.5}) {
+        const double tc0 = lo - 0.5 * (hi - lo);
+        FitResult r = fit_least_squares(m, {tc0, (hi - tc0) / std::pow(x_hi, 1.0 / m0), m0}, s.x, s.y, s.err);
+        if (r.value.size() == 3 && r.converged && (best.value.empty() || r.chi2 < best.chi2)) best = r;
+    }
+    return best;
+}
+
 FitResult fit_rajchenbach_loglog(const Series& s, double theta_c) {
     // log(Theta - Theta_c) = log a + (1/m) log Omega, unweighted; report m = 1/slope.
     std::vector<double> lx, ly;

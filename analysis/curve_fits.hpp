@@ -14,6 +14,10 @@ struct Series {
 // Theta - Theta_c = a Omega^(1/m) by least squares in Theta (the measured quantity);
 // params {a, m}.
 FitResult fit_rajchenbach(const Series& omega_theta, double theta_c_deg);
+// Theta_c free as well: Theta = Theta_c + a Omega^(1/m), weighted by the errors (all points:
+// the threshold is fitted, not chosen); params {Theta_c, a, m}. Three parameters on a gently
+// curved series can trade off: callers judge the errors before they trust the values.
+FitResult fit_rajchenbach_free(const Series& omega_theta);
 // The same from a straight line in log-log coordinates; params {log a, m}.
 FitResult fit_rajchenbach_loglog(const Series& omega_theta, double theta_c_deg);
 // Theta = Theta_c + alpha Omega^2; params {Theta_c, alpha}.

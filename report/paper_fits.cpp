@@ -20,6 +20,8 @@ namespace {
 
 // The paper's Theta_c for Rajchenbach's law (its text, for the 2.5 mm end caps).
 constexpr double kPaperRajchenbachThetaC = 34.1;
+// repose's Rajchenbach fit with the threshold fitted too, and the paper's points refitted so.
+constexpr const char* kRajchenbachFree = "Rajchenbach, end caps, Theta_c free";
 
 struct PaperFit {
     std::string fit;                  // the name of repose's fit it stands beside
@@ -58,6 +60,7 @@ Series gravity_table_zeta() {
 // x0: the trend's centre, repose's (so that the two levels are at the same x).
 FitResult fit_by_name(const std::string& fit, const Series& s, double x0) {
     if (fit == "trend") return fit_log_trend(s, x0);
+    if (fit == kRajchenbachFree) return fit_rajchenbach_free(s);
     if (fit.rfind("quadratic", 0) == 0) return fit_quadratic(s);
     if (fit.rfind("arctan", 0) == 0) return fit_arctan(s);
     if (fit.rfind("piecewise", 0) == 0) return fit_zeta_piecewise(s);
@@ -73,6 +76,45 @@ const nlohmann::json* fit_named(const FigureData& d, const std::string& name) {
 
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
+// Why a free-threshold Rajchenbach fit means nothing, or "": a threshold its own error does not
+// place within the angles' span, or an exponent known to less than 100 %.
+std::string rajchenbach_free_degenerate(const FitResult& f, const Series& s) {
+    if (f.value.size() != 3 || f.error.size() != 3) return "it did not converge";
+    const double span = *std::max_element(s.y.begin(), s.y.end()) - *std::min_element(s.y.begin(), s.y.end());
+    char buf[200];
+    if (!(f.error[0] < span)) {
+        std::snprintf(buf, sizeof buf, "Theta_c = %.3g +- %.2g deg, its error beyond the angles' span of %.2g deg",
+                      f.value[0], f.error[0], span);
+        return buf;
+    }
+    if (!(f.error[2] < std::abs(f.value[2]))) {
+        std::snprintf(buf, sizeof buf, "m = %.3g +- %.2g, known to less than 100 %%", f.value[2], f.error[2]);
+        return buf;
+    }
+    return "";
+}
+
+// Rajchenbach's law with Theta_c fitted too (the issue's "the exponent and Theta_c"), on 4
+// speeds or more: the paper chose its 34.1 deg; a free threshold says what the points hold.
+void add_rajchenbach_free(FigureData& d, const std::string& series, const Series& in) {
+    if (in.x.size() < 4) {
+        d.notes.push_back("Rajchenbach fit of \"" + series + "\" with Theta_c free needs 4 speeds, has " +
+                          std::to_string(in.x.size()));
+        return;
+    }
+    const FitResult fr = fit_rajchenbach_free(in);
+    if (fr.value.size() != 3) return;
+    d.fits.push_back(fit_json(kRajchenbachFree,
+                              "Theta = Theta_c + a Omega^(1/m), Theta_c fitted, weighted by the errors (all speeds)",
+                              {"Theta_c_deg", "a_deg", "m"}, fr, in.x.size()));
+    const std::string why = rajchenbach_free_degenerate(fr, in);
+    if (!why.empty()) {
+        d.fits.back()["degenerate"] = true;
+        d.notes.push_back("Rajchenbach fit of \"" + series + "\" with Theta_c free is degenerate (" + why +
+                          "): the points do not hold three parameters; its values mean nothing");
+    }
+}
+
 }  // namespace
 
 void add_paper_fit_comparisons(FigureData& d, FigureKind kind, const std::vector<FigureSeries>& measured) {
@@ -82,7 +124,7 @@ void add_paper_fit_comparisons(FigureData& d, FigureKind kind, const std::vector
         // Rajchenbach's exponent on repose's end caps, the paper's way (Theta_c fixed, unweighted).
         for (const auto& s : measured) {
             if (s.name != "simulation: end caps") continue;
-            Series in = fit_input(s);
+            const Series in = fit_input(s);
             Series above;
             for (std::size_t k = 0; k < in.x.size(); ++k)
                 if (in.y[k] > kPaperRajchenbachThetaC && in.x[k] > 0)
@@ -90,14 +132,15 @@ void add_paper_fit_comparisons(FigureData& d, FigureKind kind, const std::vector
             if (above.x.size() < 3) {
                 d.notes.push_back("Rajchenbach fit of \"" + s.name +
                                   "\" needs 3 speeds above Theta_c = 34.1 deg, has " + std::to_string(above.x.size()));
-                continue;
+            } else {
+                const FitResult fr = fit_rajchenbach(above, kPaperRajchenbachThetaC);
+                if (fr.value.size() == 2)
+                    d.fits.push_back(fit_json("Rajchenbach, end caps",
+                                              "Theta - Theta_c = a Omega^(1/m), Theta_c = 34.1 deg fixed, unweighted "
+                                              "(the paper's way)",
+                                              {"a_deg", "m"}, fr, above.x.size()));
             }
-            const FitResult fr = fit_rajchenbach(above, kPaperRajchenbachThetaC);
-            if (fr.value.size() != 2) continue;
-            d.fits.push_back(fit_json("Rajchenbach, end caps",
-                                      "Theta - Theta_c = a Omega^(1/m), Theta_c = 34.1 deg fixed, unweighted (the "
-                                      "paper's way)",
-                                      {"a_deg", "m"}, fr, above.x.size()));
+            add_rajchenbach_free(d, s.name, in);
         }
         wanted.push_back({"quadratic, middle",
                           "fig_fit",
@@ -112,6 +155,13 @@ void add_paper_fit_comparisons(FigureData& d, FigureKind kind, const std::vector
                           {none, 0.87},
                           "the paper's experimental 2.5 mm end caps (fig. mustard), refitted as its text did; it "
                           "fitted no simulated end caps"});
+        wanted.push_back({kRajchenbachFree,
+                          "fig_mustard",
+                          {"yellow_2.5mm"},
+                          {"Theta_c_deg", "a_deg", "m"},
+                          {34.1, none, none},
+                          "the paper's experimental 2.5 mm end caps (fig. mustard), refitted with Theta_c free and "
+                          "their error bars; the paper chose Theta_c = 34.1 deg (its text) and gave m = 0.87 for it"});
     } else if (kind == FigureKind::theta_d) {
         wanted.push_back({"arctan, end caps",
                           "fig_angle",
@@ -174,6 +224,9 @@ void add_paper_fit_comparisons(FigureData& d, FigureKind kind, const std::vector
             const double d0 = std::abs(pf.value[2]);
             if (!(d0 >= paper.x.front() / 3 && d0 <= 3 * paper.x.back()))
                 entry["note"] = "the refit of the paper's points is degenerate (no saturation in d)";
+        } else if (w.fit == kRajchenbachFree) {
+            const std::string why = rajchenbach_free_degenerate(pf, paper);
+            if (!why.empty()) entry["note"] = "the refit of the paper's points is degenerate (" + why + ")";
         }
         const bool paper_ok = has_points && !entry.contains("note");
         for (std::size_t k = 0; k < w.params.size(); ++k) {

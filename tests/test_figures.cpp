@@ -183,8 +183,10 @@ TEST_CASE("figure data: the quadratic fit of Theta(Omega) recovers a known law",
     }
     const FigureData d = figure_data(fs.figures[0], plan, out);
     CHECK_FALSE(d.empty);
-    REQUIRE(d.fits.size() == 3);  // quadratic at the caps and in the middle, Rajchenbach at the caps
+    // quadratic at the caps and in the middle, Rajchenbach at the caps (Theta_c fixed, then free)
+    REQUIRE(d.fits.size() == 4);
     CHECK(d.fits[2]["name"] == "Rajchenbach, end caps");
+    CHECK(d.fits[3]["name"] == "Rajchenbach, end caps, Theta_c free");
     const auto& middle = d.fits[1];
     CHECK_THAT(middle["name"].get<std::string>(), Contains("middle"));
     CHECK(middle["params"]["Theta_c_deg"]["value"].get<double>() == Approx(30).margin(1e-6));
@@ -354,6 +356,33 @@ TEST_CASE("figure data: Rajchenbach's exponent on repose's end caps, the paper's
     CHECK(m["repose"].get<double>() == Approx(0.87).margin(1e-3));
     CHECK(m["paper_text"].get<double>() == 0.87);
     CHECK(m["paper"].get<double>() == Approx(0.87).margin(0.05));
+
+    // With Theta_c free the six speeds give the threshold and the exponent back.
+    const nlohmann::json* free_fit = nullptr;
+    for (const auto& f : d.fits)
+        if (f["name"] == "Rajchenbach, end caps, Theta_c free") free_fit = &f;
+    REQUIRE(free_fit != nullptr);
+    CHECK_FALSE(free_fit->value("degenerate", false));
+    CHECK((*free_fit)["params"]["Theta_c_deg"]["value"].get<double>() == Approx(34.1).margin(1e-3));
+    CHECK((*free_fit)["params"]["m"]["value"].get<double>() == Approx(0.87).margin(1e-4));
+    const nlohmann::json* free_cmp = nullptr;
+    for (const auto& c : d.fit_comparisons)
+        if (c["fit"] == "Rajchenbach, end caps, Theta_c free") free_cmp = &c;
+    REQUIRE(free_cmp != nullptr);
+    CHECK((*free_cmp)["params"][0]["paper_text"].get<double>() == 34.1);
+    // The paper's own end caps, refitted so: a threshold and an exponent each known (not degenerate).
+    CHECK_FALSE(free_cmp->contains("note"));
+    CHECK((*free_cmp)["params"][2]["paper_err"].get<double>() < (*free_cmp)["params"][2]["paper"].get<double>());
+
+    // Angles that scatter about one level within their errors hold no threshold and no exponent:
+    // the free fit is called degenerate and the report shows no values.
+    std::vector<PointOutcome> flat = out;
+    for (std::size_t i = 0; i < flat.size(); ++i) flat[i].result = result_with(i % 2 ? 35.05 : 34.95, 33, 0.3);
+    const FigureData fd = figure_data(fs.figures[0], plan, flat);
+    bool degenerate = false;
+    for (const auto& f : fd.fits)
+        if (f["name"] == "Rajchenbach, end caps, Theta_c free") degenerate = f.value("degenerate", false);
+    CHECK(degenerate);
 }
 
 TEST_CASE("figure data: a figure whose points all failed says so", "[unit][figures]") {
