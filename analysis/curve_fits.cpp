@@ -59,11 +59,6 @@ FitResult fit_log_trend(const Series& s, double x0) {
     return fit_least_squares(m, {s.y.empty() ? 0.0 : s.y.front(), 0.0}, s.x, s.y, s.err);
 }
 
-FitResult fit_constant(const Series& s) {
-    Model m = [](double, const std::vector<double>& p) { return p[0]; };
-    return fit_least_squares(m, {s.y.empty() ? 0.0 : s.y.front()}, s.x, s.y, s.err);
-}
-
 FitResult fit_zeta_piecewise(const Series& s) {
     FitResult best;
     bool have = false;

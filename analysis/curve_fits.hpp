@@ -32,8 +32,6 @@ FitResult fit_zeta_piecewise(const Series& d_over_r_zeta_over_r);
 // that c is the level at the points' centre and two fits over the same x share it;
 // params {c, s}.
 FitResult fit_log_trend(const Series& x_y, double x0);
-// y = c: the weighted mean, whose chi^2 says whether the points are one level; params {c}.
-FitResult fit_constant(const Series& x_y);
 
 // The models the fits above use, for drawing their curves.
 double quadratic_model(double omega, const std::vector<double>& p);

@@ -16,6 +16,7 @@
 #include "analysis/anchored_profile_fit.hpp"
 #include "report/paper_data.hpp"
 #include "report/shortcut_bias.hpp"
+#include "report/weighted_mean.hpp"
 
 namespace repose {
 
@@ -735,8 +736,20 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
                 for (double x : in.x) log_sum += std::log10(x);
                 const double centre = std::pow(10.0, log_sum / double(in.x.size()));
                 const FitResult trend = fit_log_trend(in, centre);
-                const FitResult level = fit_constant(in);
-                if (trend.value.size() != 2 || level.value.size() != 1) continue;
+                if (trend.value.size() != 2) continue;
+                if (in.err.empty()) {
+                    d.notes.push_back("trend fit of zeta/R not made: a point's zeta has no error bar");
+                    continue;
+                }
+                // One level: the points' inverse-variance mean, as repeats and matched shortcuts take it.
+                std::vector<ResultEstimate> points;
+                for (std::size_t k = 0; k < in.y.size(); ++k) points.push_back({in.y[k], in.err[k]});
+                const WeightedMean mean = inverse_variance_mean(points);
+                FitResult level;
+                level.value = {mean.mean}, level.error = {mean.err};
+                level.dof = int(points.size()) - 1;
+                level.reduced_chi2 = mean.chi2_per_dof, level.chi2 = mean.chi2_per_dof * level.dof;
+                level.converged = true;
                 nlohmann::json j = fit_json("trend",
                                             "zeta/R = c + s log10(" + xname + " / " + fmt(centre) + " " + unit + ") (" +
                                                 fmt(centre) + " " + unit + ": the points' geometric mean)",
