@@ -473,12 +473,16 @@ AdoptionCheck verify_adoption(const PlanJobs& pj, const std::string& cache_dir, 
         }
     }
     nlohmann::json a = read_json_file(original + "/result.json"), b = read_json_file(job.dir + "/result.json");
-    // Not physics: the machine's cost, the build's provenance, and where the settled bed lay
-    // (a cache that moved, say a committed one, names it elsewhere, and so does the scene hash;
-    // the rest of the scene is compared).
+    // Not physics: the machine's cost, the build's provenance, where the settled bed lay (a
+    // cache that moved, say a committed one, names it elsewhere, and so does the scene hash),
+    // and the scene's name (a point two sets share is named after the set that ran it first;
+    // the cache key leaves the name out too). The rest of the scene is compared.
     for (const char* k : {"cost", "git_revision", "repose_version", "scene_hash"}) a.erase(k), b.erase(k);
     for (nlohmann::json* r : {&a, &b})
-        if (r->contains("scene") && (*r)["scene"].contains("fill")) (*r)["scene"]["fill"].erase("from_bed");
+        if (r->contains("scene")) {
+            (*r)["scene"].erase("name");
+            if ((*r)["scene"].contains("fill")) (*r)["scene"]["fill"].erase("from_bed");
+        }
     std::vector<std::string> added;
     std::string d = exact_difference(a, b, "", added);
     if (d.empty() && fs::exists(original + "/theta_profile.csv") &&

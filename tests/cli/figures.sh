@@ -178,18 +178,20 @@ assert any("--adopt-revision" in w for w in v["warnings"]), v["warnings"]
 PY
 verified=$(ls -d "$work/adopt_cache"/verify/*/*/ | head -1)
 # An earlier build that lacked an observable (its results have no wall_slip): what it wrote is
-# identical, so its runs are adopted, and the check names what this build adds.
+# identical, so its runs are adopted, and the check names what this build adds. The point was
+# also first run under another set's name (a point two sets share): a name is not physics.
 cp -r "$work/adopt_cache" "$work/adopt_older_cache"
 python3 - "$work/adopt_older_cache/points/$(basename "$verified")/result.json" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
 del r["wall_slip"]
+r["scene"]["name"] = "another_set/" + r["scene"]["name"].split("/")[-1]
 json.dump(r, open(sys.argv[1], "w"))
 PY
 "$repose" figures "$tiny" --out "$work/adopt_older" --cache "$work/adopt_older_cache" --adopt-revision "$own" 2>"$work/adopt_older.err" \
   || fail "--adopt-revision of a build without wall_slip exited $?: $(tail -4 "$work/adopt_older.err")"
 grep -q "this build also writes /wall_slip" "$work/adopt_older.err" || fail "the adoption does not name the added key: $(cat "$work/adopt_older.err")"
-echo "ok: a build that adds an observable adopts the runs of one without it, and says what it adds"
+echo "ok: a build that adds an observable adopts the runs of one without it (run under another set's name), and says what it adds"
 python3 - "$work/adopt_cache/points/$(basename "$verified")/result.json" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
