@@ -59,8 +59,15 @@ void draw_chart(vtkRenderer* renderer, const ChartSpec& spec, int width_px, int 
     style_text(chart->GetTitleProperties(), int(font_px * 1.1));
     chart->SetShowLegend(true);
     style_text(chart->GetLegend()->GetLabelProperties(), font_px);
-    chart->GetLegend()->SetHorizontalAlignment(spec.legend_left ? vtkChartLegend::LEFT : vtkChartLegend::RIGHT);
-    chart->GetLegend()->SetVerticalAlignment(vtkChartLegend::TOP);
+    if (spec.legend_below) {
+        // Not inline: the chart's layout makes room for it under the x axis.
+        chart->GetLegend()->SetInline(false);
+        chart->GetLegend()->SetHorizontalAlignment(vtkChartLegend::CENTER);
+        chart->GetLegend()->SetVerticalAlignment(vtkChartLegend::BOTTOM);
+    } else {
+        chart->GetLegend()->SetHorizontalAlignment(spec.legend_left ? vtkChartLegend::LEFT : vtkChartLegend::RIGHT);
+        chart->GetLegend()->SetVerticalAlignment(vtkChartLegend::TOP);
+    }
     double y_lo = std::numeric_limits<double>::infinity(), y_hi = -y_lo;
     double x_lo = y_lo, x_hi = -y_lo;
     for (const ChartSeries& ser : spec.series) {
@@ -132,7 +139,8 @@ void draw_chart(vtkRenderer* renderer, const ChartSpec& spec, int width_px, int 
         }
     };
     set_axis(chart->GetAxis(vtkAxis::BOTTOM), spec.x_title, spec.x_range, x_lo, x_hi, 0.06, spec.x_log);
-    set_axis(chart->GetAxis(vtkAxis::LEFT), spec.y_title, spec.y_range, y_lo, y_hi, spec.legend_room);
+    set_axis(chart->GetAxis(vtkAxis::LEFT), spec.y_title, spec.y_range, y_lo, y_hi,
+             spec.legend_below ? 0.06 : spec.legend_room);
     vtkNew<vtkContextActor> actor;
     actor->GetScene()->AddItem(chart);
     renderer->AddActor(actor);

@@ -28,8 +28,10 @@ struct ChartSpec {
     std::optional<std::pair<double, double>> x_range, y_range;  // default: from the data
     double legend_room = 0.25;   // free space above the data for the legend, as a fraction of the y span
     bool legend_left = false;    // legend in the top-left corner (else top-right)
+    bool legend_below = false;   // legend under the plot, outside it (legend_room then unused)
     double marker_scale = 0.45;  // marker size in units of the font size
     bool x_log = false;          // a logarithmic x axis (every x must be positive)
+    int font_px = 0;             // text size; 0: from the canvas height (render_chart)
 };
 
 // Fills `renderer` (width x height px) with the chart, leaving `bottom_margin_px` free

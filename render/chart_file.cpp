@@ -15,7 +15,8 @@ namespace repose {
 
 Image render_chart(OffscreenCanvas& canvas, const ChartSpec& spec, const std::string& svg_path) {
     vtkRenderer* renderer = canvas.new_renderer(1, 1, 1);
-    draw_chart(renderer, spec, canvas.width(), canvas.height(), font_px_for(canvas.height()));
+    draw_chart(renderer, spec, canvas.width(), canvas.height(),
+               spec.font_px > 0 ? spec.font_px : font_px_for(canvas.height()));
     Image image = canvas.capture();
     if (svg_path.empty()) return image;
     // The same scene, as drawn, exported as vectors.

@@ -1,9 +1,14 @@
 #include "figure_plot.hpp"
 
+#include <cmath>
+
 #include "render/chart_file.hpp"
 #include "render/offscreen_canvas.hpp"
 
 namespace repose {
+
+// Legend entries a plot holds inside it; a longer legend goes under the plot.
+constexpr std::size_t kLegendInsideMax = 5;
 
 ChartSpec figure_chart(const FigureData& f) {
     ChartSpec spec;
@@ -18,6 +23,9 @@ ChartSpec figure_chart(const FigureData& f) {
     for (const FigureSeries& s : f.series) entries += !s.name.empty();
     const double legend = std::min(0.6, 0.085 * double(entries + 1));
     spec.legend_room = legend / (1.0 - legend);
+    // A long legend inside the plot would squeeze the data into its lower part: it goes
+    // under the plot instead, and the canvas grows to hold it (write_figure_files).
+    spec.legend_below = entries > kLegendInsideMax;
     spec.y_title = f.y_title;
     for (const FigureSeries& s : f.series) {
         ChartSeries c;
@@ -47,9 +55,17 @@ ChartSpec figure_chart(const FigureData& f) {
     return spec;
 }
 
+int fit_legend(ChartSpec& spec, int height_px) {
+    if (!spec.legend_below) return height_px;
+    spec.font_px = font_px_for(height_px);
+    std::size_t entries = 0;
+    for (const ChartSeries& s : spec.series) entries += !s.name.empty();
+    return height_px + int(std::lround(1.45 * spec.font_px * double(entries))) + 20;
+}
+
 std::vector<std::string> write_figure_files(const FigureData& f, int width_px, int height_px, const std::string& dir) {
-    const ChartSpec spec = figure_chart(f);
-    OffscreenCanvas canvas(width_px, height_px);
+    ChartSpec spec = figure_chart(f);
+    OffscreenCanvas canvas(width_px, fit_legend(spec, height_px));
     write_png(render_chart(canvas, spec, dir + "/" + f.id + ".svg"), dir + "/" + f.id + ".png");
     return {f.id + ".png", f.id + ".svg"};
 }

@@ -871,6 +871,26 @@ TEST_CASE("figure charts match their baselines", "[render][figures]") {
     CHECK(compare_images(render_chart(canvas, figure_chart(g)), render_chart(canvas, figure_chart(linear)),
                          test::kPixelThreshold)
               .bad_fraction > test::kMaxBadFraction);
+    // A long legend goes under the plot, on a canvas grown by its lines: the plot keeps
+    // the height it has with a short legend inside, and no room above the data is kept.
+    FigureData many = t;
+    many.id = "figure_long_legend";
+    for (int k = 0; k < 4; ++k)
+        many.series.push_back({"paper: series " + std::to_string(k + 2),
+                               "paper",
+                               {10.0 + k, 20.0 + k, 30.0 + k},
+                               {31.0 + k, 34.0 + k, 37.0 + k},
+                               {},
+                               false,
+                               {0.3 + 0.1 * k, 0.5, 0.6}});
+    ChartSpec long_spec = figure_chart(many), short_spec = figure_chart(t);
+    CHECK(long_spec.legend_below);
+    CHECK_FALSE(short_spec.legend_below);
+    CHECK(fit_legend(short_spec, 420) == 420);
+    const int tall = fit_legend(long_spec, 420);
+    CHECK(tall > 420 + 8 * long_spec.font_px);
+    OffscreenCanvas tall_canvas(640, tall);
+    test::check_against_baseline(many.id, render_chart(tall_canvas, long_spec));
     // The SVG is written, and holds the drawing.
     const auto svg = test::output_dir() / "figure_theta_omega.svg";
     render_chart(canvas, figure_chart(t), svg.string());
