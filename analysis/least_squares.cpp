@@ -37,6 +37,7 @@ FitResult fit_least_squares(const Model& model, std::vector<double> start, const
     const int n = int(x.size()), k = int(start.size());
     std::vector<double> w(x.size(), 1.0);
     const bool weighted = !sigma.empty();
+    out.weighted = weighted;
     if (weighted)
         for (std::size_t i = 0; i < x.size(); ++i) w[i] = 1.0 / sigma[i];
     out.dof = n - k;

@@ -16,6 +16,7 @@ struct FitResult {
     double chi2 = 0, reduced_chi2 = 0;
     int dof = 0;
     bool converged = false;
+    bool weighted = false;  // by the data's errors (else unweighted, errors scaled by the scatter)
 };
 
 // sigma empty: unweighted (all 1), and errors are scaled by sqrt(reduced chi-square).

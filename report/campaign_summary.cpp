@@ -166,7 +166,11 @@ CampaignCounts write_campaign_summary(std::vector<CampaignSet> sets, const std::
                     fits.rows.push_back({f.value("id", ""), c.value("fit", ""), p.value("name", ""),
                                          pm(num(field(p, "repose")), num(field(p, "repose_err"))),
                                          pm(num(field(p, "paper")), num(field(p, "paper_err"))),
-                                         fmt(num(field(p, "paper_text"))), fmt(num(field(p, "sigma")), "%+.2g")});
+                                         fmt(num(field(p, "paper_text"))),
+                                         fmt(num(field(p, "sigma")), "%+.2g") +
+                                             (field(p, "sigma_scaled").is_number()
+                                                  ? " (" + fmt(num(field(p, "sigma_scaled")), "%+.2g") + " scaled)"
+                                                  : "")});
             }
         }
         DocTable shortcuts{{"shortcut", "quantity", "bias", "sigma"}, {}};

@@ -132,6 +132,7 @@ nlohmann::json fit_json(const std::string& name, const std::string& model, const
             {"converged", f.converged},
             {"reduced_chi2", std::isfinite(f.reduced_chi2) ? nlohmann::json(f.reduced_chi2) : nlohmann::json(nullptr)},
             {"dof", f.dof},
+            {"weighted", f.weighted},
             {"points", points}};
 }
 

@@ -229,6 +229,18 @@ void add_paper_fit_comparisons(FigureData& d, FigureKind kind, const std::vector
             if (!why.empty()) entry["note"] = "the refit of the paper's points is degenerate (" + why + ")";
         }
         const bool paper_ok = has_points && !entry.contains("note");
+        // A weighted fit whose points scatter more than their errors (reduced chi^2 above 1)
+        // has parameter errors too small by sqrt(chi^2/dof); the Particle Data Group's scale
+        // factor S = sqrt(max(1, chi^2/dof)) corrects that (an unweighted fit's errors already
+        // come from its scatter). The sigma column stays the data's own; the scaled one is
+        // given beside it whenever either side's S exceeds 1.
+        auto scale_of = [](bool weighted, double reduced_chi2) {
+            return weighted && std::isfinite(reduced_chi2) && reduced_chi2 > 1 ? std::sqrt(reduced_chi2) : 1.0;
+        };
+        const double s_repose = scale_of(mine->value("weighted", false), mine->value("reduced_chi2", NAN));
+        const double s_paper = paper_ok ? scale_of(pf.weighted, pf.reduced_chi2) : 1.0;
+        const bool scaled = s_repose > 1 || s_paper > 1;
+        std::string scaled_sigmas;
         for (std::size_t k = 0; k < w.params.size(); ++k) {
             const nlohmann::json& p = (*mine)["params"].value(w.params[k], nlohmann::json(nullptr));
             const double v = p.is_object() && p["value"].is_number() ? p["value"].get<double>() : NAN;
@@ -238,6 +250,14 @@ void add_paper_fit_comparisons(FigureData& d, FigureKind kind, const std::vector
             // Without the paper's points, against what its text prints.
             const double diff = v - (has_points ? pv : w.text[k]);
             const double both = std::sqrt((std::isfinite(e) ? e * e : 0) + (std::isfinite(pe) ? pe * pe : 0));
+            const double both_scaled = std::sqrt((std::isfinite(e) ? e * e * s_repose * s_repose : 0) +
+                                                 (std::isfinite(pe) ? pe * pe * s_paper * s_paper : 0));
+            const double sigma_scaled = both_scaled > 0 ? diff / both_scaled : NAN;
+            if (scaled) {
+                char text[64];
+                std::snprintf(text, sizeof text, "%s %+.2g", w.params[k].c_str(), sigma_scaled);
+                scaled_sigmas += (scaled_sigmas.empty() ? "" : ", ") + std::string(text);
+            }
             entry["params"].push_back({{"name", w.params[k]},
                                        {"repose", number_or_null(v)},
                                        {"repose_err", number_or_null(e)},
@@ -246,6 +266,19 @@ void add_paper_fit_comparisons(FigureData& d, FigureKind kind, const std::vector
                                        {"paper_text", number_or_null(w.text[k])},
                                        {"difference", number_or_null(diff)},
                                        {"sigma", number_or_null(both > 0 ? diff / both : NAN)}});
+            if (scaled) entry["params"].back()["sigma_scaled"] = number_or_null(sigma_scaled);
+        }
+        if (scaled) {
+            char paper_chi2[32] = "-", text[320];
+            if (paper_ok) std::snprintf(paper_chi2, sizeof paper_chi2, "%.3g", pf.reduced_chi2);
+            std::snprintf(text, sizeof text,
+                          "Reduced chi^2: repose's fit %.3g, the paper's refit %s; with each side's errors scaled by "
+                          "S = sqrt(chi^2/dof) where it is above 1 (the Particle Data Group's scale factor), sigma "
+                          "reads ",
+                          mine->value("reduced_chi2", NAN), paper_chi2);
+            entry["scaled"] = std::string(text) + scaled_sigmas;
+            entry["scale_repose"] = s_repose;
+            entry["scale_paper"] = s_paper;
         }
         d.fit_comparisons.push_back(entry);
     }

@@ -459,6 +459,7 @@ void write_report(const ReportInput& in, const std::string& dir) {
                 "The paper's fit \"" + c["fit"].get<std::string>() + "\" (" + c["model"].get<std::string>() +
                 "), parameter by parameter; the paper's side: " + c["paper_points"].get<std::string>();
             if (c.contains("note")) caption += ". " + c["note"].get<std::string>();
+            if (c.contains("scaled")) caption += ". " + c["scaled"].get<std::string>();
             s.paragraph(caption + ".");
             if (!t.rows.empty()) s.table(std::move(t));
         }

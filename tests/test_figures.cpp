@@ -356,6 +356,27 @@ TEST_CASE("figure data: Rajchenbach's exponent on repose's end caps, the paper's
     CHECK(m["repose"].get<double>() == Approx(0.87).margin(1e-3));
     CHECK(m["paper_text"].get<double>() == 0.87);
     CHECK(m["paper"].get<double>() == Approx(0.87).margin(0.05));
+    // Unweighted on both sides (errors from the scatter already): no scaled sigma.
+    CHECK_FALSE(raj->contains("scaled"));
+    CHECK_FALSE(m.contains("sigma_scaled"));
+
+    // The middle's quadratic: repose's points lie on it (reduced chi^2 far below 1, S = 1);
+    // the paper's simulated points scatter about it far beyond their error bars, so its
+    // refit's errors are scaled by S = sqrt(chi^2/dof) in the scaled sigma, and only there.
+    const nlohmann::json* quad = nullptr;
+    for (const auto& c : d.fit_comparisons)
+        if (c["fit"] == "quadratic, middle") quad = &c;
+    REQUIRE(quad != nullptr);
+    REQUIRE(quad->contains("scaled"));
+    CHECK((*quad)["scale_repose"].get<double>() == 1.0);
+    const double s_paper = (*quad)["scale_paper"].get<double>();
+    CHECK(s_paper > 3);
+    for (const auto& p : (*quad)["params"]) {
+        const double diff = p["difference"].get<double>(), e = p["repose_err"].get<double>(),
+                     pe = p["paper_err"].get<double>();
+        CHECK(p["sigma"].get<double>() == Approx(diff / std::hypot(e, pe)));
+        CHECK(p["sigma_scaled"].get<double>() == Approx(diff / std::hypot(e, s_paper * pe)));
+    }
 
     // With Theta_c free the six speeds give the threshold and the exponent back.
     const nlohmann::json* free_fit = nullptr;
