@@ -136,6 +136,18 @@ nlohmann::json fit_json(const std::string& name, const std::string& model, const
             {"points", points}};
 }
 
+std::size_t distinct_x(const Series& s) {
+    std::vector<double> x = s.x;
+    std::sort(x.begin(), x.end());
+    return std::size_t(std::unique(x.begin(), x.end()) - x.begin());
+}
+
+std::string distinct_text(const Series& s, const std::string& what) {
+    const std::size_t n = distinct_x(s);
+    const std::string unit = n == 1 && !what.empty() && what.back() == 's' ? what.substr(0, what.size() - 1) : what;
+    return std::to_string(n) + " " + unit + (n == s.x.size() ? "" : " (" + std::to_string(s.x.size()) + " points)");
+}
+
 // A series' finite points, sorted by x, as a curve-fit Series (errors only when all are known).
 Series fit_input(const FigureSeries& s) {
     std::vector<std::size_t> order;
@@ -644,9 +656,9 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
         if (f.kind == FigureKind::theta_omega) {
             for (const auto& s : measured) {
                 const Series in = fit_input(s);
-                if (in.x.size() < 3) {
+                if (distinct_x(in) < 3) {
                     d.notes.push_back("quadratic fit of \"" + s.name + "\" needs 3 speeds, has " +
-                                      std::to_string(in.x.size()));
+                                      distinct_text(in, "speeds"));
                     continue;
                 }
                 const FitResult fr = fit_quadratic(in);
@@ -671,9 +683,9 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
         } else if (f.kind == FigureKind::theta_d) {
             for (const auto& s : measured) {
                 const Series in = fit_input(s);
-                if (in.x.size() < 4) {
+                if (distinct_x(in) < 4) {
                     d.notes.push_back("arctan fit of \"" + s.name + "\" needs 4 diameters, has " +
-                                      std::to_string(in.x.size()));
+                                      distinct_text(in, "diameters"));
                     continue;
                 }
                 const FitResult fr = fit_arctan(in);
@@ -704,8 +716,8 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
                 all.in_fit.insert(all.in_fit.end(), s.in_fit.begin(), s.in_fit.end());
             }
             const Series in = fit_input(all);
-            if (in.x.size() < 4) {
-                d.notes.push_back("piecewise fit needs 4 points with zeta, has " + std::to_string(in.x.size()));
+            if (distinct_x(in) < 4) {
+                d.notes.push_back("piecewise fit needs 4 values of d/R with zeta, has " + distinct_text(in, "values"));
             } else {
                 const FitResult fr = fit_zeta_piecewise(in);
                 if (fr.value.size() == 3) {
@@ -728,9 +740,9 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
             const std::string xname = by_g ? "g" : "Omega", unit = by_g ? "m/s^2" : "rpm";
             for (const auto& s : measured) {
                 const Series in = fit_input(s);
-                if (in.x.size() < 3) {
-                    d.notes.push_back("trend fit of zeta/R needs 3 points with zeta, has " +
-                                      std::to_string(in.x.size()));
+                if (distinct_x(in) < 3) {
+                    d.notes.push_back("trend fit of zeta/R needs 3 values of " + xname + " with zeta, has " +
+                                      distinct_text(in, "values"));
                     continue;
                 }
                 double log_sum = 0;

@@ -91,6 +91,11 @@ std::pair<double, double> anchored_zeta_m(const RunResult& half_drum, const RunR
 
 // A series' finite points (those in its fit), sorted by x, as a curve-fit Series.
 Series fit_input(const FigureSeries& s);
+// How many different x a fit's points have: a fit of k parameters needs k of them (repeats
+// at one x, say seeds at one speed, hold a level and nothing else).
+std::size_t distinct_x(const Series& s);
+// "N speeds" or, with repeats, "N speeds (M points)", for the notes of a fit not made.
+std::string distinct_text(const Series& s, const std::string& what);
 // A fit as values.json and the report hold it.
 nlohmann::json fit_json(const std::string& name, const std::string& model, const std::vector<std::string>& params,
                         const FitResult& f, std::size_t points);

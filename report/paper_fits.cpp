@@ -97,9 +97,9 @@ std::string rajchenbach_free_degenerate(const FitResult& f, const Series& s) {
 // Rajchenbach's law with Theta_c fitted too (the issue's "the exponent and Theta_c"), on 4
 // speeds or more: the paper chose its 34.1 deg; a free threshold says what the points hold.
 void add_rajchenbach_free(FigureData& d, const std::string& series, const Series& in) {
-    if (in.x.size() < 4) {
+    if (distinct_x(in) < 4) {
         d.notes.push_back("Rajchenbach fit of \"" + series + "\" with Theta_c free needs 4 speeds, has " +
-                          std::to_string(in.x.size()));
+                          distinct_text(in, "speeds"));
         return;
     }
     const FitResult fr = fit_rajchenbach_free(in);
@@ -129,9 +129,9 @@ void add_paper_fit_comparisons(FigureData& d, FigureKind kind, const std::vector
             for (std::size_t k = 0; k < in.x.size(); ++k)
                 if (in.y[k] > kPaperRajchenbachThetaC && in.x[k] > 0)
                     above.x.push_back(in.x[k]), above.y.push_back(in.y[k]);
-            if (above.x.size() < 3) {
+            if (distinct_x(above) < 3) {
                 d.notes.push_back("Rajchenbach fit of \"" + s.name +
-                                  "\" needs 3 speeds above Theta_c = 34.1 deg, has " + std::to_string(above.x.size()));
+                                  "\" needs 3 speeds above Theta_c = 34.1 deg, has " + distinct_text(above, "speeds"));
             } else {
                 const FitResult fr = fit_rajchenbach(above, kPaperRajchenbachThetaC);
                 if (fr.value.size() == 2)

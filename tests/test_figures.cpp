@@ -356,6 +356,22 @@ TEST_CASE("figure data: Rajchenbach's exponent on repose's end caps, the paper's
     CHECK(m["repose"].get<double>() == Approx(0.87).margin(1e-3));
     CHECK(m["paper_text"].get<double>() == 0.87);
     CHECK(m["paper"].get<double>() == Approx(0.87).margin(0.05));
+    // Seeds at one speed hold a level, not a quadratic nor Rajchenbach's law: no fit, and the
+    // note says why (a fit of repeats at one x once reported Theta_c = 8214 +- 0.0000006 deg).
+    {
+        const FigureSet seeds = parse(tiny_set({{{"name", "a"}, {"vary", {{"seed", {1, 2, 3, 4, 5}}}}}},
+                                               nlohmann::json::array({{{"kind", "theta_omega"}, {"sweep", "a"}}})));
+        const Plan sp = plan_points(seeds, "r");
+        std::vector<PointOutcome> so(sp.points.size());
+        for (std::size_t i = 0; i < so.size(); ++i)
+            so[i].ok = true, so[i].result = result_with(40 + 0.1 * double(i), 34 + 0.1 * double(i), 0.2);
+        const FigureData sd = figure_data(seeds.figures[0], sp, so);
+        CHECK(sd.fits.empty());
+        bool said = false;
+        for (const auto& n : sd.notes)
+            said = said || n.find("needs 3 speeds, has 1 speed (5 points)") != std::string::npos;
+        CHECK(said);
+    }
     // Unweighted on both sides (errors from the scatter already): no scaled sigma.
     CHECK_FALSE(raj->contains("scaled"));
     CHECK_FALSE(m.contains("sigma_scaled"));
