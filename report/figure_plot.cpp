@@ -7,8 +7,18 @@
 
 namespace repose {
 
+namespace {
+
 // Legend entries a plot holds inside it; a longer legend goes under the plot.
 constexpr std::size_t kLegendInsideMax = 5;
+
+std::size_t legend_entries(const ChartSpec& spec) {
+    std::size_t n = 0;
+    for (const ChartSeries& s : spec.series) n += !s.name.empty();
+    return n;
+}
+
+}  // namespace
 
 ChartSpec figure_chart(const FigureData& f) {
     ChartSpec spec;
@@ -19,13 +29,6 @@ ChartSpec figure_chart(const FigureData& f) {
     // data that grows with its entries (about 8 % of the plot per line).
     spec.legend_left = true;
     spec.marker_scale = 0.7;
-    std::size_t entries = 0;
-    for (const FigureSeries& s : f.series) entries += !s.name.empty();
-    const double legend = std::min(0.6, 0.085 * double(entries + 1));
-    spec.legend_room = legend / (1.0 - legend);
-    // A long legend inside the plot would squeeze the data into its lower part: it goes
-    // under the plot instead, and the canvas grows to hold it (write_figure_files).
-    spec.legend_below = entries > kLegendInsideMax;
     spec.y_title = f.y_title;
     for (const FigureSeries& s : f.series) {
         ChartSeries c;
@@ -52,15 +55,20 @@ ChartSpec figure_chart(const FigureData& f) {
         if (!c.x.empty() || !any_left_out) spec.series.push_back(std::move(c));
         if (any_left_out) spec.series.push_back(std::move(left_out));
     }
+    // The legend's size from its entries as drawn (left-out points have one of their own).
+    const std::size_t entries = legend_entries(spec);
+    const double legend = std::min(0.6, 0.085 * double(entries + 1));
+    spec.legend_room = legend / (1.0 - legend);
+    // A long legend inside the plot would squeeze the data into its lower part: it goes
+    // under the plot instead, and the canvas grows to hold it (fit_legend).
+    spec.legend_below = entries > kLegendInsideMax;
     return spec;
 }
 
 int fit_legend(ChartSpec& spec, int height_px) {
     if (!spec.legend_below) return height_px;
     spec.font_px = font_px_for(height_px);
-    std::size_t entries = 0;
-    for (const ChartSeries& s : spec.series) entries += !s.name.empty();
-    return height_px + int(std::lround(1.45 * spec.font_px * double(entries))) + 20;
+    return height_px + int(std::lround(1.45 * spec.font_px * double(legend_entries(spec)))) + 20;
 }
 
 std::vector<std::string> write_figure_files(const FigureData& f, int width_px, int height_px, const std::string& dir) {
