@@ -567,11 +567,13 @@ nlohmann::json write_calibration_report(const CalibrationReportInput& in, const 
         "target responds beyond the slopes' own noise, is left where it is and reported as not identified), a new star "
         "wherever a step "
         "goes more than half a star width, and the end when a new estimate lies within the previous one's 1-sigma "
-        "ellipsoid; the "
+        "ellipsoid and within half a star width of its star's centre; the "
         "estimate is then run once to be measured. Where the linear surface misses its own points by more than their "
         "errors allow (chi^2 > dof + 3 sqrt(2 dof)), it gets a u_j^2 term in each parameter sampled at three levels "
-        "or more. A verifying run whose chi^2 over its n targets exceeds n + 4 sqrt(2 n) is not a result: the search "
-        "starts a new star at half the step around the best point measured (as often as the file's "
+        "or more. The verifying run is checked against the targets and against the surface's prediction, each with "
+        "chi^2 over its n values at most n + 4 sqrt(2 n): on the targets, converged; off them but on the surface, "
+        "converged with the targets missed (no values of these parameters fit them better); off the surface, the "
+        "search starts a new star at half the step around the best point measured (as often as the file's "
         "search.restarts allows) and otherwise ends as not verified. Uncertainties: the targets' errors and the "
         "surface's own through the Fisher matrix, plus the slopes' errors acting on the residuals.");
 

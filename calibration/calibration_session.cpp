@@ -314,6 +314,7 @@ int run_calibration_file(const CalibrationFileOptions& o, const MpiWorld& world)
         case SearchState::screened: return 0;
         case SearchState::budget_spent: return 3;
         case SearchState::unverified: return 5;
+        case SearchState::targets_missed: return 6;
         default: return 4;
     }
 }

@@ -32,6 +32,7 @@ const char* search_state_name(SearchState s) {
         case SearchState::budget_spent: return "budget spent";
         case SearchState::screened: return "screened";
         case SearchState::unverified: return "not verified";
+        case SearchState::targets_missed: return "converged, targets missed";
         default: return "failed";
     }
 }
@@ -253,6 +254,8 @@ bool ResponseSurfaceSearch::fit_local(CalibrationFit& out, std::vector<double>& 
     // the curved surface; targets minus intercept on the linear one, whose step is solved from 0).
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig;
     std::vector<bool> direction_ok(p, false);
+    std::vector<double> direction_response(p, 0.0);  // sum_i (J_i q)^2 / var(J_i q)
+    const double response_needed = double(n_usable) + 3 * std::sqrt(2 * double(n_usable));
     auto fisher = [&](const Eigen::VectorXd& u, Eigen::VectorXd& g) {
         Eigen::MatrixXd F = Eigen::MatrixXd::Zero(P, P);
         g = Eigen::VectorXd::Zero(P);
@@ -276,9 +279,9 @@ bool ResponseSurfaceSearch::fit_local(CalibrationFit& out, std::vector<double>& 
                 const double var = q.dot(slope_cov(surf[i], u) * q);
                 response += var > 0 ? along * along / var : 0;
             }
-            const double null_mean = double(n_usable);
+            direction_response[std::size_t(k)] = response;
             direction_ok[std::size_t(k)] = lambda > 0 && 1 / std::sqrt(lambda) < settings_.identifiable_fraction &&
-                                           response > null_mean + 3 * std::sqrt(2 * null_mean);
+                                           response > response_needed;
         }
     };
     auto identified_step = [&](const Eigen::VectorXd& g) {
@@ -371,10 +374,21 @@ bool ResponseSurfaceSearch::fit_local(CalibrationFit& out, std::vector<double>& 
                     (text.empty() || std::abs(std::abs(c) - 1) < 1e-3 ? "" : fmt(std::abs(c)) + " ") +
                     parameters_[j].name();
         }
+        // Say which test it failed: a direction the targets would pin, but along which the
+        // fitted slopes are within their own noise, wants a wider star or more runs, not
+        // other targets.
         const double lambda = eig.eigenvalues()(k);
-        out.unidentified.push_back(text + (lambda > 0 ? " (its 1-sigma spans " + fmt(1 / std::sqrt(lambda)) +
-                                                            " of the box, in units of each range)"
-                                                      : " (no target moves along it)"));
+        std::string why;
+        if (!(lambda > 0))
+            why = " (no target moves along it)";
+        else if (1 / std::sqrt(lambda) >= settings_.identifiable_fraction)
+            why = " (its 1-sigma spans " + fmt(1 / std::sqrt(lambda)) + " of the box, in units of each range)";
+        else
+            why = " (the targets would pin it to " + fmt(1 / std::sqrt(lambda)) +
+                  " of the box, in units of each range, but the fitted slopes along it are within their own noise: " +
+                  fmt(direction_response[std::size_t(k)]) + " where " + fmt(response_needed) +
+                  " is needed; a wider star or repeated runs would tell)";
+        out.unidentified.push_back(text + why);
     }
     // A parameter with a fifth of its weight (|q_j| > 0.45) in an open direction is not identified.
     for (std::size_t j = 0; j < p; ++j) out.identified[j] = open_weight[j] < 0.2;
@@ -430,6 +444,25 @@ bool ResponseSurfaceSearch::fit_local(CalibrationFit& out, std::vector<double>& 
     out.points = local_.size();
     out.centre = centre_;
     return true;
+}
+
+ResponseSurfaceSearch::SurfaceCheck ResponseSurfaceSearch::check_against_surface(const Evaluation& v) const {
+    SurfaceCheck out;
+    std::vector<std::pair<double, std::size_t>> by_pull;
+    for (std::size_t i = 0; i < v.values.size() && i < fit_.predicted.size(); ++i) {
+        if (!v.values[i].ok() || !std::isfinite(fit_.predicted[i])) continue;
+        const double err2 = v.values[i].error * v.values[i].error + fit_.predicted_err[i] * fit_.predicted_err[i];
+        const double d = v.values[i].value - fit_.predicted[i];
+        out.chi2 += d * d / err2;
+        ++out.n;
+        const double to_target = (targets_[i].value - v.values[i].value) /
+                                 std::hypot(targets_[i].error, v.values[i].error);
+        by_pull.push_back({-std::abs(to_target), i});
+    }
+    std::sort(by_pull.begin(), by_pull.end());
+    for (std::size_t k = 0; k < by_pull.size() && k < 2; ++k) out.worst_targets.push_back(by_pull[k].second);
+    if (!out.n) out.chi2 = NAN;
+    return out;
 }
 
 void ResponseSurfaceSearch::finish(SearchState state, const std::string& why) {
@@ -510,13 +543,31 @@ void ResponseSurfaceSearch::observe(const std::vector<Evaluation>& evaluations) 
         const std::string missed = "the verifying run at the estimate missed the targets (chi^2 " + fmt(chi2) +
                                    " over " + std::to_string(n) + " targets, more than " +
                                    fmt(verification_chi2_limit(n)) + " allows)";
+        const SurfaceCheck surface = check_against_surface(v);
+        if (verification_agrees(surface.chi2, surface.n)) {
+            // The surface predicted the run: the miss is the model's, not the search's.
+            std::string worst;
+            for (std::size_t i : surface.worst_targets) {
+                const double pull = (targets_[i].value - v.values[i].value) /
+                                    std::hypot(targets_[i].error, v.values[i].error);
+                char b[96];
+                std::snprintf(b, sizeof b, "%starget %zu %+.2g sigma", worst.empty() ? "" : ", ", i + 1, pull);
+                worst += b;
+            }
+            return finish(SearchState::targets_missed,
+                          missed + ", where the response surface predicted the run (chi^2 " + fmt(surface.chi2) +
+                              " over " + std::to_string(surface.n) +
+                              "): no values of these parameters fit the targets within their errors; the best fit "
+                              "misses most at " +
+                              worst);
+        }
         if (restarts_ >= settings_.restarts)
             return finish(SearchState::unverified,
                           missed +
                               (restarts_ ? " after " + std::to_string(restarts_) + " new star(s) at a smaller step"
                                          : std::string()) +
-                              ": the surface does not describe the response there, or no values of these parameters "
-                              "fit the targets within their errors");
+                              ": the run departs from the response surface's prediction there (chi^2 " +
+                              fmt(surface.chi2) + " over " + std::to_string(surface.n) + ")");
         // The surface was wrong there: measure it again, closer, around the best point so far.
         ++restarts_;
         std::size_t best = 0;
@@ -554,14 +605,16 @@ void ResponseSurfaceSearch::observe(const std::vector<Evaluation>& evaluations) 
     }
     next_ = estimate;
     previous_estimate_ = estimate;
-    if (d2 < 1) {
+    // Every parameter counts, identified or not: a step along an identified direction moves
+    // the parameters it mixes, and a prediction beyond the star is an extrapolation either way.
+    step_outside_ = false;
+    for (std::size_t j = 0; j < parameters_.size(); ++j)
+        step_outside_ = step_outside_ || std::abs(estimate[j] - centre_[j]) > kOutsideStars * h_[j];
+    // Converged only where the surface was measured: a far estimate is a step to a new star.
+    if (d2 < 1 && !step_outside_) {
         phase_ = Phase::verify;
         return;
     }
-    step_outside_ = false;
-    for (std::size_t j = 0; j < parameters_.size(); ++j)
-        step_outside_ =
-            step_outside_ || (fit.identified[j] && std::abs(estimate[j] - centre_[j]) > kOutsideStars * h_[j]);
     phase_ = Phase::step;
 }
 

@@ -28,11 +28,21 @@
 //     its own 1-sigma ellipsoid ((d theta)^T C^-1 d theta < 1) from the previous one; it then
 //     runs the estimate once more ("verify"), so the calibrated point is measured, not only
 //     predicted.
-//  5. The verifying run must agree with the targets: chi2 over its n measured targets at most
-//     n + 4 sqrt(2 n) (the same test the report states). One that misses says the surface was
-//     wrong there, not that the search is done: the search starts a new star at half the
-//     step around the best point measured so far, at most `restarts` times, and then ends
-//     as "not verified" with the best estimate it has.
+//  5. The verifying run is checked twice, each with chi2 over its n measured values at most
+//     n + 4 sqrt(2 n): against the targets, and against the surface's own prediction there
+//     (the run's and the prediction's errors in quadrature). On the targets: converged. Off
+//     the targets but on the surface: the surface holds and these parameters cannot fit the
+//     targets any better, which is a result ("targets missed", with the targets that miss),
+//     not a reason to search on. Off the surface: the surface was wrong there, and the search
+//     starts a new star at half the step around the best point measured so far, at most
+//     `restarts` times, and then ends as "not verified" with the best estimate it has.
+//     (Checked on the targets alone, a model that cannot reach them restarted until its
+//     budget or its restarts ran out, wherever the surface stood.)
+//  Convergence also asks that the estimate lie within half a star width of the star's centre
+//  in every parameter: a far estimate with a wide ellipsoid (large residuals make large slope
+//  errors), or one moved along a direction that mixes parameters none of which is identified
+//  alone, is a step to a new star, not a point to verify: a surface's prediction beyond its
+//  star has errors wide enough to agree with any run.
 // Everything is a function of the evaluations told so far, so replaying them (a resumed
 // calibration, whose runs are all in the cache) proposes the same points again.
 #pragma once
@@ -104,7 +114,7 @@ struct CalibrationFit {
     int linear_dof = 0;
 };
 
-enum class SearchState { evaluate, converged, budget_spent, screened, unverified, failed };
+enum class SearchState { evaluate, converged, budget_spent, screened, unverified, targets_missed, failed };
 const char* search_state_name(SearchState s);
 
 class ResponseSurfaceSearch {
@@ -139,6 +149,13 @@ private:
     // Fits the surface on local_, steps, fills `out`; predictions at report_at (else at the estimate).
     bool fit_local(CalibrationFit& out, std::vector<double>& estimate, const std::vector<double>* report_at);
     void finish(SearchState state, const std::string& why);
+    // The verifying run against the surface's prediction there (fit_ made the estimate).
+    struct SurfaceCheck {
+        double chi2 = 0;
+        int n = 0;
+        std::vector<std::size_t> worst_targets;  // the two farthest from their targets, in sigma
+    };
+    SurfaceCheck check_against_surface(const Evaluation& v) const;
 
     std::vector<FreeParameter> parameters_;
     std::vector<Measured> targets_;

@@ -246,9 +246,25 @@ TEST_CASE("calibration search: a curved response gets a quadratic surface and is
     CHECK(s.fit().linear_chi2 > s.fit().linear_dof + 3 * std::sqrt(2.0 * s.fit().linear_dof));
 }
 
-TEST_CASE("calibration search: a verifying run that misses starts a new star, then ends as not verified",
+// The centre of the star the evaluations before `k` belong to, from its arms: the arms of
+// parameter j hold every other parameter at the centre.
+std::vector<double> star_centre(const std::vector<Evaluation>& h, std::size_t k) {
+    std::size_t first = k;
+    while (first > 0 && h[first - 1].stage == "screen") --first;
+    const std::size_t arms = k - first;  // 2p arms, or 2p + 1 with the centre run first
+    const std::size_t p = h[k].theta.size();
+    const std::size_t a = first + (arms == 2 * p + 1 ? 1 : 0);
+    std::vector<double> c(p);
+    for (std::size_t j = 0; j < p; ++j) c[j] = h[a + 2 * ((j + 1) % p)].theta[j];
+    return c;
+}
+
+TEST_CASE("calibration search: targets no parameters reach end as converged with the targets missed",
           "[unit][calibration]") {
-    // Targets no parameters reach: a slope of 0.9 deg/rpm where the model's is 0.15-0.55.
+    // Targets no parameters reach: a slope of 0.9 deg/rpm where the model's is 0.15-0.55. The
+    // surface describes the model well, so the verifying run agrees with it and the search
+    // ends there, at the best fit, without new stars (it used to restart: its verification
+    // looked at the targets only).
     std::mt19937 rng(4);
     std::vector<Measured> targets;
     for (double w : kOmega) targets.push_back({20 + 0.9 * w, 0.1});
@@ -257,6 +273,53 @@ TEST_CASE("calibration search: a verifying run that misses starts a new star, th
     ResponseSurfaceSearch s(kTwo, targets, settings);
     std::normal_distribution<double> n(0, 1);
     const std::vector<std::string> stages = run_to_end(s, stand_in, 0.1, rng, n);
+    CHECK(s.state() == SearchState::targets_missed);
+    CHECK(s.restarts() == 0);
+    CHECK(std::count(stages.begin(), stages.end(), "verify") == 1);
+    CHECK_THAT(s.reason(), Catch::Matchers::Contains("missed the targets"));
+    CHECK_THAT(s.reason(), Catch::Matchers::Contains("no values of these parameters fit the targets"));
+    // The verified point lies where its star measured the surface: within half a star width
+    // of the centre in each parameter (the residuals are huge here, so the estimate's
+    // ellipsoid is wide, and a far estimate would otherwise pass for converged).
+    const auto& h = s.history();
+    const std::size_t k = h.size() - 1;
+    REQUIRE(h[k].stage == "verify");
+    std::size_t last_screen = k;
+    while (last_screen > 0 && h[last_screen].stage != "screen") --last_screen;
+    const std::vector<double> c = star_centre(h, last_screen + 1);
+    for (std::size_t j = 0; j < 2; ++j) {
+        const double half_star = (kTwo[j].max - kTwo[j].min) / 6 / 2;
+        CHECK(std::abs(h[k].theta[j] - c[j]) <= half_star * (1 + 1e-9));
+    }
+}
+
+TEST_CASE("calibration search: a verifying run off the surface starts a new star, then ends as not verified",
+          "[unit][calibration]") {
+    // Reachable targets, but every verifying run reads 3 deg high: the surface does not
+    // describe the model there.
+    std::mt19937 rng(4);
+    std::normal_distribution<double> n(0, 1);
+    const std::vector<double> truth = {0.3, 0.5};
+    std::vector<Measured> targets;
+    for (double w : kOmega) targets.push_back({stand_in(w, truth), 0.1});
+    auto run = [&](ResponseSurfaceSearch& s) {
+        std::vector<std::string> stages;
+        for (;;) {
+            const auto batch = s.propose();
+            if (batch.empty()) break;
+            stages.insert(stages.end(), batch.size(), s.proposed_stage());
+            auto evaluations = evaluate(batch, stand_in, 0.1, rng, n);
+            if (s.proposed_stage() == "verify")
+                for (auto& e : evaluations)
+                    for (auto& v : e.values) v.value += 3;
+            s.observe(evaluations);
+        }
+        return stages;
+    };
+    SearchSettings settings;
+    settings.max_evaluations = 60;
+    ResponseSurfaceSearch s(kTwo, targets, settings);
+    const std::vector<std::string> stages = run(s);
     CHECK(s.state() == SearchState::unverified);
     CHECK(s.restarts() == 1);
     CHECK(std::count(stages.begin(), stages.end(), "verify") == 2);
@@ -267,12 +330,12 @@ TEST_CASE("calibration search: a verifying run that misses starts a new star, th
     const auto& h = s.history();
     CHECK(std::abs(h[std::size_t(first_verify + 1)].theta[0] - h[std::size_t(first_verify + 2)].theta[0]) ==
           Approx((0.6 - 0.05) / 6).epsilon(1e-9));
-    CHECK_THAT(s.reason(), Catch::Matchers::Contains("missed the targets"));
+    CHECK_THAT(s.reason(), Catch::Matchers::Contains("departs from the response surface"));
 
     // Told to make no new star, it ends at the first miss.
     settings.restarts = 0;
     ResponseSurfaceSearch once(kTwo, targets, settings);
-    const std::vector<std::string> once_stages = run_to_end(once, stand_in, 0.1, rng, n);
+    const std::vector<std::string> once_stages = run(once);
     CHECK(once.state() == SearchState::unverified);
     CHECK(std::count(once_stages.begin(), once_stages.end(), "verify") == 1);
 }
