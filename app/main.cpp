@@ -14,15 +14,20 @@
 namespace {
 
 // With --threads above 1, OpenMP's threads wait for each other at every barrier of the step
-// loop. libgomp spins there by default, and on a machine where another process holds a core
-// a spinning thread keeps its partner from running: measured on 2 cores with one busy
-// process, 3,500 grains ran at 170 ns per particle-step on two threads against 56 on one, and
-// 29,000 grains at 161-176 against 72-86. Passive waiting (sleep at once) gives 62-67 and
-// 74-85: never much slower than one thread. Unloaded it costs nothing at 29,000 grains (49-51
-// against 49-50 ns) and 15-40 % at 3,500, where one thread is as fast anyway. libgomp reads
-// OMP_WAIT_POLICY when it loads, before main, so the policy is set by running this program
-// again with it. OMP_WAIT_POLICY=active (or any value) set by the user is kept.
-void wait_passively_with_threads(int argc, char** argv) {
+// loop (three a step and the region's end). libgomp spins there by default, for about 3 ms,
+// and on a machine where another process holds a core a spinning thread keeps its partner
+// from running: measured on 2 cores with one busy process, 3,500 grains ran at 170 ns per
+// particle-step on two threads against 56 on one, and 29,000 grains at 161-176 against 72-86.
+// Sleeping at once (OMP_WAIT_POLICY=passive) never ran much slower than one thread under
+// load, but on a quiet machine each wait then costs a futex sleep and wake: 29,000 grains on
+// two threads ran at 1.86-1.90x one thread, 3,500 at 1.24x. A short spin first
+// (GOMP_SPINCOUNT=2000, about 20 us at libgomp's own estimate of the rate) covers the
+// step's usual waits: 1.97-1.99x and 1.67x, as fast as spinning without bound; under one busy
+// process it runs at 0.84x one thread, against 0.94x passive and 0.29x for a 50,000 spin
+// (docs/performance.md, "Two threads: the wait at the barriers"). libgomp reads both
+// variables when it loads, before main, so they are set by running this program again with
+// them. OMP_WAIT_POLICY set by the user (to any value) is kept, and so is GOMP_SPINCOUNT.
+void wait_briefly_with_threads(int argc, char** argv) {
     if (std::getenv("OMP_WAIT_POLICY")) return;
     bool threads = false;
     for (int i = 1; i < argc; ++i) {
@@ -34,6 +39,7 @@ void wait_passively_with_threads(int argc, char** argv) {
     }
     if (!threads) return;
     ::setenv("OMP_WAIT_POLICY", "passive", 1);
+    ::setenv("GOMP_SPINCOUNT", "2000", 0);  // with passive, libgomp takes an explicit count as it is
     ::execv("/proc/self/exe", argv);  // returns only on failure: then run as we are
 }
 
@@ -46,7 +52,7 @@ int main(int argc, char** argv) {
                    ? std::string()
                    : "expected 16 lower-case hex digits, e.g. " + std::string(REPOSE_RESULTS_REVISION);
     };
-    wait_passively_with_threads(argc, argv);
+    wait_briefly_with_threads(argc, argv);
     CLI::App app{
         "repose: granular flow in rotating drums (DEM), headless.\n"
         "Reproduces Dury, Ristow, Moss & Nakagawa, Boundary effects on the angle of repose."};

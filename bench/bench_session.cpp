@@ -10,6 +10,7 @@
 #include <immintrin.h>
 #endif
 
+#include "run/thread_wait.hpp"
 #include "bench/bench_session.hpp"
 #include "run/describe.hpp"
 #include "engine/contact_constants.hpp"
@@ -250,7 +251,7 @@ nlohmann::json bench_one(long grains, const BenchSettings& o) {
         {"steps", steps},
         {"threads", o.threads},
         {"force_kernel", kernel_name(engine->kernel())},
-        {"omp_wait_policy", std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "libgomp default"},
+        {"omp_wait_policy", thread_wait_text()},
         {"particle_steps_per_second", grain_steps / wall},
         {"ns_per_particle_step", 1e9 * wall / grain_steps},
         {"bytes_per_grain", double(peak > rss_before ? peak - rss_before : 0) / (n * double(engines.size()))},

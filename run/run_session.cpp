@@ -1,3 +1,4 @@
+#include "run/thread_wait.hpp"
 #include "run_session.hpp"
 
 #include <chrono>
@@ -288,7 +289,7 @@ nlohmann::json RunSession::write_results(const RunReport& report, const Observer
     cost.resumed = resumed_;
     cost.threads = options_.threads;
     cost.force_kernel = kernel_name(engine_->kernel());
-    cost.omp_wait_policy = std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "libgomp default";
+    cost.omp_wait_policy = thread_wait_text();
     if (!amendments_.empty()) cost.amended_on_resume = amendments_;
     if (threads_history_.size() > 1) cost.threads_history = threads_history_;
 

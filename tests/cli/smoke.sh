@@ -259,6 +259,15 @@ if "$repose" bench --grains 1000 --steps 5 --mirrored-copies 3 --cache "$work/ca
   fail "bench --mirrored-copies 3 was accepted"
 fi
 grep -q -- "--mirrored-copies" "$work/copies.err" || { cat "$work/copies.err"; fail "the refusal does not name --mirrored-copies"; }
+# Two threads wait at the step's barriers by a short spin, then a sleep (app/main.cpp); a
+# policy the user sets is kept as it is, and the JSON records what ran.
+wait_of() { python3 -c 'import json,sys; print(json.loads(sys.stdin.read().strip().splitlines()[-1])["omp_wait_policy"])'; }
+w=$(env -u OMP_WAIT_POLICY -u GOMP_SPINCOUNT "$repose" bench --grains 1000 --steps 5 --threads 2 --json --cache "$work/cache" | wait_of)
+[ "$w" = "passive, GOMP_SPINCOUNT=2000" ] || fail "two threads' default waiting: $w"
+w=$(env -u OMP_WAIT_POLICY GOMP_SPINCOUNT=100 "$repose" bench --grains 1000 --steps 5 --threads 2 --json --cache "$work/cache" | wait_of)
+[ "$w" = "passive, GOMP_SPINCOUNT=100" ] || fail "the user's GOMP_SPINCOUNT was not kept: $w"
+w=$(env -u GOMP_SPINCOUNT OMP_WAIT_POLICY=active "$repose" bench --grains 1000 --steps 5 --threads 2 --json --cache "$work/cache" | wait_of)
+[ "$w" = "active" ] || fail "the user's OMP_WAIT_POLICY was not kept: $w"
 echo "ok: bench"
 
 # Every shipped figure set plans (each point's scene, contact constants and fill are checked,
