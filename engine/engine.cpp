@@ -221,6 +221,12 @@ template <bool periodic, bool monodisperse, bool chunked>
     };
     std::uint32_t k0 = 0;        // where the current chunk begins in the list
     std::size_t chunk_end = lo;  // grains before it have their pairs computed
+    // A bed larger than the cache first reads a grain's state as the partner of a grain a
+    // list's lead behind it, at scattered indices the hardware's stream prefetch does not
+    // follow: each chunk prefetches the state of the grains its successors will first read.
+    const std::size_t n_all = grains_.size(), lead = neighbours_.lead();
+    const std::size_t prefetch_end = n_all >= 8 ? n_all - 8 : 0;  // whole runs of 8 grains only
+    std::size_t prefetched = std::min(prefetch_end, lo + lead);
     for (std::size_t i = lo; i < hi; ++i) {
         const Vec3 xi = x[i], vi = v[i];
         const double ri = r[i];
@@ -268,6 +274,17 @@ template <bool periodic, bool monodisperse, bool chunked>
                     ++g;
                 }
                 chunk_end = g;
+                for (const std::size_t ahead = std::min(prefetch_end, g + lead); prefetched < ahead; prefetched += 8) {
+                    const char* xp = reinterpret_cast<const char*>(x + prefetched);
+                    const char* vp = reinterpret_cast<const char*>(v + prefetched);
+                    const char* fp = reinterpret_cast<const char*>(f + prefetched);
+                    for (int q = 0; q < 3; ++q) {  // 8 Vec3 are 3 lines
+                        __builtin_prefetch(xp + 64 * q, 0, 2);
+                        __builtin_prefetch(vp + 64 * q, 0, 2);
+                        __builtin_prefetch(fp + 64 * q, 1, 2);
+                    }
+                    __builtin_prefetch(r + prefetched, 0, 2);
+                }
                 pair_forces(k0, neighbours_.begin(g) - k0);
             }
             add_contacts(b, e, k0, fi);

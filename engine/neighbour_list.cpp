@@ -123,6 +123,7 @@ void NeighbourList::build(const std::vector<Vec3>& position, const std::vector<d
         if (partner_.size() - start_[i] <= kSortedMax) sort_by_gap(start_[i], gap);
     }
     start_[n] = std::uint32_t(partner_.size());
+    measure_lead();
     if (partner_.capacity() > partner_.size() + partner_.size() / 2 + 64) {
         // Growth by doubling overshot: trim to the same headroom.
         std::vector<std::uint32_t> trimmed;
@@ -130,6 +131,17 @@ void NeighbourList::build(const std::vector<Vec3>& position, const std::vector<d
         trimmed.assign(partner_.begin(), partner_.end());
         partner_.swap(trimmed);
     }
+}
+
+void NeighbourList::measure_lead() {
+    const std::size_t n = start_.empty() ? 0 : start_.size() - 1;
+    std::size_t lead = 0;
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) {
+            const std::size_t ahead = partner_[k] - i;  // partners have higher indices
+            if (ahead < n / 2) lead = std::max(lead, ahead);
+        }
+    lead_ = lead;
 }
 
 std::size_t NeighbourList::bytes() const {

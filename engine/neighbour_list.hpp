@@ -33,7 +33,12 @@ public:
     void restore(std::vector<std::uint32_t> start, std::vector<std::uint32_t> partner) {
         start_ = std::move(start);
         partner_ = std::move(partner);
+        measure_lead();
     }
+    // How far ahead of a grain its list reaches: the largest partner index less the grain's
+    // own (partners across a periodic seam, half the bed away, left out). The force loop
+    // prefetches the partners' state this far ahead, where a large bed first reads it.
+    std::size_t lead() const { return lead_; }
 
     double skin() const { return skin_; }
     std::size_t bytes() const;
@@ -46,6 +51,8 @@ private:
     void bin(const std::vector<Vec3>& position);
     static constexpr std::size_t kSortedMax = 64;
     void sort_by_gap(std::size_t first, float* gap);
+    void measure_lead();
+    std::size_t lead_ = 0;
 
     Vec3 lo_{};
     double cell_size_ = 1, inv_cell_ = 1, inv_cell_z_ = 1, skin_ = 0, period_ = 0;

@@ -109,3 +109,30 @@ TEST_CASE("Verlet list holds each grain's partners closest first", "[unit]") {
     CHECK(pairs > n);  // dense enough that most lists hold several partners
     CHECK(shuffled == 0);
 }
+
+TEST_CASE("Verlet list's lead is its farthest partner ahead, a periodic seam aside, and survives a restore",
+          "[unit]") {
+    // Grains 1 mm apart on a line along z in a periodic box of 10 mm: a reach of 1.5 mm (1 mm
+    // grains, a 0.5 mm skin) pairs each grain with the next one; across the seam grain 0
+    // pairs with grain 9, which is half the bed away or more and is left out of the lead.
+    NeighbourList list;
+    const double period = 0.01;
+    list.configure({-0.002, -0.002, 0}, {0.002, 0.002, period}, 0.001, 0.0005, period);
+    std::vector<Vec3> x;
+    std::vector<double> r;
+    for (int k = 0; k < 10; ++k) x.push_back({0, 0, 0.0005 + 0.001 * k}), r.push_back(0.0005);
+    list.build(x, r);
+    REQUIRE(list.begin(0) < list.end(0));
+    CHECK(list.lead() == 1);
+    // Closer together, 0.7 mm, and no seam: partners 1 and 2 ahead (1.4 mm is within reach).
+    x = {};
+    for (int k = 0; k < 10; ++k) x.push_back({0, 0, 0.0005 + 0.0007 * k});
+    list.configure({-0.002, -0.002, 0}, {0.002, 0.002, period}, 0.001, 0.0005);
+    list.build(x, r);
+    CHECK(list.lead() == 2);
+    std::vector<std::uint32_t> start = list.starts(), partner = list.partners();
+    partner[start[0]] = 3;  // a restored list is measured, not trusted to match the last build
+    NeighbourList restored;
+    restored.restore(start, partner);
+    CHECK(restored.lead() == 3);
+}
