@@ -150,8 +150,11 @@ void Engine::set_kernel(ForceKernel kernel) {
 }
 
 template <bool periodic, bool monodisperse, bool chunked>
-[[gnu::always_inline]] inline void Engine::force_range_body(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair,
-                                                            double& max_wall) {
+[[gnu::always_inline]] inline void Engine::force_range_body(std::size_t lo, std::size_t hi, Vec3* f,
+                                                            double& max_pair_out, double& max_wall_out) {
+    // The maxima in locals: through the references, which may alias f, every contact loaded,
+    // compared and stored max_pair in memory, with a branch (perf: the sums' loop).
+    double max_pair = max_pair_out, max_wall = max_wall_out;
     const Vec3* x = grains_.position.data();
     const Vec3* v = grains_.velocity.data();
     const double* r = grains_.radius.data();
@@ -314,6 +317,8 @@ template <bool periodic, bool monodisperse, bool chunked>
         }
         f[i] += fi;
     }
+    max_pair_out = max_pair;
+    max_wall_out = max_wall;
 }
 
 // With T threads, thread t takes the t-th contiguous block of grains and adds its forces
