@@ -40,7 +40,7 @@ void wait_briefly_with_threads(int argc, char** argv) {
     if (!threads) return;
     ::setenv("OMP_WAIT_POLICY", "passive", 1);
     ::setenv("GOMP_SPINCOUNT", "2000", 0);  // with passive, libgomp takes an explicit count as it is
-    ::execv("/proc/self/exe", argv);  // returns only on failure: then run as we are
+    ::execv("/proc/self/exe", argv);        // returns only on failure: then run as we are
 }
 
 }  // namespace

@@ -280,8 +280,8 @@ bool ResponseSurfaceSearch::fit_local(CalibrationFit& out, std::vector<double>& 
                 response += var > 0 ? along * along / var : 0;
             }
             direction_response[std::size_t(k)] = response;
-            direction_ok[std::size_t(k)] = lambda > 0 && 1 / std::sqrt(lambda) < settings_.identifiable_fraction &&
-                                           response > response_needed;
+            direction_ok[std::size_t(k)] =
+                lambda > 0 && 1 / std::sqrt(lambda) < settings_.identifiable_fraction && response > response_needed;
         }
     };
     auto identified_step = [&](const Eigen::VectorXd& g) {
@@ -455,8 +455,8 @@ ResponseSurfaceSearch::SurfaceCheck ResponseSurfaceSearch::check_against_surface
         const double d = v.values[i].value - fit_.predicted[i];
         out.chi2 += d * d / err2;
         ++out.n;
-        const double to_target = (targets_[i].value - v.values[i].value) /
-                                 std::hypot(targets_[i].error, v.values[i].error);
+        const double to_target =
+            (targets_[i].value - v.values[i].value) / std::hypot(targets_[i].error, v.values[i].error);
         by_pull.push_back({-std::abs(to_target), i});
     }
     std::sort(by_pull.begin(), by_pull.end());
@@ -548,8 +548,8 @@ void ResponseSurfaceSearch::observe(const std::vector<Evaluation>& evaluations) 
             // The surface predicted the run: the miss is the model's, not the search's.
             std::string worst;
             for (std::size_t i : surface.worst_targets) {
-                const double pull = (targets_[i].value - v.values[i].value) /
-                                    std::hypot(targets_[i].error, v.values[i].error);
+                const double pull =
+                    (targets_[i].value - v.values[i].value) / std::hypot(targets_[i].error, v.values[i].error);
                 char b[96];
                 std::snprintf(b, sizeof b, "%starget %zu %+.2g sigma", worst.empty() ? "" : ", ", i + 1, pull);
                 worst += b;

@@ -110,8 +110,7 @@ TEST_CASE("Verlet list holds each grain's partners closest first", "[unit]") {
     CHECK(shuffled == 0);
 }
 
-TEST_CASE("Verlet list's lead is its farthest partner ahead, a periodic seam aside, and survives a restore",
-          "[unit]") {
+TEST_CASE("Verlet list's lead is its farthest partner ahead, a periodic seam aside, and survives a restore", "[unit]") {
     // Grains 1 mm apart on a line along z in a periodic box of 10 mm: a reach of 1.5 mm (1 mm
     // grains, a 0.5 mm skin) pairs each grain with the next one; across the seam grain 0
     // pairs with grain 9, which is half the bed away or more and is left out of the lead.
