@@ -455,12 +455,12 @@ ResponseSurfaceSearch::SurfaceCheck ResponseSurfaceSearch::check_against_surface
         const double d = v.values[i].value - fit_.predicted[i];
         out.chi2 += d * d / err2;
         ++out.n;
-        const double to_target =
-            (targets_[i].value - v.values[i].value) / std::hypot(targets_[i].error, v.values[i].error);
-        by_pull.push_back({-std::abs(to_target), i});
+        by_pull.push_back(
+            {(targets_[i].value - v.values[i].value) / std::hypot(targets_[i].error, v.values[i].error), i});
     }
-    std::sort(by_pull.begin(), by_pull.end());
-    for (std::size_t k = 0; k < by_pull.size() && k < 2; ++k) out.worst_targets.push_back(by_pull[k].second);
+    std::sort(by_pull.begin(), by_pull.end(), [](auto a, auto b) { return std::abs(a.first) > std::abs(b.first); });
+    for (std::size_t k = 0; k < by_pull.size() && k < 2; ++k)
+        out.worst.push_back({by_pull[k].second, by_pull[k].first});
     if (!out.n) out.chi2 = NAN;
     return out;
 }
@@ -547,9 +547,7 @@ void ResponseSurfaceSearch::observe(const std::vector<Evaluation>& evaluations) 
         if (verification_agrees(surface.chi2, surface.n)) {
             // The surface predicted the run: the miss is the model's, not the search's.
             std::string worst;
-            for (std::size_t i : surface.worst_targets) {
-                const double pull =
-                    (targets_[i].value - v.values[i].value) / std::hypot(targets_[i].error, v.values[i].error);
+            for (const auto& [i, pull] : surface.worst) {
                 char b[96];
                 std::snprintf(b, sizeof b, "%starget %zu %+.2g sigma", worst.empty() ? "" : ", ", i + 1, pull);
                 worst += b;

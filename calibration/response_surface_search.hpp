@@ -153,7 +153,8 @@ private:
     struct SurfaceCheck {
         double chi2 = 0;
         int n = 0;
-        std::vector<std::size_t> worst_targets;  // the two farthest from their targets, in sigma
+        std::vector<std::pair<std::size_t, double>> worst;  // the two targets the run misses most, and by how
+                                                            // many sigma
     };
     SurfaceCheck check_against_surface(const Evaluation& v) const;
 
