@@ -10,9 +10,9 @@
 #include <immintrin.h>
 #endif
 
-#include "run/thread_wait.hpp"
 #include "bench/bench_session.hpp"
 #include "run/describe.hpp"
+#include "run/thread_wait.hpp"
 #include "engine/contact_constants.hpp"
 #include "engine/engine.hpp"
 #include "engine/fill.hpp"

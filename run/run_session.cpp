@@ -1,4 +1,3 @@
-#include "run/thread_wait.hpp"
 #include "run_session.hpp"
 
 #include <chrono>
@@ -23,6 +22,7 @@
 #include "report/run_result.hpp"
 #include "run/describe.hpp"
 #include "run/preset_report.hpp"
+#include "run/thread_wait.hpp"
 #include "version.hpp"
 
 namespace fs = std::filesystem;
