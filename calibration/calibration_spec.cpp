@@ -20,14 +20,41 @@ std::string trim(const std::string& s) {
     return a == std::string::npos ? "" : s.substr(a, b - a + 1);
 }
 
+// One line of a CSV table (RFC 4180): cells split at commas outside quotes, a quoted cell
+// unquoted ("" inside it is one quote), surrounding blanks trimmed.
 std::vector<std::string> split_csv_line(const std::string& line) {
     std::vector<std::string> cells;
     std::string cell;
-    std::istringstream in(line);
-    while (std::getline(in, cell, ',')) cells.push_back(trim(cell));
-    if (!line.empty() && line.back() == ',') cells.push_back("");
+    bool quoted = false, was_quoted = false;
+    for (std::size_t k = 0; k < line.size(); ++k) {
+        const char c = line[k];
+        if (quoted) {
+            if (c == '"' && k + 1 < line.size() && line[k + 1] == '"') {
+                cell += '"';
+                ++k;
+            } else if (c == '"') {
+                quoted = false;
+            } else {
+                cell += c;
+            }
+        } else if (c == '"' && trim(cell).empty()) {
+            quoted = was_quoted = true;
+            cell.clear();
+        } else if (c == ',') {
+            cells.push_back(was_quoted ? cell : trim(cell));
+            cell.clear();
+            was_quoted = false;
+        } else if (!(was_quoted && (c == ' ' || c == '\t' || c == '\r'))) {
+            cell += c;
+        }
+    }
+    cells.push_back(was_quoted ? cell : trim(cell));
     return cells;
 }
+
+// A calibration's targets are runs: each distinct condition is one run per evaluation.
+constexpr std::size_t kMaxTargets = 1000;
+constexpr std::size_t kMaxCsvRows = 100000;
 
 // A cell as JSON: a number where it reads as one, else the text.
 nlohmann::json cell_value(const std::string& text) {
@@ -36,6 +63,14 @@ nlohmann::json cell_value(const std::string& text) {
     const double v = std::strtod(text.c_str(), &end);
     if (end && *end == '\0' && std::isfinite(v)) return v;
     return text;
+}
+
+// The conditions as text that is the same for equal conditions (20 and 20.0 alike).
+std::string condition_key(const nlohmann::json& at) {
+    nlohmann::json normal = at;
+    for (auto it = normal.begin(); it != normal.end(); ++it)
+        if (it->is_number()) *it = it->get<double>();
+    return normal.dump();
 }
 
 std::string condition_label(const nlohmann::json& at) {
@@ -159,11 +194,25 @@ void csv_targets(const nlohmann::json& doc, const std::string& path, const std::
     };
     while (std::getline(in, line)) {
         ++line_no;
+        if (line_no == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0) line.erase(0, 3);  // a UTF-8 byte-order mark
         if (trim(line).empty() || trim(line)[0] == '#') continue;
+        if (line_no > kMaxCsvRows)
+            throw ConfigError(r.path_of("csv") + " = \"" + written + "\": " + file + " has more than " +
+                              std::to_string(kMaxCsvRows) + " lines: expected a table of measured targets");
         const auto cells = split_csv_line(line);
         if (header.empty()) {
             header = cells;
-            for (std::size_t k = 0; k < header.size(); ++k) index[header[k]] = k;
+            for (std::size_t k = 0; k < header.size(); ++k) {
+                if (header[k].empty())
+                    throw ConfigError(r.path_of("csv") + " = \"" + written + "\": " + file + " line " +
+                                      std::to_string(line_no) + ": column " + std::to_string(k + 1) +
+                                      " of the header has no name: expected a name for every column");
+                if (!index.emplace(header[k], k).second)
+                    throw ConfigError(r.path_of("csv") + " = \"" + written + "\": " + file + " line " +
+                                      std::to_string(line_no) + ": column \"" + header[k] +
+                                      "\" appears twice (columns " + std::to_string(index[header[k]] + 1) + " and " +
+                                      std::to_string(k + 1) + "): expected each column name once");
+            }
             for (const auto& [role, c] : column_specs) column(c.name, role);
             for (auto it = rows.begin(); it != rows.end(); ++it) column(it.key(), "(rows)");
             for (auto it = range.begin(); it != range.end(); ++it) column(it.key(), "(range)");
@@ -219,8 +268,12 @@ void csv_targets(const nlohmann::json& doc, const std::string& path, const std::
             throw ConfigError(
                 where + ": the row has no error and " + path +
                 ".error is not given: expected an \"error\" for rows without one (one standard deviation)");
+        if (++kept + out.size() > kMaxTargets)
+            throw ConfigError(path + ": " + file + " gives more than " + std::to_string(kMaxTargets) +
+                              " targets (those of its rows that pass \"rows\" and \"range\"), and a calibration " +
+                              "runs every target's conditions at each evaluation: expected at most " +
+                              std::to_string(kMaxTargets) + " targets in all; choose rows with \"rows\" or \"range\"");
         out.push_back(std::move(t));
-        ++kept;
     }
     if (kept == 0)
         throw ConfigError(path + ": no row of " + file +
@@ -400,23 +453,35 @@ CalibrationSpec parse_calibration(const nlohmann::json& document, const std::str
             " free parameters: expected at least as many targets as parameters (a single target identifies at most one "
             "parameter; add targets at other conditions, or other quantities)");
 
-    // Targets at the same conditions share a run.
+    if (spec.targets.size() > kMaxTargets)
+        throw ConfigError("targets: " + std::to_string(spec.targets.size()) + " targets: expected at most " +
+                          std::to_string(kMaxTargets) + " (a calibration runs every target's conditions at each " +
+                          "evaluation)");
+    // A target is measured at its conditions; the parameters are what the search varies.
+    for (const CalibrationTarget& target : spec.targets)
+        for (std::size_t j = 0; j < spec.parameters.size(); ++j)
+            if (target.at.contains(spec.parameters[j].key))
+                throw ConfigError(target.origin + ": its condition " + spec.parameters[j].key + " = " +
+                                  describe_value(target.at[spec.parameters[j].key]) +
+                                  " is also a free parameter (parameters[" + std::to_string(j) +
+                                  "]): expected conditions the calibration holds fixed, not one it varies");
+    // Targets at the same conditions share a run (keyed by the conditions' text: linear time).
+    std::map<std::string, std::size_t> group_of;
+    std::map<std::string, std::size_t> first_of;  // quantity + conditions -> the target that has them
     for (std::size_t t = 0; t < spec.targets.size(); ++t) {
         const CalibrationTarget& target = spec.targets[t];
-        auto it = std::find_if(spec.groups.begin(), spec.groups.end(),
-                               [&](const ConditionGroup& g) { return g.at == target.at; });
-        if (it == spec.groups.end()) {
-            spec.groups.push_back({target.at, {}, {}, condition_label(target.at)});
-            it = spec.groups.end() - 1;
-        }
-        it->targets.push_back(t);
+        const std::string key = condition_key(target.at);
+        auto [it, fresh] = group_of.emplace(key, spec.groups.size());
+        if (fresh) spec.groups.push_back({target.at, {}, {}, condition_label(target.at)});
+        ConditionGroup& group = spec.groups[it->second];
+        group.targets.push_back(t);
         for (const char* n : target.quantity->needs)
-            if (std::find(it->needs.begin(), it->needs.end(), n) == it->needs.end()) it->needs.push_back(n);
-        for (std::size_t u = 0; u < t; ++u)
-            if (spec.targets[u].quantity == target.quantity && spec.targets[u].at == target.at)
-                throw ConfigError(target.origin + ": the same quantity (" + target.quantity->name +
-                                  ") at the same conditions (" + it->label + ") as " + spec.targets[u].origin +
-                                  ": expected one target per quantity and conditions (combine them)");
+            if (std::find(group.needs.begin(), group.needs.end(), n) == group.needs.end()) group.needs.push_back(n);
+        const auto [same, first] = first_of.emplace(std::string(target.quantity->name) + " " + key, t);
+        if (!first)
+            throw ConfigError(target.origin + ": the same quantity (" + target.quantity->name +
+                              ") at the same conditions (" + group.label + ") as " + spec.targets[same->second].origin +
+                              ": expected one target per quantity and conditions (combine them)");
     }
     // Every condition, at the start, is a scene the checker accepts (the quantity included:
     // an end-cap target on a periodic drum is refused here).

@@ -1,5 +1,6 @@
 // The calibration file's CSV targets: column mappings, units, and the errors for bad ones.
 #include <catch2/catch.hpp>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 
@@ -105,4 +106,72 @@ TEST_CASE("calibration file: a parameter on a log scale is searched in log10 and
     CHECK_THAT(message({{"scale", "log"}, {"min", 0}}), Contains("parameters[0].min") && Contains("positive"));
     CHECK_THAT(message({{"scale", "log"}, {"step", 1.0}}), Contains("parameters[0].step") && Contains("decades"));
     CHECK_THAT(message({{"scale", "logarithmic"}}), Contains("parameters[0].scale") && Contains("log"));
+}
+
+namespace {
+
+// The calibration above against a table written as `text` (in its own directory).
+std::string csv_refusal(const std::string& text,
+                        const nlohmann::json& columns = {{"drum.omega_rpm", "rpm"}, {"value", "theta"}}) {
+    const auto dir = std::filesystem::temp_directory_path() / "repose_test_calibration_csv";
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / "angles.csv", std::ios::binary | std::ios::trunc) << text;
+    try {
+        parse_calibration(calibration_with_columns(columns), "units.json", dir.string());
+    } catch (const ConfigError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+}  // namespace
+
+TEST_CASE("calibration CSVs: a byte-order mark and quoted headers are read as plain names", "[unit][calibration]") {
+    CHECK(csv_refusal("\xEF\xBB\xBFrpm,theta\n10,31\n20,35\n") == "");
+    CHECK(csv_refusal("\"rpm\", \"theta\"\n10,31\n\"20\",\"35\"\n") == "");
+    // A quoted cell keeps its comma.
+    CHECK(csv_refusal("rpm,note,theta\n10,\"dry, sieved\",31\n20,x,35\n") == "");
+}
+
+TEST_CASE("calibration CSVs: a repeated or unnamed column is refused, naming it", "[unit][calibration]") {
+    using Catch::Matchers::Contains;
+    CHECK_THAT(csv_refusal("rpm,theta,rpm\n10,31,12\n"),
+               Contains("column \"rpm\" appears twice (columns 1 and 3)") && Contains("angles.csv line 1"));
+    CHECK_THAT(csv_refusal("rpm,,theta\n10,1,31\n"), Contains("column 2 of the header has no name"));
+}
+
+TEST_CASE("calibration CSVs: too many targets are refused in calibration words, in linear time",
+          "[unit][calibration]") {
+    std::string big = "rpm,theta\n";
+    for (int k = 0; k < 60000; ++k) big += std::to_string(1 + k * 1e-4) + ",30\n";
+    const auto start = std::chrono::steady_clock::now();
+    const std::string e = csv_refusal(big);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    CHECK_THAT(e, Catch::Matchers::Contains("gives more than 1000 targets") &&
+                      Catch::Matchers::Contains("choose rows with \"rows\" or \"range\""));
+    CHECK_THAT(e, !Catch::Matchers::Contains("sweeps"));
+    CHECK(seconds < 2.0);  // was 43 s for 60,000 rows (a quadratic grouping)
+    std::string rows = "rpm,theta\n";
+    for (int k = 0; k < 100001; ++k) rows += "#\n";
+    CHECK_THAT(csv_refusal(rows + "10,31\n"), Catch::Matchers::Contains("more than 100000 lines"));
+}
+
+TEST_CASE("calibration file: a free parameter may not also be a target's condition", "[unit][calibration]") {
+    using Catch::Matchers::Contains;
+    nlohmann::json doc = calibration_with_columns({{"drum.omega_rpm", "rpm"}, {"value", "theta"}});
+    doc["parameters"][0]["key"] = "drum.omega_rpm";
+    doc["parameters"][0]["min"] = 1;
+    doc["parameters"][0]["max"] = 40;
+    doc["parameters"][0]["start"] = 20;
+    const auto dir = std::filesystem::temp_directory_path() / "repose_test_calibration_csv";
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / "angles.csv", std::ios::trunc) << "rpm,theta\n10,31\n20,35\n";
+    CHECK_THROWS_WITH(parse_calibration(doc, "units.json", dir.string()),
+                      Contains("its condition drum.omega_rpm = 10.0 is also a free parameter (parameters[0])"));
+    // Inline, on the friction it calibrates.
+    nlohmann::json inline_doc = calibration_with_columns({{"value", "theta"}});
+    inline_doc["targets"] = {
+        {{"quantity", "theta_middle_deg"}, {"at", {{"contact.friction_pp", 0.2}}}, {"value", 35}, {"error", 0.5}}};
+    CHECK_THROWS_WITH(parse_calibration(inline_doc, "units.json", dir.string()),
+                      Contains("contact.friction_pp = 0.2 is also a free parameter"));
 }
