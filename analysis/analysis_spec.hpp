@@ -2,6 +2,7 @@
 // section gives it: plain data. Zero widths mean "derive from the mean diameter d", by the
 // two functions below, which every reader of a snapshot without a scene uses too.
 #pragma once
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -30,8 +31,16 @@ struct AnalysisSpec {
     std::vector<AnalysisWindow> windows;
 };
 
-// The defaults of the widths: axial slices 2 d wide, surface columns 1 d.
-inline double default_slice_width_m(double mean_diameter_m) { return 2.0 * mean_diameter_m; }
+// The fewest axial slices that keep the middle apart from the end-cap slices (the angle meter
+// never counts a cap's slice in the middle): 3 in a capped drum, 2 in half a drum (one cap),
+// 1 in a periodic slab (no caps).
+inline int least_slices(bool mirror, bool periodic) { return periodic ? 1 : mirror ? 2 : 3; }
+
+// The defaults of the widths: axial slices 2 d wide (narrower in a drum too short for its
+// least slices of 2 d), surface columns 1 d.
+inline double default_slice_width_m(double mean_diameter_m, double modelled_length_m, int least) {
+    return std::min(2.0 * mean_diameter_m, modelled_length_m / least);
+}
 inline double default_column_width_m(double mean_diameter_m) { return mean_diameter_m; }
 
 }  // namespace repose

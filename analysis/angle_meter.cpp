@@ -127,6 +127,14 @@ nlohmann::json wall_slip_json(const Estimate& speed, std::size_t snapshots) {
 
 }  // namespace
 
+// The middle: the slices whose centres lie within 1.5 slice widths of L/2 (of the mirror
+// plane for half a drum), never an end cap's own slice, except in a periodic slab (no caps).
+bool AngleMeter::in_middle(int k, double z, double middle_z, double width) const {
+    const bool cap = !spec_.periodic && ((k == 0 && slices_ >= (spec_.mirror ? 2 : 3)) ||
+                                         (!spec_.mirror && k == slices_ - 1 && slices_ >= 3));
+    return !cap && (std::abs(z - middle_z) <= 1.5 * width || slices_ <= 2);
+}
+
 nlohmann::json AngleMeter::results() const {
     nlohmann::json out;
     out["snapshots"] = times_.size();
@@ -186,14 +194,13 @@ nlohmann::json AngleMeter::results() const {
     endcap["cap_zL"] = spec_.mirror ? nlohmann::json(nullptr) : estimate_json(cap1);
     out["theta_endcap_deg"] = endcap;
 
-    // Middle: the slices whose centres lie within 1.5 slice widths of L/2 (of the mirror
-    // plane at L for a half drum).
+    // Middle: in_middle's slices.
     const double middle_z = spec_.mirror ? length_m_ : 0.5 * length_m_;
     std::vector<std::vector<double>> mid, mid_err, mid_centroid, mid_zero;
     int mid_s_shaped = 0, mid_seen = 0;
     double mid_valid = 0;
     for (int k = 0; k < slices_; ++k) {
-        if (std::abs(z[k] - middle_z) > 1.5 * width && slices_ > 2) continue;
+        if (!in_middle(k, z[k], middle_z, width)) continue;
         mid.push_back(series_[k].theta);
         mid_err.push_back(series_[k].theta_err);
         mid_centroid.push_back(series_[k].centroid);
@@ -265,7 +272,7 @@ nlohmann::json AngleMeter::results() const {
     if (regime == "S-shaped") {
         std::vector<std::vector<double>> st;
         for (int k = 0; k < slices_; ++k)
-            if (std::abs(z[k] - middle_z) <= 1.5 * width || slices_ <= 2) st.push_back(series_[k].steeper);
+            if (in_middle(k, z[k], middle_z, width)) st.push_back(series_[k].steeper);
         out["theta_middle_steeper_deg"] = estimate_json(group_average(st, mid_zero));
     }
     if (std::isfinite(middle.value) && std::isfinite(centroid[slices_ / 2]) &&
@@ -314,11 +321,13 @@ std::vector<double> numbers_from(const nlohmann::json& a) {
 }
 
 nlohmann::json spec_json(const AngleMeterSpec& s) {
-    return {{"slice_width_m", s.slice_width_m},
-            {"column_width_m", s.slice.column_width_m},
-            {"chord_fraction", s.slice.chord_fraction},
-            {"s_shape_threshold_deg", s.slice.s_shape_threshold_deg},
-            {"mirror", s.mirror}};
+    nlohmann::json j = {{"slice_width_m", s.slice_width_m},
+                        {"column_width_m", s.slice.column_width_m},
+                        {"chord_fraction", s.slice.chord_fraction},
+                        {"s_shape_threshold_deg", s.slice.s_shape_threshold_deg},
+                        {"mirror", s.mirror}};
+    if (s.periodic) j["periodic"] = true;  // absent in checkpoints from before it was known
+    return j;
 }
 
 }  // namespace
@@ -332,6 +341,7 @@ AngleMeter AngleMeter::from_state(const nlohmann::json& j) {
         spec.slice.chord_fraction = s.at("chord_fraction").get<double>();
         spec.slice.s_shape_threshold_deg = s.at("s_shape_threshold_deg").get<double>();
         spec.mirror = s.at("mirror").get<bool>();
+        spec.periodic = s.value("periodic", false);
     } catch (const nlohmann::json::exception& e) {
         throw std::runtime_error(std::string("the saved angle meter is malformed (") + e.what() + ")");
     }

@@ -19,6 +19,9 @@ struct AngleMeterSpec {
     // Half a drum with the symmetry plane at z = L: one end cap (z = 0), the middle next to
     // the mirror, and the profile fitted over the whole drum's length 2L.
     bool mirror = false;
+    // A periodic slab: no end caps, every slice is the middle. Otherwise the end-cap slices are
+    // never counted in the middle, however few the slices (the scene refuses fewer than 3).
+    bool periodic = false;
 };
 
 class AngleMeter : public SnapshotObserver {
@@ -42,6 +45,7 @@ public:
     static AngleMeter from_state(const nlohmann::json& state);  // a meter of the saved spec
 
 private:
+    bool in_middle(int slice, double z_m, double middle_z_m, double width_m) const;
     struct SliceSeries {
         std::vector<double> theta, theta_err, centroid, steeper;
         int valid = 0, s_shaped = 0, seen = 0;

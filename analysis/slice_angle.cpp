@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
+#include <string>
 
 namespace repose {
 
@@ -47,6 +49,18 @@ std::vector<std::pair<double, double>> central(const std::vector<std::pair<doubl
     return out;
 }
 }  // namespace
+
+std::string gravity_problem(const Snapshot& s) {
+    const Vec3 g = s.gravity_m_s2;
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "(%.15g, %.15g, %.15g) m/s^2", g.x, g.y, g.z);
+    if (!std::isfinite(g.x) || !std::isfinite(g.y) || !std::isfinite(g.z))
+        return std::string("field data gravity_m_s2 = ") + buf + " is not finite";
+    if (std::hypot(g.x, g.y) <= 1e-9 * std::max(1.0, std::abs(g.z)))
+        return std::string("field data gravity_m_s2 = ") + buf +
+               " has no component across the drum's axis (zero, or along z): the bed has no free surface to measure";
+    return "";
+}
 
 SliceAngle measure_slice(const Snapshot& s, double z_lo, double z_hi, const SliceSpec& spec) {
     std::vector<std::uint32_t> members;

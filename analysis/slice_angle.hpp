@@ -14,6 +14,7 @@
 // bottom moves (Omega > 0 about +z moves the bottom towards +x).
 #pragma once
 #include <cstdint>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -48,6 +49,9 @@ struct SliceFrame {
     Vec3 side, up;
 };
 SliceFrame slice_frame(const Snapshot& s);
+// Why the snapshot's gravity defines no free surface to measure or draw (not finite, zero, or
+// along the drum's axis), or "".
+std::string gravity_problem(const Snapshot& s);
 
 // The slice made of the grains `members` of `s`.
 SliceAngle measure_slice(const Snapshot& s, const std::vector<std::uint32_t>& members, const SliceSpec& spec);

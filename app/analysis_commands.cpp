@@ -20,7 +20,13 @@ namespace fs = std::filesystem;
 namespace repose {
 
 int measure_command(const MeasureOptions& o) {
-    const nlohmann::json r = measure_saved_run({o.path, o.slice_width_m, o.chord_fraction, o.window});
+    nlohmann::json r;
+    try {
+        r = measure_saved_run({o.path, o.slice_width_m, o.chord_fraction, o.window});
+    } catch (const std::exception& e) {  // a run or snapshot that cannot be measured: bad input (exit 2)
+        std::fprintf(stderr, "repose: error: %s\n", e.what());
+        return 2;
+    }
     if (o.out_dir.empty()) {
         std::printf("%s\n", r.dump(2).c_str());
         return 0;

@@ -7,13 +7,25 @@
 
 namespace repose {
 
+// A run directory or snapshot that cannot be drawn (missing, damaged, of no surface), or a
+// view that does not exist, is bad input: exit 2, as docs/long-runs.md says.
 int render_command(const RenderOptions& o) {
-    render_saved_image(o);
+    try {
+        render_saved_image(o);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "repose: error: %s\n", e.what());
+        return 2;
+    }
     return 0;
 }
 
 int video_command(const RenderOptions& o) {
-    render_saved_video(o);
+    try {
+        render_saved_video(o);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "repose: error: %s\n", e.what());
+        return 2;
+    }
     return 0;
 }
 

@@ -61,7 +61,8 @@ ViewStyle resolved_style(const ViewStyle& style, const Snapshot& s) {
     const double d = mean_diameter_m(s) > 0 ? mean_diameter_m(s) : 0.05 * s.drum_radius_m;
     if (out.endcap_depth_m <= 0) out.endcap_depth_m = 3 * d;
     if (out.middle_thickness_m <= 0) out.middle_thickness_m = 4 * d;
-    if (out.slice_width_m <= 0) out.slice_width_m = default_slice_width_m(d);
+    if (out.slice_width_m <= 0)
+        out.slice_width_m = default_slice_width_m(d, s.drum_length_m, least_slices(out.mirror_axis, false));
     if (out.slice.column_width_m <= 0) out.slice.column_width_m = default_column_width_m(d);
     if (out.speed_max_m_s <= 0) out.speed_max_m_s = speed_range_m_s(s);
     return out;

@@ -8,6 +8,7 @@
 
 #include "analysis/analysis_spec.hpp"
 #include "analysis/angle_meter.hpp"
+#include "analysis/slice_angle.hpp"
 #include "analysis/window_meter.hpp"
 #include "io/checkpoint.hpp"
 #include "io/run_directory.hpp"
@@ -54,11 +55,21 @@ nlohmann::json measure_saved_run(const MeasureRequest& o) {
     // A run directory's scene says how it was measured; options override.
     const nlohmann::json scene = run_scene(o.path);
     nlohmann::json scene_analysis = scene.value("analysis", nlohmann::json::object());
-    spec.mirror = scene.value("drum", nlohmann::json::object()).value("axial_boundary", "caps") == "mirror";
-    Snapshot first = read_snapshot_vtp(files.front());
+    const std::string boundary = scene.value("drum", nlohmann::json::object()).value("axial_boundary", "caps");
+    spec.mirror = boundary == "mirror";
+    spec.periodic = boundary == "periodic";
+    // Every snapshot measured must have a surface to measure: gravity across the axis.
+    auto measurable = [](const std::string& file) {
+        Snapshot s = read_snapshot_vtp(file);
+        const std::string why = gravity_problem(s);
+        if (!why.empty()) throw std::runtime_error(file + ": " + why);
+        return s;
+    };
+    Snapshot first = measurable(files.front());
     double d_mean = 0;
     for (double d : first.diameter_m) d_mean += d / double(first.size());
-    spec.slice_width_m = scene_analysis.value("slice_width_m", default_slice_width_m(d_mean));
+    spec.slice_width_m = scene_analysis.value(
+        "slice_width_m", default_slice_width_m(d_mean, first.drum_length_m, least_slices(spec.mirror, spec.periodic)));
     spec.slice.column_width_m = scene_analysis.value("column_width_m", default_column_width_m(d_mean));
     spec.slice.chord_fraction = scene_analysis.value("chord_fraction", 0.6);
     spec.slice.s_shape_threshold_deg = scene_analysis.value("s_shape_threshold_deg", 5.0);
@@ -94,7 +105,7 @@ nlohmann::json measure_saved_run(const MeasureRequest& o) {
     Snapshot last;
     double first_time_s = 0;
     for (std::size_t i : kept) {
-        last = i == 0 ? first : read_snapshot_vtp(files[i]);
+        last = i == 0 ? first : measurable(files[i]);
         if (i != 0) check_same_series(first, last, files.front(), files[i]);
         if (i == kept.front()) first_time_s = last.time_s;
         meter.on_snapshot(last);

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "analysis/angle_meter.hpp"
+#include "analysis/slice_angle.hpp"
 #include "io/run_directory.hpp"
 #include "io/snapshot_vtp.hpp"
 #include "render/offscreen_canvas.hpp"
@@ -74,6 +75,8 @@ ViewStyle style_for(const SavedRunRender& o, Size size) {
 Snapshot read_checked(const std::string& file) {
     Snapshot s = read_snapshot_vtp(file);
     if (s.size() == 0) throw std::runtime_error(file + ": the snapshot has no grains");
+    const std::string why = gravity_problem(s);
+    if (!why.empty()) throw std::runtime_error(file + ": " + why);
     return s;
 }
 

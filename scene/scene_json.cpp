@@ -32,8 +32,10 @@ nlohmann::json vec_json(Vec3 v) { return nlohmann::json::array({v.x, v.y, v.z});
 // Returns the axial boundary as asked ("auto" until resolve_axial_boundary decides).
 std::string parse_drum(const JsonReader& r, DrumSpec& d) {
     d.radius_m = r.positive("radius_m", d.radius_m);
+    if (d.radius_m > 1e3) r.fail("radius_m", "a radius in metres in (0, 1000]");
     d.length_m = r.positive("length_m", d.length_m);
-    d.omega_rpm = r.number("omega_rpm", d.omega_rpm);
+    if (d.length_m > 1e3) r.fail("length_m", "a length in metres in (0, 1000]");
+    d.omega_rpm = r.in_range("omega_rpm", d.omega_rpm, -1e7, 1e7, "a rotation rate in rpm in [-1e7, 1e7]");
     const std::string axis = r.choice("axial_boundary", "auto", {"auto", "caps", "periodic", "mirror"});
     d.periodic_axis = axis == "periodic";
     d.mirror_axis = axis == "mirror";
@@ -117,7 +119,7 @@ void resolve_axial_boundary(Scene& s, const std::string& asked, bool needs_given
 
 void parse_grains(const JsonReader& r, GrainSpec& g) {
     g.diameter_m = r.positive("diameter_m", g.diameter_m);
-    g.density_kg_m3 = r.positive("density_kg_m3", g.density_kg_m3);
+    g.density_kg_m3 = r.in_range("density_kg_m3", g.density_kg_m3, 1.0, 1e6, "a density in kg/m^3 in [1, 1e6]");
     if (r.has("spread")) {
         JsonReader s = r.object("spread");
         std::string type = s.choice("type", "none", {"none", "uniform", "normal"});
@@ -147,9 +149,10 @@ void parse_contact(const JsonReader& r, ContactSpec& c) {
     if (has_k && has_t) r.fail("contact_time_s", "either contact.stiffness_n_m or contact.contact_time_s, not both");
     if (has_t) {
         c.stiffness_n_m.reset();
-        c.contact_time_s = r.positive("contact_time_s", 1.0);
+        c.contact_time_s = r.in_range("contact_time_s", 1.0, 1e-9, 10.0, "a contact time in seconds in [1e-9, 10]");
     } else {
-        c.stiffness_n_m = r.positive("stiffness_n_m", *c.stiffness_n_m);
+        c.stiffness_n_m =
+            r.in_range("stiffness_n_m", *c.stiffness_n_m, 1e-6, 1e12, "a stiffness in N/m in [1e-6, 1e12]");
     }
     c.restitution_pp =
         r.in_range("restitution_pp", c.restitution_pp, 0.01, 1.0, "a restitution coefficient in [0.01, 1]");
@@ -169,7 +172,7 @@ void parse_time(const JsonReader& r, TimeSpec& t) {
     if (has_n && has_dt) r.fail("dt_s", "either time.steps_per_contact or time.dt_s, not both");
     if (has_dt) {
         t.steps_per_contact.reset();
-        t.dt_s = r.positive("dt_s", 1.0);
+        t.dt_s = r.in_range("dt_s", 1.0, 1e-12, 1.0, "a time step in seconds in [1e-12, 1]");
     } else {
         t.steps_per_contact = r.in_range("steps_per_contact", *t.steps_per_contact, 5.0, 10000.0,
                                          "a number of steps per contact time in [5, 10000]");
@@ -256,18 +259,19 @@ void parse_particles(const JsonReader& top, std::vector<ExplicitParticle>& out) 
     }
 }
 
+// A number as the scene would write it: full precision, shortest form (1e-300, not 0.000000).
+std::string num(double v) { return nlohmann::json(v).dump(); }
+
 void check_geometry(const Scene& s) {
     const double d_max = s.explicit_particles() ? 0.0 : s.grains.max_diameter_m();
     double d_big = d_max;
     for (const auto& p : s.particles) d_big = std::max(d_big, p.diameter_m);
     if (s.drum.length_m < 2.0 * d_big)
-        throw ConfigError("drum.length_m = " + std::to_string(s.drum.length_m) +
-                          ": expected at least two of the largest grain diameters (" + std::to_string(2 * d_big) +
-                          " m)");
+        throw ConfigError("drum.length_m = " + num(s.drum.length_m) +
+                          ": expected at least two of the largest grain diameters (" + num(2 * d_big) + " m)");
     if (d_big > s.drum.radius_m)
-        throw ConfigError("drum.radius_m = " + std::to_string(s.drum.radius_m) +
-                          ": expected a radius larger than the largest grain diameter (" + std::to_string(d_big) +
-                          " m)");
+        throw ConfigError("drum.radius_m = " + num(s.drum.radius_m) +
+                          ": expected a radius larger than the largest grain diameter (" + num(d_big) + " m)");
     for (std::size_t i = 0; i < s.particles.size(); ++i) {
         const auto& p = s.particles[i];
         double r = 0.5 * p.diameter_m;
@@ -280,6 +284,56 @@ void check_geometry(const Scene& s) {
                 ": expected a grain wholly inside the drum (0 <= z -/+ r <= L, or 0 <= z < L on a periodic axis; "
                 "sqrt(x^2+y^2) + r <= R)");
     }
+}
+
+// The slices and columns the angle meter will cut the bed into, against the grains and the
+// drum as modelled, so that no setting yields a degenerate answer (one slice standing for end
+// cap and middle alike, a vector sized by L / 1e-300) long after the run has started.
+void check_slice_width(const std::string& key, double w, double d, const Scene& s) {
+    const double L = s.drum.length_m;
+    if (w < 0.5 * d)
+        throw ConfigError(key + " = " + num(w) + ": expected a slice at least half a mean grain diameter wide (>= " +
+                          num(0.5 * d) + " m); a narrower slice holds too few grain centres to find a surface");
+    const AnalysisSpec& a = s.analysis;
+    if (s.drum.periodic_axis) return;  // a slab's one slice is the slab: its middle, with no caps
+    if (w > L)
+        throw ConfigError(key + " = " + num(w) + ": expected at most the modelled drum length (" + num(L) + " m)");
+    if (!a.enabled) return;
+    const int slices = int(std::floor(L / w + 1e-9));
+    // The angle meter keeps the end-cap slices out of the middle (analysis/angle_meter.cpp):
+    // with fewer slices than this, there is no middle apart from them.
+    const int needed = least_slices(s.drum.mirror_axis, false);
+    if (slices < needed)
+        throw ConfigError(key + " = " + num(w) + ": a drum modelled " + num(L) + " m long (" +
+                          (s.drum.mirror_axis ? "half a drum" : "the whole drum") + ") cuts into " +
+                          std::to_string(slices) +
+                          " slice(s) of this width, so its middle would be its end-cap slice; " + "expected at least " +
+                          std::to_string(needed) + " slices: a slice width at most " + num(L / needed) +
+                          " m, or a longer drum.length_m");
+}
+
+void check_analysis(const Scene& s) {
+    double d = s.grains.diameter_m;
+    if (s.explicit_particles()) {
+        d = 0;
+        for (const auto& p : s.particles) d += p.diameter_m / double(s.particles.size());
+    }
+    const AnalysisSpec& a = s.analysis;
+    const double w =
+        a.slice_width_m > 0
+            ? a.slice_width_m
+            : default_slice_width_m(d, s.drum.length_m, least_slices(s.drum.mirror_axis, s.drum.periodic_axis));
+    check_slice_width("analysis.slice_width_m", w, d, s);
+    for (std::size_t k = 0; k < a.windows.size(); ++k)
+        if (a.windows[k].slice_width_m > 0)
+            check_slice_width("analysis.windows[" + std::to_string(k) + "].slice_width_m", a.windows[k].slice_width_m,
+                              d, s);
+    const double c = a.column_width_m > 0 ? a.column_width_m : default_column_width_m(d);
+    const double widest = 2 * s.drum.radius_m / 5;
+    if (c < 0.25 * d || c > widest)
+        throw ConfigError("analysis.column_width_m = " + num(c) + ": expected a column at least a quarter of a mean " +
+                          "grain diameter wide (" + num(0.25 * d) + " m) and at most 2 R / 5 (" + num(widest) +
+                          " m: a surface line needs at least 5 columns across the drum)");
 }
 
 }  // namespace
@@ -300,9 +354,11 @@ Scene parse_scene(const nlohmann::json& given) {
     parse_contact(top.object("contact"), s.contact);
     // A vector, or a magnitude pointing down (-y): what a sweep over g wants to say.
     if (top.has("gravity_m_s2") && top.raw("gravity_m_s2").is_number())
-        s.gravity_m_s2 = {0.0, -top.non_negative("gravity_m_s2", 0.0), 0.0};
+        s.gravity_m_s2 = {0.0, -top.in_range("gravity_m_s2", 0.0, 0.0, 1e5, "a magnitude in m/s^2 in [0, 1e5]"), 0.0};
     else
         s.gravity_m_s2 = top.vec3("gravity_m_s2", s.gravity_m_s2);
+    if (!(std::abs(s.gravity_m_s2.x) <= 1e5 && std::abs(s.gravity_m_s2.y) <= 1e5 && std::abs(s.gravity_m_s2.z) <= 1e5))
+        top.fail("gravity_m_s2", "components in m/s^2 in [-1e5, 1e5]");
     parse_time(top.object("time"), s.time);
 
     bool has_particles = top.has("particles");
@@ -320,14 +376,16 @@ Scene parse_scene(const nlohmann::json& given) {
     }
 
     JsonReader ph = top.object("phases");
-    s.phases.settle_max_s = ph.non_negative("settle_max_s", s.phases.settle_max_s);
-    s.phases.settle_rms_speed_m_s = ph.non_negative("settle_rms_speed_m_s", s.phases.settle_rms_speed_m_s);
-    s.phases.transient_rev = ph.non_negative("transient_rev", s.phases.transient_rev);
-    s.phases.measure_rev = ph.non_negative("measure_rev", s.phases.measure_rev);
+    s.phases.settle_max_s = ph.in_range("settle_max_s", s.phases.settle_max_s, 0.0, 1e6, "seconds in [0, 1e6]");
+    s.phases.settle_rms_speed_m_s =
+        ph.in_range("settle_rms_speed_m_s", s.phases.settle_rms_speed_m_s, 0.0, 1e3, "a speed in m/s in [0, 1000]");
+    s.phases.transient_rev = ph.in_range("transient_rev", s.phases.transient_rev, 0.0, 1e6, "revolutions in [0, 1e6]");
+    s.phases.measure_rev = ph.in_range("measure_rev", s.phases.measure_rev, 0.0, 1e6, "revolutions in [0, 1e6]");
     ph.reject_unknown_keys();
 
     JsonReader out = top.object("output");
-    s.output.snapshot_interval_s = out.non_negative("snapshot_interval_s", s.output.snapshot_interval_s);
+    s.output.snapshot_interval_s =
+        out.in_range("snapshot_interval_s", s.output.snapshot_interval_s, 0.0, 1e6, "seconds in [0, 1e6]");
     s.output.snapshots = out.boolean("snapshots", s.output.snapshots);
     s.output.settled_bed = out.boolean("settled_bed", s.output.settled_bed);
     if (out.has("renders")) parse_renders(out, s.output.renders);
@@ -350,6 +408,7 @@ Scene parse_scene(const nlohmann::json& given) {
     resolve_axial_boundary(s, axial_boundary, needs_given);
 
     check_geometry(s);
+    check_analysis(s);
     return s;
 }
 

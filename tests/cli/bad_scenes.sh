@@ -34,10 +34,25 @@ check window_path_name '{"analysis": {"windows": [{"name": "../w"}]}}' 'analysis
 check grain_outside '{"particles": [{"position_m": [0.1, 0, 0.01], "diameter_m": 0.002}]}' 'particles[0].position_m'
 # Runs that cannot finish, flood the disk or the memory, or measure nothing: refused before
 # anything is allocated (a drum of 1e30 m used to fill until memory ran out).
-check huge_radius '{"drum": {"radius_m": 1e30}}' 'grains need about'
-check huge_length '{"drum": {"length_m": 1e30}}' 'grains need about'
+check huge_radius '{"drum": {"radius_m": 900}}' 'grains need about'
+check huge_length '{"drum": {"length_m": 900}}' 'grains need about'
 check many_grains '{"drum": {"radius_m": 0.5, "length_m": 1.0}}' 'expected at most 2e+07 (repose run --unlimited runs it anyway)'
-check stiff_contact '{"contact": {"stiffness_n_m": 1e30}}' 'steps of dt ='
+check stiff_contact '{"contact": {"stiffness_n_m": 1e12}}' 'steps of dt ='
+# Every number has a finite range, refused at its own key with its value in full precision.
+check radius_1e30 '{"drum": {"radius_m": 1e30}}' 'drum.radius_m = 1e+30: expected a radius in metres in (0, 1000]'
+check density_1e300 '{"grains": {"density_kg_m3": 1e300}}' 'grains.density_kg_m3 = 1e+300: expected a density in kg/m^3 in [1, 1e6]'
+check stiffness_1e-300 '{"contact": {"stiffness_n_m": 1e-300}}' 'contact.stiffness_n_m = 1e-300: expected a stiffness in N/m'
+check gravity_1e300 '{"gravity_m_s2": 1e300}' 'gravity_m_s2 = 1e+300: expected a magnitude in m/s^2 in [0, 1e5]'
+check gravity_vector_1e300 '{"gravity_m_s2": [0, -1e300, 0]}' 'gravity_m_s2 = [0,-1e+300,0]: expected components in m/s^2'
+check length_1e-300 '{"drum": {"length_m": 1e-300}}' 'drum.length_m = 1e-300: expected at least two of the largest grain diameters (0.005 m)'
+check measure_rev_huge '{"phases": {"measure_rev": 1e300}}' 'phases.measure_rev = 1e+300: expected revolutions in [0, 1e6]'
+# Analysis settings checked against the drum and the grains before anything runs.
+check slice_2e-12 '{"analysis": {"slice_width_m": 2e-12}}' 'analysis.slice_width_m = 2e-12: expected a slice at least half a mean grain diameter wide (>= 0.00125 m)'
+check slice_above_l '{"drum": {"length_m": 0.05}, "analysis": {"slice_width_m": 0.06}}' 'analysis.slice_width_m = 0.06: expected at most the modelled drum length (0.05 m)'
+check drum_5d '{"drum": {"length_m": 0.0125, "axial_boundary": "caps"}, "analysis": {"slice_width_m": 0.005}}' 'cuts into 2 slice(s) of this width, so its middle would be its end-cap slice; expected at least 3 slices'
+check column_1e-300 '{"analysis": {"column_width_m": 1e-300}}' 'analysis.column_width_m = 1e-300: expected a column at least a quarter of a mean grain diameter wide'
+check column_wide '{"analysis": {"column_width_m": 0.5}}' 'analysis.column_width_m = 0.5: expected a column'
+check window_slice '{"analysis": {"windows": [{"name": "w", "slice_width_m": 1e-9}]}}' 'analysis.windows[0].slice_width_m = 1e-09: expected a slice at least half'
 check snapshot_below_dt '{"output": {"snapshot_interval_s": 1e-9}}' 'output.snapshot_interval_s = 1e-09 is shorter than the time step'
 check snapshot_flood '{"output": {"snapshot_interval_s": 2e-5}, "phases": {"measure_rev": 10}}' 'snapshots: expected at most 1e+05'
 check wall_too_fast '{"drum": {"omega_rpm": 1e6}}' 'drum.omega_rpm = 1e+06: the drum wall moves'
@@ -71,6 +86,19 @@ printf '%s' '{"drum": {"radius_m": 0.015, "length_m": 0.016}, "grains": {"diamet
 if [ $rc -ne 5 ] || ! grep -q "no angle was measured" "$work/thin.err"    || ! python3 -c "import json,sys; r=json.load(open(sys.argv[1])); assert r['regime'] is None" "$work/out-thin/result.json"; then
   echo "FAIL no angle ($rc): $(cat "$work/thin.err")"; failures=$((failures+1))
 else echo "ok: no angle -> exit 5, regime null: $(cat "$work/thin.err")"; fi
+# A run whose gravity lies along the axis has no free surface: `repose measure` and `repose
+# render` refuse its snapshots, naming the field data, exit 2 (they used to print angles).
+printf '%s' '{"drum": {"radius_m": 0.02, "length_m": 0.02}, "gravity_m_s2": [0, 0, -9.81],
+  "particles": [{"position_m": [0, -0.01, 0.01], "diameter_m": 0.002}, {"position_m": [0.005, -0.01, 0.01], "diameter_m": 0.002}],
+  "phases": {"transient_rev": 0, "measure_rev": 0.01}, "output": {"snapshot_interval_s": 0.001}}' > "$work/axial.json"
+"$repose" run "$work/axial.json" --out "$work/out-axial" --quiet 2>/dev/null
+for cmd in "measure $work/out-axial" "render $work/out-axial --view endcap --out $work/axial.png"; do
+  # shellcheck disable=SC2086
+  "$repose" $cmd >/dev/null 2>"$work/axial.err"; rc=$?
+  if [ $rc -ne 2 ] || ! grep -q "has no component across the drum's axis" "$work/axial.err"; then
+    echo "FAIL repose $cmd on axial gravity: exit $rc: $(cat "$work/axial.err")"; failures=$((failures+1))
+  else echo "ok: repose ${cmd%% *} on a snapshot of axial gravity -> $(cat "$work/axial.err")"; fi
+done
 # The command line: an unknown command, a missing or directory scene path: exit 2, said plainly.
 for args in "foo" "foo --help" "run $work/missing.json --out $work/o2" "run $work --out $work/o3" "render $work --view endcap --index -1 --out $work/x.png"; do
   # shellcheck disable=SC2086
