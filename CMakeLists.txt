@@ -84,7 +84,8 @@ target_include_directories(repose_analysis PUBLIC $<BUILD_INTERFACE:${CMAKE_SOUR
 target_link_libraries(repose_analysis PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 # io: snapshot files (VTK XML), atomic writes.
-add_library(repose_io STATIC io/atomic_file.cpp io/snapshot_vtp.cpp io/snapshot_writer.cpp io/run_directory.cpp io/checkpoint.cpp io/out_dir_guard.cpp)
+add_library(repose_io STATIC io/atomic_file.cpp io/snapshot_vtp.cpp io/snapshot_writer.cpp io/run_directory.cpp io/checkpoint.cpp io/out_dir_guard.cpp
+  io/run_manifest.cpp io/dir_lock.cpp)
 target_include_directories(repose_io PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}> $<INSTALL_INTERFACE:include/repose>)
 target_link_libraries(repose_io PUBLIC repose_scene repose_engine ZLIB::ZLIB VTK::CommonCore VTK::CommonDataModel VTK::CommonMisc VTK::IOXML)
 
@@ -116,7 +117,7 @@ add_library(repose_report_data STATIC
   report/figure_set.cpp report/point_plan.cpp report/paper_data.cpp ${CMAKE_BINARY_DIR}/generated/paper_data_embedded.cpp
   report/figure_data.cpp report/tradeoff_figure.cpp report/shortcut_bias.cpp report/repeat_scatter.cpp report/paper_fits.cpp report/measured_presets.cpp report/cached_result.cpp report/run_result.cpp)
 target_include_directories(repose_report_data PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(repose_report_data PUBLIC repose_analysis repose_scene repose_engine)
+target_link_libraries(repose_report_data PUBLIC repose_analysis repose_scene repose_engine ZLIB::ZLIB)
 add_dependencies(repose_report_data repose_version)
 add_library(repose_report STATIC
   report/point_runner.cpp report/figure_plot.cpp report/report_writer.cpp report/mpi_world.cpp report/plan_runs.cpp report/report_document.cpp

@@ -17,6 +17,7 @@ struct RunOptions {
     std::string out_dir;
     bool quiet = false;
     bool force = false;
+    bool wait = false;                     // another process writes the directory: wait instead of refusing
     std::vector<std::string> overrides;    // "key.path=JSON value", applied before checking
     std::string resume_dir;                // continue the run in this directory from its checkpoint
     double measure_rev = 0;                // with resume_dir, > 0: end the measurement after this many revolutions

@@ -98,6 +98,8 @@ int main(int argc, char** argv) {
                      "Threads for the step loop (OpenMP; results are bit-identical for a given count)")
         ->check(CLI::Range(1, 256));
     run_cmd->add_flag("--force", run.force, "Overwrite a directory that holds another scene's results");
+    run_cmd->add_flag("--wait", run.wait,
+                      "When another repose process writes the directory, wait for it to finish (else refused, exit 2)");
     run_cmd->add_flag(
         "--unlimited", run.unlimited,
         "Run past the size limits (2e7 grains, 1e10 steps, 1e5 snapshots, 100 GB of snapshots): a run that "
@@ -225,7 +227,8 @@ int main(int argc, char** argv) {
         app.add_subcommand("video", "Render every snapshot of a run and encode an H.264 MP4 (through ffmpeg)");
     video_cmd->add_option("path", video.path, "Run directory")->required();
     video_cmd->add_option("--view", video.view, "endcap, middle, 3d or profile")->required();
-    video_cmd->add_option("--fps", video.fps, "Frames per second (default 10)");
+    video_cmd->add_option("--fps", video.fps, "Frames per second in [0.1, 240] (default 10), as a scene's renders take")
+        ->check(CLI::Range(0.1, 240.0));
     video_cmd->add_option("--size", video.size, "WIDTHxHEIGHT in pixels, both even (default 1280x720)");
     video_cmd->add_option("--out", video.out_path, "Output .mp4")->required();
     video_cmd->add_flag("--no-caption", video.no_caption, "Leave out the caption");

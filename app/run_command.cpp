@@ -1,6 +1,6 @@
 // `repose run`: the command line around a RunSession (run/run_session.hpp): what it prints,
 // the signals that stop it with a checkpoint, and its exit codes (0 done, 2 a bad scene or
-// checkpoint, 3 the simulation stopped, 5 no angle measured, 128 + signal interrupted).
+// checkpoint or directory (another run's files, a second writer), 3 the simulation stopped, 5 no angle measured, 128 + signal interrupted).
 #include <signal.h>
 #include <unistd.h>
 
@@ -85,6 +85,7 @@ int run_command(const RunOptions& options) {
     so.resume_dir = options.resume_dir;
     so.measure_rev = options.measure_rev;
     so.force = options.force;
+    so.wait = options.wait;
     so.unlimited = options.unlimited;
     so.threads = options.threads;
     so.checkpoint_every_steps = options.checkpoint_every_steps;
@@ -112,7 +113,15 @@ int run_command(const RunOptions& options) {
             std::fprintf(stderr, "repose: error: %s: %s\n", options.scene_path.c_str(), e.what());
         return 2;
     }
-    session->claim_directory();
+    try {
+        session->claim_directory();
+    } catch (const LockBusy& e) {
+        std::fprintf(stderr, "repose: error: %s; it is refused (exit 2): wait for it, or pass --wait\n", e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "repose: error: %s\n", e.what());
+        return 2;
+    }
     const Scene& sc = session->scene();
     if (!options.quiet) {
         print_constants(session->engine(), stderr);

@@ -17,6 +17,9 @@ struct Snapshot {
     Vec3 gravity_m_s2;
     std::string phase;  // "settle", "transient", "measure", ...
     std::uint64_t step = 0;
+    // The scene the state came from (result.json's scene_hash), where a file names it; the
+    // engine leaves it empty.
+    std::string scene_hash;
     std::vector<std::uint32_t> id;
     std::vector<Vec3> position_m;
     std::vector<Vec3> velocity_m_s;

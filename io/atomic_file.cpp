@@ -1,5 +1,7 @@
 #include "atomic_file.hpp"
 
+#include "io/run_manifest.hpp"
+
 #include <atomic>
 
 #include <cerrno>
@@ -13,10 +15,18 @@ namespace repose {
 
 std::string temporary_path_for(const std::string& path) {
     static std::atomic<int> counter{0};  // the renderer's thread writes files too
-    return path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+    std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+    manifest_note_temporary(tmp);  // before it exists: a kill while writing leaves it owned
+    return tmp;
 }
 
 void commit_temporary(const std::string& temporary, const std::string& path) {
+    try {
+        manifest_note_commit(temporary, path);
+    } catch (...) {
+        std::remove(temporary.c_str());
+        throw;
+    }
     if (std::rename(temporary.c_str(), path.c_str()) != 0) {
         std::string why = std::strerror(errno);
         std::remove(temporary.c_str());

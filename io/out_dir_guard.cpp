@@ -9,13 +9,17 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "io/dir_lock.hpp"
+
 namespace fs = std::filesystem;
 
 namespace repose {
 
 namespace {
 
-bool is_temporary(const fs::path& p) { return p.filename().string().find(".tmp.") != std::string::npos; }
+bool is_temporary(const std::string& rel) {
+    return fs::path(rel).filename().string().find(".tmp.") != std::string::npos;
+}
 
 // snapshot_NNNNN.vtp -> NNNNN; -1 for any other name.
 long snapshot_index(const fs::path& p) {
@@ -26,32 +30,34 @@ long snapshot_index(const fs::path& p) {
     return std::strtol(digits.c_str(), nullptr, 10);
 }
 
-const char* kOwnedFiles[] = {
-    "result.json", "snapshots.pvd", "settled_bed.vtp", "theta_profile.csv",   "scene.json",
-    "log.txt",     "failed.json",   ".lock",           "rejected_result.json"};  // the last five: a figure-set runner's
 const char* kOwnedDirs[] = {"snapshots", "renders", "windows", "checkpoint"};
 
-bool owned_top_level(const fs::path& entry, const fs::path& scene) {
-    const std::string name = entry.filename().string();
-    if (is_temporary(entry)) return true;
-    for (const char* f : kOwnedFiles)
-        if (name == f) return true;
-    for (const char* d : kOwnedDirs)
-        if (name == d) return true;
-    std::error_code ec;
-    return !scene.empty() && fs::equivalent(entry, scene, ec);
+// Whether a run would write at `rel` (relative to its directory): a file of another origin
+// there would be overwritten or deleted, so it is refused even with --force.
+bool where_a_run_writes(const std::string& rel) {
+    const fs::path p(rel);
+    const std::string first = p.begin()->string();
+    if (rel == "result.json" || rel == "snapshots.pvd" || rel == "settled_bed.vtp" || rel == "theta_profile.csv")
+        return true;
+    if (first == "snapshots") return snapshot_index(p) >= 0 || is_temporary(rel);
+    return first == "windows" || first == "renders" || first == "checkpoint";
 }
 
-// Files inside an owned folder that repose did not write there.
-bool owned_inside(const std::string& folder, const fs::path& entry) {
-    if (is_temporary(entry)) return true;
-    if (folder == "snapshots") return snapshot_index(entry) >= 0;
-    if (folder == "windows") return entry.extension() == ".json";
-    if (folder == "renders") return entry.extension() == ".png" || entry.extension() == ".mp4";
-    return true;  // checkpoint/: repose's own tree
+std::string listed(const std::vector<std::string>& names) {
+    std::string list;
+    for (std::size_t k = 0; k < names.size() && k < 5; ++k) list += (k ? ", " : "") + names[k];
+    if (names.size() > 5) list += ", ... (" + std::to_string(names.size()) + " in all)";
+    return list;
 }
 
 }  // namespace
+
+bool is_bookkeeping_file(const std::string& path) {
+    const std::string name = fs::path(path).filename().string();
+    if (name == kManifestName || name.rfind(std::string(kManifestName) + ".tmp.", 0) == 0)
+        return is_manifest_file(path);
+    return (name == kRunLockName || name == ".lock") && is_repose_lock_file(path);
+}
 
 OutDirCleanup prepare_out_dir(const std::string& dir, const std::string& scene_path, const std::string& hash,
                               bool force, bool resume, std::size_t keep) {
@@ -66,85 +72,118 @@ OutDirCleanup prepare_out_dir(const std::string& dir, const std::string& scene_p
             throw std::runtime_error("--out " + dir + ": " + d +
                                      "/ is a symbolic link; repose does not follow links out of its run directory "
                                      "(remove the link, or choose another --out)");
+    try {
+        out.manifest = RunManifest::read(dir);
+    } catch (const std::exception& e) {
+        throw std::runtime_error("--out " + dir + ": " + e.what());
+    }
+    const RunManifest& m = out.manifest;
 
-    const fs::path result = root / "result.json";
-    if (fs::exists(result)) {
+    // Every file, by its record: repose's, changed since repose wrote it, or never repose's.
+    std::vector<std::string> ours, foreign, changed;
+    if (fs::is_directory(root)) {
+        for (auto it = fs::recursive_directory_iterator(root, ec); !ec && it != fs::recursive_directory_iterator();
+             it.increment(ec)) {
+            if (it->is_directory() && !it->is_symlink()) continue;
+            const std::string rel = fs::relative(it->path(), root).string();
+            if (is_bookkeeping_file(it->path().string())) continue;
+            if (!scene_path.empty() && fs::equivalent(it->path(), scene_path, ec)) continue;
+            switch (m.owned(rel)) {
+                case RunManifest::Owned::intact:
+                case RunManifest::Owned::any_content: ours.push_back(rel); break;
+                case RunManifest::Owned::changed: changed.push_back(rel); break;
+                case RunManifest::Owned::no: foreign.push_back(rel); break;
+            }
+        }
+    }
+    std::sort(foreign.begin(), foreign.end());
+    std::sort(changed.begin(), changed.end());
+    auto is_ours = [&](const std::string& rel) { return std::find(ours.begin(), ours.end(), rel) != ours.end(); };
+
+    if (is_ours("result.json")) {
         std::string old_hash;
         try {
-            std::ifstream in(result);
+            std::ifstream in(root / "result.json");
             old_hash = nlohmann::json::parse(in).value("scene_hash", "");
         } catch (...) {}
         if (old_hash != hash && !force)
             throw std::runtime_error("--out " + dir + " holds the results of another scene (scene_hash " + old_hash +
                                      "); choose another directory or pass --force");
     }
-    if (!resume && fs::exists(root / "checkpoint" / "state.ckpt") && !force)
+    if (!resume && is_ours("checkpoint/state.ckpt") && !force)
         throw std::runtime_error(
             "--out " + dir +
             " holds an interrupted run (checkpoint/state.ckpt): continue it with `repose run --resume " + dir +
             "`, or pass --force to discard it and start again");
     // Anything repose did not write stays, and keeps a fresh run out unless --force.
-    if (fs::is_directory(root)) {
-        std::vector<std::string> foreign;
-        for (const auto& entry : fs::directory_iterator(root, ec)) {
-            if (!owned_top_level(entry.path(), scene_path)) {
-                foreign.push_back(entry.path().filename().string());
-                continue;
-            }
-            for (const char* d : kOwnedDirs)
-                if (entry.path().filename() == d && fs::is_directory(entry.path()))
-                    for (const auto& inner : fs::recursive_directory_iterator(entry.path(), ec))
-                        if (!inner.is_directory() && !owned_inside(d, inner.path()))
-                            foreign.push_back(fs::relative(inner.path(), root).string());
-        }
-        std::sort(foreign.begin(), foreign.end());
-        if (!foreign.empty() && !force && !resume) {
-            std::string list;
-            for (std::size_t k = 0; k < foreign.size() && k < 5; ++k) list += (k ? ", " : "") + foreign[k];
-            if (foreign.size() > 5) list += ", ... (" + std::to_string(foreign.size()) + " in all)";
-            throw std::runtime_error(
-                "--out " + dir + " holds files repose did not write (" + list +
-                "): choose an empty or new directory, or pass --force (repose then removes only its own files, "
-                "never these)");
-        }
-    }
+    if (!foreign.empty() && !force && !resume)
+        throw std::runtime_error("--out " + dir + " holds files repose did not write (" + listed(foreign) +
+                                 "): choose an empty or new directory, or pass --force (repose then removes only its "
+                                 "own files, never these)");
+    if (!changed.empty() && !force && !resume)
+        throw std::runtime_error("--out " + dir + " holds files changed since repose wrote them (" + listed(changed) +
+                                 "): they are kept; choose another directory, or pass --force to run beside them");
+    std::vector<std::string> in_the_way;
+    for (const auto* list : {&foreign, &changed})
+        for (const auto& rel : *list)
+            if (where_a_run_writes(rel)) in_the_way.push_back(rel);
+    if (!in_the_way.empty())
+        throw std::runtime_error(
+            "--out " + dir + ": " + listed(in_the_way) + (in_the_way.size() > 1 ? " lie" : " lies") +
+            " where a run writes, and the directory's manifest (" + kManifestName + ") does not record " +
+            (in_the_way.size() > 1 ? "them" : "it") +
+            " as repose's own (not written by repose, or changed since); repose keeps " +
+            (in_the_way.size() > 1 ? "them" : "it") + ": move them away, or choose another directory");
 
     fs::create_directories(root / "snapshots", ec);
     if (ec) throw std::runtime_error("--out " + dir + ": cannot create the directory (" + ec.message() + ")");
     if (::access(dir.c_str(), W_OK) != 0) throw std::runtime_error("--out " + dir + ": directory is not writable");
-    auto remove = [&](const fs::path& p) {
-        if (fs::remove(p, ec)) out.removed.push_back(fs::relative(p, root).string());
-    };
-    // A stale result.json would make an interrupted rerun look complete.
-    if (fs::exists(result)) remove(result);
-    // Old snapshots (of an earlier run, or written after the checkpoint) would mix with the new ones.
-    for (const fs::path& sub : {root / "snapshots", root / "checkpoint" / "snapshots"}) {
-        if (!fs::is_directory(sub) || fs::is_symlink(sub)) continue;
-        for (const auto& entry : fs::directory_iterator(sub)) {
-            const long index = snapshot_index(entry.path());
-            if (index >= 0 && (!resume || std::size_t(index) >= keep)) remove(entry.path());
+    open_manifest(dir);
+    auto remove = [&](const std::string& rel) {
+        const fs::path p = root / rel;
+        if (fs::remove(p, ec)) {
+            manifest_note_removed(p.string());
+            out.removed.push_back(rel);
         }
+    };
+    for (const std::string& rel : ours) {
+        const fs::path p(rel);
+        const std::string first = p.begin()->string();
+        const long index = snapshot_index(p);
+        const bool snapshot = index >= 0 && (first == "snapshots" || rel.rfind("checkpoint/snapshots/", 0) == 0);
+        if (rel == "result.json")
+            remove(rel);  // a stale result.json would make an interrupted rerun look complete
+        else if (snapshot && (!resume || std::size_t(index) >= keep))
+            remove(rel);  // an earlier run's, or written after the checkpoint
+        else if (!resume && first == "checkpoint")
+            remove(rel);
+        else if (is_temporary(rel))
+            remove(rel);  // a killed run's (files are written under name.tmp.PID.N, then renamed)
+        else if (first == "windows" || first == "renders")
+            remove(rel);  // written when a run ends: any here are an earlier run's
     }
-    if (!resume && fs::is_directory(root / "checkpoint")) {
-        for (const auto& entry : fs::recursive_directory_iterator(root / "checkpoint", ec))
-            if (!entry.is_directory()) out.removed.push_back(fs::relative(entry.path(), root).string());
-        fs::remove_all(root / "checkpoint", ec);
-    }
-    // Temporaries of a killed run (files are written under name.tmp.PID.N, then renamed).
-    for (const fs::path& sub : {root, root / "snapshots", root / "renders", root / "checkpoint",
-                                root / "checkpoint" / "snapshots", root / "windows"}) {
-        if (!fs::is_directory(sub) || fs::is_symlink(sub)) continue;
-        for (const auto& entry : fs::directory_iterator(sub))
-            if (entry.is_regular_file() && is_temporary(entry.path())) remove(entry.path());
-    }
-    // Windows and renders are written when the run ends: any here are an earlier run's.
-    for (const char* d : {"windows", "renders"}) {
-        const fs::path sub = root / d;
-        if (!fs::is_directory(sub) || fs::is_symlink(sub)) continue;
-        for (const auto& entry : fs::directory_iterator(sub))
-            if (entry.is_regular_file() && owned_inside(d, entry.path())) remove(entry.path());
-    }
+    std::sort(out.removed.begin(), out.removed.end());
     return out;
+}
+
+void remove_own_files(const std::string& dir, const std::string& sub) {
+    const fs::path root(dir);
+    if (!fs::is_directory(root / sub) || fs::is_symlink(root / sub)) return;
+    const RunManifest m = RunManifest::read(dir);
+    std::error_code ec;
+    std::vector<fs::path> folders;
+    for (auto it = fs::recursive_directory_iterator(root / sub, ec); !ec && it != fs::recursive_directory_iterator();
+         it.increment(ec)) {
+        if (it->is_directory() && !it->is_symlink()) {
+            folders.push_back(it->path());
+            continue;
+        }
+        const std::string rel = fs::relative(it->path(), root).string();
+        if (m.is_repose(rel) && fs::remove(it->path(), ec)) manifest_note_removed(it->path().string());
+    }
+    folders.push_back(root / sub);
+    std::sort(folders.rbegin(), folders.rend());      // the deepest first
+    for (const auto& f : folders) fs::remove(f, ec);  // only when empty
 }
 
 }  // namespace repose

@@ -58,7 +58,8 @@ public:
 
 }  // namespace
 
-void write_snapshot_vtp(const Snapshot& s, const std::string& path, VtpEncoding encoding) {
+void write_snapshot_vtp(const Snapshot& s, const std::string& path, VtpEncoding encoding,
+                        const std::string& scene_hash) {
     std::lock_guard<std::mutex> vtk(vtk_mutex());
     const vtkIdType n = vtkIdType(s.size());
     vtkNew<vtkPoints> points;
@@ -111,6 +112,12 @@ void write_snapshot_vtp(const Snapshot& s, const std::string& path, VtpEncoding 
     phase->SetName("phase");
     phase->InsertNextValue(s.phase);
     fd->AddArray(phase);
+    if (!scene_hash.empty() || !s.scene_hash.empty()) {
+        vtkNew<vtkStringArray> hash;
+        hash->SetName("scene_hash");
+        hash->InsertNextValue(scene_hash.empty() ? s.scene_hash : scene_hash);
+        fd->AddArray(hash);
+    }
 
     const std::string tmp = temporary_path_for(path);
     vtkNew<vtkXMLPolyDataWriter> writer;
@@ -535,6 +542,8 @@ Snapshot read_snapshot_vtp(const std::string& path) {
             s.step = std::uint64_t(step->GetTuple1(0));
     if (auto* phase = vtkStringArray::SafeDownCast(poly->GetFieldData()->GetAbstractArray("phase")))
         if (phase->GetNumberOfValues() > 0) s.phase = phase->GetValue(0);
+    if (auto* hash = vtkStringArray::SafeDownCast(poly->GetFieldData()->GetAbstractArray("scene_hash")))
+        if (hash->GetNumberOfValues() > 0) s.scene_hash = hash->GetValue(0);
     // A drum from a micrometre to a kilometre: outside that, the numbers are damage, not a drum.
     auto drum_size = [](double v) { return v >= 1e-6 && v <= 1e3; };
     if (!drum_size(s.drum_radius_m) || !drum_size(s.drum_length_m))

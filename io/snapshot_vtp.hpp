@@ -23,8 +23,10 @@ enum class VtpEncoding {
     ascii
 };
 
+// Atomic. `scene_hash` (else the snapshot's own) is written as field data "scene_hash": the
+// scene the state came from.
 void write_snapshot_vtp(const Snapshot& snapshot, const std::string& path,
-                        VtpEncoding encoding = VtpEncoding::appended_raw_zlib);  // atomic
+                        VtpEncoding encoding = VtpEncoding::appended_raw_zlib, const std::string& scene_hash = {});
 // Throws std::runtime_error naming the file and what is missing or wrong.
 // Refused as damaged: drum lengths outside 1e-6 - 1e3 m, non-finite numbers, a diameter not
 // below the drum's, a grain more than a diameter outside the drum.

@@ -14,7 +14,7 @@ std::string SnapshotWriter::file_name(std::size_t index) {
 
 void SnapshotWriter::on_snapshot(const Snapshot& snapshot) {
     const std::string name = file_name(entries_.size());
-    write_snapshot_vtp(snapshot, out_dir_ + "/" + name);
+    write_snapshot_vtp(snapshot, out_dir_ + "/" + name, VtpEncoding::appended_raw_zlib, scene_hash_);
     entries_.emplace_back(snapshot.time_s, name);
 }
 

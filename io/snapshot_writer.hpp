@@ -10,7 +10,9 @@ namespace repose {
 
 class SnapshotWriter : public SnapshotObserver {
 public:
-    explicit SnapshotWriter(std::string out_dir) : out_dir_(std::move(out_dir)) {}
+    // scene_hash: written into every snapshot (field data), so that a file says whose it is.
+    explicit SnapshotWriter(std::string out_dir, std::string scene_hash = {})
+        : out_dir_(std::move(out_dir)), scene_hash_(std::move(scene_hash)) {}
     void on_snapshot(const Snapshot& snapshot) override;
     void on_finish() override;  // writes the .pvd index
     std::size_t count() const { return entries_.size(); }
@@ -20,7 +22,7 @@ public:
     const std::string& directory() const { return out_dir_; }
 
 private:
-    std::string out_dir_;
+    std::string out_dir_, scene_hash_;
     std::vector<std::pair<double, std::string>> entries_;
 };
 

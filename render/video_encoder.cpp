@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "io/atomic_file.hpp"
+#include "io/run_manifest.hpp"
 #include "render/offscreen_canvas.hpp"
 
 extern char** environ;
@@ -42,6 +43,7 @@ VideoEncoder::VideoEncoder(std::string path, int width_px, int height_px, double
                           ": H.264 needs an even number of pixels each way");
     temporary_ = temporary_path_for(path_);
     log_ = temporary_ + ".log";
+    manifest_note_temporary(log_);  // ffmpeg's messages, removed with the temporary
     // A dead encoder must show up as an error from write(), not kill the whole run.
     ::signal(SIGPIPE, SIG_IGN);
 

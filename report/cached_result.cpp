@@ -1,6 +1,7 @@
 #include "cached_result.hpp"
 
 #include <cmath>
+#include <filesystem>
 
 #include "scene/json_reader.hpp"
 #include "scene/scene_json.hpp"
@@ -58,6 +59,8 @@ std::string first_difference(const nlohmann::json& want, const nlohmann::json& h
 std::string cached_result_problem(const nlohmann::json& result, const nlohmann::json& job_document) {
     const std::string why = run_result_shape_problem(result);
     if (!why.empty()) return "not a result of repose run (" + why + ")";
+    const std::string values = result_values_problem(result);
+    if (!values.empty()) return "its numbers cannot be a run's (" + values + ")";
     nlohmann::json expected;
     try {
         expected = scene_to_json(parse_scene(job_document));
@@ -76,7 +79,10 @@ std::string cached_result_file_problem(const std::string& path, const nlohmann::
     } catch (const std::exception& e) {
         return std::string("it is not readable JSON (") + e.what() + ")";
     }
-    return cached_result_problem(result, job_document);
+    const std::string problem = cached_result_problem(result, job_document);
+    if (!problem.empty()) return problem;
+    const std::string dir = std::filesystem::path(path).parent_path().string();
+    return result_checksum_problem(result, dir.empty() ? "." : dir);
 }
 
 }  // namespace repose

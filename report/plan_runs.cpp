@@ -473,11 +473,12 @@ AdoptionCheck verify_adoption(const PlanJobs& pj, const std::string& cache_dir, 
         }
     }
     nlohmann::json a = read_json_file(original + "/result.json"), b = read_json_file(job.dir + "/result.json");
-    // Not physics: the machine's cost, the build's provenance, where the settled bed lay (a
+    // Not physics: the machine's cost, the build's provenance (and the run's id and checksum), where the settled bed lay (a
     // cache that moved, say a committed one, names it elsewhere, and so does the scene hash),
     // and the scene's name (a point two sets share is named after the set that ran it first;
     // the cache key leaves the name out too). The rest of the scene is compared.
-    for (const char* k : {"cost", "git_revision", "repose_version", "scene_hash"}) a.erase(k), b.erase(k);
+    for (const char* k : {"cost", "git_revision", "repose_version", "scene_hash", "run_id", "checksum"})
+        a.erase(k), b.erase(k);
     for (nlohmann::json* r : {&a, &b})
         if (r->contains("scene")) {
             (*r)["scene"].erase("name");

@@ -22,9 +22,10 @@
 #include <sstream>
 #include <thread>
 #include <tuple>
-#include <tuple>
 
 #include "io/atomic_file.hpp"
+#include "io/dir_lock.hpp"
+#include "io/run_manifest.hpp"
 
 namespace fs = std::filesystem;
 
@@ -65,9 +66,27 @@ std::string failure_line(const std::string& tail) {
 
 struct Running {
     std::size_t job;
-    int lock_fd;
+    DirLock claim;  // the cache point's: one figure or calibration session runs it
     std::chrono::steady_clock::time_point start;
 };
+
+// A cache point written before run directories carried a manifest: its files, by the names a
+// runner and its run write there, become the manifest's records (once; the cache is repose's
+// own tree), so that the run that repeats it may replace them.
+void adopt_unrecorded_point(const std::string& dir) {
+    std::error_code ec;
+    if (RunManifest::read(dir).present() || fs::is_empty(dir, ec)) return;
+    open_manifest(dir);
+    for (const char* name : {"scene.json", "result.json", "theta_profile.csv", "settled_bed.vtp", "snapshots.pvd",
+                             "failed.json", "rejected_result.json"})
+        if (fs::is_regular_file(fs::path(dir) / name)) manifest_note_file((fs::path(dir) / name).string());
+    if (fs::is_regular_file(fs::path(dir) / "log.txt")) manifest_note_growing(dir + "/log.txt");
+    for (const char* sub : {"snapshots", "windows", "checkpoint"})
+        if (fs::is_directory(fs::path(dir) / sub) && !fs::is_symlink(fs::path(dir) / sub))
+            for (const auto& e : fs::recursive_directory_iterator(fs::path(dir) / sub, ec))
+                if (e.is_regular_file() && !e.is_symlink()) manifest_note_file(e.path().string());
+    close_manifest(dir);
+}
 
 pid_t start_child(const RunJob& job, const RunnerOptions& o) {
     const std::string ckpt = job.dir + "/checkpoint/state.ckpt";
@@ -235,11 +254,11 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
             }
             if (next == jobs.size()) break;
             const RunJob& job = jobs[next];
-            fs::create_directories(job.dir);
-            const int fd = ::open((job.dir + "/.lock").c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
-            if (fd < 0 || ::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+            DirLock claim;
+            try {
+                claim = DirLock::acquire(job.dir, ".lock", o.command + " (" + job.label + ")", false);
+            } catch (const LockBusy&) {
                 // Another figure session runs it now: leave it and look again later.
-                if (fd >= 0) ::close(fd);
                 waiting_for_lock = true;
                 busy[next] = true;
                 continue;
@@ -247,26 +266,30 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
             // Under the lock: it may have finished in another session meanwhile.
             out[next] = outcome_on_disk(job, o.retry_failed);
             if (out[next].status != JobOutcome::not_run) {
-                ::close(fd);
                 pending[next] = false;
                 ++done;
                 continue;
             }
+            adopt_unrecorded_point(job.dir);
+            open_manifest(job.dir);  // what this session writes there is recorded (closed when the run ends)
             std::error_code ec;
             if (fs::exists(job.dir + "/result.json")) {
                 // Kept, not deleted: it may be the only copy of something a user wants to look at.
                 fs::rename(job.dir + "/result.json", job.dir + "/rejected_result.json", ec);
                 if (ec) throw std::runtime_error(job.dir + "/result.json: cannot set it aside (" + ec.message() + ")");
+                manifest_note_file(job.dir + "/rejected_result.json");
+                manifest_note_removed(job.dir + "/result.json");
                 say("%s; set aside as rejected_result.json, running %s again\n", out[next].message.c_str(),
                     job.label.c_str());
                 out[next].message.clear();
             }
-            fs::remove(job.dir + "/failed.json", ec);
+            if (fs::remove(job.dir + "/failed.json", ec)) manifest_note_removed(job.dir + "/failed.json");
             write_file_atomic(job.dir + "/scene.json", job.document.dump(2) + "\n");
+            manifest_note_growing(job.dir + "/log.txt");
             const bool resume = fs::exists(job.dir + "/checkpoint/state.ckpt");
             const pid_t pid = start_child(job, o);
             pending[next] = false;
-            running[pid] = {next, fd, std::chrono::steady_clock::now()};
+            running[pid] = {next, std::move(claim), std::chrono::steady_clock::now()};
             say("%s %s\n", resume ? "resuming" : "started", job.label.c_str());
         }
         if (running.empty()) {
@@ -290,7 +313,7 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
         const std::size_t k = it->second.job;
         const RunJob& job = jobs[k];
         out[k].wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second.start).count();
-        ::close(it->second.lock_fd);
+        DirLock claim = std::move(it->second.claim);  // held until the outcome is written
         running.erase(it);
         const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
         // 5: the run finished and measured no angle; its result.json says so, and the figures show the gap.
@@ -312,6 +335,7 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
             say("[%zu/%zu] FAILED (exit %d) %s: %s (log: %s/log.txt)\n", done, total, code, job.label.c_str(),
                 out[k].message.c_str(), job.dir.c_str());
         }
+        close_manifest(job.dir);
     }
     stop_signal = g_signal;
     sigaction(SIGINT, &old_int, nullptr);

@@ -1,6 +1,10 @@
 #include "run_result.hpp"
 
+#include <cstdio>
+#include <fstream>
 #include <stdexcept>
+
+#include <zlib.h>
 
 #include "report/json_numbers.hpp"
 
@@ -18,8 +22,9 @@ ResultEstimate estimate(const nlohmann::json& j, const char* key) {
 }
 
 // The file's own top-level keys; every other top-level key is the angle meter's.
-constexpr const char* kOwnKeys[] = {"result_version", "repose_version", "git_revision", "scene_hash", "scene", "preset",
-                                    "model",          "derived",        "observed",     "outputs",    "cost"};
+constexpr const char* kOwnKeys[] = {"result_version", "repose_version", "git_revision", "scene_hash", "run_id",
+                                    "checksum",       "scene",          "preset",       "model",      "derived",
+                                    "observed",       "outputs",        "cost"};
 
 bool own_key(const std::string& key) {
     for (const char* k : kOwnKeys)
@@ -63,6 +68,8 @@ nlohmann::json run_result_json(const RunResult& r) {
           {"simulated_s", r.simulated_s},
           {"steps", r.steps}}},
     };
+    put_if(out, "run_id", r.run_id);
+    put_if(out, "checksum", r.checksum);
     put_if(out, "scene", r.scene);
     put_if(out, "preset", r.preset);
     put_if(out, "model", r.model);
@@ -85,6 +92,7 @@ nlohmann::json run_result_json(const RunResult& r) {
         outputs["renders"] = list;
     }
     if (!r.outputs.windows.empty()) outputs["windows"] = r.outputs.windows;
+    if (!r.outputs.checksums.empty()) outputs["checksums"] = r.outputs.checksums;
     out["outputs"] = outputs;
 
     const RunResult::Cost& c = r.cost;
@@ -143,6 +151,8 @@ RunResult read_run_result(const nlohmann::json& r) {
     out.repose_version = r.value("repose_version", "");
     out.git_revision = r.value("git_revision", "");
     out.scene_hash = r.value("scene_hash", "");
+    out.run_id = r.contains("run_id") && r["run_id"].is_string() ? r["run_id"].get<std::string>() : "";
+    out.checksum = r.contains("checksum") && r["checksum"].is_string() ? r["checksum"].get<std::string>() : "";
     out.scene = r.value("scene", nlohmann::json(nullptr));
     out.preset = r.value("preset", nlohmann::json(nullptr));
     out.model = r.value("model", nlohmann::json(nullptr));
@@ -166,6 +176,10 @@ RunResult read_run_result(const nlohmann::json& r) {
     out.outputs.theta_profile_csv = text(r, "outputs", "theta_profile_csv");
     for (const auto& w : raw(r, "outputs", "windows"))
         if (w.is_string()) out.outputs.windows.push_back(w.get<std::string>());
+    const nlohmann::json sums = raw(r, "outputs", "checksums");
+    if (sums.is_object())
+        for (auto it = sums.begin(); it != sums.end(); ++it)
+            if (it.value().is_string()) out.outputs.checksums[it.key()] = it.value().get<std::string>();
     const nlohmann::json renders = raw(r, "outputs", "renders");
     out.outputs.has_renders = renders.is_array();
     out.renders = read_result_renders(renders);
@@ -250,6 +264,91 @@ std::string kept_result_problem(const nlohmann::json& r, bool need_scene) {
     if (!r.is_object() || (need_scene && !scene_ok) || !r.contains("derived") || !r.contains("observed"))
         return need_scene ? "expected a repose result.json (with scene, derived and observed)"
                           : "expected a repose result.json or angles.json (with derived and observed)";
+    return "";
+}
+
+namespace {
+
+std::string crc_hex(const std::string& bytes) {
+    const uLong crc = crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(bytes.data()), uInt(bytes.size()));
+    char buf[16];
+    std::snprintf(buf, sizeof buf, "%08lx", static_cast<unsigned long>(crc & 0xffffffffUL));
+    return buf;
+}
+
+// Why the angle meter's estimate at `key` cannot be one: absent where the analysis writes
+// it, of the wrong type, not a finite number of degrees in `lo`..`hi`, or an error below 0.
+std::string estimate_problem(const nlohmann::json& r, const char* key, double lo, double hi) {
+    if (!r.contains(key)) return std::string("its ") + key + " is missing";
+    const nlohmann::json& e = r[key];
+    if (e.is_null()) return "";  // not measured (a slab's end caps)
+    if (!e.is_object()) return std::string("its ") + key + " is a " + e.type_name() + ", not {value, err}";
+    for (const char* part : {"value", "err"}) {
+        if (!e.contains(part)) return std::string("its ") + key + "." + part + " is missing";
+        const nlohmann::json& v = e[part];
+        if (v.is_null()) continue;
+        if (!v.is_number()) return std::string("its ") + key + "." + part + " is a " + v.type_name() + ", not a number";
+        const double x = v.get<double>();
+        const bool ok = part[0] == 'v' ? (x >= lo && x <= hi) : (x >= 0 && x <= hi - lo);
+        if (!std::isfinite(x) || !ok) {
+            char range[64];
+            std::snprintf(range, sizeof range, "[%g, %g] deg", part[0] == 'v' ? lo : 0.0,
+                          part[0] == 'v' ? hi : hi - lo);
+            return std::string("its ") + key + "." + part + " = " + v.dump() + " lies outside " + range;
+        }
+    }
+    return "";
+}
+
+}  // namespace
+
+std::string result_checksum(const nlohmann::json& document) {
+    nlohmann::json rest = document;
+    if (rest.is_object()) rest.erase("checksum");
+    return crc_hex(rest.dump());
+}
+
+std::string result_checksum_problem(const nlohmann::json& r, const std::string& dir) {
+    if (!r.is_object() || !r.contains("checksum")) return "";
+    if (!r["checksum"].is_string() || r["checksum"].get<std::string>() != result_checksum(r))
+        return "its checksum does not match its content (result.json was changed after repose wrote it)";
+    const nlohmann::json sums = raw(r, "outputs", "checksums");
+    if (dir.empty() || !sums.is_object()) return "";
+    for (auto it = sums.begin(); it != sums.end(); ++it) {
+        std::ifstream in(dir + "/" + it.key(), std::ios::binary);
+        if (!in) return it.key() + ", which result.json lists, is missing";
+        const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+        if (!it.value().is_string() || crc_hex(bytes) != it.value().get<std::string>())
+            return it.key() + " was changed after repose wrote it (its CRC-32 is not the one result.json lists)";
+    }
+    return "";
+}
+
+std::string result_values_problem(const nlohmann::json& r) {
+    if (!r.is_object()) return "it is not a JSON object";
+    // Without analysis a run writes no angles (scene.analysis.enabled false).
+    const nlohmann::json enabled = raw(r.value("scene", nlohmann::json::object()), "analysis", "enabled");
+    if (enabled.is_boolean() && !enabled.get<bool>()) return "";
+    for (const char* key : {"theta_endcap_deg", "theta_middle_deg"}) {
+        const std::string why = estimate_problem(r, key, 0.0, 90.0);
+        if (!why.empty()) return why;
+    }
+    if (r.contains("fit") && r["fit"].is_object()) {
+        const nlohmann::json& f = r["fit"];
+        for (const char* key : {"theta_inf_deg", "theta_inf_err_deg", "delta_theta_deg", "delta_theta_err_deg",
+                                "zeta_m", "zeta_err_m", "zeta_over_r"}) {
+            const nlohmann::json v = f.value(key, nlohmann::json());
+            if (v.is_null()) continue;  // not fitted, or not determined
+            if (!v.is_number() || !std::isfinite(v.get<double>()) || std::abs(v.get<double>()) > 1e3) {
+                char buf[160];
+                std::snprintf(buf, sizeof buf, "its fit.%s = %s: expected a finite number or null", key,
+                              v.dump().substr(0, 40).c_str());
+                return buf;
+            }
+        }
+    }
+    if (r.contains("regime") && !r["regime"].is_null() && !r["regime"].is_string())
+        return std::string("its regime is a ") + r["regime"].type_name() + ", not a name";
     return "";
 }
 

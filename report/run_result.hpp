@@ -11,6 +11,7 @@
 // level). The numbers the readers use are typed fields parsed from them.
 #pragma once
 #include <cmath>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -44,6 +45,10 @@ struct RunResult {
     bool present = false;  // false: no result (a failed or missing run); every number NaN
     int version = 0;       // read: the file's format; written: always kResultVersion
     std::string repose_version, git_revision, scene_hash;
+    // Which run wrote it (its directory's manifest and checkpoints name the same id), and the
+    // CRC-32 of the rest of the document (result_checksum): "" in results written before
+    // 2026-12-25, which carried neither.
+    std::string run_id, checksum;
     nlohmann::json scene;                   // the resolved scene's echo
     nlohmann::json preset, model, derived;  // the owners' documents (see above); null when absent
     // The angle meter's results (theta_*_deg, fit, theta_profile, regime, warnings, ...), the
@@ -76,6 +81,9 @@ struct RunResult {
         std::string snapshot_index, settled_bed, theta_profile_csv;
         bool has_renders = false;  // the run had a renderer (its list may still be empty)
         std::vector<std::string> windows;
+        // CRC-32 (8 hex digits) of each file above that readers take numbers from
+        // (theta_profile.csv, windows/*.json), by its path; empty before 2026-12-25.
+        std::map<std::string, std::string> checksums;
     } outputs;
     std::vector<ResultRender> renders;  // outputs.renders
 
@@ -135,6 +143,18 @@ RunResult read_run_result(const nlohmann::json& document);
 // Why `document` is not a result.json `repose run` writes (its required keys and their types),
 // or "" when it is.
 std::string run_result_shape_problem(const nlohmann::json& document);
+
+// The CRC-32 of `document` without its "checksum" key, as 8 hex digits: what run_result_json's
+// writer stores as "checksum", so that an edit after the run shows.
+std::string result_checksum(const nlohmann::json& document);
+// Why `document`'s checksum does not match it, or "" (also when it carries none: see
+// RunResult::checksum). `dir`: its run directory, to check the files outputs.checksums name
+// ("" to skip them).
+std::string result_checksum_problem(const nlohmann::json& document, const std::string& dir);
+// Why the numbers a reader takes from `document` cannot be a run's (an angle that is not a
+// finite number of degrees in [0, 90], an error that is negative, a key of the angle meter
+// missing or of the wrong type), or "".
+std::string result_values_problem(const nlohmann::json& document);
 
 // Why `document` cannot serve as a kept reference (a result.json, or with need_scene false
 // also an angles.json of `repose measure`: both with derived and observed), or "".

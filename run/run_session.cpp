@@ -38,6 +38,13 @@ std::vector<InitialGrain> load_bed(const Scene& scene) {
     } catch (const std::exception& e) {
         throw ConfigError(std::string("fill.from_bed = \"") + scene.fill.from_bed + "\": " + e.what());
     }
+    // A bed repose wrote proves it is still what it wrote; a bed of one's own is taken as it is.
+    const fs::path bed_path(scene.fill.from_bed);
+    const RunManifest owner = RunManifest::read(bed_path.parent_path().empty() ? "." : bed_path.parent_path().string());
+    if (owner.present() && owner.owned(bed_path.filename().string()) == RunManifest::Owned::changed)
+        throw ConfigError("fill.from_bed = \"" + scene.fill.from_bed +
+                          "\": the bed was changed after repose wrote it (its directory's manifest records another "
+                          "content); settle it again, or copy it elsewhere to use it as a bed of your own");
     auto close = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)); };
     if (!close(bed.drum_radius_m, scene.drum.radius_m) || !close(bed.drum_length_m, scene.drum.length_m))
         throw ConfigError("fill.from_bed = \"" + scene.fill.from_bed + "\": the bed was settled in a drum of R = " +
@@ -159,6 +166,7 @@ RunSession::RunSession(const RunSessionOptions& options) : options_(options) {
             throw ConfigError(std::string("--resume ") + dir_ + ": " + e.what());
         }
         document_ = ck.header.at("scene");
+        run_id_ = ck.header.value("run_id", "");
         scene_ = resumed_scene(document_);
         const Grains& g = ck.engine.grains;
         check_saved_grains(g, scene_);
@@ -209,7 +217,9 @@ RunSession::RunSession(const RunSessionOptions& options) : options_(options) {
     hash_ = scene_hash(scene_);
 }
 
-RunSession::~RunSession() = default;
+RunSession::~RunSession() {
+    if (manifest_open_) close_manifest(dir_);
+}
 
 std::string RunSession::checkpoint_path() const { return checkpoint_file(dir_); }
 
@@ -220,6 +230,29 @@ std::vector<std::string> RunSession::new_amendments() const {
 }
 
 void RunSession::claim_directory() {
+    lock_ = DirLock::acquire(dir_, kRunLockName, resumed_ ? "repose run --resume" : "repose run", options_.wait);
+    if (!lock_.stale_holder().empty() && options_.note)
+        options_.note("took over the lock of " + lock_.stale_holder() + ", which stopped without releasing it");
+    // A writer waited for (--wait) may have finished the run meanwhile.
+    if (resumed_ && !fs::exists(checkpoint_file(dir_)) && fs::exists(fs::path(dir_) / "result.json"))
+        throw std::runtime_error("--resume " + dir_ +
+                                 ": the run there is complete (result.json, finished by the process this one waited "
+                                 "for); there is nothing to resume");
+    if (resumed_) check_checkpoint_owner();
+    OutDirCleanup cleanup = prepare_out_dir(dir_, resumed_ ? std::string() : options_.scene_path, hash_, options_.force,
+                                            resumed_, cursor_.report.snapshots);
+    manifest_open_ = true;
+    manifest_ = std::move(cleanup.manifest);
+    if (!resumed_) {
+        run_id_ = new_run_id();
+        manifest_start_run(dir_, run_id_, hash_);
+    }
+    if (!cleanup.removed.empty() && options_.note) {
+        std::string list;
+        for (std::size_t k = 0; k < cleanup.removed.size() && k < 4; ++k) list += (k ? ", " : "") + cleanup.removed[k];
+        options_.note("removed " + std::to_string(cleanup.removed.size()) + " file(s) of an earlier run in " + dir_ +
+                      " (" + list + (cleanup.removed.size() > 4 ? ", ..." : "") + ")");
+    }
     const int threads = options_.threads;
     engine_->set_threads(threads);
     if (threads_history_.empty() || threads_history_.back().value("threads", 0) != threads) {
@@ -230,14 +263,30 @@ void RunSession::claim_directory() {
                           "(cost.threads_history records it)");
         threads_history_.push_back({{"threads", threads}, {"from_step", engine_->steps()}});
     }
-    const OutDirCleanup cleanup = prepare_out_dir(dir_, resumed_ ? std::string() : options_.scene_path, hash_,
-                                                  options_.force, resumed_, cursor_.report.snapshots);
-    if (!cleanup.removed.empty() && options_.note) {
-        std::string list;
-        for (std::size_t k = 0; k < cleanup.removed.size() && k < 4; ++k) list += (k ? ", " : "") + cleanup.removed[k];
-        options_.note("removed " + std::to_string(cleanup.removed.size()) + " file(s) of an earlier run in " + dir_ +
-                      " (" + list + (cleanup.removed.size() > 4 ? ", ..." : "") + ")");
-    }
+}
+
+// Before anything in the directory is touched: the checkpoint must be the one this
+// directory's run wrote (a checkpoint copied in from another run would resume that run here,
+// beside this one's snapshots).
+void RunSession::check_checkpoint_owner() const {
+    const RunManifest m = RunManifest::read(dir_);
+    const std::string start_again = "; start again here with `repose run SCENE --out " + dir_ + " --force`";
+    if (!m.present())
+        throw std::runtime_error("--resume " + dir_ + ": the directory has no manifest (" + kManifestName +
+                                 "), so nothing proves its checkpoint is its own run's (a run of a build before "
+                                 "2026-12-25 resumes with that build)" +
+                                 start_again + " after moving checkpoint/ away");
+    if (run_id_.empty() || run_id_ != m.run_id())
+        throw std::runtime_error("--resume " + dir_ + ": checkpoint/state.ckpt is of another run (run id " +
+                                 (run_id_.empty() ? std::string("none") : run_id_) +
+                                 "; this directory's manifest records run " + m.run_id() +
+                                 "): it was copied here from another run directory. Resume it in its own directory" +
+                                 start_again + " after moving it away");
+    if (m.owned("checkpoint/state.ckpt") != RunManifest::Owned::intact)
+        throw std::runtime_error("--resume " + dir_ +
+                                 ": checkpoint/state.ckpt is not the checkpoint repose wrote here (changed or replaced "
+                                 "since: its manifest records another content)" +
+                                 start_again);
 }
 
 // result.json (with theta_profile.csv and windows/*.json beside it), written last: its
@@ -250,6 +299,7 @@ nlohmann::json RunSession::write_results(const RunReport& report, const Observer
     result.repose_version = REPOSE_VERSION;
     result.git_revision = REPOSE_GIT_REVISION;
     result.scene_hash = hash_;
+    result.run_id = run_id_;
     result.scene = scene_to_json(sc);
     result.preset = preset_json(sc);
     result.model = model_json(sc);
@@ -313,8 +363,10 @@ nlohmann::json RunSession::write_results(const RunReport& report, const Observer
             angles["regime"] = nullptr;
             angles["warnings"].push_back("no angle was measured: the run has no regime and exits with status 5");
         }
-        write_file_atomic(dir + "/theta_profile.csv", AngleMeter::profile_csv(angles));
+        const std::string csv = AngleMeter::profile_csv(angles);
+        write_file_atomic(dir + "/theta_profile.csv", csv);
         result.outputs.theta_profile_csv = "theta_profile.csv";
+        result.outputs.checksums["theta_profile.csv"] = crc32_hex(crc32_of_bytes(csv));
         result.analysis = std::move(angles);
     }
     if (an.enabled && !o.windows.empty()) {
@@ -324,11 +376,14 @@ nlohmann::json RunSession::write_results(const RunReport& report, const Observer
             periodic_patch(r);
             r["scene"] = result.scene;
             r["scene_hash"] = hash_;
-            write_file_atomic(dir + "/windows/" + w->name() + ".json", r.dump(2) + "\n");
+            const std::string text = r.dump(2) + "\n";
+            write_file_atomic(dir + "/windows/" + w->name() + ".json", text);
             result.outputs.windows.push_back("windows/" + w->name() + ".json");
+            result.outputs.checksums["windows/" + w->name() + ".json"] = crc32_hex(crc32_of_bytes(text));
         }
     }
-    const nlohmann::json document = run_result_json(result);
+    nlohmann::json document = run_result_json(result);
+    document["checksum"] = result_checksum(document);
     write_file_atomic(dir + "/result.json", document.dump(2) + "\n");
     return document;
 }
@@ -348,9 +403,10 @@ RunSessionOutcome RunSession::run() {
     const std::string snapshot_dir = sc.output.snapshots ? dir : dir + "/checkpoint";
     if (keep_snapshots) fs::create_directories(fs::path(snapshot_dir) / "snapshots");
     Observers o;
-    o.writer = std::make_unique<SnapshotWriter>(snapshot_dir);
+    o.writer = std::make_unique<SnapshotWriter>(snapshot_dir, hash_);
     AngleMeterSpec meter_spec{an.slice_width_m, {an.column_width_m, an.chord_fraction, an.s_shape_threshold_deg}};
     meter_spec.mirror = sc.drum.mirror_axis;
+    meter_spec.periodic = sc.drum.periodic_axis;
     o.meter = std::make_unique<AngleMeter>(meter_spec);
     for (const auto& w : an.windows) {
         AngleMeterSpec spec = meter_spec;
@@ -391,11 +447,24 @@ RunSessionOutcome RunSession::run() {
     if (keep_snapshots) o.all.insert(o.all.begin(), o.writer.get());
     for (std::size_t k = 0; resumed_ && keep_snapshots && k < cursor_.report.snapshots; ++k) {
         const std::string file = snapshot_dir + "/" + SnapshotWriter::file_name(k);
+        const std::string rel = fs::relative(file, dir).string();
+        if (!manifest_.is_repose(rel)) {
+            outcome.status = RunSessionOutcome::bad_checkpoint;
+            outcome.message = rel + " is not the snapshot this run published (" +
+                              (fs::exists(file) ? "changed since repose wrote it" : "missing") +
+                              "); the checkpoint needs the snapshots before it";
+            return outcome;
+        }
         if (replay.empty()) {  // only the writer's index needs the time
             o.writer->adopt(read_snapshot_vtp(file).time_s);
             continue;
         }
         const Snapshot s = read_snapshot_vtp(file);
+        if (!s.scene_hash.empty() && s.scene_hash != hash_) {
+            outcome.status = RunSessionOutcome::bad_checkpoint;
+            outcome.message = rel + " is of another scene (scene_hash " + s.scene_hash + ", this run's " + hash_ + ")";
+            return outcome;
+        }
         o.writer->adopt(s.time_s);
         for (auto* r : replay) r->on_snapshot(s);
     }
@@ -408,7 +477,8 @@ RunSessionOutcome RunSession::run() {
     RunHooks hooks;
     hooks.progress = options_.progress;
     hooks.on_settled = [&](const Snapshot& bed) {
-        if (sc.output.settled_bed) write_snapshot_vtp(bed, dir + "/settled_bed.vtp");
+        if (sc.output.settled_bed)
+            write_snapshot_vtp(bed, dir + "/settled_bed.vtp", VtpEncoding::appended_raw_zlib, hash_);
     };
     using Clock = std::chrono::steady_clock;
     auto last_checkpoint = Clock::now();
@@ -419,6 +489,7 @@ RunSessionOutcome RunSession::run() {
                                  {"repose_version", REPOSE_VERSION},
                                  {"git_revision", REPOSE_GIT_REVISION},
                                  {"scene_hash", hash_},
+                                 {"run_id", run_id_},
                                  {"scene", document_},
                                  {"cursor", cursor_to_json(c)},
                                  {"step", engine_->steps()},
@@ -469,8 +540,8 @@ RunSessionOutcome RunSession::run() {
     bool no_angle = false;
     outcome.result = write_results(outcome.report, o, no_angle);
     outcome.status = no_angle ? RunSessionOutcome::no_angle : RunSessionOutcome::complete;
-    std::error_code ec;
-    fs::remove_all(fs::path(dir) / "checkpoint", ec);  // a complete run needs none
+    remove_own_files(dir, "checkpoint");  // a complete run needs none
+    compact_manifest(dir);
     return outcome;
 }
 

@@ -18,6 +18,8 @@
 
 #include "engine/engine.hpp"
 #include "engine/run_phases.hpp"
+#include "io/dir_lock.hpp"
+#include "io/run_manifest.hpp"
 #include "scene/scene.hpp"
 
 namespace repose {
@@ -32,6 +34,7 @@ struct RunSessionOptions {
     std::string resume_dir;
     double measure_rev = 0;
     bool force = false;      // --out may hold another run's results or a checkpoint: discard them
+    bool wait = false;       // another process writing the directory: wait for it (else refused)
     bool unlimited = false;  // run past the size limits (engine/run_estimate.hpp)
     int threads = 1;
     long checkpoint_every_steps = 0;       // 0: off
@@ -65,8 +68,10 @@ public:
     RunSession(const RunSession&) = delete;
     RunSession& operator=(const RunSession&) = delete;
 
-    // Sets the threads, records them in the run's history, and claims the directory
-    // (io/out_dir_guard.hpp: refuses another run's files unless force, says what it removes).
+    // Sets the threads, records them in the run's history, and claims the directory: its lock
+    // (io/dir_lock.hpp: one writer; LockBusy names the holder), whose checkpoint it is (a
+    // resume), and what may be removed (io/out_dir_guard.hpp: refuses another run's files
+    // unless force, says what it removes). Throws std::runtime_error naming the cause.
     void claim_directory();
     RunSessionOutcome run();
 
@@ -82,11 +87,16 @@ public:
 
 private:
     struct Observers;
+    void check_checkpoint_owner() const;
     nlohmann::json write_results(const RunReport& report, const Observers& o, bool& no_angle) const;
 
     RunSessionOptions options_;
     bool resumed_ = false;
     std::string dir_;
+    std::string run_id_;  // this run's (a resume: the checkpoint's), in its manifest and checkpoints
+    DirLock lock_;
+    bool manifest_open_ = false;
+    RunManifest manifest_;     // the directory's, as claimed
     nlohmann::json document_;  // the scene as given (amended on resume), what a checkpoint stores
     Scene scene_;
     std::unique_ptr<Engine> engine_;

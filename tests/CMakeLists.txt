@@ -4,7 +4,8 @@ add_executable(repose_tests
   test_main.cpp test_scene.cpp test_presets.cpp test_contact_law.cpp test_neighbours.cpp
   test_collisions.cpp test_friction.cpp test_settling.cpp test_slice_angle.cpp test_analysis.cpp test_measure_window.cpp test_window_meter.cpp test_precision.cpp
   test_surface_maps.cpp test_render_images.cpp test_extremes.cpp test_threads.cpp test_periodic.cpp test_figures.cpp test_run_cursor.cpp
-  test_calibration_search.cpp test_calibration_spec.cpp test_results_revision.cpp test_anchored_profile_fit.cpp test_io_files.cpp test_schema.cpp test_force_kernels.cpp test_wall_slip.cpp)
+  test_calibration_search.cpp test_calibration_spec.cpp test_results_revision.cpp test_anchored_profile_fit.cpp test_io_files.cpp test_schema.cpp test_force_kernels.cpp test_wall_slip.cpp
+  test_run_directory.cpp)
 target_link_libraries(repose_tests PRIVATE repose_gl_shim repose_calibration repose_report repose_render repose_scene repose_engine repose_analysis Catch2::Catch2)
 set_target_properties(repose_tests PROPERTIES ENABLE_EXPORTS ON)
 target_include_directories(repose_tests PRIVATE ${CMAKE_SOURCE_DIR})
@@ -43,6 +44,9 @@ set_tests_properties(smoke_figures PROPERTIES LABELS "smoke;figures" TIMEOUT 600
 # --out never deletes what repose did not write (foreign files, interrupted runs, links).
 add_test(NAME smoke_out_dir COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/out_dir.sh $<TARGET_FILE:repose> ${CMAKE_SOURCE_DIR})
 set_tests_properties(smoke_out_dir PROPERTIES LABELS smoke)
+# One writer per run directory (the lock, --wait), and checkpoints copied from another run refused.
+add_test(NAME smoke_writers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/writers.sh $<TARGET_FILE:repose> ${CMAKE_SOURCE_DIR})
+set_tests_properties(smoke_writers PROPERTIES LABELS smoke TIMEOUT 300)
 
 # Calibration end to end on a tiny slab: recovers a known friction, resumes after SIGTERM, bad files.
 add_test(NAME smoke_calibrate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/calibrate.sh $<TARGET_FILE:repose> ${CMAKE_SOURCE_DIR})

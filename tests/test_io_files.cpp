@@ -284,6 +284,7 @@ TEST_CASE("run_result_json(read_run_result(j)) == j for every committed result.j
         const nlohmann::json back = run_result_json(r);
         INFO(e.path().string() << "\n" << nlohmann::json::diff(doc, back).dump(1));
         CHECK(back == doc);
+        CHECK(result_values_problem(doc) == "");  // every kept result passes the cache's check of its numbers
         ++files;
         with_renders += r.outputs.has_renders && !r.renders.empty();
         with_windows += !r.outputs.windows.empty();

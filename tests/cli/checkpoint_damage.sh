@@ -3,7 +3,9 @@
 # and the checkpoint is left as it was: bit flips anywhere (the CRC-32), and states that carry
 # a valid checksum but cannot be a run's (a clock that is NaN or disagrees with the step
 # count, a snapshot scheduled at -1e300 s, a duplicated grain id, a phase of 1e12 steps,
-# neighbour-list offsets that point past the list). A resume on a finished run says so.
+# neighbour-list offsets that point past the list), and a checkpoint rewritten by another
+# program (the directory's manifest records the bytes repose wrote). A resume on a finished run
+# says so.
 set -euo pipefail
 repose=$1
 root=$2
@@ -108,9 +110,13 @@ edit list_offsets;  refused list_offsets "neighbour list"
 edit outside;       refused outside "outside the drum"
 edit mass;          refused mass "radius or mass"
 
-# The good file, rewritten by the same editor with nothing changed, resumes and finishes; with
-# another --threads than the run had, it says so and result.json records both counts.
-edit none
+# Rewritten by the editor with nothing changed but its header's spacing: a valid checkpoint,
+# but not the bytes repose wrote there, so the directory's manifest refuses it.
+edit none;          refused rewritten "not the checkpoint repose wrote here"
+
+# The good file itself resumes and finishes; with another --threads than the run had, it says
+# so and result.json records both counts.
+cp "$work/good.ckpt" "$d/checkpoint/state.ckpt"
 "$repose" run --resume "$d" --threads 2 2>"$work/resume.err" || fail "the intact checkpoint did not resume: $(head -c 400 "$work/resume.err")"
 [ -f "$d/result.json" ] || fail "no result.json after the resume"
 grep -q "resuming with --threads 2 where the run had 1" "$work/resume.err" || fail "no word of the thread change: $(head -c 600 "$work/resume.err")"

@@ -144,6 +144,39 @@ assert a == b, [k for k in a if a[k] != b.get(k)]
 PY
 echo "ok: an empty and a swapped cached result are set aside and recomputed to the same values"
 
+# ---- 2f. A cached result proves what it is: an angle edited after the run (its checksum), one
+# deleted, one made a string and one of 1e200 (with the checksum dropped, as a build before
+# checksums wrote them) are each not cached by the dry run, set aside and run again.
+tamper() {  # cache dir, point index, Python statements on the result r
+  local f
+  f=$(ls -d "$1"/points/*/ | sort | sed -n "$(($2 + 1))p")result.json
+  python3 - "$f" "$3" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+exec(sys.argv[2])
+json.dump(r, open(sys.argv[1], "w"), indent=2)
+PY
+}
+cp -r "$work/a/cache" "$work/t_cache"
+tamper "$work/t_cache" 0 'r["theta_middle_deg"]["value"] = 77.7'
+tamper "$work/t_cache" 1 'r.pop("checksum"); del r["theta_middle_deg"]'
+tamper "$work/t_cache" 2 'r.pop("checksum"); r["theta_endcap_deg"]["value"] = "41.2"'
+"$repose" figures "$tiny" --out "$work/t" --cache "$work/t_cache" --dry-run >"$work/t.dry" 2>&1 || fail "the dry run over an edited cache exited $?"
+[ "$(grep -c "point .* cache rejected" "$work/t.dry")" = 3 ] || fail "the dry run calls edited results cached: $(cat "$work/t.dry")"
+"$repose" figures "$tiny" --out "$work/t" --cache "$work/t_cache" 2>"$work/t.err" || fail "the session over an edited cache exited $?: $(cat "$work/t.err")"
+grep -q "its checksum does not match its content" "$work/t.err" || fail "the edited angle is not caught by its checksum: $(cat "$work/t.err")"
+grep -q "its theta_middle_deg is missing" "$work/t.err" || fail "the deleted angle is not named: $(cat "$work/t.err")"
+grep -q "its theta_endcap_deg.value is a string" "$work/t.err" || fail "the string angle is not named: $(cat "$work/t.err")"
+[ "$(grep -c "set aside as rejected_result.json" "$work/t.err")" = 3 ] || fail "expected 3 entries set aside: $(cat "$work/t.err")"
+same_values "$work/a_values.json" "$work/t/values.json" || fail "the values after the edited cache differ"
+tamper "$work/t_cache" 0 'r.pop("checksum"); r["theta_middle_deg"]["value"] = 1e200'
+"$repose" figures "$tiny" --out "$work/t" --cache "$work/t_cache" --dry-run >"$work/t.dry" 2>&1 || fail "the dry run over 1e200 exited $?"
+[ "$(grep -c "point .* cache rejected" "$work/t.dry")" = 1 ] || fail "the dry run calls an angle of 1e200 cached: $(cat "$work/t.dry")"
+"$repose" figures "$tiny" --out "$work/t" --cache "$work/t_cache" 2>"$work/t.err" || fail "the session over 1e200 exited $?: $(cat "$work/t.err")"
+grep -q "theta_middle_deg.value = 1e+200 lies outside \[0, 90\] deg" "$work/t.err" || fail "1e200: $(cat "$work/t.err")"
+same_values "$work/a_values.json" "$work/t/values.json" || fail "the values after 1e200 differ"
+echo "ok: edited, deleted, mistyped and absurd cached angles are set aside and run again"
+
 # ---- 2b. Drawing another build's runs: --results-revision keys the cache by that revision.
 # This build's own revision draws the same report from the cache; a revision with no runs
 # there is refused, naming how many are missing, and nothing is run or written.
@@ -185,6 +218,7 @@ python3 - "$work/adopt_older_cache/points/$(basename "$verified")/result.json" <
 import json, sys
 r = json.load(open(sys.argv[1]))
 del r["wall_slip"]
+for k in ("checksum", "run_id"): del r[k]  # nor did such a build write these
 r["scene"]["name"] = "another_set/" + r["scene"]["name"].split("/")[-1]
 json.dump(r, open(sys.argv[1], "w"))
 PY
@@ -196,6 +230,7 @@ python3 - "$work/adopt_cache/points/$(basename "$verified")/result.json" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
 r["theta_middle_deg"]["value"] += 0.25
+del r["checksum"]  # as a build before checksums wrote it (with one, the cache check refuses the edit: 2f)
 json.dump(r, open(sys.argv[1], "w"))
 PY
 set +e

@@ -31,13 +31,53 @@ if (cd "$work/cwd" && "$repose" run "$scene" "${short[@]}" --out . -q 2>"$work/e
 [ -f "$work/cwd/data.csv" ] || fail "--out . deleted data.csv"
 
 # ---- An interrupted run is not discarded by a fresh start.
-mkdir -p "$work/cut/checkpoint"
-echo "stand-in" >"$work/cut/checkpoint/state.ckpt"
+interrupted() {  # dir: a run stopped by SIGINT once its first checkpoint exists
+  "$repose" run "$scene" "${short[@]}" --out "$1" -q --set phases.measure_rev=100 --checkpoint-every-steps 200 &
+  local pid=$!
+  for _ in $(seq 1 400); do [ -f "$1/checkpoint/state.ckpt" ] && break; sleep 0.05; done
+  kill -INT $pid; wait $pid || true
+  [ -f "$1/checkpoint/state.ckpt" ] || fail "no checkpoint to test with"
+}
+interrupted "$work/cut"
 if run --out "$work/cut" -q 2>"$work/err"; then fail "a fresh start discarded an interrupted run"; fi
 grep -q -- "--resume" "$work/err" || fail "the message does not say --resume: $(cat "$work/err")"
 [ -f "$work/cut/checkpoint/state.ckpt" ] || fail "the checkpoint was deleted"
 run --out "$work/cut" --force 2>"$work/err" || fail "--force over a checkpoint"
 grep -q "removed .* file(s) of an earlier run" "$work/err" || fail "--force did not say what it removed: $(cat "$work/err")"
+# A file named like a checkpoint that repose did not write is neither resumed nor replaced.
+mkdir -p "$work/standin/checkpoint"
+echo "stand-in" >"$work/standin/checkpoint/state.ckpt"
+if run --out "$work/standin" -q --force 2>"$work/err"; then fail "--force replaced a checkpoint repose did not write"; fi
+grep -q "checkpoint/state.ckpt lies where a run writes" "$work/err" || fail "stand-in: $(cat "$work/err")"
+[ "$(cat "$work/standin/checkpoint/state.ckpt")" = stand-in ] || fail "the stand-in was touched"
+
+# ---- Ownership is by record, not by name: a user's files named like repose's are kept.
+mkdir -p "$work/named/checkpoint" "$work/named/renders"
+echo model >"$work/named/checkpoint/model.pt"
+echo photo >"$work/named/renders/photo.png"
+echo thesis >"$work/named/thesis.tmp.docx"
+rc=0; run --out "$work/named" -q 2>"$work/err" || rc=$?
+[ $rc = 2 ] || fail "a folder of files named like repose's: exit $rc, expected 2 ($(cat "$work/err"))"
+for f in checkpoint/model.pt renders/photo.png thesis.tmp.docx; do
+  grep -q "$f" "$work/err" || fail "the refusal does not name $f: $(cat "$work/err")"
+  [ -f "$work/named/$f" ] || fail "$f was deleted"
+done
+# With --force: the files in the way of a run are named and kept, the run refused.
+rc=0; run --out "$work/named" -q --force 2>"$work/err" || rc=$?
+[ $rc = 2 ] || fail "--force beside files in the way: exit $rc"
+grep -q "checkpoint/model.pt, renders/photo.png lie where a run writes" "$work/err" || fail "--force: $(cat "$work/err")"
+rm "$work/named/checkpoint/model.pt" "$work/named/renders/photo.png"
+run --out "$work/named" -q --force || fail "--force beside a file out of the way"
+[ -f "$work/named/thesis.tmp.docx" ] || fail "--force deleted thesis.tmp.docx"
+[ -f "$work/named/result.json" ] || fail "--force: no result"
+
+# ---- A file of repose's changed since it was written is no longer repose's: it is kept.
+run --out "$work/edited" -q || fail "edited: first run"
+echo "# my notes" >>"$work/edited/theta_profile.csv"
+rc=0; run --out "$work/edited" -q 2>"$work/err" || rc=$?
+[ $rc = 2 ] || fail "edited: exit $rc, expected 2"
+grep -q "changed since repose wrote them (theta_profile.csv)" "$work/err" || fail "edited: $(cat "$work/err")"
+grep -q "my notes" "$work/edited/theta_profile.csv" || fail "edited: the edit was lost"
 
 # ---- Links out of the run directory are not followed.
 mkdir -p "$work/elsewhere" "$work/linked"

@@ -33,7 +33,7 @@ import json, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:])
 assert b["cost"]["resumed"] is True
 for r in (a, b):
-    del r["cost"]
+    for k in ("cost", "run_id", "checksum"): del r[k]  # what differs from run to run
     for x in r["outputs"].get("renders", []):
         x.pop("render_seconds", None)
 assert a == b, [k for k in a if a[k] != b.get(k)]
@@ -145,7 +145,8 @@ python3 - "$work/bare_whole" "$d" <<'PY' || fail "bare: the resumed run differs"
 import json, sys
 a, b = sys.argv[1:]
 ra, rb = (json.load(open(p + "/result.json")) for p in (a, b))
-del ra["cost"], rb["cost"]
+for r in (ra, rb):
+    for k in ("cost", "run_id", "checksum"): del r[k]
 assert ra == rb, [k for k in ra if ra[k] != rb.get(k)]
 assert ra["outputs"]["windows"] == ["windows/first.json", "windows/wide.json"]
 for w in ("first", "wide"):
@@ -194,7 +195,7 @@ assert rb["scene"]["phases"]["measure_rev"] == 0.06
 assert abs(rb["scene"]["analysis"]["windows"][1]["window_rev"] - 0.02) < 1e-12
 assert ra["observed"] == rb["observed"], (ra["observed"], rb["observed"])
 for r in (ra, rb):
-    for k in ("cost", "scene", "scene_hash"): del r[k]
+    for k in ("cost", "scene", "scene_hash", "run_id", "checksum"): del r[k]
 assert ra == rb, [k for k in ra if ra[k] != rb.get(k)]
 assert rb["outputs"]["windows"] == ["windows/first.json", "windows/late.json"], rb["outputs"]
 for w in ("first", "late"):

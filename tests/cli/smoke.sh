@@ -71,10 +71,11 @@ done
 python3 - "$work/$first/result.json" "$work/again/result.json" <<'PY' || fail "result.json differs between identical runs"
 import json, sys
 a, b = (json.load(open(p)) for p in sys.argv[1:])
-a.pop("cost"); b.pop("cost")
+for r in (a, b):
+    for k in ("cost", "run_id", "checksum"): r.pop(k)  # the machine's, and the run's own id (its checksum covers it)
 assert json.dumps(a, sort_keys=True) == json.dumps(b, sort_keys=True), [k for k in a if a[k] != b.get(k)]
 PY
-echo "ok: identical runs give byte-identical snapshots and result.json (outside cost)"
+echo "ok: identical runs give byte-identical snapshots and result.json (outside cost and the run's id)"
 
 # Reusing the settled bed skips settling.
 out="$work/reuse"
