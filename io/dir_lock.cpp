@@ -7,11 +7,12 @@
 
 #include <cerrno>
 #include <cstring>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+
+#include "io/utc_time.hpp"
 
 namespace fs = std::filesystem;
 
@@ -39,15 +40,6 @@ std::string holder_words(const std::string& text) {
     } catch (...) {
         return "";
     }
-}
-
-std::string utc_now() {
-    const std::time_t t = std::time(nullptr);
-    std::tm tm{};
-    gmtime_r(&t, &tm);
-    char buf[32];
-    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-    return buf;
 }
 
 }  // namespace
@@ -89,7 +81,7 @@ DirLock DirLock::acquire(const std::string& dir, const std::string& file_name, c
         const std::string text = nlohmann::json{{kMarker, 1},
                                                 {"pid", long(::getpid())},
                                                 {"host", std::string(host)},
-                                                {"started_utc", utc_now()},
+                                                {"started_utc", utc_now_text()},
                                                 {"command", command}}
                                      .dump() +
                                  "\n";

@@ -7,7 +7,6 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -15,6 +14,8 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
+
+#include "io/utc_time.hpp"
 
 namespace fs = std::filesystem;
 
@@ -90,15 +91,6 @@ void note(const std::string& path, const char* kind) {
     std::lock_guard<std::mutex> hold(g_mutex);
     std::string dir, rel;
     if (locate(path, dir, rel)) append_line(dir, {{kind, rel}});
-}
-
-std::string utc_now() {
-    const std::time_t t = std::time(nullptr);
-    std::tm tm{};
-    gmtime_r(&t, &tm);
-    char buf[32];
-    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-    return buf;
 }
 
 }  // namespace
@@ -248,7 +240,7 @@ void close_manifest(const std::string& dir) {
 
 void manifest_start_run(const std::string& dir, const std::string& run_id, const std::string& scene_hash) {
     std::lock_guard<std::mutex> hold(g_mutex);
-    append_line(dir, {{"run", run_id}, {"scene_hash", scene_hash}, {"started_utc", utc_now()}});
+    append_line(dir, {{"run", run_id}, {"scene_hash", scene_hash}, {"started_utc", utc_now_text()}});
 }
 
 void manifest_note_temporary(const std::string& path) { note(path, "tmp"); }
