@@ -115,7 +115,8 @@ double result_wall_s(const nlohmann::json& r) { return wall_of(read_run_result(r
 MeasuredCost measured_cost(const std::vector<const RunJob*>& jobs) {
     MeasuredCost m;
     for (const RunJob* job : jobs) {
-        if (outcome_on_disk(*job, false).status != JobOutcome::cached) continue;
+        const JobOutcome o = outcome_on_disk(*job, false);
+        if (o.status != JobOutcome::cached && !o.cost_recorded) continue;
         RunResult r;
         try {
             r = read_run_result(read_json_file(job->dir + "/result.json"));
@@ -156,7 +157,8 @@ std::string measured_cost_line(const MeasuredCost& m, double left_particle_steps
 PlanJobs plan_jobs(const Plan& plan, const std::string& cache) {
     PlanJobs out;
     for (const PlannedBed& b : plan.beds)
-        out.jobs.push_back({cache + "/beds/" + b.key, b.document, "settled bed " + b.key, b.cost_estimate, -1, ""});
+        out.jobs.push_back(
+            {cache + "/beds/" + b.key, b.document, "settled bed " + b.key, b.cost_estimate, -1, "", 0, "settled_bed.vtp"});
     out.bed_jobs = out.jobs.size();
     for (const PlannedPoint& p : plan.points) {
         RunJob j{cache + "/points/" + p.key, p.document, p.label, p.cost_estimate, -1, ""};
@@ -203,6 +205,7 @@ std::string job_state(const Plan& plan, const PlanJobs& pj, std::size_t k, const
     return o.status == JobOutcome::cached       ? "cached"
            : o.status == JobOutcome::not_needed ? "not needed"
            : o.status == JobOutcome::failed     ? "failed before"
+           : o.cost_recorded                    ? "to run (its bed is not kept)"
            : !o.message.empty()                 ? "cache rejected"
            : fs::exists(checkpoint)
                ? checkpoint_state(checkpoint, k < pj.bed_jobs ? nullptr : &plan.points[k - pj.bed_jobs].scene)

@@ -18,6 +18,9 @@ struct RunJob {
     int depends = -1;        // index of a job that must succeed first (its settled bed)
     std::string needs_file;  // a file that must exist before it starts (a bed made elsewhere)
     int priority = 0;        // higher starts first (a campaign's earlier sets), then beds, then the costliest
+    // The file its dependents start from (a bed's settled_bed.vtp): without it the job is not
+    // done for them, though its result.json stands as the record of what it cost.
+    std::string product;
 };
 
 struct JobOutcome {
@@ -25,6 +28,9 @@ struct JobOutcome {
     enum Status { cached, ran, failed, interrupted, not_run, not_needed } status = not_run;
     double wall_s = 0;    // this session's wall time for the run
     std::string message;  // why it failed
+    // Its result.json passes the cache check, but its product is gone (a kept study's bed,
+    // not committed): the result still counts as the record of its cost.
+    bool cost_recorded = false;
 };
 
 struct RunnerOptions {
@@ -45,7 +51,8 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
 int default_jobs(int local_ranks);
 
 // The outcome of a finished earlier run of `job`, from the files in its directory: cached
-// (a result.json that passes cached_result_problem), failed, or not_run. A result.json that
+// (a result.json that passes cached_result_problem, and its product, if it has one, beside
+// it), failed, or not_run. A result.json that
 // does not pass is not_run, with the reason in `message`; run_jobs sets it aside
 // (rejected_result.json) before running the job again.
 JobOutcome outcome_on_disk(const RunJob& job, bool retry_failed);

@@ -73,7 +73,7 @@ TEST_CASE("anchored profile fit: the 1.1 R half drum of the paper study gives th
     // data/studies/paper/README.md: Theta_inf fixed at the whole drum's middle (40.43 deg), the
     // 7 slices give zeta 1.07 cm (0.94-1.23), where the free fit gave 0.65 and the whole drum 1.07 +- 0.06.
     const auto pts = read_profile_csv(
-        std::string(REPOSE_SOURCE_DIR) + "/data/studies/paper/cache/points/527961a93d352e43/theta_profile.csv", 0.077);
+        std::string(REPOSE_SOURCE_DIR) + "/tests/fixtures/cache/points/527961a93d352e43/theta_profile.csv", 0.077);
     REQUIRE(pts.size() == 7);
     const AnchoredProfileFit f = fit_profile_anchored(pts, 0.077, 40.43, 0);
     REQUIRE(f.ok);

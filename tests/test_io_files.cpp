@@ -179,12 +179,16 @@ TEST_CASE("a snapshot path that is not a regular file is refused without reading
 #include "scene/json_reader.hpp"
 #include "report/cached_result.hpp"
 
-TEST_CASE("every cached result committed with the studies passes the cache check against the scene it was run for",
+// Cached results of the kept studies, copied into tests/fixtures/ (SOURCES.txt says whence):
+// slabs and half drums, resumed runs, from 18 builds, with the scene each was planned for.
+const fs::path kFixtures = fs::path(REPOSE_SOURCE_DIR) / "tests" / "fixtures";
+
+TEST_CASE("every cached result kept as a fixture passes the cache check against the scene it was run for",
           "[unit][io]") {
     // The runner writes the scene it runs as scene.json beside result.json, in DIR/points/KEY
     // or DIR/beds/KEY.
     std::size_t checked = 0;
-    for (const auto& entry : fs::recursive_directory_iterator(fs::path(REPOSE_SOURCE_DIR) / "data" / "studies")) {
+    for (const auto& entry : fs::recursive_directory_iterator(kFixtures)) {
         const auto kind = entry.path().parent_path().parent_path().filename();
         if (entry.path().filename() != "result.json" || (kind != "points" && kind != "beds") ||
             !fs::exists(entry.path().parent_path() / "scene.json"))
@@ -198,13 +202,9 @@ TEST_CASE("every cached result committed with the studies passes the cache check
 }
 
 TEST_CASE("a cached result that is empty, misshapen or another scene's is rejected with the reason", "[unit][io]") {
-    const fs::path points =
-        fs::path(REPOSE_SOURCE_DIR) / "data" / "studies" / "paper_calibration" / "screen" / "cache" / "points";
-    std::vector<fs::path> dirs;
-    for (const auto& e : fs::directory_iterator(points))
-        if (fs::exists(e.path() / "result.json") && fs::exists(e.path() / "scene.json")) dirs.push_back(e.path());
-    std::sort(dirs.begin(), dirs.end());
-    REQUIRE(dirs.size() >= 2);
+    // Two points of the calibration screen (data/studies/paper_calibration/screen/cache).
+    const std::vector<fs::path> dirs = {kFixtures / "cache" / "points" / "28da42f3763503aa",
+                                        kFixtures / "cache" / "points" / "f4f5b9e1184d2467"};
     const auto scene_a = read_json_file((dirs[0] / "scene.json").string());
     const auto result_a = read_json_file((dirs[0] / "result.json").string());
     const auto result_b = read_json_file((dirs[1] / "result.json").string());
@@ -269,12 +269,12 @@ TEST_CASE("a snapshot whose drum or grains cannot be a run's is refused, and a s
 
 #include "report/run_result.hpp"
 
-// Every result.json committed under data/ (slabs, half drums, resumed runs, runs with windows
-// and renders, from several builds) reads and writes back as the same document: the reader and
-// the writer name the same paths. Files from before result_version existed gain only that key.
-TEST_CASE("run_result_json(read_run_result(j)) == j for every committed result.json", "[unit][io]") {
+// Every result.json kept as a fixture (slabs, half drums, resumed runs, a run with windows, from
+// several builds) reads and writes back as the same document: the reader and the writer name
+// the same paths. Files from before result_version existed gain only that key.
+TEST_CASE("run_result_json(read_run_result(j)) == j for every result.json kept as a fixture", "[unit][io]") {
     std::size_t files = 0, with_renders = 0, with_windows = 0, resumed = 0;
-    for (const auto& e : fs::recursive_directory_iterator(fs::path(REPOSE_SOURCE_DIR) / "data")) {
+    for (const auto& e : fs::recursive_directory_iterator(kFixtures)) {
         if (e.path().filename() != "result.json") continue;
         nlohmann::json doc = read_json_file(e.path().string());
         if (!doc.is_object() || run_result_shape_problem(doc) != "") continue;
@@ -296,9 +296,7 @@ TEST_CASE("run_result_json(read_run_result(j)) == j for every committed result.j
     CHECK(resumed >= 1);
     CHECK(with_windows >= 1);
     // None committed has renders (their images are not kept): one as the renderer lists them.
-    nlohmann::json doc = read_json_file((fs::path(REPOSE_SOURCE_DIR) / "data" / "studies" / "paper" / "cache" /
-                                         "points" / "527961a93d352e43" / "result.json")
-                                            .string());
+    nlohmann::json doc = read_json_file((kFixtures / "cache" / "points" / "527961a93d352e43" / "result.json").string());
     doc["outputs"]["renders"] = {{{"view", "endcap"},
                                   {"files", {"renders/endcap.png", "renders/endcap.mp4"}},
                                   {"frames", 12},
@@ -313,12 +311,7 @@ TEST_CASE("run_result_json(read_run_result(j)) == j for every committed result.j
 }
 
 TEST_CASE("read_run_result reads a committed result.json's numbers, and refuses a newer format", "[unit][io]") {
-    const fs::path points =
-        fs::path(REPOSE_SOURCE_DIR) / "data" / "studies" / "paper_calibration" / "screen" / "cache" / "points";
-    fs::path dir;
-    for (const auto& e : fs::directory_iterator(points))
-        if (fs::exists(e.path() / "result.json")) dir = std::max(dir, e.path());
-    REQUIRE(!dir.empty());
+    const fs::path dir = kFixtures / "cache" / "points" / "f82953e0f2625345";  // a screen slab
     const nlohmann::json doc = read_json_file((dir / "result.json").string());
     const RunResult r = read_run_result(doc);
     CHECK(r.present);

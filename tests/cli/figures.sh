@@ -75,12 +75,13 @@ cp "$work/a/values.json" "$work/a_values.json"
 echo "ok: cache hit"
 
 # ---- 2e. A settled bed is only a means to its points: with its points all done, a cache
-# without it (a study that keeps its largest beds out of git, in a new checkout) is complete.
+# without it (a study that keeps its beds out of git, in a new checkout: the bed's result.json
+# stays, the record of its cost, its settled_bed.vtp does not) is complete.
 # The dry run calls it not needed, a session runs nothing and writes the complete report; with
 # one of its points gone it is needed again, and settled before that point.
 cp -r "$work/a/cache" "$work/nb_cache"
 bed=$(python3 -c "import json, sys; print(json.load(open(sys.argv[1]))['cost']['beds'][0]['key'])" "$work/a/values.json")
-rm -rf "$work/nb_cache/beds/$bed"
+rm "$work/nb_cache/beds/$bed/settled_bed.vtp"
 "$repose" figures "$tiny" --out "$work/nb" --cache "$work/nb_cache" --dry-run >"$work/nb.dry" 2>&1 || fail "the dry run without a bed exited $?"
 grep -Eq "bed +$bed +not needed" "$work/nb.dry" || fail "the dry run does not call the bed not needed: $(cat "$work/nb.dry")"
 grep -q "(0 core-hours not in the cache)" "$work/nb.dry" || fail "the dry run counts the bed as left: $(cat "$work/nb.dry")"
