@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/units.hpp"
+
 namespace repose {
 
 HeightField height_field(const Snapshot& s, double bin_m) {
@@ -45,7 +47,7 @@ HeightField height_field(const Snapshot& s, double bin_m) {
         for (int i = 1; i + 1 < h.across_bins; ++i) {
             const double a = h.height(i - 1, k), b = h.height(i + 1, k);
             if (std::isnan(a) || std::isnan(b)) continue;
-            h.slope_deg[std::size_t(k) * h.across_bins + i] = sense * std::atan((b - a) / (2 * h.bin_m)) * 180 / M_PI;
+            h.slope_deg[std::size_t(k) * h.across_bins + i] = sense * std::atan((b - a) / (2 * h.bin_m)) * 180 / kPi;
         }
     return h;
 }

@@ -6,10 +6,12 @@
 #include <map>
 #include <string>
 
+#include "engine/units.hpp"
+
 namespace repose {
 
 namespace {
-constexpr double kDeg = 180.0 / 3.14159265358979323846;
+constexpr double kDeg = kDegreesPerRadian;
 
 struct Line {
     double slope = 0, intercept = 0, sse = 0, slope_err = 0;

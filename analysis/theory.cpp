@@ -2,13 +2,13 @@
 
 #include <cmath>
 
+#include "engine/units.hpp"
+
 namespace repose {
 
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}
+namespace {}
 
-double rpm_to_rad_s(double rpm) { return rpm * 2.0 * kPi / 60.0; }
+double rpm_to_rad_s(double rpm) { return rad_s_from_rpm(rpm); }
 
 double zik_slope(double mu, double k_term) {
     const double m = mu / 3.0;

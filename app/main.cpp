@@ -14,19 +14,13 @@
 namespace {
 
 // With --threads above 1, OpenMP's threads wait for each other at every barrier of the step
-// loop (three a step and the region's end). libgomp spins there by default, for about 3 ms,
-// and on a machine where another process holds a core a spinning thread keeps its partner
-// from running: measured on 2 cores with one busy process, 3,500 grains ran at 170 ns per
-// particle-step on two threads against 56 on one, and 29,000 grains at 161-176 against 72-86.
-// Sleeping at once (OMP_WAIT_POLICY=passive) never ran much slower than one thread under
-// load, but on a quiet machine each wait then costs a futex sleep and wake: 29,000 grains on
-// two threads ran at 1.86-1.90x one thread, 3,500 at 1.24x. A short spin first
-// (GOMP_SPINCOUNT=2000, about 20 us at libgomp's own estimate of the rate) covers the
-// step's usual waits: 1.97-1.99x and 1.67x, as fast as spinning without bound; under one busy
-// process it runs at 0.84x one thread, against 0.94x passive and 0.29x for a 50,000 spin
-// (docs/performance.md, "Two threads: the wait at the barriers"). libgomp reads both
-// variables when it loads, before main, so they are set by running this program again with
-// them. OMP_WAIT_POLICY set by the user (to any value) is kept, and so is GOMP_SPINCOUNT.
+// loop. A thread that spins without bound keeps its partner from running where another
+// process holds a core; one that sleeps at once pays a futex wake at every barrier on a quiet
+// machine. So the threads spin briefly, then sleep: OMP_WAIT_POLICY=passive with
+// GOMP_SPINCOUNT=2000, about 20 us (the measurements behind it: docs/performance.md, "Two
+// threads: the wait at the barriers"). libgomp reads both variables when it loads, before
+// main, so they are set by running this program again with them. OMP_WAIT_POLICY set by the
+// user (to any value) is kept, and so is GOMP_SPINCOUNT.
 void wait_briefly_with_threads(int argc, char** argv) {
     if (std::getenv("OMP_WAIT_POLICY")) return;
     bool threads = false;

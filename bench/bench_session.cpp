@@ -11,6 +11,7 @@
 #endif
 
 #include "bench/bench_session.hpp"
+#include "engine/units.hpp"
 #include "run/describe.hpp"
 #include "run/thread_wait.hpp"
 #include "engine/contact_constants.hpp"
@@ -28,7 +29,6 @@ namespace fs = std::filesystem;
 namespace repose {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 Scene bench_scene(long grains) {
     Scene s;
@@ -141,7 +141,7 @@ void export_lammps(const Engine& e, const std::string& name, const std::string& 
     var("dt", c.dt_s);
     var("radius", R);
     var("length", L);
-    var("omega", s.drum.omega_rpm * 2 * kPi / 60);
+    var("omega", rad_s_from_rpm(s.drum.omega_rpm));
     var("g", norm(s.gravity_m_s2));
     var("skin", e.neighbours().skin());
     write_file_atomic(dir + "/params.lmp", params);
@@ -217,7 +217,7 @@ nlohmann::json bench_one(long grains, const BenchSettings& o) {
     for (auto& c : copies) engines.push_back(c.get());
     for (Engine* e : engines) {
         e->set_threads(o.threads);
-        e->set_omega(scene.drum.omega_rpm * 2.0 * kPi / 60.0);
+        e->set_omega(rad_s_from_rpm(scene.drum.omega_rpm));
     }
     for (long k = 0; k < o.warm_steps; ++k)
         for (Engine* e : engines) e->step();

@@ -5,6 +5,7 @@
 #include <ctime>
 #include <filesystem>
 
+#include "engine/units.hpp"
 #include "scene/scene_json.hpp"
 #include "io/atomic_file.hpp"
 #include "render/chart_file.hpp"
@@ -16,8 +17,6 @@
 namespace repose {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 std::string fmt(double v, const char* f = "%.4g") { return number_text(v, f); }
 std::string pm(double v, double e, const char* f = "%.4g") { return plus_minus_text(v, e, f); }

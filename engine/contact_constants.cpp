@@ -7,11 +7,11 @@
 
 #include "contact_law.hpp"
 #include "config_error.hpp"
+#include "units.hpp"
 
 namespace repose {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 std::string num(double x) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.4g", x);
@@ -200,7 +200,7 @@ ContactConstants derive_contact_constants(const PhysicsScene& scene, double d_mi
     // Overlap estimate: a grain falling across the drum diameter onto the bed or wall,
     // plus the wall speed. The largest grains overlap most relative to their size.
     const double g = norm(scene.gravity_m_s2);
-    const double omega = std::abs(scene.drum.omega_rpm) * 2.0 * kPi / 60.0;
+    const double omega = rad_s_from_rpm(std::abs(scene.drum.omega_rpm));
     k.impact_speed_m_s = std::sqrt(2.0 * g * 2.0 * scene.drum.radius_m) + omega * scene.drum.radius_m;
     for (const auto& p : scene.particles) k.impact_speed_m_s = std::max(k.impact_speed_m_s, 2.0 * norm(p.velocity_m_s));
     k.expected_max_overlap_pair = k.impact_speed_m_s / omega0(0.5 * m_max) * pp.max_overlap_omega0 / d_max;

@@ -8,6 +8,7 @@
 #include "contact_law.hpp"
 #include "fill.hpp"
 #include "config_error.hpp"
+#include "units.hpp"
 
 #include <omp.h>
 
@@ -102,7 +103,7 @@ void Engine::rebuild_neighbours() {
 
 // The forces on grains [lo, hi) and their pair partners, added into `f`. The axial
 // boundary is a template parameter so that the drum with caps pays nothing per pair for
-// the periodic one's nearest image (2.5 % of the step when it was a run-time test).
+// the periodic one's nearest image.
 // One damping constant (monodisperse grains) needs no table lookup per pair. The kernel is
 // one body built three times (engine/force_kernel.hpp), chosen here once a call.
 void Engine::force_range(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair, double& max_wall) {
@@ -625,8 +626,7 @@ void check_saved_state(const EngineState& s, const Engine& engine) {
     for (double v : {s.drum_angle_rad, s.omega_rad_s, s.travel_since_build_m, s.max_pair_overlap, s.max_wall_overlap})
         if (!std::isfinite(v))
             throw ConfigError("checkpoint: a non-finite engine scalar (drum angle, omega, travel or overlap record)");
-    if (std::abs(s.omega_rad_s) >
-        std::abs(engine.scene().drum.omega_rpm) * (2 * 3.14159265358979323846 / 60) * (1 + 1e-12))
+    if (std::abs(s.omega_rad_s) > rad_s_from_rpm(std::abs(engine.scene().drum.omega_rpm)) * (1 + 1e-12))
         throw ConfigError("checkpoint: omega " + std::to_string(s.omega_rad_s) + " rad/s exceeds the scene's");
     check_saved_grains(s.grains, engine.scene());
 }

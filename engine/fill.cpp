@@ -7,11 +7,11 @@
 #include "contact_constants.hpp"
 #include "config_error.hpp"
 #include "random.hpp"
+#include "units.hpp"
 
 namespace repose {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 double draw_one(const GrainSpec& g, Random& rng) {
     switch (g.spread) {

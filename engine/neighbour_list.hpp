@@ -43,8 +43,6 @@ public:
     double skin() const { return skin_; }
     std::size_t bytes() const;
     std::size_t pair_count() const { return partner_.size(); }
-    std::size_t pair_capacity() const { return partner_.capacity(); }
-    std::size_t cell_count() const { return cell_start_.size(); }
 
 private:
     int cell_of(Vec3 p) const;

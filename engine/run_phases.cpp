@@ -6,11 +6,11 @@
 
 #include "fill.hpp"
 #include "config_error.hpp"
+#include "units.hpp"
 
 namespace repose {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
@@ -163,7 +163,7 @@ RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& obser
         enter(RunCursor::transient);
     }
 
-    const double omega = scene.drum.omega_rpm * 2.0 * kPi / 60.0;
+    const double omega = rad_s_from_rpm(scene.drum.omega_rpm);
     const double rev = revolution_s(scene.drum.omega_rpm);
     engine.set_omega(omega);
     // Spins for `duration`, calling `before_step` ahead of each step and once at the end.

@@ -25,12 +25,12 @@
 #include <cstdio>
 
 #include "analysis/slice_angle.hpp"
+#include "engine/units.hpp"
 #include "render/views.hpp"
 
 namespace repose {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 void style_text(vtkTextProperty* t, int font_px, Rgb colour) {
     t->SetFontSize(font_px);
@@ -227,7 +227,7 @@ void add_cross_section_overlay(vtkRenderer* renderer, const Snapshot& s, vtkLook
 std::string caption_text(const std::string& scene_name, const Snapshot& s) {
     char buf[256];
     std::snprintf(buf, sizeof buf, "%s   t = %.3f s   Omega = %.3g rpm   %zu grains", scene_name.c_str(), s.time_s,
-                  s.omega_rad_s * 60 / (2 * kPi), s.size());
+                  rpm_from_rad_s(s.omega_rad_s), s.size());
     return buf;
 }
 

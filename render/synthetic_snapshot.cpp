@@ -3,19 +3,18 @@
 #include <cmath>
 
 #include "engine/random.hpp"
+#include "engine/units.hpp"
 
 namespace repose {
 
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}
+namespace {}
 
 Snapshot synthetic_snapshot(const SyntheticBed& bed) {
     Snapshot s;
     s.time_s = bed.time_s;
     s.drum_radius_m = bed.radius_m;
     s.drum_length_m = bed.length_m;
-    s.omega_rad_s = bed.omega_rpm * 2 * kPi / 60;
+    s.omega_rad_s = rad_s_from_rpm(bed.omega_rpm);
     s.drum_angle_rad = std::fmod(s.omega_rad_s * bed.time_s, 2 * kPi);
     s.gravity_m_s2 = {0, -bed.gravity_m_s2, 0};
     s.phase = "measure";

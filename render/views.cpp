@@ -6,14 +6,13 @@
 
 #include "analysis/analysis_spec.hpp"
 #include "analysis/angle_meter.hpp"
+#include "engine/units.hpp"
 #include "render/offscreen_canvas.hpp"
 #include "render/render_request.hpp"
 
 namespace repose {
 
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}
+namespace {}
 
 View parse_view(const std::string& name) {
     if (name == "endcap") return View::endcap;

@@ -1,5 +1,5 @@
 // The paper's fits, made on repose's points and again on the paper's own digitized points by
-// the same code, so that the two can be compared parameter by parameter (issue 31, point 4).
+// the same code, so that the two can be compared parameter by parameter.
 // The paper prints few of its fits' parameters: zeta/R = alpha + beta max(0, d/R - d_c/R)
 // with alpha = 0.28, beta = 3.13, d_c = 0.14 R, and Rajchenbach's Omega ~ |Theta - Theta_c|^m
 // with m = 0.87 at Theta_c = 34.1 deg on its 2.5 mm end-cap experiments (fig. mustard); the

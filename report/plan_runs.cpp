@@ -157,8 +157,8 @@ std::string measured_cost_line(const MeasuredCost& m, double left_particle_steps
 PlanJobs plan_jobs(const Plan& plan, const std::string& cache) {
     PlanJobs out;
     for (const PlannedBed& b : plan.beds)
-        out.jobs.push_back(
-            {cache + "/beds/" + b.key, b.document, "settled bed " + b.key, b.cost_estimate, -1, "", 0, "settled_bed.vtp"});
+        out.jobs.push_back({cache + "/beds/" + b.key, b.document, "settled bed " + b.key, b.cost_estimate, -1, "", 0,
+                            "settled_bed.vtp"});
     out.bed_jobs = out.jobs.size();
     for (const PlannedPoint& p : plan.points) {
         RunJob j{cache + "/points/" + p.key, p.document, p.label, p.cost_estimate, -1, ""};

@@ -1,5 +1,6 @@
 #include "point_plan.hpp"
 
+#include "engine/units.hpp"
 #include "scene/run_estimate.hpp"
 
 #include <algorithm>
@@ -15,8 +16,6 @@
 namespace repose {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 std::string value_text(const nlohmann::json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
 

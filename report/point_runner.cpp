@@ -144,7 +144,8 @@ JobOutcome outcome_on_disk(const RunJob& job, bool retry_failed) {
         const std::string problem = cached_result_file_problem(dir + "/result.json", job.document);
         if (problem.empty() && !job.product.empty() && !fs::exists(dir + "/" + job.product)) {
             o.cost_recorded = true;
-            o.message = "its " + job.product + " is not kept (a kept study leaves its beds out of git): made again "
+            o.message = "its " + job.product +
+                        " is not kept (a kept study leaves its beds out of git): made again "
                         "when a point needs it";
             return o;  // not_run, or not_needed when its points are done (outcomes_on_disk)
         }

@@ -1,5 +1,5 @@
-// A figure set's shortcuts and their measured bias (issue 31: "every shortcut's bias
-// measured, not assumed"). Where a cheaper model stands in for the full one (a periodic slab
+// A figure set's shortcuts and their measured bias (a shortcut's bias is measured, not
+// assumed). Where a cheaper model stands in for the full one (a periodic slab
 // for the middle angle, a shortened half drum for the end cap, softened contacts for small
 // grains, fewer revolutions), the set names one point that takes the shortcut and one that
 // does not (a point of the set or a kept run's result.json); the report puts the difference,

@@ -10,6 +10,7 @@
 #include "analysis/angle_meter.hpp"
 #include "analysis/slice_angle.hpp"
 #include "analysis/window_meter.hpp"
+#include "engine/units.hpp"
 #include "io/checkpoint.hpp"
 #include "io/run_directory.hpp"
 #include "io/snapshot_vtp.hpp"
@@ -93,7 +94,7 @@ nlohmann::json measure_saved_run(const MeasureRequest& o) {
             check_same_series(first, s, files.front(), files[i]);
             times.push_back(s.time_s);
         }
-        const double period = first.omega_rad_s != 0 ? 2 * M_PI / std::abs(first.omega_rad_s) : 0.0;
+        const double period = first.omega_rad_s != 0 ? 2 * kPi / std::abs(first.omega_rad_s) : 0.0;
         try {
             kept = window_snapshots(times, period, o.window);
         } catch (const std::invalid_argument& e) {

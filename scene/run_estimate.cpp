@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "engine/contact_constants.hpp"
+#include "engine/units.hpp"
 #include "json_reader.hpp"
 #include "engine/run_phases.hpp"
 
@@ -14,7 +15,6 @@ namespace repose {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 // Per grain: 5 vectors and 2 scalars of state, an id, about 8 neighbour entries, the cell
 // list and one force buffer per extra thread: 400 bytes is an upper figure measured on the
 // paper's drum (Engine::bytes() / N = 310).
@@ -82,7 +82,7 @@ void check_run_limits(const Scene& scene, const RunEstimate& e, bool unlimited, 
     if (interval > 0 && interval < e.dt_s && scene.phases.measure_rev > 0)
         throw ConfigError("output.snapshot_interval_s = " + number(interval) + " is shorter than the time step dt = " +
                           number(e.dt_s) + " s: expected at least one step between snapshots");
-    const double wall_step_m = std::abs(scene.drum.omega_rpm) * 2 * kPi / 60 * scene.drum.radius_m * e.dt_s;
+    const double wall_step_m = rad_s_from_rpm(std::abs(scene.drum.omega_rpm)) * scene.drum.radius_m * e.dt_s;
     if (wall_step_m > 0.1 * scene.grains.min_diameter_m())
         throw ConfigError("drum.omega_rpm = " + number(scene.drum.omega_rpm) + ": the drum wall moves " +
                           number(wall_step_m / scene.grains.min_diameter_m()) +

@@ -470,10 +470,6 @@ void apply_override(nlohmann::json& document, const std::string& assignment) {
     }
 }
 
-Scene load_scene_file(const std::string& path, const std::vector<std::string>& overrides) {
-    return parse_scene(load_scene_document(path, overrides));
-}
-
 nlohmann::json load_scene_document(const std::string& path, const std::vector<std::string>& overrides) {
     try {
         nlohmann::json document = read_json_file(path);

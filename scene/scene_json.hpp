@@ -11,7 +11,6 @@
 namespace repose {
 
 Scene parse_scene(const nlohmann::json& document);
-Scene load_scene_file(const std::string& path, const std::vector<std::string>& overrides = {});
 // The scene document as written plus the overrides (what a checkpoint keeps), checked.
 nlohmann::json load_scene_document(const std::string& path, const std::vector<std::string>& overrides = {});
 // Sets document["a"]["b"]["c"] = value for path "a.b.c", making objects on the way; throws
