@@ -110,17 +110,17 @@ foreach(csv ${PAPER_CSVS})
   string(APPEND PAPER_EMBEDDED "        {\"${stem}\", R\"csv(${content})csv\"},\n")
 endforeach()
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PAPER_CSVS})
-configure_file(report/paper_data_embedded.cpp.in ${CMAKE_BINARY_DIR}/generated/paper_data_embedded.cpp @ONLY)
+configure_file(figures/paper_data_embedded.cpp.in ${CMAKE_BINARY_DIR}/generated/paper_data_embedded.cpp @ONLY)
 # report_data: a set's parsing, its plan and its figures' numbers (no VTK, no processes),
 # so that the set's fuzz target builds without the renderer.
 add_library(repose_report_data STATIC
-  report/figure_set.cpp report/point_plan.cpp report/paper_data.cpp ${CMAKE_BINARY_DIR}/generated/paper_data_embedded.cpp
-  report/figure_data.cpp report/tradeoff_figure.cpp report/shortcut_bias.cpp report/repeat_scatter.cpp report/paper_fits.cpp report/measured_presets.cpp report/cached_result.cpp report/run_result.cpp)
+  figures/figure_set.cpp study/point_plan.cpp figures/paper_data.cpp ${CMAKE_BINARY_DIR}/generated/paper_data_embedded.cpp
+  figures/figure_data.cpp figures/tradeoff_figure.cpp figures/shortcut_bias.cpp figures/repeat_scatter.cpp figures/paper_fits.cpp report/measured_presets.cpp results/cached_result.cpp results/run_result.cpp)
 target_include_directories(repose_report_data PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(repose_report_data PUBLIC repose_analysis repose_scene repose_engine ZLIB::ZLIB)
 add_dependencies(repose_report_data repose_version)
 add_library(repose_report STATIC
-  report/point_runner.cpp report/figure_plot.cpp report/report_writer.cpp report/mpi_world.cpp report/plan_runs.cpp report/report_document.cpp
+  study/point_runner.cpp report/figure_plot.cpp report/report_writer.cpp study/mpi_world.cpp study/plan_runs.cpp report/report_document.cpp
   report/figure_set_session.cpp report/campaign_summary.cpp)
 target_include_directories(repose_report PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(repose_report PUBLIC repose_report_data repose_render repose_io repose_analysis repose_engine MPI::MPI_C)

@@ -2,7 +2,7 @@
 // (calibration/calibration_session.hpp).
 #include "calibration/calibration_session.hpp"
 #include "commands.hpp"
-#include "report/mpi_world.hpp"
+#include "study/mpi_world.hpp"
 
 namespace repose {
 

@@ -1,7 +1,7 @@
 // `repose figures`: the MPI world around figure-set sessions (report/figure_set_session.hpp).
 #include "commands.hpp"
 #include "report/figure_set_session.hpp"
-#include "report/mpi_world.hpp"
+#include "study/mpi_world.hpp"
 
 namespace repose {
 

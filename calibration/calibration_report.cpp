@@ -10,7 +10,7 @@
 #include "io/atomic_file.hpp"
 #include "render/chart_file.hpp"
 #include "render/offscreen_canvas.hpp"
-#include "report/json_numbers.hpp"
+#include "results/json_numbers.hpp"
 #include "report/report_document.hpp"
 #include "version.hpp"
 

@@ -10,10 +10,10 @@
 
 #include "calibration/calibration_report.hpp"
 #include "render/offscreen_canvas.hpp"
-#include "report/figure_set.hpp"
-#include "report/plan_runs.hpp"
-#include "report/point_plan.hpp"
-#include "report/run_result.hpp"
+#include "figures/figure_set.hpp"
+#include "study/plan_runs.hpp"
+#include "study/point_plan.hpp"
+#include "results/run_result.hpp"
 #include "scene/json_reader.hpp"
 #include "version.hpp"
 

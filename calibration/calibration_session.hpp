@@ -10,9 +10,9 @@
 
 #include "calibration/calibration_spec.hpp"
 #include "calibration/response_surface_search.hpp"
-#include "report/mpi_world.hpp"
-#include "report/plan_runs.hpp"
-#include "report/point_runner.hpp"
+#include "study/mpi_world.hpp"
+#include "study/plan_runs.hpp"
+#include "study/point_runner.hpp"
 
 namespace repose {
 

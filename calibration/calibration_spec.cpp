@@ -9,7 +9,7 @@
 
 #include "scene/json_reader.hpp"
 #include "scene/scene_json.hpp"
-#include "report/figure_set.hpp"
+#include "figures/figure_set.hpp"
 
 namespace repose {
 

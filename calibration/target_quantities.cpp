@@ -1,6 +1,6 @@
 #include "target_quantities.hpp"
 
-#include "report/run_result.hpp"
+#include "results/run_result.hpp"
 
 namespace repose {
 

@@ -2,7 +2,7 @@
 # carry the revision of an older configure:
 #   REPOSE_GIT_REVISION      git describe of the checkout ("-dirty" with uncommitted changes)
 #   REPOSE_RESULTS_REVISION  a hash of the code that decides a run's results (the engine,
-#                            scene, analysis, io, render and run folders and the build flags
+#                            scene, analysis, io, render, run and results folders and the build flags
 #                            in cmake/results_flags.cmake; not CMakeLists.txt, whose source
 #                            lists change with every new file), committed state plus any
 #                            uncommitted diff of it. Figure-set
@@ -10,7 +10,7 @@
 #                            report code does not throw away finished runs, and an uncommitted
 #                            edit of the physics does.
 # configure_file rewrites the header only when its text changes: no needless rebuilds.
-set(results_paths engine scene analysis io render run cmake/results_flags.cmake)
+set(results_paths engine scene analysis io render run results cmake/results_flags.cmake)
 execute_process(COMMAND git describe --always --dirty --abbrev=12 WORKING_DIRECTORY ${SRC}
                 OUTPUT_VARIABLE REPOSE_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE git_failed)
 if(git_failed OR NOT REPOSE_GIT_REVISION)

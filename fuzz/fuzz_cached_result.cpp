@@ -6,7 +6,7 @@
 #include <string>
 
 #include "scene/json_reader.hpp"
-#include "report/cached_result.hpp"
+#include "results/cached_result.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     static const nlohmann::json job = {

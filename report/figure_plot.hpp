@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "render/chart.hpp"
-#include "report/figure_data.hpp"
+#include "figures/figure_data.hpp"
 
 namespace repose {
 

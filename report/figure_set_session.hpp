@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "report/mpi_world.hpp"
-#include "report/plan_runs.hpp"
+#include "study/mpi_world.hpp"
+#include "study/plan_runs.hpp"
 
 namespace repose {
 

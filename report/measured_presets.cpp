@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "scene/json_reader.hpp"
-#include "report/json_numbers.hpp"
-#include "report/run_result.hpp"
+#include "results/json_numbers.hpp"
+#include "results/run_result.hpp"
 #include "version.hpp"
 
 namespace repose {

@@ -10,10 +10,10 @@
 #include <sstream>
 
 #include "io/atomic_file.hpp"
-#include "report/json_numbers.hpp"
+#include "results/json_numbers.hpp"
 #include "report/measured_presets.hpp"
-#include "report/plan_runs.hpp"
-#include "report/run_result.hpp"
+#include "study/plan_runs.hpp"
+#include "results/run_result.hpp"
 #include "version.hpp"
 
 namespace repose {

@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "report/figure_data.hpp"
-#include "report/figure_set.hpp"
-#include "report/point_plan.hpp"
-#include "report/repeat_scatter.hpp"
-#include "report/shortcut_bias.hpp"
+#include "figures/figure_data.hpp"
+#include "figures/figure_set.hpp"
+#include "study/point_plan.hpp"
+#include "figures/repeat_scatter.hpp"
+#include "figures/shortcut_bias.hpp"
 
 namespace repose {
 

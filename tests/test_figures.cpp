@@ -15,16 +15,16 @@
 #include "render/chart_file.hpp"
 #include "render/offscreen_canvas.hpp"
 #include "report/campaign_summary.hpp"
-#include "report/figure_data.hpp"
+#include "figures/figure_data.hpp"
 #include "report/figure_plot.hpp"
-#include "report/figure_set.hpp"
+#include "figures/figure_set.hpp"
 #include "report/measured_presets.hpp"
-#include "report/paper_data.hpp"
-#include "report/point_plan.hpp"
+#include "figures/paper_data.hpp"
+#include "study/point_plan.hpp"
 #include "report/report_document.hpp"
-#include "report/repeat_scatter.hpp"
+#include "figures/repeat_scatter.hpp"
 #include "report/report_writer.hpp"
-#include "report/shortcut_bias.hpp"
+#include "figures/shortcut_bias.hpp"
 
 using namespace repose;
 using Catch::Matchers::Contains;

@@ -177,7 +177,7 @@ TEST_CASE("a snapshot path that is not a regular file is refused without reading
 // ---- cached results ----------------------------------------------------------------------
 
 #include "scene/json_reader.hpp"
-#include "report/cached_result.hpp"
+#include "results/cached_result.hpp"
 
 // Cached results of the kept studies, copied into tests/fixtures/ (SOURCES.txt says whence):
 // slabs and half drums, resumed runs, from 18 builds, with the scene each was planned for.
@@ -267,7 +267,7 @@ TEST_CASE("a snapshot whose drum or grains cannot be a run's is refused, and a s
 
 // ---- result.json as its readers see it ---------------------------------------------------
 
-#include "report/run_result.hpp"
+#include "results/run_result.hpp"
 
 // Every result.json kept as a fixture (slabs, half drums, resumed runs, a run with windows, from
 // several builds) reads and writes back as the same document: the reader and the writer name
@@ -340,7 +340,7 @@ TEST_CASE("read_run_result reads a committed result.json's numbers, and refuses 
     CHECK_THAT(run_result_shape_problem(newer), Catch::Contains("newer than this build reads"));
 }
 
-#include "report/plan_runs.hpp"
+#include "study/plan_runs.hpp"
 
 // A run's core-seconds: its CPU seconds where every phase has them, else wall x threads.
 TEST_CASE("result_core_s counts CPU time where the record has it for every phase, else wall time x threads",

@@ -13,7 +13,7 @@
 #include "io/dir_lock.hpp"
 #include "io/out_dir_guard.hpp"
 #include "io/run_manifest.hpp"
-#include "report/run_result.hpp"
+#include "results/run_result.hpp"
 
 using namespace repose;
 namespace fs = std::filesystem;

@@ -218,7 +218,7 @@ TEST_CASE("the scene schema and the parser agree on every key, type, range and d
 
 // ---- figure sets -------------------------------------------------------------------------
 
-#include "report/figure_set.hpp"
+#include "figures/figure_set.hpp"
 
 namespace {
 

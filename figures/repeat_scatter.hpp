@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "report/figure_data.hpp"
-#include "report/figure_set.hpp"
-#include "report/point_plan.hpp"
+#include "figures/figure_data.hpp"
+#include "figures/figure_set.hpp"
+#include "study/point_plan.hpp"
 
 namespace repose {
 

@@ -9,7 +9,7 @@
 
 #include "engine/run_phases.hpp"
 #include "io/checkpoint.hpp"
-#include "report/run_result.hpp"
+#include "results/run_result.hpp"
 #include "scene/json_reader.hpp"
 
 namespace fs = std::filesystem;

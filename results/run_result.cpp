@@ -6,7 +6,7 @@
 
 #include <zlib.h>
 
-#include "report/json_numbers.hpp"
+#include "results/json_numbers.hpp"
 
 namespace repose {
 

@@ -4,10 +4,10 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "report/json_numbers.hpp"
+#include "results/json_numbers.hpp"
 #include "report/report_document.hpp"
-#include "report/run_result.hpp"
-#include "report/weighted_mean.hpp"
+#include "results/run_result.hpp"
+#include "figures/weighted_mean.hpp"
 #include "scene/scene_json.hpp"
 #include "scene/json_reader.hpp"
 

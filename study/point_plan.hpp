@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "scene/scene.hpp"
-#include "report/figure_set.hpp"
+#include "figures/figure_set.hpp"
 
 namespace repose {
 

@@ -6,11 +6,11 @@
 #include <string>
 #include <vector>
 
-#include "report/figure_data.hpp"
-#include "report/mpi_world.hpp"
-#include "report/point_plan.hpp"
-#include "report/point_runner.hpp"
-#include "report/run_result.hpp"
+#include "figures/figure_data.hpp"
+#include "study/mpi_world.hpp"
+#include "study/point_plan.hpp"
+#include "study/point_runner.hpp"
+#include "results/run_result.hpp"
 
 namespace repose {
 

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <vector>
 
-#include "report/run_result.hpp"
+#include "results/run_result.hpp"
 
 namespace repose {
 

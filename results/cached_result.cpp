@@ -5,7 +5,7 @@
 
 #include "scene/json_reader.hpp"
 #include "scene/scene_json.hpp"
-#include "report/run_result.hpp"
+#include "results/run_result.hpp"
 
 namespace repose {
 

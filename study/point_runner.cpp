@@ -1,6 +1,6 @@
 #include "point_runner.hpp"
 
-#include "report/cached_result.hpp"
+#include "results/cached_result.hpp"
 
 #include <fcntl.h>
 #include <sched.h>

@@ -11,8 +11,8 @@
 #include <cstdio>
 
 #include "analysis/curve_fits.hpp"
-#include "report/figure_data.hpp"
-#include "report/paper_data.hpp"
+#include "figures/figure_data.hpp"
+#include "figures/paper_data.hpp"
 
 namespace repose {
 

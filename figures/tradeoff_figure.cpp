@@ -14,9 +14,9 @@
 
 #include "scene/json_reader.hpp"
 #include "scene/scene_json.hpp"
-#include "report/figure_data.hpp"
-#include "report/json_numbers.hpp"
-#include "report/run_result.hpp"
+#include "figures/figure_data.hpp"
+#include "results/json_numbers.hpp"
+#include "results/run_result.hpp"
 
 namespace repose {
 

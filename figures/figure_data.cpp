@@ -8,15 +8,15 @@
 #include "analysis/curve_fits.hpp"
 #include "analysis/profile_fit.hpp"
 #include "analysis/theory.hpp"
-#include "report/repeat_scatter.hpp"
+#include "figures/repeat_scatter.hpp"
 #include "scene/json_reader.hpp"
 #include "scene/scene_json.hpp"
-#include "report/json_numbers.hpp"
-#include "report/run_result.hpp"
+#include "results/json_numbers.hpp"
+#include "results/run_result.hpp"
 #include "analysis/anchored_profile_fit.hpp"
-#include "report/paper_data.hpp"
-#include "report/shortcut_bias.hpp"
-#include "report/weighted_mean.hpp"
+#include "figures/paper_data.hpp"
+#include "figures/shortcut_bias.hpp"
+#include "figures/weighted_mean.hpp"
 
 namespace repose {
 

@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "analysis/curve_fits.hpp"
-#include "report/figure_set.hpp"
-#include "report/point_plan.hpp"
-#include "report/run_result.hpp"
+#include "figures/figure_set.hpp"
+#include "study/point_plan.hpp"
+#include "results/run_result.hpp"
 
 namespace repose {
 
