@@ -114,7 +114,7 @@ configure_file(figures/paper_data_embedded.cpp.in ${CMAKE_BINARY_DIR}/generated/
 # report_data: a set's parsing, its plan and its figures' numbers (no VTK, no processes),
 # so that the set's fuzz target builds without the renderer.
 add_library(repose_report_data STATIC
-  figures/figure_set.cpp study/point_plan.cpp figures/paper_data.cpp ${CMAKE_BINARY_DIR}/generated/paper_data_embedded.cpp
+  figures/figure_set.cpp figures/figure_plan.cpp study/point_plan.cpp figures/paper_data.cpp ${CMAKE_BINARY_DIR}/generated/paper_data_embedded.cpp
   figures/figure_data.cpp figures/tradeoff_figure.cpp figures/shortcut_bias.cpp figures/repeat_scatter.cpp figures/paper_fits.cpp report/measured_presets.cpp results/cached_result.cpp results/run_result.cpp)
 target_include_directories(repose_report_data PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(repose_report_data PUBLIC repose_analysis repose_scene repose_engine ZLIB::ZLIB)

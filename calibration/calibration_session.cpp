@@ -10,7 +10,6 @@
 
 #include "calibration/calibration_report.hpp"
 #include "render/offscreen_canvas.hpp"
-#include "figures/figure_set.hpp"
 #include "study/plan_runs.hpp"
 #include "study/point_plan.hpp"
 #include "results/run_result.hpp"
@@ -27,12 +26,11 @@ std::string sweep_name(std::size_t evaluation, std::size_t group) {
     return "e" + std::to_string(evaluation) + "_c" + std::to_string(group);
 }
 
-// A figure set in code: one sweep (one point) per evaluation and condition group.
-FigureSet batch_set(const CalibrationSpec& spec, const std::vector<std::vector<double>>& batch,
-                    std::size_t first_index) {
-    FigureSet set;
+// A study in code: one sweep (one point) per evaluation and condition group.
+StudySpec batch_study(const CalibrationSpec& spec, const std::vector<std::vector<double>>& batch,
+                      std::size_t first_index) {
+    StudySpec set;
     set.name = spec.name;
-    set.source = spec.source;
     set.base = spec.base;
     for (std::size_t k = 0; k < batch.size(); ++k)
         for (std::size_t g = 0; g < spec.groups.size(); ++g) {
@@ -51,7 +49,7 @@ FigureSet batch_set(const CalibrationSpec& spec, const std::vector<std::vector<d
 double bed_core_s(const std::string& dir) {
     try {
         std::ifstream in(dir + "/result.json");
-        return result_wall_s(nlohmann::json::parse(in));
+        return result_wall_s(read_run_result(nlohmann::json::parse(in)));
     } catch (const std::exception&) {
         return 0;
     }
@@ -68,8 +66,7 @@ CalibrationOutcome run_calibration(const CalibrationSpec& spec, ResponseSurfaceS
         const auto batch = search.propose();
         if (batch.empty()) break;
         const std::size_t first = search.history().size();
-        const FigureSet set = batch_set(spec, batch, first);
-        const Plan plan = plan_points(set, o.revision);
+        const Plan plan = plan_study(batch_study(spec, batch, first), o.revision);
         const PlanJobs jobs = plan_jobs(plan, o.cache_dir);
         std::map<std::string, std::size_t> point_of_sweep;
         for (std::size_t i = 0; i < plan.points.size(); ++i)
@@ -139,7 +136,7 @@ CalibrationOutcome run_calibration(const CalibrationSpec& spec, ResponseSurfaceS
                 rec.point_keys.push_back(p.key);
                 rec.point_dirs.push_back(po.dir);
                 rec.status.push_back(po.ok ? (po.cached ? "cached" : "ran") : "failed: " + po.message);
-                const RunResult result = po.ok ? read_run_result(po.result) : RunResult{};
+                const RunResult& result = po.result;
                 rec.not_dynamic.push_back(po.ok && !result.has_dynamic_angle() ? result.regime_text() : "");
                 rec.models.push_back(p.scene.drum.periodic_axis ? "periodic slab"
                                      : p.scene.drum.mirror_axis ? "half drum"

@@ -19,42 +19,32 @@ const std::vector<TargetQuantity>& target_quantities() {
          "deg",
          "the dynamic angle of repose in the middle of the drum (a periodic slab's is Theta_inf)",
          {"theta_middle"},
-         [](const nlohmann::json& r) { return of(read_run_result(r).theta_middle_deg); }},
+         [](const RunResult& r) { return of(r.theta_middle_deg); }},
         {"theta_endcap_deg",
          "deg",
          "the angle in the slice at the end cap",
          {"theta_endcap"},
-         [](const nlohmann::json& r) { return of(read_run_result(r).theta_endcap_deg); }},
+         [](const RunResult& r) { return of(r.theta_endcap_deg); }},
         {"delta_theta_deg",
          "deg",
          "Delta Theta of the fitted profile Theta(z)",
          {"profile"},
-         [](const nlohmann::json& r) {
-             const RunResult rr = read_run_result(r);
-             return fitted(rr, rr.fit.delta_theta_deg);
-         }},
+         [](const RunResult& rr) { return fitted(rr, rr.fit.delta_theta_deg); }},
         {"theta_inf_deg",
          "deg",
          "Theta_inf of the fitted profile",
          {"profile"},
-         [](const nlohmann::json& r) {
-             const RunResult rr = read_run_result(r);
-             return fitted(rr, rr.fit.theta_inf_deg);
-         }},
+         [](const RunResult& rr) { return fitted(rr, rr.fit.theta_inf_deg); }},
         {"zeta_m",
          "m",
          "the decay length zeta of the fitted profile",
          {"profile"},
-         [](const nlohmann::json& r) {
-             const RunResult rr = read_run_result(r);
-             return fitted(rr, rr.fit.zeta_m);
-         }},
+         [](const RunResult& rr) { return fitted(rr, rr.fit.zeta_m); }},
         {"zeta_over_r",
          "",
          "zeta / R",
          {"profile"},
-         [](const nlohmann::json& r) {
-             const RunResult rr = read_run_result(r);
+         [](const RunResult& rr) {
              const Measured z = fitted(rr, rr.fit.zeta_m);
              return Measured{rr.fit.zeta_over_r, z.error / rr.drum_radius_m};
          }},

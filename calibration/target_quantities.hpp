@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "calibration/response_surface_search.hpp"
+#include "results/run_result.hpp"
 
 namespace repose {
 
@@ -16,8 +17,8 @@ struct TargetQuantity {
     const char* unit;
     const char* description;
     std::vector<const char*> needs;  // analysis.needs entries
-    // value and error out of a run's result.json (not ok: the run did not measure it)
-    Measured (*read)(const nlohmann::json& result);
+    // value and error out of a run's result (not ok: the run did not measure it)
+    Measured (*read)(const RunResult& result);
 };
 
 const std::vector<TargetQuantity>& target_quantities();

@@ -17,6 +17,7 @@
 #include "figures/paper_data.hpp"
 #include "figures/shortcut_bias.hpp"
 #include "figures/weighted_mean.hpp"
+#include "figures/figure_plan.hpp"
 
 namespace repose {
 
@@ -445,7 +446,7 @@ std::pair<double, double> anchored_zeta_m(const RunResult& half_drum, const RunR
 }
 
 nlohmann::json point_values(const PlannedPoint& point, const PointOutcome& o) {
-    const RunResult r = read_run_result(o.result);  // absent when the run failed: its numbers come out null
+    const RunResult& r = o.result;  // absent when the run failed: its numbers come out null
     nlohmann::json v = {
         {"key", point.key}, {"label", point.label},    {"sweeps", point.sweeps},      {"parameters", point.parameters},
         {"ok", o.ok},       {"scene", point.resolved}, {"shared_bed", point.bed >= 0}};
@@ -522,7 +523,7 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
     if (f.kind == FigureKind::tradeoff) return tradeoff_figure(f, plan, outcomes);
     if (f.kind == FigureKind::images) {
         for (auto i : good) {
-            for (const ResultRender& rr : read_run_result(outcomes[i].result).renders) {
+            for (const ResultRender& rr : outcomes[i].result.renders) {
                 if (std::find(f.views.begin(), f.views.end(), rr.view) == f.views.end()) continue;
                 for (const std::string& file : rr.files)
                     if (file.size() > 4 && file.compare(file.size() - 4, 4, ".png") == 0 &&
@@ -538,7 +539,7 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
     if (f.kind == FigureKind::profiles) {
         int c = 0;
         for (auto i : good) {
-            const RunResult r = read_run_result(outcomes[i].result);
+            const RunResult& r = outcomes[i].result;
             if (!r.has_profile) {
                 d.notes.push_back(plan.points[i].label + ": no Theta(z) profile in its result");
                 continue;
@@ -576,7 +577,7 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
         FigureSeries middle{"simulation: middle", "simulation", {}, {}, {}, false, kMiddle};
         for (auto i : good) {
             const double x = x_of(f.kind, plan.points[i]);
-            const RunResult r = read_run_result(outcomes[i].result);
+            const RunResult& r = outcomes[i].result;
             const ValueErr e = value_of(r.theta_endcap_deg), m = value_of(r.theta_middle_deg);
             const bool fit_ok = r.has_dynamic_angle();
             // A point stands for what its scene asks to measure: a shortened half drum run for
@@ -607,7 +608,7 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
                               "\"'s slab of the same physics (its chi^2 + 1 interval, the anchor's error added)");
         for (auto i : good) {
             const PlannedPoint& p = plan.points[i];
-            const RunResult result = read_run_result(outcomes[i].result);
+            const RunResult& result = outcomes[i].result;
             std::string why;
             ValueErr z{NAN, NAN};
             if (f.theta_inf_from.empty()) {
@@ -620,8 +621,7 @@ FigureData figure_data(const FigureSpec& f, const Plan& plan, const std::vector<
                     why = "its slab (" + plan.points[std::size_t(j)].label +
                           (outcomes[std::size_t(j)].pending ? ") has not finished yet" : ") failed");
                 else
-                    z = anchored_zeta(result, read_run_result(outcomes[std::size_t(j)].result),
-                                      plan.points[std::size_t(j)].label, &why);
+                    z = anchored_zeta(result, outcomes[std::size_t(j)].result, plan.points[std::size_t(j)].label, &why);
             }
             if (!std::isfinite(z.value)) {
                 d.notes.push_back(p.label + ": zeta not drawn: " + why);

@@ -12,19 +12,9 @@
 #include "figures/figure_set.hpp"
 #include "study/point_plan.hpp"
 #include "results/run_result.hpp"
+#include "study/point_outcome.hpp"
 
 namespace repose {
-
-struct PointOutcome {
-    bool ok = false;
-    bool cached = false;      // the result was in the cache before this session
-    bool pending = false;     // not finished yet (a report --so-far): not drawn, not failed
-    bool not_needed = false;  // a settled bed whose points were all done: not settled (again)
-    std::string message;      // why it failed; how far a pending run is
-    double wall_s = 0;        // wall seconds of the run that made the result
-    nlohmann::json result;    // the run's result.json (null when it failed)
-    std::string dir;          // where the run lies (its renders, its log)
-};
 
 struct FigureSeries {
     std::string name;               // legend entry

@@ -23,14 +23,9 @@
 #include <utility>
 #include <vector>
 
-namespace repose {
+#include "study/point_plan.hpp"
 
-struct SweepSpec {
-    std::string name;
-    nlohmann::json set = nlohmann::json::object();  // "key.path" -> value, for this sweep's points
-    std::vector<std::pair<std::string, std::vector<nlohmann::json>>> vary;  // "key.path" -> values
-    bool zip = false;  // "combine": "zip" pairs the lists element by element; "product" (default) crosses them
-};
+namespace repose {
 
 enum class FigureKind {
     theta_omega,
@@ -103,12 +98,10 @@ struct RepeatSpec {
     std::vector<std::string> sweeps;  // the sweeps whose points are the seeds
 };
 
-struct FigureSet {
-    std::string name;
-    std::string source;   // the file it was read from ("" when built in code)
-    nlohmann::json base;  // the base scene document
-    nlohmann::json set = nlohmann::json::object();
-    std::vector<SweepSpec> sweeps;
+// A figure set is a study (its base scene, overrides and sweeps: what runs) and the figures,
+// shortcuts and repeats drawn from its points.
+struct FigureSet : StudySpec {
+    std::string source;  // the file it was read from ("" when built in code)
     std::vector<FigureSpec> figures;
     std::vector<ShortcutSpec> shortcuts;
     std::vector<RepeatSpec> repeats;

@@ -7,6 +7,7 @@
 #include "results/run_result.hpp"
 #include "figures/weighted_mean.hpp"
 #include "scene/json_reader.hpp"
+#include "figures/figure_plan.hpp"
 
 namespace repose {
 
@@ -69,7 +70,7 @@ std::vector<RepeatScatter> repeat_scatters(const FigureSet& set, const Plan& pla
             if (!o.ok) {
                 run.state = o.pending ? "not finished yet: " + o.message : "failed: " + o.message;
             } else {
-                const RunResult result = read_run_result(o.result);
+                const RunResult& result = o.result;
                 const ResultEstimate e = result.quantity(spec.quantity);
                 run.value = e.value, run.err = e.err;
                 if (!std::isfinite(e.value) || !std::isfinite(e.err) || e.err <= 0)

@@ -10,6 +10,7 @@
 #include "figures/weighted_mean.hpp"
 #include "scene/scene_json.hpp"
 #include "scene/json_reader.hpp"
+#include "figures/figure_plan.hpp"
 
 namespace repose {
 
@@ -181,16 +182,16 @@ PairBias pair_bias(const ShortcutSpec& s, const Plan& plan, const std::vector<Po
     PairBias b;
     b.shortcut_label = plan.points[i].label;
     std::string why = unusable(outcomes[i]);
-    nlohmann::json reference_doc;
+    RunResult reference;
     if (j != std::size_t(-1)) {
         b.reference_label = plan.points[j].label;
         if (why.empty()) why = unusable(outcomes[j]).empty() ? "" : "its reference " + unusable(outcomes[j]);
-        reference_doc = outcomes[j].result;
+        reference = outcomes[j].result;
     } else {
         b.reference_label = s.reference_result;
         try {
-            reference_doc = read_json_file(s.reference_result);
-        } catch (const ConfigError& e) {
+            reference = read_run_result(read_json_file(s.reference_result));
+        } catch (const std::exception& e) {
             if (why.empty()) why = std::string("its reference result: ") + e.what();
         }
     }
@@ -208,10 +209,10 @@ PairBias pair_bias(const ShortcutSpec& s, const Plan& plan, const std::vector<Po
         else if (!unusable(outcomes[ra]).empty())
             why = "its reference's anchor " + unusable(outcomes[ra]);
         else
-            slab = read_run_result(outcomes[a].result), reference_slab = read_run_result(outcomes[ra].result);
+            slab = outcomes[a].result, reference_slab = outcomes[ra].result;
     }
     if (why.empty()) {
-        const RunResult with = read_run_result(outcomes[i].result), without = read_run_result(reference_doc);
+        const RunResult &with = outcomes[i].result, &without = reference;
         const Measured m = quantity_of(with, s.quantity, anchored ? &slab : nullptr, slab_label);
         const Measured r = quantity_of(without, reference_quantity,
                                        anchored && reference_quantity == "zeta_anchored" ? &reference_slab : nullptr,

@@ -17,6 +17,7 @@
 #include "figures/figure_data.hpp"
 #include "results/json_numbers.hpp"
 #include "results/run_result.hpp"
+#include "figures/figure_plan.hpp"
 
 namespace repose {
 
@@ -27,8 +28,8 @@ struct Measured {
 };
 
 // A run's result.json or a window's angles.json (the same keys, through read_run_result).
-Measured quantity_of(const nlohmann::json& document, const std::string& q) {
-    const ResultEstimate e = read_run_result(document).quantity(q);
+Measured quantity_of(const RunResult& r, const std::string& q) {
+    const ResultEstimate e = r.quantity(q);
     return {e.value, e.err};
 }
 
@@ -41,10 +42,7 @@ const char* quantity_title(const std::string& q) {
 
 // The particle-steps a run cost: its grains times the steps it took (a shared settled bed's
 // steps are the bed's, not the point's).
-double cost_of(const nlohmann::json& document) {
-    const RunResult r = read_run_result(document);
-    return r.particles_number() * r.steps_number();
-}
+double cost_of(const RunResult& r) { return r.particles_number() * r.steps_number(); }
 
 constexpr std::array<double, 3> kColours[] = {{0.12, 0.35, 0.75}, {0.80, 0.20, 0.12}, {0.15, 0.60, 0.25},
                                               {0.55, 0.25, 0.65}, {0.90, 0.55, 0.05}, {0.30, 0.30, 0.30},
@@ -61,7 +59,8 @@ struct Group {
     std::string name;  // sweep name (averaged) or point label
     std::string knob;  // the series it is drawn in
     std::vector<std::size_t> points;
-    nlohmann::json kept;  // an entry measured outside the set (kept_results); null otherwise
+    nlohmann::json kept;    // an entry measured outside the set (kept_results); null otherwise
+    RunResult kept_result;  // the same, read
     std::string kept_path;
     Measured value;
     double cost = NAN;
@@ -96,10 +95,10 @@ Measured combine_runs(const std::vector<Measured>& runs) {
     return {mean, with_err ? std::max(std::sqrt(err_sq) / double(with_err), scatter) : scatter};
 }
 
-void summarise(Group& g, const std::string& quantity, const std::vector<const nlohmann::json*>& results) {
+void summarise(Group& g, const std::string& quantity, const std::vector<const RunResult*>& results) {
     double cost = 0;
     std::vector<Measured> runs;
-    for (const nlohmann::json* result : results) {
+    for (const RunResult* result : results) {
         cost += cost_of(*result);
         const Measured m = quantity_of(*result, quantity);
         if (std::isfinite(m.value)) runs.push_back(m);
@@ -110,7 +109,7 @@ void summarise(Group& g, const std::string& quantity, const std::vector<const nl
 }
 
 void summarise(Group& g, const std::string& quantity, const std::vector<PointOutcome>& outcomes) {
-    std::vector<const nlohmann::json*> results;
+    std::vector<const RunResult*> results;
     for (std::size_t i : g.points) results.push_back(&outcomes[i].result);
     summarise(g, quantity, results);
 }
@@ -222,7 +221,8 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
             return d;
         }
         ref.name = f.reference_result;
-        summarise(ref, f.quantity, std::vector<const nlohmann::json*>{&kept});
+        ref.kept_result = read_run_result(kept);
+        summarise(ref, f.quantity, std::vector<const RunResult*>{&ref.kept_result});
         d.notes.push_back("reference: the kept run " + f.reference_result + " (revision " +
                           kept.value("git_revision", "?") + ", scene hash " + kept.value("scene_hash", "?") + ")");
     } else {
@@ -290,6 +290,7 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
                 continue;
             }
             Group g{knob + ": " + kept_label(r, path), knob, {}};
+            g.kept_result = read_run_result(r);
             g.kept = std::move(r);
             g.kept_path = path;
             groups.push_back(std::move(g));
@@ -320,7 +321,7 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
     };
     for (Group& g : groups) {
         if (!g.kept.is_null())
-            summarise(g, f.quantity, std::vector<const nlohmann::json*>{&g.kept});
+            summarise(g, f.quantity, std::vector<const RunResult*>{&g.kept_result});
         else
             summarise(g, f.quantity, outcomes);
         nlohmann::json row = {{"point", f.average_each_sweep && g.kept.is_null()
@@ -373,7 +374,7 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
         ref_row["particle_steps"] = ref.cost;
         ref_row["reference_result"] = f.reference_result;
         ref_row["runs"] = 1;
-        const nlohmann::json kept_scene = read_run_result(kept).scene;
+        const nlohmann::json& kept_scene = ref.kept_result.scene;
         const nlohmann::json* preset = find_path(kept_scene, "preset");
         const nlohmann::json* boundary = find_path(kept_scene, "drum.axial_boundary");
         ref_row["preset"] = preset ? *preset : nlohmann::json(nullptr);

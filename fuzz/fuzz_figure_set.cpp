@@ -9,6 +9,7 @@
 #include "figures/figure_data.hpp"
 #include "figures/figure_set.hpp"
 #include "study/point_plan.hpp"
+#include "figures/figure_plan.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const std::string text(reinterpret_cast<const char*>(data), size);

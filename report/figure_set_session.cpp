@@ -25,6 +25,7 @@
 #include "scene/json_reader.hpp"
 #include "scene/scene_json.hpp"
 #include "version.hpp"
+#include "figures/figure_plan.hpp"
 
 namespace fs = std::filesystem;
 

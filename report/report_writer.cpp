@@ -54,7 +54,7 @@ Row row_of(const nlohmann::json& v, const PointOutcome& o) {
     w.particles = number_at(v, {"particles"});
     w.steps = number_at(v, {"steps"});
     w.wall_s = o.wall_s;
-    w.core_s = result_core_s(read_run_result(o.result));
+    w.core_s = result_core_s(o.result);
     const nlohmann::json& st = v["settings"];
     w.k_n = number_at(st, {"stiffness_n_m"});
     w.dt_over_tc = number_at(st, {"dt_over_contact_time"});
@@ -226,7 +226,7 @@ nlohmann::json report_values(const ReportInput& in) {
     for (std::size_t i = 0; i < plan.points.size(); ++i) {
         const PointOutcome& o = in.points[i];
         points.push_back(point_values(plan.points[i], o));
-        const RunResult r = read_run_result(o.result);
+        const RunResult& r = o.result;
         cost_points.push_back({{"key", plan.points[i].key},
                                {"label", plan.points[i].label},
                                {"cached", o.cached},

@@ -110,7 +110,7 @@ double result_core_s(const RunResult& r) {
     return wall > 0 ? wall : NAN;
 }
 
-double result_wall_s(const nlohmann::json& r) { return wall_of(read_run_result(r)); }
+double result_wall_s(const RunResult& r) { return wall_of(r); }
 
 MeasuredCost measured_cost(const std::vector<const RunJob*>& jobs) {
     MeasuredCost m;
@@ -225,7 +225,7 @@ PlanOutcomes outcomes_so_far(const Plan& plan, const PlanJobs& pj) {
         po.dir = pj.jobs[k].dir;
         if (o.status == JobOutcome::cached && k >= pj.bed_jobs) {
             try {
-                po.result = read_json_file(po.dir + "/result.json");
+                po.result = read_run_result(read_json_file(po.dir + "/result.json"));
                 po.ok = po.cached = true;
                 po.wall_s = result_wall_s(po.result);
             } catch (const std::exception& e) {
@@ -373,8 +373,8 @@ PlanOutcomes run_plan(const PlanJobs& pj, const RunnerOptions& ro, const MpiWorl
             po.not_needed = status == JobOutcome::not_needed;
             po.message = status == JobOutcome::failed ? e["message"].get<std::string>() : status_name(status);
             po.dir = jobs[k].dir;
-            po.result = e["result"];
-            po.wall_s = po.result.is_object() ? result_wall_s(po.result) : e["wall_s"].get<double>();
+            po.result = read_run_result(e["result"]);
+            po.wall_s = po.result.present ? result_wall_s(po.result) : e["wall_s"].get<double>();
             if (status == JobOutcome::interrupted || status == JobOutcome::not_run) ++out.unfinished;
             (k < bed_jobs ? out.beds[k] : out.points[k - bed_jobs]) = std::move(po);
         }

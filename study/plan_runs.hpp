@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "figures/figure_data.hpp"
+#include "study/point_outcome.hpp"
 #include "study/mpi_world.hpp"
 #include "study/point_plan.hpp"
 #include "study/point_runner.hpp"
@@ -71,7 +71,7 @@ PlanOutcomes run_plan(const PlanJobs& jobs, const RunnerOptions& options, const 
 PlanOutcomes outcomes_so_far(const Plan& plan, const PlanJobs& jobs);
 
 // Wall seconds a result's own cost record says its run took (all phases).
-double result_wall_s(const nlohmann::json& result);
+double result_wall_s(const RunResult& result);
 
 // What the finished runs among `jobs` cost by their own records: core-seconds and
 // particle-steps (grains times steps). A run's core-seconds are its process's CPU seconds,

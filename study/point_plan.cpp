@@ -81,20 +81,27 @@ nlohmann::json scene_value(const PlannedPoint& point, const std::string& path) {
     return value ? *value : nlohmann::json(nullptr);
 }
 
-std::vector<std::size_t> figure_points(const FigureSpec& figure, const Plan& plan) {
+std::vector<std::size_t> select_points(const std::vector<std::string>& sweeps, const nlohmann::json& at,
+                                       const Plan& plan) {
     std::vector<std::size_t> out;
     for (std::size_t i = 0; i < plan.points.size(); ++i) {
         const PlannedPoint& p = plan.points[i];
-        bool in = figure.sweeps.empty();
-        for (const auto& s : figure.sweeps) in = in || std::count(p.sweeps.begin(), p.sweeps.end(), s) > 0;
-        for (auto it = figure.at.begin(); in && it != figure.at.end(); ++it)
+        bool in = sweeps.empty();
+        for (const auto& s : sweeps) in = in || std::count(p.sweeps.begin(), p.sweeps.end(), s) > 0;
+        for (auto it = at.begin(); in && it != at.end(); ++it)
             in = json_values_match(scene_value(p, it.key()), it.value());
         if (in) out.push_back(i);
     }
     return out;
 }
 
-Plan plan_points(const FigureSet& set, const std::string& revision, bool check_fill) {
+void reparse_point(PlannedPoint& p, const std::string& where) {
+    p.scene = parse_point(p.document, where);
+    p.resolved = scene_to_json(p.scene);
+}
+
+Plan plan_study(const StudySpec& set, const std::string& revision, bool check_fill,
+                const std::function<void(Plan&)>& amend) {
     // What a figure set's point keeps unless the set asks for more: no snapshot files, no
     // renders, no settled bed of its own (the shared bed is a run of its own).
     nlohmann::json base = set.base;
@@ -165,26 +172,7 @@ Plan plan_points(const FigureSet& set, const std::string& revision, bool check_f
         }
     }
 
-    // Images: the chosen points render the asked views of their last snapshot.
-    for (const FigureSpec& f : set.figures) {
-        if (f.kind != FigureKind::images) continue;
-        for (std::size_t i : figure_points(f, plan)) {
-            PlannedPoint& p = plan.points[i];
-            nlohmann::json renders = p.document["output"].value("renders", nlohmann::json::array());
-            for (const auto& view : f.views) {
-                bool have = false;
-                for (const auto& r : renders) have = have || r.value("view", "") == view;
-                if (!have)
-                    renders.push_back({{"view", view},
-                                       {"images", "last"},
-                                       {"width_px", set.image_width_px},
-                                       {"height_px", set.image_height_px}});
-            }
-            p.document["output"]["renders"] = renders;
-            p.scene = parse_point(p.document, "figure \"" + f.id + "\" images of " + p.label);
-            p.resolved = scene_to_json(p.scene);
-        }
-    }
+    if (amend) amend(plan);
 
     // Keys, shared beds, and one point per key (two sweeps may ask for the same scene).
     std::map<std::string, std::size_t> by_key, bed_by_key;

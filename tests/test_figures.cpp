@@ -25,6 +25,7 @@
 #include "figures/repeat_scatter.hpp"
 #include "report/report_writer.hpp"
 #include "figures/shortcut_bias.hpp"
+#include "figures/figure_plan.hpp"
 
 using namespace repose;
 using Catch::Matchers::Contains;
@@ -57,6 +58,27 @@ std::string error_of(const nlohmann::json& doc) {
 }
 
 // A result.json as the angle meter writes it, with chosen angles and zeta.
+// Outcomes written as result.json documents (as a run writes them, and edited here key by
+// key), handed to the figures typed: each document read once, as the plan reads a result.
+struct JsonOutcome {
+    bool ok = false, cached = false, pending = false, not_needed = false;
+    std::string message;
+    double wall_s = 0;
+    nlohmann::json result;
+    std::string dir;
+    operator PointOutcome() const {
+        return {ok, cached, pending, not_needed, message, wall_s, read_run_result(result), dir};
+    }
+};
+struct Outcomes : std::vector<JsonOutcome> {
+    using std::vector<JsonOutcome>::vector;
+    operator std::vector<PointOutcome>() const {
+        std::vector<PointOutcome> typed;
+        for (const JsonOutcome& o : *this) typed.push_back(o);
+        return typed;
+    }
+};
+
 nlohmann::json result_with(double endcap, double middle, double err, double zeta_m = NAN, double zeta_err_m = NAN) {
     nlohmann::json fit = {{"ok", std::isfinite(zeta_m)}};
     if (std::isfinite(zeta_m))
@@ -175,7 +197,7 @@ TEST_CASE("figure set: bad sets are refused with the key, before any run", "[uni
 TEST_CASE("figure data: the quadratic fit of Theta(Omega) recovers a known law", "[unit][figures]") {
     const FigureSet fs = parse(tiny_set({{{"name", "a"}, {"vary", {{"drum.omega_rpm", {10, 20, 30, 40, 50}}}}}}, kFit));
     const Plan plan = plan_points(fs, "r");
-    std::vector<PointOutcome> out(plan.points.size());
+    Outcomes out(plan.points.size());
     for (std::size_t i = 0; i < out.size(); ++i) {
         const double w = plan.points[i].scene.drum.omega_rpm;
         out[i].ok = true;
@@ -213,7 +235,7 @@ TEST_CASE("figure data: a point stands only for the angles its scene asks for", 
     const FigureSet fs = parse(tiny_set(sweeps, {{{"kind", "theta_omega"}, {"sweep", {"middle", "caps"}}}}));
     const Plan plan = plan_points(fs, "r");
     REQUIRE(plan.points.size() == 6);
-    std::vector<PointOutcome> out(plan.points.size());
+    Outcomes out(plan.points.size());
     for (std::size_t i = 0; i < out.size(); ++i) {
         out[i].ok = true;
         // Every point's result holds both angles; the slab's end cap and the half drum's
@@ -242,7 +264,7 @@ TEST_CASE("figure data: arctan fit of Theta(d) and zeta/R per radius with the pi
     doc["set"] = {{"drum.length_m", 0.02}};
     const FigureSet fs = parse(doc);
     const Plan plan = plan_points(fs, "r");
-    std::vector<PointOutcome> out(plan.points.size());
+    Outcomes out(plan.points.size());
     const std::vector<double> law = {0.25, 3.0, 0.12};  // zeta/R = 0.25 + 3 max(0, d/R - 0.12)
     for (std::size_t i = 0; i < out.size(); ++i) {
         const double dmm = 1000 * plan.points[i].scene.grains.diameter_m, r = plan.points[i].scene.drum.radius_m;
@@ -277,7 +299,7 @@ TEST_CASE("figure data: the paper's fits refitted on its own points, beside repo
     doc["set"] = {{"drum.length_m", 0.02}};
     const FigureSet fs = parse(doc);
     const Plan plan = plan_points(fs, "r");
-    std::vector<PointOutcome> out(plan.points.size());
+    Outcomes out(plan.points.size());
     for (std::size_t i = 0; i < out.size(); ++i) {
         const double r = plan.points[i].scene.drum.radius_m;
         const double zr = zeta_piecewise_model(plan.points[i].scene.grains.diameter_m / r, {0.28, 3.13, 0.14});
@@ -314,7 +336,7 @@ TEST_CASE("figure data: Delta Theta as end cap minus middle, against the paper's
     const FigureSet fs = parse(tiny_set({{{"name", "a"}, {"vary", {{"grains.diameter_m", {0.002, 0.0025}}}}}},
                                         nlohmann::json::array({{{"kind", "theta_d"}, {"sweep", "a"}}})));
     const Plan plan = plan_points(fs, "r");
-    std::vector<PointOutcome> out(plan.points.size());
+    Outcomes out(plan.points.size());
     for (std::size_t i = 0; i < out.size(); ++i) {
         const bool small = plan.points[i].scene.grains.diameter_m < 0.00225;
         out[i].ok = true;
@@ -340,7 +362,7 @@ TEST_CASE("figure data: Rajchenbach's exponent on repose's end caps, the paper's
     const FigureSet fs = parse(tiny_set({{{"name", "a"}, {"vary", {{"drum.omega_rpm", {5, 10, 15, 20, 25, 30}}}}}},
                                         nlohmann::json::array({{{"kind", "theta_omega"}, {"sweep", "a"}}})));
     const Plan plan = plan_points(fs, "r");
-    std::vector<PointOutcome> out(plan.points.size());
+    Outcomes out(plan.points.size());
     for (std::size_t i = 0; i < out.size(); ++i) {
         const double w = plan.points[i].scene.drum.omega_rpm;
         out[i].ok = true;
@@ -362,7 +384,7 @@ TEST_CASE("figure data: Rajchenbach's exponent on repose's end caps, the paper's
         const FigureSet seeds = parse(tiny_set({{{"name", "a"}, {"vary", {{"seed", {1, 2, 3, 4, 5}}}}}},
                                                nlohmann::json::array({{{"kind", "theta_omega"}, {"sweep", "a"}}})));
         const Plan sp = plan_points(seeds, "r");
-        std::vector<PointOutcome> so(sp.points.size());
+        Outcomes so(sp.points.size());
         for (std::size_t i = 0; i < so.size(); ++i)
             so[i].ok = true, so[i].result = result_with(40 + 0.1 * double(i), 34 + 0.1 * double(i), 0.2);
         const FigureData sd = figure_data(seeds.figures[0], sp, so);
@@ -413,7 +435,7 @@ TEST_CASE("figure data: Rajchenbach's exponent on repose's end caps, the paper's
 
     // Angles that scatter about one level within their errors hold no threshold and no exponent:
     // the free fit is called degenerate and the report shows no values.
-    std::vector<PointOutcome> flat = out;
+    Outcomes flat = out;
     for (std::size_t i = 0; i < flat.size(); ++i) flat[i].result = result_with(i % 2 ? 35.05 : 34.95, 33, 0.3);
     const FigureData fd = figure_data(fs.figures[0], plan, flat);
     bool degenerate = false;
@@ -425,7 +447,7 @@ TEST_CASE("figure data: Rajchenbach's exponent on repose's end caps, the paper's
 TEST_CASE("figure data: a figure whose points all failed says so", "[unit][figures]") {
     const FigureSet fs = parse(tiny_set({{{"name", "a"}, {"vary", {{"drum.omega_rpm", {30, 40}}}}}}, kFit));
     const Plan plan = plan_points(fs, "r");
-    std::vector<PointOutcome> out(plan.points.size());
+    Outcomes out(plan.points.size());
     for (auto& o : out) o.message = "simulation stopped: grain 3 left the drum";
     const FigureData d = figure_data(fs.figures[0], plan, out);
     CHECK(d.empty);
@@ -444,7 +466,7 @@ TEST_CASE("figure data: a figure whose points all failed says so", "[unit][figur
 TEST_CASE("figure data: points not finished yet are left out, counted apart from failures", "[unit][figures]") {
     const FigureSet fs = parse(tiny_set({{{"name", "a"}, {"vary", {{"drum.omega_rpm", {30, 40, 50}}}}}}, kFit));
     const Plan plan = plan_points(fs, "r");
-    std::vector<PointOutcome> out(plan.points.size());
+    Outcomes out(plan.points.size());
     for (auto& o : out) o.pending = true, o.message = "not run yet";
     out[1].message = "checkpoint: measure 40 % (1.2 of 3 s)";
     const FigureData none = figure_data(fs.figures[0], plan, out);
@@ -455,10 +477,10 @@ TEST_CASE("figure data: points not finished yet are left out, counted apart from
     CHECK_THAT(none.notes[0], Contains("no point of this figure has finished yet"));
     // One finished, one failed, one pending: the finished point alone is drawn, the pending
     // one named with how far it is.
-    out[0] = PointOutcome{};
+    out[0] = JsonOutcome{};
     out[0].ok = true;
     out[0].result = result_with(40, 36, 0.5);
-    out[2] = PointOutcome{};
+    out[2] = JsonOutcome{};
     out[2].message = "simulation stopped";
     const FigureData some = figure_data(fs.figures[0], plan, out);
     CHECK_FALSE(some.empty);
@@ -511,7 +533,7 @@ TEST_CASE("shortcuts: the bias of a shortcut is measured from its two points and
     const FigureSet fs = parse(shortcut_set(kSoftShortcut));
     const Plan plan = plan_points(fs, "r");
     CHECK(check_figure_needs(fs, plan).empty());
-    std::vector<PointOutcome> out(plan.points.size());
+    Outcomes out(plan.points.size());
     for (auto& o : out) o.ok = true, o.result = result_with(30, 28, 0.2);
     out[point_of(plan, "soft", 40)].result = result_with(41.0, 30, 0.3);
     out[point_of(plan, "full", 40)].result = result_with(40.0, 30, 0.4);
@@ -532,7 +554,7 @@ TEST_CASE("shortcuts: the bias of a shortcut is measured from its two points and
     CHECK(j["reference"]["value"].get<double>() == Approx(40.0));
 
     // A reference not finished yet: no number, and the note says why.
-    out[point_of(plan, "full", 40)] = PointOutcome{};
+    out[point_of(plan, "full", 40)] = JsonOutcome{};
     out[point_of(plan, "full", 40)].pending = true;
     out[point_of(plan, "full", 40)].message = "not run yet";
     const auto pending = shortcut_biases(fs, plan, out);
@@ -541,7 +563,7 @@ TEST_CASE("shortcuts: the bias of a shortcut is measured from its two points and
     CHECK_THAT(shortcut_notes(fs.figures[1], plan, pending)[0], Contains("not measured yet"));
 
     // One shortcut whose reference is ill-defined: the number stands, with the caution beside it.
-    out[point_of(plan, "full", 40)] = PointOutcome{};
+    out[point_of(plan, "full", 40)] = JsonOutcome{};
     out[point_of(plan, "full", 40)].ok = true;
     out[point_of(plan, "full", 40)].result = result_with(40.0, 30, 0.4);
     out[point_of(plan, "full", 40)].result["regime"] = "ill-defined";
@@ -555,7 +577,7 @@ TEST_CASE("shortcuts: the bias of a shortcut is measured from its two points and
     nlohmann::json zeta = kSoftShortcut;
     zeta["quantity"] = "zeta";
     const FigureSet fz = parse(shortcut_set(zeta));
-    std::vector<PointOutcome> oz(plan.points.size());
+    Outcomes oz(plan.points.size());
     for (auto& o : oz) o.ok = true, o.result = result_with(30, 28, 0.2, 0.011, 0.001);
     oz[point_of(plan, "soft", 40)].result = result_with(30, 28, 0.2, 0.010, 0.0003);
     oz[point_of(plan, "full", 40)].result = result_with(30, 28, 0.2, 0.012, 0.0004);
@@ -570,7 +592,7 @@ TEST_CASE("shortcuts: the bias of a shortcut is measured from its two points and
     plateau["quantity"] = "theta_middle";
     plateau["reference_quantity"] = "theta_inf";
     const FigureSet fp = parse(shortcut_set(plateau));
-    std::vector<PointOutcome> op(plan.points.size());
+    Outcomes op(plan.points.size());
     for (auto& o : op) o.ok = true, o.result = result_with(40, 34.6, 0.3, 0.01, 0.001);
     op[point_of(plan, "soft", 40)].result = result_with(40, 33.8, 0.15);
     op[point_of(plan, "full", 40)].result["fit"]["theta_inf_deg"] = 34.1;
@@ -595,7 +617,7 @@ TEST_CASE("repeats: the seeds' scatter about their weighted mean tests the runs'
     const FigureSet fs = parse(doc);
     const Plan plan = plan_points(fs, "r");
     CHECK_NOTHROW(check_figure_needs(fs, plan));
-    std::vector<PointOutcome> out(plan.points.size());
+    Outcomes out(plan.points.size());
     const double values[] = {30.0, 30.4, 29.6};
     for (std::size_t i = 0, k = 0; i < plan.points.size(); ++i) {
         out[i].ok = true;
@@ -663,7 +685,7 @@ TEST_CASE("shortcuts: matched pairs give each pair's bias and their inverse-vari
     const FigureSet fs = parse(doc);
     const Plan plan = plan_points(fs, "r");
     CHECK(check_figure_needs(fs, plan).empty());
-    std::vector<PointOutcome> out(plan.points.size());
+    Outcomes out(plan.points.size());
     for (auto& o : out) o.ok = true;
     out[point_of(plan, "full", 30)].result = result_with(40, 30.0, 0.3);
     out[point_of(plan, "soft", 30)].result = result_with(40, 31.0, 0.4);
@@ -681,7 +703,7 @@ TEST_CASE("shortcuts: matched pairs give each pair's bias and their inverse-vari
     CHECK(j["pairs"].size() == 2);
     CHECK(j["pairs_measured"] == 2);
     // One pair not finished: the mean is the other's, and the label says so.
-    out[point_of(plan, "soft", 40)] = PointOutcome{};
+    out[point_of(plan, "soft", 40)] = JsonOutcome{};
     out[point_of(plan, "soft", 40)].pending = true;
     out[point_of(plan, "soft", 40)].message = "not run yet";
     const auto partial = shortcut_biases(fs, plan, out);
@@ -691,7 +713,7 @@ TEST_CASE("shortcuts: matched pairs give each pair's bias and their inverse-vari
 
     // A pair whose angle is not a dynamic angle of repose (regime "ill-defined", as at R/d = 5)
     // keeps its number and a caution, and stays out of the mean, as such points stay out of fits.
-    out[point_of(plan, "soft", 40)] = PointOutcome{};
+    out[point_of(plan, "soft", 40)] = JsonOutcome{};
     out[point_of(plan, "soft", 40)].ok = true;
     out[point_of(plan, "soft", 40)].result = result_with(40, 34.0, 0.3);
     out[point_of(plan, "soft", 40)].result["regime"] = "ill-defined";
@@ -946,7 +968,7 @@ TEST_CASE("tradeoff figure: errors against the reference and the Pareto front", 
     // costs more than the first and is no better: off the front.
     const std::map<double, std::pair<double, double>> by_rev = {
         {2, {40.0, 0.1}}, {0.1, {42.0, 0.5}}, {0.2, {42.5, 0.4}}, {0.4, {40.5, 0.2}}};
-    std::vector<PointOutcome> out(plan.points.size());
+    Outcomes out(plan.points.size());
     for (std::size_t i = 0; i < out.size(); ++i) {
         const double rev = plan.points[i].scene.phases.measure_rev;
         out[i].ok = true;
@@ -990,7 +1012,7 @@ TEST_CASE("report: the tradeoff figures side by side in one table, every quantit
     // middle: reference 40.0 +- 0.1; 0.1 rev 42.0 +- 0.5, 0.4 rev 40.5 +- 0.2. End caps 45 +- the same, +1 at 0.1 rev.
     const std::map<double, std::pair<double, double>> by_rev = {
         {2, {40.0, 0.1}}, {0.1, {42.0, 0.5}}, {0.4, {40.5, 0.2}}};
-    std::vector<PointOutcome> out(plan.points.size());
+    Outcomes out(plan.points.size());
     for (std::size_t i = 0; i < out.size(); ++i) {
         const double rev = plan.points[i].scene.phases.measure_rev;
         out[i].ok = true;
@@ -1028,7 +1050,7 @@ TEST_CASE("tradeoff figure against a kept reference run's result.json", "[unit][
     const FigureSet fs = parse(doc);
     const Plan plan = plan_points(fs, "r");
     REQUIRE(plan.points.size() == 3);
-    std::vector<PointOutcome> out(plan.points.size());
+    Outcomes out(plan.points.size());
     for (std::size_t i = 0; i < out.size(); ++i) {
         const double rev = plan.points[i].scene.phases.measure_rev;
         out[i].ok = true;
@@ -1119,7 +1141,7 @@ TEST_CASE("tradeoff figure averaged over seeds: means, their errors, and the pre
     const FigureSet fs = parse(doc);
     const Plan plan = plan_points(fs, "r");
     REQUIRE(plan.points.size() == 5);
-    std::vector<PointOutcome> out(plan.points.size());
+    Outcomes out(plan.points.size());
     for (std::size_t i = 0; i < out.size(); ++i) {
         const Scene& s = plan.points[i].scene;
         const bool ref = s.phases.measure_rev == 2;
@@ -1175,7 +1197,7 @@ TEST_CASE("tradeoff figure averaged over seeds: a run that knows little counts f
     const Plan plan = plan_points(fs, "r");
     REQUIRE(plan.points.size() == 5);
     const double value[] = {5.62, 4.66, 5.96}, err[] = {0.90, 0.96, 28.68};
-    std::vector<PointOutcome> out(plan.points.size());
+    Outcomes out(plan.points.size());
     for (std::size_t i = 0; i < out.size(); ++i) {
         const Scene& s = plan.points[i].scene;
         const bool ref = s.phases.measure_rev == 2;
@@ -1265,7 +1287,7 @@ TEST_CASE("figure data: each point compared with the paper's at the same x, in s
         *err = 0;
         return 40.0;
     };
-    std::vector<PointOutcome> out(plan.points.size());
+    Outcomes out(plan.points.size());
     std::vector<double> cap_err(out.size());
     for (std::size_t i = 0; i < out.size(); ++i) {
         const double dmm = 1000 * plan.points[i].scene.grains.diameter_m;
@@ -1322,7 +1344,7 @@ TEST_CASE("report: a degenerate fit shows no parameter values", "[unit][figures]
         parse(tiny_set({{{"name", "a"}, {"vary", {{"grains.diameter_m", {0.001, 0.0015, 0.002, 0.0025, 0.003}}}}}},
                        {{{"kind", "theta_d"}, {"sweep", "a"}}}));
     const Plan plan = plan_points(fs, "r");
-    std::vector<PointOutcome> out(plan.points.size());
+    Outcomes out(plan.points.size());
     for (std::size_t i = 0; i < out.size(); ++i) {
         const double dmm = 1000 * plan.points[i].scene.grains.diameter_m;
         out[i].ok = true;
@@ -1360,7 +1382,7 @@ TEST_CASE("figure data: zeta with Theta_inf anchored at the slab of the same phy
     const Plan plan = plan_points(fs, "r");
     REQUIRE(plan.points.size() == 3);
     const double law_l = 0.032, zeta = 0.004, theta_inf = 38.0;
-    std::vector<PointOutcome> out(plan.points.size());
+    Outcomes out(plan.points.size());
     for (std::size_t i = 0; i < out.size(); ++i) {
         out[i].ok = true;
         // The free fit's zeta is wrong on purpose (half the truth): the figure must not use it.
@@ -1424,7 +1446,7 @@ TEST_CASE("figure data: Theta against the wall friction, a slipping point drawn 
     const Plan plan = plan_points(fs, "r");
     REQUIRE(plan.points.size() == 3);
     CHECK(check_figure_needs(fs, plan).empty());
-    std::vector<PointOutcome> out(plan.points.size());
+    Outcomes out(plan.points.size());
     for (std::size_t i = 0; i < out.size(); ++i) {
         out[i].ok = true;
         const double mu_w = plan.points[i].scene.contact.friction_pw;
@@ -1477,7 +1499,7 @@ TEST_CASE("figure data: zeta/R against Omega and g, a level and its change per d
                   {{"name", "g"}, {"vary", {{"gravity_m_s2", {1.62, 9.81, 274}}}}, {"set", {{"drum.omega_rpm", 30}}}}},
                  {{{"kind", "zeta_r_vs_omega"}, {"sweep", "w"}}, {{"kind", "zeta_r_vs_g"}, {"sweep", "g"}}}));
     const Plan plan = plan_points(fs, "r");
-    std::vector<PointOutcome> out(plan.points.size());
+    Outcomes out(plan.points.size());
     for (std::size_t i = 0; i < out.size(); ++i) {
         const Scene& s = plan.points[i].scene;
         const bool by_omega = plan.points[i].sweeps.front() == "w";
