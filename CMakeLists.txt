@@ -115,7 +115,11 @@ configure_file(figures/paper_data_embedded.cpp.in ${CMAKE_BINARY_DIR}/generated/
 # so that the set's fuzz target builds without the renderer.
 add_library(repose_report_data STATIC
   figures/figure_set.cpp figures/figure_plan.cpp study/point_plan.cpp figures/paper_data.cpp ${CMAKE_BINARY_DIR}/generated/paper_data_embedded.cpp
-  figures/figure_data.cpp figures/tradeoff_figure.cpp figures/shortcut_bias.cpp figures/repeat_scatter.cpp figures/paper_fits.cpp report/measured_presets.cpp results/cached_result.cpp results/run_result.cpp)
+  figures/figure_data.cpp figures/figure_series.cpp figures/figure_kinds.cpp figures/shortcut_bias.cpp figures/repeat_scatter.cpp
+  figures/paper_fits.cpp report/measured_presets.cpp results/cached_result.cpp results/run_result.cpp
+  figures/kinds/theta_omega.cpp figures/kinds/theta_d.cpp figures/kinds/zeta_r_vs_d_r.cpp figures/kinds/zeta_d_vs_d_r.cpp
+  figures/kinds/theta_g.cpp figures/kinds/theta_wall_friction.cpp figures/kinds/zeta_r_vs_g.cpp
+  figures/kinds/zeta_r_vs_omega.cpp figures/kinds/profiles.cpp figures/kinds/images.cpp figures/kinds/tradeoff.cpp)
 target_include_directories(repose_report_data PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(repose_report_data PUBLIC repose_analysis repose_scene repose_engine ZLIB::ZLIB)
 add_dependencies(repose_report_data repose_version)

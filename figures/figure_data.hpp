@@ -64,18 +64,9 @@ std::vector<std::string> check_figure_needs(const FigureSet& set, const Plan& pl
 
 FigureData figure_data(const FigureSpec& figure, const Plan& plan, const std::vector<PointOutcome>& outcomes);
 
-// The speed-accuracy figure (report/tradeoff_figure.cpp).
-FigureData tradeoff_figure(const FigureSpec& figure, const Plan& plan, const std::vector<PointOutcome>& outcomes);
-// A tradeoff figure's kept files (reference_result, kept_results): refuses a file that is
-// there but is not a usable result (ConfigError naming `where`); warns when one is not there
-// yet (the figure then says so) or when the reference's drum, grains or contacts differ from
-// the figure's points.
-// `missing`: the files already reported missing (each is reported once per set).
-std::vector<std::string> check_reference_result(const FigureSpec& figure, const Plan& plan, const std::string& where,
-                                                std::set<std::string>& missing);
-
 // zeta (m, with its error) of a half drum's profile fitted with Theta_inf fixed at its slab's
-// middle angle (analysis/anchored_profile_fit.hpp); NaN with *why set when there is none.
+// middle angle (analysis/anchored_profile_fit.hpp); NaN with *why set when there is none
+// (figures/figure_series.cpp).
 std::pair<double, double> anchored_zeta_m(const RunResult& half_drum, const RunResult& slab,
                                           const std::string& slab_label, std::string* why);
 
@@ -89,10 +80,6 @@ std::string distinct_text(const Series& s, const std::string& what);
 // A fit as values.json and the report hold it.
 nlohmann::json fit_json(const std::string& name, const std::string& model, const std::vector<std::string>& params,
                         const FitResult& f, std::size_t points);
-// Each fit the paper made, on repose's series (those it lacks, like Rajchenbach's exponent, are
-// added to d.fits) and again on the paper's own digitized points, compared parameter by
-// parameter into d.fit_comparisons (report/paper_fits.cpp). `measured`: the simulated series.
-void add_paper_fit_comparisons(FigureData& d, FigureKind kind, const std::vector<FigureSeries>& measured);
 
 // The numbers of one point's result that the report shows.
 nlohmann::json point_values(const PlannedPoint& point, const PointOutcome& outcome);

@@ -3,36 +3,38 @@
 #include <filesystem>
 #include <set>
 
-#include "report/report_document.hpp"
+#include "figures/comma_list.hpp"
 #include "scene/json_reader.hpp"
 
 namespace repose {
 
 namespace {
 
-struct KindInfo {
-    FigureKind kind;
-    const char* name;
-    const char* x;
-};
-constexpr KindInfo kKinds[] = {
-    {FigureKind::theta_omega, "theta_omega", "drum.omega_rpm"},
-    {FigureKind::theta_d, "theta_d", "grains.diameter_m"},
-    {FigureKind::zeta_r_vs_d_r, "zeta_r_vs_d_r", "d/R"},
-    {FigureKind::zeta_d_vs_d_r, "zeta_d_vs_d_r", "d/R"},
-    {FigureKind::theta_g, "theta_g", "|g|"},
-    {FigureKind::theta_wall_friction, "theta_wall_friction", "contact.friction_pw"},
-    {FigureKind::zeta_r_vs_g, "zeta_r_vs_g", "|g|"},
-    {FigureKind::zeta_r_vs_omega, "zeta_r_vs_omega", "drum.omega_rpm"},
-    {FigureKind::profiles, "profiles", ""},
-    {FigureKind::images, "images", ""},
-    {FigureKind::tradeoff, "tradeoff", ""},
-};
-
 std::vector<std::string> kind_names() {
     std::vector<std::string> names;
-    for (const auto& k : kKinds) names.push_back(k.name);
+    for (const FigureKind* k : figure_kinds()) names.push_back(k->name);
     return names;
+}
+
+// How a figure set says which kinds have a key: "an \"images\" figure", or for a key several
+// kinds share, "a zeta figure (zeta_r_vs_d_r, ...)" when their names say what they share.
+std::string owners_of(const std::string& key) {
+    std::vector<std::string> owners;
+    for (const FigureKind* k : figure_kinds())
+        for (const char* own : k->keys)
+            if (key == own) owners.push_back(k->name);
+    if (owners.size() == 1) {
+        const char first = owners[0][0];
+        const bool vowel = std::string("aeiou").find(first) != std::string::npos;
+        return std::string(vowel ? "an" : "a") + " \"" + owners[0] + "\" figure";
+    }
+    std::string prefix = owners.empty() ? "" : owners[0].substr(0, owners[0].find('_'));
+    std::string list;
+    for (const auto& o : owners) {
+        list += (list.empty() ? "" : ", ") + o;
+        if (o.rfind(prefix + "_", 0) != 0) prefix.clear();
+    }
+    return "a " + (prefix.empty() ? std::string("figure of the kinds") : prefix + " figure") + " (" + list + ")";
 }
 
 std::vector<std::string> string_list(const JsonReader& r, const std::string& key) {
@@ -98,8 +100,7 @@ FigureSpec parse_figure(const nlohmann::json& doc, const std::string& path, cons
     FigureSpec f;
     if (!r.has("kind")) r.fail("kind", "one of the figure kinds");
     const std::string kind = r.choice("kind", "", kind_names());
-    for (const auto& k : kKinds)
-        if (kind == k.name) f.kind = k.kind;
+    f.kind = find_figure_kind(kind);
     f.id = r.string("id", kind);
     if (f.id.empty() ||
         f.id.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") != std::string::npos)
@@ -112,59 +113,14 @@ FigureSpec parse_figure(const nlohmann::json& doc, const std::string& path, cons
     }
     f.paper = r.boolean("paper", f.paper);
     f.theory = r.boolean("theory", f.theory);
-    f.views = string_list(r, "views");
-    if (f.kind == FigureKind::images) {
-        if (f.views.empty()) f.views = {"endcap", "middle"};
-        for (std::size_t k = 0; k < f.views.size(); ++k)
-            if (f.views[k] != "endcap" && f.views[k] != "middle" && f.views[k] != "3d" && f.views[k] != "profile")
-                r.fail("views", "views among endcap, middle, 3d, profile (got \"" + f.views[k] + "\")");
-    } else if (!f.views.empty()) {
-        r.fail("views", "no views: only an \"images\" figure has views");
-    }
-    if (f.kind == FigureKind::tradeoff) {
-        if (r.has("reference") == r.has("reference_result"))
-            r.fail(r.has("reference") ? "reference" : "reference_result",
-                   "exactly one of \"reference\" (the name of the sweep whose point is the accurate reference run) and "
-                   "\"reference_result\" (the result.json of a reference run kept in the repository, relative to the "
-                   "figure set)");
-        f.reference = r.string("reference", "");
-        if (r.has("reference_result")) {
-            const std::string written = r.string("reference_result", "");
-            if (written.empty()) r.fail("reference_result", "a result.json path");
-            f.reference_result = relative_to(base_dir, written);
+    // The kind's own keys; another kind's key here is refused by name.
+    if (f.kind->parse) f.kind->parse(r, base_dir, f);
+    for (const FigureKind* other : figure_kinds())
+        for (const char* key : other->keys) {
+            bool own = false;
+            for (const char* mine : f.kind->keys) own = own || std::string(mine) == key;
+            if (!own && r.has(key)) r.fail(key, "no such key: only " + owners_of(key) + " has it");
         }
-        if (r.has("kept_results")) {
-            const nlohmann::json& kept = r.raw("kept_results");
-            const char* expected =
-                "an object of knob names and lists of result files, e.g. {\"measure_rev\": [\"windows/1rev.json\"]}";
-            if (!kept.is_object() || kept.empty()) r.fail("kept_results", expected);
-            for (auto it = kept.begin(); it != kept.end(); ++it) {
-                if (!it.value().is_array() || it.value().empty()) r.fail("kept_results", expected);
-                std::vector<std::string> files;
-                for (const auto& v : it.value()) {
-                    if (!v.is_string() || v.get<std::string>().empty()) r.fail("kept_results", expected);
-                    files.push_back(relative_to(base_dir, v.get<std::string>()));
-                }
-                f.kept_results.emplace_back(it.key(), files);
-            }
-        }
-        f.quantity = r.choice("quantity", "theta_middle", {"theta_middle", "theta_endcap", "delta_theta", "zeta"});
-        f.average_each_sweep = r.boolean("average_each_sweep", false);
-    } else {
-        for (const char* key : {"reference", "reference_result", "kept_results", "quantity", "average_each_sweep"})
-            if (r.has(key))
-                r.fail(key,
-                       "no such key: only a \"tradeoff\" figure has a reference, a quantity and average_each_sweep");
-    }
-    if (r.has("theta_inf_from")) {
-        if (f.kind != FigureKind::zeta_r_vs_d_r && f.kind != FigureKind::zeta_d_vs_d_r &&
-            f.kind != FigureKind::zeta_r_vs_g && f.kind != FigureKind::zeta_r_vs_omega)
-            r.fail("theta_inf_from",
-                   "no such key: only a zeta figure (zeta_r_vs_d_r, zeta_d_vs_d_r, zeta_r_vs_g, zeta_r_vs_omega) "
-                   "anchors its profile fit");
-        f.theta_inf_from = r.string("theta_inf_from", "");
-        if (f.theta_inf_from.empty()) r.fail("theta_inf_from", "the name of a sweep of periodic slabs");
-    }
     r.reject_unknown_keys();
     return f;
 }
@@ -270,18 +226,6 @@ RepeatSpec parse_repeat(const nlohmann::json& doc, const std::string& path) {
 }
 
 }  // namespace
-
-const char* figure_kind_name(FigureKind kind) {
-    for (const auto& k : kKinds)
-        if (k.kind == kind) return k.name;
-    return "?";
-}
-
-const char* figure_kind_x(FigureKind kind) {
-    for (const auto& k : kKinds)
-        if (k.kind == kind) return k.x;
-    return "";
-}
 
 FigureSet parse_figure_set(const nlohmann::json& document, const std::string& source, const std::string& base_dir) {
     if (!document.is_object())

@@ -23,27 +23,14 @@
 #include <utility>
 #include <vector>
 
+#include "figures/figure_kind.hpp"
 #include "study/point_plan.hpp"
 
 namespace repose {
 
-enum class FigureKind {
-    theta_omega,
-    theta_d,
-    zeta_r_vs_d_r,
-    zeta_d_vs_d_r,
-    theta_g,
-    theta_wall_friction,
-    zeta_r_vs_g,
-    zeta_r_vs_omega,
-    profiles,
-    images,
-    tradeoff
-};
-
 struct FigureSpec {
-    std::string id;  // file stem of the figure
-    FigureKind kind = FigureKind::theta_omega;
+    std::string id;                                // file stem of the figure
+    const FigureKind* kind = nullptr;              // figures/figure_kind.hpp: what it draws and how
     std::string title;                             // empty: the kind's title
     std::vector<std::string> sweeps;               // the points it draws; empty: every point
     nlohmann::json at = nlohmann::json::object();  // keep only points whose parameters match
@@ -108,10 +95,6 @@ struct FigureSet : StudySpec {
     int chart_width_px = 960, chart_height_px = 640;
     int image_width_px = 960, image_height_px = 540;
 };
-
-const char* figure_kind_name(FigureKind kind);
-// What a kind draws against: a scene key path, or "d/R" and "|g|" for derived ones.
-const char* figure_kind_x(FigureKind kind);
 
 // Reads and checks the document's own keys (the sweeps' scenes are checked by plan_points).
 // `base_dir` resolves a relative base_scene path.

@@ -11,26 +11,12 @@
 #include <cstdio>
 
 #include "analysis/curve_fits.hpp"
-#include "figures/figure_data.hpp"
+#include "figures/paper_fits.hpp"
 #include "figures/paper_data.hpp"
 
 namespace repose {
 
 namespace {
-
-// The paper's Theta_c for Rajchenbach's law (its text, for the 2.5 mm end caps).
-constexpr double kPaperRajchenbachThetaC = 34.1;
-// repose's Rajchenbach fit with the threshold fitted too, and the paper's points refitted so.
-constexpr const char* kRajchenbachFree = "Rajchenbach, end caps, Theta_c free";
-
-struct PaperFit {
-    std::string fit;                  // the name of repose's fit it stands beside
-    std::string file;                 // the digitized figure
-    std::vector<std::string> series;  // its series, pooled
-    std::vector<std::string> params;
-    std::vector<double> text;  // the values the paper prints (NaN: none)
-    std::string note;
-};
 
 Series pooled(const std::string& file, const std::vector<std::string>& names) {
     std::vector<std::pair<double, std::pair<double, double>>> points;
@@ -117,90 +103,31 @@ void add_rajchenbach_free(FigureData& d, const std::string& series, const Series
 
 }  // namespace
 
-void add_paper_fit_comparisons(FigureData& d, FigureKind kind, const std::vector<FigureSeries>& measured) {
-    std::vector<PaperFit> wanted;
-    const double none = NAN;
-    if (kind == FigureKind::theta_omega) {
-        // Rajchenbach's exponent on repose's end caps, the paper's way (Theta_c fixed, unweighted).
-        for (const auto& s : measured) {
-            if (s.name != "simulation: end caps") continue;
-            const Series in = fit_input(s);
-            Series above;
-            for (std::size_t k = 0; k < in.x.size(); ++k)
-                if (in.y[k] > kPaperRajchenbachThetaC && in.x[k] > 0)
-                    above.x.push_back(in.x[k]), above.y.push_back(in.y[k]);
-            if (distinct_x(above) < 3) {
-                d.notes.push_back("Rajchenbach fit of \"" + s.name +
-                                  "\" needs 3 speeds above Theta_c = 34.1 deg, has " + distinct_text(above, "speeds"));
-            } else {
-                const FitResult fr = fit_rajchenbach(above, kPaperRajchenbachThetaC);
-                if (fr.value.size() == 2)
-                    d.fits.push_back(fit_json("Rajchenbach, end caps",
-                                              "Theta - Theta_c = a Omega^(1/m), Theta_c = 34.1 deg fixed, unweighted "
-                                              "(the paper's way)",
-                                              {"a_deg", "m"}, fr, above.x.size()));
-            }
-            add_rajchenbach_free(d, s.name, in);
+void add_rajchenbach_fits(FigureData& d, const std::vector<FigureSeries>& measured) {
+    // Rajchenbach's exponent on repose's end caps, the paper's way (Theta_c fixed, unweighted).
+    for (const auto& s : measured) {
+        if (s.name != "simulation: end caps") continue;
+        const Series in = fit_input(s);
+        Series above;
+        for (std::size_t k = 0; k < in.x.size(); ++k)
+            if (in.y[k] > kPaperRajchenbachThetaC && in.x[k] > 0)
+                above.x.push_back(in.x[k]), above.y.push_back(in.y[k]);
+        if (distinct_x(above) < 3) {
+            d.notes.push_back("Rajchenbach fit of \"" + s.name + "\" needs 3 speeds above Theta_c = 34.1 deg, has " +
+                              distinct_text(above, "speeds"));
+        } else {
+            const FitResult fr = fit_rajchenbach(above, kPaperRajchenbachThetaC);
+            if (fr.value.size() == 2)
+                d.fits.push_back(fit_json("Rajchenbach, end caps",
+                                          "Theta - Theta_c = a Omega^(1/m), Theta_c = 34.1 deg fixed, unweighted "
+                                          "(the paper's way)",
+                                          {"a_deg", "m"}, fr, above.x.size()));
         }
-        wanted.push_back({"quadratic, middle",
-                          "fig_fit",
-                          {"simulation"},
-                          {"Theta_c_deg", "alpha_deg_per_rpm2"},
-                          {none, none},
-                          "the paper's simulated middle angles (fig. fit), refitted"});
-        wanted.push_back({"Rajchenbach, end caps",
-                          "fig_mustard",
-                          {"yellow_2.5mm"},
-                          {"a_deg", "m"},
-                          {none, 0.87},
-                          "the paper's experimental 2.5 mm end caps (fig. mustard), refitted as its text did; it "
-                          "fitted no simulated end caps"});
-        wanted.push_back({kRajchenbachFree,
-                          "fig_mustard",
-                          {"yellow_2.5mm"},
-                          {"Theta_c_deg", "a_deg", "m"},
-                          {34.1, none, none},
-                          "the paper's experimental 2.5 mm end caps (fig. mustard), refitted with Theta_c free and "
-                          "their error bars; the paper chose Theta_c = 34.1 deg (its text) and gave m = 0.87 for it"});
-    } else if (kind == FigureKind::theta_d) {
-        wanted.push_back({"arctan, end caps",
-                          "fig_angle",
-                          {"end_cap"},
-                          {"a_deg", "b_deg", "d0_mm"},
-                          {none, none, none},
-                          "the paper's simulated end caps (fig. angle), refitted"});
-        wanted.push_back({"arctan, middle",
-                          "fig_angle",
-                          {"middle"},
-                          {"a_deg", "b_deg", "d0_mm"},
-                          {none, none, none},
-                          "the paper's simulated middle angles (fig. angle), refitted"});
-    } else if (kind == FigureKind::zeta_r_vs_g) {
-        wanted.push_back({"trend",
-                          "table_gravity",
-                          {},
-                          {"c", "s_per_decade"},
-                          {none, none},
-                          "the paper's gravity table (no errors), refitted unweighted about repose's centre; its text: "
-                          "zeta did not change with g"});
-    } else if (kind == FigureKind::zeta_r_vs_omega) {
-        wanted.push_back({"trend",
-                          "",
-                          {},
-                          {"c", "s_per_decade"},
-                          {0.28, 0.0},
-                          "none: the paper shows no zeta against Omega; its text says zeta did not vary with the "
-                          "rotation speed (s = 0) and gives zeta = 0.28 R below d_c (c); repose - paper is against "
-                          "those"});
-    } else if (kind == FigureKind::zeta_r_vs_d_r) {
-        wanted.push_back({"piecewise",
-                          "fig_range",
-                          {"R_3.5cm", "R_7cm", "R_10.5cm"},
-                          {"alpha", "beta", "dc_over_R"},
-                          {0.28, 3.13, 0.14},
-                          "the paper's points of all three radii (fig. range), refitted"});
+        add_rajchenbach_free(d, s.name, in);
     }
+}
 
+void compare_paper_fits(FigureData& d, const std::vector<PaperFit>& wanted) {
     for (const PaperFit& w : wanted) {
         const nlohmann::json* mine = fit_named(d, w.fit);
         if (!mine) continue;  // repose has no such fit here (too few points): its note says why

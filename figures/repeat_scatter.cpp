@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "results/json_numbers.hpp"
-#include "report/report_document.hpp"
+#include "figures/comma_list.hpp"
 #include "results/run_result.hpp"
 #include "figures/weighted_mean.hpp"
 #include "scene/json_reader.hpp"

@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "results/json_numbers.hpp"
-#include "report/report_document.hpp"
+#include "figures/comma_list.hpp"
 #include "results/run_result.hpp"
 #include "figures/weighted_mean.hpp"
 #include "scene/scene_json.hpp"

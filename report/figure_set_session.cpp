@@ -228,7 +228,7 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
             FigureData d = figure_data(f, plan, points);
             for (auto& note : shortcut_notes(f, plan, in.shortcuts)) d.notes.push_back(std::move(note));
             FigureFiles files;
-            if (f.kind == FigureKind::images) {
+            if (f.kind->copies_images) {
                 int n = 0;
                 for (const auto& im : d.images) {
                     const std::string name = "figures/" + f.id + "_" + std::to_string(n++) + "_" + im.view + ".png";

@@ -45,7 +45,7 @@ nlohmann::json measured_presets(const ReportInput& in) {
     nlohmann::json entries = nlohmann::json::object(), reference;
     for (std::size_t k = 0; k < in.figures.size() && k < in.set->figures.size(); ++k) {
         const FigureSpec& spec = in.set->figures[k];
-        if (spec.kind != FigureKind::tradeoff || !spec.average_each_sweep) continue;
+        if (!spec.kind->tabulates || !spec.average_each_sweep) continue;
         const std::string q = quantity_key(spec.quantity);
         for (const auto& row : in.figures[k].table) {
             if (row.value("reference", false) && row.contains("reference_result")) {

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "figures/comma_list.hpp"  // its tables name lists too
+
 namespace repose {
 
 struct DocTable {
@@ -55,13 +57,5 @@ std::string measured_text(double v, double e, bool sign = false);
 std::string html_escape(const std::string& s);
 std::string markdown_cell(const std::string& s);
 std::string utc_now();
-
-// "a, b, c": the names of a list or set, for a cell or a message.
-template <class Names>
-std::string comma_list(const Names& names) {
-    std::string text;
-    for (const auto& n : names) text += (text.empty() ? "" : ", ") + std::string(n);
-    return text;
-}
 
 }  // namespace repose

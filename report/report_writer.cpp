@@ -149,7 +149,7 @@ SummaryTable tradeoff_summary(const ReportInput& in, const std::vector<Row>& poi
     SummaryTable t;
     std::vector<std::size_t> figures;
     for (std::size_t k = 0; k < in.figures.size() && k < in.set->figures.size(); ++k)
-        if (in.set->figures[k].kind == FigureKind::tradeoff) figures.push_back(k);
+        if (in.set->figures[k].kind->tabulates) figures.push_back(k);
     if (figures.empty()) return t;
     t.columns = {"entry", "cost (1e9 particle-steps)", "cost (x reference)", "wall (s per run)"};
     const std::size_t first = t.columns.size();

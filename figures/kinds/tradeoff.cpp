@@ -152,6 +152,8 @@ std::string kept_label(const nlohmann::json& document, const std::string& path) 
 
 }  // namespace
 
+namespace {
+
 std::vector<std::string> check_reference_result(const FigureSpec& f, const Plan& plan, const std::string& where,
                                                 std::set<std::string>& missing) {
     std::vector<std::string> warnings;
@@ -207,7 +209,7 @@ std::vector<std::string> check_reference_result(const FigureSpec& f, const Plan&
 FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vector<PointOutcome>& outcomes) {
     FigureData d;
     d.id = f.id;
-    d.kind = figure_kind_name(f.kind);
+    d.kind = f.kind->name;
     d.title = f.title.empty() ? "Speed against accuracy: " + f.quantity + " against the reference" : f.title;
     d.x_title = "cost (10^9 particle-steps)";
     d.y_title = quantity_title(f.quantity);
@@ -407,6 +409,75 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
             "each entry is the mean over its sweep's runs (seeds), weighted by 1/err^2; its error is "
             "1/sqrt(sum 1/err^2), scaled up by sqrt(chi2/(n-1)) where the seeds scatter more than that");
     return d;
+}
+
+std::vector<std::string> check(const FigureSpec& f, const Plan& plan, const std::string& where,
+                               std::set<std::string>& missing_files) {
+    std::vector<std::string> warnings = check_reference_result(f, plan, where, missing_files);
+    if (!f.reference_result.empty()) return warnings;
+    const auto refs = select_points({f.reference}, nlohmann::json::object(), plan);
+    if (refs.size() != 1 && !(f.average_each_sweep && !refs.empty()))
+        throw ConfigError(where + ".reference = \"" + f.reference +
+                          "\": expected a sweep of exactly one point (the reference run; several seeds need "
+                          "\"average_each_sweep\": true), it has " +
+                          std::to_string(refs.size()));
+    const Scene& s = plan.points[refs[0]].scene;
+    if (!s.analysis.enabled)
+        throw ConfigError(where + ": its reference point does not run the angle meter (analysis.enabled = false)");
+    if ((f.quantity != "theta_middle") && s.drum.periodic_axis)
+        throw ConfigError(where + ".quantity = \"" + f.quantity +
+                          "\": the reference point has a periodic axis, which has no end caps to measure it");
+    return warnings;
+}
+
+void parse(const JsonReader& r, const std::string& base_dir, FigureSpec& f) {
+    if (r.has("reference") == r.has("reference_result"))
+        r.fail(r.has("reference") ? "reference" : "reference_result",
+               "exactly one of \"reference\" (the name of the sweep whose point is the accurate reference run) and "
+               "\"reference_result\" (the result.json of a reference run kept in the repository, relative to the "
+               "figure set)");
+    f.reference = r.string("reference", "");
+    if (r.has("reference_result")) {
+        const std::string written = r.string("reference_result", "");
+        if (written.empty()) r.fail("reference_result", "a result.json path");
+        f.reference_result = relative_to(base_dir, written);
+    }
+    if (r.has("kept_results")) {
+        const nlohmann::json& kept = r.raw("kept_results");
+        const char* expected =
+            "an object of knob names and lists of result files, e.g. {\"measure_rev\": [\"windows/1rev.json\"]}";
+        if (!kept.is_object() || kept.empty()) r.fail("kept_results", expected);
+        for (auto it = kept.begin(); it != kept.end(); ++it) {
+            if (!it.value().is_array() || it.value().empty()) r.fail("kept_results", expected);
+            std::vector<std::string> files;
+            for (const auto& v : it.value()) {
+                if (!v.is_string() || v.get<std::string>().empty()) r.fail("kept_results", expected);
+                files.push_back(relative_to(base_dir, v.get<std::string>()));
+            }
+            f.kept_results.emplace_back(it.key(), files);
+        }
+    }
+    f.quantity = r.choice("quantity", "theta_middle", {"theta_middle", "theta_endcap", "delta_theta", "zeta"});
+    f.average_each_sweep = r.boolean("average_each_sweep", false);
+}
+
+void draw(const FigureInput& in, FigureData& d) { d = tradeoff_figure(in.figure, in.plan, in.outcomes); }
+
+}  // namespace
+
+const FigureKind& tradeoff_kind() {
+    static const FigureKind kind = [] {
+        FigureKind k;
+        k.name = "tradeoff";
+        k.title = "Speed against accuracy";
+        k.tabulates = true;
+        k.keys = {"reference", "reference_result", "kept_results", "quantity", "average_each_sweep"};
+        k.parse = parse;
+        k.check = check;
+        k.draw = draw;
+        return k;
+    }();
+    return kind;
 }
 
 }  // namespace repose
