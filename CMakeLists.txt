@@ -116,7 +116,7 @@ configure_file(figures/paper_data_embedded.cpp.in ${CMAKE_BINARY_DIR}/generated/
 add_library(repose_report_data STATIC
   figures/figure_set.cpp figures/figure_plan.cpp study/point_plan.cpp figures/paper_data.cpp ${CMAKE_BINARY_DIR}/generated/paper_data_embedded.cpp
   figures/figure_data.cpp figures/figure_series.cpp figures/figure_kinds.cpp figures/shortcut_bias.cpp figures/repeat_scatter.cpp
-  figures/paper_fits.cpp report/measured_presets.cpp results/cached_result.cpp results/run_result.cpp
+  figures/paper_fits.cpp report/measured_presets.cpp report/report_input.cpp results/cached_result.cpp results/run_result.cpp
   figures/kinds/theta_omega.cpp figures/kinds/theta_d.cpp figures/kinds/zeta_r_vs_d_r.cpp figures/kinds/zeta_d_vs_d_r.cpp
   figures/kinds/theta_g.cpp figures/kinds/theta_wall_friction.cpp figures/kinds/zeta_r_vs_g.cpp
   figures/kinds/zeta_r_vs_omega.cpp figures/kinds/profiles.cpp figures/kinds/images.cpp figures/kinds/tradeoff.cpp)

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "calibration/calibration_session.hpp"
+#include "calibration/calibration_outcome.hpp"
 #include "calibration/calibration_spec.hpp"
 #include "calibration/response_surface_search.hpp"
 

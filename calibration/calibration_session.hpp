@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "calibration/calibration_outcome.hpp"
 #include "calibration/calibration_spec.hpp"
 #include "calibration/response_surface_search.hpp"
 #include "study/mpi_world.hpp"
@@ -22,30 +23,6 @@ struct CalibrationSessionOptions {
     std::string revision;      // the results revision in every key
     std::string own_revision;  // this build's: another `revision` is adopted only after verify_adoption
     bool dry_run = false;      // replay what the cache holds, print the next batch's plan, run nothing
-};
-
-// What one evaluation ran: a point per condition group.
-struct EvaluationRecord {
-    std::vector<std::string> point_keys, point_dirs, status;  // per group
-    std::vector<std::string> models;                          // per group: "periodic slab", "half drum", "whole drum"
-    // per group: the run's regime where its angle is not a dynamic angle of repose
-    // ("ill-defined", "centrifugal", "slipping"), else "": the search used it all the same
-    std::vector<std::string> not_dynamic;
-    double core_s = 0;  // the runs' own wall seconds (one thread each), beds it settled included
-    double estimated_particle_steps = 0;
-    std::size_t from_cache = 0;
-};
-
-struct CalibrationOutcome {
-    std::vector<EvaluationRecord> records;       // one per evaluation in the search's history
-    int signal = 0;                              // stopped by SIGINT/SIGTERM
-    std::size_t unfinished = 0;                  // runs left unfinished (then no result)
-    bool dry_run_stopped = false;                // the dry run reached a batch the cache lacks
-    double estimated_core_s_next = 0;            // the dry run: that batch's estimate (what the cache lacks of it)
-    double estimated_core_s_per_evaluation = 0;  // the dry run: that batch's estimate per evaluation, cached or not
-    std::size_t next_batch_size = 0;
-    std::string adoption;  // --adopt-revision: what the verifying re-run showed
-    bool adoption_refused = false;
 };
 
 CalibrationOutcome run_calibration(const CalibrationSpec& spec, ResponseSurfaceSearch& search,

@@ -6,8 +6,6 @@
 
 #include "analysis/curve_fits.hpp"
 #include "figures/figure_plan.hpp"
-#include "figures/repeat_scatter.hpp"
-#include "figures/shortcut_bias.hpp"
 #include "results/json_numbers.hpp"
 #include "scene/json_reader.hpp"
 #include "scene/scene_json.hpp"
@@ -62,7 +60,7 @@ Series fit_input(const FigureSeries& s) {
     return out;
 }
 
-std::vector<std::string> check_figure_needs(const FigureSet& set, const Plan& plan) {
+std::vector<std::string> check_figures(const FigureSet& set, const Plan& plan) {
     std::vector<std::string> warnings;
     std::set<std::string> missing_files;  // kept results not there yet, each warned once
     for (std::size_t fi = 0; fi < set.figures.size(); ++fi) {
@@ -107,8 +105,6 @@ std::vector<std::string> check_figure_needs(const FigureSet& set, const Plan& pl
         if (f.kind->x_of && xs.size() < 2)
             warnings.push_back(where + ": its points share one value of " + f.kind->x + ", so it shows one x");
     }
-    for (auto& w : check_shortcuts(set, plan)) warnings.push_back(std::move(w));
-    check_repeats(set, plan);
     return warnings;
 }
 

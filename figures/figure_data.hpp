@@ -57,10 +57,10 @@ inline constexpr const char* kPhysicsKeys[] = {
     "contact.friction_pp", "contact.friction_pw",   "fill.fraction",          "gravity_m_s2"};
 
 // Refuses, before anything runs, figures that would measure nothing: no matching points, or
-// a quantity none of their points measures (throws ConfigError naming the figure); and
-// shortcuts that do not name one point each (check_shortcuts, report/shortcut_bias.hpp).
-// Returns warnings (for example a figure whose points share one x value).
-std::vector<std::string> check_figure_needs(const FigureSet& set, const Plan& plan);
+// a quantity none of their points measures (throws ConfigError naming the figure). Returns
+// warnings (for example a figure whose points share one x value). The set's whole check,
+// shortcuts and repeats too, is check_figure_needs (figures/figure_plan.hpp).
+std::vector<std::string> check_figures(const FigureSet& set, const Plan& plan);
 
 FigureData figure_data(const FigureSpec& figure, const Plan& plan, const std::vector<PointOutcome>& outcomes);
 

@@ -6,6 +6,7 @@
 
 #include "results/json_numbers.hpp"
 #include "figures/comma_list.hpp"
+#include "figures/figure_data.hpp"
 #include "results/run_result.hpp"
 #include "figures/weighted_mean.hpp"
 #include "scene/scene_json.hpp"

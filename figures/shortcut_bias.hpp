@@ -16,7 +16,7 @@
 #include <string>
 #include <vector>
 
-#include "figures/figure_data.hpp"
+#include "study/point_outcome.hpp"
 #include "figures/figure_set.hpp"
 #include "study/point_plan.hpp"
 

@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <map>
 
-#include "scene/scene.hpp"
 #include "io/vtk_lock.hpp"
+#include "render/render_request.hpp"
 #include "render/offscreen_canvas.hpp"
 #include "render/video_encoder.hpp"
 

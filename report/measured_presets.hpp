@@ -6,7 +6,7 @@
 #pragma once
 #include <nlohmann/json.hpp>
 
-#include "report/report_writer.hpp"
+#include "report/report_input.hpp"
 
 namespace repose {
 

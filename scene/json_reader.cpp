@@ -260,4 +260,43 @@ void JsonReader::reject_unknown_keys() const {
     }
 }
 
+void set_path(nlohmann::json& document, const std::string& path, const nlohmann::json& value) {
+    nlohmann::json* node = &document;
+    std::size_t start = 0;
+    for (;;) {
+        auto dot = path.find('.', start);
+        std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+        if (key.empty()) throw ConfigError(path + ": empty key in the path");
+        if (!node->is_object()) throw ConfigError(path + ": " + path.substr(0, start - 1) + " is not an object");
+        if (dot == std::string::npos) {
+            (*node)[key] = value;
+            return;
+        }
+        node = &(*node)[key];
+        if (node->is_null()) *node = nlohmann::json::object();
+        start = dot + 1;
+    }
+}
+
+const nlohmann::json* find_path(const nlohmann::json& document, const std::string& path) {
+    const nlohmann::json* node = &document;
+    std::size_t start = 0;
+    for (;;) {
+        const auto dot = path.find('.', start);
+        const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+        if (!node->is_object() || !node->contains(key)) return nullptr;
+        node = &(*node)[key];
+        if (dot == std::string::npos) return node;
+        start = dot + 1;
+    }
+}
+
+bool json_values_match(const nlohmann::json& a, const nlohmann::json& b) {
+    if (a.is_number() && b.is_number()) {
+        const double x = a.get<double>(), y = b.get<double>();
+        return std::abs(x - y) <= 1e-9 * std::max(std::abs(x), std::abs(y));
+    }
+    return a == b;
+}
+
 }  // namespace repose

@@ -52,4 +52,12 @@ private:
 
 std::string describe_value(const nlohmann::json& value);
 
+// Sets document["a"]["b"]["c"] = value for path "a.b.c", making objects on the way; throws
+// ConfigError when a step is not an object.
+void set_path(nlohmann::json& document, const std::string& path, const nlohmann::json& value);
+// The value at path "a.b.c", or nullptr when a step is missing or not an object.
+const nlohmann::json* find_path(const nlohmann::json& document, const std::string& path);
+// Equal JSON values, numbers within a relative 1e-9 (20 and 20.0, or a value read back from text).
+bool json_values_match(const nlohmann::json& a, const nlohmann::json& b);
+
 }  // namespace repose

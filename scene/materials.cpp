@@ -1,7 +1,6 @@
 #include "materials.hpp"
 
 #include "json_reader.hpp"
-#include "scene_json.hpp"
 
 namespace repose {
 

@@ -13,19 +13,12 @@ namespace repose {
 Scene parse_scene(const nlohmann::json& document);
 // The scene document as written plus the overrides (what a checkpoint keeps), checked.
 nlohmann::json load_scene_document(const std::string& path, const std::vector<std::string>& overrides = {});
-// Sets document["a"]["b"]["c"] = value for path "a.b.c", making objects on the way; throws
-// ConfigError when a step is not an object.
-void set_path(nlohmann::json& document, const std::string& path, const nlohmann::json& value);
-// The value at path "a.b.c", or nullptr when a step is missing or not an object.
-const nlohmann::json* find_path(const nlohmann::json& document, const std::string& path);
 // "a.b.c=VALUE" -> ("a.b.c", VALUE as JSON, or a bare string); throws ConfigError.
 std::pair<std::string, nlohmann::json> parse_assignment(const std::string& assignment);
 // Applies "a.b.c=VALUE" (VALUE is JSON, or a bare string) to a document; throws ConfigError.
 void apply_override(nlohmann::json& document, const std::string& assignment);
 // "caps", "periodic" or "mirror": the axial boundary as modelled.
 const char* axial_boundary_name(const DrumSpec& drum);
-// Equal JSON values, numbers within a relative 1e-9 (20 and 20.0, or a value read back from text).
-bool json_values_match(const nlohmann::json& a, const nlohmann::json& b);
 // The fully resolved scene (every default filled in), as result.json echoes it.
 nlohmann::json scene_to_json(const Scene& scene);
 // A stable 64-bit hash (FNV-1a) of the canonical JSON text, as 16 hex digits.
