@@ -100,81 +100,72 @@ void reparse_point(PlannedPoint& p, const std::string& where) {
     p.resolved = scene_to_json(p.scene);
 }
 
-Plan plan_study(const StudySpec& set, const std::string& revision, bool check_fill,
-                const std::function<void(Plan&)>& amend) {
-    // What a figure set's point keeps unless the set asks for more: no snapshot files, no
-    // renders, no settled bed of its own (the shared bed is a run of its own).
-    nlohmann::json base = set.base;
-    set_path(base, "output.snapshots", false);
-    set_path(base, "output.settled_bed", false);
-    set_path(base, "output.renders", nlohmann::json::array());
-    for (auto it = set.set.begin(); it != set.set.end(); ++it) set_path(base, it.key(), it.value());
-    parse_point(base, "the base scene with the set's \"set\"");  // sound before its sweeps are
+namespace {
 
-    Plan plan;
-    for (std::size_t si = 0; si < set.sweeps.size(); ++si) {
-        const SweepSpec& sweep = set.sweeps[si];
-        const std::string where = "sweeps[" + std::to_string(si) + "] (\"" + sweep.name + "\")";
-        nlohmann::json sweep_base = base;
-        for (auto it = sweep.set.begin(); it != sweep.set.end(); ++it) {
-            try {
-                set_path(sweep_base, it.key(), it.value());
-            } catch (const ConfigError& e) {
-                throw ConfigError(where + ".set: " + e.what());
-            }
-        }
-        std::size_t count = 1;
-        for (const auto& kv : sweep.vary) {
-            count = sweep.zip ? kv.second.size() : count * kv.second.size();
-            if (count > kMaxPoints) break;
-        }
-        if (count + plan.points.size() > kMaxPoints)
-            throw ConfigError(where + ": the sweeps make more than " + std::to_string(kMaxPoints) +
-                              " points: expected fewer values (or \"combine\": \"zip\" instead of the product)");
-        // Index vectors over the value lists: zipped, or the cartesian product.
-        std::vector<std::vector<std::size_t>> combos;
-        if (sweep.zip) {
-            for (std::size_t k = 0; k < sweep.vary.front().second.size(); ++k)
-                combos.push_back(std::vector<std::size_t>(sweep.vary.size(), k));
-        } else {
-            const std::size_t n = sweep.vary.size();
-            std::vector<std::size_t> idx(n, 0);
-            for (;;) {
-                combos.push_back(idx);
-                std::size_t d = n;  // odometer: the last list turns fastest
-                while (d > 0 && ++idx[d - 1] == sweep.vary[d - 1].second.size()) idx[--d] = 0;
-                if (d == 0) break;
-            }
-        }
-        for (const auto& combo : combos) {
-            PlannedPoint p;
-            p.document = sweep_base;
-            p.parameters = nlohmann::json::object();
-            std::string label = sweep.name + ":";
-            for (std::size_t k = 0; k < combo.size(); ++k) {
-                const auto& [key, values] = sweep.vary[k];
-                const nlohmann::json& v = values[combo[k]];
-                try {
-                    set_path(p.document, key, v);
-                } catch (const ConfigError& e) {
-                    throw ConfigError(where + ".vary: " + e.what());
-                }
-                p.parameters[key] = v;
-                label += " " + key + " = " + value_text(v);
-            }
-            p.label = label;
-            p.sweeps = {sweep.name};
-            p.document["name"] = set.name + "/" + sweep.name;
-            p.origin = where + ".vary at " + p.parameters.dump();
-            p.scene = parse_point(p.document, p.origin);
-            p.resolved = scene_to_json(p.scene);
-            plan.points.push_back(std::move(p));
+// The points of sweep `si` (its scene: the base, the sweep's set, each combination of its
+// values), appended to plan.points.
+void plan_sweep(const StudySpec& set, std::size_t si, const nlohmann::json& base, Plan& plan) {
+    const SweepSpec& sweep = set.sweeps[si];
+    const std::string where = "sweeps[" + std::to_string(si) + "] (\"" + sweep.name + "\")";
+    nlohmann::json sweep_base = base;
+    for (auto it = sweep.set.begin(); it != sweep.set.end(); ++it) {
+        try {
+            set_path(sweep_base, it.key(), it.value());
+        } catch (const ConfigError& e) {
+            throw ConfigError(where + ".set: " + e.what());
         }
     }
+    std::size_t count = 1;
+    for (const auto& kv : sweep.vary) {
+        count = sweep.zip ? kv.second.size() : count * kv.second.size();
+        if (count > kMaxPoints) break;
+    }
+    if (count + plan.points.size() > kMaxPoints)
+        throw ConfigError(where + ": the sweeps make more than " + std::to_string(kMaxPoints) +
+                          " points: expected fewer values (or \"combine\": \"zip\" instead of the product)");
+    // Index vectors over the value lists: zipped, or the cartesian product.
+    std::vector<std::vector<std::size_t>> combos;
+    if (sweep.zip) {
+        for (std::size_t k = 0; k < sweep.vary.front().second.size(); ++k)
+            combos.push_back(std::vector<std::size_t>(sweep.vary.size(), k));
+    } else {
+        const std::size_t n = sweep.vary.size();
+        std::vector<std::size_t> idx(n, 0);
+        for (;;) {
+            combos.push_back(idx);
+            std::size_t d = n;  // odometer: the last list turns fastest
+            while (d > 0 && ++idx[d - 1] == sweep.vary[d - 1].second.size()) idx[--d] = 0;
+            if (d == 0) break;
+        }
+    }
+    for (const auto& combo : combos) {
+        PlannedPoint p;
+        p.document = sweep_base;
+        p.parameters = nlohmann::json::object();
+        std::string label = sweep.name + ":";
+        for (std::size_t k = 0; k < combo.size(); ++k) {
+            const auto& [key, values] = sweep.vary[k];
+            const nlohmann::json& v = values[combo[k]];
+            try {
+                set_path(p.document, key, v);
+            } catch (const ConfigError& e) {
+                throw ConfigError(where + ".vary: " + e.what());
+            }
+            p.parameters[key] = v;
+            label += " " + key + " = " + value_text(v);
+        }
+        p.label = label;
+        p.sweeps = {sweep.name};
+        p.document["name"] = set.name + "/" + sweep.name;
+        p.origin = where + ".vary at " + p.parameters.dump();
+        p.scene = parse_point(p.document, p.origin);
+        p.resolved = scene_to_json(p.scene);
+        plan.points.push_back(std::move(p));
+    }
+}
 
-    if (amend) amend(plan);
-
-    // Keys, shared beds, and one point per key (two sweeps may ask for the same scene).
+// Keys, shared beds, and one point per key (two sweeps may ask for the same scene).
+void key_points(Plan& plan, const std::string& revision, bool check_fill) {
     std::map<std::string, std::size_t> by_key, bed_by_key;
     std::vector<PlannedPoint> unique;
     for (PlannedPoint& p : plan.points) {
@@ -213,6 +204,25 @@ Plan plan_study(const StudySpec& set, const std::string& revision, bool check_fi
         }
     }
     plan.points = std::move(unique);
+}
+
+}  // namespace
+
+Plan plan_study(const StudySpec& set, const std::string& revision, bool check_fill,
+                const std::function<void(Plan&)>& amend) {
+    // What a figure set's point keeps unless the set asks for more: no snapshot files, no
+    // renders, no settled bed of its own (the shared bed is a run of its own).
+    nlohmann::json base = set.base;
+    set_path(base, "output.snapshots", false);
+    set_path(base, "output.settled_bed", false);
+    set_path(base, "output.renders", nlohmann::json::array());
+    for (auto it = set.set.begin(); it != set.set.end(); ++it) set_path(base, it.key(), it.value());
+    parse_point(base, "the base scene with the set's \"set\"");  // sound before its sweeps are
+
+    Plan plan;
+    for (std::size_t si = 0; si < set.sweeps.size(); ++si) plan_sweep(set, si, base, plan);
+    if (amend) amend(plan);
+    key_points(plan, revision, check_fill);
     return plan;
 }
 
