@@ -74,10 +74,10 @@ void print_summary(const RunSession& session, const RunSessionOutcome& done) {
 
 }  // namespace
 
-int run_command(const RunOptions& options) {
-    const bool resume = !options.resume_dir.empty();
-    const std::string dir = resume ? options.resume_dir : options.out_dir;
-    const bool tty_progress = !options.quiet && ::isatty(STDERR_FILENO);
+namespace {
+
+// The session's options from the command line's, with the progress lines and notes it prints.
+RunSessionOptions session_options(const RunOptions& options, bool tty_progress) {
     RunSessionOptions so;
     so.scene_path = options.scene_path;
     so.overrides = options.overrides;
@@ -97,6 +97,48 @@ int run_command(const RunOptions& options) {
     if (!options.quiet) so.note = [](const std::string& line) { std::fprintf(stderr, "repose: %s\n", line.c_str()); };
     so.stop_request = &g_stop_signal;
 
+    return so;
+}
+
+// The exit status of a run that did not finish with a result (and what it prints), or -1.
+int unfinished_status(const RunSession& session, const RunSessionOutcome& done, const std::string& dir) {
+    const std::string checkpoint = session.checkpoint_path();
+    switch (done.status) {
+        case RunSessionOutcome::bad_checkpoint:
+            std::fprintf(stderr, "repose: error: --resume %s: %s\n", dir.c_str(), done.message.c_str());
+            return 2;
+        case RunSessionOutcome::simulation_stopped:
+            std::fprintf(stderr, "repose: simulation stopped: %s\n", done.message.c_str());
+            if (!done.last_checkpoint.empty())
+                std::fprintf(stderr, "repose: the last good checkpoint (%s) is %s\n", done.last_checkpoint.c_str(),
+                             checkpoint.c_str());
+            else if (fs::exists(checkpoint))
+                std::fprintf(stderr, "repose: the last good checkpoint is %s (from before this session)\n",
+                             checkpoint.c_str());
+            return 3;
+        case RunSessionOutcome::interrupted: {
+            const int sig = g_stop_signal;
+            std::fprintf(stderr,
+                         "repose: stopped by %s at step %llu (t = %.6g s, %s phase); checkpoint %s\n"
+                         "repose: continue with: repose run --resume %s\n",
+                         sig == SIGTERM ? "SIGTERM" : "SIGINT",
+                         static_cast<unsigned long long>(session.engine().steps()), session.engine().time_s(),
+                         phase_name(session.cursor().phase), checkpoint.c_str(), dir.c_str());
+            return 128 + sig;
+        }
+        case RunSessionOutcome::complete:
+        case RunSessionOutcome::no_angle: break;
+    }
+    return -1;
+}
+
+}  // namespace
+
+int run_command(const RunOptions& options) {
+    const bool resume = !options.resume_dir.empty();
+    const std::string dir = resume ? options.resume_dir : options.out_dir;
+    const bool tty_progress = !options.quiet && ::isatty(STDERR_FILENO);
+    const RunSessionOptions so = session_options(options, tty_progress);
     std::unique_ptr<RunSession> session;
     const std::string source = resume ? (fs::path(dir) / "checkpoint" / "state.ckpt").string() : options.scene_path;
     try {
@@ -145,33 +187,7 @@ int run_command(const RunOptions& options) {
 
     const RunSessionOutcome done = session->run();
     if (tty_progress && done.status != RunSessionOutcome::bad_checkpoint) std::fprintf(stderr, "\r\033[K");
-    const std::string checkpoint = session->checkpoint_path();
-    switch (done.status) {
-        case RunSessionOutcome::bad_checkpoint:
-            std::fprintf(stderr, "repose: error: --resume %s: %s\n", dir.c_str(), done.message.c_str());
-            return 2;
-        case RunSessionOutcome::simulation_stopped:
-            std::fprintf(stderr, "repose: simulation stopped: %s\n", done.message.c_str());
-            if (!done.last_checkpoint.empty())
-                std::fprintf(stderr, "repose: the last good checkpoint (%s) is %s\n", done.last_checkpoint.c_str(),
-                             checkpoint.c_str());
-            else if (fs::exists(checkpoint))
-                std::fprintf(stderr, "repose: the last good checkpoint is %s (from before this session)\n",
-                             checkpoint.c_str());
-            return 3;
-        case RunSessionOutcome::interrupted: {
-            const int sig = g_stop_signal;
-            std::fprintf(stderr,
-                         "repose: stopped by %s at step %llu (t = %.6g s, %s phase); checkpoint %s\n"
-                         "repose: continue with: repose run --resume %s\n",
-                         sig == SIGTERM ? "SIGTERM" : "SIGINT",
-                         static_cast<unsigned long long>(session->engine().steps()), session->engine().time_s(),
-                         phase_name(session->cursor().phase), checkpoint.c_str(), dir.c_str());
-            return 128 + sig;
-        }
-        case RunSessionOutcome::complete:
-        case RunSessionOutcome::no_angle: break;
-    }
+    if (const int status = unfinished_status(*session, done, dir); status >= 0) return status;
     if (!options.quiet) print_summary(*session, done);
     if (done.status == RunSessionOutcome::no_angle) {
         std::fprintf(

@@ -227,6 +227,77 @@ RepeatSpec parse_repeat(const nlohmann::json& doc, const std::string& path) {
 
 }  // namespace
 
+namespace {
+
+// The set's figures, each checked and its sweeps named.
+void parse_figures(const JsonReader& r, const std::string& base_dir, const std::set<std::string>& sweep_names,
+                   FigureSet& fs) {
+    if (!r.has("figures") || !r.raw("figures").is_array() || r.raw("figures").empty())
+        r.fail("figures", "a non-empty list of figures, e.g. [{\"kind\": \"theta_omega\", \"sweep\": \"omega\"}]");
+    std::set<std::string> ids;
+    const auto explicit_id = [](const nlohmann::json& doc) { return doc.is_object() && doc.contains("id"); };
+    const auto& figures = r.raw("figures");
+    for (std::size_t k = 0; k < figures.size(); ++k) {
+        const std::string path = "figures[" + std::to_string(k) + "]";
+        fs.figures.push_back(parse_figure(figures[k], path, base_dir));
+        FigureSpec& f = fs.figures.back();
+        // A figure without an id is named after its kind, numbered when the kind repeats.
+        if (!explicit_id(figures[k]) && ids.count(f.id)) f.id += "_" + std::to_string(k);
+        if (!ids.insert(f.id).second)
+            throw ConfigError(path + ".id = \"" + f.id + "\": expected an id no other figure has");
+        std::vector<std::string> named = f.sweeps;
+        if (!f.reference.empty()) named.push_back(f.reference);
+        if (!f.theta_inf_from.empty()) named.push_back(f.theta_inf_from);
+        for (const auto& s : named)
+            if (!sweep_names.count(s)) {
+                const std::string names = comma_list(sweep_names);
+                const char* key = s == f.reference        ? ".reference"
+                                  : s == f.theta_inf_from ? ".theta_inf_from"
+                                                          : ".sweep";
+                throw ConfigError(path + key + " = \"" + s + "\": expected the name of a sweep (" + names + ")");
+            }
+    }
+}
+
+// The set's shortcuts and repeats (optional), their sweeps named.
+void parse_shortcuts_and_repeats(const JsonReader& r, const std::string& base_dir,
+                                 const std::set<std::string>& sweep_names, FigureSet& fs) {
+    if (r.has("shortcuts")) {
+        const auto& shortcuts = r.raw("shortcuts");
+        if (!shortcuts.is_array()) r.fail("shortcuts", "a list of shortcuts whose bias the set measures");
+        for (std::size_t k = 0; k < shortcuts.size(); ++k) {
+            const std::string path = "shortcuts[" + std::to_string(k) + "]";
+            fs.shortcuts.push_back(parse_shortcut(shortcuts[k], path, base_dir));
+            const ShortcutSpec& sc = fs.shortcuts.back();
+            std::vector<std::pair<std::string, std::string>> named = {{".shortcut.sweep", sc.shortcut.sweep}};
+            if (sc.reference_result.empty()) named.push_back({".reference.sweep", sc.reference.sweep});
+            if (!sc.anchor.sweep.empty()) named.push_back({".anchor.sweep", sc.anchor.sweep});
+            if (!sc.reference_anchor.sweep.empty())
+                named.push_back({".reference_anchor.sweep", sc.reference_anchor.sweep});
+            for (const auto& a : sc.affects) named.push_back({".affects", a});
+            for (const auto& [key, s] : named)
+                if (!sweep_names.count(s)) {
+                    const std::string names = comma_list(sweep_names);
+                    throw ConfigError(path + key + " = \"" + s + "\": expected the name of a sweep (" + names + ")");
+                }
+        }
+    }
+    if (r.has("repeats")) {
+        const auto& repeats = r.raw("repeats");
+        if (!repeats.is_array()) r.fail("repeats", "a list of scenes run under several seeds");
+        for (std::size_t k = 0; k < repeats.size(); ++k) {
+            const std::string path = "repeats[" + std::to_string(k) + "]";
+            fs.repeats.push_back(parse_repeat(repeats[k], path));
+            for (const auto& sweep : fs.repeats.back().sweeps)
+                if (!sweep_names.count(sweep))
+                    throw ConfigError(path + ".sweep = \"" + sweep + "\": expected the name of a sweep (" +
+                                      comma_list(sweep_names) + ")");
+        }
+    }
+}
+
+}  // namespace
+
 FigureSet parse_figure_set(const nlohmann::json& document, const std::string& source, const std::string& base_dir) {
     if (!document.is_object())
         throw ConfigError("the figure set = " + describe_value(document) + ": expected a JSON object");
@@ -263,63 +334,8 @@ FigureSet parse_figure_set(const nlohmann::json& document, const std::string& so
             throw ConfigError("sweeps[" + std::to_string(k) + "].name = \"" + fs.sweeps.back().name +
                               "\": expected a name no other sweep has");
     }
-    if (!r.has("figures") || !r.raw("figures").is_array() || r.raw("figures").empty())
-        r.fail("figures", "a non-empty list of figures, e.g. [{\"kind\": \"theta_omega\", \"sweep\": \"omega\"}]");
-    std::set<std::string> ids;
-    const auto explicit_id = [](const nlohmann::json& doc) { return doc.is_object() && doc.contains("id"); };
-    const auto& figures = r.raw("figures");
-    for (std::size_t k = 0; k < figures.size(); ++k) {
-        const std::string path = "figures[" + std::to_string(k) + "]";
-        fs.figures.push_back(parse_figure(figures[k], path, base_dir));
-        FigureSpec& f = fs.figures.back();
-        // A figure without an id is named after its kind, numbered when the kind repeats.
-        if (!explicit_id(figures[k]) && ids.count(f.id)) f.id += "_" + std::to_string(k);
-        if (!ids.insert(f.id).second)
-            throw ConfigError(path + ".id = \"" + f.id + "\": expected an id no other figure has");
-        std::vector<std::string> named = f.sweeps;
-        if (!f.reference.empty()) named.push_back(f.reference);
-        if (!f.theta_inf_from.empty()) named.push_back(f.theta_inf_from);
-        for (const auto& s : named)
-            if (!sweep_names.count(s)) {
-                const std::string names = comma_list(sweep_names);
-                const char* key = s == f.reference        ? ".reference"
-                                  : s == f.theta_inf_from ? ".theta_inf_from"
-                                                          : ".sweep";
-                throw ConfigError(path + key + " = \"" + s + "\": expected the name of a sweep (" + names + ")");
-            }
-    }
-    if (r.has("shortcuts")) {
-        const auto& shortcuts = r.raw("shortcuts");
-        if (!shortcuts.is_array()) r.fail("shortcuts", "a list of shortcuts whose bias the set measures");
-        for (std::size_t k = 0; k < shortcuts.size(); ++k) {
-            const std::string path = "shortcuts[" + std::to_string(k) + "]";
-            fs.shortcuts.push_back(parse_shortcut(shortcuts[k], path, base_dir));
-            const ShortcutSpec& sc = fs.shortcuts.back();
-            std::vector<std::pair<std::string, std::string>> named = {{".shortcut.sweep", sc.shortcut.sweep}};
-            if (sc.reference_result.empty()) named.push_back({".reference.sweep", sc.reference.sweep});
-            if (!sc.anchor.sweep.empty()) named.push_back({".anchor.sweep", sc.anchor.sweep});
-            if (!sc.reference_anchor.sweep.empty())
-                named.push_back({".reference_anchor.sweep", sc.reference_anchor.sweep});
-            for (const auto& a : sc.affects) named.push_back({".affects", a});
-            for (const auto& [key, s] : named)
-                if (!sweep_names.count(s)) {
-                    const std::string names = comma_list(sweep_names);
-                    throw ConfigError(path + key + " = \"" + s + "\": expected the name of a sweep (" + names + ")");
-                }
-        }
-    }
-    if (r.has("repeats")) {
-        const auto& repeats = r.raw("repeats");
-        if (!repeats.is_array()) r.fail("repeats", "a list of scenes run under several seeds");
-        for (std::size_t k = 0; k < repeats.size(); ++k) {
-            const std::string path = "repeats[" + std::to_string(k) + "]";
-            fs.repeats.push_back(parse_repeat(repeats[k], path));
-            for (const auto& sweep : fs.repeats.back().sweeps)
-                if (!sweep_names.count(sweep))
-                    throw ConfigError(path + ".sweep = \"" + sweep + "\": expected the name of a sweep (" +
-                                      comma_list(sweep_names) + ")");
-        }
-    }
+    parse_figures(r, base_dir, sweep_names, fs);
+    parse_shortcuts_and_repeats(r, base_dir, sweep_names, fs);
     auto size = [&](const char* key, int fallback) {
         return int(r.in_range(key, fallback, 64, 8192, "a size in pixels in [64, 8192]"));
     };

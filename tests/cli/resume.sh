@@ -82,7 +82,7 @@ d="$work/int_progress"
 "$repose" run "$scene" --out "$d" --quiet "${short[@]}" --checkpoint-every-steps 2000 2>"$d.err" &
 pid=$!
 wait_for_checkpoint "$d" $pid 2 || fail "progress: no checkpoint of the measure phase appeared"
-sleep 1.5
+sleep 0.5  # a short wait: the measurement must have most of its length left for the resume to report
 kill -INT $pid
 wait $pid || true
 python3 - "$d/checkpoint/state.ckpt" > "$d.done" <<'PY' || fail "progress: checkpoint header"
