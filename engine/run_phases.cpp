@@ -99,69 +99,108 @@ double revolution_s(double omega_rpm) { return omega_rpm != 0.0 ? 60.0 / std::ab
 
 double default_snapshot_interval_s(double omega_rpm) { return revolution_s(omega_rpm) / 10.0; }
 
-RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& observers, const RunHooks& hooks,
-                     RunCursor& cur, double snapshot_interval_s) {
-    const PhysicsScene& scene = engine.scene();
-    RunReport& report = cur.report;
-    const double dt = engine.dt();
-    auto stop_here = [&] { return hooks.at_boundary && hooks.at_boundary(cur); };
-    auto enter = [&](int phase) {
+namespace {
+
+// A phase's bookkeeping: entering it, finishing it into the report, and a stop that keeps the
+// wall time spent so far with the cursor.
+struct PhaseSteps {
+    Engine& engine;
+    const RunHooks& hooks;
+    RunCursor& cur;
+    bool stop_here() const { return hooks.at_boundary && hooks.at_boundary(cur); }
+    void enter(int phase) {
         cur.phase = phase;
         cur.phase_step = 0;
         cur.phase_start_s = engine.time_s();
         cur.phase_wall_s = 0;
         cur.phase_cpu_s = 0;
         cur.phase_taken_up_s = 0;
-    };
-    auto finish = [&](PhaseTimer& timer) {
+    }
+    void finish(PhaseTimer& timer) {
         PhaseCost c = timer.finish(engine);
         c.wall_seconds += cur.phase_wall_s;
         c.cpu_seconds += cur.phase_cpu_s;
         c.steps = cur.phase_step;
         c.simulated_s = engine.time_s() - cur.phase_start_s;
-        report.phases.push_back(c);
-    };
-    // A stop keeps the wall time spent so far with the cursor.
-    auto interrupted = [&](PhaseTimer& timer) {
+        cur.report.phases.push_back(c);
+    }
+    void interrupted(PhaseTimer& timer) {
         const PhaseCost here = timer.finish(engine);
         cur.phase_wall_s += here.wall_seconds;
         cur.phase_cpu_s += here.cpu_seconds;
         cur.phase_taken_up_s = 0;
-        report.interrupted = true;
-        return report;
-    };
-
-    if (cur.phase == RunCursor::settle) {
-        const bool settle = scene.phases.settle_max_s > 0.0 && norm(scene.gravity_m_s2) > 0.0;
-        if (settle) {
-            report.settle_ran = true;
-            engine.set_omega(0.0);
-            PhaseTimer timer("settle", engine, cur);
-            const auto check_every = std::uint64_t(std::max(1.0, std::round(1e-3 / dt)));  // every simulated ms
-            const double threshold = settle_rms_threshold_m_s(scene, engine.mean_diameter_m());
-            while (engine.time_s() - cur.phase_start_s < scene.phases.settle_max_s) {
-                if (stop_here()) return interrupted(timer);
-                engine.step();
-                ++cur.phase_step;
-                if (cur.phase_step % check_every != 0) continue;
-                const double rms = engine.rms_speed_m_s();
-                cur.settle_peak_rms_m_s = std::max(cur.settle_peak_rms_m_s, rms);
-                if (cur.settle_peak_rms_m_s > 2.0 * threshold && rms < threshold) {
-                    report.settled = true;
-                    break;
-                }
-                timer.report(engine, cur.phase_start_s, scene.phases.settle_max_s, hooks.progress);
-            }
-            report.settle_rms_speed_m_s = engine.rms_speed_m_s();
-            finish(timer);
-            const Snapshot bed = engine.snapshot("settle");
-            report.fill_level = measure_fill_level(bed, engine.mean_diameter_m());
-            if (hooks.on_settled) hooks.on_settled(bed);
-        } else if (!scene.explicit_particles()) {
-            report.fill_level = measure_fill_level(engine.snapshot("start"), engine.mean_diameter_m());
-        }
-        enter(RunCursor::transient);
+        cur.report.interrupted = true;
     }
+};
+
+// The settle phase (the bed falls and comes to rest at Omega = 0), or, where a run starts
+// from a bed, the bed's fill level; false when stopped.
+bool settle_phase(PhaseSteps& phase) {
+    Engine& engine = phase.engine;
+    RunCursor& cur = phase.cur;
+    RunReport& report = cur.report;
+    const RunHooks& hooks = phase.hooks;
+    const PhysicsScene& scene = engine.scene();
+    const double dt = engine.dt();
+
+    const bool settle = scene.phases.settle_max_s > 0.0 && norm(scene.gravity_m_s2) > 0.0;
+    if (settle) {
+        report.settle_ran = true;
+        engine.set_omega(0.0);
+        PhaseTimer timer("settle", engine, cur);
+        const auto check_every = std::uint64_t(std::max(1.0, std::round(1e-3 / dt)));  // every simulated ms
+        const double threshold = settle_rms_threshold_m_s(scene, engine.mean_diameter_m());
+        while (engine.time_s() - cur.phase_start_s < scene.phases.settle_max_s) {
+            if (phase.stop_here()) {
+                phase.interrupted(timer);
+                return false;
+            }
+            engine.step();
+            ++cur.phase_step;
+            if (cur.phase_step % check_every != 0) continue;
+            const double rms = engine.rms_speed_m_s();
+            cur.settle_peak_rms_m_s = std::max(cur.settle_peak_rms_m_s, rms);
+            if (cur.settle_peak_rms_m_s > 2.0 * threshold && rms < threshold) {
+                report.settled = true;
+                break;
+            }
+            timer.report(engine, cur.phase_start_s, scene.phases.settle_max_s, hooks.progress);
+        }
+        report.settle_rms_speed_m_s = engine.rms_speed_m_s();
+        phase.finish(timer);
+        const Snapshot bed = engine.snapshot("settle");
+        report.fill_level = measure_fill_level(bed, engine.mean_diameter_m());
+        if (hooks.on_settled) hooks.on_settled(bed);
+    } else if (!scene.explicit_particles()) {
+        report.fill_level = measure_fill_level(engine.snapshot("start"), engine.mean_diameter_m());
+    }
+    phase.enter(RunCursor::transient);
+    return true;
+}
+
+// The rotating phases' speed, and the observers' end.
+void finish_run(Engine& engine, const std::vector<SnapshotObserver*>& observers, RunReport& report) {
+    std::uint64_t rotating_steps = 0;
+    double rotating_wall = 0;
+    for (const auto& p : report.phases)
+        if (p.name != "settle") {
+            rotating_steps += p.steps;
+            rotating_wall += p.wall_seconds;
+        }
+    for (auto* o : observers) o->on_finish();
+    if (rotating_wall > 0)
+        report.particle_steps_per_second = double(rotating_steps) * double(engine.size()) / rotating_wall;
+}
+
+}  // namespace
+
+RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& observers, const RunHooks& hooks,
+                     RunCursor& cur, double snapshot_interval_s) {
+    const PhysicsScene& scene = engine.scene();
+    RunReport& report = cur.report;
+    const double dt = engine.dt();
+    PhaseSteps phase{engine, hooks, cur};
+    if (cur.phase == RunCursor::settle && !settle_phase(phase)) return report;
 
     const double omega = rad_s_from_rpm(scene.drum.omega_rpm);
     const double rev = revolution_s(scene.drum.omega_rpm);
@@ -171,8 +210,8 @@ RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& obser
         PhaseTimer timer(name, engine, cur);
         const auto steps = std::uint64_t(std::llround(duration / dt));
         for (; cur.phase_step <= steps; ++cur.phase_step) {
-            if (cur.phase_step < steps && stop_here()) {
-                interrupted(timer);
+            if (cur.phase_step < steps && phase.stop_here()) {
+                phase.interrupted(timer);
                 return false;
             }
             if (before_step) before_step();
@@ -180,13 +219,13 @@ RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& obser
             engine.step();
             if ((cur.phase_step & 255) == 0) timer.report(engine, cur.phase_start_s, duration, hooks.progress);
         }
-        finish(timer);
+        phase.finish(timer);
         return true;
     };
     if (cur.phase == RunCursor::transient) {
         if (!spin("transient", scene.phases.transient_rev * rev, nullptr)) return report;
         engine.reset_overlap_record();
-        enter(RunCursor::measure);
+        phase.enter(RunCursor::measure);
         cur.next_snapshot_s = engine.time_s();
     }
     if (cur.phase == RunCursor::measure) {
@@ -198,18 +237,9 @@ RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& obser
             cur.next_snapshot_s += snapshot_interval_s;
         });
         if (!done) return report;
-        enter(RunCursor::done);
+        phase.enter(RunCursor::done);
     }
-    std::uint64_t rotating_steps = 0;
-    double rotating_wall = 0;
-    for (const auto& p : report.phases)
-        if (p.name != "settle") {
-            rotating_steps += p.steps;
-            rotating_wall += p.wall_seconds;
-        }
-    for (auto* o : observers) o->on_finish();
-    if (rotating_wall > 0)
-        report.particle_steps_per_second = double(rotating_steps) * double(engine.size()) / rotating_wall;
+    finish_run(engine, observers, report);
     return report;
 }
 

@@ -19,6 +19,7 @@
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
 #include <vtkStringArray.h>
 #include <vtkTypeUInt32Array.h>
 #include <vtkUnsignedLongLongArray.h>
@@ -474,8 +475,10 @@ void check_vtk_header(const std::string& path) {
 
 }  // namespace
 
-Snapshot read_snapshot_vtp(const std::string& path) {
-    std::lock_guard<std::mutex> vtk(vtk_mutex());
+namespace {
+
+// The file as VTK reads it, refused with the reason where VTK fails or would crash.
+vtkSmartPointer<vtkPolyData> read_poly_data(const std::string& path) {
     struct stat st {};
     if (::stat(path.c_str(), &st) != 0) throw std::runtime_error(path + ": no such snapshot file");
     if (!S_ISREG(st.st_mode)) throw std::runtime_error(path + ": not a regular file");
@@ -490,7 +493,7 @@ Snapshot read_snapshot_vtp(const std::string& path) {
     reader->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, errors);
     reader->SetFileName(path.c_str());
     reader->Update();
-    vtkPolyData* poly = reader->GetOutput();
+    vtkSmartPointer<vtkPolyData> poly = reader->GetOutput();
     if (!errors->message.empty() || !poly || reader->GetErrorCode() != 0) {
         // VTK's message is "ERROR: In file, line N\nclass (address): reason\n\n": keep the reason.
         std::string why = errors->message;
@@ -505,20 +508,11 @@ Snapshot read_snapshot_vtp(const std::string& path) {
         throw std::runtime_error(path + ": not a readable VTK XML PolyData snapshot" +
                                  (why.empty() ? std::string() : " (" + why + ")"));
     }
-    const vtkIdType n = poly->GetNumberOfPoints();
-    auto need_points = [&](const char* name, int components) -> vtkDataArray* {
-        vtkDataArray* a = poly->GetPointData()->GetArray(name);
-        if (!a) throw std::runtime_error(path + ": snapshot has no point array \"" + name + "\"");
-        if (a->GetNumberOfComponents() != components)
-            throw std::runtime_error(path + ": point array \"" + name + "\" has " +
-                                     std::to_string(a->GetNumberOfComponents()) + " components, expected " +
-                                     std::to_string(components));
-        if (a->GetNumberOfTuples() != n)
-            throw std::runtime_error(path + ": point array \"" + name + "\" has " +
-                                     std::to_string(a->GetNumberOfTuples()) + " values for " + std::to_string(n) +
-                                     " points");
-        return a;
-    };
+    return poly;
+}
+
+// The field data that describe the drum and the moment (refused where they cannot be a run's).
+void read_field_data(vtkPolyData* poly, const std::string& path, Snapshot& s) {
     auto need_field = [&](const char* name, int components) -> vtkDataArray* {
         vtkDataArray* a = poly->GetFieldData()->GetArray(name);
         if (!a || a->GetNumberOfTuples() < 1 || a->GetNumberOfComponents() != components)
@@ -526,10 +520,6 @@ Snapshot read_snapshot_vtp(const std::string& path) {
                                      std::to_string(components) + " component" + (components > 1 ? "s" : "") + ")");
         return a;
     };
-    vtkDataArray* id = need_points("id", 1);
-    vtkDataArray* diameter = need_points("diameter", 1);
-    vtkDataArray* velocity = need_points("velocity", 3);
-    Snapshot s;
     s.time_s = need_field("time_s", 1)->GetTuple1(0);
     s.drum_radius_m = need_field("drum_radius_m", 1)->GetTuple1(0);
     s.drum_length_m = need_field("drum_length_m", 1)->GetTuple1(0);
@@ -552,6 +542,32 @@ Snapshot read_snapshot_vtp(const std::string& path) {
                                  ": expected lengths between 1e-6 and 1e3 m");
     if (!std::isfinite(s.time_s) || !std::isfinite(s.drum_angle_rad) || !std::isfinite(s.omega_rad_s))
         throw std::runtime_error(path + ": field data time_s, drum_angle_rad and omega_rad_s must be finite");
+}
+
+}  // namespace
+
+Snapshot read_snapshot_vtp(const std::string& path) {
+    std::lock_guard<std::mutex> vtk(vtk_mutex());
+    const vtkSmartPointer<vtkPolyData> poly = read_poly_data(path);
+    const vtkIdType n = poly->GetNumberOfPoints();
+    auto need_points = [&](const char* name, int components) -> vtkDataArray* {
+        vtkDataArray* a = poly->GetPointData()->GetArray(name);
+        if (!a) throw std::runtime_error(path + ": snapshot has no point array \"" + name + "\"");
+        if (a->GetNumberOfComponents() != components)
+            throw std::runtime_error(path + ": point array \"" + name + "\" has " +
+                                     std::to_string(a->GetNumberOfComponents()) + " components, expected " +
+                                     std::to_string(components));
+        if (a->GetNumberOfTuples() != n)
+            throw std::runtime_error(path + ": point array \"" + name + "\" has " +
+                                     std::to_string(a->GetNumberOfTuples()) + " values for " + std::to_string(n) +
+                                     " points");
+        return a;
+    };
+    vtkDataArray* id = need_points("id", 1);
+    vtkDataArray* diameter = need_points("diameter", 1);
+    vtkDataArray* velocity = need_points("velocity", 3);
+    Snapshot s;
+    read_field_data(poly, path, s);
     s.id.resize(n);
     s.position_m.resize(n);
     s.velocity_m_s.resize(n);
