@@ -55,6 +55,68 @@ double bed_core_s(const std::string& dir) {
     }
 }
 
+// The dry run's account of the next batch: its stage, its parameter vectors, its plan.
+void print_next_batch(const CalibrationSpec& spec, const ResponseSurfaceSearch& search,
+                      const std::vector<std::vector<double>>& batch, std::size_t first, const Plan& plan,
+                      const PlanJobs& jobs) {
+    std::printf(
+        "next: %s of %zu evaluation(s) at %zu condition(s), %zu evaluation(s) done before it (from the "
+        "cache)\n",
+        search.proposed_stage().c_str(), batch.size(), spec.groups.size(), first);
+    for (std::size_t k = 0; k < batch.size(); ++k) {
+        std::printf("  evaluation %zu:", first + k);
+        for (std::size_t j = 0; j < spec.parameters.size(); ++j)
+            std::printf(" %s = %.6g", spec.parameters[j].key.c_str(), spec.parameters[j].scene_value(batch[k][j]));
+        std::printf("\n");
+    }
+    print_plan(plan, jobs, {});
+}
+
+// A batch's evaluations from its points' results, and a record of each (keys, status, model,
+// cost: a point or a bed two evaluations share counts once).
+std::vector<Evaluation> batch_evaluations(const CalibrationSpec& spec, const Plan& plan, const PlanOutcomes& ran,
+                                          std::size_t batch_size, std::size_t first,
+                                          const std::map<std::string, std::size_t>& point_of_sweep,
+                                          std::set<std::string>& beds_counted, CalibrationOutcome& out) {
+    std::vector<Evaluation> evaluations;
+    for (std::size_t k = 0; k < batch_size; ++k) {
+        Evaluation e;
+        e.values.assign(spec.targets.size(), Measured{});
+        EvaluationRecord rec;
+        for (std::size_t g = 0; g < spec.groups.size(); ++g) {
+            const std::size_t i = point_of_sweep.at(sweep_name(first + k, g));
+            const PlannedPoint& p = plan.points[i];
+            const PointOutcome& po = ran.points[i];
+            rec.point_keys.push_back(p.key);
+            rec.point_dirs.push_back(po.dir);
+            rec.status.push_back(po.ok ? (po.cached ? "cached" : "ran") : "failed: " + po.message);
+            const RunResult& result = po.result;
+            rec.not_dynamic.push_back(po.ok && !result.has_dynamic_angle() ? result.regime_text() : "");
+            rec.models.push_back(p.scene.drum.periodic_axis ? "periodic slab"
+                                 : p.scene.drum.mirror_axis ? "half drum"
+                                                            : "whole drum");
+            rec.estimated_particle_steps += p.cost_estimate;
+            rec.from_cache += po.cached;
+            // A point two evaluations share (the same scene) costs once.
+            bool first_use = true;
+            for (std::size_t k2 = 0; k2 < k; ++k2)
+                for (std::size_t g2 = 0; g2 < spec.groups.size(); ++g2)
+                    first_use = first_use && point_of_sweep.at(sweep_name(first + k2, g2)) != i;
+            for (const auto& earlier : out.records)
+                for (const auto& key : earlier.point_keys) first_use = first_use && key != p.key;
+            if (po.ok && first_use) rec.core_s += result_wall_s(po.result);
+            if (p.bed >= 0 && beds_counted.insert(plan.beds[std::size_t(p.bed)].key).second)
+                rec.core_s += bed_core_s(ran.beds[std::size_t(p.bed)].dir);
+            if (!po.ok) continue;
+            for (std::size_t t : spec.groups[g].targets) e.values[t] = spec.targets[t].quantity->read(po.result);
+        }
+        e.cost_core_s = rec.core_s;
+        evaluations.push_back(std::move(e));
+        out.records.push_back(std::move(rec));
+    }
+    return evaluations;
+}
+
 }  // namespace
 
 CalibrationOutcome run_calibration(const CalibrationSpec& spec, ResponseSurfaceSearch& search,
@@ -73,20 +135,7 @@ CalibrationOutcome run_calibration(const CalibrationSpec& spec, ResponseSurfaceS
             for (const auto& s : plan.points[i].sweeps) point_of_sweep[s] = i;
 
         if (o.dry_run && jobs_missing(jobs) > 0) {
-            if (root) {
-                std::printf(
-                    "next: %s of %zu evaluation(s) at %zu condition(s), %zu evaluation(s) done before it (from the "
-                    "cache)\n",
-                    search.proposed_stage().c_str(), batch.size(), spec.groups.size(), first);
-                for (std::size_t k = 0; k < batch.size(); ++k) {
-                    std::printf("  evaluation %zu:", first + k);
-                    for (std::size_t j = 0; j < spec.parameters.size(); ++j)
-                        std::printf(" %s = %.6g", spec.parameters[j].key.c_str(),
-                                    spec.parameters[j].scene_value(batch[k][j]));
-                    std::printf("\n");
-                }
-                print_plan(plan, jobs, {});
-            }
+            if (root) print_next_batch(spec, search, batch, first, plan, jobs);
             out.dry_run_stopped = true;
             out.estimated_core_s_next = plan_cost(jobs, false) / kPlanningParticleStepsPerCoreSecond;
             out.estimated_core_s_per_evaluation =
@@ -124,43 +173,7 @@ CalibrationOutcome run_calibration(const CalibrationSpec& spec, ResponseSurfaceS
             return out;
         }
 
-        std::vector<Evaluation> evaluations;
-        for (std::size_t k = 0; k < batch.size(); ++k) {
-            Evaluation e;
-            e.values.assign(spec.targets.size(), Measured{});
-            EvaluationRecord rec;
-            for (std::size_t g = 0; g < spec.groups.size(); ++g) {
-                const std::size_t i = point_of_sweep.at(sweep_name(first + k, g));
-                const PlannedPoint& p = plan.points[i];
-                const PointOutcome& po = ran.points[i];
-                rec.point_keys.push_back(p.key);
-                rec.point_dirs.push_back(po.dir);
-                rec.status.push_back(po.ok ? (po.cached ? "cached" : "ran") : "failed: " + po.message);
-                const RunResult& result = po.result;
-                rec.not_dynamic.push_back(po.ok && !result.has_dynamic_angle() ? result.regime_text() : "");
-                rec.models.push_back(p.scene.drum.periodic_axis ? "periodic slab"
-                                     : p.scene.drum.mirror_axis ? "half drum"
-                                                                : "whole drum");
-                rec.estimated_particle_steps += p.cost_estimate;
-                rec.from_cache += po.cached;
-                // A point two evaluations share (the same scene) costs once.
-                bool first_use = true;
-                for (std::size_t k2 = 0; k2 < k; ++k2)
-                    for (std::size_t g2 = 0; g2 < spec.groups.size(); ++g2)
-                        first_use = first_use && point_of_sweep.at(sweep_name(first + k2, g2)) != i;
-                for (const auto& earlier : out.records)
-                    for (const auto& key : earlier.point_keys) first_use = first_use && key != p.key;
-                if (po.ok && first_use) rec.core_s += result_wall_s(po.result);
-                if (p.bed >= 0 && beds_counted.insert(plan.beds[std::size_t(p.bed)].key).second)
-                    rec.core_s += bed_core_s(ran.beds[std::size_t(p.bed)].dir);
-                if (!po.ok) continue;
-                for (std::size_t t : spec.groups[g].targets) e.values[t] = spec.targets[t].quantity->read(po.result);
-            }
-            e.cost_core_s = rec.core_s;
-            evaluations.push_back(std::move(e));
-            out.records.push_back(std::move(rec));
-        }
-        search.observe(evaluations);
+        search.observe(batch_evaluations(spec, plan, ran, batch.size(), first, point_of_sweep, beds_counted, out));
     }
     return out;
 }

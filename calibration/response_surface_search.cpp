@@ -498,6 +498,78 @@ std::vector<std::vector<double>> ResponseSurfaceSearch::propose() {
     return pending_;
 }
 
+namespace {
+
+// The squared distance of `estimate` from `previous` in the fit's 1-sigma ellipsoid, over the
+// identified parameters (a step inside it, below 1, moved less than the estimate's error).
+double ellipsoid_distance2(const CalibrationFit& fit, const std::vector<double>& estimate,
+                           const std::vector<double>& previous_estimate_) {
+    const std::size_t p = estimate.size();
+    Eigen::VectorXd d = Eigen::VectorXd::Zero(Eigen::Index(p));
+    for (std::size_t j = 0; j < p; ++j)
+        d(Eigen::Index(j)) = fit.identified[j] ? estimate[j] - previous_estimate_[j] : 0.0;
+    Eigen::MatrixXd C = fit.covariance;
+    for (std::size_t j = 0; j < p; ++j)
+        if (!fit.identified[j])
+            C.row(Eigen::Index(j)).setZero(), C.col(Eigen::Index(j)).setZero(), C(Eigen::Index(j), Eigen::Index(j)) = 1;
+    return d.dot(C.completeOrthogonalDecomposition().pseudoInverse() * d);
+}
+
+}  // namespace
+
+// After the verifying run: converged, the targets missed where the surface predicted the run,
+// unverified, or a new star, closer, around the best point so far.
+void ResponseSurfaceSearch::observe_verification() {
+    // The calibration is the estimate that was run; its uncertainty is the fit that made
+    // it (refitting with the verifying run would shrink the error of an estimate that
+    // run took no part in).
+    const Evaluation& v = history_.back();
+    int n = 0;
+    for (const auto& value : v.values) n += value.ok();
+    const double chi2 = objective(v);
+    if (verification_agrees(chi2, n))
+        return finish(SearchState::converged,
+                      "the estimate moved less than its 1-sigma ellipsoid; verified by a run at it (chi^2 " +
+                          fmt(chi2) + " over " + std::to_string(n) + " targets)");
+    const std::string missed = "the verifying run at the estimate missed the targets (chi^2 " + fmt(chi2) + " over " +
+                               std::to_string(n) + " targets, more than " + fmt(verification_chi2_limit(n)) +
+                               " allows)";
+    const SurfaceCheck surface = check_against_surface(v);
+    if (verification_agrees(surface.chi2, surface.n)) {
+        // The surface predicted the run: the miss is the model's, not the search's.
+        std::string worst;
+        for (const auto& [i, pull] : surface.worst) {
+            char b[96];
+            std::snprintf(b, sizeof b, "%starget %zu %+.2g sigma", worst.empty() ? "" : ", ", i + 1, pull);
+            worst += b;
+        }
+        return finish(SearchState::targets_missed,
+                      missed + ", where the response surface predicted the run (chi^2 " + fmt(surface.chi2) + " over " +
+                          std::to_string(surface.n) +
+                          "): no values of these parameters fit the targets within their errors; the best fit "
+                          "misses most at " +
+                          worst);
+    }
+    if (restarts_ >= settings_.restarts)
+        return finish(
+            SearchState::unverified,
+            missed +
+                (restarts_ ? " after " + std::to_string(restarts_) + " new star(s) at a smaller step" : std::string()) +
+                ": the run departs from the response surface's prediction there (chi^2 " + fmt(surface.chi2) +
+                " over " + std::to_string(surface.n) + ")");
+    // The surface was wrong there: measure it again, closer, around the best point so far.
+    ++restarts_;
+    std::size_t best = 0;
+    for (std::size_t k = 1; k < history_.size(); ++k)
+        if (objective(history_[k]) < objective(history_[best])) best = k;
+    for (auto& h : h_) h /= 2;
+    centre_ = history_[best].theta;
+    local_ = {best};
+    previous_estimate_ = centre_;
+    phase_ = Phase::screen;
+    return;
+}
+
 void ResponseSurfaceSearch::observe(const std::vector<Evaluation>& evaluations) {
     if (phase_ == Phase::done) throw std::logic_error("observe() after the search ended");
     if (evaluations.size() != pending_.size())
@@ -528,56 +600,7 @@ void ResponseSurfaceSearch::observe(const std::vector<Evaluation>& evaluations) 
         compute_sensitivity();
         screened_ = true;
     }
-    if (was == Phase::verify) {
-        // The calibration is the estimate that was run; its uncertainty is the fit that made
-        // it (refitting with the verifying run would shrink the error of an estimate that
-        // run took no part in).
-        const Evaluation& v = history_.back();
-        int n = 0;
-        for (const auto& value : v.values) n += value.ok();
-        const double chi2 = objective(v);
-        if (verification_agrees(chi2, n))
-            return finish(SearchState::converged,
-                          "the estimate moved less than its 1-sigma ellipsoid; verified by a run at it (chi^2 " +
-                              fmt(chi2) + " over " + std::to_string(n) + " targets)");
-        const std::string missed = "the verifying run at the estimate missed the targets (chi^2 " + fmt(chi2) +
-                                   " over " + std::to_string(n) + " targets, more than " +
-                                   fmt(verification_chi2_limit(n)) + " allows)";
-        const SurfaceCheck surface = check_against_surface(v);
-        if (verification_agrees(surface.chi2, surface.n)) {
-            // The surface predicted the run: the miss is the model's, not the search's.
-            std::string worst;
-            for (const auto& [i, pull] : surface.worst) {
-                char b[96];
-                std::snprintf(b, sizeof b, "%starget %zu %+.2g sigma", worst.empty() ? "" : ", ", i + 1, pull);
-                worst += b;
-            }
-            return finish(SearchState::targets_missed,
-                          missed + ", where the response surface predicted the run (chi^2 " + fmt(surface.chi2) +
-                              " over " + std::to_string(surface.n) +
-                              "): no values of these parameters fit the targets within their errors; the best fit "
-                              "misses most at " +
-                              worst);
-        }
-        if (restarts_ >= settings_.restarts)
-            return finish(SearchState::unverified,
-                          missed +
-                              (restarts_ ? " after " + std::to_string(restarts_) + " new star(s) at a smaller step"
-                                         : std::string()) +
-                              ": the run departs from the response surface's prediction there (chi^2 " +
-                              fmt(surface.chi2) + " over " + std::to_string(surface.n) + ")");
-        // The surface was wrong there: measure it again, closer, around the best point so far.
-        ++restarts_;
-        std::size_t best = 0;
-        for (std::size_t k = 1; k < history_.size(); ++k)
-            if (objective(history_[k]) < objective(history_[best])) best = k;
-        for (auto& h : h_) h /= 2;
-        centre_ = history_[best].theta;
-        local_ = {best};
-        previous_estimate_ = centre_;
-        phase_ = Phase::screen;
-        return;
-    }
+    if (was == Phase::verify) return observe_verification();
     CalibrationFit fit;
     std::vector<double> estimate;
     if (!fit_local(fit, estimate, nullptr))
@@ -588,19 +611,7 @@ void ResponseSurfaceSearch::observe(const std::vector<Evaluation>& evaluations) 
         return finish(SearchState::screened,
                       "a screen only, as asked: the sensitivities, and the first estimate from them (not run)");
     // Converged when the new estimate lies inside the previous one's 1-sigma ellipsoid.
-    double d2 = 0;
-    {
-        const std::size_t p = parameters_.size();
-        Eigen::VectorXd d = Eigen::VectorXd::Zero(Eigen::Index(p));
-        for (std::size_t j = 0; j < p; ++j)
-            d(Eigen::Index(j)) = fit.identified[j] ? estimate[j] - previous_estimate_[j] : 0.0;
-        Eigen::MatrixXd C = fit.covariance;
-        for (std::size_t j = 0; j < p; ++j)
-            if (!fit.identified[j])
-                C.row(Eigen::Index(j)).setZero(), C.col(Eigen::Index(j)).setZero(),
-                    C(Eigen::Index(j), Eigen::Index(j)) = 1;
-        d2 = d.dot(C.completeOrthogonalDecomposition().pseudoInverse() * d);
-    }
+    const double d2 = ellipsoid_distance2(fit, estimate, previous_estimate_);
     next_ = estimate;
     previous_estimate_ = estimate;
     // Every parameter counts, identified or not: a step along an identified direction moves

@@ -146,6 +146,7 @@ public:
 private:
     std::vector<std::vector<double>> star(const std::vector<double>& centre, bool with_centre) const;
     void compute_sensitivity();
+    void observe_verification();
     // Fits the surface on local_, steps, fills `out`; predictions at report_at (else at the estimate).
     bool fit_local(CalibrationFit& out, std::vector<double>& estimate, const std::vector<double>* report_at);
     void finish(SearchState state, const std::string& why);
