@@ -84,27 +84,13 @@ std::string verification_warning(double chi2_measured, int targets, double chi2_
     return buf;
 }
 
-nlohmann::json calibration_values(const CalibrationReportInput& in) {
+namespace {
+
+// calibration.json's parameters: each with its bounds, screen step and fitted value.
+void parameter_values(const CalibrationReportInput& in, nlohmann::json& v) {
     const CalibrationSpec& spec = *in.spec;
     const ResponseSurfaceSearch& s = *in.search;
     const auto& fit = s.fit();
-    const Evaluation* ver = verified(s);
-    nlohmann::json v;
-    v["name"] = spec.name;
-    v["source"] = spec.source;
-    v["repose_version"] = REPOSE_VERSION;
-    v["git_revision"] = REPOSE_GIT_REVISION;
-    v["results_revision"] = in.results_revision;
-    if (in.results_revision != REPOSE_RESULTS_REVISION)
-        v["adopted_by_results_revision"] = REPOSE_RESULTS_REVISION;  // --adopt-revision: this build continued it
-    v["status"] = search_state_name(s.state());
-    v["reason"] = s.reason();
-    v["method"] =
-        "sequential response surface: star screen, local linear fit per target (pure quadratic terms where the linear "
-        "one lacks fit), Gauss-Newton on chi2 in the identified directions, verify (a new star at half the step where "
-        "the verifying run misses)";
-    v["restarts"] = s.restarts();
-    v["preset"] = spec.preset.empty() ? nlohmann::json(nullptr) : nlohmann::json(spec.preset);
     v["parameters"] = nlohmann::json::array();
     for (std::size_t j = 0; j < spec.parameters.size(); ++j) {
         const auto& p = spec.parameters[j];
@@ -130,6 +116,13 @@ nlohmann::json calibration_values(const CalibrationReportInput& in) {
         }
         v["parameters"].push_back(e);
     }
+}
+
+// The fit's correlations, covariances, chi^2 and response surface, where there is a fit.
+void fit_values(const CalibrationReportInput& in, nlohmann::json& v) {
+    const CalibrationSpec& spec = *in.spec;
+    const ResponseSurfaceSearch& s = *in.search;
+    const auto& fit = s.fit();
     if (s.has_fit()) {
         nlohmann::json cor = nlohmann::json::array(), cov = nlohmann::json::array();
         for (Eigen::Index a = 0; a < fit.correlation.rows(); ++a) {
@@ -155,6 +148,12 @@ nlohmann::json calibration_values(const CalibrationReportInput& in) {
                         {"linear_lack_of_fit_chi2", json_number(fit.linear_chi2)},
                         {"linear_lack_of_fit_dof", fit.linear_dof}};
     }
+}
+
+// The screen's sensitivities: each parameter's slope of each target.
+void screen_values(const CalibrationReportInput& in, nlohmann::json& v) {
+    const CalibrationSpec& spec = *in.spec;
+    const ResponseSurfaceSearch& s = *in.search;
     if (s.screened()) {
         const auto& sens = s.sensitivity();
         nlohmann::json sc = nlohmann::json::array();
@@ -170,6 +169,14 @@ nlohmann::json calibration_values(const CalibrationReportInput& in) {
         }
         v["screen"] = sc;
     }
+}
+
+// Each target, its prediction and (after a verifying run) its measurement at the calibration.
+void target_values(const CalibrationReportInput& in, nlohmann::json& v) {
+    const CalibrationSpec& spec = *in.spec;
+    const ResponseSurfaceSearch& s = *in.search;
+    const auto& fit = s.fit();
+    const Evaluation* ver = verified(s);
     v["targets"] = nlohmann::json::array();
     double chi2_measured = 0;
     int n_measured = 0;
@@ -200,6 +207,11 @@ nlohmann::json calibration_values(const CalibrationReportInput& in) {
             verification_warning(chi2_measured, n_measured, s.has_fit() ? fit.chi2 : NAN, s.has_fit() ? fit.dof : 0);
         if (!warning.empty()) v["verification_warning"] = warning;
     }
+}
+
+// Each evaluation, its points and its cost; the calibration's cost.
+void evaluation_values(const CalibrationReportInput& in, nlohmann::json& v) {
+    const ResponseSurfaceSearch& s = *in.search;
     v["evaluations"] = nlohmann::json::array();
     double core_s = 0;
     std::size_t runs = 0, cached = 0;
@@ -226,6 +238,34 @@ nlohmann::json calibration_values(const CalibrationReportInput& in) {
     v["cost"] = {
         {"core_hours_measured", core_s / 3600}, {"evaluations", s.history().size()},   {"point_runs", runs},
         {"from_cache_this_session", cached},    {"session_wall_s", in.session_wall_s}, {"cache", in.cache_dir}};
+}
+
+}  // namespace
+
+nlohmann::json calibration_values(const CalibrationReportInput& in) {
+    const CalibrationSpec& spec = *in.spec;
+    const ResponseSurfaceSearch& s = *in.search;
+    nlohmann::json v;
+    v["name"] = spec.name;
+    v["source"] = spec.source;
+    v["repose_version"] = REPOSE_VERSION;
+    v["git_revision"] = REPOSE_GIT_REVISION;
+    v["results_revision"] = in.results_revision;
+    if (in.results_revision != REPOSE_RESULTS_REVISION)
+        v["adopted_by_results_revision"] = REPOSE_RESULTS_REVISION;  // --adopt-revision: this build continued it
+    v["status"] = search_state_name(s.state());
+    v["reason"] = s.reason();
+    v["method"] =
+        "sequential response surface: star screen, local linear fit per target (pure quadratic terms where the linear "
+        "one lacks fit), Gauss-Newton on chi2 in the identified directions, verify (a new star at half the step where "
+        "the verifying run misses)";
+    v["restarts"] = s.restarts();
+    v["preset"] = spec.preset.empty() ? nlohmann::json(nullptr) : nlohmann::json(spec.preset);
+    parameter_values(in, v);
+    fit_values(in, v);
+    screen_values(in, v);
+    target_values(in, v);
+    evaluation_values(in, v);
     return v;
 }
 

@@ -178,17 +178,10 @@ CalibrationOutcome run_calibration(const CalibrationSpec& spec, ResponseSurfaceS
     return out;
 }
 
-int run_calibration_file(const CalibrationFileOptions& o, const MpiWorld& world) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const bool root = world.rank == 0;
-    CalibrationSpec spec;
-    try {
-        spec = load_calibration(o.path);
-    } catch (const ConfigError& e) {
-        if (root) std::fprintf(stderr, "repose: calibration error: %s\n", e.what());
-        return 2;
-    }
-    const std::string out = fs::absolute(o.out_dir).lexically_normal().string();
+namespace {
+
+CalibrationSessionOptions session_options(const CalibrationFileOptions& o, const std::string& out,
+                                          const MpiWorld& world) {
     CalibrationSessionOptions so;
     so.cache_dir = fs::absolute(o.cache_dir.empty() ? out + "/cache" : o.cache_dir).lexically_normal().string();
     so.revision = o.adopt_revision.empty() ? std::string(REPOSE_RESULTS_REVISION) : o.adopt_revision;
@@ -202,6 +195,77 @@ int run_calibration_file(const CalibrationFileOptions& o, const MpiWorld& world)
     so.runner.command = "repose calibrate";
     so.runner.prefix = world.size > 1 ? "[rank " + std::to_string(world.rank) + "] " : "";
 
+    return so;
+}
+
+// The dry run's estimate of the whole search (or that it has ended, all in the cache).
+void print_dry_run_estimate(const CalibrationSpec& spec, const ResponseSurfaceSearch& search,
+                            const CalibrationOutcome& outcome) {
+    const std::size_t done = search.history().size();
+    if (outcome.dry_run_stopped) {
+        // The whole search, bounded by its budget: each evaluation costs about what this batch's do.
+        const double per = outcome.estimated_core_s_per_evaluation / 3600;
+        char budget_text[96] = "";
+        if (std::isfinite(spec.search.max_core_s))
+            std::snprintf(budget_text, sizeof budget_text, ", or the budget's %.3g core-hours",
+                          spec.search.max_core_s / 3600);
+        const std::size_t left = spec.search.max_evaluations > done ? spec.search.max_evaluations - done : 0;
+        std::printf(
+            "estimate: about %.3g core-hours per evaluation (%zu conditions); this batch %.3g core-hours not in "
+            "the cache; "
+            "the budget's %zu evaluations (%zu done, a screen of %zu, then a step and its check or a new star of "
+            "%zu) at most "
+            "about %.3g core-hours more%s\n",
+            per, spec.groups.size(), outcome.estimated_core_s_next / 3600, spec.search.max_evaluations, done,
+            2 * spec.parameters.size() + 1, 2 * spec.parameters.size(), per * double(left), budget_text);
+    } else {
+        std::printf(
+            "the search has ended (%s: %s) after %zu evaluations, all in the cache; the next run writes the "
+            "report\n",
+            search_state_name(search.state()), search.reason().c_str(), done);
+    }
+}
+
+// What the calibration found, on stderr, and its exit status.
+int calibration_status(const CalibrationSpec& spec, const ResponseSurfaceSearch& search, const std::string& out,
+                       const nlohmann::json& written) {
+    const auto& fit = search.fit();
+    if (search.has_fit()) {
+        for (std::size_t j = 0; j < spec.parameters.size(); ++j)
+            std::fprintf(
+                stderr, "repose calibrate: %s = %.5g %s\n", spec.parameters[j].name().c_str(), fit.theta[j],
+                fit.identified[j] ? ("+- " + std::to_string(fit.err[j])).c_str() : "(not identified by these targets)");
+        if (fit.dof > 0) std::fprintf(stderr, "repose calibrate: chi2/dof = %.3g / %d\n", fit.chi2, fit.dof);
+    }
+    std::fprintf(stderr, "repose calibrate: %s (%s); report %s/report.html, scene %s/calibrated_scene.json\n",
+                 search_state_name(search.state()), search.reason().c_str(), out.c_str(), out.c_str());
+    if (written.contains("verification_warning"))
+        std::fprintf(stderr, "repose calibrate: warning: %s\n",
+                     written["verification_warning"].get<std::string>().c_str());
+    switch (search.state()) {
+        case SearchState::converged:
+        case SearchState::screened: return 0;
+        case SearchState::budget_spent: return 3;
+        case SearchState::unverified: return 5;
+        case SearchState::targets_missed: return 6;
+        default: return 4;
+    }
+}
+
+}  // namespace
+
+int run_calibration_file(const CalibrationFileOptions& o, const MpiWorld& world) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool root = world.rank == 0;
+    CalibrationSpec spec;
+    try {
+        spec = load_calibration(o.path);
+    } catch (const ConfigError& e) {
+        if (root) std::fprintf(stderr, "repose: calibration error: %s\n", e.what());
+        return 2;
+    }
+    const std::string out = fs::absolute(o.out_dir).lexically_normal().string();
+    const CalibrationSessionOptions so = session_options(o, out, world);
     if (root && !o.quiet) {
         std::fprintf(
             stderr,
@@ -257,29 +321,7 @@ int run_calibration_file(const CalibrationFileOptions& o, const MpiWorld& world)
         std::fprintf(stderr, "repose calibrate: --adopt-revision %s: %s\n", so.revision.c_str(),
                      outcome.adoption.c_str());
     if (o.dry_run) {
-        const std::size_t done = search.history().size();
-        if (outcome.dry_run_stopped) {
-            // The whole search, bounded by its budget: each evaluation costs about what this batch's do.
-            const double per = outcome.estimated_core_s_per_evaluation / 3600;
-            char budget_text[96] = "";
-            if (std::isfinite(spec.search.max_core_s))
-                std::snprintf(budget_text, sizeof budget_text, ", or the budget's %.3g core-hours",
-                              spec.search.max_core_s / 3600);
-            const std::size_t left = spec.search.max_evaluations > done ? spec.search.max_evaluations - done : 0;
-            std::printf(
-                "estimate: about %.3g core-hours per evaluation (%zu conditions); this batch %.3g core-hours not in "
-                "the cache; "
-                "the budget's %zu evaluations (%zu done, a screen of %zu, then a step and its check or a new star of "
-                "%zu) at most "
-                "about %.3g core-hours more%s\n",
-                per, spec.groups.size(), outcome.estimated_core_s_next / 3600, spec.search.max_evaluations, done,
-                2 * spec.parameters.size() + 1, 2 * spec.parameters.size(), per * double(left), budget_text);
-        } else {
-            std::printf(
-                "the search has ended (%s: %s) after %zu evaluations, all in the cache; the next run writes the "
-                "report\n",
-                search_state_name(search.state()), search.reason().c_str(), done);
-        }
+        print_dry_run_estimate(spec, search, outcome);
         return 0;
     }
     if (outcome.signal || outcome.unfinished) {
@@ -306,27 +348,7 @@ int run_calibration_file(const CalibrationFileOptions& o, const MpiWorld& world)
         std::fprintf(stderr, "repose: error: drawing the calibration's figures: %s\n", e.what());
         return 1;
     }
-    const auto& fit = search.fit();
-    if (search.has_fit()) {
-        for (std::size_t j = 0; j < spec.parameters.size(); ++j)
-            std::fprintf(
-                stderr, "repose calibrate: %s = %.5g %s\n", spec.parameters[j].name().c_str(), fit.theta[j],
-                fit.identified[j] ? ("+- " + std::to_string(fit.err[j])).c_str() : "(not identified by these targets)");
-        if (fit.dof > 0) std::fprintf(stderr, "repose calibrate: chi2/dof = %.3g / %d\n", fit.chi2, fit.dof);
-    }
-    std::fprintf(stderr, "repose calibrate: %s (%s); report %s/report.html, scene %s/calibrated_scene.json\n",
-                 search_state_name(search.state()), search.reason().c_str(), out.c_str(), out.c_str());
-    if (written.contains("verification_warning"))
-        std::fprintf(stderr, "repose calibrate: warning: %s\n",
-                     written["verification_warning"].get<std::string>().c_str());
-    switch (search.state()) {
-        case SearchState::converged:
-        case SearchState::screened: return 0;
-        case SearchState::budget_spent: return 3;
-        case SearchState::unverified: return 5;
-        case SearchState::targets_missed: return 6;
-        default: return 4;
-    }
+    return calibration_status(spec, search, out, written);
 }
 
 }  // namespace repose

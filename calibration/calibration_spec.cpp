@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <sstream>
 
@@ -112,26 +113,16 @@ void inline_target(const nlohmann::json& doc, const std::string& path, std::vect
     out.push_back(std::move(t));
 }
 
-void csv_targets(const nlohmann::json& doc, const std::string& path, const std::string& base_dir,
-                 std::vector<CalibrationTarget>& out) {
-    JsonReader r(doc, path);
-    const std::string written = r.string("csv", "");
-    if (written.empty()) r.fail("csv", "a CSV file path (relative to the calibration file)");
-    const std::string file = relative_to(base_dir, written);
-    const TargetQuantity& quantity = quantity_of(r);
-    const nlohmann::json fixed = conditions(r);
-    const char* columns_expected =
-        "an object that maps \"value\" (and optionally \"error\") and scene key paths to CSV columns, e.g. "
-        "{\"drum.omega_rpm\": \"x\", \"value\": \"y\", \"error\": \"y_err_low\"}";
-    if (!r.has("columns") || !r.raw("columns").is_object()) r.fail("columns", columns_expected);
-    // A column is its name, or {"column": name, "scale": factor} for a table in other units
-    // (the paper's fig_angle.csv gives d in mm: {"column": "x", "scale": 0.001} makes metres).
-    struct ColumnSpec {
-        std::string name;
-        double scale = 1;
-    };
+// A CSV column is its name, or {"column": name, "scale": factor} for a table in other units
+// (the paper's fig_angle.csv gives d in mm: {"column": "x", "scale": 0.001} makes metres).
+struct ColumnSpec {
+    std::string name;
+    double scale = 1;
+};
+
+// The target's "columns": each role ("value", "error", a scene key path) and its column.
+std::map<std::string, ColumnSpec> column_specs_of(const JsonReader& r, const nlohmann::json& columns) {
     std::map<std::string, ColumnSpec> column_specs;
-    const nlohmann::json& columns = r.raw("columns");
     for (auto it = columns.begin(); it != columns.end(); ++it) {
         JsonReader cr(columns, r.path_of("columns"));
         const char* column_expected = "a CSV column name (a string) or {\"column\": name, \"scale\": factor}";
@@ -150,9 +141,11 @@ void csv_targets(const nlohmann::json& doc, const std::string& path, const std::
             cr.fail(it.key(), column_expected);
         }
     }
-    if (!columns.contains("value")) r.fail("columns", std::string(columns_expected) + " (\"value\" is missing)");
-    const double fallback_error = r.has("error") ? r.positive("error", NAN) : NAN;
-    nlohmann::json rows = nlohmann::json::object(), range = nlohmann::json::object();
+    return column_specs;
+}
+
+// The target's "rows" (values a row must have) and "range" ([min, max] it must lie in).
+void row_filters(const JsonReader& r, nlohmann::json& rows, nlohmann::json& range) {
     if (r.has("rows")) {
         rows = r.raw("rows");
         if (!rows.is_object())
@@ -168,6 +161,66 @@ void csv_targets(const nlohmann::json& doc, const std::string& path, const std::
         if (!good)
             r.fail("range", "an object of CSV columns and [min, max] ranges a row must lie in, e.g. {\"x\": [8, 40]}");
     }
+}
+
+// One kept row as a target: its value, error and conditions from the mapped columns.
+CalibrationTarget row_target(const std::map<std::string, ColumnSpec>& column_specs,
+                             const std::function<std::string(const std::string&)>& cell, const TargetQuantity& quantity,
+                             const nlohmann::json& fixed, const std::string& where, const std::string& path,
+                             double fallback_error) {
+    CalibrationTarget t;
+    t.quantity = &quantity;
+    t.at = fixed;
+    t.origin = where;
+    for (const auto& [role, c] : column_specs) {
+        const std::string text = cell(c.name);
+        nlohmann::json v = cell_value(text);
+        if (c.scale != 1 && v.is_number()) v = v.get<double>() * c.scale;
+        if (role == "value") {
+            if (!v.is_number())
+                throw ConfigError(where + ": column \"" + c.name + "\" = \"" + text +
+                                  "\": expected a number (the value)");
+            t.measured.value = v.get<double>();
+        } else if (role == "error") {
+            if (v.is_number() && v.get<double>() > 0)
+                t.measured.error = std::abs(v.get<double>());
+            else if (!v.is_null() && !(v.is_number() && v.get<double>() == 0))
+                throw ConfigError(where + ": column \"" + c.name + "\" = \"" + text +
+                                  "\": expected a positive number or nothing (the error)");
+        } else {
+            if (v.is_null())
+                throw ConfigError(where + ": column \"" + c.name + "\" is empty: expected a value of " + role);
+            if (c.scale != 1 && !v.is_number())
+                throw ConfigError(where + ": column \"" + c.name + "\" = \"" + text +
+                                  "\": expected a number (it has a scale)");
+            t.at[role] = v;
+        }
+    }
+    if (!std::isfinite(t.measured.error)) t.measured.error = fallback_error;
+    if (!std::isfinite(t.measured.error))
+        throw ConfigError(where + ": the row has no error and " + path +
+                          ".error is not given: expected an \"error\" for rows without one (one standard deviation)");
+    return t;
+}
+
+void csv_targets(const nlohmann::json& doc, const std::string& path, const std::string& base_dir,
+                 std::vector<CalibrationTarget>& out) {
+    JsonReader r(doc, path);
+    const std::string written = r.string("csv", "");
+    if (written.empty()) r.fail("csv", "a CSV file path (relative to the calibration file)");
+    const std::string file = relative_to(base_dir, written);
+    const TargetQuantity& quantity = quantity_of(r);
+    const nlohmann::json fixed = conditions(r);
+    const char* columns_expected =
+        "an object that maps \"value\" (and optionally \"error\") and scene key paths to CSV columns, e.g. "
+        "{\"drum.omega_rpm\": \"x\", \"value\": \"y\", \"error\": \"y_err_low\"}";
+    if (!r.has("columns") || !r.raw("columns").is_object()) r.fail("columns", columns_expected);
+    const nlohmann::json& columns = r.raw("columns");
+    const std::map<std::string, ColumnSpec> column_specs = column_specs_of(r, columns);
+    if (!columns.contains("value")) r.fail("columns", std::string(columns_expected) + " (\"value\" is missing)");
+    const double fallback_error = r.has("error") ? r.positive("error", NAN) : NAN;
+    nlohmann::json rows = nlohmann::json::object(), range = nlohmann::json::object();
+    row_filters(r, rows, range);
     r.reject_unknown_keys();
 
     std::error_code ec;
@@ -235,39 +288,7 @@ void csv_targets(const nlohmann::json& doc, const std::string& path, const std::
                    v.get<double>() <= it.value()[1].get<double>();
         }
         if (!keep) continue;
-        CalibrationTarget t;
-        t.quantity = &quantity;
-        t.at = fixed;
-        t.origin = where;
-        for (const auto& [role, c] : column_specs) {
-            const std::string text = cell(c.name);
-            nlohmann::json v = cell_value(text);
-            if (c.scale != 1 && v.is_number()) v = v.get<double>() * c.scale;
-            if (role == "value") {
-                if (!v.is_number())
-                    throw ConfigError(where + ": column \"" + c.name + "\" = \"" + text +
-                                      "\": expected a number (the value)");
-                t.measured.value = v.get<double>();
-            } else if (role == "error") {
-                if (v.is_number() && v.get<double>() > 0)
-                    t.measured.error = std::abs(v.get<double>());
-                else if (!v.is_null() && !(v.is_number() && v.get<double>() == 0))
-                    throw ConfigError(where + ": column \"" + c.name + "\" = \"" + text +
-                                      "\": expected a positive number or nothing (the error)");
-            } else {
-                if (v.is_null())
-                    throw ConfigError(where + ": column \"" + c.name + "\" is empty: expected a value of " + role);
-                if (c.scale != 1 && !v.is_number())
-                    throw ConfigError(where + ": column \"" + c.name + "\" = \"" + text +
-                                      "\": expected a number (it has a scale)");
-                t.at[role] = v;
-            }
-        }
-        if (!std::isfinite(t.measured.error)) t.measured.error = fallback_error;
-        if (!std::isfinite(t.measured.error))
-            throw ConfigError(
-                where + ": the row has no error and " + path +
-                ".error is not given: expected an \"error\" for rows without one (one standard deviation)");
+        CalibrationTarget t = row_target(column_specs, cell, quantity, fixed, where, path, fallback_error);
         if (++kept + out.size() > kMaxTargets)
             throw ConfigError(path + ": " + file + " gives more than " + std::to_string(kMaxTargets) +
                               " targets (those of its rows that pass \"rows\" and \"range\"), and a calibration " +
@@ -337,6 +358,119 @@ nlohmann::json evaluation_scene(const CalibrationSpec& spec, const ConditionGrou
     return doc;
 }
 
+namespace {
+
+// The free parameters: each a numeric key of the scene, unique, accepted at its bounds.
+void parse_parameters(const JsonReader& r, const nlohmann::json& resolved, CalibrationSpec& spec) {
+    if (!r.has("parameters") || !r.raw("parameters").is_array() || r.raw("parameters").empty())
+        r.fail("parameters",
+               "a non-empty list of free parameters, e.g. [{\"key\": \"contact.friction_pp\", \"min\": 0.05, \"max\": "
+               "0.6, \"start\": 0.2}]");
+    const auto& params = r.raw("parameters");
+    for (std::size_t k = 0; k < params.size(); ++k) {
+        const std::string path = "parameters[" + std::to_string(k) + "]";
+        FreeParameter p = parse_parameter(params[k], path);
+        for (const auto& q : spec.parameters)
+            if (q.key == p.key)
+                throw ConfigError(path + ".key = \"" + p.key + "\": expected a key no other parameter has");
+        // The key must be a number the scene knows: set it and let the scene reader judge.
+        nlohmann::json probe = spec.base;
+        try {
+            set_path(probe, p.key, p.scene_value(p.start));
+        } catch (const ConfigError& e) {
+            throw ConfigError(path + ".key = \"" + p.key + "\": " + e.what());
+        }
+        checked_scene(probe, path + ".key = \"" + p.key + "\"");
+        const nlohmann::json* v = find_path(resolved, p.key);
+        if (!v || !v->is_number())
+            throw ConfigError(path + ".key = \"" + p.key +
+                              "\": expected a numeric key of the scene (the resolved scene has " +
+                              (v ? describe_value(*v) : std::string("no such key")) + ")");
+        for (const char* bound : {"min", "max"}) {
+            nlohmann::json at_bound = spec.base;
+            const double scene_bound = p.scene_value(bound[1] == 'i' ? p.min : p.max);
+            set_path(at_bound, p.key, scene_bound);
+            try {
+                parse_scene(at_bound);
+            } catch (const ConfigError& e) {
+                throw ConfigError(path + "." + bound + " = " + number_text(scene_bound) +
+                                  ": the scene checker refuses the parameter there: " + e.what());
+            }
+        }
+        spec.parameters.push_back(p);
+    }
+}
+
+// The targets, inline or from CSV tables.
+void parse_targets(const JsonReader& r, const std::string& base_dir, CalibrationSpec& spec) {
+    if (!r.has("targets") || !r.raw("targets").is_array() || r.raw("targets").empty())
+        r.fail("targets",
+               "a non-empty list of targets, e.g. [{\"quantity\": \"theta_middle_deg\", \"at\": {\"drum.omega_rpm\": "
+               "20}, \"value\": 35, \"error\": 0.5}]");
+    const auto& targets = r.raw("targets");
+    for (std::size_t k = 0; k < targets.size(); ++k) {
+        const std::string path = "targets[" + std::to_string(k) + "]";
+        if (!targets[k].is_object())
+            throw ConfigError(path + " = " + describe_value(targets[k]) + ": expected a target object");
+        if (targets[k].contains("csv"))
+            csv_targets(targets[k], path, base_dir, spec.targets);
+        else
+            inline_target(targets[k], path, spec.targets);
+    }
+}
+
+// Targets at the same conditions share a run; a parameter may not be a target's condition.
+void group_targets(CalibrationSpec& spec) {
+    // A target is measured at its conditions; the parameters are what the search varies.
+    for (const CalibrationTarget& target : spec.targets)
+        for (std::size_t j = 0; j < spec.parameters.size(); ++j)
+            if (target.at.contains(spec.parameters[j].key))
+                throw ConfigError(target.origin + ": its condition " + spec.parameters[j].key + " = " +
+                                  describe_value(target.at[spec.parameters[j].key]) +
+                                  " is also a free parameter (parameters[" + std::to_string(j) +
+                                  "]): expected conditions the calibration holds fixed, not one it varies");
+    // Targets at the same conditions share a run (keyed by the conditions' text: linear time).
+    std::map<std::string, std::size_t> group_of;
+    std::map<std::string, std::size_t> first_of;  // quantity + conditions -> the target that has them
+    for (std::size_t t = 0; t < spec.targets.size(); ++t) {
+        const CalibrationTarget& target = spec.targets[t];
+        const std::string key = condition_key(target.at);
+        auto [it, fresh] = group_of.emplace(key, spec.groups.size());
+        if (fresh) spec.groups.push_back({target.at, {}, {}, condition_label(target.at)});
+        ConditionGroup& group = spec.groups[it->second];
+        group.targets.push_back(t);
+        for (const char* n : target.quantity->needs)
+            if (std::find(group.needs.begin(), group.needs.end(), n) == group.needs.end()) group.needs.push_back(n);
+        const auto [same, first] = first_of.emplace(std::string(target.quantity->name) + " " + key, t);
+        if (!first)
+            throw ConfigError(target.origin + ": the same quantity (" + target.quantity->name +
+                              ") at the same conditions (" + group.label + ") as " + spec.targets[same->second].origin +
+                              ": expected one target per quantity and conditions (combine them)");
+    }
+}
+
+// Every condition, at the start, is a scene the checker accepts.
+void check_conditions(const CalibrationSpec& spec) {
+    // Every condition, at the start, is a scene the checker accepts (the quantity included:
+    // an end-cap target on a periodic drum is refused here).
+    const std::vector<double> start = [&] {
+        std::vector<double> s;
+        for (const auto& p : spec.parameters) s.push_back(p.start);
+        return s;
+    }();
+    for (const auto& g : spec.groups) {
+        const auto& first = spec.targets[g.targets.front()];
+        try {
+            checked_scene(evaluation_scene(spec, g, start), first.origin + " at " + g.label);
+        } catch (const ConfigError& e) {
+            throw ConfigError(std::string(e.what()) + " (the target's quantity " + first.quantity->name +
+                              " needs analysis.needs " + nlohmann::json(g.needs).dump() + ")");
+        }
+    }
+}
+
+}  // namespace
+
 CalibrationSpec parse_calibration(const nlohmann::json& document, const std::string& source,
                                   const std::string& base_dir) {
     if (!document.is_object())
@@ -382,58 +516,8 @@ CalibrationSpec parse_calibration(const nlohmann::json& document, const std::str
                                      (spec.preset.empty() ? "" : " and \"preset\""));
     const nlohmann::json resolved = scene_to_json(base_scene);
 
-    if (!r.has("parameters") || !r.raw("parameters").is_array() || r.raw("parameters").empty())
-        r.fail("parameters",
-               "a non-empty list of free parameters, e.g. [{\"key\": \"contact.friction_pp\", \"min\": 0.05, \"max\": "
-               "0.6, \"start\": 0.2}]");
-    const auto& params = r.raw("parameters");
-    for (std::size_t k = 0; k < params.size(); ++k) {
-        const std::string path = "parameters[" + std::to_string(k) + "]";
-        FreeParameter p = parse_parameter(params[k], path);
-        for (const auto& q : spec.parameters)
-            if (q.key == p.key)
-                throw ConfigError(path + ".key = \"" + p.key + "\": expected a key no other parameter has");
-        // The key must be a number the scene knows: set it and let the scene reader judge.
-        nlohmann::json probe = spec.base;
-        try {
-            set_path(probe, p.key, p.scene_value(p.start));
-        } catch (const ConfigError& e) {
-            throw ConfigError(path + ".key = \"" + p.key + "\": " + e.what());
-        }
-        checked_scene(probe, path + ".key = \"" + p.key + "\"");
-        const nlohmann::json* v = find_path(resolved, p.key);
-        if (!v || !v->is_number())
-            throw ConfigError(path + ".key = \"" + p.key +
-                              "\": expected a numeric key of the scene (the resolved scene has " +
-                              (v ? describe_value(*v) : std::string("no such key")) + ")");
-        for (const char* bound : {"min", "max"}) {
-            nlohmann::json at_bound = spec.base;
-            const double scene_bound = p.scene_value(bound[1] == 'i' ? p.min : p.max);
-            set_path(at_bound, p.key, scene_bound);
-            try {
-                parse_scene(at_bound);
-            } catch (const ConfigError& e) {
-                throw ConfigError(path + "." + bound + " = " + number_text(scene_bound) +
-                                  ": the scene checker refuses the parameter there: " + e.what());
-            }
-        }
-        spec.parameters.push_back(p);
-    }
-
-    if (!r.has("targets") || !r.raw("targets").is_array() || r.raw("targets").empty())
-        r.fail("targets",
-               "a non-empty list of targets, e.g. [{\"quantity\": \"theta_middle_deg\", \"at\": {\"drum.omega_rpm\": "
-               "20}, \"value\": 35, \"error\": 0.5}]");
-    const auto& targets = r.raw("targets");
-    for (std::size_t k = 0; k < targets.size(); ++k) {
-        const std::string path = "targets[" + std::to_string(k) + "]";
-        if (!targets[k].is_object())
-            throw ConfigError(path + " = " + describe_value(targets[k]) + ": expected a target object");
-        if (targets[k].contains("csv"))
-            csv_targets(targets[k], path, base_dir, spec.targets);
-        else
-            inline_target(targets[k], path, spec.targets);
-    }
+    parse_parameters(r, resolved, spec);
+    parse_targets(r, base_dir, spec);
     if (r.has("search")) {
         JsonReader q = r.object("search");
         spec.search.screen_only = q.boolean("screen_only", false);
@@ -457,49 +541,8 @@ CalibrationSpec parse_calibration(const nlohmann::json& document, const std::str
         throw ConfigError("targets: " + std::to_string(spec.targets.size()) + " targets: expected at most " +
                           std::to_string(kMaxTargets) + " (a calibration runs every target's conditions at each " +
                           "evaluation)");
-    // A target is measured at its conditions; the parameters are what the search varies.
-    for (const CalibrationTarget& target : spec.targets)
-        for (std::size_t j = 0; j < spec.parameters.size(); ++j)
-            if (target.at.contains(spec.parameters[j].key))
-                throw ConfigError(target.origin + ": its condition " + spec.parameters[j].key + " = " +
-                                  describe_value(target.at[spec.parameters[j].key]) +
-                                  " is also a free parameter (parameters[" + std::to_string(j) +
-                                  "]): expected conditions the calibration holds fixed, not one it varies");
-    // Targets at the same conditions share a run (keyed by the conditions' text: linear time).
-    std::map<std::string, std::size_t> group_of;
-    std::map<std::string, std::size_t> first_of;  // quantity + conditions -> the target that has them
-    for (std::size_t t = 0; t < spec.targets.size(); ++t) {
-        const CalibrationTarget& target = spec.targets[t];
-        const std::string key = condition_key(target.at);
-        auto [it, fresh] = group_of.emplace(key, spec.groups.size());
-        if (fresh) spec.groups.push_back({target.at, {}, {}, condition_label(target.at)});
-        ConditionGroup& group = spec.groups[it->second];
-        group.targets.push_back(t);
-        for (const char* n : target.quantity->needs)
-            if (std::find(group.needs.begin(), group.needs.end(), n) == group.needs.end()) group.needs.push_back(n);
-        const auto [same, first] = first_of.emplace(std::string(target.quantity->name) + " " + key, t);
-        if (!first)
-            throw ConfigError(target.origin + ": the same quantity (" + target.quantity->name +
-                              ") at the same conditions (" + group.label + ") as " + spec.targets[same->second].origin +
-                              ": expected one target per quantity and conditions (combine them)");
-    }
-    // Every condition, at the start, is a scene the checker accepts (the quantity included:
-    // an end-cap target on a periodic drum is refused here).
-    const std::vector<double> start = [&] {
-        std::vector<double> s;
-        for (const auto& p : spec.parameters) s.push_back(p.start);
-        return s;
-    }();
-    for (const auto& g : spec.groups) {
-        const auto& first = spec.targets[g.targets.front()];
-        try {
-            checked_scene(evaluation_scene(spec, g, start), first.origin + " at " + g.label);
-        } catch (const ConfigError& e) {
-            throw ConfigError(std::string(e.what()) + " (the target's quantity " + first.quantity->name +
-                              " needs analysis.needs " + nlohmann::json(g.needs).dump() + ")");
-        }
-    }
-
+    group_targets(spec);
+    check_conditions(spec);
     if (r.has("budget")) {
         JsonReader b = r.object("budget");
         if (b.has("evaluations")) spec.search.max_evaluations = std::size_t(b.unsigned_integer("evaluations", 30));

@@ -71,7 +71,10 @@ SetState read_set(const CampaignSet& s) {
 
 }  // namespace
 
-CampaignCounts write_campaign_summary(std::vector<CampaignSet> sets, const std::string& out_dir) {
+namespace {
+
+// The sets named, then the other sets reported in out_dir, by their directory's name.
+std::vector<CampaignSet> with_other_sets(std::vector<CampaignSet> sets, const std::string& out_dir) {
     // The other sets reported in out_dir, by their directory's name.
     std::vector<CampaignSet> others;
     std::error_code ec;
@@ -89,6 +92,93 @@ CampaignCounts write_campaign_summary(std::vector<CampaignSet> sets, const std::
     }
     std::sort(others.begin(), others.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
     sets.insert(sets.end(), others.begin(), others.end());
+    return sets;
+}
+
+// A set's section: its comparisons with the paper, its fits against the paper's, its
+// shortcuts and its repeats, as tables, and the same in campaign.json's entry `js`.
+void set_section(const SetState& st, DocSection& s, nlohmann::json& js) {
+    DocTable cmp{{"figure", "repose", "against the paper's", "points", "chi^2 / n", "largest |sigma|"}, {}};
+    DocTable fits{{"figure", "fit", "parameter", "repose", "paper (refit)", "paper (text)", "sigma"}, {}};
+    for (const auto& f : field(st.values, "figures")) {
+        for (const auto& c : f.value("comparisons", nlohmann::json::array())) {
+            double worst = 0;
+            for (const auto& row : field(c, "rows"))
+                if (field(row, "sigma").is_number())
+                    worst = std::max(worst, std::abs(field(row, "sigma").get<double>()));
+            const double n = num(field(c, "n")), chi2 = num(field(c, "chi2"));
+            cmp.rows.push_back({f.value("id", ""), c.value("series", ""), c.value("paper", ""), fmt(n, "%.0f"),
+                                fmt(n > 0 ? chi2 / n : NAN, "%.3g"), fmt(n > 0 ? worst : NAN, "%.2g")});
+            js["comparisons"].push_back({{"figure", f.value("id", "")},
+                                         {"series", field(c, "series")},
+                                         {"paper", field(c, "paper")},
+                                         {"n", field(c, "n")},
+                                         {"chi2", field(c, "chi2")},
+                                         {"largest_abs_sigma", n > 0 ? nlohmann::json(worst) : nlohmann::json()}});
+        }
+        for (const auto& c : f.value("fit_comparisons", nlohmann::json::array())) {
+            js["fit_comparisons"].push_back(c);
+            if (field(c, "params").empty())
+                fits.rows.push_back({f.value("id", ""), c.value("fit", ""), "-", c.value("note", ""), "", "", ""});
+            for (const auto& p : field(c, "params"))
+                fits.rows.push_back({f.value("id", ""), c.value("fit", ""), p.value("name", ""),
+                                     pm(num(field(p, "repose")), num(field(p, "repose_err"))),
+                                     pm(num(field(p, "paper")), num(field(p, "paper_err"))),
+                                     fmt(num(field(p, "paper_text"))),
+                                     fmt(num(field(p, "sigma")), "%+.2g") +
+                                         (field(p, "sigma_scaled").is_number()
+                                              ? " (" + fmt(num(field(p, "sigma_scaled")), "%+.2g") + " scaled)"
+                                              : "")});
+        }
+    }
+    DocTable shortcuts{{"shortcut", "quantity", "bias", "sigma"}, {}};
+    for (const auto& b : st.values.value("shortcuts", nlohmann::json::array())) {
+        js["shortcuts"].push_back(b);
+        const bool measured = b.value("state", "") == "measured";
+        std::string quantity = b.value("quantity", "");
+        if (b.contains("pairs"))
+            quantity += " (mean of " + std::to_string(b.value("pairs_measured", 0)) + " of " +
+                        std::to_string(field(b, "pairs").size()) + " pairs" +
+                        (std::isfinite(num(b.value("chi2_per_pair", nlohmann::json())))
+                             ? "; chi^2 / (n - 1) " + fmt(num(b.value("chi2_per_pair", nlohmann::json())), "%.2g")
+                             : std::string()) +
+                        ")";
+        const std::string caution = b.value("caution", "");
+        shortcuts.rows.push_back({b.value("name", ""), quantity,
+                                  measured
+                                      ? measured_text(num(field(b, "bias")), num(field(b, "bias_err")), true) + " " +
+                                            b.value("unit", "") + (caution.empty() ? "" : " (" + caution + ")")
+                                      : b.value("state", ""),
+                                  fmt(num(field(b, "sigma")), "%+.2g")});
+    }
+    DocTable repeats{{"repeat", "quantity", "runs", "weighted mean", "seeds' sd / error bar", "chi^2 / (n - 1)"}, {}};
+    for (const auto& r : st.values.value("repeats", nlohmann::json::array())) {
+        js["repeats"].push_back(r);
+        const bool measured = r.value("state", "") == "measured";
+        const double n = num(field(r, "measured"));
+        repeats.rows.push_back({r.value("name", ""), r.value("quantity", ""),
+                                fmt(n, "%.0f") + " of " + std::to_string(field(r, "runs").size()),
+                                measured
+                                    ? measured_text(num(field(r, "weighted_mean")), num(field(r, "weighted_err"))) +
+                                          " " + r.value("unit", "")
+                                    : r.value("state", ""),
+                                measured ? fmt(num(field(r, "sample_sd")) / num(field(r, "rms_err"))) : "",
+                                measured ? fmt(num(field(r, "chi2_per_dof"))) : ""});
+    }
+    if (cmp.rows.empty() && fits.rows.empty() && shortcuts.rows.empty() && repeats.rows.empty())
+        s.paragraph("Nothing to compare with the paper yet.");
+    if (!cmp.rows.empty()) s.paragraph("Point by point against the paper:").table(std::move(cmp));
+    if (!fits.rows.empty()) s.paragraph("Fits against the paper's, parameter by parameter:").table(std::move(fits));
+    if (!shortcuts.rows.empty()) s.paragraph("Shortcuts, their measured bias:").table(std::move(shortcuts));
+    if (!repeats.rows.empty())
+        s.paragraph("Repeats, one scene under several seeds, against the runs' own error bars:")
+            .table(std::move(repeats));
+}
+
+}  // namespace
+
+CampaignCounts write_campaign_summary(std::vector<CampaignSet> sets, const std::string& out_dir) {
+    sets = with_other_sets(std::move(sets), out_dir);
     std::vector<SetState> states;
     for (const auto& s : sets) states.push_back(read_set(s));
     std::size_t complete = 0;
@@ -139,83 +229,7 @@ CampaignCounts write_campaign_summary(std::vector<CampaignSet> sets, const std::
             summary["sets"].push_back(js);
             continue;
         }
-        DocSection& s = doc.section(st.name + " (" + st.source + ")");
-        DocTable cmp{{"figure", "repose", "against the paper's", "points", "chi^2 / n", "largest |sigma|"}, {}};
-        DocTable fits{{"figure", "fit", "parameter", "repose", "paper (refit)", "paper (text)", "sigma"}, {}};
-        for (const auto& f : field(st.values, "figures")) {
-            for (const auto& c : f.value("comparisons", nlohmann::json::array())) {
-                double worst = 0;
-                for (const auto& row : field(c, "rows"))
-                    if (field(row, "sigma").is_number())
-                        worst = std::max(worst, std::abs(field(row, "sigma").get<double>()));
-                const double n = num(field(c, "n")), chi2 = num(field(c, "chi2"));
-                cmp.rows.push_back({f.value("id", ""), c.value("series", ""), c.value("paper", ""), fmt(n, "%.0f"),
-                                    fmt(n > 0 ? chi2 / n : NAN, "%.3g"), fmt(n > 0 ? worst : NAN, "%.2g")});
-                js["comparisons"].push_back({{"figure", f.value("id", "")},
-                                             {"series", field(c, "series")},
-                                             {"paper", field(c, "paper")},
-                                             {"n", field(c, "n")},
-                                             {"chi2", field(c, "chi2")},
-                                             {"largest_abs_sigma", n > 0 ? nlohmann::json(worst) : nlohmann::json()}});
-            }
-            for (const auto& c : f.value("fit_comparisons", nlohmann::json::array())) {
-                js["fit_comparisons"].push_back(c);
-                if (field(c, "params").empty())
-                    fits.rows.push_back({f.value("id", ""), c.value("fit", ""), "-", c.value("note", ""), "", "", ""});
-                for (const auto& p : field(c, "params"))
-                    fits.rows.push_back({f.value("id", ""), c.value("fit", ""), p.value("name", ""),
-                                         pm(num(field(p, "repose")), num(field(p, "repose_err"))),
-                                         pm(num(field(p, "paper")), num(field(p, "paper_err"))),
-                                         fmt(num(field(p, "paper_text"))),
-                                         fmt(num(field(p, "sigma")), "%+.2g") +
-                                             (field(p, "sigma_scaled").is_number()
-                                                  ? " (" + fmt(num(field(p, "sigma_scaled")), "%+.2g") + " scaled)"
-                                                  : "")});
-            }
-        }
-        DocTable shortcuts{{"shortcut", "quantity", "bias", "sigma"}, {}};
-        for (const auto& b : st.values.value("shortcuts", nlohmann::json::array())) {
-            js["shortcuts"].push_back(b);
-            const bool measured = b.value("state", "") == "measured";
-            std::string quantity = b.value("quantity", "");
-            if (b.contains("pairs"))
-                quantity += " (mean of " + std::to_string(b.value("pairs_measured", 0)) + " of " +
-                            std::to_string(field(b, "pairs").size()) + " pairs" +
-                            (std::isfinite(num(b.value("chi2_per_pair", nlohmann::json())))
-                                 ? "; chi^2 / (n - 1) " + fmt(num(b.value("chi2_per_pair", nlohmann::json())), "%.2g")
-                                 : std::string()) +
-                            ")";
-            const std::string caution = b.value("caution", "");
-            shortcuts.rows.push_back({b.value("name", ""), quantity,
-                                      measured ? measured_text(num(field(b, "bias")), num(field(b, "bias_err")), true) +
-                                                     " " + b.value("unit", "") +
-                                                     (caution.empty() ? "" : " (" + caution + ")")
-                                               : b.value("state", ""),
-                                      fmt(num(field(b, "sigma")), "%+.2g")});
-        }
-        DocTable repeats{{"repeat", "quantity", "runs", "weighted mean", "seeds' sd / error bar", "chi^2 / (n - 1)"},
-                         {}};
-        for (const auto& r : st.values.value("repeats", nlohmann::json::array())) {
-            js["repeats"].push_back(r);
-            const bool measured = r.value("state", "") == "measured";
-            const double n = num(field(r, "measured"));
-            repeats.rows.push_back({r.value("name", ""), r.value("quantity", ""),
-                                    fmt(n, "%.0f") + " of " + std::to_string(field(r, "runs").size()),
-                                    measured
-                                        ? measured_text(num(field(r, "weighted_mean")), num(field(r, "weighted_err"))) +
-                                              " " + r.value("unit", "")
-                                        : r.value("state", ""),
-                                    measured ? fmt(num(field(r, "sample_sd")) / num(field(r, "rms_err"))) : "",
-                                    measured ? fmt(num(field(r, "chi2_per_dof"))) : ""});
-        }
-        if (cmp.rows.empty() && fits.rows.empty() && shortcuts.rows.empty() && repeats.rows.empty())
-            s.paragraph("Nothing to compare with the paper yet.");
-        if (!cmp.rows.empty()) s.paragraph("Point by point against the paper:").table(std::move(cmp));
-        if (!fits.rows.empty()) s.paragraph("Fits against the paper's, parameter by parameter:").table(std::move(fits));
-        if (!shortcuts.rows.empty()) s.paragraph("Shortcuts, their measured bias:").table(std::move(shortcuts));
-        if (!repeats.rows.empty())
-            s.paragraph("Repeats, one scene under several seeds, against the runs' own error bars:")
-                .table(std::move(repeats));
+        set_section(st, doc.section(st.name + " (" + st.source + ")"), js);
         summary["sets"].push_back(js);
     }
     std::filesystem::create_directories(out_dir);

@@ -88,6 +88,79 @@ void print_adoption_check(const RunJob& job, const std::string& set_path, const 
             revision.c_str(), job.label.c_str(), of.c_str(), job.cost_estimate, REPOSE_RESULTS_REVISION);
 }
 
+// The figures' numbers, their charts (or copied images) in report_dir/figures; false, with the
+// error said, when a chart cannot be drawn.
+bool draw_figures(const FigureSet& set, const Plan& plan, const std::vector<PointOutcome>& points,
+                  const std::string& report_dir, ReportInput& in) {
+    try {
+        for (const FigureSpec& f : set.figures) {
+            FigureData d = figure_data(f, plan, points);
+            for (auto& note : shortcut_notes(f, plan, in.shortcuts)) d.notes.push_back(std::move(note));
+            FigureFiles files;
+            if (f.kind->copies_images) {
+                int n = 0;
+                for (const auto& im : d.images) {
+                    const std::string name = "figures/" + f.id + "_" + std::to_string(n++) + "_" + im.view + ".png";
+                    std::error_code ec;
+                    fs::copy_file(im.source, report_dir + "/" + name, fs::copy_options::overwrite_existing, ec);
+                    if (ec) {
+                        d.notes.push_back("image missing: " + im.source + " (" + ec.message() + ")");
+                        continue;
+                    }
+                    files.images.emplace_back(im.point + ": " + im.view + " view", name);
+                }
+            } else {
+                for (const auto& file :
+                     write_figure_files(d, set.chart_width_px, set.chart_height_px, report_dir + "/figures"))
+                    files.charts.push_back("figures/" + file);
+            }
+            in.figures.push_back(std::move(d));
+            in.files.push_back(std::move(files));
+        }
+    } catch (const RenderError& e) {
+        std::fprintf(stderr, "repose: error: drawing the figures: %s\n", e.what());
+        return false;
+    }
+    return true;
+}
+
+// The dry run of a set: its plan and, adopting another build's runs, the check a session
+// makes first.
+void print_set_dry_run(const Plan& plan, const PlanJobs& plan_jobs_, const std::vector<std::string>& warnings,
+                       bool adopting, bool verified, const std::string& cache, const std::string& revision) {
+    print_plan(plan, plan_jobs_, warnings);
+    if (adopting && !verified) {
+        // What a real session does first: the check verify_adoption makes.
+        const RunJob* pick = adoption_point(plan_jobs_, cache, revision, REPOSE_RESULTS_REVISION);
+        if (pick)
+            print_adoption_check(*pick, "", cache, revision);
+        else
+            std::printf(
+                "--adopt-revision %s: no point of this plan is in the cache under that revision: a "
+                "session would refuse (nothing to verify against)\n",
+                revision.c_str());
+    }
+}
+
+// What the session says of its report, and its exit status (4: points failed).
+int report_status(const FigureSetSessionOptions& o, const FigureSet& set, const std::vector<PointOutcome>& points,
+                  const ReportInput& in, bool so_far, const std::string& report_dir) {
+    std::size_t failed = 0, empty = 0, pending = 0;
+    for (const auto& p : points) failed += !p.ok && !p.pending, pending += p.pending;
+    for (const auto& f : in.figures) empty += f.empty;
+    if (!o.quiet && failed)
+        std::fprintf(stderr, "repose figures: %zu of %zu points failed (see the report)\n", failed, points.size());
+    if (!o.quiet && empty)
+        std::fprintf(stderr, "repose figures: %zu figures have no simulated data (see the report)\n", empty);
+    if (so_far)
+        std::fprintf(stderr, "repose figures: %s: %zu of %zu points not finished yet (not drawn)\n", set.name.c_str(),
+                     pending, points.size());
+    else if (o.so_far)
+        std::fprintf(stderr, "repose figures: %s: every run has finished: its complete report\n", set.name.c_str());
+    std::fprintf(stderr, "repose figures: report %s/report.html (also report.md, values.json)\n", report_dir.c_str());
+    return failed ? 4 : 0;
+}
+
 }  // namespace
 
 int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
@@ -129,20 +202,7 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
     const auto& jobs = plan_jobs_.jobs;
     const bool verified = !o.adoption_verified.empty();
     if (o.dry_run) {
-        if (root) {
-            print_plan(plan, plan_jobs_, warnings);
-            if (adopting && !verified) {
-                // What a real session does first: the check verify_adoption makes.
-                const RunJob* pick = adoption_point(plan_jobs_, cache, revision, REPOSE_RESULTS_REVISION);
-                if (pick)
-                    print_adoption_check(*pick, "", cache, revision);
-                else
-                    std::printf(
-                        "--adopt-revision %s: no point of this plan is in the cache under that revision: a "
-                        "session would refuse (nothing to verify against)\n",
-                        revision.c_str());
-            }
-        }
+        if (root) print_set_dry_run(plan, plan_jobs_, warnings, adopting, verified, cache, revision);
         return 0;
     }
     if (revision != REPOSE_RESULTS_REVISION && !adopting && !o.so_far) {  // --so-far: nothing is missing or run
@@ -223,35 +283,7 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
     in.so_far = so_far;
     in.shortcuts = shortcut_biases(set, plan, points);
     in.repeats = repeat_scatters(set, plan, points);
-    try {
-        for (const FigureSpec& f : set.figures) {
-            FigureData d = figure_data(f, plan, points);
-            for (auto& note : shortcut_notes(f, plan, in.shortcuts)) d.notes.push_back(std::move(note));
-            FigureFiles files;
-            if (f.kind->copies_images) {
-                int n = 0;
-                for (const auto& im : d.images) {
-                    const std::string name = "figures/" + f.id + "_" + std::to_string(n++) + "_" + im.view + ".png";
-                    std::error_code ec;
-                    fs::copy_file(im.source, report_dir + "/" + name, fs::copy_options::overwrite_existing, ec);
-                    if (ec) {
-                        d.notes.push_back("image missing: " + im.source + " (" + ec.message() + ")");
-                        continue;
-                    }
-                    files.images.emplace_back(im.point + ": " + im.view + " view", name);
-                }
-            } else {
-                for (const auto& file :
-                     write_figure_files(d, set.chart_width_px, set.chart_height_px, report_dir + "/figures"))
-                    files.charts.push_back("figures/" + file);
-            }
-            in.figures.push_back(std::move(d));
-            in.files.push_back(std::move(files));
-        }
-    } catch (const RenderError& e) {
-        std::fprintf(stderr, "repose: error: drawing the figures: %s\n", e.what());
-        return 1;
-    }
+    if (!draw_figures(set, plan, points, report_dir, in)) return 1;
     in.session_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     write_report(in, report_dir);
     if (!so_far) {
@@ -259,20 +291,7 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
         std::error_code ec;
         fs::remove_all(out + "/so_far", ec);
     }
-    std::size_t failed = 0, empty = 0, pending = 0;
-    for (const auto& p : points) failed += !p.ok && !p.pending, pending += p.pending;
-    for (const auto& f : in.figures) empty += f.empty;
-    if (!o.quiet && failed)
-        std::fprintf(stderr, "repose figures: %zu of %zu points failed (see the report)\n", failed, points.size());
-    if (!o.quiet && empty)
-        std::fprintf(stderr, "repose figures: %zu figures have no simulated data (see the report)\n", empty);
-    if (so_far)
-        std::fprintf(stderr, "repose figures: %s: %zu of %zu points not finished yet (not drawn)\n", set.name.c_str(),
-                     pending, points.size());
-    else if (o.so_far)
-        std::fprintf(stderr, "repose figures: %s: every run has finished: its complete report\n", set.name.c_str());
-    std::fprintf(stderr, "repose figures: report %s/report.html (also report.md, values.json)\n", report_dir.c_str());
-    return failed ? 4 : 0;
+    return report_status(o, set, points, in, so_far, report_dir);
 }
 
 int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessionOptions& o, const MpiWorld& world) {

@@ -206,52 +206,16 @@ std::vector<std::string> check_reference_result(const FigureSpec& f, const Plan&
     return warnings;
 }
 
-FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vector<PointOutcome>& outcomes) {
-    FigureData d;
-    d.id = f.id;
-    d.kind = f.kind->name;
-    d.title = f.title.empty() ? "Speed against accuracy: " + f.quantity + " against the reference" : f.title;
-    d.x_title = "cost (10^9 particle-steps)";
-    d.y_title = quantity_title(f.quantity);
-    Group ref{f.reference, "reference", {}};
-    nlohmann::json kept;  // the kept reference's result.json (reference_result)
-    if (!f.reference_result.empty()) {
-        std::string why;
-        kept = load_reference(f.reference_result, why);
-        if (kept.is_null()) {
-            d.notes.push_back("the reference result " + f.reference_result + " is " + why + ": no errors to show");
-            return d;
-        }
-        ref.name = f.reference_result;
-        ref.kept_result = read_run_result(kept);
-        summarise(ref, f.quantity, std::vector<const RunResult*>{&ref.kept_result});
-        d.notes.push_back("reference: the kept run " + f.reference_result + " (revision " +
-                          kept.value("git_revision", "?") + ", scene hash " + kept.value("scene_hash", "?") + ")");
-    } else {
-        FigureSpec ref_spec = f;
-        ref_spec.sweeps = {f.reference};
-        ref.points = figure_points(ref_spec, plan);
-        for (std::size_t i : ref.points)
-            if (!outcomes[i].ok) {
-                d.notes.push_back(std::string(outcomes[i].pending ? "a reference run has not finished yet"
-                                                                  : "a reference run failed") +
-                                  ": no errors to show: " + outcomes[i].message);
-                return d;
-            }
-        if (ref.points.empty()) {
-            d.notes.push_back("the reference run is missing: no errors to show");
-            return d;
-        }
-        summarise(ref, f.quantity, outcomes);
-    }
-    const Measured r = ref.value;
-    if (!std::isfinite(r.value)) {
-        d.notes.push_back("the reference run did not measure " + f.quantity + ": no errors to show");
-        return d;
-    }
-    const double ref_err = std::isfinite(r.err) ? r.err : 0.0;
+// An entry of the figure: its cost, its error against the reference, and its row in d.table.
+struct Pt {
+    double cost, error;
+    std::size_t index;
+};
 
-    // Entries by the first of the figure's sweeps they belong to: one series per knob.
+// The figure's entries: its points by the first of its sweeps they belong to (one series per
+// knob; one entry per sweep when averaging over seeds), then the entries kept outside the set.
+std::vector<Group> entries(const FigureSpec& f, const Plan& plan, const std::vector<PointOutcome>& outcomes,
+                           const Group& ref, FigureData& d) {
     std::vector<Group> groups;
     std::map<std::string, std::size_t> group_of_sweep;
     for (std::size_t i : figure_points(f, plan)) {
@@ -299,12 +263,75 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
             ++d.points;
         }
 
+    return groups;
+}
+
+// The Pareto front: by cost, each entry that is more accurate than every cheaper one (marked
+// in d.table, drawn when it has two entries).
+void pareto_front(std::vector<Pt>& all, FigureData& d) {
+    std::sort(all.begin(), all.end(),
+              [](const Pt& a, const Pt& b) { return a.cost < b.cost || (a.cost == b.cost && a.error < b.error); });
+    FigureSeries front{"Pareto front", "fit", {}, {}, {}, true, {0.2, 0.2, 0.2}};
+    double best = INFINITY;
+    for (const Pt& p : all) {
+        const bool on = p.error < best;
+        d.table[p.index]["pareto"] = on;
+        if (!on) continue;
+        best = p.error;
+        front.x.push_back(p.cost / 1e9);
+        front.y.push_back(p.error);
+    }
+    if (front.x.size() >= 2) d.series.push_back(front);
+}
+
+FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vector<PointOutcome>& outcomes) {
+    FigureData d;
+    d.id = f.id;
+    d.kind = f.kind->name;
+    d.title = f.title.empty() ? "Speed against accuracy: " + f.quantity + " against the reference" : f.title;
+    d.x_title = "cost (10^9 particle-steps)";
+    d.y_title = quantity_title(f.quantity);
+    Group ref{f.reference, "reference", {}};
+    nlohmann::json kept;  // the kept reference's result.json (reference_result)
+    if (!f.reference_result.empty()) {
+        std::string why;
+        kept = load_reference(f.reference_result, why);
+        if (kept.is_null()) {
+            d.notes.push_back("the reference result " + f.reference_result + " is " + why + ": no errors to show");
+            return d;
+        }
+        ref.name = f.reference_result;
+        ref.kept_result = read_run_result(kept);
+        summarise(ref, f.quantity, std::vector<const RunResult*>{&ref.kept_result});
+        d.notes.push_back("reference: the kept run " + f.reference_result + " (revision " +
+                          kept.value("git_revision", "?") + ", scene hash " + kept.value("scene_hash", "?") + ")");
+    } else {
+        FigureSpec ref_spec = f;
+        ref_spec.sweeps = {f.reference};
+        ref.points = figure_points(ref_spec, plan);
+        for (std::size_t i : ref.points)
+            if (!outcomes[i].ok) {
+                d.notes.push_back(std::string(outcomes[i].pending ? "a reference run has not finished yet"
+                                                                  : "a reference run failed") +
+                                  ": no errors to show: " + outcomes[i].message);
+                return d;
+            }
+        if (ref.points.empty()) {
+            d.notes.push_back("the reference run is missing: no errors to show");
+            return d;
+        }
+        summarise(ref, f.quantity, outcomes);
+    }
+    const Measured r = ref.value;
+    if (!std::isfinite(r.value)) {
+        d.notes.push_back("the reference run did not measure " + f.quantity + ": no errors to show");
+        return d;
+    }
+    const double ref_err = std::isfinite(r.err) ? r.err : 0.0;
+
+    std::vector<Group> groups = entries(f, plan, outcomes, ref, d);
     std::map<std::string, FigureSeries> by_knob;
     std::vector<std::string> knob_order;
-    struct Pt {
-        double cost, error;
-        std::size_t index;
-    };
     std::vector<Pt> all;
     auto describe = [&](const Group& g, nlohmann::json& row) {
         row["particle_steps"] = g.cost;
@@ -384,20 +411,7 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
     }
     ref_row["reference"] = true;
     d.table.push_back(ref_row);
-    // The Pareto front: by cost, each entry that is more accurate than every cheaper one.
-    std::sort(all.begin(), all.end(),
-              [](const Pt& a, const Pt& b) { return a.cost < b.cost || (a.cost == b.cost && a.error < b.error); });
-    FigureSeries front{"Pareto front", "fit", {}, {}, {}, true, {0.2, 0.2, 0.2}};
-    double best = INFINITY;
-    for (const Pt& p : all) {
-        const bool on = p.error < best;
-        d.table[p.index]["pareto"] = on;
-        if (!on) continue;
-        best = p.error;
-        front.x.push_back(p.cost / 1e9);
-        front.y.push_back(p.error);
-    }
-    if (front.x.size() >= 2) d.series.push_back(front);
+    pareto_front(all, d);
     d.empty = all.empty();
     if (d.empty)
         d.notes.insert(d.notes.begin(), "no point measured " + f.quantity + ": nothing to compare with the reference");
