@@ -135,6 +135,92 @@ bool AngleMeter::in_middle(int k, double z, double middle_z, double width) const
     return !cap && (std::abs(z - middle_z) <= 1.5 * width || slices_ <= 2);
 }
 
+namespace {
+
+// The regime of a bed: centrifugal (no free surface), ill-defined (too few surface columns or
+// too noisy a line), slipping (the wall does not carry the bed), S-shaped or flat; each but
+// the last two with its warning.
+std::string regime_of(double centroid_r, double mid_valid, double median_fit_err, double slip_ratio, int mid_seen,
+                      int mid_s_shaped, nlohmann::json& warnings) {
+    std::string regime = "flat";
+    if (centroid_r < 0.2) {
+        regime = "centrifugal";
+        char buf[240];
+        std::snprintf(buf, sizeof buf,
+                      "the bed is carried round the wall (its centroid is %.2f R from the axis): there is no "
+                      "free surface, and the angles mean nothing",
+                      centroid_r);
+        warnings.push_back(buf);
+    } else if (mid_valid < 0.5) {
+        regime = "ill-defined";
+        warnings.push_back(
+            "fewer than half the middle-slice snapshots had 5 surface columns: the angle is ill-defined "
+            "(too few grains across the drum, or no free surface)");
+    } else if (median_fit_err > 5.0) {
+        // A line through a handful of columns of big grains: its own error says it is noise.
+        regime = "ill-defined";
+        char buf[240];
+        std::snprintf(buf, sizeof buf,
+                      "the middle slices' surface lines have a median error of %.1f degrees (> 5): too few "
+                      "grains across the drum to define an angle",
+                      median_fit_err);
+        warnings.push_back(buf);
+    } else if (slip_ratio < kSlippingSpeedRatio) {
+        // The wall does not carry the bed: it slides back against the wall, and the angle it
+        // stands at is set by the wall's friction, not the dynamic angle of a bed in rotation.
+        regime = "slipping";
+        char buf[240];
+        std::snprintf(buf, sizeof buf,
+                      "the bed slips at the cylinder wall (its grains there move at %.2f of the wall's speed, "
+                      "under %.1f): the angle is that of a slipping bed, not a dynamic angle of repose",
+                      slip_ratio, kSlippingSpeedRatio);
+        warnings.push_back(buf);
+    } else if (mid_seen > 0 && 2 * mid_s_shaped > mid_seen) {
+        regime = "S-shaped";
+    }
+    return regime;
+}
+
+}  // namespace
+
+AngleMeter::SliceProfile AngleMeter::slice_profile(double width) const {
+    SliceProfile p;
+    for (int k = 0; k < slices_; ++k) {
+        const SliceSeries& s = series_[k];
+        p.z.push_back((k + 0.5) * width);
+        p.valid_fraction.push_back(double(s.valid) / std::max(1, s.seen));
+        if (s.theta.empty()) {
+            p.theta.push_back(NAN), p.err.push_back(NAN), p.centroid.push_back(NAN), p.centroid_err.push_back(NAN);
+            continue;
+        }
+        Estimate t = group_average({s.theta}, {s.theta_err});
+        Estimate c = group_average({s.centroid}, {std::vector<double>(s.centroid.size(), 0.0)});
+        p.theta.push_back(t.value);
+        p.err.push_back(t.error);
+        p.centroid.push_back(c.value);
+        p.centroid_err.push_back(c.error);
+        if (p.valid_fraction.back() >= 0.5 && t.error > 0) p.fit_points.push_back({p.z.back(), t.value, t.error});
+    }
+    return p;
+}
+
+nlohmann::json AngleMeter::profile_json(const SliceProfile& p) const {
+    std::vector<double> smooth, smooth_err;
+    smooth_neighbours(p.theta, p.err, smooth, smooth_err);
+    nlohmann::json raw = nlohmann::json::array(), smoothed = nlohmann::json::array();
+    auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+    for (int k = 0; k < slices_; ++k) {
+        raw.push_back({{"z_m", p.z[k]},
+                       {"theta_deg", num(p.theta[k])},
+                       {"err_deg", num(p.err[k])},
+                       {"theta_centroid_deg", num(p.centroid[k])},
+                       {"err_centroid_deg", num(p.centroid_err[k])},
+                       {"valid_fraction", p.valid_fraction[k]}});
+        smoothed.push_back({{"z_m", p.z[k]}, {"theta_deg", num(smooth[k])}, {"err_deg", num(smooth_err[k])}});
+    }
+    return {{"raw", raw}, {"smoothed", smoothed}};
+}
+
 nlohmann::json AngleMeter::results() const {
     nlohmann::json out;
     out["snapshots"] = times_.size();
@@ -149,38 +235,12 @@ nlohmann::json AngleMeter::results() const {
     }
     const double width = length_m_ / slices_;
 
-    std::vector<double> z, theta, err, centroid, centroid_err, valid_fraction;
-    std::vector<ProfilePoint> fit_points;
-    for (int k = 0; k < slices_; ++k) {
-        const SliceSeries& s = series_[k];
-        z.push_back((k + 0.5) * width);
-        valid_fraction.push_back(double(s.valid) / std::max(1, s.seen));
-        if (s.theta.empty()) {
-            theta.push_back(NAN), err.push_back(NAN), centroid.push_back(NAN), centroid_err.push_back(NAN);
-            continue;
-        }
-        Estimate t = group_average({s.theta}, {s.theta_err});
-        Estimate c = group_average({s.centroid}, {std::vector<double>(s.centroid.size(), 0.0)});
-        theta.push_back(t.value);
-        err.push_back(t.error);
-        centroid.push_back(c.value);
-        centroid_err.push_back(c.error);
-        if (valid_fraction.back() >= 0.5 && t.error > 0) fit_points.push_back({z.back(), t.value, t.error});
-    }
-    std::vector<double> smooth, smooth_err;
-    smooth_neighbours(theta, err, smooth, smooth_err);
-    nlohmann::json raw = nlohmann::json::array(), smoothed = nlohmann::json::array();
-    auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
-    for (int k = 0; k < slices_; ++k) {
-        raw.push_back({{"z_m", z[k]},
-                       {"theta_deg", num(theta[k])},
-                       {"err_deg", num(err[k])},
-                       {"theta_centroid_deg", num(centroid[k])},
-                       {"err_centroid_deg", num(centroid_err[k])},
-                       {"valid_fraction", valid_fraction[k]}});
-        smoothed.push_back({{"z_m", z[k]}, {"theta_deg", num(smooth[k])}, {"err_deg", num(smooth_err[k])}});
-    }
-    out["theta_profile"] = {{"raw", raw}, {"smoothed", smoothed}};
+    const SliceProfile profile = slice_profile(width);
+    const std::vector<double>& z = profile.z;
+    const std::vector<double>& valid_fraction = profile.valid_fraction;
+    const std::vector<double>& centroid = profile.centroid;
+    const std::vector<ProfilePoint>& fit_points = profile.fit_points;
+    out["theta_profile"] = profile_json(profile);
 
     // End caps: the slice at each cap, and their per-snapshot mean.
     const SliceSeries &first = series_.front(), &last = series_.back();
@@ -231,43 +291,10 @@ nlohmann::json AngleMeter::results() const {
         std::nth_element(mid_fit_err.begin(), mid_fit_err.begin() + mid_fit_err.size() / 2, mid_fit_err.end());
         median_fit_err = mid_fit_err[mid_fit_err.size() / 2];
     }
-    out["middle_line_fit_err_deg"] = num(median_fit_err);
-    std::string regime = "flat";
-    if (centroid_r < 0.2) {
-        regime = "centrifugal";
-        char buf[240];
-        std::snprintf(buf, sizeof buf,
-                      "the bed is carried round the wall (its centroid is %.2f R from the axis): there is no "
-                      "free surface, and the angles mean nothing",
-                      centroid_r);
-        warnings.push_back(buf);
-    } else if (mid_valid < 0.5) {
-        regime = "ill-defined";
-        warnings.push_back(
-            "fewer than half the middle-slice snapshots had 5 surface columns: the angle is ill-defined "
-            "(too few grains across the drum, or no free surface)");
-    } else if (median_fit_err > 5.0) {
-        // A line through a handful of columns of big grains: its own error says it is noise.
-        regime = "ill-defined";
-        char buf[240];
-        std::snprintf(buf, sizeof buf,
-                      "the middle slices' surface lines have a median error of %.1f degrees (> 5): too few "
-                      "grains across the drum to define an angle",
-                      median_fit_err);
-        warnings.push_back(buf);
-    } else if (slip_ratio < kSlippingSpeedRatio) {
-        // The wall does not carry the bed: it slides back against the wall, and the angle it
-        // stands at is set by the wall's friction, not the dynamic angle of a bed in rotation.
-        regime = "slipping";
-        char buf[240];
-        std::snprintf(buf, sizeof buf,
-                      "the bed slips at the cylinder wall (its grains there move at %.2f of the wall's speed, "
-                      "under %.1f): the angle is that of a slipping bed, not a dynamic angle of repose",
-                      slip_ratio, kSlippingSpeedRatio);
-        warnings.push_back(buf);
-    } else if (mid_seen > 0 && 2 * mid_s_shaped > mid_seen) {
-        regime = "S-shaped";
-    }
+    out["middle_line_fit_err_deg"] =
+        std::isfinite(median_fit_err) ? nlohmann::json(median_fit_err) : nlohmann::json(nullptr);
+    const std::string regime =
+        regime_of(centroid_r, mid_valid, median_fit_err, slip_ratio, mid_seen, mid_s_shaped, warnings);
     out["regime"] = regime;
     if (regime == "S-shaped") {
         std::vector<std::vector<double>> st;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/profile_fit.hpp"
 #include "analysis/slice_angle.hpp"
 #include "engine/snapshot.hpp"
 
@@ -46,6 +47,14 @@ public:
 
 private:
     bool in_middle(int slice, double z_m, double middle_z_m, double width_m) const;
+    // Each slice's mean angle and centroid angle over the snapshots, and the points the
+    // profile law is fitted to.
+    struct SliceProfile {
+        std::vector<double> z, theta, err, centroid, centroid_err, valid_fraction;
+        std::vector<ProfilePoint> fit_points;
+    };
+    SliceProfile slice_profile(double width_m) const;
+    nlohmann::json profile_json(const SliceProfile& p) const;
     struct SliceSeries {
         std::vector<double> theta, theta_err, centroid, steeper;
         int valid = 0, s_shaped = 0, seen = 0;

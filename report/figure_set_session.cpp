@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <map>
 #include <set>
@@ -161,6 +162,192 @@ int report_status(const FigureSetSessionOptions& o, const FigureSet& set, const 
     return failed ? 4 : 0;
 }
 
+// The set that holds the campaign's adoption point: one this build checked before (it is
+// compared again, not re-run), else the cheapest cached point of all the sets; -1 for none.
+int campaign_adoption_set(const std::vector<PlanJobs>& plans, const std::vector<bool>& planned,
+                          const std::string& cache, const std::string& revision) {
+    int pick = -1;
+    for (std::size_t i = 0; i < plans.size() && pick < 0; ++i) {
+        const RunJob* job = planned[i] ? adoption_point(plans[i], cache, revision, REPOSE_RESULTS_REVISION) : nullptr;
+        if (job && fs::exists(verify_dir(*job, cache, revision, REPOSE_RESULTS_REVISION) + "/result.json"))
+            pick = int(i);
+    }
+    if (pick < 0) {
+        const RunJob* cheapest = nullptr;
+        for (std::size_t i = 0; i < plans.size(); ++i) {
+            const RunJob* job = planned[i] ? cheapest_cached_point(plans[i]) : nullptr;
+            if (job && (!cheapest || job->cost_estimate < cheapest->cost_estimate)) pick = int(i), cheapest = job;
+        }
+    }
+    return pick;
+}
+
+// Every set's runs as one pool, each once: set by set in the order given (each set's beds,
+// then its longest runs first), a core that the set cannot use taking the next set's runs.
+PlanJobs campaign_pool(const std::vector<PlanJobs>& plans, const std::vector<bool>& planned) {
+    PlanJobs pool;
+    std::map<std::string, std::size_t> at;  // cache directory -> index in the pool
+    for (std::size_t i = 0; i < plans.size(); ++i)
+        for (std::size_t k = 0; planned[i] && k < plans[i].bed_jobs; ++k)
+            if (at.emplace(plans[i].jobs[k].dir, pool.jobs.size()).second) {
+                pool.jobs.push_back(plans[i].jobs[k]);
+                pool.jobs.back().priority = -int(i);
+            }
+    pool.bed_jobs = pool.jobs.size();
+    for (std::size_t i = 0; i < plans.size(); ++i)
+        for (std::size_t k = plans[i].bed_jobs; planned[i] && k < plans[i].jobs.size(); ++k) {
+            RunJob job = plans[i].jobs[k];
+            if (job.depends >= 0) job.depends = int(at.at(plans[i].jobs[std::size_t(job.depends)].dir));
+            job.priority = -int(i);
+            if (at.emplace(job.dir, pool.jobs.size()).second) pool.jobs.push_back(job);
+        }
+    return pool;
+}
+
+// The dry run's total over the sets, every run once, its measured cost, and the adoption check.
+void print_campaign_total(const std::vector<std::string>& paths, const std::vector<PlanJobs>& plans,
+                          const std::map<std::string, std::pair<double, bool>>& runs,
+                          const std::map<std::string, const RunJob*>& run_jobs_by_dir, bool adopting, int pick,
+                          const std::string& cache, const std::string& revision) {
+    double total = 0, left = 0;
+    for (const auto& [dir, r] : runs) {
+        total += r.first;
+        if (!r.second) left += r.first;
+    }
+    std::printf(
+        "== all %zu sets together: %zu runs and beds, each counted once: %.3g particle-steps, about %.3g "
+        "core-hours at %.0e particle-steps/s per core (%.3g core-hours not in the cache %s)\n",
+        paths.size(), runs.size(), total, total / kPlanningParticleStepsPerCoreSecond / 3600,
+        kPlanningParticleStepsPerCoreSecond, left / kPlanningParticleStepsPerCoreSecond / 3600, cache.c_str());
+    std::vector<const RunJob*> all;
+    for (const auto& [dir, job] : run_jobs_by_dir) all.push_back(job);
+    const std::string measured = measured_cost_line(measured_cost(all), left);
+    if (!measured.empty()) std::printf("== %s\n", measured.c_str());
+    if (adopting && pick >= 0) {
+        print_adoption_check(*adoption_point(plans[pick], cache, revision, REPOSE_RESULTS_REVISION), paths[pick], cache,
+                             revision);
+    } else if (adopting) {
+        std::printf(
+            "--adopt-revision %s: no point of these sets is in the cache under that revision: a session would "
+            "refuse (nothing to verify against)\n",
+            revision.c_str());
+    }
+}
+
+// Set i's own session: its report in OUT/<its file's stem>, the campaign's cache, the
+// adoption already checked, and the failed runs the pool has retried not retried again.
+FigureSetSessionOptions set_session_options(const FigureSetSessionOptions& o, const std::string& path,
+                                            const std::string& out, const std::string& cache,
+                                            const std::string& adoption) {
+    FigureSetSessionOptions one = o;
+    one.path = path;
+    one.out_dir = out + "/" + fs::path(path).stem().string();
+    one.cache_dir = cache;
+    one.adoption_verified =
+        !o.adopt_revision.empty() ? (o.dry_run ? std::string("(dry run)") : adoption) : std::string();
+    if (!o.dry_run) one.retry_failed = false;
+    return one;
+}
+
+// OUT/campaign.*: what each set's report (complete or so far) says, side by side.
+void write_summary(const std::vector<std::string>& paths, const std::string& out, bool quiet) {
+    std::vector<CampaignSet> sets;
+    for (const auto& path : paths)
+        sets.push_back({fs::path(path).stem().string(), out + "/" + fs::path(path).stem().string()});
+    try {
+        const CampaignCounts counts = write_campaign_summary(sets, out);
+        if (!quiet)
+            std::fprintf(stderr, "repose figures: campaign summary %s/campaign.html (%zu of %zu sets complete)\n",
+                         out.c_str(), counts.complete, counts.sets);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "repose: error: the campaign summary in %s: %s\n", out.c_str(), e.what());
+    }
+}
+
+// A campaign stopped before its runs were done: the sets whose runs are all done still get
+// their reports (from the cache, in seconds), and the summary; its exit status.
+int stopped_campaign(const std::vector<std::string>& paths, const std::vector<PlanJobs>& plans,
+                     const std::vector<bool>& planned, const PlanOutcomes& ran, bool root, const std::string& out,
+                     const std::string& cache, const FigureSetSessionOptions& o, const MpiWorld& world,
+                     const std::function<FigureSetSessionOptions(std::size_t)>& set_options) {
+    // The sets whose runs are all done still get their reports (from the cache, in
+    // seconds): a session stopped at its end keeps what it finished.
+    for (std::size_t i = 0; i < paths.size(); ++i)
+        if (planned[i] && jobs_missing(plans[i]) == 0) run_figure_set(set_options(i), world);
+    if (root) write_summary(paths, out, o.quiet);
+    if (root)
+        std::fprintf(stderr,
+                     "repose figures: stopped%s with %zu runs unfinished (their checkpoints are in %s); no "
+                     "report written.\n"
+                     "repose figures: continue with the same command; finished runs are not run again "
+                     "(--so-far draws each set's report from the runs finished so far)\n",
+                     ran.signal ? (ran.signal == 15 ? " by SIGTERM" : " by SIGINT") : "", ran.unfinished,
+                     cache.c_str());
+    return ran.signal ? 128 + ran.signal : 1;
+}
+
+// The root's preparation of a report: warnings said, the report's folder made, and an
+// earlier report removed (an interrupted session must not leave one that looks complete);
+// false, said, when the folder cannot be made.
+bool prepare_report_dir(const FigureSetSessionOptions& o, const FigureSet& set, const Plan& plan,
+                        const std::vector<std::string>& warnings, const std::string& report_dir,
+                        const std::string& cache) {
+    for (const auto& w : warnings) std::fprintf(stderr, "repose figures: warning: %s\n", w.c_str());
+    std::error_code ec;
+    fs::create_directories(report_dir + "/figures", ec);
+    if (ec) {
+        std::fprintf(stderr, "repose: error: --out %s: cannot create the directory (%s)\n", report_dir.c_str(),
+                     ec.message().c_str());
+        return false;
+    }
+    // An interrupted session must not leave an earlier report that looks complete.
+    for (const char* f : {"report.html", "report.md", "values.json", "measured_presets.json"})
+        fs::remove(report_dir + "/" + f, ec);
+    if (!o.quiet)
+        std::fprintf(stderr, "repose figures: %s: %zu points, %zu shared beds; cache %s\n", set.name.c_str(),
+                     plan.points.size(), plan.beds.size(), cache.c_str());
+    return true;
+}
+
+// Another build's runs are drawn, never added to: true when this build would have to make
+// some of them (said, by the root).
+bool runs_missing_under(const std::string& revision, const PlanJobs& plan_jobs_, const std::string& cache, bool root) {
+    // This build's code is not the one that made them: it may draw its runs, never add to them.
+    const std::size_t missing = jobs_missing(plan_jobs_);
+    if (!missing) return false;
+    if (root)
+        std::fprintf(stderr,
+                     "repose: error: --results-revision %s: %zu of %zu runs are not in the cache %s for that revision, "
+                     "and this build (results revision %s) cannot make them; run the set with a build of that "
+                     "revision (--dry-run lists them)\n",
+                     revision.c_str(), missing, plan_jobs_.jobs.size(), cache.c_str(), REPOSE_RESULTS_REVISION);
+    return true;
+}
+
+// What the report says of whose runs it draws (--so-far, an adoption verified before), or the
+// adoption's verdict on this set: non-zero when refused or stopped.
+int revision_warnings(const FigureSetSessionOptions& o, const PlanJobs& plan_jobs_, const std::string& cache,
+                      const std::string& revision, const RunnerOptions& ro, const MpiWorld& world,
+                      std::vector<std::string>& warnings) {
+    const bool adopting = !o.adopt_revision.empty(), verified = !o.adoption_verified.empty();
+    if (o.so_far) {
+        // Runs nothing and checks nothing: it only reads what the cache holds.
+        if (revision != REPOSE_RESULTS_REVISION)
+            warnings.push_back("drawn by --so-far from the cache's runs of results revision " + revision +
+                               ", which this build (" + REPOSE_RESULTS_REVISION + ") did not check again");
+    } else if (adopting && verified) {
+        warnings.push_back("runs keyed under results revision " + revision +
+                           " (--adopt-revision): " + o.adoption_verified);
+    } else if (adopting) {
+        // Another build's runs, continued by this one: only once a re-run shows the same bits.
+        std::string message;
+        const int verdict = adopt_or_refuse(plan_jobs_, cache, revision, o, ro, world, message);
+        if (verdict) return verdict;
+        warnings.push_back("runs keyed under results revision " + revision + " (--adopt-revision): " + message);
+    }
+    return 0;
+}
+
 }  // namespace
 
 int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
@@ -199,62 +386,23 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
     const bool so_far = o.so_far && !o.dry_run && jobs_missing(plan_jobs_) > 0;
     const std::string report_dir = so_far ? out + "/so_far" : out;
 
-    const auto& jobs = plan_jobs_.jobs;
     const bool verified = !o.adoption_verified.empty();
     if (o.dry_run) {
         if (root) print_set_dry_run(plan, plan_jobs_, warnings, adopting, verified, cache, revision);
         return 0;
     }
-    if (revision != REPOSE_RESULTS_REVISION && !adopting && !o.so_far) {  // --so-far: nothing is missing or run
-        // This build's code is not the one that made them: it may draw its runs, never add to them.
-        const std::size_t missing = jobs_missing(plan_jobs_);
-        if (missing) {
-            if (root)
-                std::fprintf(
-                    stderr,
-                    "repose: error: --results-revision %s: %zu of %zu runs are not in the cache %s for that revision, "
-                    "and "
-                    "this build (results revision %s) cannot make them; run the set with a build of that revision "
-                    "(--dry-run lists them)\n",
-                    revision.c_str(), missing, jobs.size(), cache.c_str(), REPOSE_RESULTS_REVISION);
-            return 1;
-        }
-    }
-    if (root) {
-        for (const auto& w : warnings) std::fprintf(stderr, "repose figures: warning: %s\n", w.c_str());
-        std::error_code ec;
-        fs::create_directories(report_dir + "/figures", ec);
-        if (ec) {
-            std::fprintf(stderr, "repose: error: --out %s: cannot create the directory (%s)\n", report_dir.c_str(),
-                         ec.message().c_str());
-            world.active ? (void)mpi_broadcast(world, 1) : (void)0;
-            return 1;
-        }
-        // An interrupted session must not leave an earlier report that looks complete.
-        for (const char* f : {"report.html", "report.md", "values.json", "measured_presets.json"})
-            fs::remove(report_dir + "/" + f, ec);
-        if (!o.quiet)
-            std::fprintf(stderr, "repose figures: %s: %zu points, %zu shared beds; cache %s\n", set.name.c_str(),
-                         plan.points.size(), plan.beds.size(), cache.c_str());
+    // --so-far: nothing is missing or run.
+    if (revision != REPOSE_RESULTS_REVISION && !adopting && !o.so_far &&
+        runs_missing_under(revision, plan_jobs_, cache, root))
+        return 1;
+    if (root && !prepare_report_dir(o, set, plan, warnings, report_dir, cache)) {
+        world.active ? (void)mpi_broadcast(world, 1) : (void)0;
+        return 1;
     }
     if (mpi_broadcast(world, 0) != 0) return 1;
 
     const RunnerOptions ro = runner_options(o, world);
-    if (o.so_far) {
-        // Runs nothing and checks nothing: it only reads what the cache holds.
-        if (revision != REPOSE_RESULTS_REVISION)
-            warnings.push_back("drawn by --so-far from the cache's runs of results revision " + revision +
-                               ", which this build (" + REPOSE_RESULTS_REVISION + ") did not check again");
-    } else if (adopting && verified) {
-        warnings.push_back("runs keyed under results revision " + revision +
-                           " (--adopt-revision): " + o.adoption_verified);
-    } else if (adopting) {
-        // Another build's runs, continued by this one: only once a re-run shows the same bits.
-        std::string message;
-        const int verdict = adopt_or_refuse(plan_jobs_, cache, revision, o, ro, world, message);
-        if (verdict) return verdict;
-        warnings.push_back("runs keyed under results revision " + revision + " (--adopt-revision): " + message);
-    }
+    if (const int verdict = revision_warnings(o, plan_jobs_, cache, revision, ro, world, warnings)) return verdict;
     PlanOutcomes ran = o.so_far ? outcomes_so_far(plan, plan_jobs_) : run_plan(plan_jobs_, ro, world);
     if (!root) return 0;
     std::vector<PointOutcome>& points = ran.points;
@@ -335,21 +483,7 @@ int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessio
             // run_figure_set says why, in its turn
         }
     }
-    // The set that holds the campaign's adoption point: one this build checked before (it is
-    // compared again, not re-run), else the cheapest cached point of all the sets.
-    int pick = -1;
-    for (std::size_t i = 0; i < paths.size() && pick < 0; ++i) {
-        const RunJob* job = planned[i] ? adoption_point(plans[i], cache, revision, REPOSE_RESULTS_REVISION) : nullptr;
-        if (job && fs::exists(verify_dir(*job, cache, revision, REPOSE_RESULTS_REVISION) + "/result.json"))
-            pick = int(i);
-    }
-    if (pick < 0) {
-        const RunJob* cheapest = nullptr;
-        for (std::size_t i = 0; i < paths.size(); ++i) {
-            const RunJob* job = planned[i] ? cheapest_cached_point(plans[i]) : nullptr;
-            if (job && (!cheapest || job->cost_estimate < cheapest->cost_estimate)) pick = int(i), cheapest = job;
-        }
-    }
+    const int pick = campaign_adoption_set(plans, planned, cache, revision);
     std::string adoption;
     if (adopting && !o.dry_run && !o.so_far) {
         if (pick < 0) {
@@ -364,72 +498,19 @@ int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessio
         if (verdict) return verdict;
     }
 
-    // Set i's own session: its report in OUT/<its file's stem>, the campaign's cache, the
-    // adoption already checked, and the failed runs the pool has retried not retried again.
-    auto set_options = [&](std::size_t i) {
-        FigureSetSessionOptions one = o;
-        one.path = paths[i];
-        one.out_dir = out + "/" + fs::path(paths[i]).stem().string();
-        one.cache_dir = cache;
-        one.adoption_verified = adopting ? (o.dry_run ? std::string("(dry run)") : adoption) : std::string();
-        if (!o.dry_run) one.retry_failed = false;
-        return one;
-    };
-    // OUT/campaign.*: what each set's report (complete or so far) says, side by side.
-    auto write_summary = [&] {
-        std::vector<CampaignSet> sets;
-        for (const auto& path : paths)
-            sets.push_back({fs::path(path).stem().string(), out + "/" + fs::path(path).stem().string()});
-        try {
-            const CampaignCounts counts = write_campaign_summary(sets, out);
-            if (!o.quiet)
-                std::fprintf(stderr, "repose figures: campaign summary %s/campaign.html (%zu of %zu sets complete)\n",
-                             out.c_str(), counts.complete, counts.sets);
-        } catch (const std::exception& e) {
-            std::fprintf(stderr, "repose: error: the campaign summary in %s: %s\n", out.c_str(), e.what());
-        }
-    };
+    auto set_options = [&](std::size_t i) { return set_session_options(o, paths[i], out, cache, adoption); };
     if (!o.dry_run && !o.so_far) {
         // Every set's runs as one pool, each once: set by set in the order given (each set's
         // beds, then its longest runs first), a core that the set cannot use taking the next
         // set's runs, so that no core waits at the end of a set for its last run; then each set
         // draws its figures from the cache.
-        PlanJobs pool;
-        std::map<std::string, std::size_t> at;  // cache directory -> index in the pool
-        for (std::size_t i = 0; i < paths.size(); ++i)
-            for (std::size_t k = 0; planned[i] && k < plans[i].bed_jobs; ++k)
-                if (at.emplace(plans[i].jobs[k].dir, pool.jobs.size()).second) {
-                    pool.jobs.push_back(plans[i].jobs[k]);
-                    pool.jobs.back().priority = -int(i);
-                }
-        pool.bed_jobs = pool.jobs.size();
-        for (std::size_t i = 0; i < paths.size(); ++i)
-            for (std::size_t k = plans[i].bed_jobs; planned[i] && k < plans[i].jobs.size(); ++k) {
-                RunJob job = plans[i].jobs[k];
-                if (job.depends >= 0) job.depends = int(at.at(plans[i].jobs[std::size_t(job.depends)].dir));
-                job.priority = -int(i);
-                if (at.emplace(job.dir, pool.jobs.size()).second) pool.jobs.push_back(job);
-            }
+        const PlanJobs pool = campaign_pool(plans, planned);
         if (root && !o.quiet)
             std::fprintf(stderr, "repose figures: %zu sets: %zu runs and beds, each once, in one pool; cache %s\n",
                          paths.size(), pool.jobs.size(), cache.c_str());
         const PlanOutcomes ran = run_plan(pool, runner_options(o, world), world);
-        if (ran.signal || ran.unfinished) {
-            // The sets whose runs are all done still get their reports (from the cache, in
-            // seconds): a session stopped at its end keeps what it finished.
-            for (std::size_t i = 0; i < paths.size(); ++i)
-                if (planned[i] && jobs_missing(plans[i]) == 0) run_figure_set(set_options(i), world);
-            if (root) write_summary();
-            if (root)
-                std::fprintf(stderr,
-                             "repose figures: stopped%s with %zu runs unfinished (their checkpoints are in %s); no "
-                             "report written.\n"
-                             "repose figures: continue with the same command; finished runs are not run again "
-                             "(--so-far draws each set's report from the runs finished so far)\n",
-                             ran.signal ? (ran.signal == 15 ? " by SIGTERM" : " by SIGINT") : "", ran.unfinished,
-                             cache.c_str());
-            return ran.signal ? 128 + ran.signal : 1;
-        }
+        if (ran.signal || ran.unfinished)
+            return stopped_campaign(paths, plans, planned, ran, root, out, cache, o, world, set_options);
     }
 
     std::map<std::string, std::pair<double, bool>> runs;  // dir -> (estimate, cached)
@@ -450,32 +531,8 @@ int run_figure_sets(const std::vector<std::string>& paths, const FigureSetSessio
             run_jobs_by_dir.emplace(job.dir, &job);
         }
     }
-    if (root && !o.dry_run) write_summary();
-    if (root && o.dry_run) {
-        double total = 0, left = 0;
-        for (const auto& [dir, r] : runs) {
-            total += r.first;
-            if (!r.second) left += r.first;
-        }
-        std::printf(
-            "== all %zu sets together: %zu runs and beds, each counted once: %.3g particle-steps, about %.3g "
-            "core-hours at %.0e particle-steps/s per core (%.3g core-hours not in the cache %s)\n",
-            paths.size(), runs.size(), total, total / kPlanningParticleStepsPerCoreSecond / 3600,
-            kPlanningParticleStepsPerCoreSecond, left / kPlanningParticleStepsPerCoreSecond / 3600, cache.c_str());
-        std::vector<const RunJob*> all;
-        for (const auto& [dir, job] : run_jobs_by_dir) all.push_back(job);
-        const std::string measured = measured_cost_line(measured_cost(all), left);
-        if (!measured.empty()) std::printf("== %s\n", measured.c_str());
-        if (adopting && pick >= 0) {
-            print_adoption_check(*adoption_point(plans[pick], cache, revision, REPOSE_RESULTS_REVISION), paths[pick],
-                                 cache, revision);
-        } else if (adopting) {
-            std::printf(
-                "--adopt-revision %s: no point of these sets is in the cache under that revision: a session would "
-                "refuse (nothing to verify against)\n",
-                revision.c_str());
-        }
-    }
+    if (root && !o.dry_run) write_summary(paths, out, o.quiet);
+    if (root && o.dry_run) print_campaign_total(paths, plans, runs, run_jobs_by_dir, adopting, pick, cache, revision);
     return status;
 }
 

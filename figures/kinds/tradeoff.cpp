@@ -284,21 +284,16 @@ void pareto_front(std::vector<Pt>& all, FigureData& d) {
     if (front.x.size() >= 2) d.series.push_back(front);
 }
 
-FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vector<PointOutcome>& outcomes) {
-    FigureData d;
-    d.id = f.id;
-    d.kind = f.kind->name;
-    d.title = f.title.empty() ? "Speed against accuracy: " + f.quantity + " against the reference" : f.title;
-    d.x_title = "cost (10^9 particle-steps)";
-    d.y_title = quantity_title(f.quantity);
-    Group ref{f.reference, "reference", {}};
-    nlohmann::json kept;  // the kept reference's result.json (reference_result)
+// The reference entry: the kept run's (reference_result) or the reference sweep's, its
+// value summarised; false, with the note that says why, when there is none to compare with.
+bool reference_entry(const FigureSpec& f, const Plan& plan, const std::vector<PointOutcome>& outcomes, Group& ref,
+                     nlohmann::json& kept, FigureData& d) {
     if (!f.reference_result.empty()) {
         std::string why;
         kept = load_reference(f.reference_result, why);
         if (kept.is_null()) {
             d.notes.push_back("the reference result " + f.reference_result + " is " + why + ": no errors to show");
-            return d;
+            return false;
         }
         ref.name = f.reference_result;
         ref.kept_result = read_run_result(kept);
@@ -314,14 +309,70 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
                 d.notes.push_back(std::string(outcomes[i].pending ? "a reference run has not finished yet"
                                                                   : "a reference run failed") +
                                   ": no errors to show: " + outcomes[i].message);
-                return d;
+                return false;
             }
         if (ref.points.empty()) {
             d.notes.push_back("the reference run is missing: no errors to show");
-            return d;
+            return false;
         }
         summarise(ref, f.quantity, outcomes);
     }
+    return true;
+}
+
+// A row's settings: its cost, and (averaged over seeds) its sweep, runs, preset and model.
+void describe(const FigureSpec& f, const Plan& plan, const Group& g, nlohmann::json& row) {
+    row["particle_steps"] = g.cost;
+    if (!g.kept.is_null()) {
+        row["kept_result"] = g.kept_path;
+        if (f.average_each_sweep) row["runs"] = 1;
+        return;
+    }
+    const Scene& s = plan.points[g.points.front()].scene;
+    if (f.average_each_sweep) {
+        row["sweep"] = g.name;
+        row["runs"] = g.points.size();
+        row["preset"] = s.preset;
+        row["axial_boundary"] = axial_boundary_name(s.drum);
+    }
+}
+
+// The reference's own row in the table.
+void reference_row(const FigureSpec& f, const Plan& plan, const Group& ref, const nlohmann::json& kept,
+                   const Measured& r, double ref_err, FigureData& d) {
+    const std::string ref_label = !kept.is_null() ? ref.name
+                                  : f.average_each_sweep
+                                      ? ref.name + " (mean of " + std::to_string(ref.points.size()) + ")"
+                                      : plan.points[ref.points.front()].label;
+    nlohmann::json ref_row = {{"point", ref_label},        {"value", r.value},     {"err", ref_err},
+                              {"error_vs_reference", 0.0}, {"relative_cost", 1.0}, {"pareto", nullptr}};
+    if (kept.is_null()) {
+        describe(f, plan, ref, ref_row);
+        if (f.average_each_sweep) ref_row["measured_runs"] = ref.measured;
+    } else {
+        ref_row["particle_steps"] = ref.cost;
+        ref_row["reference_result"] = f.reference_result;
+        ref_row["runs"] = 1;
+        const nlohmann::json& kept_scene = ref.kept_result.scene;
+        const nlohmann::json* preset = find_path(kept_scene, "preset");
+        const nlohmann::json* boundary = find_path(kept_scene, "drum.axial_boundary");
+        ref_row["preset"] = preset ? *preset : nlohmann::json(nullptr);
+        ref_row["axial_boundary"] = boundary ? *boundary : nlohmann::json(nullptr);
+    }
+    ref_row["reference"] = true;
+    d.table.push_back(ref_row);
+}
+
+FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vector<PointOutcome>& outcomes) {
+    FigureData d;
+    d.id = f.id;
+    d.kind = f.kind->name;
+    d.title = f.title.empty() ? "Speed against accuracy: " + f.quantity + " against the reference" : f.title;
+    d.x_title = "cost (10^9 particle-steps)";
+    d.y_title = quantity_title(f.quantity);
+    Group ref{f.reference, "reference", {}};
+    nlohmann::json kept;  // the kept reference's result.json (reference_result)
+    if (!reference_entry(f, plan, outcomes, ref, kept, d)) return d;
     const Measured r = ref.value;
     if (!std::isfinite(r.value)) {
         d.notes.push_back("the reference run did not measure " + f.quantity + ": no errors to show");
@@ -333,21 +384,6 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
     std::map<std::string, FigureSeries> by_knob;
     std::vector<std::string> knob_order;
     std::vector<Pt> all;
-    auto describe = [&](const Group& g, nlohmann::json& row) {
-        row["particle_steps"] = g.cost;
-        if (!g.kept.is_null()) {
-            row["kept_result"] = g.kept_path;
-            if (f.average_each_sweep) row["runs"] = 1;
-            return;
-        }
-        const Scene& s = plan.points[g.points.front()].scene;
-        if (f.average_each_sweep) {
-            row["sweep"] = g.name;
-            row["runs"] = g.points.size();
-            row["preset"] = s.preset;
-            row["axial_boundary"] = axial_boundary_name(s.drum);
-        }
-    };
     for (Group& g : groups) {
         if (!g.kept.is_null())
             summarise(g, f.quantity, std::vector<const RunResult*>{&g.kept_result});
@@ -356,7 +392,7 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
         nlohmann::json row = {{"point", f.average_each_sweep && g.kept.is_null()
                                             ? g.name + " (mean of " + std::to_string(g.points.size()) + ")"
                                             : g.name}};
-        describe(g, row);
+        describe(f, plan, g, row);
         // Runs whose fit left this quantity out (zeta unconstrained) do not count: a mean of
         // 1 of 3 seeds says so.
         if (f.average_each_sweep) row["measured_runs"] = g.measured;
@@ -390,27 +426,7 @@ FigureData tradeoff_figure(const FigureSpec& f, const Plan& plan, const std::vec
     for (const auto& k : knob_order) d.series.push_back(by_knob[k]);
     d.series.push_back(
         {"reference (its own error bar)", "simulation", {ref.cost / 1e9}, {0.0}, {ref_err}, false, {0, 0, 0}});
-    const std::string ref_label = !kept.is_null() ? ref.name
-                                  : f.average_each_sweep
-                                      ? ref.name + " (mean of " + std::to_string(ref.points.size()) + ")"
-                                      : plan.points[ref.points.front()].label;
-    nlohmann::json ref_row = {{"point", ref_label},        {"value", r.value},     {"err", ref_err},
-                              {"error_vs_reference", 0.0}, {"relative_cost", 1.0}, {"pareto", nullptr}};
-    if (kept.is_null()) {
-        describe(ref, ref_row);
-        if (f.average_each_sweep) ref_row["measured_runs"] = ref.measured;
-    } else {
-        ref_row["particle_steps"] = ref.cost;
-        ref_row["reference_result"] = f.reference_result;
-        ref_row["runs"] = 1;
-        const nlohmann::json& kept_scene = ref.kept_result.scene;
-        const nlohmann::json* preset = find_path(kept_scene, "preset");
-        const nlohmann::json* boundary = find_path(kept_scene, "drum.axial_boundary");
-        ref_row["preset"] = preset ? *preset : nlohmann::json(nullptr);
-        ref_row["axial_boundary"] = boundary ? *boundary : nlohmann::json(nullptr);
-    }
-    ref_row["reference"] = true;
-    d.table.push_back(ref_row);
+    reference_row(f, plan, ref, kept, r, ref_err, d);
     pareto_front(all, d);
     d.empty = all.empty();
     if (d.empty)
