@@ -221,6 +221,20 @@ nlohmann::json AngleMeter::profile_json(const SliceProfile& p) const {
     return {{"raw", raw}, {"smoothed", smoothed}};
 }
 
+// End caps: the slice at each cap, and their per-snapshot mean.
+nlohmann::json AngleMeter::endcap_json() const {
+    const SliceSeries &first = series_.front(), &last = series_.back();
+    Estimate cap0 = group_average({first.theta}, {first.theta_err});
+    Estimate cap1 = group_average({last.theta}, {last.theta_err});
+    Estimate caps = slices_ > 1 && !spec_.mirror
+                        ? group_average({first.theta, last.theta}, {first.theta_err, last.theta_err})
+                        : cap0;
+    nlohmann::json endcap = estimate_json(caps);
+    endcap["cap_z0"] = estimate_json(cap0);
+    endcap["cap_zL"] = spec_.mirror ? nlohmann::json(nullptr) : estimate_json(cap1);
+    return endcap;
+}
+
 nlohmann::json AngleMeter::results() const {
     nlohmann::json out;
     out["snapshots"] = times_.size();
@@ -242,18 +256,8 @@ nlohmann::json AngleMeter::results() const {
     const std::vector<ProfilePoint>& fit_points = profile.fit_points;
     out["theta_profile"] = profile_json(profile);
 
-    // End caps: the slice at each cap, and their per-snapshot mean.
     const SliceSeries &first = series_.front(), &last = series_.back();
-    Estimate cap0 = group_average({first.theta}, {first.theta_err});
-    Estimate cap1 = group_average({last.theta}, {last.theta_err});
-    Estimate caps = slices_ > 1 && !spec_.mirror
-                        ? group_average({first.theta, last.theta}, {first.theta_err, last.theta_err})
-                        : cap0;
-    nlohmann::json endcap = estimate_json(caps);
-    endcap["cap_z0"] = estimate_json(cap0);
-    endcap["cap_zL"] = spec_.mirror ? nlohmann::json(nullptr) : estimate_json(cap1);
-    out["theta_endcap_deg"] = endcap;
-
+    out["theta_endcap_deg"] = endcap_json();
     // Middle: in_middle's slices.
     const double middle_z = spec_.mirror ? length_m_ : 0.5 * length_m_;
     std::vector<std::vector<double>> mid, mid_err, mid_centroid, mid_zero;

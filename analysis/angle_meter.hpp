@@ -55,6 +55,7 @@ private:
     };
     SliceProfile slice_profile(double width_m) const;
     nlohmann::json profile_json(const SliceProfile& p) const;
+    nlohmann::json endcap_json() const;
     struct SliceSeries {
         std::vector<double> theta, theta_err, centroid, steeper;
         int valid = 0, s_shaped = 0, seen = 0;

@@ -321,10 +321,12 @@ void check_vtk_header(const std::string& path) {
     static const char* const elements[] = {
         "?xml",  "VTKFile", "PolyData", "FieldData", "Piece", "PointData",      "CellData", "Points",      "Verts",
         "Lines", "Strips",  "Polys",    "DataArray", "Array", "InformationKey", "Value",    "AppendedData"};
+    // Not "IdType": VTK's writer stores id arrays as Int64, and its 9.1 reader dereferences a
+    // null array for an IdType array in <FieldData> (found by fuzzing).
     static const std::pair<const char*, int> types[] = {{"Int8", 1},    {"UInt8", 1},  {"Char", 1},   {"UChar", 1},
                                                         {"Int16", 2},   {"UInt16", 2}, {"Int32", 4},  {"UInt32", 4},
                                                         {"Float32", 4}, {"Int64", 8},  {"UInt64", 8}, {"Float64", 8},
-                                                        {"IdType", 8},  {"String", 0}, {"Bit", 0}};
+                                                        {"String", 0},  {"Bit", 0}};
     auto count_of = [&](const std::string& element, const char* name, long long fallback) -> long long {
         const auto v = attribute_of(element, name);
         if (!v) return fallback;
@@ -405,7 +407,7 @@ void check_vtk_header(const std::string& path) {
             std::find_if(std::begin(types), std::end(types), [&](const auto& t) { return *type == t.first; });
         if (known == std::end(types))
             throw std::runtime_error(path + ": a <DataArray> element has type=\"" + type->substr(0, 40) +
-                                     "\", which is not a VTK data type");
+                                     "\", which is not a VTK data type this reader takes");
         // VTK's writer always names the format; VTK's reader takes an element without one (or
         // with another word) as appended data at whatever offset it can parse, and allocates
         // what the bytes there claim (found by fuzzing).

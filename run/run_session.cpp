@@ -388,6 +388,105 @@ nlohmann::json RunSession::write_results(const RunReport& report, const Observer
     return document;
 }
 
+// The observers of a run: its snapshot writer (into snapshot_dir), its angle meter and
+// windows, its renderer.
+void RunSession::build_observers(Observers& o, const std::string& snapshot_dir) const {
+    const Scene& sc = scene_;
+    const std::string& dir = dir_;
+    const AnalysisSpec& an = sc.analysis;
+    o.writer = std::make_unique<SnapshotWriter>(snapshot_dir, hash_);
+    AngleMeterSpec meter_spec{an.slice_width_m, {an.column_width_m, an.chord_fraction, an.s_shape_threshold_deg}};
+    meter_spec.mirror = sc.drum.mirror_axis;
+    meter_spec.periodic = sc.drum.periodic_axis;
+    o.meter = std::make_unique<AngleMeter>(meter_spec);
+    for (const auto& w : an.windows) {
+        AngleMeterSpec spec = meter_spec;
+        if (w.slice_width_m > 0) spec.slice_width_m = w.slice_width_m;
+        o.windows.push_back(std::make_unique<WindowMeter>(w.name, RevolutionWindow{w.skip_rev, w.window_rev}, spec,
+                                                          revolution_s(sc.drum.omega_rpm),
+                                                          sc.output.snapshot_interval_s));
+    }
+    if (!sc.output.renders.empty())
+        o.renderer = std::make_unique<RenderObserver>(render_jobs(sc.output.renders, sc.name), dir, meter_spec);
+}
+
+// A resumed run's snapshots before its checkpoint: into the writer's index, and through the
+// observers that rebuild their state from them; why not, or "".
+std::string RunSession::replay_snapshots(Observers& o, const std::vector<SnapshotObserver*>& replay,
+                                         const std::string& snapshot_dir) const {
+    const std::string& dir = dir_;
+    for (std::size_t k = 0; k < cursor_.report.snapshots; ++k) {
+        const std::string file = snapshot_dir + "/" + SnapshotWriter::file_name(k);
+        const std::string rel = fs::relative(file, dir).string();
+        if (!manifest_.is_repose(rel)) {
+            return rel + " is not the snapshot this run published (" +
+                   (fs::exists(file) ? "changed since repose wrote it" : "missing") +
+                   "); the checkpoint needs the snapshots before it";
+        }
+        if (replay.empty()) {  // only the writer's index needs the time
+            o.writer->adopt(read_snapshot_vtp(file).time_s);
+            continue;
+        }
+        const Snapshot s = read_snapshot_vtp(file);
+        if (!s.scene_hash.empty() && s.scene_hash != hash_) {
+            return rel + " is of another scene (scene_hash " + s.scene_hash + ", this run's " + hash_ + ")";
+        }
+        o.writer->adopt(s.time_s);
+        for (auto* r : replay) r->on_snapshot(s);
+    }
+    return "";
+}
+
+// The checkpoint's header: the scene, its hash and run id, the cursor, the meters' state.
+nlohmann::json RunSession::checkpoint_header(const RunCursor& c, const Observers& o) const {
+    nlohmann::json header = {{"format", "repose checkpoint"},
+                             {"repose_version", REPOSE_VERSION},
+                             {"git_revision", REPOSE_GIT_REVISION},
+                             {"scene_hash", hash_},
+                             {"run_id", run_id_},
+                             {"scene", document_},
+                             {"cursor", cursor_to_json(c)},
+                             {"step", engine_->steps()},
+                             {"time_s", engine_->time_s()}};
+    if (!amendments_.empty()) header["amendments"] = amendments_;
+    header["threads_history"] = threads_history_;
+    if (scene_.analysis.enabled) {
+        nlohmann::json w_state = nlohmann::json::array();
+        for (const auto& w : o.windows) w_state.push_back(w->state());
+        header["observers"] = {{"angle_meter", o.meter->state()}, {"windows", w_state}};
+    }
+    return header;
+}
+
+// The angle meter and windows as the checkpoint saved them; why not, or "".
+std::string RunSession::restore_meters(Observers& o, const nlohmann::json& saved) const {
+    try {
+        o.meter->restore(saved["angle_meter"]);
+        const auto& w_saved = saved.value("windows", nlohmann::json::array());
+        if (w_saved.size() != o.windows.size()) throw std::runtime_error("it saved another number of windows");
+        for (std::size_t k = 0; k < o.windows.size(); ++k) o.windows[k]->restore(w_saved[k]);
+    } catch (const std::exception& e) {
+        return std::string("the checkpoint's measurements: ") + e.what();
+    }
+    return "";
+}
+
+// The run's end: stopped on request (its checkpoint written), or complete: result.json
+// written, the checkpoint removed, the manifest compacted.
+void RunSession::finish(RunSessionOutcome& outcome, const Observers& o) {
+    const std::string& dir = dir_;
+    outcome.snapshots_written = o.writer->count();
+    if (outcome.report.interrupted) {
+        outcome.status = RunSessionOutcome::interrupted;
+        return;
+    }
+    bool no_angle = false;
+    outcome.result = write_results(outcome.report, o, no_angle);
+    outcome.status = no_angle ? RunSessionOutcome::no_angle : RunSessionOutcome::complete;
+    remove_own_files(dir, "checkpoint");  // a complete run needs none
+    compact_manifest(dir);
+}
+
 RunSessionOutcome RunSession::run() {
     RunSessionOutcome outcome;
     const Scene& sc = scene_;
@@ -403,20 +502,7 @@ RunSessionOutcome RunSession::run() {
     const std::string snapshot_dir = sc.output.snapshots ? dir : dir + "/checkpoint";
     if (keep_snapshots) fs::create_directories(fs::path(snapshot_dir) / "snapshots");
     Observers o;
-    o.writer = std::make_unique<SnapshotWriter>(snapshot_dir, hash_);
-    AngleMeterSpec meter_spec{an.slice_width_m, {an.column_width_m, an.chord_fraction, an.s_shape_threshold_deg}};
-    meter_spec.mirror = sc.drum.mirror_axis;
-    meter_spec.periodic = sc.drum.periodic_axis;
-    o.meter = std::make_unique<AngleMeter>(meter_spec);
-    for (const auto& w : an.windows) {
-        AngleMeterSpec spec = meter_spec;
-        if (w.slice_width_m > 0) spec.slice_width_m = w.slice_width_m;
-        o.windows.push_back(std::make_unique<WindowMeter>(w.name, RevolutionWindow{w.skip_rev, w.window_rev}, spec,
-                                                          revolution_s(sc.drum.omega_rpm),
-                                                          sc.output.snapshot_interval_s));
-    }
-    if (!sc.output.renders.empty())
-        o.renderer = std::make_unique<RenderObserver>(render_jobs(sc.output.renders, sc.name), dir, meter_spec);
+    build_observers(o, snapshot_dir);
     std::vector<SnapshotObserver*> meters;
     if (an.enabled) {
         meters.push_back(o.meter.get());
@@ -427,14 +513,10 @@ RunSessionOutcome RunSession::run() {
     std::vector<SnapshotObserver*> replay;
     if (resumed_ && an.enabled) {
         if (!legacy_replay) {
-            try {
-                o.meter->restore(saved["angle_meter"]);
-                const auto& w_saved = saved.value("windows", nlohmann::json::array());
-                if (w_saved.size() != o.windows.size()) throw std::runtime_error("it saved another number of windows");
-                for (std::size_t k = 0; k < o.windows.size(); ++k) o.windows[k]->restore(w_saved[k]);
-            } catch (const std::exception& e) {
+            const std::string why = restore_meters(o, saved);
+            if (!why.empty()) {
                 outcome.status = RunSessionOutcome::bad_checkpoint;
-                outcome.message = std::string("the checkpoint's measurements: ") + e.what();
+                outcome.message = why;
                 return outcome;
             }
         } else {
@@ -445,28 +527,13 @@ RunSessionOutcome RunSession::run() {
     o.all = meters;
     if (o.renderer) o.all.push_back(o.renderer.get());
     if (keep_snapshots) o.all.insert(o.all.begin(), o.writer.get());
-    for (std::size_t k = 0; resumed_ && keep_snapshots && k < cursor_.report.snapshots; ++k) {
-        const std::string file = snapshot_dir + "/" + SnapshotWriter::file_name(k);
-        const std::string rel = fs::relative(file, dir).string();
-        if (!manifest_.is_repose(rel)) {
+    if (resumed_ && keep_snapshots) {
+        const std::string why = replay_snapshots(o, replay, snapshot_dir);
+        if (!why.empty()) {
             outcome.status = RunSessionOutcome::bad_checkpoint;
-            outcome.message = rel + " is not the snapshot this run published (" +
-                              (fs::exists(file) ? "changed since repose wrote it" : "missing") +
-                              "); the checkpoint needs the snapshots before it";
+            outcome.message = why;
             return outcome;
         }
-        if (replay.empty()) {  // only the writer's index needs the time
-            o.writer->adopt(read_snapshot_vtp(file).time_s);
-            continue;
-        }
-        const Snapshot s = read_snapshot_vtp(file);
-        if (!s.scene_hash.empty() && s.scene_hash != hash_) {
-            outcome.status = RunSessionOutcome::bad_checkpoint;
-            outcome.message = rel + " is of another scene (scene_hash " + s.scene_hash + ", this run's " + hash_ + ")";
-            return outcome;
-        }
-        o.writer->adopt(s.time_s);
-        for (auto* r : replay) r->on_snapshot(s);
     }
     if (resumed_ && !replay.empty() && !keep_snapshots) {
         outcome.status = RunSessionOutcome::bad_checkpoint;
@@ -485,22 +552,7 @@ RunSessionOutcome RunSession::run() {
     std::uint64_t last_checkpoint_step = resumed_ ? engine_->steps() : ~0ull;
     auto write_state = [&](const RunCursor& c) {
         engine_->check_finite();  // never replace a good checkpoint with a broken state
-        nlohmann::json header = {{"format", "repose checkpoint"},
-                                 {"repose_version", REPOSE_VERSION},
-                                 {"git_revision", REPOSE_GIT_REVISION},
-                                 {"scene_hash", hash_},
-                                 {"run_id", run_id_},
-                                 {"scene", document_},
-                                 {"cursor", cursor_to_json(c)},
-                                 {"step", engine_->steps()},
-                                 {"time_s", engine_->time_s()}};
-        if (!amendments_.empty()) header["amendments"] = amendments_;
-        header["threads_history"] = threads_history_;
-        if (an.enabled) {
-            nlohmann::json w_state = nlohmann::json::array();
-            for (const auto& w : o.windows) w_state.push_back(w->state());
-            header["observers"] = {{"angle_meter", o.meter->state()}, {"windows", w_state}};
-        }
+        const nlohmann::json header = checkpoint_header(c, o);
         fs::create_directories(fs::path(dir) / "checkpoint");
         write_checkpoint(checkpoint_path(), header, engine_->state());
         last_checkpoint = Clock::now();
@@ -532,16 +584,7 @@ RunSessionOutcome RunSession::run() {
         outcome.message = e.what();
         return outcome;
     }
-    outcome.snapshots_written = o.writer->count();
-    if (outcome.report.interrupted) {
-        outcome.status = RunSessionOutcome::interrupted;
-        return outcome;
-    }
-    bool no_angle = false;
-    outcome.result = write_results(outcome.report, o, no_angle);
-    outcome.status = no_angle ? RunSessionOutcome::no_angle : RunSessionOutcome::complete;
-    remove_own_files(dir, "checkpoint");  // a complete run needs none
-    compact_manifest(dir);
+    finish(outcome, o);
     return outcome;
 }
 

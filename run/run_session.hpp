@@ -88,6 +88,12 @@ public:
 private:
     struct Observers;
     void check_checkpoint_owner() const;
+    void build_observers(Observers& o, const std::string& snapshot_dir) const;
+    std::string replay_snapshots(Observers& o, const std::vector<SnapshotObserver*>& replay,
+                                 const std::string& snapshot_dir) const;
+    nlohmann::json checkpoint_header(const RunCursor& c, const Observers& o) const;
+    std::string restore_meters(Observers& o, const nlohmann::json& saved) const;
+    void finish(RunSessionOutcome& outcome, const Observers& o);
     nlohmann::json write_results(const RunReport& report, const Observers& o, bool& no_angle) const;
 
     RunSessionOptions options_;

@@ -187,28 +187,123 @@ std::vector<JobOutcome> outcomes_on_disk(const std::vector<RunJob>& jobs, bool r
     return out;
 }
 
-std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOptions& o, int& stop_signal) {
-    std::vector<JobOutcome> out = outcomes_on_disk(jobs, o.retry_failed);
-    std::vector<bool> pending(jobs.size(), false);
-    std::size_t done = 0, total = jobs.size(), not_needed = 0;
-    for (std::size_t k = 0; k < jobs.size(); ++k) {
-        not_needed += out[k].status == JobOutcome::not_needed;
-        if (out[k].status == JobOutcome::not_run)
-            pending[k] = true;
-        else
-            ++done;
-    }
-    auto say = [&](const char* fmt, auto... args) {
+namespace {
+
+// A session's jobs: their outcomes so far, which still wait to start, and how many are done.
+struct JobBook {
+    const std::vector<RunJob>& jobs;
+    const RunnerOptions& o;
+    std::vector<JobOutcome> out;
+    std::vector<bool> pending, awaited;  // awaited: some other job depends on it (a bed)
+    std::size_t done = 0;
+    template <class... Args>
+    void say(const char* fmt, Args... args) const {
         if (o.quiet) return;
         char line[1024];
         std::snprintf(line, sizeof line, fmt, args...);
         std::fprintf(stderr, "%s%s: %s", o.prefix.c_str(), o.command.c_str(),
                      line);  // one write: ranks' lines do not interleave
         std::fflush(stderr);
-    };
-    if (done && !o.quiet) say("%zu of %zu runs done before this session (cache)\n", done, total);
-    if (not_needed && !o.quiet)
-        say("%zu settled bed(s) not settled again: every point that starts from them is done\n", not_needed);
+    }
+};
+
+// Of the jobs that can start: the highest priority, then those others wait for (beds), then
+// the costliest, so that the longest run does not start last; jobs.size() for none. A job
+// whose bed failed or is missing fails here.
+std::size_t next_job(JobBook& b, const std::vector<bool>& busy) {
+    const std::vector<RunJob>& jobs = b.jobs;
+    std::vector<JobOutcome>& out = b.out;
+    std::size_t next = jobs.size();
+    for (std::size_t k = 0; k < jobs.size(); ++k) {
+        if (!b.pending[k] || busy[k]) continue;
+        const int dep = jobs[k].depends;
+        if (dep >= 0 && (out[dep].status == JobOutcome::failed)) {
+            b.pending[k] = false;
+            out[k].status = JobOutcome::failed;
+            out[k].message = "its settled bed failed: " + out[dep].message;
+            ++b.done;
+            b.say("[%zu/%zu] FAILED %s: %s\n", b.done, jobs.size(), jobs[k].label.c_str(), out[k].message.c_str());
+            continue;
+        }
+        if (dep >= 0 && out[dep].status != JobOutcome::ran && out[dep].status != JobOutcome::cached) continue;
+        if (!jobs[k].needs_file.empty() && !fs::exists(jobs[k].needs_file)) {
+            b.pending[k] = false;
+            out[k].status = JobOutcome::failed;
+            out[k].message = "its settled bed is missing: " + jobs[k].needs_file;
+            ++b.done;
+            continue;
+        }
+        if (next == jobs.size() || std::make_tuple(jobs[k].priority, b.awaited[k], jobs[k].cost_estimate) >
+                                       std::make_tuple(jobs[next].priority, b.awaited[next], jobs[next].cost_estimate))
+            next = k;
+    }
+    return next;
+}
+
+// A job's directory made ready for its run, under its claim: its files recorded from now on,
+// a result.json that cannot be used set aside (kept: it may be the only copy of something a
+// user wants to look at), an earlier failure forgotten, its scene written.
+void prepare_job_dir(JobBook& b, std::size_t next) {
+    const RunJob& job = b.jobs[next];
+    adopt_unrecorded_point(job.dir);
+    open_manifest(job.dir);  // what this session writes there is recorded (closed when the run ends)
+    std::error_code ec;
+    if (fs::exists(job.dir + "/result.json")) {
+        fs::rename(job.dir + "/result.json", job.dir + "/rejected_result.json", ec);
+        if (ec) throw std::runtime_error(job.dir + "/result.json: cannot set it aside (" + ec.message() + ")");
+        manifest_note_file(job.dir + "/rejected_result.json");
+        manifest_note_removed(job.dir + "/result.json");
+        b.say("%s; set aside as rejected_result.json, running %s again\n", b.out[next].message.c_str(),
+              job.label.c_str());
+        b.out[next].message.clear();
+    }
+    if (fs::remove(job.dir + "/failed.json", ec)) manifest_note_removed(job.dir + "/failed.json");
+    write_file_atomic(job.dir + "/scene.json", job.document.dump(2) + "\n");
+    manifest_note_growing(job.dir + "/log.txt");
+}
+
+// A job's child exited with `code`: ran (0, or 5: no angle, which its result.json says),
+// interrupted by the session's signal, or failed (failed.json keeps why, and the log's tail).
+void job_finished(JobBook& b, std::size_t k, int code) {
+    const RunJob& job = b.jobs[k];
+    JobOutcome& o = b.out[k];
+    if ((code == 0 || code == 5) && fs::exists(job.dir + "/result.json")) {
+        o.status = JobOutcome::ran;
+        ++b.done;
+        b.say("[%zu/%zu] done in %.0f s: %s\n", b.done, b.jobs.size(), o.wall_s, job.label.c_str());
+    } else if (g_signal && (code == 130 || code == 143 || code == 128 + SIGTERM || code == 128 + SIGINT)) {
+        o.status = JobOutcome::interrupted;
+    } else {
+        o.status = JobOutcome::failed;
+        const std::string tail = log_tail(job.dir + "/log.txt", 30);
+        o.message = failure_line(tail);
+        if (o.message.empty()) o.message = "exit status " + std::to_string(code);
+        write_file_atomic(
+            job.dir + "/failed.json",
+            nlohmann::json{{"exit_status", code}, {"message", o.message}, {"log_tail", tail}}.dump(2) + "\n");
+        ++b.done;
+        b.say("[%zu/%zu] FAILED (exit %d) %s: %s (log: %s/log.txt)\n", b.done, b.jobs.size(), code, job.label.c_str(),
+              o.message.c_str(), job.dir.c_str());
+    }
+    close_manifest(job.dir);
+}
+
+}  // namespace
+
+std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOptions& o, int& stop_signal) {
+    JobBook b{jobs, o, outcomes_on_disk(jobs, o.retry_failed), std::vector<bool>(jobs.size(), false),
+              std::vector<bool>(jobs.size(), false)};
+    std::size_t not_needed = 0;
+    for (std::size_t k = 0; k < jobs.size(); ++k) {
+        not_needed += b.out[k].status == JobOutcome::not_needed;
+        if (b.out[k].status == JobOutcome::not_run)
+            b.pending[k] = true;
+        else
+            ++b.done;
+    }
+    if (b.done) b.say("%zu of %zu runs done before this session (cache)\n", b.done, jobs.size());
+    if (not_needed)
+        b.say("%zu settled bed(s) not settled again: every point that starts from them is done\n", not_needed);
 
     g_signal = 0;
     struct sigaction action {
@@ -218,47 +313,20 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
     sigaction(SIGINT, &action, &old_int);  // no SA_RESTART: waitpid returns on a signal
     sigaction(SIGTERM, &action, &old_term);
 
-    std::vector<bool> awaited(jobs.size(), false);  // some other job depends on it
     for (const auto& j : jobs)
-        if (j.depends >= 0) awaited[std::size_t(j.depends)] = true;
+        if (j.depends >= 0) b.awaited[std::size_t(j.depends)] = true;
     std::map<pid_t, Running> running;
     bool told_children = false;
     for (;;) {
         if (g_signal && !told_children) {
             for (auto& [pid, r] : running) ::kill(pid, SIGTERM);
             told_children = true;
-            say("stopping: %zu running runs write a checkpoint\n", running.size());
+            b.say("stopping: %zu running runs write a checkpoint\n", running.size());
         }
         bool waiting_for_lock = false;
         std::vector<bool> busy(jobs.size(), false);  // locked by another session this round
         while (!g_signal && int(running.size()) < o.jobs) {
-            // Of the jobs that can start: the highest priority, then those others wait for
-            // (beds), then the costliest, so that the longest run does not start last.
-            std::size_t next = jobs.size();
-            for (std::size_t k = 0; k < jobs.size(); ++k) {
-                if (!pending[k] || busy[k]) continue;
-                const int dep = jobs[k].depends;
-                if (dep >= 0 && (out[dep].status == JobOutcome::failed)) {
-                    pending[k] = false;
-                    out[k].status = JobOutcome::failed;
-                    out[k].message = "its settled bed failed: " + out[dep].message;
-                    ++done;
-                    say("[%zu/%zu] FAILED %s: %s\n", done, total, jobs[k].label.c_str(), out[k].message.c_str());
-                    continue;
-                }
-                if (dep >= 0 && out[dep].status != JobOutcome::ran && out[dep].status != JobOutcome::cached) continue;
-                if (!jobs[k].needs_file.empty() && !fs::exists(jobs[k].needs_file)) {
-                    pending[k] = false;
-                    out[k].status = JobOutcome::failed;
-                    out[k].message = "its settled bed is missing: " + jobs[k].needs_file;
-                    ++done;
-                    continue;
-                }
-                if (next == jobs.size() ||
-                    std::make_tuple(jobs[k].priority, awaited[k], jobs[k].cost_estimate) >
-                        std::make_tuple(jobs[next].priority, awaited[next], jobs[next].cost_estimate))
-                    next = k;
-            }
+            const std::size_t next = next_job(b, busy);
             if (next == jobs.size()) break;
             const RunJob& job = jobs[next];
             DirLock claim;
@@ -271,37 +339,22 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
                 continue;
             }
             // Under the lock: it may have finished in another session meanwhile.
-            out[next] = outcome_on_disk(job, o.retry_failed);
-            if (out[next].status != JobOutcome::not_run) {
-                pending[next] = false;
-                ++done;
+            b.out[next] = outcome_on_disk(job, o.retry_failed);
+            if (b.out[next].status != JobOutcome::not_run) {
+                b.pending[next] = false;
+                ++b.done;
                 continue;
             }
-            adopt_unrecorded_point(job.dir);
-            open_manifest(job.dir);  // what this session writes there is recorded (closed when the run ends)
-            std::error_code ec;
-            if (fs::exists(job.dir + "/result.json")) {
-                // Kept, not deleted: it may be the only copy of something a user wants to look at.
-                fs::rename(job.dir + "/result.json", job.dir + "/rejected_result.json", ec);
-                if (ec) throw std::runtime_error(job.dir + "/result.json: cannot set it aside (" + ec.message() + ")");
-                manifest_note_file(job.dir + "/rejected_result.json");
-                manifest_note_removed(job.dir + "/result.json");
-                say("%s; set aside as rejected_result.json, running %s again\n", out[next].message.c_str(),
-                    job.label.c_str());
-                out[next].message.clear();
-            }
-            if (fs::remove(job.dir + "/failed.json", ec)) manifest_note_removed(job.dir + "/failed.json");
-            write_file_atomic(job.dir + "/scene.json", job.document.dump(2) + "\n");
-            manifest_note_growing(job.dir + "/log.txt");
+            prepare_job_dir(b, next);
             const bool resume = fs::exists(job.dir + "/checkpoint/state.ckpt");
             const pid_t pid = start_child(job, o);
-            pending[next] = false;
+            b.pending[next] = false;
             running[pid] = {next, std::move(claim), std::chrono::steady_clock::now()};
-            say("%s %s\n", resume ? "resuming" : "started", job.label.c_str());
+            b.say("%s %s\n", resume ? "resuming" : "started", job.label.c_str());
         }
         if (running.empty()) {
             bool any = false;
-            for (bool p : pending) any = any || p;
+            for (bool p : b.pending) any = any || p;
             if (!any || g_signal) break;
             if (waiting_for_lock) {
                 std::this_thread::sleep_for(std::chrono::milliseconds(500));
@@ -318,36 +371,15 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
         auto it = running.find(pid);
         if (it == running.end()) continue;
         const std::size_t k = it->second.job;
-        const RunJob& job = jobs[k];
-        out[k].wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second.start).count();
+        b.out[k].wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second.start).count();
         DirLock claim = std::move(it->second.claim);  // held until the outcome is written
         running.erase(it);
-        const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        // 5: the run finished and measured no angle; its result.json says so, and the figures show the gap.
-        if ((code == 0 || code == 5) && fs::exists(job.dir + "/result.json")) {
-            out[k].status = JobOutcome::ran;
-            ++done;
-            say("[%zu/%zu] done in %.0f s: %s\n", done, total, out[k].wall_s, job.label.c_str());
-        } else if (g_signal && (code == 130 || code == 143 || code == 128 + SIGTERM || code == 128 + SIGINT)) {
-            out[k].status = JobOutcome::interrupted;
-        } else {
-            out[k].status = JobOutcome::failed;
-            const std::string tail = log_tail(job.dir + "/log.txt", 30);
-            out[k].message = failure_line(tail);
-            if (out[k].message.empty()) out[k].message = "exit status " + std::to_string(code);
-            write_file_atomic(
-                job.dir + "/failed.json",
-                nlohmann::json{{"exit_status", code}, {"message", out[k].message}, {"log_tail", tail}}.dump(2) + "\n");
-            ++done;
-            say("[%zu/%zu] FAILED (exit %d) %s: %s (log: %s/log.txt)\n", done, total, code, job.label.c_str(),
-                out[k].message.c_str(), job.dir.c_str());
-        }
-        close_manifest(job.dir);
+        job_finished(b, k, WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status));
     }
     stop_signal = g_signal;
     sigaction(SIGINT, &old_int, nullptr);
     sigaction(SIGTERM, &old_term, nullptr);
-    return out;
+    return b.out;
 }
 
 }  // namespace repose

@@ -167,6 +167,12 @@ TEST_CASE("what VTK would allocate for an array is held to what the file stores"
     REQUIRE(std::regex_search(good, phase));
     spit(path, std::regex_replace(good, phase, "<Array type=\"String\" Name=\"phase\" NumberOfTuples=\"100000000\""));
     CHECK_THROWS_WITH(read_snapshot_vtp(path), Catch::Contains("phase") && Catch::Contains("declares"));
+    // VTK 9.1 dereferences a null array for an IdType array in field data (found by fuzzing);
+    // VTK's own writer stores ids as Int64, so the type is refused wherever it stands.
+    const std::regex step("<DataArray type=\"[A-Za-z0-9]+\" Name=\"step\"");
+    REQUIRE(std::regex_search(good, step));
+    spit(path, std::regex_replace(good, step, "<DataArray type=\"IdType\" Name=\"step\""));
+    CHECK_THROWS_WITH(read_snapshot_vtp(path), Catch::Contains("IdType") && Catch::Contains("not a VTK data type"));
 }
 
 TEST_CASE("a snapshot path that is not a regular file is refused without reading it", "[unit][io]") {
