@@ -49,10 +49,10 @@ configure_file(scene/materials_embedded.cpp.in ${CMAKE_BINARY_DIR}/generated/mat
 # engine: physics only (no VTK, no files, no JSON scenes): the physics scene, the step loop, phases.
 add_library(repose_engine STATIC
   engine/physics_scene.cpp
-  engine/contact_constants.cpp
-  engine/neighbour_list.cpp
+  engine/contact_constants.cpp engine/laws/hertz_mindlin.cpp
+  engine/neighbour_list.cpp engine/pair_memory.cpp
   engine/fill.cpp
-  engine/engine.cpp engine/force_kernel.cpp
+  engine/engine.cpp engine/force_loop.cpp engine/force_kernel.cpp
   engine/run_phases.cpp)
 target_include_directories(repose_engine PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}> $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/engine>
                            $<INSTALL_INTERFACE:include/repose> $<INSTALL_INTERFACE:include/repose/engine>)
@@ -60,7 +60,7 @@ target_link_libraries(repose_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann
 # The pair loop's lanes run on the vector unit only if the compiler may compute a lane's
 # arithmetic before knowing it is a contact (no FP traps are enabled anywhere) and sqrt is an
 # instruction (errno is never read). Neither changes a value: results stay bit-identical.
-set_source_files_properties(engine/engine.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
+set_source_files_properties(engine/engine.cpp engine/force_loop.cpp PROPERTIES COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 
 # scene: a JSON scene checked, echoed and hashed, presets, materials, the derived defaults
 # (resolve_scene) and the limits checked before anything is allocated (run_estimate).

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "contact_law.hpp"
+#include "laws/linear_dashpot.hpp"
 #include "config_error.hpp"
 #include "units.hpp"
 
@@ -130,6 +130,11 @@ double stability_limit_h(double zeta, double zeta_t) {
 ContactConstants derive_contact_constants(const PhysicsScene& scene, double d_min, double d_mean, double d_max) {
     const ContactSpec& c = scene.contact;
     ContactConstants k;
+    k.law = c.law;
+    if (c.law == ContactLaw::hertz_mindlin) {
+        derive_hertz_mindlin_constants(scene, d_min, d_mean, d_max, k);
+        return k;
+    }
     const double rho = scene.grains.density_kg_m3;
     const double m_min = grain_mass(d_min, rho), m_mean = grain_mass(d_mean, rho), m_max = grain_mass(d_max, rho);
 

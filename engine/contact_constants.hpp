@@ -1,11 +1,13 @@
 // From the scene's physical targets (stiffness or contact time, restitution, friction) to
 // the constants the step loop uses (spring, dashpots, dt), and the numbers the engine
-// prints about them. See contact_law.hpp for the law itself.
+// prints about them. The laws themselves are in engine/laws/; this file derives the paper's
+// (linear_dashpot) and what every law shares, and hands Hertz-Mindlin to its own file.
 #pragma once
 #include <algorithm>
 #include <string>
 #include <vector>
 
+#include "laws/hertz_mindlin.hpp"
 #include "physics_scene.hpp"
 
 namespace repose {
@@ -83,6 +85,9 @@ private:
 };
 
 struct ContactConstants {
+    ContactLaw law = ContactLaw::linear_dashpot;
+    // linear_dashpot: the normal and wall-tangential springs. hertz_mindlin: the tangent
+    // stiffnesses S_n and S_t of the smallest pair at its expected deepest overlap.
     double k_n = 0, k_s = 0;
     double mu_pp = 0, mu_pw = 0;
     double dt_s = 0;
@@ -96,8 +101,10 @@ struct ContactConstants {
     double impact_speed_m_s = 0;                        // the speed the overlap estimate assumes
     double expected_max_overlap_pair = 0;               // delta_max / (r_i + r_j), largest grains
     double expected_max_overlap_wall = 0;               // delta_max / r_i, largest grain on a wall
-    DampingTable pair, wall;
-    std::vector<std::string> notes;  // printed by the command
+    DampingTable pair, wall;                            // linear_dashpot
+    HertzMindlinConstants hertz;                        // hertz_mindlin
+    double rayleigh_time_s = 0;                         // hertz_mindlin: a Rayleigh wave across the smallest grain
+    std::vector<std::string> notes;                     // printed by the command
 };
 
 double grain_mass(double diameter_m, double density_kg_m3);

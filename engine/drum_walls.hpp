@@ -4,7 +4,7 @@
 #pragma once
 #include <cmath>
 
-#include "contact_law.hpp"
+#include "contact_geometry.hpp"
 
 namespace repose {
 

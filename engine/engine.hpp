@@ -10,6 +10,7 @@
 #include "fill.hpp"
 #include "grains.hpp"
 #include "neighbour_list.hpp"
+#include "pair_memory.hpp"
 #include "force_kernel.hpp"
 #include "snapshot.hpp"
 
@@ -23,6 +24,8 @@ struct EngineState {
     std::uint64_t steps = 0, rebuilds = 0;
     Grains grains;
     std::vector<std::uint32_t> list_start, list_partner;
+    // A law with pair memory: its state per list entry (tangential spring, rolling spring).
+    std::vector<Vec3> pair_spring, pair_rolling;
 };
 
 // The watchdog's finding: a grain whose state cannot be physical. what() names the grain,
@@ -69,6 +72,9 @@ public:
     std::size_t bytes() const {
         std::size_t per_thread = 0;
         for (const auto& b : thread_force_) per_thread += b.capacity() * sizeof(Vec3);
+        for (const auto& b : thread_torque_) per_thread += b.capacity() * sizeof(Vec3);
+        per_thread += (pair_memory_.spring.capacity() + pair_memory_.rolling.capacity()) * sizeof(Vec3) +
+                      carried_.capacity() * sizeof(CarriedContact);
         return grains_.bytes() + neighbours_.bytes() + order_scratch_.capacity() * 4 + vec_scratch_.capacity() * 24 +
                real_scratch_.capacity() * 8 + id_scratch_.capacity() * 4 + per_thread;
     }
@@ -88,22 +94,32 @@ public:
     const NeighbourList& neighbours() const { return neighbours_; }
 
 private:
-    void compute_forces();  // adds to grains_.force, which the caller has zeroed
+    // The force loop's output for grains [lo, hi) and their partners: forces, and torques
+    // where the law rotates its grains (else null).
+    struct ForceOut {
+        Vec3* force;
+        Vec3* torque;
+        double max_pair, max_wall;
+    };
+
+    void compute_forces();  // adds to grains_.force (and .torque), which the caller has zeroed
     void step_threaded();   // step() on more than one thread
-    void force_range(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair, double& max_wall);
-    template <bool periodic, bool monodisperse, bool chunked>
-    [[gnu::always_inline]] inline void force_range_body(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair,
-                                                        double& max_wall);
-    template <bool periodic, bool monodisperse>
-    void force_range_kernel(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair, double& max_wall);
-    template <bool periodic, bool monodisperse>
-    void force_range_portable(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair, double& max_wall);
-    template <bool periodic, bool monodisperse>
-    REPOSE_TARGET_AVX2 void force_range_avx2(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair,
-                                             double& max_wall);
-    template <bool periodic, bool monodisperse>
-    REPOSE_TARGET_AVX512 void force_range_avx512(std::size_t lo, std::size_t hi, Vec3* f, double& max_pair,
-                                                 double& max_wall);
+    void force_range(std::size_t lo, std::size_t hi, ForceOut& out);
+    template <class Law>
+    void force_range_law(const Law& law, std::size_t lo, std::size_t hi, ForceOut& out);
+    // The force loop, written once over a contact law (engine/laws/).
+    template <class Law, bool periodic, bool chunked>
+    [[gnu::always_inline]] inline void force_range_body(const Law& law, std::size_t lo, std::size_t hi, ForceOut& out);
+    template <class Law, bool periodic>
+    void force_range_kernel(const Law& law, std::size_t lo, std::size_t hi, ForceOut& out);
+    template <class Law, bool periodic>
+    void force_range_portable(const Law& law, std::size_t lo, std::size_t hi, ForceOut& out);
+    template <class Law, bool periodic>
+    REPOSE_TARGET_AVX2 void force_range_avx2(const Law& law, std::size_t lo, std::size_t hi, ForceOut& out);
+    template <class Law, bool periodic>
+    REPOSE_TARGET_AVX512 void force_range_avx512(const Law& law, std::size_t lo, std::size_t hi, ForceOut& out);
+    void sum_thread_buffers(std::size_t i);
+    void kick_rotation(std::size_t lo, std::size_t hi, double half);  // omega += half tau / I
     void rebuild_neighbours();
     void reorder(const std::vector<std::uint32_t>& order);
     [[noreturn]] void fail_unstable() const;
@@ -127,10 +143,13 @@ private:
     double d_mean_ = 0;
     int threads_ = 1;
     ForceKernel kernel_ = ForceKernel::portable;
-    double period_m_ = 0, inv_period_ = 0;         // periodic axis (0: end caps)
-    bool mirror_ = false;                          // frictionless cap at z = L
-    std::vector<std::vector<Vec3>> thread_force_;  // one force buffer per thread beyond the first
+    double period_m_ = 0, inv_period_ = 0;          // periodic axis (0: end caps)
+    bool mirror_ = false;                           // frictionless cap at z = L
+    std::vector<std::vector<Vec3>> thread_force_;   // one force buffer per thread beyond the first
+    std::vector<std::vector<Vec3>> thread_torque_;  // and torque buffer, where grains rotate
     std::vector<double> thread_max_;
+    PairMemory pair_memory_;               // per neighbour-list entry, where the law remembers
+    std::vector<CarriedContact> carried_;  // rebuild scratch, capacity kept
 };
 
 // Throws ConfigError when saved grains cannot be `scene`'s: an id twice, a size or a mass

@@ -44,8 +44,24 @@ struct GrainSpec {
     double max_diameter_m() const;
 };
 
+// The contact laws (engine/laws/): the paper's Eqs. 1-3, or Hertz-Mindlin on rotating grains.
+enum class ContactLaw { linear_dashpot, hertz_mindlin };
+enum class RollingModel { none, constant, epsd };
+
+struct HertzMindlinSpec {
+    double youngs_modulus_pa = 1.0e7;  // E of grains and walls (soft, as DEM practice runs it)
+    double poisson_ratio = 0.3;        // nu
+    RollingModel rolling = RollingModel::none;
+    double rolling_friction_pp = 0.0;    // mu_r, grain on grain
+    double rolling_friction_pw = 0.0;    // mu_r, grain on wall
+    double rolling_damping_ratio = 0.3;  // eta_r of the epsd model's viscous part
+};
+
 struct ContactSpec {
-    // Exactly one of the two stiffness targets is set by the user; the other is derived.
+    ContactLaw law = ContactLaw::linear_dashpot;
+    HertzMindlinSpec hertz;  // read only when law is hertz_mindlin
+    // linear_dashpot: exactly one of the two stiffness targets is set by the user; the other is
+    // derived.
     std::optional<double> stiffness_n_m = 6.0e4;  // k_n, the paper's Y~ read as N/m (Eq. 1)
     std::optional<double> contact_time_s;         // pair contact duration for the mean grain
     double restitution_pp = 0.56;

@@ -17,6 +17,7 @@ namespace {
 constexpr char kMagic[8] = {'R', 'E', 'P', 'O', 'S', 'E', 'C', 'K'};
 // Format 2 ends with a CRC-32 of everything before it; format 1 (no checksum) is still read.
 constexpr std::uint32_t kVersion = 2;
+constexpr char kRotationTag[8] = {'R', 'O', 'T', 'A', 'T', 'I', 'O', 'N'};
 
 std::uint32_t crc32_of(const char* data, std::size_t size) {
     uLong crc = crc32(0L, Z_NULL, 0);
@@ -110,6 +111,17 @@ void write_checkpoint(const std::string& path, const nlohmann::json& header, con
     for (const auto& spring : g.wall_spring) w.array(spring);
     w.array(e.list_start);
     w.array(e.list_partner);
+    // Grains that rotate (a law with rotation and contact memory): a section of its own, absent
+    // for the paper's law, whose checkpoints keep their bytes.
+    if (g.rotates()) {
+        w.raw(kRotationTag, sizeof kRotationTag);
+        w.array(g.angular_velocity);
+        w.array(g.torque);
+        w.array(g.inv_inertia);
+        for (const auto& rolling : g.wall_rolling) w.array(rolling);
+        w.array(e.pair_spring);
+        w.array(e.pair_rolling);
+    }
     const std::uint32_t crc = crc32_of(w.out_.data(), w.out_.size());
     w.value(crc);
     write_file_atomic(path, w.out_);
@@ -161,6 +173,18 @@ Checkpoint read_checkpoint(const std::string& path) {
     for (auto& spring : g.wall_spring) r.array(spring, "wall springs");
     r.array(e.list_start, "the neighbour list");
     r.array(e.list_partner, "the neighbour list");
+    if (!r.at_end()) {
+        char tag[sizeof kRotationTag];
+        r.raw(tag, sizeof tag, "the rotation section");
+        if (std::memcmp(tag, kRotationTag, sizeof tag) != 0)
+            throw std::runtime_error(path + ": checkpoint has trailing bytes");
+        r.array(g.angular_velocity, "angular velocities");
+        r.array(g.torque, "torques");
+        r.array(g.inv_inertia, "inverse moments of inertia");
+        for (auto& rolling : g.wall_rolling) r.array(rolling, "wall rolling springs");
+        r.array(e.pair_spring, "contact springs");
+        r.array(e.pair_rolling, "contact rolling springs");
+    }
     if (!r.at_end()) throw std::runtime_error(path + ": checkpoint has trailing bytes");
     return c;
 }

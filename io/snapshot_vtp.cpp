@@ -323,10 +323,9 @@ void check_vtk_header(const std::string& path) {
         "Lines", "Strips",  "Polys",    "DataArray", "Array", "InformationKey", "Value",    "AppendedData"};
     // Not "IdType": VTK's writer stores id arrays as Int64, and its 9.1 reader dereferences a
     // null array for an IdType array in <FieldData> (found by fuzzing).
-    static const std::pair<const char*, int> types[] = {{"Int8", 1},    {"UInt8", 1},  {"Char", 1},   {"UChar", 1},
-                                                        {"Int16", 2},   {"UInt16", 2}, {"Int32", 4},  {"UInt32", 4},
-                                                        {"Float32", 4}, {"Int64", 8},  {"UInt64", 8}, {"Float64", 8},
-                                                        {"String", 0},  {"Bit", 0}};
+    static const std::pair<const char*, int> types[] = {
+        {"Int8", 1},   {"UInt8", 1},   {"Char", 1},  {"UChar", 1},  {"Int16", 2},   {"UInt16", 2}, {"Int32", 4},
+        {"UInt32", 4}, {"Float32", 4}, {"Int64", 8}, {"UInt64", 8}, {"Float64", 8}, {"String", 0}, {"Bit", 0}};
     auto count_of = [&](const std::string& element, const char* name, long long fallback) -> long long {
         const auto v = attribute_of(element, name);
         if (!v) return fallback;

@@ -144,7 +144,18 @@ void parse_grains(const JsonReader& r, GrainSpec& g) {
     r.reject_unknown_keys();
 }
 
-void parse_contact(const JsonReader& r, ContactSpec& c) {
+// The keys every law shares: restitution and sliding friction.
+void parse_shared_contact(const JsonReader& r, ContactSpec& c) {
+    c.restitution_pp =
+        r.in_range("restitution_pp", c.restitution_pp, 0.01, 1.0, "a restitution coefficient in [0.01, 1]");
+    c.restitution_pw =
+        r.in_range("restitution_pw", c.restitution_pw, 0.01, 1.0, "a restitution coefficient in [0.01, 1]");
+    c.friction_pp = r.in_range("friction_pp", c.friction_pp, 0.0, 10.0, "a friction coefficient in [0, 10]");
+    c.friction_pw = r.in_range("friction_pw", c.friction_pw, 0.0, 10.0, "a friction coefficient in [0, 10]");
+}
+
+// The paper's law (Eqs. 1-3).
+void parse_linear_dashpot(const JsonReader& r, ContactSpec& c) {
     bool has_k = r.has("stiffness_n_m"), has_t = r.has("contact_time_s");
     if (has_k && has_t) r.fail("contact_time_s", "either contact.stiffness_n_m or contact.contact_time_s, not both");
     if (has_t) {
@@ -154,16 +165,55 @@ void parse_contact(const JsonReader& r, ContactSpec& c) {
         c.stiffness_n_m =
             r.in_range("stiffness_n_m", *c.stiffness_n_m, 1e-6, 1e12, "a stiffness in N/m in [1e-6, 1e12]");
     }
-    c.restitution_pp =
-        r.in_range("restitution_pp", c.restitution_pp, 0.01, 1.0, "a restitution coefficient in [0.01, 1]");
-    c.restitution_pw =
-        r.in_range("restitution_pw", c.restitution_pw, 0.01, 1.0, "a restitution coefficient in [0.01, 1]");
-    c.friction_pp = r.in_range("friction_pp", c.friction_pp, 0.0, 10.0, "a friction coefficient in [0, 10]");
-    c.friction_pw = r.in_range("friction_pw", c.friction_pw, 0.0, 10.0, "a friction coefficient in [0, 10]");
     c.tangential_damping_ratio = r.in_range("tangential_damping_ratio", c.tangential_damping_ratio, 0.0, 10.0,
                                             "a ratio to critical damping in [0, 10]");
     c.normal_to_wall_spring_ratio = r.in_range("normal_to_wall_spring_ratio", c.normal_to_wall_spring_ratio, 0.5, 100.0,
                                                "a ratio k_n/k_s in [0.5, 100]");
+}
+
+void parse_hertz_mindlin(const JsonReader& r, ContactSpec& c) {
+    for (const char* key :
+         {"stiffness_n_m", "contact_time_s", "tangential_damping_ratio", "normal_to_wall_spring_ratio"})
+        if (r.has(key))
+            r.fail(key,
+                   "no such key for contact.law \"hertz_mindlin\" (it belongs to \"linear_dashpot\"; Hertz-Mindlin "
+                   "takes youngs_modulus_pa and poisson_ratio)");
+    HertzMindlinSpec& h = c.hertz;
+    h.youngs_modulus_pa =
+        r.in_range("youngs_modulus_pa", h.youngs_modulus_pa, 1e3, 1e12, "a Young's modulus in Pa in [1e3, 1e12]");
+    h.poisson_ratio = r.in_range("poisson_ratio", h.poisson_ratio, 0.0, 0.49, "a Poisson ratio in [0, 0.49]");
+    if (!r.has("rolling_resistance")) return;
+    const JsonReader rr = r.object("rolling_resistance");
+    const std::string model = rr.choice("model", "none", {"none", "constant", "epsd"});
+    h.rolling = model == "constant" ? RollingModel::constant
+                : model == "epsd"   ? RollingModel::epsd
+                                    : RollingModel::none;
+    h.rolling_friction_pp = rr.in_range("friction_pp", 0.0, 0.0, 1.0, "a rolling friction coefficient in [0, 1]");
+    h.rolling_friction_pw = rr.in_range("friction_pw", 0.0, 0.0, 1.0, "a rolling friction coefficient in [0, 1]");
+    h.rolling_damping_ratio = rr.in_range("damping_ratio", h.rolling_damping_ratio, 0.0, 1.0,
+                                          "a ratio to critical damping of the rolling spring in [0, 1]");
+    if (h.rolling == RollingModel::none && (h.rolling_friction_pp > 0 || h.rolling_friction_pw > 0))
+        rr.fail("model", "\"constant\" or \"epsd\" when a rolling friction is given");
+    if (h.rolling != RollingModel::none && h.rolling_friction_pp == 0 && h.rolling_friction_pw == 0)
+        rr.fail("friction_pp", "a rolling friction above 0 for the " + model + " model");
+    rr.reject_unknown_keys();
+}
+
+void parse_contact(const JsonReader& r, ContactSpec& c) {
+    const std::string law = r.choice("law", "linear_dashpot", {"linear_dashpot", "hertz_mindlin"});
+    c.law = law == "hertz_mindlin" ? ContactLaw::hertz_mindlin : ContactLaw::linear_dashpot;
+    parse_shared_contact(r, c);
+    if (c.law == ContactLaw::hertz_mindlin) {
+        c.stiffness_n_m.reset();
+        parse_hertz_mindlin(r, c);
+    } else {
+        for (const char* key : {"youngs_modulus_pa", "poisson_ratio", "rolling_resistance"})
+            if (r.has(key))
+                r.fail(key,
+                       "no such key for contact.law \"linear_dashpot\" (set contact.law to \"hertz_mindlin\" for "
+                       "it)");
+        parse_linear_dashpot(r, c);
+    }
     r.reject_unknown_keys();
 }
 
@@ -456,6 +506,33 @@ const char* axial_boundary_name(const DrumSpec& drum) {
     return drum.periodic_axis ? "periodic" : drum.mirror_axis ? "mirror" : "caps";
 }
 
+namespace {
+// The paper's law echoes as it always has (no "law" key: its scenes keep their hashes).
+nlohmann::json contact_json(const ContactSpec& contact) {
+    nlohmann::json c = {{"restitution_pp", contact.restitution_pp},
+                        {"restitution_pw", contact.restitution_pw},
+                        {"friction_pp", contact.friction_pp},
+                        {"friction_pw", contact.friction_pw}};
+    if (contact.law == ContactLaw::hertz_mindlin) {
+        const HertzMindlinSpec& h = contact.hertz;
+        c["law"] = "hertz_mindlin";
+        c["youngs_modulus_pa"] = h.youngs_modulus_pa;
+        c["poisson_ratio"] = h.poisson_ratio;
+        if (h.rolling != RollingModel::none)
+            c["rolling_resistance"] = {{"model", h.rolling == RollingModel::constant ? "constant" : "epsd"},
+                                       {"friction_pp", h.rolling_friction_pp},
+                                       {"friction_pw", h.rolling_friction_pw},
+                                       {"damping_ratio", h.rolling_damping_ratio}};
+        return c;
+    }
+    c["tangential_damping_ratio"] = contact.tangential_damping_ratio;
+    c["normal_to_wall_spring_ratio"] = contact.normal_to_wall_spring_ratio;
+    if (contact.stiffness_n_m) c["stiffness_n_m"] = *contact.stiffness_n_m;
+    if (contact.contact_time_s) c["contact_time_s"] = *contact.contact_time_s;
+    return c;
+}
+}  // namespace
+
 nlohmann::json scene_to_json(const Scene& s) {
     nlohmann::json j;
     j["name"] = s.name;
@@ -472,15 +549,7 @@ nlohmann::json scene_to_json(const Scene& s) {
     if (s.grains.spread == SpreadType::normal)
         spread = {{"type", "normal"}, {"std_m", s.grains.std_m}, {"truncate_sigma", s.grains.truncate_sigma}};
     j["grains"] = {{"diameter_m", s.grains.diameter_m}, {"density_kg_m3", s.grains.density_kg_m3}, {"spread", spread}};
-    nlohmann::json c = {{"restitution_pp", s.contact.restitution_pp},
-                        {"restitution_pw", s.contact.restitution_pw},
-                        {"friction_pp", s.contact.friction_pp},
-                        {"friction_pw", s.contact.friction_pw},
-                        {"tangential_damping_ratio", s.contact.tangential_damping_ratio},
-                        {"normal_to_wall_spring_ratio", s.contact.normal_to_wall_spring_ratio}};
-    if (s.contact.stiffness_n_m) c["stiffness_n_m"] = *s.contact.stiffness_n_m;
-    if (s.contact.contact_time_s) c["contact_time_s"] = *s.contact.contact_time_s;
-    j["contact"] = c;
+    j["contact"] = contact_json(s.contact);
     j["gravity_m_s2"] = vec_json(s.gravity_m_s2);
     nlohmann::json t = nlohmann::json::object();
     if (s.time.steps_per_contact) t["steps_per_contact"] = *s.time.steps_per_contact;

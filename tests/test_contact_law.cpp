@@ -2,7 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include "engine/contact_constants.hpp"
-#include "engine/contact_law.hpp"
+#include "engine/laws/linear_dashpot.hpp"
 #include "engine/random.hpp"
 
 using namespace repose;

@@ -47,6 +47,10 @@ void check_kernels_agree(const nlohmann::json& extra, int steps) {
             const Vec3 dx = got.position_m[i] - want.position_m[i], dv = got.velocity_m_s[i] - want.velocity_m_s[i];
             if (dx.x != 0 || dx.y != 0 || dx.z != 0 || dv.x != 0 || dv.y != 0 || dv.z != 0) ++differ;
         }
+        for (std::size_t i = 0; i < other.grains().angular_velocity.size(); ++i) {
+            const Vec3 dw = other.grains().angular_velocity[i] - reference.grains().angular_velocity[i];
+            if (dw.x != 0 || dw.y != 0 || dw.z != 0) ++differ;
+        }
         INFO(kernel_name(kernel) << " against portable, after " << steps << " steps");
         CHECK(differ == 0);
         CHECK(other.max_pair_overlap() == reference.max_pair_overlap());
@@ -72,6 +76,17 @@ TEST_CASE("the vector force kernels give the reference's bits: periodic axis and
                          {"fill", {{"fraction", 0.3}}}},
                         3000);
     check_kernels_agree({{"drum", {{"axial_boundary", "mirror"}}}}, 3000);
+}
+
+TEST_CASE("the vector force kernels give the reference's bits: Hertz-Mindlin, rotating grains, rolling resistance",
+          "[physics]") {
+    check_kernels_agree({{"contact",
+                          {{"stiffness_n_m", nullptr},
+                           {"law", "hertz_mindlin"},
+                           {"youngs_modulus_pa", 2e6},
+                           {"rolling_resistance", {{"model", "epsd"}, {"friction_pp", 0.1}, {"friction_pw", 0.2}}}}},
+                         {"drum", {{"axial_boundary", "mirror"}}}},
+                        3000);
 }
 
 TEST_CASE("REPOSE_KERNEL picks a kernel and refuses an unknown one", "[unit]") {

@@ -1,7 +1,7 @@
 // Unit: the Verlet list gives the same forces as a brute-force O(N^2) reference, closest partners first.
 #include <catch2/catch.hpp>
 
-#include "engine/contact_law.hpp"
+#include "engine/laws/linear_dashpot.hpp"
 #include "engine/neighbour_list.hpp"
 #include "engine/random.hpp"
 #include "helpers.hpp"

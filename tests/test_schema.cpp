@@ -50,6 +50,13 @@ json context_for(const std::string& path) {
         doc["grains"]["spread"] = {{"type", "normal"}, {"std_m", 0.0002}};
     if (path.rfind("output.renders[0]", 0) == 0) doc["output"]["renders"] = json::array({json::object()});
     if (path.rfind("analysis.windows[0]", 0) == 0) doc["analysis"]["windows"] = json::array({{{"name", "w"}}});
+    for (const char* hertz : {"contact.youngs_modulus_pa", "contact.poisson_ratio", "contact.rolling_resistance"})
+        if (path.rfind(hertz, 0) == 0) doc["contact"]["law"] = "hertz_mindlin";
+    // A rolling friction's bounds are tried on a model that has one (the other friction set).
+    if (path == "contact.rolling_resistance.friction_pp")
+        doc["contact"]["rolling_resistance"] = {{"model", "epsd"}, {"friction_pw", 0.1}};
+    if (path == "contact.rolling_resistance.friction_pw" || path == "contact.rolling_resistance.damping_ratio")
+        doc["contact"]["rolling_resistance"] = {{"model", "epsd"}, {"friction_pp", 0.1}};
     if (path.rfind("particles[0]", 0) == 0)
         doc["particles"] = json::array({{{"position_m", {0.0, -0.02, 0.1}}, {"diameter_m", 0.0025}}});
     return doc;
@@ -63,6 +70,8 @@ void add_companions(json& doc, const std::string& path, const json& value) {
     if (path == "grains.spread.type" && value == "normal")
         doc["grains"]["spread"] = {{"type", "normal"}, {"std_m", 0.0002}};
     if (path == "output.renders[0].images" && value == "none") doc["output"]["renders"][0]["video"] = true;
+    if (path == "contact.rolling_resistance.model" && value != "none")
+        doc["contact"]["rolling_resistance"]["friction_pw"] = 0.1;
 }
 
 // "output.renders[0].fps" as the JSON pointer "/output/renders/0/fps" (nlohmann creates what
@@ -122,6 +131,9 @@ TEST_CASE("the scene schema and the parser agree on every key, type, range and d
     full["analysis"]["windows"] = json::array({{{"name", "w"}}});
     std::vector<std::string> echoed;
     echo_leaves(scene_to_json(parse_scene(full)), "", echoed);
+    json hertz = full;  // and the second law's keys
+    hertz["contact"] = {{"law", "hertz_mindlin"}, {"rolling_resistance", {{"model", "epsd"}, {"friction_pp", 0.1}}}};
+    echo_leaves(scene_to_json(parse_scene(hertz)), "", echoed);
     for (const auto& path : echoed) {
         INFO("echoed by the parser: " << path);
         CHECK(by_path.count(path) == 1);
