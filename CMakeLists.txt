@@ -84,7 +84,7 @@ target_include_directories(repose_analysis PUBLIC $<BUILD_INTERFACE:${CMAKE_SOUR
 target_link_libraries(repose_analysis PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 # io: snapshot files (VTK XML), atomic writes.
-add_library(repose_io STATIC io/atomic_file.cpp io/snapshot_vtp.cpp io/snapshot_writer.cpp io/run_directory.cpp io/checkpoint.cpp io/out_dir_guard.cpp
+add_library(repose_io STATIC io/atomic_file.cpp io/snapshot_vtp.cpp io/lammps_files.cpp io/snapshot_writer.cpp io/run_directory.cpp io/checkpoint.cpp io/out_dir_guard.cpp
   io/run_manifest.cpp io/dir_lock.cpp)
 target_include_directories(repose_io PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}> $<INSTALL_INTERFACE:include/repose>)
 target_link_libraries(repose_io PUBLIC repose_scene repose_engine ZLIB::ZLIB VTK::CommonCore VTK::CommonDataModel VTK::CommonMisc VTK::IOXML)
@@ -168,7 +168,7 @@ target_include_directories(repose_bench PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${CMA
 target_link_libraries(repose_bench PUBLIC repose_run repose_io repose_scene repose_engine)
 add_dependencies(repose_bench repose_version)
 
-add_executable(repose app/main.cpp app/run_command.cpp app/bench_command.cpp app/presets_command.cpp app/analysis_commands.cpp app/render_command.cpp app/figures_command.cpp app/calibrate_command.cpp)
+add_executable(repose app/main.cpp app/run_command.cpp app/bench_command.cpp app/presets_command.cpp app/analysis_commands.cpp app/render_command.cpp app/figures_command.cpp app/calibrate_command.cpp app/interop_command.cpp)
 target_include_directories(repose PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(repose PRIVATE repose_gl_shim repose_bench repose_run repose_calibration repose_report repose_render repose_io repose_analysis CLI11::CLI11)
 set_target_properties(repose PROPERTIES ENABLE_EXPORTS ON)
@@ -195,6 +195,7 @@ configure_package_config_file(cmake/reposeConfig.cmake.in ${CMAKE_BINARY_DIR}/re
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/reposeConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_BINARY_DIR}/reposeConfig.cmake ${CMAKE_BINARY_DIR}/reposeConfigVersion.cmake DESTINATION lib/cmake/repose)
 install(DIRECTORY docs configs examples DESTINATION share/repose)
+install(FILES LICENSE CITATION.cff DESTINATION share/doc/repose)
 
 if(NOT REPOSE_FUZZ)
   add_subdirectory(examples)

@@ -47,6 +47,25 @@ struct MeasureOptions {
 };
 int measure_command(const MeasureOptions& options);
 
+struct ImportOptions {
+    std::string path;        // a LAMMPS/LIGGGHTS text dump or data file
+    std::string scene_path;  // the scene whose drum the bed is for
+    std::string out_path;    // the bed, .vtp
+    std::string axis = "z";
+    std::vector<double> origin{0, 0, 0};
+    std::string units = "si";
+    bool quiet = false;
+};
+int import_command(const ImportOptions& options);
+
+struct ExportOptions {
+    std::string path;      // a bed or snapshot .vtp
+    std::string out_path;  // the LAMMPS data file
+    double density_kg_m3 = 0;
+    bool quiet = false;
+};
+int export_command(const ExportOptions& options);
+
 struct FitOptions {
     std::string csv_path;
     double length_m = 0;

@@ -152,6 +152,35 @@ int main(int argc, char** argv) {
         "List the presets a scene can pick (\"preset\": NAME), their settings and their measured error and cost");
     presets_cmd->add_flag("--json", presets.json, "Print JSON");
 
+    repose::ImportOptions import_bed;
+    auto* import_cmd = app.add_subcommand(
+        "import",
+        "Turn a LAMMPS or LIGGGHTS text dump (its last frame) or atom_style sphere data file into a bed "
+        "(.vtp) that a scene starts from with fill.from_bed");
+    import_cmd->add_option("path", import_bed.path, "The dump or data file")->required()->check(CLI::ExistingFile);
+    import_cmd->add_option("--scene", import_bed.scene_path, "The scene whose drum the bed fills")
+        ->required()
+        ->check(CLI::ExistingFile);
+    import_cmd->add_option("--out", import_bed.out_path, "The bed, .vtp")->required();
+    import_cmd->add_option("--axis", import_bed.axis, "The file's axis that is the drum's: x, y or z (default z)");
+    import_cmd
+        ->add_option("--origin", import_bed.origin,
+                     "The point on the drum's axis at its first end cap, in the file's units (default 0 0 0)")
+        ->expected(3)
+        ->delimiter(',');
+    import_cmd->add_option("--units", import_bed.units, "The file's LAMMPS units: si (m) or cgs (cm); default si");
+    import_cmd->add_flag("--quiet,-q", import_bed.quiet, "No summary line");
+
+    repose::ExportOptions export_bed;
+    auto* export_cmd = app.add_subcommand(
+        "export", "Write a bed or snapshot (.vtp) as a LAMMPS atom_style sphere data file (units si)");
+    export_cmd->add_option("path", export_bed.path, "The bed or snapshot .vtp")->required()->check(CLI::ExistingFile);
+    export_cmd->add_option("--out", export_bed.out_path, "The data file")->required();
+    export_cmd
+        ->add_option("--density", export_bed.density_kg_m3, "Grain density in kg/m^3 (a snapshot does not carry it)")
+        ->required();
+    export_cmd->add_flag("--quiet,-q", export_bed.quiet, "No summary line");
+
     auto* measure_cmd = app.add_subcommand(
         "measure", "Measure Theta(z), end-cap and middle angles, the profile fit and the regime from saved snapshots");
     measure_cmd->add_option("path", measure.path, "Run directory (its snapshots/) or one snapshot .vtp")->required();
@@ -337,7 +366,9 @@ int main(int argc, char** argv) {
         {video_cmd, "docs/images-and-videos.md"},
         {render_bench_cmd, "docs/performance.md"},
         {figures_cmd, "docs/figure-sets.md"},
-        {calibrate_cmd, "docs/calibration.md"}};
+        {calibrate_cmd, "docs/calibration.md"},
+        {import_cmd, "docs/interop.md"},
+        {export_cmd, "docs/interop.md"}};
     for (const auto& [cmd, file] : docs) cmd->footer(std::string("\nMore: ") + file);
     app.footer("\nMore: README.md (everyday use), docs/ (one file per subject), `repose COMMAND --help`");
 
@@ -383,6 +414,8 @@ int main(int argc, char** argv) {
         if (*figures_cmd) return repose::figures_command(figures, &argc, &argv);
         if (*calibrate_cmd) return repose::calibrate_command(calibrate, &argc, &argv);
         if (*render_bench_cmd) return repose::render_bench_command(render_bench);
+        if (*import_cmd) return repose::import_command(import_bed);
+        if (*export_cmd) return repose::export_command(export_bed);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "repose: error: %s\n", e.what());
         return 1;

@@ -12,6 +12,7 @@
 
 #include "bench/bench_session.hpp"
 #include "engine/units.hpp"
+#include "io/lammps_files.hpp"
 #include "run/describe.hpp"
 #include "run/thread_wait.hpp"
 #include "engine/contact_constants.hpp"
@@ -20,6 +21,7 @@
 #include "engine/run_phases.hpp"
 #include "scene/scene_json.hpp"
 #include "io/atomic_file.hpp"
+#include "io/lammps_files.hpp"
 #include "io/snapshot_vtp.hpp"
 #include "bench/memory.hpp"
 #include "version.hpp"
@@ -104,29 +106,13 @@ void export_lammps(const Engine& e, const std::string& name, const std::string& 
     fs::create_directories(dir);
     const PhysicsScene& s = e.scene();
     const Snapshot bed = e.snapshot("bench");
-    std::string data =
-        "repose settled bed (" + name + ")\n\n" + std::to_string(bed.size()) + " atoms\n1 atom types\n\n";
-    char line[256];
-    const double R = s.drum.radius_m, L = s.drum.length_m;
-    std::snprintf(line, sizeof line,
-                  "%.17g %.17g xlo xhi\n%.17g %.17g ylo yhi\n%.17g %.17g zlo zhi\n\nAtoms # sphere\n\n", -1.01 * R,
-                  1.01 * R, -1.01 * R, 1.01 * R, -0.01 * L, 1.01 * L);
-    data += line;
-    for (std::size_t i = 0; i < bed.size(); ++i) {
-        std::snprintf(line, sizeof line, "%u 1 %.17g %.17g %.17g %.17g %.17g\n", bed.id[i] + 1, bed.diameter_m[i],
-                      s.grains.density_kg_m3, bed.position_m[i].x, bed.position_m[i].y, bed.position_m[i].z);
-        data += line;
-    }
-    data += "\nVelocities\n\n";
-    for (std::size_t i = 0; i < bed.size(); ++i) {
-        std::snprintf(line, sizeof line, "%u %.17g %.17g %.17g 0 0 0\n", bed.id[i] + 1, bed.velocity_m_s[i].x,
-                      bed.velocity_m_s[i].y, bed.velocity_m_s[i].z);
-        data += line;
-    }
-    write_file_atomic(dir + "/bed.data", data);
+    write_file_atomic(dir + "/bed.data",
+                      lammps_data_text(bed, s.grains.density_kg_m3, "repose settled bed (" + name + ")"));
     const ContactConstants& c = e.constants();
     const double m = grain_mass(s.grains.diameter_m, s.grains.density_kg_m3);
+    const double R = s.drum.radius_m, L = s.drum.length_m;
     std::string params;
+    char line[256];
     auto var = [&](const char* name, double value) {
         std::snprintf(line, sizeof line, "variable %s equal %.17g\n", name, value);
         params += line;

@@ -135,12 +135,12 @@ nlohmann::json point_values(const PlannedPoint& point, const PointOutcome& o) {
     v["theta_endcap_deg"] = pick(r.theta_endcap_deg);
     v["theta_middle_deg"] = pick(r.theta_middle_deg);
     v["fit"] = r.fit.present ? r.fit.document : nlohmann::json(nullptr);
-    v["regime"] = r.regime;
+    v["regime"] = r.regime ? nlohmann::json(*r.regime) : nlohmann::json(nullptr);
     v["wall_speed_ratio"] = pick(r.wall_speed_ratio);
     v["warnings"] = r.warnings;
-    v["particles"] = r.particles;
-    v["simulated_s"] = r.simulated_s;
-    v["steps"] = r.steps;
+    v["particles"] = r.particles ? nlohmann::json(*r.particles) : nlohmann::json(nullptr);
+    v["simulated_s"] = json_number(r.simulated_s);
+    v["steps"] = r.steps ? nlohmann::json(*r.steps) : nlohmann::json(nullptr);
     return v;
 }
 

@@ -565,7 +565,10 @@ Snapshot read_snapshot_vtp(const std::string& path) {
         return a;
     };
     vtkDataArray* id = need_points("id", 1);
-    vtkDataArray* diameter = need_points("diameter", 1);
+    // LIGGGHTS' and LAMMPS' VTK dumps name the size "radius"; repose writes "diameter".
+    const bool by_radius = !poly->GetPointData()->GetArray("diameter") && poly->GetPointData()->GetArray("radius");
+    vtkDataArray* diameter = need_points(by_radius ? "radius" : "diameter", 1);
+    const double diameter_per_value = by_radius ? 2.0 : 1.0;
     vtkDataArray* velocity = need_points("velocity", 3);
     Snapshot s;
     read_field_data(poly, path, s);
@@ -579,7 +582,7 @@ Snapshot read_snapshot_vtp(const std::string& path) {
         s.position_m[i] = {p[0], p[1], p[2]};
         double* v = velocity->GetTuple3(i);
         s.velocity_m_s[i] = {v[0], v[1], v[2]};
-        s.diameter_m[i] = diameter->GetTuple1(i);
+        s.diameter_m[i] = diameter_per_value * diameter->GetTuple1(i);
         s.id[i] = std::uint32_t(id->GetTuple1(i));
         if (!(s.diameter_m[i] > 0) || !(s.diameter_m[i] < 2 * s.drum_radius_m))
             throw std::runtime_error(path + ": grain " + std::to_string(i) + " has diameter " +

@@ -213,7 +213,7 @@ nlohmann::json report_values(const ReportInput& in) {
                                {"particles", json_number(r.particles_number())},
                                {"steps", json_number(r.steps_number())},
                                {"particle_steps_per_second", json_number(r.cost.particle_steps_per_second)},
-                               {"run_wall_seconds", r.cost.wall_seconds}});
+                               {"run_wall_seconds", phase_seconds_json(r.cost.wall_seconds)}});
     }
     for (std::size_t b = 0; b < plan.beds.size(); ++b)
         cost_beds.push_back({{"key", plan.beds[b].key},

@@ -45,7 +45,104 @@ void put_if(nlohmann::json& j, const char* key, const nlohmann::json& value) {
     if (!value.is_null()) j[key] = value;
 }
 
+template <class T>
+nlohmann::json or_null(const std::optional<T>& v) {
+    return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+// A count; a whole number written as a float (1e6, by hand) counts too.
+std::optional<std::int64_t> integer(const nlohmann::json& v) {
+    if (v.is_number_integer()) return v.get<std::int64_t>();
+    if (v.is_number_float()) {
+        const double x = v.get<double>();
+        if (std::isfinite(x) && x == std::floor(x) && std::abs(x) < 9e18) return std::int64_t(x);
+    }
+    return std::nullopt;
+}
+
+// A per-phase object ({"settle": x, ...}); absent when the file has none. A null value (a
+// phase not measured) reads as NaN and writes back as null.
+std::optional<std::map<std::string, double>> phase_numbers(const nlohmann::json& v) {
+    if (!v.is_object()) return std::nullopt;
+    std::map<std::string, double> out;
+    for (auto it = v.begin(); it != v.end(); ++it)
+        out[it.key()] = it.value().is_number() ? it.value().get<double>() : NAN;
+    return out;
+}
+
+std::optional<std::map<std::string, std::int64_t>> phase_integers(const nlohmann::json& v) {
+    if (!v.is_object()) return std::nullopt;
+    std::map<std::string, std::int64_t> out;
+    for (auto it = v.begin(); it != v.end(); ++it)
+        if (const auto n = integer(it.value())) out[it.key()] = *n;
+    return out;
+}
+
+std::vector<std::string> strings(const nlohmann::json& v) {
+    std::vector<std::string> out;
+    if (v.is_array())
+        for (const auto& s : v)
+            if (s.is_string()) out.push_back(s.get<std::string>());
+    return out;
+}
+
+std::vector<RunResult::Cost::ThreadsChange> read_threads_history(const nlohmann::json& v) {
+    std::vector<RunResult::Cost::ThreadsChange> out;
+    if (v.is_array())
+        for (const auto& t : v)
+            if (t.is_object()) out.push_back({t.value("threads", 1), t.value("from_step", std::int64_t(0))});
+    return out;
+}
+
+nlohmann::json cost_json(const RunResult::Cost& c) {
+    nlohmann::json cost = {{"wall_seconds", phase_seconds_json(c.wall_seconds)},
+                           {"steps", or_null(c.steps)},
+                           {"particle_steps_per_second", json_number(c.particle_steps_per_second)},
+                           {"neighbour_rebuilds", or_null(c.neighbour_rebuilds)},
+                           {"resumed", c.resumed},
+                           {"threads", c.threads},
+                           {"rendering", nullptr}};
+    if (c.rendering)
+        cost["rendering"] = {{"render_seconds", json_number(c.rendering->render_seconds)},
+                             {"engine_wait_seconds", json_number(c.rendering->engine_wait_seconds)}};
+    if (c.cpu_seconds) cost["cpu_seconds"] = phase_seconds_json(c.cpu_seconds);
+    put_if(cost, "force_kernel", c.force_kernel);
+    put_if(cost, "omp_wait_policy", c.omp_wait_policy);
+    if (!c.amended_on_resume.empty()) cost["amended_on_resume"] = c.amended_on_resume;
+    for (const auto& t : c.threads_history)
+        cost["threads_history"].push_back({{"threads", t.threads}, {"from_step", t.from_step}});
+    return cost;
+}
+
+RunResult::Cost read_cost(const nlohmann::json& r) {
+    RunResult::Cost c;
+    c.wall_seconds = phase_numbers(raw(r, "cost", "wall_seconds"));
+    c.cpu_seconds = phase_numbers(raw(r, "cost", "cpu_seconds"));
+    c.steps = phase_integers(raw(r, "cost", "steps"));
+    c.particle_steps_per_second = number_at(r, {"cost", "particle_steps_per_second"});
+    c.neighbour_rebuilds = integer(raw(r, "cost", "neighbour_rebuilds"));
+    const nlohmann::json resumed = raw(r, "cost", "resumed"), threads = raw(r, "cost", "threads");
+    c.resumed = resumed.is_boolean() && resumed.get<bool>();
+    c.threads = threads.is_number_integer() ? threads.get<int>() : 1;
+    c.force_kernel = text(r, "cost", "force_kernel");
+    c.omp_wait_policy = text(r, "cost", "omp_wait_policy");
+    const nlohmann::json rendering = raw(r, "cost", "rendering");
+    if (rendering.is_object())
+        c.rendering = RunResult::Cost::Rendering{number_at(rendering, {"render_seconds"}),
+                                                 number_at(rendering, {"engine_wait_seconds"})};
+    c.amended_on_resume = strings(raw(r, "cost", "amended_on_resume"));
+    c.threads_history = read_threads_history(raw(r, "cost", "threads_history"));
+    return c;
+}
+
 }  // namespace
+
+nlohmann::json phase_seconds_json(const std::optional<std::map<std::string, double>>& v) {
+    if (!v) return nullptr;
+    nlohmann::json out = nlohmann::json::object();
+    for (const auto& [phase, x] : *v) out[phase] = json_number(x);
+    return out;
+}
 
 ResultEstimate RunResult::quantity(const std::string& name) const {
     if (name == "theta_endcap") return theta_endcap_deg;
@@ -65,8 +162,8 @@ nlohmann::json run_result_json(const RunResult& r) {
         {"observed",
          {{"max_overlap_pair_fraction", json_number(r.max_overlap_pair_fraction)},
           {"max_overlap_wall_fraction", json_number(r.max_overlap_wall_fraction)},
-          {"simulated_s", r.simulated_s},
-          {"steps", r.steps}}},
+          {"simulated_s", json_number(r.simulated_s)},
+          {"steps", or_null(r.steps)}}},
     };
     put_if(out, "run_id", r.run_id);
     put_if(out, "checksum", r.checksum);
@@ -83,10 +180,10 @@ nlohmann::json run_result_json(const RunResult& r) {
         nlohmann::json list = nlohmann::json::array();
         for (const ResultRender& rr : r.renders) {
             nlohmann::json one = {{"view", rr.view}, {"files", rr.files}};
-            put_if(one, "frames", rr.frames);
-            put_if(one, "video_frames", rr.video_frames);
-            put_if(one, "width_px", rr.width_px);
-            put_if(one, "height_px", rr.height_px);
+            put_if(one, "frames", or_null(rr.frames));
+            put_if(one, "video_frames", or_null(rr.video_frames));
+            put_if(one, "width_px", or_null(rr.width_px));
+            put_if(one, "height_px", or_null(rr.height_px));
             list.push_back(one);
         }
         outputs["renders"] = list;
@@ -95,20 +192,7 @@ nlohmann::json run_result_json(const RunResult& r) {
     if (!r.outputs.checksums.empty()) outputs["checksums"] = r.outputs.checksums;
     out["outputs"] = outputs;
 
-    const RunResult::Cost& c = r.cost;
-    nlohmann::json cost = {{"wall_seconds", c.wall_seconds},
-                           {"steps", c.steps},
-                           {"particle_steps_per_second", json_number(c.particle_steps_per_second)},
-                           {"neighbour_rebuilds", c.neighbour_rebuilds},
-                           {"resumed", c.resumed},
-                           {"threads", c.threads},
-                           {"rendering", c.rendering}};
-    put_if(cost, "cpu_seconds", c.cpu_seconds);
-    put_if(cost, "force_kernel", c.force_kernel);
-    put_if(cost, "omp_wait_policy", c.omp_wait_policy);
-    put_if(cost, "amended_on_resume", c.amended_on_resume);
-    put_if(cost, "threads_history", c.threads_history);
-    out["cost"] = cost;
+    out["cost"] = cost_json(r.cost);
 
     if (r.analysis.is_object())
         for (auto it = r.analysis.begin(); it != r.analysis.end(); ++it) {
@@ -129,10 +213,10 @@ std::vector<ResultRender> read_result_renders(const nlohmann::json& list) {
         render.view = rr.value("view", "");
         for (const auto& file : rr.value("files", nlohmann::json::array()))
             if (file.is_string()) render.files.push_back(file.get<std::string>());
-        render.frames = rr.value("frames", nlohmann::json(nullptr));
-        render.video_frames = rr.value("video_frames", nlohmann::json(nullptr));
-        render.width_px = rr.value("width_px", nlohmann::json(nullptr));
-        render.height_px = rr.value("height_px", nlohmann::json(nullptr));
+        render.frames = integer(rr.value("frames", nlohmann::json(nullptr)));
+        render.video_frames = integer(rr.value("video_frames", nlohmann::json(nullptr)));
+        render.width_px = integer(rr.value("width_px", nlohmann::json(nullptr)));
+        render.height_px = integer(rr.value("height_px", nlohmann::json(nullptr)));
         out.push_back(render);
     }
     return out;
@@ -140,7 +224,6 @@ std::vector<ResultRender> read_result_renders(const nlohmann::json& list) {
 
 RunResult read_run_result(const nlohmann::json& r) {
     RunResult out;
-    out.warnings = nlohmann::json::array();
     if (!r.is_object()) return out;
     out.present = true;
     out.version =
@@ -161,16 +244,16 @@ RunResult read_run_result(const nlohmann::json& r) {
         if (!own_key(it.key())) out.analysis[it.key()] = it.value();
 
     out.drum_radius_m = number_at(r, {"scene", "drum", "radius_m"});
-    out.particles = raw(r, "derived", "particles");
+    out.particles = integer(raw(r, "derived", "particles"));
     out.stiffness_n_m = number_at(r, {"derived", "stiffness_n_m"});
     out.dt_over_contact_time = number_at(r, {"derived", "dt_over_contact_time"});
 
     out.max_overlap_pair_fraction = number_at(r, {"observed", "max_overlap_pair_fraction"});
     out.max_overlap_wall_fraction = number_at(r, {"observed", "max_overlap_wall_fraction"});
-    out.simulated_s = raw(r, "observed", "simulated_s");
-    out.steps = raw(r, "observed", "steps");
+    out.simulated_s = number_at(r, {"observed", "simulated_s"});
+    out.steps = integer(raw(r, "observed", "steps"));
 
-    out.outputs.snapshots = raw(r, "outputs", "snapshots");
+    out.outputs.snapshots = integer(raw(r, "outputs", "snapshots")).value_or(0);
     out.outputs.snapshot_index = text(r, "outputs", "snapshot_index");
     out.outputs.settled_bed = text(r, "outputs", "settled_bed");
     out.outputs.theta_profile_csv = text(r, "outputs", "theta_profile_csv");
@@ -184,20 +267,7 @@ RunResult read_run_result(const nlohmann::json& r) {
     out.outputs.has_renders = renders.is_array();
     out.renders = read_result_renders(renders);
 
-    RunResult::Cost& c = out.cost;
-    c.wall_seconds = raw(r, "cost", "wall_seconds");
-    c.cpu_seconds = raw(r, "cost", "cpu_seconds");
-    c.steps = raw(r, "cost", "steps");
-    c.particle_steps_per_second = number_at(r, {"cost", "particle_steps_per_second"});
-    c.neighbour_rebuilds = raw(r, "cost", "neighbour_rebuilds");
-    const nlohmann::json resumed = raw(r, "cost", "resumed"), threads = raw(r, "cost", "threads");
-    c.resumed = resumed.is_boolean() && resumed.get<bool>();
-    c.threads = threads.is_number_integer() ? threads.get<int>() : 1;
-    c.force_kernel = text(r, "cost", "force_kernel");
-    c.omp_wait_policy = text(r, "cost", "omp_wait_policy");
-    c.rendering = raw(r, "cost", "rendering");
-    c.amended_on_resume = raw(r, "cost", "amended_on_resume");
-    c.threads_history = raw(r, "cost", "threads_history");
+    out.cost = read_cost(r);
 
     // The angle meter's results.
     out.slice_width_m = number_at(r, {"slice_width_m"});
@@ -219,8 +289,8 @@ RunResult read_run_result(const nlohmann::json& r) {
             out.fit.zeta_note = f.value("zeta_note", std::string());
         }
     }
-    out.regime = r.value("regime", nlohmann::json(nullptr));
-    out.warnings = r.value("warnings", nlohmann::json::array());
+    if (r.contains("regime") && r["regime"].is_string()) out.regime = r["regime"].get<std::string>();
+    out.warnings = strings(r.value("warnings", nlohmann::json::array()));
     if (r.contains("theta_profile") && r["theta_profile"].is_object()) {
         out.has_profile = true;
         for (const auto& p : r["theta_profile"].value("raw", nlohmann::json::array()))

@@ -11,8 +11,10 @@
 // level). The numbers the readers use are typed fields parsed from them.
 #pragma once
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,8 +39,9 @@ struct ResultFit {
 
 struct ResultRender {
     std::string view;
-    std::vector<std::string> files;                            // relative to the run directory
-    nlohmann::json frames, video_frames, width_px, height_px;  // integers, as the renderer counted them
+    std::vector<std::string> files;  // relative to the run directory
+    // As the renderer counted them; absent where it wrote none (a still view has no video).
+    std::optional<std::int64_t> frames, video_frames, width_px, height_px;
 };
 
 struct RunResult {
@@ -58,13 +61,13 @@ struct RunResult {
     // Typed numbers, parsed from the sections above by read_run_result(); run_result_json()
     // writes the sections, not these.
     double drum_radius_m = NAN;
-    nlohmann::json particles;  // derived.particles as written (integers stay integers in echoes)
+    std::optional<std::int64_t> particles;  // derived.particles
     double stiffness_n_m = NAN, dt_over_contact_time = NAN, slice_width_m = NAN;
     ResultEstimate theta_endcap_deg, theta_middle_deg;
     ResultEstimate wall_speed_ratio;  // wall_slip.speed_ratio; NaN from a build before it was measured
     ResultFit fit;
-    nlohmann::json regime;    // a string, or null (no angle, or no analysis)
-    nlohmann::json warnings;  // an array
+    std::optional<std::string> regime;  // absent: no angle, or no analysis (null in the file)
+    std::vector<std::string> warnings;
     bool has_profile = false;
     struct ProfilePoint {
         double z_m, theta_deg, err_deg;
@@ -73,11 +76,12 @@ struct RunResult {
 
     // What the engine saw ("observed"), written and read as typed fields.
     double max_overlap_pair_fraction = NAN, max_overlap_wall_fraction = NAN;
-    nlohmann::json simulated_s, steps;  // numbers as written, null when absent
+    double simulated_s = NAN;  // NaN: absent (null in the file)
+    std::optional<std::int64_t> steps;
 
     // The files the run wrote beside result.json ("outputs"); an empty name: not written.
     struct Outputs {
-        nlohmann::json snapshots = 0;  // how many (an integer)
+        std::int64_t snapshots = 0;  // how many
         std::string snapshot_index, settled_bed, theta_profile_csv;
         bool has_renders = false;  // the run had a renderer (its list may still be empty)
         std::vector<std::string> windows;
@@ -91,18 +95,27 @@ struct RunResult {
     // quotes it. Everything that depends on the machine's speed, or on how the run was split
     // into sessions, lives here.
     struct Cost {
-        nlohmann::json wall_seconds, steps;  // {"settle": s, ...} and {"settle": steps, ...}; null when absent
-        // {"settle": s, ...}: the process's CPU seconds per phase (null for a phase resumed from
-        // an older checkpoint); the whole key is null in results written before it existed.
-        nlohmann::json cpu_seconds;
+        // By phase ("settle", "transient", "measure"); absent: null in the file.
+        std::optional<std::map<std::string, double>> wall_seconds;
+        std::optional<std::map<std::string, std::int64_t>> steps;
+        // The process's CPU seconds per phase (NaN, null in the file, for a phase resumed from an
+        // older checkpoint); absent in results written before it existed.
+        std::optional<std::map<std::string, double>> cpu_seconds;
         double particle_steps_per_second = NAN;
-        nlohmann::json neighbour_rebuilds;  // an integer
+        std::optional<std::int64_t> neighbour_rebuilds;
         bool resumed = false;
         int threads = 1;
         std::string force_kernel, omp_wait_policy;
-        nlohmann::json rendering;          // {"render_seconds", "engine_wait_seconds"}, or null
-        nlohmann::json amended_on_resume;  // an array of amendments, null when none
-        nlohmann::json threads_history;    // an array, null unless the thread count changed
+        struct Rendering {
+            double render_seconds = NAN, engine_wait_seconds = NAN;
+        };
+        std::optional<Rendering> rendering;          // absent: the run had no renderer (null in the file)
+        std::vector<std::string> amended_on_resume;  // what resumes changed, in words; empty: not written
+        struct ThreadsChange {
+            int threads = 1;
+            std::int64_t from_step = 0;
+        };
+        std::vector<ThreadsChange> threads_history;  // empty (not written) unless the thread count changed
     } cost;
 
     // A window of a kept run's snapshots (`repose measure`'s angles.json, the same keys as a
@@ -117,9 +130,9 @@ struct RunResult {
     // cm): theta_endcap, theta_middle, theta_inf, delta_theta or zeta. NaN for another name.
     ResultEstimate quantity(const std::string& name) const;
 
-    double particles_number() const { return particles.is_number() ? particles.get<double>() : NAN; }
-    double steps_number() const { return steps.is_number() ? steps.get<double>() : NAN; }
-    std::string regime_text() const { return regime.is_string() ? regime.get<std::string>() : std::string(); }
+    double particles_number() const { return particles ? double(*particles) : NAN; }
+    double steps_number() const { return steps ? double(*steps) : NAN; }
+    std::string regime_text() const { return regime.value_or(std::string()); }
     // The angle meter's regimes: "flat" and "S-shaped" surfaces have a dynamic angle of repose;
     // "ill-defined" (too few grains across), "centrifugal" (no free surface) and "slipping"
     // (the bed slides against the cylinder wall) do not.
@@ -128,6 +141,9 @@ struct RunResult {
         return r != "ill-defined" && r != "centrifugal" && r != "slipping";
     }
 };
+
+// A per-phase object of seconds ({"settle": s, ...}), NaN as null; null when absent.
+nlohmann::json phase_seconds_json(const std::optional<std::map<std::string, double>>& by_phase);
 
 // result.json's document for `result`: its sections and typed observed, outputs and cost, at
 // format kResultVersion.

@@ -311,28 +311,28 @@ nlohmann::json RunSession::write_results(const RunReport& report, const Observer
     result.max_overlap_pair_fraction = engine_->max_pair_overlap();
     result.max_overlap_wall_fraction = engine_->max_wall_overlap();
     result.simulated_s = engine_->time_s();
-    result.steps = engine_->steps();
+    result.steps = std::int64_t(engine_->steps());
 
     result.outputs.snapshots = sc.output.snapshots ? o.writer->count() : 0;
     if (sc.output.snapshots && o.writer->count()) result.outputs.snapshot_index = "snapshots.pvd";
     if (report.settle_ran && sc.output.settled_bed && fs::exists(dir + "/settled_bed.vtp"))
         result.outputs.settled_bed = "settled_bed.vtp";
     RunResult::Cost& cost = result.cost;
-    cost.rendering = nullptr;
     if (o.renderer) {
         const nlohmann::json r = o.renderer->outputs();
         result.outputs.has_renders = true;
         result.renders = read_result_renders(r["renders"]);
-        cost.rendering = {{"render_seconds", r["render_seconds"]}, {"engine_wait_seconds", r["engine_wait_seconds"]}};
+        cost.rendering =
+            RunResult::Cost::Rendering{r["render_seconds"].get<double>(), r["engine_wait_seconds"].get<double>()};
     }
 
-    cost.wall_seconds = nlohmann::json::object();
-    cost.cpu_seconds = nlohmann::json::object();
-    cost.steps = nlohmann::json::object();
+    cost.wall_seconds.emplace();
+    cost.cpu_seconds.emplace();
+    cost.steps.emplace();
     for (const auto& p : report.phases) {
-        cost.wall_seconds[p.name] = p.wall_seconds;
-        cost.cpu_seconds[p.name] = json_number(p.cpu_seconds);
-        cost.steps[p.name] = p.steps;
+        (*cost.wall_seconds)[p.name] = p.wall_seconds;
+        (*cost.cpu_seconds)[p.name] = p.cpu_seconds;
+        (*cost.steps)[p.name] = std::int64_t(p.steps);
     }
     cost.particle_steps_per_second = report.particle_steps_per_second;
     cost.neighbour_rebuilds = engine_->neighbour_rebuilds();
@@ -340,8 +340,10 @@ nlohmann::json RunSession::write_results(const RunReport& report, const Observer
     cost.threads = options_.threads;
     cost.force_kernel = kernel_name(engine_->kernel());
     cost.omp_wait_policy = thread_wait_text();
-    if (!amendments_.empty()) cost.amended_on_resume = amendments_;
-    if (threads_history_.size() > 1) cost.threads_history = threads_history_;
+    for (const auto& change : amendments_) cost.amended_on_resume.push_back(change.get<std::string>());
+    if (threads_history_.size() > 1)
+        for (const auto& t : threads_history_)
+            cost.threads_history.push_back({t.at("threads").get<int>(), t.at("from_step").get<std::int64_t>()});
 
     auto periodic_patch = [&](nlohmann::json& angles) {
         if (!sc.drum.periodic_axis) return;  // a slab of an endless drum has no end caps to measure

@@ -83,20 +83,20 @@ namespace {
 
 double wall_of(const RunResult& r) {
     double s = 0;
-    if (r.cost.wall_seconds.is_object())
-        for (const auto& [k, v] : r.cost.wall_seconds.items())
-            if (v.is_number()) s += v.get<double>();
+    if (r.cost.wall_seconds)
+        for (const auto& [phase, seconds] : *r.cost.wall_seconds)
+            if (std::isfinite(seconds)) s += seconds;
     return s;
 }
 
 // NaN unless every phase the record times has its CPU seconds.
 double cpu_of(const RunResult& r) {
-    if (!r.cost.cpu_seconds.is_object() || !r.cost.wall_seconds.is_object()) return NAN;
+    if (!r.cost.cpu_seconds || !r.cost.wall_seconds) return NAN;
     double s = 0;
-    for (const auto& [k, v] : r.cost.wall_seconds.items()) {
-        const auto it = r.cost.cpu_seconds.find(k);
-        if (it == r.cost.cpu_seconds.end() || !it->is_number()) return NAN;
-        s += it->get<double>();
+    for (const auto& [phase, seconds] : *r.cost.wall_seconds) {
+        const auto it = r.cost.cpu_seconds->find(phase);
+        if (it == r.cost.cpu_seconds->end()) return NAN;
+        s += it->second;  // NaN: not measured
     }
     return s;
 }

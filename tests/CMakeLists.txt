@@ -70,3 +70,7 @@ add_test(NAME smoke_examples COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/exampl
 set_tests_properties(smoke_examples PROPERTIES LABELS "smoke;examples" TIMEOUT 600)
 add_test(NAME smoke_installed_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/installed_package.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
 set_tests_properties(smoke_installed_package PROPERTIES LABELS "smoke;examples" TIMEOUT 600)
+
+# Beds to and from LAMMPS/LIGGGHTS (repose import, repose export).
+add_test(NAME smoke_interop COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/interop.sh $<TARGET_FILE:repose> ${CMAKE_SOURCE_DIR})
+set_tests_properties(smoke_interop PROPERTIES LABELS smoke)

@@ -123,6 +123,20 @@ TEST_CASE("an ASCII snapshot must hold the values it declares, and no more point
     CHECK_THROWS_WITH(read_snapshot_vtp(path), Catch::Contains("more than a file of"));
 }
 
+TEST_CASE("a snapshot that gives radius (LIGGGHTS' and LAMMPS' VTK dumps) in place of diameter is read", "[unit][io]") {
+    const std::string path = temp_path("radius.vtp");
+    const Snapshot s = sample_snapshot(20);
+    write_snapshot_vtp(s, path, VtpEncoding::ascii);
+    const std::string good = slurp(path);
+    spit(path, std::regex_replace(good, std::regex("Name=\"diameter\""), "Name=\"radius\""));
+    const Snapshot r = read_snapshot_vtp(path);
+    REQUIRE(r.diameter_m.size() == s.diameter_m.size());
+    for (std::size_t i = 0; i < s.diameter_m.size(); ++i) CHECK(r.diameter_m[i] == 2 * s.diameter_m[i]);
+    // With neither, the message names the array repose looks for.
+    spit(path, std::regex_replace(good, std::regex("Name=\"diameter\""), "Name=\"size\""));
+    CHECK_THROWS_WITH(read_snapshot_vtp(path), Catch::Contains("no point array \"diameter\""));
+}
+
 TEST_CASE("what VTK would allocate for an array is held to what the file stores", "[unit][io]") {
     // Found by CI's fuzzing: VTK allocates tuples x components for an array before it reads a
     // value, so a self-closing ASCII element on a few points could claim gigabytes.
@@ -290,6 +304,7 @@ TEST_CASE("run_result_json(read_run_result(j)) == j for every result.json kept a
         const nlohmann::json back = run_result_json(r);
         INFO(e.path().string() << "\n" << nlohmann::json::diff(doc, back).dump(1));
         CHECK(back == doc);
+        CHECK(back.dump() == doc.dump());         // the bytes the checksum is taken over
         CHECK(result_values_problem(doc) == "");  // every kept result passes the cache's check of its numbers
         ++files;
         with_renders += r.outputs.has_renders && !r.renders.empty();
@@ -353,14 +368,81 @@ TEST_CASE("result_core_s counts CPU time where the record has it for every phase
           "[unit][io]") {
     RunResult r;
     r.cost.threads = 2;
-    r.cost.wall_seconds = {{"settle", 10.0}, {"transient", 20.0}, {"measure", 30.0}};
+    r.cost.wall_seconds = std::map<std::string, double>{{"settle", 10.0}, {"transient", 20.0}, {"measure", 30.0}};
     CHECK(result_core_s(r) == 120.0);  // a record from before CPU time: wall x threads
-    r.cost.cpu_seconds = {{"settle", 9.0}, {"transient", 18.0}, {"measure", 28.0}};
+    r.cost.cpu_seconds = std::map<std::string, double>{{"settle", 9.0}, {"transient", 18.0}, {"measure", 28.0}};
     CHECK(result_core_s(r) == 55.0);
-    r.cost.cpu_seconds["transient"] = nullptr;  // resumed from an older checkpoint
+    (*r.cost.cpu_seconds)["transient"] = NAN;  // resumed from an older checkpoint (null in the file)
     CHECK(result_core_s(r) == 120.0);
-    r.cost.cpu_seconds.erase("transient");
+    r.cost.cpu_seconds->erase("transient");
     CHECK(result_core_s(r) == 120.0);
-    r.cost.wall_seconds = nullptr;
+    r.cost.wall_seconds.reset();
     CHECK(std::isnan(result_core_s(r)));
+}
+
+#include "io/lammps_files.hpp"
+
+TEST_CASE("a LAMMPS data file of atom_style sphere reads back the bed it was written from, bit for bit", "[unit][io]") {
+    Snapshot bed = sample_snapshot(30);
+    const std::string path = temp_path("bed.data");
+    spit(path, lammps_data_text(bed, 1300, "a test bed"));
+    const Snapshot back = read_lammps_grains(path, {});
+    REQUIRE(back.size() == bed.size());
+    for (std::size_t i = 0; i < bed.size(); ++i) {
+        CHECK(back.id[i] == bed.id[i]);
+        CHECK(back.diameter_m[i] == bed.diameter_m[i]);
+        CHECK((back.position_m[i].x == bed.position_m[i].x && back.position_m[i].y == bed.position_m[i].y &&
+               back.position_m[i].z == bed.position_m[i].z));
+        CHECK((back.velocity_m_s[i].x == bed.velocity_m_s[i].x && back.velocity_m_s[i].z == bed.velocity_m_s[i].z));
+    }
+    // The header's count and the section's must agree; atom styles without a diameter are refused.
+    const std::string text = slurp(path);
+    spit(path, std::regex_replace(text, std::regex("30 atoms"), "31 atoms"));
+    CHECK_THROWS_WITH(read_lammps_grains(path, {}),
+                      Catch::Contains("declares 31 atoms") && Catch::Contains("lists 30"));
+    spit(path, std::regex_replace(text, std::regex("Atoms # sphere"), "Atoms # atomic"));
+    CHECK_THROWS_WITH(read_lammps_grains(path, {}), Catch::Contains("expected atom_style sphere"));
+}
+
+TEST_CASE("a LAMMPS text dump is read from its last frame, in the drum's frame its axis and origin give",
+          "[unit][io]") {
+    const std::string path = temp_path("drum.dump");
+    // Two frames; the drum along the file's y, its first cap at y = 2 (cm); sizes as radii.
+    const std::string frame0 =
+        "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS ff ff ff\n-5 5\n0 10\n-5 5\n"
+        "ITEM: ATOMS id type x y z vx vy vz radius\n"
+        "1 1 0 0 0 0 0 0 0.1\n2 1 0 0 0 0 0 0 0.1\n";
+    const std::string frame1 =
+        "ITEM: TIMESTEP\n100\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS ff ff ff\n-5 5\n0 10\n-5 5\n"
+        "ITEM: ATOMS id radius x y z vx vy vz\n"
+        "7 0.1 1 3 2 10 20 30\n3 0.2 -1 5 0.5 0 0 0\n";
+    spit(path, frame0 + frame1);
+    LammpsFrame f;
+    f.axis = 'y';
+    f.origin = {0, 2, 0};
+    f.metres_per_unit = 0.01;
+    const Snapshot s = read_lammps_grains(path, f);
+    REQUIRE(s.size() == 2);
+    CHECK(s.id[0] == 6);
+    CHECK(s.id[1] == 2);
+    // axis y: the file's (z, x) are the drum's (x, y), and y - 2 its z.
+    CHECK(s.position_m[0].x == Approx(0.02));
+    CHECK(s.position_m[0].y == Approx(0.01));
+    CHECK(s.position_m[0].z == Approx(0.01));
+    CHECK(s.velocity_m_s[0].x == Approx(0.30));
+    CHECK(s.velocity_m_s[0].y == Approx(0.10));
+    CHECK(s.velocity_m_s[0].z == Approx(0.20));
+    CHECK(s.diameter_m[1] == Approx(0.004));
+    // Scaled coordinates are placed in the box.
+    spit(path, std::regex_replace(frame1, std::regex("x y z vx"), "xs ys zs vx"));
+    const Snapshot scaled = read_lammps_grains(path, {});
+    CHECK(scaled.position_m[0].x == Approx(5.0));  // -5 + 1 x 10
+    CHECK(scaled.position_m[0].y == Approx(30.0));
+    // What a dump must give, named.
+    spit(path, std::regex_replace(frame1, std::regex(" radius"), ""));
+    CHECK_THROWS_WITH(read_lammps_grains(path, {}), Catch::Contains("radius or diameter"));
+    spit(path, std::regex_replace(frame1, std::regex("\n3 0.2 -1 5 0.5 0 0 0\n"), "\n"));
+    CHECK_THROWS_WITH(read_lammps_grains(path, {}), Catch::Contains("the file ends before them"));
+    spit(path, std::regex_replace(frame1, std::regex("\n3 0.2"), "\n7 0.2"));
+    CHECK_THROWS_WITH(read_lammps_grains(path, {}), Catch::Contains("atom id 7 appears twice"));
 }
