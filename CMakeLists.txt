@@ -10,6 +10,8 @@ if(REPOSE_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# Position-independent throughout: the Python module links the same static libraries.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 # Plain structs are built by aggregate initialisation that leaves trailing defaulted members out.
 add_compile_options(-Wall -Wextra -Wno-missing-field-initializers)
 
@@ -168,12 +170,30 @@ target_include_directories(repose_bench PUBLIC ${CMAKE_SOURCE_DIR} PRIVATE ${CMA
 target_link_libraries(repose_bench PUBLIC repose_run repose_io repose_scene repose_engine)
 add_dependencies(repose_bench repose_version)
 
-add_executable(repose app/main.cpp app/run_command.cpp app/bench_command.cpp app/presets_command.cpp app/analysis_commands.cpp app/render_command.cpp app/figures_command.cpp app/calibrate_command.cpp app/interop_command.cpp)
+add_executable(repose app/main.cpp app/run_command.cpp app/bench_command.cpp app/presets_command.cpp app/analysis_commands.cpp app/render_command.cpp app/figures_command.cpp app/calibrate_command.cpp app/interop_command.cpp app/cli_checks.cpp app/check_command.cpp)
 target_include_directories(repose PRIVATE ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(repose PRIVATE repose_gl_shim repose_bench repose_run repose_calibration repose_report repose_render repose_io repose_analysis CLI11::CLI11)
 set_target_properties(repose PROPERTIES ENABLE_EXPORTS ON)
 add_dependencies(repose repose_version)
 vtk_module_autoinit(TARGETS repose MODULES VTK::IOXML)
+
+# `import repose` (python/repose_module.cpp; docs/python.md), for Debian's Python 3, in
+# build/python/ and installed to lib/python3/dist-packages. It runs no renderer: VTK's
+# headless GL needs python/../render/gl_shim.cpp in the executable, which Python is not.
+if(NOT REPOSE_FUZZ)
+  set(PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the module is built for (Debian's)")
+  find_package(pybind11 2.6 CONFIG REQUIRED)
+  pybind11_add_module(repose_python MODULE python/repose_module.cpp)
+  set_target_properties(repose_python PROPERTIES OUTPUT_NAME repose LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python)
+  target_include_directories(repose_python PRIVATE ${CMAKE_BINARY_DIR}/generated)
+  target_link_libraries(repose_python PRIVATE repose_run repose_report repose_io repose_scene repose_engine)
+  # The `repose` program a figure set's runs are: this build's, or the installed one.
+  target_compile_definitions(repose_python PRIVATE REPOSE_BUILD_PROGRAM="$<TARGET_FILE:repose>"
+                                                   REPOSE_INSTALLED_PROGRAM="${CMAKE_INSTALL_PREFIX}/bin/repose")
+  add_dependencies(repose_python repose_version repose)
+  vtk_module_autoinit(TARGETS repose_python MODULES VTK::IOXML)
+  install(TARGETS repose_python LIBRARY DESTINATION lib/python3/dist-packages)
+endif()
 
 
 # The library a user's own program builds on: engine (physics, step loop, phases), scene

@@ -32,12 +32,12 @@ Slice at_zeta(const std::vector<ProfilePoint>& pts, double L, double theta_inf, 
 double best_zeta(const std::vector<ProfilePoint>& pts, double L, double theta_inf) {
     const int n = 400;
     const double lo = L * 1e-3, hi = L;
-    double best = lo, best_chi2 = std::numeric_limits<double>::infinity();
+    double best_chi2 = std::numeric_limits<double>::infinity();
     int best_k = 0;
     for (int k = 0; k <= n; ++k) {
         const double z = lo * std::pow(hi / lo, double(k) / n);
         const double c = at_zeta(pts, L, theta_inf, z).chi2;
-        if (c < best_chi2) best_chi2 = c, best = z, best_k = k;
+        if (c < best_chi2) best_chi2 = c, best_k = k;
     }
     double a = lo * std::pow(hi / lo, double(std::max(best_k - 1, 0)) / n);
     double b = lo * std::pow(hi / lo, double(std::min(best_k + 1, n)) / n);

@@ -98,4 +98,11 @@ int figures_command(const FiguresOptions& options, int* argc, char*** argv);
 using CalibrateOptions = CalibrationFileOptions;
 int calibrate_command(const CalibrateOptions& options, int* argc, char*** argv);
 
+struct CheckOptions {
+    std::string path;                    // a scene, figure set or calibration file
+    std::vector<std::string> overrides;  // "key.path=JSON value", as run and figures take them
+    std::string cache_dir;               // a figure set's or calibration's cache, counted in the estimate
+};
+int check_command(const CheckOptions& options, int* argc, char*** argv);
+
 }  // namespace repose

@@ -8,6 +8,7 @@
 
 #include <unistd.h>
 
+#include "app/cli_checks.hpp"
 #include "commands.hpp"
 #include "version.hpp"
 
@@ -152,6 +153,16 @@ int main(int argc, char** argv) {
         "List the presets a scene can pick (\"preset\": NAME), their settings and their measured error and cost");
     presets_cmd->add_flag("--json", presets.json, "Print JSON");
 
+    repose::CheckOptions check;
+    auto* check_cmd = app.add_subcommand(
+        "check",
+        "Check a scene, figure set or calibration file as its command would, print the derived constants "
+        "and the estimated cost, and run nothing (exit 2 naming what is wrong)");
+    check_cmd->add_option("file", check.path, "Scene, figure-set or calibration JSON")->required();
+    check_cmd->add_option("--set", check.overrides, "KEY=JSON override, as run and figures take them");
+    check_cmd->add_option("--cache", check.cache_dir,
+                          "A figure set's or calibration's run cache, to count what it holds");
+
     repose::ImportOptions import_bed;
     auto* import_cmd = app.add_subcommand(
         "import",
@@ -290,6 +301,10 @@ int main(int argc, char** argv) {
         ->add_option("--checkpoint-every-minutes", figures.checkpoint_every_minutes,
                      "Checkpoint each run every M minutes of wall time (default 2; 0 = only when stopped)")
         ->check(CLI::NonNegativeNumber);
+    figures_cmd
+        ->add_option("--progress-every-minutes", figures.progress_every_minutes,
+                     "Print the running runs' progress and the session's ETA every M minutes (default 1; 0 = off)")
+        ->check(CLI::NonNegativeNumber);
     figures_cmd->add_flag("--retry-failed", figures.retry_failed,
                           "Run again the points that failed in an earlier session");
     auto* dry_run_flag = figures_cmd->add_flag(
@@ -341,6 +356,10 @@ int main(int argc, char** argv) {
         ->add_option("--checkpoint-every-minutes", calibrate.checkpoint_every_minutes,
                      "Checkpoint each run every M minutes of wall time (default 2; 0 = only when stopped)")
         ->check(CLI::NonNegativeNumber);
+    calibrate_cmd
+        ->add_option("--progress-every-minutes", calibrate.progress_every_minutes,
+                     "Print the running runs' progress and the session's ETA every M minutes (default 1; 0 = off)")
+        ->check(CLI::NonNegativeNumber);
     calibrate_cmd->add_flag("--retry-failed", calibrate.retry_failed,
                             "Run again the runs that failed in an earlier session");
     calibrate_cmd->add_flag(
@@ -367,21 +386,16 @@ int main(int argc, char** argv) {
         {render_bench_cmd, "docs/performance.md"},
         {figures_cmd, "docs/figure-sets.md"},
         {calibrate_cmd, "docs/calibration.md"},
+        {check_cmd, "docs/scenes.md, docs/figure-sets.md, docs/calibration.md"},
         {import_cmd, "docs/interop.md"},
         {export_cmd, "docs/interop.md"}};
     for (const auto& [cmd, file] : docs) cmd->footer(std::string("\nMore: ") + file);
     app.footer("\nMore: README.md (everyday use), docs/ (one file per subject), `repose COMMAND --help`");
 
-    // An unknown command is named as such (CLI11 would say a subcommand is required, and
-    // `repose foo --help` would print the main help and exit 0).
-    std::string names;
-    bool known = false;
-    for (const CLI::App* c : app.get_subcommands([](CLI::App*) { return true; })) {
-        names += (names.empty() ? "" : ", ") + c->get_name();
-        known = known || (argc > 1 && c->get_name() == argv[1]);
-    }
-    if (argc > 1 && argv[1][0] != '-' && !known) {
-        std::fprintf(stderr, "repose: unknown command %s (the commands: %s; repose --help)\n", argv[1], names.c_str());
+    // A missing or unknown command, or an option the command does not have, is named as such
+    // (CLI11 would say a subcommand is required, or report the next word as a missing file).
+    if (const std::string why = repose::cli_usage_problem(app, argc, argv); !why.empty()) {
+        std::fprintf(stderr, "repose: %s\n", why.c_str());
         return 2;
     }
 
@@ -414,6 +428,7 @@ int main(int argc, char** argv) {
         if (*figures_cmd) return repose::figures_command(figures, &argc, &argv);
         if (*calibrate_cmd) return repose::calibrate_command(calibrate, &argc, &argv);
         if (*render_bench_cmd) return repose::render_bench_command(render_bench);
+        if (*check_cmd) return repose::check_command(check, &argc, &argv);
         if (*import_cmd) return repose::import_command(import_bed);
         if (*export_cmd) return repose::export_command(export_bed);
     } catch (const std::exception& e) {

@@ -190,6 +190,7 @@ CalibrationSessionOptions session_options(const CalibrationFileOptions& o, const
     so.runner.program = o.program.empty() ? fs::read_symlink("/proc/self/exe").string() : o.program;
     so.runner.jobs = o.jobs > 0 ? o.jobs : default_jobs(world.local_size);
     so.runner.checkpoint_every_minutes = o.checkpoint_every_minutes;
+    so.runner.progress_every_minutes = o.progress_every_minutes;
     so.runner.retry_failed = o.retry_failed;
     so.runner.quiet = o.quiet;
     so.runner.command = "repose calibrate";

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cctype>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -619,6 +620,41 @@ void write_pvd(const std::string& path, const std::vector<std::pair<double, std:
         out << "    <DataSet timestep=\"" << t << "\" part=\"0\" file=\"" << file << "\"/>\n";
     out << "  </Collection>\n</VTKFile>\n";
     write_file_atomic(path, out.str());
+}
+
+namespace {
+// The value of attribute `name` in an XML start tag, or nullopt.
+std::optional<std::string> xml_attribute(const std::string& tag, const std::string& name) {
+    for (std::size_t at = tag.find(name + "="); at != std::string::npos; at = tag.find(name + "=", at + 1)) {
+        if (at > 0 && !std::isspace(static_cast<unsigned char>(tag[at - 1]))) continue;
+        const std::size_t open = at + name.size() + 1;
+        if (open >= tag.size() || (tag[open] != '"' && tag[open] != '\'')) continue;
+        const std::size_t close = tag.find(tag[open], open + 1);
+        if (close == std::string::npos) return std::nullopt;
+        return tag.substr(open + 1, close - open - 1);
+    }
+    return std::nullopt;
+}
+}  // namespace
+
+std::vector<std::pair<double, std::string>> read_pvd(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw std::runtime_error(path + ": not a readable file");
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    std::vector<std::pair<double, std::string>> out;
+    for (std::size_t at = text.find("<DataSet"); at != std::string::npos; at = text.find("<DataSet", at + 1)) {
+        const std::size_t end = text.find('>', at);
+        if (end == std::string::npos) throw std::runtime_error(path + ": a DataSet element is cut short");
+        const std::string tag = text.substr(at, end - at);
+        const auto t = xml_attribute(tag, "timestep"), file = xml_attribute(tag, "file");
+        if (!t || !file) throw std::runtime_error(path + ": a DataSet without timestep or file");
+        char* stop = nullptr;
+        const double time_s = std::strtod(t->c_str(), &stop);
+        if (t->empty() || *stop != '\0' || !std::isfinite(time_s))
+            throw std::runtime_error(path + ": DataSet timestep \"" + *t + "\" is not a number");
+        out.emplace_back(time_s, *file);
+    }
+    return out;
 }
 
 }  // namespace repose

@@ -36,5 +36,8 @@ Snapshot read_snapshot_vtp(const std::string& path);
 void check_same_series(const Snapshot& first, const Snapshot& s, const std::string& first_path,
                        const std::string& path);
 void write_pvd(const std::string& path, const std::vector<std::pair<double, std::string>>& time_and_file);
+// A .pvd index's datasets, (timestep, file) in its order (files relative to the index, as
+// written); throws naming the file when it cannot be read or a dataset lacks either.
+std::vector<std::pair<double, std::string>> read_pvd(const std::string& path);
 
 }  // namespace repose

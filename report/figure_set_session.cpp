@@ -39,6 +39,7 @@ RunnerOptions runner_options(const FigureSetSessionOptions& o, const MpiWorld& w
     ro.program = o.program.empty() ? fs::read_symlink("/proc/self/exe").string() : o.program;
     ro.jobs = o.jobs > 0 ? o.jobs : default_jobs(world.local_size);
     ro.checkpoint_every_minutes = o.checkpoint_every_minutes;
+    ro.progress_every_minutes = o.progress_every_minutes;
     ro.retry_failed = o.retry_failed;
     ro.quiet = o.quiet;
     ro.prefix = world.size > 1 ? "[rank " + std::to_string(world.rank) + "] " : "";

@@ -31,6 +31,19 @@ namespace repose {
 
 namespace {
 
+// A scene given as a document, with the overrides applied and checked as a file's would be.
+nlohmann::json scene_document_with(const RunSessionOptions& o) {
+    nlohmann::json document = o.scene_document;
+    const std::string where = o.scene_path.empty() ? "the scene" : o.scene_path;
+    try {
+        for (const auto& change : o.overrides) apply_override(document, change);
+        parse_scene(document);
+    } catch (const ConfigError& e) {
+        throw ConfigError(where + ": " + e.what());
+    }
+    return document;
+}
+
 std::vector<InitialGrain> load_bed(const Scene& scene) {
     Snapshot bed;
     try {
@@ -198,7 +211,8 @@ RunSession::RunSession(const RunSessionOptions& options) : options_(options) {
             engine_->restore(ck.engine);
         }
     } else {
-        document_ = load_scene_document(options.scene_path, options.overrides);
+        document_ = options.scene_document.is_null() ? load_scene_document(options.scene_path, options.overrides)
+                                                     : scene_document_with(options);
         scene_ = parse_scene(document_);
         // Before anything is allocated: a drum of 1e30 m would fill until memory runs out.
         const RunEstimate estimate = estimate_run(scene_);
@@ -529,6 +543,7 @@ RunSessionOutcome RunSession::run() {
     o.all = meters;
     if (o.renderer) o.all.push_back(o.renderer.get());
     if (keep_snapshots) o.all.insert(o.all.begin(), o.writer.get());
+    o.all.insert(o.all.end(), options_.observers.begin(), options_.observers.end());
     if (resumed_ && keep_snapshots) {
         const std::string why = replay_snapshots(o, replay, snapshot_dir);
         if (!why.empty()) {

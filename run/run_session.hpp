@@ -28,6 +28,8 @@ struct RunSessionOptions {
     // A new run of a scene file (with "key.path=JSON value" overrides) into out_dir ...
     std::string scene_path;
     std::vector<std::string> overrides;
+    // ... or of this scene document (not null: scene_path only names it in messages) ...
+    nlohmann::json scene_document;
     std::string out_dir;
     // ... or the run in resume_dir continued from its checkpoint; measure_rev > 0 ends its
     // measurement after that many revolutions (the scene amended, the trajectory the same).
@@ -44,6 +46,9 @@ struct RunSessionOptions {
     std::function<void(const std::string&)> note;
     // Non-zero (a signal number, say): write a checkpoint and stop at the next step boundary.
     const volatile std::sig_atomic_t* stop_request = nullptr;
+    // The caller's own observers (the Python module's, say): after repose's, on every snapshot
+    // of the measure phase this session steps through (a resume does not replay earlier ones).
+    std::vector<SnapshotObserver*> observers;
 };
 
 struct RunSessionOutcome {

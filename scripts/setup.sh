@@ -5,8 +5,9 @@ SUDO=""
 if [ "$(id -u)" != 0 ]; then SUDO=sudo; fi
 PACKAGES=(
   build-essential cmake git pkg-config
-  libeigen3-dev nlohmann-json3-dev catch2 libcli11-dev libspdlog-dev zlib1g-dev
+  libeigen3-dev nlohmann-json3-dev catch2 libcli11-dev zlib1g-dev
   python3 python3-vtk9   # examples/read_snapshots.py (Python VTK reads the snapshots)
+  python3-dev pybind11-dev python3-numpy python3-matplotlib   # `import repose` (python/), examples/paper_point.py
   libvtk9-dev libosmesa6-dev libglew-dev
   mpi-default-dev mpi-default-bin   # OpenMPI: figure sets over ranks (mpirun)
   ffmpeg

@@ -22,6 +22,7 @@ struct CachedSessionOptions {
     std::string cache_dir;  // default OUT/cache
     int jobs = 0;           // runs at once per rank; 0: the CPUs this process may use
     double checkpoint_every_minutes = 2;
+    double progress_every_minutes = 1;  // the running points' progress and the total ETA; 0: off
     bool retry_failed = false;
     bool dry_run = false;
     bool quiet = false;

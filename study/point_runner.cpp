@@ -99,6 +99,10 @@ pid_t start_child(const RunJob& job, const RunnerOptions& o) {
     char minutes[32];
     std::snprintf(minutes, sizeof minutes, "%g", o.checkpoint_every_minutes);
     args.insert(args.end(), {"--threads", "1", "--checkpoint-every-minutes", minutes});
+    if (o.progress_every_minutes > 0) {  // its log's progress lines are what the session reports
+        std::snprintf(minutes, sizeof minutes, "%g", o.progress_every_minutes);
+        args.insert(args.end(), {"--progress-every-minutes", minutes});
+    }
     // Everything the child needs is built before fork: between fork and exec only
     // async-signal-safe calls (the parent may have other threads).
     const std::string log_path = job.dir + "/log.txt";
@@ -196,6 +200,9 @@ struct JobBook {
     std::vector<JobOutcome> out;
     std::vector<bool> pending, awaited;  // awaited: some other job depends on it (a bed)
     std::size_t done = 0;
+    // The runs finished in this session: their estimated cost and their wall time, which
+    // give the pace the session's ETA assumes.
+    double ran_cost = 0, ran_wall_s = 0;
     template <class... Args>
     void say(const char* fmt, Args... args) const {
         if (o.quiet) return;
@@ -270,6 +277,8 @@ void job_finished(JobBook& b, std::size_t k, int code) {
     if ((code == 0 || code == 5) && fs::exists(job.dir + "/result.json")) {
         o.status = JobOutcome::ran;
         ++b.done;
+        b.ran_cost += job.cost_estimate;
+        b.ran_wall_s += o.wall_s;
         b.say("[%zu/%zu] done in %.0f s: %s\n", b.done, b.jobs.size(), o.wall_s, job.label.c_str());
     } else if (g_signal && (code == 130 || code == 143 || code == 128 + SIGTERM || code == 128 + SIGINT)) {
         o.status = JobOutcome::interrupted;
@@ -286,6 +295,76 @@ void job_finished(JobBook& b, std::size_t k, int code) {
               o.message.c_str(), job.dir.c_str());
     }
     close_manifest(job.dir);
+}
+
+// The last progress line a run wrote to its log ("[measure] 1.2 / 3 s simulated (40.0 %), ..."),
+// or "" before its first.
+std::string last_progress(const std::string& log_path) {
+    std::ifstream in(log_path);
+    std::string line, last;
+    while (std::getline(in, line))
+        if (line.rfind("repose: [", 0) == 0) last = line.substr(8);
+    return last;
+}
+
+using Clock = std::chrono::steady_clock;
+
+std::string duration_words(double s) {
+    char buf[32];
+    if (s < 120)
+        std::snprintf(buf, sizeof buf, "%.0f s", s);
+    else if (s < 7200)
+        std::snprintf(buf, sizeof buf, "%.0f min", s / 60);
+    else
+        std::snprintf(buf, sizeof buf, "%.1f h", s / 3600);
+    return buf;
+}
+
+// Each running run's progress, and the session's ETA at the pace of the runs it finished: their
+// estimated cost per wall second, each running run's elapsed time counted as done at that pace.
+void report_progress(const JobBook& b, const std::map<pid_t, Running>& running) {
+    const double pace = b.ran_wall_s > 0 ? b.ran_cost / b.ran_wall_s : 0;  // cost per second per run
+    double left = 0;
+    std::size_t left_runs = 0;
+    for (std::size_t k = 0; k < b.jobs.size(); ++k)
+        if (b.pending[k]) left += b.jobs[k].cost_estimate, ++left_runs;
+    for (const auto& [pid, r] : running) {
+        const double elapsed = std::chrono::duration<double>(Clock::now() - r.start).count();
+        const std::string p = last_progress(b.jobs[r.job].dir + "/log.txt");
+        b.say("running %s: %s (%.0f s so far)\n", b.jobs[r.job].label.c_str(), p.empty() ? "starting" : p.c_str(),
+              elapsed);
+        left += std::max(0.0, b.jobs[r.job].cost_estimate - pace * elapsed);
+        ++left_runs;
+    }
+    const double lanes =
+        double(std::min<std::size_t>(std::size_t(std::max(1, b.o.jobs)), std::max<std::size_t>(1, left_runs)));
+    if (pace > 0)
+        b.say("[%zu/%zu] done; %zu to go, about %s at the pace of this session's finished runs\n", b.done,
+              b.jobs.size(), left_runs, duration_words(left / (pace * lanes)).c_str());
+    else
+        b.say("[%zu/%zu] done; %zu to go (the session's ETA follows the first run it finishes)\n", b.done,
+              b.jobs.size(), left_runs);
+}
+
+// The next child to exit, its pid (-1: a signal came first, when the children are still to
+// be told), reporting the running runs' progress every o.progress_every_minutes meanwhile.
+pid_t wait_for_child(int& status, const JobBook& b, const std::map<pid_t, Running>& running,
+                     Clock::time_point& next_report, bool children_told) {
+    const auto every = std::chrono::duration<double>(60.0 * b.o.progress_every_minutes);
+    for (;;) {
+        const pid_t pid = ::waitpid(-1, &status, b.o.progress_every_minutes > 0 ? WNOHANG : 0);
+        if (pid > 0) return pid;
+        if (pid < 0) {
+            if (errno == EINTR) return -1;
+            throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+        }
+        if (g_signal && !children_told) return -1;
+        if (Clock::now() >= next_report) {
+            report_progress(b, running);
+            next_report = Clock::now() + std::chrono::duration_cast<Clock::duration>(every);
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
 }
 
 }  // namespace
@@ -317,6 +396,8 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
         if (j.depends >= 0) b.awaited[std::size_t(j.depends)] = true;
     std::map<pid_t, Running> running;
     bool told_children = false;
+    Clock::time_point next_report = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                       std::chrono::duration<double>(60.0 * o.progress_every_minutes));
     for (;;) {
         if (g_signal && !told_children) {
             for (auto& [pid, r] : running) ::kill(pid, SIGTERM);
@@ -363,11 +444,8 @@ std::vector<JobOutcome> run_jobs(const std::vector<RunJob>& jobs, const RunnerOp
             break;  // nothing can start (cannot happen: dependencies run first)
         }
         int status = 0;
-        const pid_t pid = ::waitpid(-1, &status, 0);
-        if (pid < 0) {
-            if (errno == EINTR) continue;
-            throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
-        }
+        const pid_t pid = wait_for_child(status, b, running, next_report, told_children);
+        if (pid < 0) continue;  // a signal: the loop tells the children
         auto it = running.find(pid);
         if (it == running.end()) continue;
         const std::size_t k = it->second.job;

@@ -37,6 +37,7 @@ struct RunnerOptions {
     std::string program;  // the repose executable
     int jobs = 1;         // runs at once
     double checkpoint_every_minutes = 2;
+    double progress_every_minutes = 1;  // the running runs' progress and the session's ETA this often; 0: off
     bool retry_failed = false;
     bool quiet = false;
     std::string prefix;                      // for progress lines (the MPI rank)

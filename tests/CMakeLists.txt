@@ -74,3 +74,7 @@ set_tests_properties(smoke_installed_package PROPERTIES LABELS "smoke;examples" 
 # Beds to and from LAMMPS/LIGGGHTS (repose import, repose export).
 add_test(NAME smoke_interop COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/interop.sh $<TARGET_FILE:repose> ${CMAKE_SOURCE_DIR})
 set_tests_properties(smoke_interop PROPERTIES LABELS smoke)
+
+# `import repose` (python/repose_module.cpp) from the build tree, with Debian's Python.
+add_test(NAME smoke_python COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py)
+set_tests_properties(smoke_python PROPERTIES LABELS "smoke;python" ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")

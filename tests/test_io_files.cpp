@@ -446,3 +446,21 @@ TEST_CASE("a LAMMPS text dump is read from its last frame, in the drum's frame i
     spit(path, std::regex_replace(frame1, std::regex("\n3 0.2"), "\n7 0.2"));
     CHECK_THROWS_WITH(read_lammps_grains(path, {}), Catch::Contains("atom id 7 appears twice"));
 }
+
+TEST_CASE("a .pvd index reads back what write_pvd wrote, in any attribute order", "[unit][io]") {
+    const std::string path = temp_path("index.pvd");
+    const std::vector<std::pair<double, std::string>> entries = {{0.1, "snapshots/a.vtp"},
+                                                                 {0.30000000000000004, "b.vtp"}};
+    write_pvd(path, entries);
+    CHECK(read_pvd(path) == entries);
+    spit(path,
+         "<VTKFile type='Collection'><Collection>\n<DataSet part=\"0\" file='x.vtp' timestep=\"2.5\"/>\n"
+         "</Collection></VTKFile>\n");
+    const auto swapped = read_pvd(path);
+    REQUIRE(swapped.size() == 1);
+    CHECK(swapped[0] == std::make_pair(2.5, std::string("x.vtp")));
+    spit(path, "<VTKFile><Collection><DataSet timestep=\"1\"/></Collection></VTKFile>");
+    CHECK_THROWS_WITH(read_pvd(path), Catch::Contains("without timestep or file"));
+    spit(path, "<VTKFile><Collection><DataSet timestep=\"soon\" file=\"a.vtp\"/></Collection></VTKFile>");
+    CHECK_THROWS_WITH(read_pvd(path), Catch::Contains("\"soon\" is not a number"));
+}

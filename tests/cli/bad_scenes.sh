@@ -99,13 +99,27 @@ for cmd in "measure $work/out-axial" "render $work/out-axial --view endcap --out
     echo "FAIL repose $cmd on axial gravity: exit $rc: $(cat "$work/axial.err")"; failures=$((failures+1))
   else echo "ok: repose ${cmd%% *} on a snapshot of axial gravity -> $(cat "$work/axial.err")"; fi
 done
-# The command line: an unknown command, a missing or directory scene path: exit 2, said plainly.
-for args in "foo" "foo --help" "run $work/missing.json --out $work/o2" "run $work --out $work/o3" "render $work --view endcap --index -1 --out $work/x.png"; do
+# The command line: no command, an unknown command or option, a missing or directory scene path: exit 2,
+# said plainly (an unknown option is named, not the word after it taken for a missing file).
+for args in "" "--bogus" "run --bogus x" "figures --bogus=1 x --out y" "foo" "foo --help" "run $work/missing.json --out $work/o2" "run $work --out $work/o3" "render $work --view endcap --index -1 --out $work/x.png"; do
   # shellcheck disable=SC2086
   "$repose" $args >"$work/cli.out" 2>"$work/cli.err"; rc=$?
-  case "$args" in foo*) want="unknown command foo";; *missing*) want="missing.json";; *index*) want="--index";; *) want="directory";; esac
+  case "$args" in "") want="give a command (run, ";; *bogus*) want="unknown option --bogus";; foo*) want="unknown command foo";; *missing*) want="missing.json";; *index*) want="--index";; *) want="directory";; esac
   if [ $rc -ne 2 ] || ! grep -qF -- "$want" "$work/cli.err"; then
     echo "FAIL repose $args: exit $rc: $(cat "$work/cli.err" "$work/cli.out" | head -c 300)"; failures=$((failures+1))
   else echo "ok: repose $args -> $(head -1 "$work/cli.err")"; fi
 done
+# repose check: a scene, a figure set and a calibration checked, nothing run; a bad one exit 2 naming the key.
+root=$(cd "$(dirname "$0")/../.." && pwd)
+for args in "$root/configs/examples/quickstart.json:valid scene" "$root/tests/figures/tiny.json:estimated total" \
+            "$root/configs/calibration/paper_mustard_screen.json:estimated total"; do
+  rc=0; "$repose" check "${args%%:*}" >"$work/check.out" 2>&1 || rc=$?
+  if [ $rc -ne 0 ] || ! grep -qF -- "${args##*:}" "$work/check.out"; then
+    echo "FAIL repose check ${args%%:*}: exit $rc: $(tail -3 "$work/check.out")"; failures=$((failures+1))
+  else echo "ok: repose check $(basename "${args%%:*}") -> $(grep -F -- "${args##*:}" "$work/check.out" | head -1 | cut -c1-100)"; fi
+done
+rc=0; "$repose" check "$root/configs/examples/quickstart.json" --set drum.radius_m=-2 >"$work/check.out" 2>&1 || rc=$?
+if [ $rc -ne 2 ] || ! grep -q "drum.radius_m = -2: expected a number > 0" "$work/check.out"; then
+  echo "FAIL repose check of a bad scene: exit $rc: $(cat "$work/check.out")"; failures=$((failures+1))
+else echo "ok: repose check of a bad scene -> exit 2: $(tail -1 "$work/check.out")"; fi
 [ $failures -eq 0 ] && echo "all passed" || { echo "$failures failed"; exit 1; }

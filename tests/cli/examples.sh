@@ -38,3 +38,10 @@ run_dir="$work/run"
 "$py" "$root/examples/read_snapshots.py" "$run_dir" "$work/4.csv" >"$work/4.out" 2>&1 || fail "example 4: $(tail -5 "$work/4.out")"
 [ "$(($(wc -l < "$work/4.csv") - 1))" = "$(ls "$run_dir"/snapshots/*.vtp | wc -l)" ] || fail "example 4 read $(wc -l < "$work/4.csv") rows"
 echo "ok: example 4: $(head -1 "$work/4.out")"
+
+# Example 5: one paper point from Python (the module in the build tree, Debian's Python).
+PYTHONPATH="$build/python" /usr/bin/python3 "$root/examples/paper_point.py" "$work/point" >"$work/5.out" 2>&1 \
+  || fail "example 5: $(tail -20 "$work/5.out")"
+grep -q "Theta_middle = .* deg at 19.1 rpm" "$work/5.out" || fail "example 5 printed no angle: $(tail -5 "$work/5.out")"
+[ -s "$work/point/paper_point.png" ] || fail "example 5 drew no plot: $(tail -5 "$work/5.out")"
+echo "ok: example 5: $(grep "Theta_middle" "$work/5.out")"

@@ -35,7 +35,12 @@ PY
 }
 
 # ---- 1. End to end.
-"$repose" figures "$tiny" --out "$work/a" 2>"$work/a.err" || fail "first session exited $?: $(cat "$work/a.err")"
+"$repose" figures "$tiny" --out "$work/a" --progress-every-minutes 0.005 2>"$work/a.err" \
+  || fail "first session exited $?: $(cat "$work/a.err")"
+# While points run, the session says how far each is and how long the rest will take.
+grep -Eq "running .*: \[(settle|transient|measure)\] .* simulated" "$work/a.err" \
+  || fail "no running point's progress: $(cat "$work/a.err")"
+grep -Eq "done; [0-9]+ to go, about [0-9.]+ (s|min|h) " "$work/a.err" || fail "no session ETA: $(cat "$work/a.err")"
 for f in report.html report.md values.json figures/theta_omega.png figures/theta_omega.svg figures/theta_d.png \
          figures/theta_d.svg figures/profiles.png figures/images_0_endcap.png figures/images_1_middle.png; do
   [ -s "$work/a/$f" ] || fail "missing $f"
