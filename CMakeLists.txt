@@ -56,9 +56,16 @@ add_library(repose_engine STATIC
   engine/fill.cpp
   engine/engine.cpp engine/force_loop.cpp engine/force_kernel.cpp
   engine/run_phases.cpp)
-target_include_directories(repose_engine PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}> $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/engine>
-                           $<INSTALL_INTERFACE:include/repose> $<INSTALL_INTERFACE:include/repose/engine>)
-target_link_libraries(repose_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+# A program of one's own includes <repose/engine/engine.hpp> (or "engine/engine.hpp"), in this
+# tree as installed: build/include/repose is a link to the source tree, and <repose/version.hpp>
+# is generated. OpenMP is the engine's own detail: consumers link its runtime, not its flags.
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/include)
+file(CREATE_LINK ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/include/repose SYMBOLIC)
+configure_file(cmake/repose_version.hpp.in ${CMAKE_BINARY_DIR}/public/repose/version.hpp @ONLY)
+target_include_directories(repose_engine PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
+                           $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/include> $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/public>
+                           $<INSTALL_INTERFACE:include/repose> $<INSTALL_INTERFACE:include>)
+target_link_libraries(repose_engine PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json PRIVATE OpenMP::OpenMP_CXX)
 # The pair loop's lanes run on the vector unit only if the compiler may compute a lane's
 # arithmetic before knowing it is a contact (no FP traps are enabled anywhere) and sqrt is an
 # instruction (errno is never read). Neither changes a value: results stay bit-identical.
@@ -206,15 +213,22 @@ foreach(lib engine scene analysis io)
   set_target_properties(repose_${lib} PROPERTIES EXPORT_NAME ${lib})
 endforeach()
 include(CMakePackageConfigHelpers)
-install(TARGETS repose_engine repose_scene repose_analysis repose_io EXPORT reposeTargets ARCHIVE DESTINATION lib)
-install(TARGETS repose RUNTIME DESTINATION bin)
+# Two export sets: the engine, scene and analysis need no VTK; io (snapshot files) does, and
+# find_package(repose COMPONENTS engine scene) leaves VTK alone.
+install(TARGETS repose_engine repose_scene repose_analysis repose EXPORT reposeTargets ARCHIVE DESTINATION lib RUNTIME DESTINATION bin)
+install(TARGETS repose_io EXPORT reposeIoTargets ARCHIVE DESTINATION lib)
+set_target_properties(repose PROPERTIES EXPORT_NAME repose)
 install(DIRECTORY engine scene analysis io DESTINATION include/repose FILES_MATCHING PATTERN "*.hpp")
 install(FILES render/render_request.hpp DESTINATION include/repose/render)  # a scene's render requests: plain data
 install(EXPORT reposeTargets NAMESPACE repose:: DESTINATION lib/cmake/repose)
+install(EXPORT reposeIoTargets NAMESPACE repose:: DESTINATION lib/cmake/repose)
+install(FILES ${CMAKE_BINARY_DIR}/public/repose/version.hpp DESTINATION include/repose)
 configure_package_config_file(cmake/reposeConfig.cmake.in ${CMAKE_BINARY_DIR}/reposeConfig.cmake INSTALL_DESTINATION lib/cmake/repose)
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/reposeConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_BINARY_DIR}/reposeConfig.cmake ${CMAKE_BINARY_DIR}/reposeConfigVersion.cmake DESTINATION lib/cmake/repose)
 install(DIRECTORY docs configs examples DESTINATION share/repose)
+# The calibration configs' targets (../../data/paper/*.csv from configs/calibration/).
+install(DIRECTORY data/paper DESTINATION share/repose/data)
 install(FILES LICENSE CITATION.cff DESTINATION share/doc/repose)
 
 if(NOT REPOSE_FUZZ)

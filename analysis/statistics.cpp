@@ -65,4 +65,40 @@ void smooth_neighbours(const std::vector<double>& value, const std::vector<doubl
     }
 }
 
+namespace {
+
+// The regularized upper incomplete gamma function Q(a, x): its series below a + 1, its
+// continued fraction (modified Lentz) above, as Numerical Recipes (2007, section 6.2) gives them.
+double gamma_q(double a, double x) {
+    if (x <= 0) return 1.0;
+    const double log_prefactor = a * std::log(x) - x - std::lgamma(a);
+    if (x < a + 1) {
+        double term = 1.0 / a, sum = term;
+        for (int n = 1; n < 1000 && std::abs(term) > 1e-16 * std::abs(sum); ++n) sum += term *= x / (a + n);
+        return 1.0 - sum * std::exp(log_prefactor);
+    }
+    const double tiny = 1e-300;
+    double b = x + 1 - a, c = 1 / tiny, d = 1 / b, h = d;
+    for (int i = 1; i < 1000; ++i) {
+        const double an = -i * (i - a);
+        b += 2;
+        d = an * d + b;
+        if (std::abs(d) < tiny) d = tiny;
+        c = b + an / c;
+        if (std::abs(c) < tiny) c = tiny;
+        d = 1 / d;
+        const double delta = d * c;
+        h *= delta;
+        if (std::abs(delta - 1) < 1e-16) break;
+    }
+    return std::exp(log_prefactor) * h;
+}
+
+}  // namespace
+
+double chi2_survival(double chi2, int dof) {
+    if (dof < 1 || !std::isfinite(chi2)) return NAN;
+    return gamma_q(0.5 * dof, 0.5 * std::max(chi2, 0.0));
+}
+
 }  // namespace repose

@@ -24,4 +24,8 @@ BlockAverage block_average(const std::vector<double>& samples);
 void smooth_neighbours(const std::vector<double>& value, const std::vector<double>& error,
                        std::vector<double>& smoothed, std::vector<double>& smoothed_error);
 
+// P(X >= chi2) for X chi-square distributed with `dof` degrees of freedom: the chance that a
+// model that describes the points gives a chi-square this large. NaN for dof < 1.
+double chi2_survival(double chi2, int dof);
+
 }  // namespace repose

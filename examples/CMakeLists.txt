@@ -6,7 +6,7 @@ cmake_minimum_required(VERSION 3.18)
 if(NOT TARGET repose::engine)
   project(repose_examples CXX)
   set(CMAKE_CXX_STANDARD 17)
-  find_package(repose REQUIRED)
+  find_package(repose REQUIRED COMPONENTS engine scene analysis)  # no io: no VTK needed
 endif()
 
 # 1. A scene built in code, the engine through its phases, an observer of one's own.

@@ -11,9 +11,10 @@
 #include <fstream>
 #include <iostream>
 
-#include "engine/engine.hpp"
-#include "engine/run_phases.hpp"
-#include "scene/scene_json.hpp"
+#include <repose/engine/engine.hpp>
+#include <repose/engine/run_phases.hpp>
+#include <repose/scene/scene_json.hpp>
+#include <repose/version.hpp>
 
 namespace {
 
@@ -65,7 +66,8 @@ int main(int argc, char** argv) {
     try {
         const repose::Scene scene = repose::parse_scene(doc);
         repose::Engine engine(scene);  // fills the drum; derives k_n, the dashpots and dt
-        std::cerr << "energy_observer: " << engine.size() << " grains, dt = " << engine.dt() << " s\n";
+        std::cerr << "energy_observer (repose " << REPOSE_VERSION_STRING << "): " << engine.size()
+                  << " grains, dt = " << engine.dt() << " s\n";
 
         std::ofstream file;
         if (argc > 1) file.open(argv[1]);

@@ -5,6 +5,7 @@
 #include <set>
 
 #include "analysis/curve_fits.hpp"
+#include "analysis/statistics.hpp"
 #include "figures/figure_plan.hpp"
 #include "results/json_numbers.hpp"
 #include "scene/json_reader.hpp"
@@ -12,21 +13,68 @@
 
 namespace repose {
 
+namespace {
+
+std::string degenerate_why(const std::vector<std::string>& params, const FitResult& f, const Series& in) {
+    char buf[200];
+    if (distinct_x(in) < params.size() + 1) {
+        std::snprintf(buf, sizeof buf, "%zu parameters through %zu distinct x", params.size(), distinct_x(in));
+        return buf;
+    }
+    if (!f.converged || f.value.size() != params.size()) return "it did not converge";
+    for (std::size_t k = 0; k < params.size(); ++k) {
+        const double e = k < f.error.size() ? f.error[k] : NAN;
+        if (!(std::isfinite(e) && e > 0)) return params[k] + " has no error: the points cannot place it";
+        if (std::abs(f.value[k]) > 1e6) {
+            std::snprintf(buf, sizeof buf, "%s = %.3g ran away", params[k].c_str(), f.value[k]);
+            return buf;
+        }
+    }
+    return "";
+}
+
+}  // namespace
+
+std::optional<std::string> add_fit(FigureData& d, nlohmann::json fit, const std::string& what) {
+    const bool degenerate = fit.value("degenerate", false), poor = fit.value("poor_fit", false);
+    const std::string why = fit.value("degenerate_why", std::string());
+    char chi[96] = "";
+    if (poor)
+        std::snprintf(chi, sizeof chi, "chi^2/dof = %.3g on %d dof, p = %.2g", fit["reduced_chi2"].get<double>(),
+                      fit["dof"].get<int>(), fit["p_value"].get<double>());
+    d.fits.push_back(std::move(fit));
+    if (degenerate) {
+        d.notes.push_back(what + " is degenerate (" + why + "): its parameters mean nothing, its curve is not drawn");
+        return std::nullopt;
+    }
+    if (!poor) return std::string();
+    d.notes.push_back(what + " does not describe its points (" + chi + "): drawn, its parameters not a measurement");
+    return std::string(" (poor: ") + chi + ")";
+}
+
 nlohmann::json fit_json(const std::string& name, const std::string& model, const std::vector<std::string>& params,
-                        const FitResult& f, std::size_t points) {
+                        const FitResult& f, const Series& in) {
+    const std::size_t points = in.x.size();
     nlohmann::json p = nlohmann::json::object();
     for (std::size_t k = 0; k < params.size() && k < f.value.size(); ++k)
         p[params[k]] = {{"value", f.value[k]},
                         {"err", k < f.error.size() && std::isfinite(f.error[k]) ? nlohmann::json(f.error[k])
                                                                                 : nlohmann::json(nullptr)}};
-    return {{"name", name},
-            {"model", model},
-            {"params", p},
-            {"converged", f.converged},
-            {"reduced_chi2", std::isfinite(f.reduced_chi2) ? nlohmann::json(f.reduced_chi2) : nlohmann::json(nullptr)},
-            {"dof", f.dof},
-            {"weighted", f.weighted},
-            {"points", points}};
+    nlohmann::json j = {
+        {"name", name},
+        {"model", model},
+        {"params", p},
+        {"converged", f.converged},
+        {"reduced_chi2", std::isfinite(f.reduced_chi2) ? nlohmann::json(f.reduced_chi2) : nlohmann::json(nullptr)},
+        {"dof", f.dof},
+        {"weighted", f.weighted},
+        {"points", points}};
+    const std::string why = degenerate_why(params, f, in);
+    if (!why.empty()) j["degenerate"] = true, j["degenerate_why"] = why;
+    const double p_value = f.weighted ? chi2_survival(f.chi2, f.dof) : NAN;
+    if (std::isfinite(p_value)) j["p_value"] = p_value;
+    if (why.empty() && p_value < 1e-3) j["poor_fit"] = true;
+    return j;
 }
 
 std::size_t distinct_x(const Series& s) {

@@ -3,6 +3,7 @@
 // drawn from it (figure_plot.hpp) and values.json is written from it.
 #pragma once
 #include <array>
+#include <optional>
 #include <set>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -77,9 +78,16 @@ Series fit_input(const FigureSeries& s);
 std::size_t distinct_x(const Series& s);
 // "N speeds" or, with repeats, "N speeds (M points)", for the notes of a fit not made.
 std::string distinct_text(const Series& s, const std::string& what);
-// A fit as values.json and the report hold it.
+// A fit as values.json and the report hold it, checked the same way whatever its model:
+// "degenerate" (with "degenerate_why") when its points cannot hold its parameters: fewer
+// distinct x than parameters plus one, no convergence, a parameter the covariance gives no
+// error (0 or none), or one that ran away (|value| > 1e6); "poor_fit" when a weighted fit's
+// chi-square is beyond what its model allows (p < 0.001: the model does not describe the points).
 nlohmann::json fit_json(const std::string& name, const std::string& model, const std::vector<std::string>& params,
-                        const FitResult& f, std::size_t points);
+                        const FitResult& f, const Series& points);
+// Adds `fit` to the figure; a degenerate fit is noted (`what` names it) and gets no curve
+// (nullopt), a poor one is noted and its curve's label says so (the suffix returned).
+std::optional<std::string> add_fit(FigureData& d, nlohmann::json fit, const std::string& what);
 
 // The numbers of one point's result that the report shows.
 nlohmann::json point_values(const PlannedPoint& point, const PointOutcome& outcome);

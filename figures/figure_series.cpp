@@ -385,10 +385,11 @@ void zeta_trend_fits(const FigureInput&, FigureData& d, const std::vector<Figure
         nlohmann::json j = fit_json("trend",
                                     "zeta/R = c + s log10(" + xname + " / " + fmt(centre) + " " + unit + ") (" +
                                         fmt(centre) + " " + unit + ": the points' geometric mean)",
-                                    {"c", "s_per_decade"}, trend, in.x.size());
+                                    {"c", "s_per_decade"}, trend, in);
         j["x0"] = centre;
-        d.fits.push_back(j);
-        d.fits.push_back(fit_json("one level", "zeta/R = c (the weighted mean)", {"c"}, level, in.x.size()));
+        const auto label = add_fit(d, j, "the trend fit of zeta/R");
+        d.fits.push_back(fit_json("one level", "zeta/R = c (the weighted mean)", {"c"}, level, in));
+        if (!label) continue;
         const double s_err = trend.error.size() == 2 ? trend.error[1] : NAN;
         const double pull = s_err > 0 ? trend.value[1] / s_err : NAN;
         d.notes.push_back("zeta/R changes by " + fmt(trend.value[1], 2) + " +- " + fmt(s_err, 2) + " per decade of " +
@@ -396,7 +397,7 @@ void zeta_trend_fits(const FigureInput&, FigureData& d, const std::vector<Figure
                           fmt(level.value[0]) + ", has chi^2 " + fmt(level.chi2) + " over " +
                           std::to_string(level.dof) + " degrees of freedom");
         d.series.push_back(curve(
-            "fit: c + s log10(" + xname + " / " + fmt(centre) + ")", "fit", x0, x1, kTheory,
+            "fit: c + s log10(" + xname + " / " + fmt(centre) + ")" + *label, "fit", x0, x1, kTheory,
             [&](double x) { return log_trend_model(x, trend.value, centre); }, d.x_log));
     }
 }

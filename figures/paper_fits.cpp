@@ -90,15 +90,13 @@ void add_rajchenbach_free(FigureData& d, const std::string& series, const Series
     }
     const FitResult fr = fit_rajchenbach_free(in);
     if (fr.value.size() != 3) return;
-    d.fits.push_back(fit_json(kRajchenbachFree,
-                              "Theta = Theta_c + a Omega^(1/m), Theta_c fitted, weighted by the errors (all speeds)",
-                              {"Theta_c_deg", "a_deg", "m"}, fr, in.x.size()));
+    nlohmann::json fit = fit_json(
+        kRajchenbachFree, "Theta = Theta_c + a Omega^(1/m), Theta_c fitted, weighted by the errors (all speeds)",
+        {"Theta_c_deg", "a_deg", "m"}, fr, in);
+    // Beyond the checks every fit has: a threshold or an exponent its points do not place.
     const std::string why = rajchenbach_free_degenerate(fr, in);
-    if (!why.empty()) {
-        d.fits.back()["degenerate"] = true;
-        d.notes.push_back("Rajchenbach fit of \"" + series + "\" with Theta_c free is degenerate (" + why +
-                          "): the points do not hold three parameters; its values mean nothing");
-    }
+    if (!fit.value("degenerate", false) && !why.empty()) fit["degenerate"] = true, fit["degenerate_why"] = why;
+    add_fit(d, fit, "Rajchenbach fit of \"" + series + "\" with Theta_c free");
 }
 
 }  // namespace
@@ -118,10 +116,12 @@ void add_rajchenbach_fits(FigureData& d, const std::vector<FigureSeries>& measur
         } else {
             const FitResult fr = fit_rajchenbach(above, kPaperRajchenbachThetaC);
             if (fr.value.size() == 2)
-                d.fits.push_back(fit_json("Rajchenbach, end caps",
-                                          "Theta - Theta_c = a Omega^(1/m), Theta_c = 34.1 deg fixed, unweighted "
-                                          "(the paper's way)",
-                                          {"a_deg", "m"}, fr, above.x.size()));
+                add_fit(
+                    d,
+                    fit_json("Rajchenbach, end caps",
+                             "Theta - Theta_c = a Omega^(1/m), Theta_c = 34.1 deg fixed, unweighted (the paper's way)",
+                             {"a_deg", "m"}, fr, above),
+                    "Rajchenbach fit of \"" + s.name + "\" (Theta_c fixed)");
         }
         add_rajchenbach_free(d, s.name, in);
     }

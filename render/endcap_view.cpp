@@ -30,7 +30,7 @@ Image render_endcap(OffscreenCanvas& canvas, const FrameInput& input, const View
     auto lut = ramp_lookup_table(0, st.speed_max_m_s);
     if (!members.empty()) renderer->AddActor(grains_actor(s, members, speed, lut, {}));
     char label[96], depth[64];
-    std::snprintf(label, sizeof label, "Theta end cap = %.1f deg", input.line.theta_deg);
+    std::snprintf(label, sizeof label, "Theta end cap = %.1f deg (this snapshot)", input.line.theta_deg);
     std::snprintf(depth, sizeof depth, "   cap z = 0, depth %.3g mm", 1e3 * st.endcap_depth_m);
     add_cross_section_overlay(
         renderer, s, lut,

@@ -54,7 +54,7 @@ Image render_middle(OffscreenCanvas& canvas, const FrameInput& input, const View
     renderer->AddActor(actor);
 
     char label[96], slab[80];
-    std::snprintf(label, sizeof label, "Theta middle = %.1f deg", input.line.theta_deg);
+    std::snprintf(label, sizeof label, "Theta middle = %.1f deg (this snapshot)", input.line.theta_deg);
     std::snprintf(slab, sizeof slab, "   slice z = L/2, %.3g mm thick", 1e3 * st.middle_thickness_m);
     add_cross_section_overlay(
         renderer, s, lut,

@@ -98,6 +98,8 @@ std::string fit_params_text(const nlohmann::json& fit) {
         const double e = it.value()["err"].is_number() ? it.value()["err"].get<double>() : NAN;
         s += (s.empty() ? "" : ", ") + it.key() + " = " + measured_text(v, e);
     }
+    if (fit.value("poor_fit", false))
+        s += " (poor: the model does not describe the points, p = " + fmt(fit.value("p_value", NAN), "%.2g") + ")";
     return s;
 }
 

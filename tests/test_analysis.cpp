@@ -167,3 +167,15 @@ TEST_CASE("the paper's quadratic and arctan fits", "[unit]") {
     CHECK(centrifugal_omega_c(0.45, 0.035, 27.0) ==
           Approx(std::sqrt(std::sqrt(2) * 0.45 / (0.035 * std::sin(27 * M_PI / 180)))));
 }
+
+TEST_CASE("chi2_survival matches the chi-square table", "[unit]") {
+    // 95th percentiles (the table's 0.05 column) and the mean of 1 dof.
+    CHECK(chi2_survival(3.841459, 1) == Approx(0.05).epsilon(1e-5));
+    CHECK(chi2_survival(5.991465, 2) == Approx(0.05).epsilon(1e-5));
+    CHECK(chi2_survival(18.307038, 10) == Approx(0.05).epsilon(1e-5));
+    CHECK(chi2_survival(124.342113, 100) == Approx(0.05).epsilon(1e-5));
+    CHECK(chi2_survival(2.0, 2) == Approx(std::exp(-1.0)).epsilon(1e-12));  // 2 dof: exp(-chi2/2)
+    CHECK(chi2_survival(0.0, 3) == 1.0);
+    CHECK(chi2_survival(23.5, 1) == Approx(1.25e-6).epsilon(0.02));
+    CHECK(std::isnan(chi2_survival(1.0, 0)));
+}

@@ -1560,3 +1560,44 @@ TEST_CASE("figure data: zeta/R against Omega and g, a level and its change per d
     CHECK(gc["params"][1]["paper"].get<double>() == Approx(slope).margin(1e-6));
     CHECK(gc["params"][1]["difference"].get<double>() == Approx(-slope).margin(1e-6));
 }
+
+TEST_CASE("every fit is checked for degeneracy the same way, whatever its model", "[unit][figures]") {
+    Series in;
+    in.x = {1, 2, 3, 4};
+    in.y = {1.0, 2.1, 2.9, 4.2};
+    in.err = {0.1, 0.1, 0.1, 0.1};
+    FitResult ok;
+    ok.value = {0.1, 1.0}, ok.error = {0.05, 0.02}, ok.converged = true, ok.weighted = true, ok.dof = 2, ok.chi2 = 2.5;
+    ok.reduced_chi2 = 1.25;
+    const auto plain = fit_json("line", "y = a + b x", {"a", "b"}, ok, in);
+    CHECK_FALSE(plain.value("degenerate", false));
+    CHECK_FALSE(plain.value("poor_fit", false));
+    CHECK(plain["p_value"].get<double>() == Approx(std::exp(-1.25)).epsilon(1e-9));
+    // Three parameters through 3 distinct x; an error of 0 (Rajchenbach's m = 1.27e8 +- 0.0);
+    // a runaway value.
+    Series three = in;
+    three.x = {1, 2, 3, 3};
+    FitResult three_params = ok;
+    three_params.value = {0.1, 1.0, 0.5}, three_params.error = {0.1, 0.1, 0.1};
+    CHECK(fit_json("q", "", {"a", "b", "c"}, three_params, three)["degenerate_why"] ==
+          "3 parameters through 3 distinct x");
+    FitResult no_error = ok;
+    no_error.value = {1.0, 126784501.8}, no_error.error = {0.3, 0.0};
+    CHECK(fit_json("r", "", {"a", "m"}, no_error, in)["degenerate_why"] ==
+          "m has no error: the points cannot place it");
+    FitResult runaway = ok;
+    runaway.value = {3e7, 1.0};
+    CHECK(fit_json("r", "", {"a", "b"}, runaway, in)["degenerate_why"] == "a = 3e+07 ran away");
+    // A degenerate fit gets no curve and a note; a poor one (chi^2/dof 23.5 on 1 dof) is drawn,
+    // labelled and noted.
+    FigureData d;
+    CHECK_FALSE(add_fit(d, fit_json("r", "", {"a", "m"}, no_error, in), "the test fit").has_value());
+    REQUIRE(d.notes.size() == 1);
+    CHECK_THAT(d.notes[0], Contains("the test fit is degenerate (m has no error"));
+    FitResult poor = ok;
+    poor.dof = 1, poor.chi2 = 23.5, poor.reduced_chi2 = 23.5;
+    const auto label = add_fit(d, fit_json("q", "", {"a", "b"}, poor, in), "the poor fit");
+    REQUIRE(label.has_value());
+    CHECK_THAT(*label, Contains("poor: chi^2/dof = 23.5 on 1 dof, p = 1.2e-06"));
+    CHECK(d.fits.back().value("poor_fit", false));
+}

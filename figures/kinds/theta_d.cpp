@@ -21,20 +21,18 @@ void fits(const FigureInput&, FigureData& d, const std::vector<FigureSeries>& me
         const FitResult fr = fit_arctan(in);
         if (fr.value.size() != 3) continue;
         const std::string where = s.name.substr(s.name.find(':') + 2);
-        d.fits.push_back(fit_json("arctan, " + where, "Theta = a + b atan(d / d0) (d in mm)",
-                                  {"a_deg", "b_deg", "d0_mm"}, fr, in.x.size()));
-        // An arctan whose knee lies far outside the data is a straight line in disguise: its
-        // parameters trade off against each other and mean nothing.
+        nlohmann::json fit =
+            fit_json("arctan, " + where, "Theta = a + b atan(d / d0) (d in mm)", {"a_deg", "b_deg", "d0_mm"}, fr, in);
+        // Beyond the checks every fit has: an arctan whose knee lies far outside the data is a
+        // straight line in disguise, its parameters trading off against each other.
         const double d0 = std::abs(fr.value[2]);
-        if (!(d0 >= in.x.front() / 3 && d0 <= 3 * in.x.back())) {
-            d.fits.back()["degenerate"] = true;
-            d.notes.push_back("arctan fit of \"" + s.name + "\" is degenerate (d0 = " + fmt(fr.value[2]) +
-                              " mm, outside " + fmt(in.x.front() / 3) + "-" + fmt(3 * in.x.back()) +
-                              " mm): the points show no saturation in d; its parameters mean nothing, its curve is "
-                              "not drawn");
-            continue;
-        }
-        d.series.push_back(curve("fit: a + b atan(d/d0), " + where, "fit", x0, x1, lighter(s.colour),
+        if (!fit.value("degenerate", false) && !(d0 >= in.x.front() / 3 && d0 <= 3 * in.x.back()))
+            fit["degenerate"] = true, fit["degenerate_why"] = "d0 = " + fmt(fr.value[2]) + " mm, outside " +
+                                                              fmt(in.x.front() / 3) + "-" + fmt(3 * in.x.back()) +
+                                                              " mm: the points show no saturation in d";
+        const auto label = add_fit(d, fit, "arctan fit of \"" + s.name + "\"");
+        if (!label) continue;
+        d.series.push_back(curve("fit: a + b atan(d/d0), " + where + *label, "fit", x0, x1, lighter(s.colour),
                                  [&](double x) { return arctan_model(x, fr.value); }));
     }
 }

@@ -25,9 +25,12 @@ void fits(const FigureInput& in, FigureData& d, const std::vector<FigureSeries>&
         const FitResult fr = fit_quadratic(points);
         if (!fr.converged && fr.value.empty()) continue;
         const std::string where = s.name.substr(s.name.find(':') + 2);
-        d.fits.push_back(fit_json("quadratic, " + where, "Theta = Theta_c + alpha Omega^2 (Omega in rpm)",
-                                  {"Theta_c_deg", "alpha_deg_per_rpm2"}, fr, points.x.size()));
-        d.series.push_back(curve("fit: Theta_c + alpha Omega^2, " + where, "fit", x0, x1, lighter(s.colour),
+        const auto label = add_fit(d,
+                                   fit_json("quadratic, " + where, "Theta = Theta_c + alpha Omega^2 (Omega in rpm)",
+                                            {"Theta_c_deg", "alpha_deg_per_rpm2"}, fr, points),
+                                   "quadratic fit of \"" + s.name + "\"");
+        if (!label) continue;
+        d.series.push_back(curve("fit: Theta_c + alpha Omega^2, " + where + *label, "fit", x0, x1, lighter(s.colour),
                                  [&](double x) { return quadratic_model(x, fr.value); }));
     }
     std::set<double> radii;

@@ -27,12 +27,14 @@ void fits(const FigureInput&, FigureData& d, const std::vector<FigureSeries>& me
     }
     const FitResult fr = fit_zeta_piecewise(in);
     if (fr.value.size() != 3) return;
-    d.fits.push_back(fit_json("piecewise", "zeta/R = alpha + beta max(0, d/R - d_c/R)", {"alpha", "beta", "dc_over_R"},
-                              fr, in.x.size()));
+    const auto label = add_fit(
+        d, fit_json("piecewise", "zeta/R = alpha + beta max(0, d/R - d_c/R)", {"alpha", "beta", "dc_over_R"}, fr, in),
+        "the piecewise fit");
+    if (!label) return;
     if (fr.value[2] < in.x.front() || fr.value[2] > in.x.back())
         d.notes.push_back("the piecewise fit's d_c/R = " + fmt(fr.value[2]) + " lies outside the points' d/R (" +
                           fmt(in.x.front()) + "-" + fmt(in.x.back()) + "): the data do not locate the kink");
-    d.series.push_back(curve("fit: alpha + beta max(0, d/R - d_c/R)", "fit", x0, x1, kTheory,
+    d.series.push_back(curve("fit: alpha + beta max(0, d/R - d_c/R)" + *label, "fit", x0, x1, kTheory,
                              [&](double x) { return zeta_piecewise_model(x, fr.value); }));
 }
 
