@@ -22,7 +22,7 @@ find_package(ZLIB REQUIRED)  # checkpoint checksums (CRC-32)
 find_package(OpenMP REQUIRED)
 find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel CommonMisc IOXML IOImage
   RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation
-  ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2 IOExport IOExportGL2PS)
+  ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2 IOExport IOExportGL2PS IOExportPDF)
 find_package(GLEW REQUIRED)
 find_package(MPI REQUIRED COMPONENTS C)
 find_library(OSMESA_LIBRARY OSMesa REQUIRED)
@@ -107,7 +107,7 @@ add_library(repose_render STATIC
 target_include_directories(repose_render PUBLIC ${CMAKE_SOURCE_DIR} ${OSMESA_INCLUDE_DIR})
 target_link_libraries(repose_render PUBLIC ${OSMESA_LIBRARY} repose_io repose_analysis
   VTK::RenderingCore VTK::RenderingOpenGL2 VTK::RenderingFreeType VTK::RenderingAnnotation VTK::IOImage
-  VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContext2D VTK::RenderingContextOpenGL2 VTK::IOExport
+  VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContext2D VTK::RenderingContextOpenGL2 VTK::IOExport VTK::IOExportPDF
   GLEW::GLEW ${CMAKE_DL_LIBS})
 # report: figure sets (sweeps, cached runs, MPI), their figures and the report.
 # The paper's digitized data is built in, so a report needs no data files at run time.

@@ -283,7 +283,8 @@ nlohmann::json write_calibration_report(const CalibrationReportInput& in, const 
     std::vector<std::pair<std::string, std::string>> charts;  // (id, caption)
     OffscreenCanvas canvas(in.chart_width_px, in.chart_height_px);
     auto draw = [&](const ChartSpec& c, const std::string& id, const std::string& caption) {
-        write_png(render_chart(canvas, c, dir + "/figures/" + id + ".svg"), dir + "/figures/" + id + ".png");
+        write_png(render_chart(canvas, c, dir + "/figures/" + id + ".svg", dir + "/figures/" + id + ".pdf"),
+                  dir + "/figures/" + id + ".png");
         charts.emplace_back(id, caption);
     };
     if (s.screened()) {
@@ -556,7 +557,7 @@ nlohmann::json write_calibration_report(const CalibrationReportInput& in, const 
     }
     auto& figures = doc.section("Figures");
     for (const auto& [id, caption] : charts)
-        figures.figure(caption, "figures/" + id + ".png", "figures/" + id + ".svg");
+        figures.figure(caption, "figures/" + id + ".png", "figures/" + id + ".svg", "figures/" + id + ".pdf");
     auto& evals = doc.section("Evaluations");
     {
         DocTable t{{"#", "stage"}, {}};

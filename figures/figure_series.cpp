@@ -17,6 +17,7 @@
 namespace repose {
 
 Colour lighter(Colour c) { return {0.5 + 0.5 * c[0], 0.5 + 0.5 * c[1], 0.5 + 0.5 * c[2]}; }
+Colour darker(Colour c) { return {0.6 * c[0], 0.6 * c[1], 0.6 * c[2]}; }
 
 namespace {
 
@@ -81,15 +82,16 @@ constexpr double kCompareRelativeX = 0.01;
 // point: the difference, in sigma of both errors combined (the paper's where it gives one),
 // and chi^2 over the compared points. pairs: simulated series name -> paper series names.
 void compare_with_paper(FigureData& d, const std::vector<std::pair<std::string, std::string>>& pairs) {
-    auto find = [&](const std::string& name) -> const FigureSeries* {
-        for (const auto& s : d.series)
+    auto find = [&](const std::string& name) -> FigureSeries* {
+        for (auto& s : d.series)
             if (s.name == name) return &s;
         return nullptr;
     };
     for (const auto& [sim_name, paper_name] : pairs) {
         const FigureSeries* sim = find(sim_name);
-        const FigureSeries* paper = find(paper_name);
+        FigureSeries* paper = find(paper_name);
         if (!sim || !paper || paper->line) continue;
+        paper->colour = darker(sim->colour);
         nlohmann::json rows = nlohmann::json::array();
         double chi2 = 0;
         std::size_t n = 0;

@@ -22,6 +22,9 @@ inline constexpr Colour kPaper[] = {{0.45, 0.45, 0.45}, {0.65, 0.55, 0.40}, {0.3
 inline constexpr Colour kTheory{0.1, 0.1, 0.1};
 
 Colour lighter(Colour c);
+// The paper's series of the quantity a simulated series shows: its colour, darker (the
+// paper's markers tell them apart), so a reader pairs them at a glance and in grey print.
+Colour darker(Colour c);
 std::string fmt(double v, int digits = 3);
 
 // f(x) sampled over [x0, x1] (log_spaced: evenly in log x, for a logarithmic axis).

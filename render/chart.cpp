@@ -48,6 +48,35 @@ void style_text(vtkTextProperty* t, int px) {
 
 unsigned char byte(double v) { return static_cast<unsigned char>(std::lround(255 * std::clamp(v, 0.0, 1.0))); }
 
+// Error bars end in caps 1.6 % of the x span wide (of the span's decades on a log axis).
+struct ErrorCaps {
+    bool log = false;
+    double half_width = 0, factor = 1;
+    explicit ErrorCaps(const ChartSpec& spec) : log(spec.x_log) {
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (const ChartSeries& ser : spec.series)
+            for (double v : ser.x)
+                if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+        half_width = hi > lo ? 0.008 * (hi - lo) : 0.008 * std::max(std::abs(hi), 1.0);
+        factor = log && lo > 0 && hi > lo ? std::pow(10.0, 0.008 * std::log10(hi / lo)) : 1.02;
+    }
+    std::pair<double, double> ends(double x) const {
+        return log ? std::make_pair(x / factor, x * factor) : std::make_pair(x - half_width, x + half_width);
+    }
+};
+
+// A series' error bars: a segment and two caps for each point (bx, by hold segments' ends).
+void add_error_bars(vtkChartXY* chart, const ChartSeries& ser, const std::vector<double>& bx,
+                    const std::vector<double>& by) {
+    vtkPlotLine* bars = vtkPlotLine::SafeDownCast(chart->AddPlot(vtkChart::LINE));
+    bars->SetInputData(table_of(bx, by), 0, 1);
+    bars->PolyLineOff();  // pairs of points: one segment each
+    bars->SetColor(byte(ser.colour[0]), byte(ser.colour[1]), byte(ser.colour[2]), 255);
+    bars->SetWidth(float(std::max(1.0, ser.width_px * 0.6)));
+    bars->SetLegendVisibility(false);
+    bars->SetMarkerStyle(vtkPlotPoints::NONE);
+}
+
 }  // namespace
 
 void draw_chart(vtkRenderer* renderer, const ChartSpec& spec, int width_px, int height_px, int font_px,
@@ -70,6 +99,7 @@ void draw_chart(vtkRenderer* renderer, const ChartSpec& spec, int width_px, int 
     }
     double y_lo = std::numeric_limits<double>::infinity(), y_hi = -y_lo;
     double x_lo = y_lo, x_hi = -y_lo;
+    const ErrorCaps caps(spec);
     for (const ChartSeries& ser : spec.series) {
         std::vector<double> x, y, bx, by;
         for (std::size_t k = 0; k < ser.x.size(); ++k) {
@@ -80,20 +110,14 @@ void draw_chart(vtkRenderer* renderer, const ChartSpec& spec, int width_px, int 
             x_lo = std::min(x_lo, ser.x[k]), x_hi = std::max(x_hi, ser.x[k]);
             y_lo = std::min(y_lo, ser.y[k] - e), y_hi = std::max(y_hi, ser.y[k] + e);
             if (e > 0) {
-                bx.insert(bx.end(), {ser.x[k], ser.x[k]});
-                by.insert(by.end(), {ser.y[k] - e, ser.y[k] + e});
+                const auto [left, right] = caps.ends(ser.x[k]);
+                bx.insert(bx.end(), {ser.x[k], ser.x[k], left, right, left, right});
+                by.insert(by.end(),
+                          {ser.y[k] - e, ser.y[k] + e, ser.y[k] - e, ser.y[k] - e, ser.y[k] + e, ser.y[k] + e});
             }
         }
         if (x.empty()) continue;
-        if (!bx.empty()) {
-            vtkPlotLine* bars = vtkPlotLine::SafeDownCast(chart->AddPlot(vtkChart::LINE));
-            bars->SetInputData(table_of(bx, by), 0, 1);
-            bars->PolyLineOff();  // pairs of points: one segment each
-            bars->SetColor(byte(ser.colour[0]), byte(ser.colour[1]), byte(ser.colour[2]), 255);
-            bars->SetWidth(float(std::max(1.0, ser.width_px * 0.6)));
-            bars->SetLegendVisibility(false);
-            bars->SetMarkerStyle(vtkPlotPoints::NONE);
-        }
+        if (!bx.empty()) add_error_bars(chart.Get(), ser, bx, by);
         vtkPlot* plot = chart->AddPlot(ser.line ? vtkChart::LINE : vtkChart::POINTS);
         plot->SetInputData(table_of(x, y), 0, 1);
         plot->SetColor(byte(ser.colour[0]), byte(ser.colour[1]), byte(ser.colour[2]), 255);

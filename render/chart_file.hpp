@@ -12,6 +12,7 @@ class OffscreenCanvas;
 
 // Draws `spec` on the canvas (its size) and returns the pixels; with svg_path, also writes
 // the same drawing as SVG there (atomic: a temporary, then a rename).
-Image render_chart(OffscreenCanvas& canvas, const ChartSpec& spec, const std::string& svg_path = "");
+Image render_chart(OffscreenCanvas& canvas, const ChartSpec& spec, const std::string& svg_path = "",
+                   const std::string& pdf_path = "");
 
 }  // namespace repose

@@ -74,8 +74,9 @@ int fit_legend(ChartSpec& spec, int height_px) {
 std::vector<std::string> write_figure_files(const FigureData& f, int width_px, int height_px, const std::string& dir) {
     ChartSpec spec = figure_chart(f);
     OffscreenCanvas canvas(width_px, fit_legend(spec, height_px));
-    write_png(render_chart(canvas, spec, dir + "/" + f.id + ".svg"), dir + "/" + f.id + ".png");
-    return {f.id + ".png", f.id + ".svg"};
+    write_png(render_chart(canvas, spec, dir + "/" + f.id + ".svg", dir + "/" + f.id + ".pdf"),
+              dir + "/" + f.id + ".png");
+    return {f.id + ".png", f.id + ".svg", f.id + ".pdf"};
 }
 
 }  // namespace repose

@@ -99,12 +99,13 @@ DocSection& DocSection::table(DocTable t) {
     blocks.push_back(std::move(b));
     return *this;
 }
-DocSection& DocSection::figure(std::string caption, std::string png, std::string svg) {
+DocSection& DocSection::figure(std::string caption, std::string png, std::string svg, std::string pdf) {
     DocBlock b;
     b.kind = DocBlock::figure;
     b.text = std::move(caption);
     b.image = std::move(png);
     b.vector_image = std::move(svg);
+    b.print_image = std::move(pdf);
     blocks.push_back(std::move(b));
     return *this;
 }
@@ -151,7 +152,9 @@ std::string to_markdown(const ReportDocument& doc) {
                     break;
                 case DocBlock::figure:
                     m << "![" << markdown_cell(b.text) << "](" << b.image << ")  \n" << b.text;
-                    if (!b.vector_image.empty()) m << " (vector: [" << b.vector_image << "](" << b.vector_image << "))";
+                    if (!b.vector_image.empty()) m << " (vector: [" << b.vector_image << "](" << b.vector_image << ")";
+                    if (!b.print_image.empty()) m << ", for print: [" << b.print_image << "](" << b.print_image << ")";
+                    if (!b.vector_image.empty()) m << ")";
                     m << "\n\n";
                     break;
             }
@@ -200,7 +203,9 @@ std::string to_html(const ReportDocument& doc) {
                 case DocBlock::figure:
                     h << "<figure><img src=\"" << html_escape(b.image) << "\" alt=\"" << html_escape(b.text)
                       << "\"><figcaption>" << html_escape(b.text);
-                    if (!b.vector_image.empty()) h << " (<a href=\"" << html_escape(b.vector_image) << "\">vector</a>)";
+                    if (!b.vector_image.empty()) h << " (<a href=\"" << html_escape(b.vector_image) << "\">vector</a>";
+                    if (!b.print_image.empty()) h << ", <a href=\"" << html_escape(b.print_image) << "\">PDF</a>";
+                    if (!b.vector_image.empty()) h << ")";
                     h << "</figcaption></figure>\n";
                     break;
             }

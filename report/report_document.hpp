@@ -16,12 +16,12 @@ struct DocTable {
 
 struct DocBlock {
     enum Kind { paragraph, bullets, table, figure, code } kind = paragraph;
-    std::string text;                 // paragraph; figure: caption; code: its summary line
-    std::vector<std::string> items;   // bullets
-    DocTable rows;                    // table
-    std::string image, vector_image;  // figure: paths relative to the report
-    std::string code_text, language;  // code: the text, shown as is (HTML: folded under its summary)
-    bool alert = false;               // paragraph, bullets: what the reader must not miss (a failure, a warning)
+    std::string text;                              // paragraph; figure: caption; code: its summary line
+    std::vector<std::string> items;                // bullets
+    DocTable rows;                                 // table
+    std::string image, vector_image, print_image;  // figure: PNG, SVG and PDF, paths relative to the report
+    std::string code_text, language;               // code: the text, shown as is (HTML: folded under its summary)
+    bool alert = false;  // paragraph, bullets: what the reader must not miss (a failure, a warning)
 };
 
 struct DocSection {
@@ -32,7 +32,7 @@ struct DocSection {
     DocSection& paragraph(std::string text, bool alert = false);
     DocSection& bullets(std::vector<std::string> items, bool alert = false);
     DocSection& table(DocTable t);
-    DocSection& figure(std::string caption, std::string png, std::string svg = "");
+    DocSection& figure(std::string caption, std::string png, std::string svg = "", std::string pdf = "");
     DocSection& code_block(std::string summary, std::string code, std::string language = "");
 };
 

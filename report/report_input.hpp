@@ -15,7 +15,7 @@
 namespace repose {
 
 struct FigureFiles {
-    std::vector<std::string> charts;                          // relative to DIR: figures/ID.png, figures/ID.svg
+    std::vector<std::string> charts;  // relative to DIR: figures/ID.png, figures/ID.svg, figures/ID.pdf
     std::vector<std::pair<std::string, std::string>> images;  // (caption, figures/...png)
 };
 

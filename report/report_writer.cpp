@@ -410,7 +410,9 @@ void write_report(const ReportInput& in, const std::string& dir) {
         const FigureData& f = in.figures[k];
         DocSection& s = doc.subsection(f.title + " (" + f.id + ")", f.id);
         if (f.empty) s.paragraph("No simulated data in this figure.", true);
-        if (!in.files[k].charts.empty()) s.figure(f.title, in.files[k].charts[0], in.files[k].charts[1]);
+        if (!in.files[k].charts.empty())
+            s.figure(f.title, in.files[k].charts[0], in.files[k].charts[1],
+                     in.files[k].charts.size() > 2 ? in.files[k].charts[2] : "");
         for (const auto& im : in.files[k].images) s.figure(im.first, im.second);
         s.bullets(f.notes, true);
         if (!f.fits.empty()) {

@@ -528,15 +528,12 @@ RunSessionOutcome RunSession::run() {
     // the meters of a checkpoint written before checkpoints carried them.
     std::vector<SnapshotObserver*> replay;
     if (resumed_ && an.enabled) {
-        if (!legacy_replay) {
-            const std::string why = restore_meters(o, saved);
-            if (!why.empty()) {
-                outcome.status = RunSessionOutcome::bad_checkpoint;
-                outcome.message = why;
-                return outcome;
-            }
-        } else {
-            replay = meters;
+        if (legacy_replay) replay = meters;
+        const std::string why = legacy_replay ? std::string() : restore_meters(o, saved);
+        if (!why.empty()) {
+            outcome.status = RunSessionOutcome::bad_checkpoint;
+            outcome.message = why;
+            return outcome;
         }
     }
     if (o.renderer) replay.push_back(o.renderer.get());

@@ -69,6 +69,9 @@ grep -q '<img src="figures/theta_omega.png"' "$work/a/report.html" || fail "repo
 grep -q 'Resolved scenes' "$work/a/report.md" || fail "report.md has no scenes"
 python3 -c "import sys, xml.dom.minidom as m; d = m.parse(sys.argv[1]); assert len(d.getElementsByTagName('path')) > 10" \
   "$work/a/figures/theta_omega.svg" || fail "the SVG is not a drawing"
+# The PDF for print keeps its text as text (a font, the axis title as a string).
+head -c 8 "$work/a/figures/theta_omega.pdf" | grep -q "%PDF" && grep -aq "/BaseFont" "$work/a/figures/theta_omega.pdf" \
+  || fail "figures/theta_omega.pdf is not a PDF with text"
 echo "ok: end to end"
 
 # ---- 2. Again: everything from the cache, the same values.
