@@ -93,7 +93,7 @@ target_include_directories(repose_analysis PUBLIC $<BUILD_INTERFACE:${CMAKE_SOUR
 target_link_libraries(repose_analysis PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 
 # io: snapshot files (VTK XML), atomic writes.
-add_library(repose_io STATIC io/atomic_file.cpp io/snapshot_vtp.cpp io/lammps_files.cpp io/snapshot_writer.cpp io/run_directory.cpp io/checkpoint.cpp io/out_dir_guard.cpp
+add_library(repose_io STATIC io/atomic_file.cpp io/snapshot_vtp.cpp io/lammps_files.cpp io/drum_geometry.cpp io/snapshot_writer.cpp io/run_directory.cpp io/checkpoint.cpp io/out_dir_guard.cpp
   io/run_manifest.cpp io/dir_lock.cpp)
 target_include_directories(repose_io PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}> $<INSTALL_INTERFACE:include/repose>)
 target_link_libraries(repose_io PUBLIC repose_scene repose_engine ZLIB::ZLIB VTK::CommonCore VTK::CommonDataModel VTK::CommonMisc VTK::IOXML)

@@ -37,7 +37,8 @@ const char* kOwnedDirs[] = {"snapshots", "renders", "windows", "checkpoint"};
 bool where_a_run_writes(const std::string& rel) {
     const fs::path p(rel);
     const std::string first = p.begin()->string();
-    if (rel == "result.json" || rel == "snapshots.pvd" || rel == "settled_bed.vtp" || rel == "theta_profile.csv")
+    if (rel == "result.json" || rel == "snapshots.pvd" || rel == "settled_bed.vtp" || rel == "theta_profile.csv" ||
+        rel == "drum.vtp")
         return true;
     if (first == "snapshots") return snapshot_index(p) >= 0 || is_temporary(rel);
     return first == "windows" || first == "renders" || first == "checkpoint";

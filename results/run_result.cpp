@@ -176,6 +176,7 @@ nlohmann::json run_result_json(const RunResult& r) {
     put_if(outputs, "snapshot_index", r.outputs.snapshot_index);
     put_if(outputs, "settled_bed", r.outputs.settled_bed);
     put_if(outputs, "theta_profile_csv", r.outputs.theta_profile_csv);
+    put_if(outputs, "drum_geometry", r.outputs.drum_geometry);
     if (r.outputs.has_renders) {
         nlohmann::json list = nlohmann::json::array();
         for (const ResultRender& rr : r.renders) {
@@ -257,6 +258,7 @@ RunResult read_run_result(const nlohmann::json& r) {
     out.outputs.snapshot_index = text(r, "outputs", "snapshot_index");
     out.outputs.settled_bed = text(r, "outputs", "settled_bed");
     out.outputs.theta_profile_csv = text(r, "outputs", "theta_profile_csv");
+    out.outputs.drum_geometry = text(r, "outputs", "drum_geometry");
     for (const auto& w : raw(r, "outputs", "windows"))
         if (w.is_string()) out.outputs.windows.push_back(w.get<std::string>());
     const nlohmann::json sums = raw(r, "outputs", "checksums");

@@ -83,7 +83,8 @@ struct RunResult {
     struct Outputs {
         std::int64_t snapshots = 0;  // how many
         std::string snapshot_index, settled_bed, theta_profile_csv;
-        bool has_renders = false;  // the run had a renderer (its list may still be empty)
+        std::string drum_geometry;  // drum.vtp beside the snapshots, for ParaView; absent before 2026-12-25
+        bool has_renders = false;   // the run had a renderer (its list may still be empty)
         std::vector<std::string> windows;
         // CRC-32 (8 hex digits) of each file above that readers take numbers from
         // (theta_profile.csv, windows/*.json), by its path; empty before 2026-12-25.

@@ -22,6 +22,7 @@
 #include "results/run_result.hpp"
 #include "run/describe.hpp"
 #include "run/preset_report.hpp"
+#include "io/drum_geometry.hpp"
 #include "run/thread_wait.hpp"
 #include "version.hpp"
 
@@ -329,6 +330,7 @@ nlohmann::json RunSession::write_results(const RunReport& report, const Observer
 
     result.outputs.snapshots = sc.output.snapshots ? o.writer->count() : 0;
     if (sc.output.snapshots && o.writer->count()) result.outputs.snapshot_index = "snapshots.pvd";
+    if (sc.output.snapshots && fs::exists(dir + "/drum.vtp")) result.outputs.drum_geometry = "drum.vtp";
     if (report.settle_ran && sc.output.settled_bed && fs::exists(dir + "/settled_bed.vtp"))
         result.outputs.settled_bed = "settled_bed.vtp";
     RunResult::Cost& cost = result.cost;
@@ -411,6 +413,10 @@ void RunSession::build_observers(Observers& o, const std::string& snapshot_dir) 
     const std::string& dir = dir_;
     const AnalysisSpec& an = sc.analysis;
     o.writer = std::make_unique<SnapshotWriter>(snapshot_dir, hash_);
+    if (sc.output.snapshots)  // the drum beside the snapshots, for ParaView
+        write_drum_vtp({sc.drum.radius_m, sc.drum.length_m, !sc.drum.periodic_axis,
+                        !sc.drum.periodic_axis && !sc.drum.mirror_axis},
+                       dir + "/drum.vtp");
     AngleMeterSpec meter_spec{an.slice_width_m, {an.column_width_m, an.chord_fraction, an.s_shape_threshold_deg}};
     meter_spec.mirror = sc.drum.mirror_axis;
     meter_spec.periodic = sc.drum.periodic_axis;

@@ -464,3 +464,27 @@ TEST_CASE("a .pvd index reads back what write_pvd wrote, in any attribute order"
     spit(path, "<VTKFile><Collection><DataSet timestep=\"soon\" file=\"a.vtp\"/></Collection></VTKFile>");
     CHECK_THROWS_WITH(read_pvd(path), Catch::Contains("\"soon\" is not a number"));
 }
+
+#include <vtkPolyData.h>
+#include <vtkXMLPolyDataReader.h>
+
+#include "io/drum_geometry.hpp"
+
+TEST_CASE("the drum's geometry for ParaView: the wall, and the caps the scene has", "[unit][io]") {
+    auto cells = [](const DrumGeometry& g) {
+        const std::string path = temp_path("drum.vtp");
+        write_drum_vtp(g, path);
+        vtkNew<vtkXMLPolyDataReader> reader;
+        reader->SetFileName(path.c_str());
+        reader->Update();
+        vtkPolyData* poly = reader->GetOutput();
+        double bounds[6];
+        poly->GetBounds(bounds);
+        CHECK(bounds[1] == Approx(g.radius_m));
+        CHECK(bounds[5] == Approx(g.length_m));
+        return poly->GetNumberOfPolys();
+    };
+    CHECK(cells({0.035, 0.1, true, true}) == 98);     // 96 quads of wall, two caps
+    CHECK(cells({0.035, 0.05, true, false}) == 97);   // a half drum: its z = L is a mirror
+    CHECK(cells({0.035, 0.02, false, false}) == 96);  // a periodic slab
+}

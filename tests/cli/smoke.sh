@@ -33,6 +33,7 @@ for key in ("particles", "contact_time_s", "dt_s", "fill_level"):
 assert d["particles"] > 0
 assert 0 < d["dt_s"] < d["contact_time_s"]["pair"]
 assert r["outputs"]["snapshots"] >= 2
+assert r["outputs"]["drum_geometry"] == "drum.vtp"  # the drum beside the snapshots, for ParaView
 for phase in ("transient", "measure"):
     assert phase in r["cost"]["wall_seconds"], phase
 assert r["scene"]["phases"]["measure_rev"] == 0.01
@@ -51,6 +52,7 @@ PY
   # The snapshots are self-describing VTK XML PolyData.
   head -c 400 "$out/snapshots/snapshot_00000.vtp" | grep -q 'type="PolyData"' || fail "$name: not a PolyData file"
   grep -q 'snapshot_00001.vtp' "$out/snapshots.pvd" || fail "$name: pvd does not index the snapshots"
+  head -c 400 "$out/drum.vtp" | grep -q 'type="PolyData"' || fail "$name: no drum.vtp"
   # The same output directory with another scene is refused.
   if "$repose" run "$scene" --out "$out" --quiet --set seed=99 --set phases.measure_rev=0.001 2>"$work/err"; then
     fail "$name: a different scene overwrote the results without --force"
