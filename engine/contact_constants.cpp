@@ -11,13 +11,25 @@
 
 namespace repose {
 
-namespace {
-std::string num(double x) {
+std::string constant_text(double x) {
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.4g", x);
     return buf;
 }
+
+namespace {
+std::string num(double x) { return constant_text(x); }
 }  // namespace
+
+void add_resolution_notes(ContactConstants& k) {
+    if (k.dt_over_contact_time > 1.0 / 10.0)
+        k.notes.push_back(
+            "dt is " + num(k.dt_over_contact_time) +
+            " of the contact time: contacts are resolved by few steps; forces and restitution lose accuracy");
+    if (k.expected_max_overlap_pair > 0.01)
+        k.notes.push_back("expected overlaps reach " + num(100 * k.expected_max_overlap_pair) +
+                          " % of the sum of radii: the contacts are soft for this scene");
+}
 
 double grain_mass(double diameter_m, double density_kg_m3) {
     return density_kg_m3 * kPi / 6.0 * diameter_m * diameter_m * diameter_m;
@@ -210,14 +222,7 @@ ContactConstants derive_contact_constants(const PhysicsScene& scene, double d_mi
     for (const auto& p : scene.particles) k.impact_speed_m_s = std::max(k.impact_speed_m_s, 2.0 * norm(p.velocity_m_s));
     k.expected_max_overlap_pair = k.impact_speed_m_s / omega0(0.5 * m_max) * pp.max_overlap_omega0 / d_max;
     k.expected_max_overlap_wall = k.impact_speed_m_s / omega0(m_max) * pw.max_overlap_omega0 / (0.5 * d_max);
-
-    if (k.dt_over_contact_time > 1.0 / 10.0)
-        k.notes.push_back(
-            "dt is " + num(k.dt_over_contact_time) +
-            " of the contact time: contacts are resolved by few steps; forces and restitution lose accuracy");
-    if (k.expected_max_overlap_pair > 0.01)
-        k.notes.push_back("expected overlaps reach " + num(100 * k.expected_max_overlap_pair) +
-                          " % of the sum of radii: the contacts are soft for this scene");
+    add_resolution_notes(k);
     return k;
 }
 

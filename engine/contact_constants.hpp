@@ -111,5 +111,9 @@ double grain_mass(double diameter_m, double density_kg_m3);
 
 // Throws ConfigError (naming the key) for targets the explicit integrator cannot honour.
 ContactConstants derive_contact_constants(const PhysicsScene& scene, double d_min_m, double d_mean_m, double d_max_m);
+// What every law's constants are warned of: a contact resolved by few steps, soft contacts.
+void add_resolution_notes(ContactConstants& k);
+// A derived constant in a message: 4 significant digits.
+std::string constant_text(double x);
 
 }  // namespace repose

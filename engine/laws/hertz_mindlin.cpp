@@ -102,11 +102,7 @@ double calibrate_hertz_damping(double e, double h) {
 
 namespace {
 
-std::string num(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.4g", v);
-    return buf;
-}
+std::string num(double v) { return constant_text(v); }
 
 // The collision's time and overlap scales (see HertzCollision) for one kind of contact.
 struct HertzScales {
@@ -193,13 +189,7 @@ void derive_hertz_mindlin_constants(const PhysicsScene& scene, double d_min, dou
     if (k.dt_s > 0.3 * k.rayleigh_time_s)
         k.notes.push_back("dt is " + num(k.dt_s / k.rayleigh_time_s) +
                           " of the Rayleigh time of the smallest grain: dense beds want dt below 0.3 of it");
-    if (k.dt_over_contact_time > 1.0 / 10.0)
-        k.notes.push_back(
-            "dt is " + num(k.dt_over_contact_time) +
-            " of the contact time: contacts are resolved by few steps; forces and restitution lose accuracy");
-    if (k.expected_max_overlap_pair > 0.01)
-        k.notes.push_back("expected overlaps reach " + num(100 * k.expected_max_overlap_pair) +
-                          " % of the sum of radii: the contacts are soft for this scene");
+    add_resolution_notes(k);
 }
 
 }  // namespace repose
