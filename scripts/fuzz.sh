@@ -3,7 +3,7 @@
 # its corpus in fuzz/corpus/ for SECONDS (default 30), or with `ci`: a fixed seed and a
 # fixed number of inputs (about 20 s each here). That is repeatable on one machine only:
 # libFuzzer orders inputs of equal size as the directory lists them, so CI on another file
-# system mutates other inputs (CI of stop 37 found an out-of-memory that runs here missed).
+# system mutates other inputs (CI on 2026-12-18 found an out-of-memory that runs here missed).
 # New inputs that add coverage go to build-fuzz/corpus-*; a failure leaves TARGET-crash-*
 # (or -oom-, -timeout-) in build-fuzz/, prints the report and the input as base64, and fails.
 set -euo pipefail
