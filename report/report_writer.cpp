@@ -294,7 +294,7 @@ void write_report(const ReportInput& in, const std::string& dir) {
     char summary[512];
     std::snprintf(summary, sizeof summary,
                   "%zu points (%zu from the cache, %zu failed%s), %zu shared settled beds; %d rank(s) x %d runs at "
-                  "once; this session %.0f s wall",
+                  "once; %.0f s of wall time in this call",
                   plan.points.size(), cached, failed,
                   in.so_far ? (", " + std::to_string(pending) + " not finished yet").c_str() : "", plan.beds.size(),
                   in.ranks, in.jobs, in.session_wall_s);

@@ -6,6 +6,25 @@ namespace repose {
 
 namespace {
 
+// What every law derives: the bed, the contacts' duration, the step, the overlaps to expect.
+nlohmann::json shared_derived_json(const Engine& e) {
+    const ContactConstants& c = e.constants();
+    return {{"particles", e.size()},
+            {"mean_diameter_m", e.mean_diameter_m()},
+            {"contact_time_s",
+             {{"pair", c.contact_time_pair_s},
+              {"wall", c.contact_time_wall_s},
+              {"smallest_pair", c.contact_time_min_pair_s}}},
+            {"dt_s", c.dt_s},
+            {"dt_over_contact_time", c.dt_over_contact_time},
+            {"stability_dt_s", c.stability_dt_s},
+            {"expected_max_overlap",
+             {{"impact_speed_m_s", c.impact_speed_m_s},
+              {"pair_fraction_of_radii_sum", c.expected_max_overlap_pair},
+              {"wall_fraction_of_radius", c.expected_max_overlap_wall}}},
+            {"notes", c.notes}};
+}
+
 // Hertz-Mindlin's numbers: the same keys where they mean the same, its own where not.
 nlohmann::json hertz_mindlin_json(const Engine& e) {
     const ContactConstants& c = e.constants();
@@ -16,21 +35,13 @@ nlohmann::json hertz_mindlin_json(const Engine& e) {
                               {"friction_pp", h.mu_r_pp},
                               {"friction_pw", h.mu_r_pw}};
     if (h.rolling == RollingModel::epsd) rolling["damping_ratio"] = h.rolling_damping_ratio;
-    return {
+    nlohmann::json j = shared_derived_json(e);
+    j.update({
         {"law", "hertz_mindlin"},
-        {"particles", e.size()},
-        {"mean_diameter_m", e.mean_diameter_m()},
         {"effective_modulus_pa", h.e_star_pa},
         {"effective_shear_modulus_pa", h.g_star_pa},
         {"tangent_stiffness_at_deepest_overlap_n_m", {{"normal", c.k_n}, {"tangential", c.k_s}}},
-        {"contact_time_s",
-         {{"pair", c.contact_time_pair_s},
-          {"wall", c.contact_time_wall_s},
-          {"smallest_pair", c.contact_time_min_pair_s}}},
-        {"dt_s", c.dt_s},
-        {"dt_over_contact_time", c.dt_over_contact_time},
         {"rayleigh_time_s", c.rayleigh_time_s},
-        {"stability_dt_s", c.stability_dt_s},
         {"integrator", "velocity Verlet (kick-drift-kick) for v and omega; dashpots see the half-step velocity"},
         {"damping",
          {{"a_pp", h.continuous_damping_pp},
@@ -38,12 +49,8 @@ nlohmann::json hertz_mindlin_json(const Engine& e) {
           {"a_pp_discrete", h.damping_pp},
           {"a_pw_discrete", h.damping_pw}}},
         {"rolling_resistance", rolling},
-        {"expected_max_overlap",
-         {{"impact_speed_m_s", c.impact_speed_m_s},
-          {"pair_fraction_of_radii_sum", c.expected_max_overlap_pair},
-          {"wall_fraction_of_radius", c.expected_max_overlap_wall}}},
-        {"notes", c.notes},
-    };
+    });
+    return j;
 }
 
 void print_hertz_mindlin(const Engine& e, std::FILE* out) {
@@ -78,18 +85,10 @@ nlohmann::json derived_json(const Engine& e) {
     const ContactConstants& c = e.constants();
     if (c.law == ContactLaw::hertz_mindlin) return hertz_mindlin_json(e);
     const double m_mean = grain_mass(e.mean_diameter_m(), e.scene().grains.density_kg_m3);
-    return {
-        {"particles", e.size()},
-        {"mean_diameter_m", e.mean_diameter_m()},
+    nlohmann::json j = shared_derived_json(e);
+    j.update({
         {"stiffness_n_m", c.k_n},
         {"wall_spring_n_m", c.k_s},
-        {"contact_time_s",
-         {{"pair", c.contact_time_pair_s},
-          {"wall", c.contact_time_wall_s},
-          {"smallest_pair", c.contact_time_min_pair_s}}},
-        {"dt_s", c.dt_s},
-        {"dt_over_contact_time", c.dt_over_contact_time},
-        {"stability_dt_s", c.stability_dt_s},
         {"integrator", "velocity Verlet (kick-drift-kick); dashpots see the half-step velocity"},
         {"damping",
          {{"zeta_pp", c.zeta_pp},
@@ -99,12 +98,8 @@ nlohmann::json derived_json(const Engine& e) {
           {"gamma_n_pp_kg_s", c.pair.normal(0.5 * m_mean)},
           {"gamma_n_pw_kg_s", c.wall.normal(m_mean)},
           {"gamma_t_pp_kg_s", c.pair.tangential(0.5 * m_mean)}}},
-        {"expected_max_overlap",
-         {{"impact_speed_m_s", c.impact_speed_m_s},
-          {"pair_fraction_of_radii_sum", c.expected_max_overlap_pair},
-          {"wall_fraction_of_radius", c.expected_max_overlap_wall}}},
-        {"notes", c.notes},
-    };
+    });
+    return j;
 }
 
 void print_constants(const Engine& e, std::FILE* out) {
