@@ -88,7 +88,8 @@ add_library(repose_analysis STATIC
   analysis/slice_angle.cpp analysis/statistics.cpp analysis/least_squares.cpp analysis/profile_fit.cpp
   analysis/angle_meter.cpp analysis/wall_slip.cpp analysis/theory.cpp analysis/curve_fits.cpp
   analysis/concentration_map.cpp analysis/height_field.cpp analysis/measure_window.cpp
-  analysis/window_meter.cpp analysis/profile_csv.cpp analysis/anchored_profile_fit.cpp)
+  analysis/window_meter.cpp analysis/profile_csv.cpp analysis/anchored_profile_fit.cpp
+  analysis/stationarity.cpp analysis/run_length.cpp)
 target_include_directories(repose_analysis PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}> $<INSTALL_INTERFACE:include/repose>)
 target_link_libraries(repose_analysis PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 

@@ -29,6 +29,10 @@ struct AnalysisSpec {
     bool needs_profile = true;    // Theta(z) and its fit (zeta)
     bool needs_both_caps = true;  // each end cap on its own (else a symmetric profile will do)
     std::vector<AnalysisWindow> windows;
+    // The errors an accuracy-driven run (phases.length "accuracy") stops on; 0: none.
+    double target_error_deg = 0.0;         // each needed angle's block standard error (degrees)
+    double target_error_endcap_deg = 0.0;  // the end caps' own, where it differs (0: target_error_deg)
+    double target_error_zeta_rel = 0.0;    // zeta's fit error over zeta
 };
 
 // The fewest axial slices that keep the middle apart from the end-cap slices (the angle meter

@@ -135,6 +135,32 @@ bool AngleMeter::in_middle(int k, double z, double middle_z, double width) const
     return !cap && (std::abs(z - middle_z) <= 1.5 * width || slices_ <= 2);
 }
 
+// The per-snapshot mean of some slices' angles, as group_average combines them.
+std::vector<double> AngleMeter::mean_series(const std::vector<int>& slices) const {
+    std::size_t n = slices.empty() ? 0 : series_[slices.front()].theta.size();
+    for (int k : slices) n = std::min(n, series_[k].theta.size());
+    std::vector<double> out(n, 0.0);
+    for (int k : slices)
+        for (std::size_t t = 0; t < n; ++t) out[t] += series_[k].theta[t] / double(slices.size());
+    return out;
+}
+
+std::vector<double> AngleMeter::middle_series() const {
+    if (slices_ == 0) return {};
+    const double width = length_m_ / slices_;
+    const double middle_z = spec_.mirror ? length_m_ : 0.5 * length_m_;
+    std::vector<int> mid;
+    for (int k = 0; k < slices_; ++k)
+        if (in_middle(k, (k + 0.5) * width, middle_z, width)) mid.push_back(k);
+    return mean_series(mid);
+}
+
+std::vector<double> AngleMeter::endcap_series() const {
+    if (slices_ == 0) return {};
+    if (slices_ > 1 && !spec_.mirror) return mean_series({0, slices_ - 1});
+    return mean_series({0});
+}
+
 namespace {
 
 // The regime of a bed: centrifugal (no free surface), ill-defined (too few surface columns or

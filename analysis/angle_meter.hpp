@@ -32,6 +32,12 @@ public:
     std::size_t snapshots() const { return times_.size(); }
     double first_time_s() const { return times_.empty() ? 0.0 : times_.front(); }
 
+    // Per snapshot, the mean angle of the middle slices (of the end-cap slices), as the
+    // run-length rules read it (analysis/run_length.hpp); a slice's snapshots without a surface
+    // are left out, as in the averages.
+    std::vector<double> middle_series() const;
+    std::vector<double> endcap_series() const;
+
     // Everything the meter found, as result.json's observables.
     nlohmann::json results() const;
     // results()'s profile as CSV: z_m, theta_deg, err_deg, theta_smoothed_deg,
@@ -47,6 +53,7 @@ public:
 
 private:
     bool in_middle(int slice, double z_m, double middle_z_m, double width_m) const;
+    std::vector<double> mean_series(const std::vector<int>& slices) const;
     // Each slice's mean angle and centroid angle over the snapshots, and the points the
     // profile law is fitted to.
     struct SliceProfile {

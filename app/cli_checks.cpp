@@ -45,6 +45,11 @@ std::string cli_usage_problem(CLI::App& app, int argc, char** argv) {
     int k = 2;
     if (k < argc)
         if (CLI::App* sub = subcommand_named(*cmd, argv[k])) cmd = sub, path += std::string(" ") + argv[k++];
+    // A command made of subcommands (repose theory) names them when none is given.
+    const std::string subs = command_names(*cmd);
+    const bool help = k < argc && (std::string(argv[k]) == "--help" || std::string(argv[k]) == "-h");
+    if (path == first && !subs.empty() && !help && cmd->get_require_subcommand_min() > 0)
+        return first + ": give one of its commands (" + subs + "); repose " + first + " --help says what each does";
     for (; k < argc; ++k) {
         const std::string word = argv[k];
         if (word == "--") break;

@@ -52,6 +52,12 @@ void print_summary(const RunSession& session, const RunSessionOutcome& done) {
                  report.settle_ran && !report.settled ? " (settle hit settle_max_s before rest)" : "",
                  done.snapshots_written, report.particle_steps_per_second, 100 * engine.max_pair_overlap(),
                  100 * engine.max_wall_overlap());
+    if (session.scene().phases.accuracy_driven())
+        for (const PhaseCost& p : report.phases)
+            if (!p.ended.empty())
+                std::fprintf(stderr, "repose: %s ended after %.3g revolutions (%s%s%s)\n", p.name.c_str(),
+                             p.simulated_s / revolution_s(session.scene().drum.omega_rpm), p.ended.c_str(),
+                             p.ended_why.empty() ? "" : ": ", p.ended_why.c_str());
     if (session.scene().analysis.enabled && result.contains("theta_middle_deg")) {
         auto show = [](const nlohmann::json& e) {
             char buf[64];

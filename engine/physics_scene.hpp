@@ -95,6 +95,12 @@ struct PhaseSpec {
     double settle_rms_speed_m_s = 0.0;  // 0: derived, 1 % of sqrt(g d)
     double transient_rev = 1.0;         // the defaults are the "balanced" preset's (presets.cpp)
     double measure_rev = 2.0;
+    // An accuracy-driven run (phases.length "accuracy"): transient_rev and measure_rev are the
+    // phases' floors and these their ceilings; the run's hooks end each phase between the two
+    // (engine/run_phases.hpp). 0: fixed lengths.
+    double transient_max_rev = 0.0;
+    double measure_max_rev = 0.0;
+    bool accuracy_driven() const { return transient_max_rev > 0.0 || measure_max_rev > 0.0; }
 };
 
 struct PhysicsScene {

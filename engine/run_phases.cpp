@@ -1,5 +1,6 @@
 #include "run_phases.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -178,6 +179,53 @@ bool settle_phase(PhaseSteps& phase) {
     return true;
 }
 
+// A rotating phase's length: fixed, or (accuracy-driven) between a floor and a ceiling.
+struct PhaseLength {
+    double floor_s = 0, ceiling_s = 0;
+    bool driven = false;
+};
+
+PhaseLength phase_length(double rev_floor, double rev_ceiling, double rev_s) {
+    if (rev_ceiling > 0) return {rev_floor * rev_s, std::max(rev_floor, rev_ceiling) * rev_s, true};
+    return {rev_floor * rev_s, rev_floor * rev_s, false};
+}
+
+// Spins the phase the cursor is in for its length, calling `publish` ahead of each step and
+// once at the end (it returns whether it published a snapshot). A driven phase ends at the
+// first snapshot past its floor that RunHooks::phase_done accepts, else at its ceiling.
+// False when stopped.
+bool spin(PhaseSteps& phase, const char* name, const PhaseLength& length, const std::function<bool()>& publish) {
+    Engine& engine = phase.engine;
+    RunCursor& cur = phase.cur;
+    const RunHooks& hooks = phase.hooks;
+    const double dt = engine.dt();
+    PhaseTimer timer(name, engine, cur);
+    const auto steps = std::uint64_t(std::llround(length.ceiling_s / dt));
+    const auto floor_steps = std::uint64_t(std::llround(length.floor_s / dt));
+    std::string ended = length.driven ? "ceiling" : "length", why;
+    for (; cur.phase_step <= steps; ++cur.phase_step) {
+        if (cur.phase_step < steps && phase.stop_here()) {
+            phase.interrupted(timer);
+            return false;
+        }
+        const bool published = publish && publish();
+        if (published && length.driven && cur.phase_step >= floor_steps && hooks.phase_done) {
+            const bool done = hooks.phase_done(cur.phase, why);
+            if (done) {
+                ended = cur.phase == RunCursor::transient ? "stationary" : "target";
+                break;
+            }
+        }
+        if (cur.phase_step == steps) break;
+        engine.step();
+        if ((cur.phase_step & 255) == 0) timer.report(engine, cur.phase_start_s, length.ceiling_s, hooks.progress);
+    }
+    phase.finish(timer);
+    cur.report.phases.back().ended = ended;
+    cur.report.phases.back().ended_why = why;
+    return true;
+}
+
 // The rotating phases' speed, and the observers' end.
 void finish_run(Engine& engine, const std::vector<SnapshotObserver*>& observers, RunReport& report) {
     std::uint64_t rotating_steps = 0;
@@ -205,38 +253,31 @@ RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& obser
     const double omega = rad_s_from_rpm(scene.drum.omega_rpm);
     const double rev = revolution_s(scene.drum.omega_rpm);
     engine.set_omega(omega);
-    // Spins for `duration`, calling `before_step` ahead of each step and once at the end.
-    auto spin = [&](const char* name, double duration, const std::function<void()>& before_step) {
-        PhaseTimer timer(name, engine, cur);
-        const auto steps = std::uint64_t(std::llround(duration / dt));
-        for (; cur.phase_step <= steps; ++cur.phase_step) {
-            if (cur.phase_step < steps && phase.stop_here()) {
-                phase.interrupted(timer);
-                return false;
-            }
-            if (before_step) before_step();
-            if (cur.phase_step == steps) break;
-            engine.step();
-            if ((cur.phase_step & 255) == 0) timer.report(engine, cur.phase_start_s, duration, hooks.progress);
-        }
-        phase.finish(timer);
-        return true;
-    };
+    if (cur.phase == RunCursor::transient && cur.phase_step == 0) cur.next_snapshot_s = engine.time_s();
     if (cur.phase == RunCursor::transient) {
-        if (!spin("transient", scene.phases.transient_rev * rev, nullptr)) return report;
+        auto publish = [&] {
+            if (!hooks.on_transient_snapshot || engine.time_s() < cur.next_snapshot_s - 0.5 * dt) return false;
+            hooks.on_transient_snapshot(engine.snapshot("transient"));
+            cur.next_snapshot_s += snapshot_interval_s;
+            return true;
+        };
+        const PhaseLength length = phase_length(scene.phases.transient_rev, scene.phases.transient_max_rev, rev);
+        if (!spin(phase, "transient", length, length.driven ? publish : std::function<bool()>())) return report;
         engine.reset_overlap_record();
         phase.enter(RunCursor::measure);
         cur.next_snapshot_s = engine.time_s();
     }
     if (cur.phase == RunCursor::measure) {
-        const bool done = spin("measure", scene.phases.measure_rev * rev, [&] {
-            if (observers.empty() || engine.time_s() < cur.next_snapshot_s - 0.5 * dt) return;
+        auto publish = [&] {
+            if (observers.empty() || engine.time_s() < cur.next_snapshot_s - 0.5 * dt) return false;
             Snapshot s = engine.snapshot("measure");
             for (auto* o : observers) o->on_snapshot(s);
             ++report.snapshots;
             cur.next_snapshot_s += snapshot_interval_s;
-        });
-        if (!done) return report;
+            return true;
+        };
+        const PhaseLength length = phase_length(scene.phases.measure_rev, scene.phases.measure_max_rev, rev);
+        if (!spin(phase, "measure", length, publish)) return report;
         phase.enter(RunCursor::done);
     }
     finish_run(engine, observers, report);

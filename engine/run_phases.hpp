@@ -20,6 +20,10 @@ struct PhaseCost {
     double cpu_seconds = 0;
     double simulated_s = 0;
     std::uint64_t steps = 0;
+    // Why a rotating phase ended: "length" (its fixed length), "stationary" or "target" (the
+    // accuracy rules, RunHooks::phase_done) or "ceiling" (its longest); with the rule's words.
+    // Empty for the settle phase, and in checkpoints of builds before it was recorded.
+    std::string ended, ended_why;
 };
 
 struct RunReport {
@@ -81,6 +85,11 @@ struct RunHooks {
     std::function<void(const Snapshot&)> on_settled;  // the bed as it stood when settling ended
     // Called between steps, before the step is taken; true stops the run there.
     std::function<bool(const RunCursor&)> at_boundary;
+    // An accuracy-driven run (PhaseSpec::accuracy_driven): the transient's snapshots, published
+    // at the snapshot interval as the measurement's are; and, after each snapshot of a phase
+    // past its floor, whether the phase is done (with why, in words).
+    std::function<void(const Snapshot&)> on_transient_snapshot;
+    std::function<bool(int phase, std::string& why)> phase_done;
 };
 
 // Runs (or continues, from `cursor`) the phases; on_finish goes to the observers only when

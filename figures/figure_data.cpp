@@ -169,6 +169,15 @@ nlohmann::json point_values(const PlannedPoint& point, const PointOutcome& o) {
                      {"slice_width_m", json_number(r.slice_width_m)},
                      {"length_m", point.scene.drum.length_m},
                      {"axial_boundary", axial_boundary_name(point.scene.drum)}};
+    // An accuracy-driven point: the revolutions it ran, why each phase ended, its target.
+    if (r.run_length && r.run_length->mode == "accuracy") {
+        for (const auto& p : r.run_length->phases) {
+            const std::string name = p.name == "transient" ? "transient" : "measure";
+            v["settings"][name + "_rev"] = json_number(p.rev);
+            v["settings"][name + "_ended"] = p.ended;
+        }
+        v["settings"]["target_error_deg"] = json_number(r.run_length->target_error_deg);
+    }
     if (o.pending) {
         v["pending"] = o.message;  // how far it is: a report --so-far
         return v;

@@ -200,12 +200,14 @@ double cpu_seconds_of(const nlohmann::json& j, const char* key) {
 
 nlohmann::json cursor_to_json(const RunCursor& c) {
     nlohmann::json phases = nlohmann::json::array();
-    for (const auto& p : c.report.phases)
+    for (const auto& p : c.report.phases) {
         phases.push_back({{"name", p.name},
                           {"wall_seconds", p.wall_seconds},
                           {"cpu_seconds", p.cpu_seconds},  // NaN (unknown) writes null
                           {"simulated_s", p.simulated_s},
                           {"steps", p.steps}});
+        if (!p.ended.empty()) phases.back()["ended"] = {p.ended, p.ended_why};
+    }
     const RunReport& r = c.report;
     return {{"phase", c.phase},
             {"phase_step", c.phase_step},
@@ -235,10 +237,15 @@ RunCursor cursor_from_json(const nlohmann::json& j) {
         c.settle_peak_rms_m_s = j.at("settle_peak_rms_m_s").get<double>();
         c.next_snapshot_s = j.at("next_snapshot_s").get<double>();
         const auto& r = j.at("report");
-        for (const auto& p : r.at("phases"))
+        for (const auto& p : r.at("phases")) {
             c.report.phases.push_back({p.at("name").get<std::string>(), p.at("wall_seconds").get<double>(),
                                        cpu_seconds_of(p, "cpu_seconds"), p.at("simulated_s").get<double>(),
                                        p.at("steps").get<std::uint64_t>()});
+            if (p.contains("ended")) {
+                c.report.phases.back().ended = p.at("ended").at(0).get<std::string>();
+                c.report.phases.back().ended_why = p.at("ended").at(1).get<std::string>();
+            }
+        }
         c.report.settle_ran = r.at("settle_ran").get<bool>();
         c.report.settled = r.at("settled").get<bool>();
         c.report.settle_rms_speed_m_s = r.at("settle_rms_speed_m_s").get<double>();

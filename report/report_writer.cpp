@@ -32,6 +32,8 @@ struct Row {
     std::string regime;
     double particles, steps, wall_s, core_s, k_n, dt_over_tc, transient_rev, measure_rev, slice_mm, length_cm;
     std::string boundary;
+    std::string transient_ended, measure_ended;  // an accuracy-driven point's reasons; "" at fixed lengths
+    double target_error_deg;
     bool cached, shared_bed;
 };
 
@@ -60,6 +62,9 @@ Row row_of(const nlohmann::json& v, const PointOutcome& o) {
     w.dt_over_tc = number_at(st, {"dt_over_contact_time"});
     w.transient_rev = number_at(st, {"transient_rev"});
     w.measure_rev = number_at(st, {"measure_rev"});
+    w.transient_ended = st.value("transient_ended", "");
+    w.measure_ended = st.value("measure_ended", "");
+    w.target_error_deg = number_at(st, {"target_error_deg"});
     w.slice_mm = 1000 * number_at(st, {"slice_width_m"});
     w.length_cm = 100 * number_at(st, {"length_m"});
     w.boundary = st["axial_boundary"].get<std::string>();
@@ -468,7 +473,13 @@ void write_report(const ReportInput& in, const std::string& dir) {
         measured.rows.push_back({w.label, pm(w.endcap, w.endcap_err), pm(w.middle, w.middle_err),
                                  pm(w.dtheta, w.dtheta_err), pm(w.zeta_cm, w.zeta_err_cm, "%.3g"), pm(w.inf, w.inf_err),
                                  w.regime, pm(w.wall_speed, w.wall_speed_err, "%.3f"), w.status});
-        settings.rows.push_back({w.label, fmt(w.k_n), fmt(w.dt_over_tc), fmt(w.transient_rev), fmt(w.measure_rev),
+        // An accuracy-driven point's revolutions are what it ran, with why its phase ended.
+        auto ended = [](const std::string& why) { return why.empty() ? std::string() : " (" + why + ")"; };
+        const std::string target =
+            std::isfinite(w.target_error_deg) && w.measure_ended == "target" ? " +- " + fmt(w.target_error_deg) : "";
+        settings.rows.push_back({w.label, fmt(w.k_n), fmt(w.dt_over_tc),
+                                 fmt(w.transient_rev) + ended(w.transient_ended),
+                                 fmt(w.measure_rev) + ended(w.measure_ended.empty() ? "" : w.measure_ended + target),
                                  fmt(w.slice_mm), fmt(w.length_cm), w.boundary, w.shared_bed ? "yes" : "no"});
         cost.rows.push_back({w.label, fmt(w.particles, "%.0f"), fmt(w.steps, "%.0f"), fmt(w.wall_s, "%.1f"),
                              fmt(w.core_s, "%.1f"), w.cached ? "yes" : "no"});

@@ -24,7 +24,7 @@ ResultEstimate estimate(const nlohmann::json& j, const char* key) {
 // The file's own top-level keys; every other top-level key is the angle meter's.
 constexpr const char* kOwnKeys[] = {"result_version", "repose_version", "git_revision", "scene_hash", "run_id",
                                     "checksum",       "scene",          "preset",       "model",      "derived",
-                                    "observed",       "outputs",        "cost"};
+                                    "observed",       "outputs",        "cost",         "run_length"};
 
 bool own_key(const std::string& key) {
     for (const char* k : kOwnKeys)
@@ -137,6 +137,48 @@ RunResult::Cost read_cost(const nlohmann::json& r) {
 
 }  // namespace
 
+namespace {
+
+nlohmann::json run_length_json(const RunResult::RunLength& l) {
+    nlohmann::json j = {{"mode", l.mode}};
+    if (l.mode == "accuracy")
+        j["targets"] = {{"error_deg", json_number(l.target_error_deg)},
+                        {"zeta_rel", json_number(l.target_error_zeta_rel)}};
+    if (l.mode == "accuracy" && std::isfinite(l.target_error_endcap_deg))
+        j["targets"]["endcap_error_deg"] = l.target_error_endcap_deg;
+    nlohmann::json phases = nlohmann::json::array();
+    for (const auto& p : l.phases) {
+        nlohmann::json one = {{"name", p.name}, {"ended", p.ended}, {"rev", json_number(p.rev)}};
+        if (l.mode == "accuracy") {
+            one["floor_rev"] = json_number(p.floor_rev);
+            one["ceiling_rev"] = json_number(p.ceiling_rev);
+        }
+        put_if(one, "why", p.why);
+        phases.push_back(one);
+    }
+    j["phases"] = phases;
+    return j;
+}
+
+std::optional<RunResult::RunLength> read_run_length(const nlohmann::json& r) {
+    const auto it = r.find("run_length");
+    if (it == r.end() || !it->is_object()) return std::nullopt;
+    const nlohmann::json& j = *it;
+    RunResult::RunLength l;
+    l.mode = text(r, "run_length", "mode");
+    l.target_error_deg = number_at(j, {"targets", "error_deg"});
+    l.target_error_zeta_rel = number_at(j, {"targets", "zeta_rel"});
+    l.target_error_endcap_deg = number_at(j, {"targets", "endcap_error_deg"});
+    for (const auto& p : j.value("phases", nlohmann::json::array())) {
+        if (!p.is_object()) continue;
+        l.phases.push_back({p.value("name", ""), p.value("ended", ""), p.value("why", ""), number_at(p, {"rev"}),
+                            number_at(p, {"floor_rev"}), number_at(p, {"ceiling_rev"})});
+    }
+    return l;
+}
+
+}  // namespace
+
 nlohmann::json phase_seconds_json(const std::optional<std::map<std::string, double>>& v) {
     if (!v) return nullptr;
     nlohmann::json out = nlohmann::json::object();
@@ -194,6 +236,7 @@ nlohmann::json run_result_json(const RunResult& r) {
     out["outputs"] = outputs;
 
     out["cost"] = cost_json(r.cost);
+    if (r.run_length) out["run_length"] = run_length_json(*r.run_length);
 
     if (r.analysis.is_object())
         for (auto it = r.analysis.begin(); it != r.analysis.end(); ++it) {
@@ -270,6 +313,7 @@ RunResult read_run_result(const nlohmann::json& r) {
     out.renders = read_result_renders(renders);
 
     out.cost = read_cost(r);
+    out.run_length = read_run_length(r);
 
     // The angle meter's results.
     out.slice_width_m = number_at(r, {"slice_width_m"});

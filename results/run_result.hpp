@@ -119,6 +119,21 @@ struct RunResult {
         std::vector<ThreadsChange> threads_history;  // empty (not written) unless the thread count changed
     } cost;
 
+    // How long the rotating phases ran and why each ended ("run_length"): fixed lengths, or
+    // the accuracy rules (analysis/run_length.hpp) between a floor and a ceiling. Absent in
+    // results written before 2026-12-25.
+    struct RunLength {
+        std::string mode;                                            // "fixed" or "accuracy"
+        double target_error_deg = NAN, target_error_zeta_rel = NAN;  // accuracy only (NaN: none)
+        double target_error_endcap_deg = NAN;                        // NaN: the angles' target
+        struct Phase {
+            std::string name, ended, why;  // ended: "length", "stationary", "target" or "ceiling"
+            double rev = NAN, floor_rev = NAN, ceiling_rev = NAN;
+        };
+        std::vector<Phase> phases;
+    };
+    std::optional<RunLength> run_length;
+
     // A window of a kept run's snapshots (`repose measure`'s angles.json, the same keys as a
     // result.json plus these): which revolutions it averaged and its slice width.
     struct Window {

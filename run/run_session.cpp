@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "analysis/angle_meter.hpp"
+#include "analysis/run_length.hpp"
 #include "analysis/window_meter.hpp"
 #include "scene/json_reader.hpp"
 #include "scene/resolve_scene.hpp"
@@ -84,6 +85,10 @@ std::vector<std::string> amend_measure_rev(nlohmann::json& document, nlohmann::j
     const double measured_rev = cursor.phase == RunCursor::measure ? (time_s - cursor.phase_start_s) / rev : 0.0;
     std::snprintf(buf, sizeof buf, " --measure-rev %g", measure_rev);
     const std::string key = "--resume " + dir + buf;
+    if (scene.phases.accuracy_driven())
+        throw ConfigError(key + ": the run's length is accuracy-driven (phases.length \"accuracy\"): its measurement " +
+                          "ends when its errors reach their targets, by phases.measure_max_rev at the latest; a new " +
+                          "floor would change what the rules decided");
     if (measured_rev > measure_rev * (1 + 1e-9)) {
         std::snprintf(buf, sizeof buf, ": the run has measured %.6g revolutions already; expected at least that",
                       measured_rev);
@@ -159,6 +164,7 @@ const char* phase_name(int phase) {
 struct RunSession::Observers {
     std::unique_ptr<SnapshotWriter> writer;
     std::unique_ptr<AngleMeter> meter;
+    std::unique_ptr<AngleMeter> transient_meter;  // an accuracy-driven run's transient (its stationarity)
     std::vector<std::unique_ptr<WindowMeter>> windows;
     std::unique_ptr<RenderObserver> renderer;
     std::vector<SnapshotObserver*> all;
@@ -304,6 +310,29 @@ void RunSession::check_checkpoint_owner() const {
                                  start_again);
 }
 
+namespace {
+// result.json's run_length: each rotating phase's revolutions and why it ended.
+RunResult::RunLength run_length_record(const Scene& sc, const RunReport& report) {
+    RunResult::RunLength l;
+    const PhaseSpec& p = sc.phases;
+    l.mode = p.accuracy_driven() ? "accuracy" : "fixed";
+    if (p.accuracy_driven()) {
+        l.target_error_deg = sc.analysis.target_error_deg;
+        l.target_error_zeta_rel = sc.analysis.target_error_zeta_rel;
+        if (sc.analysis.target_error_endcap_deg > 0) l.target_error_endcap_deg = sc.analysis.target_error_endcap_deg;
+    }
+    const double rev = revolution_s(sc.drum.omega_rpm);
+    for (const auto& phase : report.phases) {
+        if (phase.name == "settle") continue;
+        const bool transient = phase.name == "transient";
+        l.phases.push_back({phase.name, phase.ended, phase.ended_why, phase.simulated_s / rev,
+                            transient ? p.transient_rev : p.measure_rev,
+                            transient ? p.transient_max_rev : p.measure_max_rev});
+    }
+    return l;
+}
+}  // namespace
+
 // result.json (with theta_profile.csv and windows/*.json beside it), written last: its
 // presence is what marks the run complete.
 nlohmann::json RunSession::write_results(const RunReport& report, const Observers& o, bool& no_angle) const {
@@ -357,6 +386,7 @@ nlohmann::json RunSession::write_results(const RunReport& report, const Observer
     cost.force_kernel = kernel_name(engine_->kernel());
     cost.omp_wait_policy = thread_wait_text();
     for (const auto& change : amendments_) cost.amended_on_resume.push_back(change.get<std::string>());
+    result.run_length = run_length_record(sc, report);
     if (threads_history_.size() > 1)
         for (const auto& t : threads_history_)
             cost.threads_history.push_back({t.at("threads").get<int>(), t.at("from_step").get<std::int64_t>()});
@@ -406,6 +436,32 @@ nlohmann::json RunSession::write_results(const RunReport& report, const Observer
     return document;
 }
 
+// The accuracy rules' hooks: the transient's snapshots into its meter, and each phase's
+// decision (analysis/run_length.hpp) after each snapshot past its floor.
+void RunSession::add_run_length_hooks(RunHooks& hooks, Observers& o) const {
+    const AnalysisSpec& an = scene_.analysis;
+    RunLengthTargets targets;
+    targets.error_deg = an.target_error_deg;
+    targets.endcap_error_deg = an.target_error_endcap_deg;
+    targets.zeta_rel = an.target_error_zeta_rel;
+    targets.profile = an.needs_profile;
+    targets.theta_middle = an.needs_theta_middle || an.needs_profile;
+    targets.theta_endcap =
+        !scene_.drum.periodic_axis && (an.needs_theta_endcap || an.needs_profile || an.needs_both_caps);
+    AngleMeter* transient = o.transient_meter.get();
+    AngleMeter* meter = o.meter.get();
+    hooks.on_transient_snapshot = [transient](const Snapshot& s) { transient->on_snapshot(s); };
+    hooks.phase_done = [transient, meter, targets](int phase, std::string& why) {
+        PhaseDecision d;
+        if (phase == RunCursor::transient)
+            d = transient_decision(*transient, targets);
+        else if (worth_asking(meter->snapshots()))
+            d = measure_decision(*meter, targets);
+        if (!d.why.empty()) why = d.why;
+        return d.done;
+    };
+}
+
 // The observers of a run: its snapshot writer (into snapshot_dir), its angle meter and
 // windows, its renderer.
 void RunSession::build_observers(Observers& o, const std::string& snapshot_dir) const {
@@ -421,6 +477,7 @@ void RunSession::build_observers(Observers& o, const std::string& snapshot_dir) 
     meter_spec.mirror = sc.drum.mirror_axis;
     meter_spec.periodic = sc.drum.periodic_axis;
     o.meter = std::make_unique<AngleMeter>(meter_spec);
+    if (sc.phases.accuracy_driven()) o.transient_meter = std::make_unique<AngleMeter>(meter_spec);
     for (const auto& w : an.windows) {
         AngleMeterSpec spec = meter_spec;
         if (w.slice_width_m > 0) spec.slice_width_m = w.slice_width_m;
@@ -476,6 +533,7 @@ nlohmann::json RunSession::checkpoint_header(const RunCursor& c, const Observers
         nlohmann::json w_state = nlohmann::json::array();
         for (const auto& w : o.windows) w_state.push_back(w->state());
         header["observers"] = {{"angle_meter", o.meter->state()}, {"windows", w_state}};
+        if (o.transient_meter) header["observers"]["transient_meter"] = o.transient_meter->state();
     }
     return header;
 }
@@ -484,6 +542,10 @@ nlohmann::json RunSession::checkpoint_header(const RunCursor& c, const Observers
 std::string RunSession::restore_meters(Observers& o, const nlohmann::json& saved) const {
     try {
         o.meter->restore(saved["angle_meter"]);
+        if (o.transient_meter) {
+            if (!saved.contains("transient_meter")) throw std::runtime_error("it saved no transient meter");
+            o.transient_meter->restore(saved["transient_meter"]);
+        }
         const auto& w_saved = saved.value("windows", nlohmann::json::array());
         if (w_saved.size() != o.windows.size()) throw std::runtime_error("it saved another number of windows");
         for (std::size_t k = 0; k < o.windows.size(); ++k) o.windows[k]->restore(w_saved[k]);
@@ -567,6 +629,7 @@ RunSessionOutcome RunSession::run() {
         if (sc.output.settled_bed)
             write_snapshot_vtp(bed, dir + "/settled_bed.vtp", VtpEncoding::appended_raw_zlib, hash_);
     };
+    if (sc.phases.accuracy_driven()) add_run_length_hooks(hooks, o);
     using Clock = std::chrono::steady_clock;
     auto last_checkpoint = Clock::now();
     std::uint64_t last_checkpoint_step = resumed_ ? engine_->steps() : ~0ull;

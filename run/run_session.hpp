@@ -94,6 +94,7 @@ private:
     struct Observers;
     void check_checkpoint_owner() const;
     void build_observers(Observers& o, const std::string& snapshot_dir) const;
+    void add_run_length_hooks(RunHooks& hooks, Observers& o) const;
     std::string replay_snapshots(Observers& o, const std::vector<SnapshotObserver*>& replay,
                                  const std::string& snapshot_dir) const;
     nlohmann::json checkpoint_header(const RunCursor& c, const Observers& o) const;

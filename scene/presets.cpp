@@ -13,13 +13,16 @@ const std::vector<Preset>& presets() {
          "t_c/10, 0.5 revolution of transient, 1 revolution averaged: a first look",
          {{"time.steps_per_contact", 10, "time.dt_s"},
           {"phases.transient_rev", 0.5, ""},
-          {"phases.measure_rev", 1, ""}}},
+          {"phases.measure_rev", 1, ""}},
+         {{"analysis.target_error_deg", 0.5, ""}, {"analysis.target_error_zeta_rel", 0.3, ""}}},
         {"balanced",
          "t_c/20, 1 revolution of transient, 2 revolutions averaged: the default",
-         {{"time.steps_per_contact", 20, "time.dt_s"}, {"phases.transient_rev", 1, ""}, {"phases.measure_rev", 2, ""}}},
+         {{"time.steps_per_contact", 20, "time.dt_s"}, {"phases.transient_rev", 1, ""}, {"phases.measure_rev", 2, ""}},
+         {{"analysis.target_error_deg", 0.3, ""}, {"analysis.target_error_zeta_rel", 0.2, ""}}},
         {"accurate",
          "t_c/30, 1 revolution of transient, 4 revolutions averaged: figures for a paper",
-         {{"time.steps_per_contact", 30, "time.dt_s"}, {"phases.transient_rev", 1, ""}, {"phases.measure_rev", 4, ""}}},
+         {{"time.steps_per_contact", 30, "time.dt_s"}, {"phases.transient_rev", 1, ""}, {"phases.measure_rev", 4, ""}},
+         {{"analysis.target_error_deg", 0.15, ""}, {"analysis.target_error_zeta_rel", 0.1, ""}}},
     };
     return list;
 }
@@ -42,9 +45,14 @@ std::string apply_preset(nlohmann::json& document) {
         name = document["preset"].get<std::string>();
     }
     const Preset& preset = find_preset(name);
-    for (const auto& s : preset.settings)
-        if (!find_path(document, s.path) && (s.unless.empty() || !find_path(document, s.unless)))
-            set_path(document, s.path, s.value);
+    auto apply = [&](const std::vector<PresetSetting>& settings) {
+        for (const auto& s : settings)
+            if (!find_path(document, s.path) && (s.unless.empty() || !find_path(document, s.unless)))
+                set_path(document, s.path, s.value);
+    };
+    apply(preset.settings);
+    const nlohmann::json* length = find_path(document, "phases.length");
+    if (length && *length == "accuracy") apply(preset.accuracy_targets);
     return preset.name;
 }
 

@@ -22,6 +22,9 @@ struct Preset {
     std::string name;
     std::string summary;
     std::vector<PresetSetting> settings;
+    // The errors the preset asks of a run whose length is accuracy-driven (phases.length
+    // "accuracy"), applied only there: a fixed-length run keeps exactly `settings`.
+    std::vector<PresetSetting> accuracy_targets;
 };
 
 const std::vector<Preset>& presets();

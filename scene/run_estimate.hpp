@@ -12,11 +12,25 @@ namespace repose {
 struct RunEstimate {
     double grains = 0;  // the explicit list, or fill fraction x packing x drum volume / grain volume
     double dt_s = 0;
-    double steps = 0;           // settle (at most) + transient + measure
+    double steps = 0;           // settle (at most) + transient + measure (expected)
     double snapshots = 0;       // of the measure phase
     double snapshot_bytes = 0;  // on disk, when output.snapshots
     double memory_bytes = 0;    // the engine's arrays and neighbour list
+    // The rotating phases' revolutions: fixed, or for an accuracy-driven run (phases.length
+    // "accuracy") what the noise model below expects for its targets, between floor and
+    // ceiling; steps_max and snapshots_max are at the ceilings (what the limits check).
+    double transient_rev = 0, measure_rev = 0;
+    double steps_max = 0, snapshots_max = 0;
 };
+
+// The revolutions of averaging an accuracy-driven measurement is expected to need for its
+// targets, before the floor and ceiling: the largest over the needed angles of
+// (sigma / target)^2, with the block error after one revolution modelled as
+//   sigma_middle = 17.3 (d/R)^1.35 / sqrt(middle slices),  sigma_endcap = 11.7 (d/R)^1.13 deg,
+// fitted to the 365 (middle) and 70 (end cap) kept results in data/studies/ (2026-12-25; a
+// single result lies within a factor 1.3 of it at one standard deviation, so the estimate of
+// the revolutions within a factor 1.7). Zeta's target is not modelled.
+double expected_measure_rev(const Scene& scene);
 
 // Limits past which a run is refused unless the user asks for it (`repose run --unlimited`).
 // Stated here so that the docs and the messages quote one set of numbers.

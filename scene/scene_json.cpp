@@ -362,6 +362,53 @@ void check_slice_width(const std::string& key, double w, double d, const Scene& 
                           " m, or a longer drum.length_m");
 }
 
+// The phases; returns whether the run length is accuracy-driven (phases.length "accuracy":
+// transient_rev and measure_rev are then floors, the *_max_rev keys ceilings).
+bool parse_phases(const JsonReader& ph, PhaseSpec& p) {
+    p.settle_max_s = ph.in_range("settle_max_s", p.settle_max_s, 0.0, 1e6, "seconds in [0, 1e6]");
+    p.settle_rms_speed_m_s =
+        ph.in_range("settle_rms_speed_m_s", p.settle_rms_speed_m_s, 0.0, 1e3, "a speed in m/s in [0, 1000]");
+    p.transient_rev = ph.in_range("transient_rev", p.transient_rev, 0.0, 1e6, "revolutions in [0, 1e6]");
+    p.measure_rev = ph.in_range("measure_rev", p.measure_rev, 0.0, 1e6, "revolutions in [0, 1e6]");
+    const bool accuracy = ph.choice("length", "fixed", {"fixed", "accuracy"}) == "accuracy";
+    for (const char* key : {"transient_max_rev", "measure_max_rev"})
+        if (!accuracy && ph.has(key))
+            ph.fail(key, std::string("no ceiling in a run of fixed length (phases.length \"fixed\"); set "
+                                     "phases.length to \"accuracy\" for a run that ends when its errors are reached"));
+    if (accuracy) {
+        // Defaults: room for a transient four times the floor, a measurement six times.
+        p.transient_max_rev =
+            ph.in_range("transient_max_rev", std::max(3.0, 4 * p.transient_rev), 0.0, 1e6, "revolutions in [0, 1e6]");
+        p.measure_max_rev =
+            ph.in_range("measure_max_rev", std::max(6.0, 6 * p.measure_rev), 0.0, 1e6, "revolutions in [0, 1e6]");
+        if (p.transient_max_rev < p.transient_rev)
+            ph.fail("transient_max_rev", "a ceiling at least phases.transient_rev = " + num(p.transient_rev) +
+                                             " (the floor of an accuracy-driven transient)");
+        if (p.measure_max_rev < p.measure_rev || p.measure_max_rev <= 0)
+            ph.fail("measure_max_rev", "a ceiling above 0 and at least phases.measure_rev = " + num(p.measure_rev) +
+                                           " (the floor of an accuracy-driven measurement)");
+    }
+    ph.reject_unknown_keys();
+    return accuracy;
+}
+
+// The errors an accuracy-driven run stops on (the preset supplies them where the scene does not).
+void parse_targets(const JsonReader& an, const JsonReader& ph, bool accuracy, AnalysisSpec& a) {
+    for (const char* key : {"target_error_deg", "target_error_endcap_deg", "target_error_zeta_rel"})
+        if (!accuracy && an.has(key))
+            an.fail(key, std::string("no target in a run of fixed length; set ") + ph.path_of("length") +
+                             " to \"accuracy\" for a run that ends when its errors are reached");
+    if (!accuracy) return;
+    if (!a.enabled) an.fail("enabled", "the analysis on in an accuracy-driven run (its errors decide its length)");
+    a.target_error_deg = an.in_range("target_error_deg", 0.3, 1e-3, 45.0, "an error in degrees in [0.001, 45]");
+    a.target_error_endcap_deg = an.in_range("target_error_endcap_deg", 0.0, 0.0, 45.0,
+                                            "an error in degrees in [0, 45] (0: analysis.target_error_deg)");
+    if (a.target_error_endcap_deg > 0 && a.target_error_endcap_deg < 1e-3)
+        an.fail("target_error_endcap_deg", "0 (the angles' target) or an error in degrees in [0.001, 45]");
+    a.target_error_zeta_rel =
+        an.in_range("target_error_zeta_rel", 0.0, 0.0, 10.0, "a relative error in [0, 10] (0: zeta not targeted)");
+}
+
 void check_analysis(const Scene& s) {
     double d = s.grains.diameter_m;
     if (s.explicit_particles()) {
@@ -425,13 +472,8 @@ Scene parse_scene(const nlohmann::json& given) {
         f.reject_unknown_keys();
     }
 
-    JsonReader ph = top.object("phases");
-    s.phases.settle_max_s = ph.in_range("settle_max_s", s.phases.settle_max_s, 0.0, 1e6, "seconds in [0, 1e6]");
-    s.phases.settle_rms_speed_m_s =
-        ph.in_range("settle_rms_speed_m_s", s.phases.settle_rms_speed_m_s, 0.0, 1e3, "a speed in m/s in [0, 1000]");
-    s.phases.transient_rev = ph.in_range("transient_rev", s.phases.transient_rev, 0.0, 1e6, "revolutions in [0, 1e6]");
-    s.phases.measure_rev = ph.in_range("measure_rev", s.phases.measure_rev, 0.0, 1e6, "revolutions in [0, 1e6]");
-    ph.reject_unknown_keys();
+    const JsonReader ph = top.object("phases");
+    const bool accuracy = parse_phases(ph, s.phases);
 
     JsonReader out = top.object("output");
     s.output.snapshot_interval_s =
@@ -451,6 +493,7 @@ Scene parse_scene(const nlohmann::json& given) {
     s.analysis.enabled = an.boolean("enabled", s.analysis.enabled);
     const bool needs_given = parse_needs(an, s.analysis);
     if (an.has("windows")) parse_windows(an, s.phases, s.analysis.windows);
+    parse_targets(an, ph, accuracy, s.analysis);
     an.reject_unknown_keys();
 
     top.reject_unknown_keys();
@@ -571,6 +614,11 @@ nlohmann::json scene_to_json(const Scene& s) {
                    {"settle_rms_speed_m_s", s.phases.settle_rms_speed_m_s},
                    {"transient_rev", s.phases.transient_rev},
                    {"measure_rev", s.phases.measure_rev}};
+    if (s.phases.accuracy_driven()) {  // absent at fixed lengths: older scenes keep their hashes
+        j["phases"]["length"] = "accuracy";
+        j["phases"]["transient_max_rev"] = s.phases.transient_max_rev;
+        j["phases"]["measure_max_rev"] = s.phases.measure_max_rev;
+    }
     j["analysis"] = {{"slice_width_m", s.analysis.slice_width_m},
                      {"column_width_m", s.analysis.column_width_m},
                      {"chord_fraction", s.analysis.chord_fraction},
@@ -582,6 +630,12 @@ nlohmann::json scene_to_json(const Scene& s) {
     if (s.analysis.needs_profile) needs.push_back("profile");
     if (s.analysis.needs_both_caps) needs.push_back("both_caps");
     if (!needs.empty()) j["analysis"]["needs"] = needs;
+    if (s.phases.accuracy_driven()) {
+        j["analysis"]["target_error_deg"] = s.analysis.target_error_deg;
+        j["analysis"]["target_error_zeta_rel"] = s.analysis.target_error_zeta_rel;
+        if (s.analysis.target_error_endcap_deg > 0)
+            j["analysis"]["target_error_endcap_deg"] = s.analysis.target_error_endcap_deg;
+    }
     if (!s.analysis.windows.empty()) {  // absent when empty: older scenes keep their hashes
         nlohmann::json list = nlohmann::json::array();
         for (const auto& w : s.analysis.windows)

@@ -63,8 +63,11 @@ std::string checkpoint_state(const std::string& path, const Scene* scene) {
         const double rev = scene ? revolution_s(scene->drum.omega_rpm) : NAN;
         char text[96];
         if (scene && (cursor.phase == RunCursor::transient || cursor.phase == RunCursor::measure)) {
+            const PhaseSpec& ph = scene->phases;  // an accuracy-driven phase: of its ceiling
             const double total =
-                (cursor.phase == RunCursor::transient ? scene->phases.transient_rev : scene->phases.measure_rev) * rev;
+                (cursor.phase == RunCursor::transient ? std::max(ph.transient_rev, ph.transient_max_rev)
+                                                      : std::max(ph.measure_rev, ph.measure_max_rev)) *
+                rev;
             std::snprintf(text, sizeof text, "checkpoint: %s %.0f %% (%.3g of %.3g s)",
                           cursor.phase == RunCursor::transient ? "transient" : "measure", 100 * done_s / total, done_s,
                           total);

@@ -65,6 +65,8 @@ nlohmann::json bed_document(const nlohmann::json& resolved) {
     bed["drum"]["omega_rpm"] = 0.0;
     bed["phases"]["transient_rev"] = 0.0;
     bed["phases"]["measure_rev"] = 0.0;
+    // A bed is settled alike for a run of any length: its hash is a fixed-length bed's.
+    for (const char* key : {"length", "transient_max_rev", "measure_max_rev"}) bed["phases"].erase(key);
     bed["analysis"] = {{"enabled", false}};
     bed["output"] = {{"snapshots", false}, {"settled_bed", true}};
     return bed;
@@ -173,7 +175,9 @@ void key_points(Plan& plan, const std::string& revision, bool check_fill) {
         const double dt = run.dt_s;
         p.particles_estimate = run.particles;
         const double rev = revolution_s(p.scene.drum.omega_rpm);
-        p.simulated_s = (p.scene.phases.transient_rev + p.scene.phases.measure_rev) * rev;
+        // An accuracy-driven point: the revolutions its targets are expected to need.
+        const RunEstimate expected = estimate_run(p.scene);
+        p.simulated_s = (expected.transient_rev + expected.measure_rev) * rev;
         p.cost_estimate = p.particles_estimate * p.simulated_s / dt;
         nlohmann::json keyed = p.resolved;
         const bool shares_bed = p.scene.fill.from_bed.empty() && !p.scene.explicit_particles() &&

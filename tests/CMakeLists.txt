@@ -1,7 +1,7 @@
 find_package(Catch2 2 REQUIRED)
 
 add_executable(repose_tests
-  test_main.cpp test_scene.cpp test_presets.cpp test_contact_law.cpp test_hertz_mindlin.cpp test_neighbours.cpp
+  test_main.cpp test_scene.cpp test_stationarity.cpp test_presets.cpp test_contact_law.cpp test_hertz_mindlin.cpp test_neighbours.cpp
   test_collisions.cpp test_friction.cpp test_settling.cpp test_slice_angle.cpp test_analysis.cpp test_measure_window.cpp test_window_meter.cpp test_precision.cpp
   test_surface_maps.cpp test_render_images.cpp test_extremes.cpp test_threads.cpp test_periodic.cpp test_figures.cpp test_run_cursor.cpp
   test_calibration_search.cpp test_calibration_spec.cpp test_results_revision.cpp test_anchored_profile_fit.cpp test_io_files.cpp test_schema.cpp test_force_kernels.cpp test_wall_slip.cpp

@@ -150,3 +150,24 @@ TEST_CASE("deep JSON, huge files and out-of-range --set values are refused, not 
                       Catch::Matchers::Contains("within the range of a double"));
     CHECK_THROWS_AS(parse_assignment("drum.radius_m=" + std::string(1000, '[') + std::string(1000, ']')), ConfigError);
 }
+
+TEST_CASE("an accuracy-driven run length: floors, ceilings, targets and their refusals", "[unit][run_length]") {
+    const json accuracy = {{"length", "accuracy"}, {"transient_rev", 0.5}, {"measure_rev", 1}};
+    Scene s = parse_scene({{"phases", accuracy}, {"preset", "fast"}});
+    CHECK(s.phases.accuracy_driven());
+    CHECK(s.phases.transient_max_rev == 3.0);  // max(3, 4 x 0.5)
+    CHECK(s.phases.measure_max_rev == 6.0);
+    CHECK(s.analysis.target_error_deg == 0.5);  // the fast preset's
+    CHECK(s.analysis.target_error_zeta_rel == 0.3);
+    CHECK(scene_hash(parse_scene(json::object())) == scene_hash(parse_scene({{"phases", {{"length", "fixed"}}}})));
+    const Scene again = parse_scene(scene_to_json(s));
+    CHECK(scene_hash(again) == scene_hash(s));
+
+    CHECK(error_of({{"phases", {{"measure_max_rev", 4}}}}).find("phases.measure_max_rev") != std::string::npos);
+    CHECK(error_of({{"analysis", {{"target_error_deg", 0.2}}}}).find("analysis.target_error_deg") != std::string::npos);
+    json low = accuracy;
+    low["measure_max_rev"] = 0.5;
+    CHECK(error_of({{"phases", low}}).find("at least phases.measure_rev = 1") != std::string::npos);
+    CHECK(error_of({{"phases", accuracy}, {"analysis", {{"enabled", false}}}}).find("analysis.enabled") !=
+          std::string::npos);
+}

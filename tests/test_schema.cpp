@@ -57,6 +57,10 @@ json context_for(const std::string& path) {
         doc["contact"]["rolling_resistance"] = {{"model", "epsd"}, {"friction_pw", 0.1}};
     if (path == "contact.rolling_resistance.friction_pw" || path == "contact.rolling_resistance.damping_ratio")
         doc["contact"]["rolling_resistance"] = {{"model", "epsd"}, {"friction_pp", 0.1}};
+    // An accuracy-driven run's keys, tried where they apply, with floors that any ceiling clears.
+    for (const char* accuracy : {"phases.transient_max_rev", "phases.measure_max_rev", "analysis.target_error"})
+        if (path.rfind(accuracy, 0) == 0)
+            doc["phases"] = {{"length", "accuracy"}, {"transient_rev", 0.0}, {"measure_rev", 0.0}};
     if (path.rfind("particles[0]", 0) == 0)
         doc["particles"] = json::array({{{"position_m", {0.0, -0.02, 0.1}}, {"diameter_m", 0.0025}}});
     return doc;

@@ -155,6 +155,36 @@ for w in ("first", "wide"):
 PY
 echo "ok: a run without snapshots resumes from the meters its checkpoint carries, windows included"
 
+# An accuracy-driven run (phases.length "accuracy") stopped in its transient and in its
+# measurement resumes to the same result: the rules decide from the meters the checkpoint
+# carries, and result.json says why each phase ended.
+acc=(--set phases.length=accuracy --set phases.transient_max_rev=0.2 --set phases.measure_max_rev=0.2
+     --set analysis.target_error_deg=1.0 --set 'analysis.needs=["theta_middle"]')
+"$repose" run "$scene" --out "$work/acc_whole" --quiet "${short[@]}" "${bare[@]}" "${acc[@]}" || fail "accuracy: uninterrupted run"
+for phase in 1 2; do
+  d="$work/acc_$phase"
+  "$repose" run "$scene" --out "$d" --quiet "${short[@]}" "${bare[@]}" "${acc[@]}" --checkpoint-every-steps 1000 2>"$d.err" &
+  pid=$!
+  wait_for_checkpoint "$d" $pid $phase || fail "accuracy: no checkpoint of phase $phase appeared"
+  kill -INT $pid
+  wait $pid || true
+  if "$repose" run --resume "$d" --measure-rev 0.1 2>"$d.amend.err"; then fail "accuracy: amended the floor of a driven run"; fi
+  grep -q "phases.measure_max_rev" "$d.amend.err" || fail "accuracy: --measure-rev message: $(cat "$d.amend.err")"
+  "$repose" run --resume "$d" --quiet || fail "accuracy: resume from phase $phase"
+  python3 - "$work/acc_whole" "$d" <<'PY' || fail "accuracy: the run resumed from phase $phase differs"
+import json, sys
+ra, rb = (json.load(open(p + "/result.json")) for p in sys.argv[1:])
+for r in (ra, rb):
+    for k in ("cost", "run_id", "checksum"): del r[k]
+assert ra == rb, [k for k in ra if ra[k] != rb.get(k)]
+rl = ra["run_length"]
+assert rl["mode"] == "accuracy" and [p["name"] for p in rl["phases"]] == ["transient", "measure"], rl
+assert all(p["ended"] in ("stationary", "target", "ceiling") and p["why"] for p in rl["phases"]), rl
+assert all(p["floor_rev"] * (1 - 1e-4) <= p["rev"] <= p["ceiling_rev"] * (1 + 1e-4) for p in rl["phases"]), rl  # to a step
+PY
+done
+echo "ok: an accuracy-driven run resumes from its transient and its measurement to the same result"
+
 # --measure-rev on resume: a run stopped while measuring ends after fewer revolutions than
 # its scene said, along the same trajectory: its angles and windows equal those of a run of
 # the amended scene from the start (a window that reached past the new end ends with it, one

@@ -164,6 +164,8 @@ t=$("$repose" theory zik --omega-rpm 0 --radius-m 0.035)
 python3 -c "import math; assert abs($t - math.degrees(math.atan(0.51))) < 1e-3" || fail "theory zik at rest: $t"
 "$repose" theory zik --omega-rpm 20 --radius-m 0.035 --profile > "$work/zik.csv" || fail "theory profile"
 head -1 "$work/zik.csv" | grep -q "x_m,y_m" || fail "theory profile header"
+rc=0; "$repose" theory 2>"$work/theory.err" || rc=$?
+[ $rc = 2 ] && grep -q "theory: give one of its commands (zik)" "$work/theory.err" || fail "repose theory alone: exit $rc, $(cat "$work/theory.err")"
 echo "ok: theory"
 
 # A scene that needs only the middle angle runs a periodic slab of 8 diameters, and says so.
@@ -287,7 +289,19 @@ for cal in "$root"/configs/calibration/*.json; do
     || fail "calibration $name: --dry-run exited $?: $(tail -3 "$work/dry-cal-$name.txt")"
   grep -q "core-hours per evaluation" "$work/dry-cal-$name.txt" || fail "calibration $name: no cost estimate printed"
 done
-"$repose" figures "$root/configs/figures/quick.json" --out "$work/quick" --quiet \
+# Its accuracy-driven sweep keeps its rules, between a shortened floor and ceiling.
+python3 - "$root/configs/figures/quick.json" "$work/quick_short.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+d.pop("$schema", None)
+for sweep in d["sweeps"]:
+    s = sweep["set"]
+    if s.get("phases.length") == "accuracy":
+        s.update({"phases.transient_rev": 0.01, "phases.transient_max_rev": 0.02,
+                  "phases.measure_rev": 0.03, "phases.measure_max_rev": 0.05})
+json.dump(d, open(sys.argv[2], "w"))
+PY
+"$repose" figures "$work/quick_short.json" --out "$work/quick" --quiet \
    --set phases.settle_max_s=0.05 --set phases.transient_rev=0.01 --set phases.measure_rev=0.03 \
    --set output.snapshot_interval_s=0.01 || fail "quick.json (shortened) exited $?"
 for f in report.html report.md values.json figures/theta_omega.png figures/theta_d.png figures/zeta_r_vs_d_r.png; do
