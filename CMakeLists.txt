@@ -102,7 +102,7 @@ target_link_libraries(repose_io PUBLIC repose_scene repose_engine ZLIB::ZLIB VTK
 # render: images and videos from snapshots, off screen through OSMesa (no X, no GPU).
 # OSMesa is linked ahead of VTK so that the gl* symbols resolve to it.
 add_library(repose_render STATIC
-  render/image.cpp render/offscreen_canvas.cpp render/synthetic_snapshot.cpp render/props.cpp render/chart.cpp
+  render/image.cpp render/offscreen_canvas.cpp render/synthetic_snapshot.cpp render/props.cpp render/chart.cpp render/math_text.cpp
   render/views.cpp render/endcap_view.cpp render/middle_view.cpp render/surface_3d_view.cpp render/profile_view.cpp
   render/video_encoder.cpp render/render_observer.cpp render/chart_file.cpp)
 target_include_directories(repose_render PUBLIC ${CMAKE_SOURCE_DIR} ${OSMESA_INCLUDE_DIR})

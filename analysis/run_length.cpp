@@ -51,7 +51,7 @@ PhaseDecision transient_decision(const AngleMeter& meter, const RunLengthTargets
     return d;
 }
 
-PhaseDecision measure_decision(const AngleMeter& meter, const RunLengthTargets& targets) {
+PhaseDecision errors_reached(const AngleMeter& meter, const RunLengthTargets& targets) {
     PhaseDecision d;
     if (meter.snapshots() < kLeastSamplesToStop) {
         d.why = "fewer than " + std::to_string(kLeastSamplesToStop) + " snapshots";
@@ -75,6 +75,22 @@ PhaseDecision measure_decision(const AngleMeter& meter, const RunLengthTargets& 
             fit.value("zeta_err_m", nlohmann::json()).is_number() ? fit["zeta_err_m"].get<double>() : NAN;
         check("zeta / its value", zeta > 0 ? err / zeta : NAN, targets.zeta_rel, "");
     }
+    return d;
+}
+
+PhaseDecision MeasureRule::decide(const AngleMeter& meter, const RunLengthTargets& targets) {
+    PhaseDecision d = errors_reached(meter, targets);
+    const std::size_t n = meter.snapshots();
+    if (!d.done) {
+        passing_since = 0;
+        return d;
+    }
+    if (passing_since == 0) passing_since = n;
+    // Held since the series was at most 4/5 of its length: over its last fifth.
+    d.done = 5 * passing_since <= 4 * n;
+    char buf[120];
+    std::snprintf(buf, sizeof buf, "; at the targets since snapshot %zu of %zu", passing_since, n);
+    d.why += buf;
     return d;
 }
 

@@ -27,9 +27,19 @@ struct PhaseDecision {
 // scene needs them) measured on the transient's snapshots.
 PhaseDecision transient_decision(const AngleMeter& transient_meter, const RunLengthTargets& targets);
 
-// The measurement: every needed quantity's error at most its target (the angles' block
-// errors; zeta's profile-fit error over zeta), from at least kLeastSamplesToStop snapshots.
-PhaseDecision measure_decision(const AngleMeter& meter, const RunLengthTargets& targets);
+// Whether every needed quantity's error is at most its target now (the angles' block errors;
+// zeta's profile-fit error over zeta), from at least kLeastSamplesToStop snapshots.
+PhaseDecision errors_reached(const AngleMeter& meter, const RunLengthTargets& targets);
+
+// The measurement's rule: the errors must have stayed at their targets over the last fifth of
+// the snapshots (every check since the series was 4/5 of its length passed). Stopping at the
+// first check that passes would stop on an error estimate at a low fluctuation, and report it:
+// the stopping-rule study measured 40 % coverage that way (data/studies/run_length/). Its
+// state (since when the checks pass) is a checkpoint's, so a resumed run decides alike.
+struct MeasureRule {
+    std::size_t passing_since = 0;  // snapshots when the current run of passing checks began; 0: none
+    PhaseDecision decide(const AngleMeter& meter, const RunLengthTargets& targets);
+};
 
 // Whether the measure rule should be asked after the n-th snapshot: at every snapshot while
 // there are few, then at about every 1/32 of the series (the meter's results grow with n).

@@ -307,6 +307,11 @@ int main(int argc, char** argv) {
         ->check(CLI::NonNegativeNumber);
     figures_cmd->add_flag("--retry-failed", figures.retry_failed,
                           "Run again the points that failed in an earlier session");
+    figures_cmd
+        ->add_option("--png-dpi", figures.png_dpi,
+                     "The PNG figures' resolution: the set's chart size (default 960 x 640 px) is 6.4 x 4.27 in at "
+                     "150 dpi; 300 doubles its pixels and its text size, for print (the SVG and PDF are vectors)")
+        ->check(CLI::Range(50.0, 1200.0));
     auto* dry_run_flag = figures_cmd->add_flag(
         "--dry-run", figures.dry_run, "Check the set and print its points and what the cache holds; run nothing");
     figures_cmd

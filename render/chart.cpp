@@ -17,6 +17,8 @@
 #include <vtkTable.h>
 #include <vtkTextProperty.h>
 
+#include <fstream>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -39,10 +41,20 @@ vtkSmartPointer<vtkTable> table_of(const std::vector<double>& x, const std::vect
     return table;
 }
 
+// VTK's embedded Arial has no Theta, Omega, zeta, alpha or beta: the charts draw their text in
+// DejaVu Sans (fonts-dejavu-core, which scripts/setup.sh installs) where it is there.
+constexpr const char* kChartFont = "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
+
 void style_text(vtkTextProperty* t, int px) {
     t->SetFontSize(px);
     t->SetColor(0.1, 0.1, 0.1);
-    t->SetFontFamilyToArial();
+    static const bool have_font = std::ifstream(kChartFont).good();
+    if (have_font) {
+        t->SetFontFamily(VTK_FONT_FILE);
+        t->SetFontFile(kChartFont);
+    } else {
+        t->SetFontFamilyToArial();
+    }
     t->BoldOff();
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "render/math_text.hpp"
 #include "analysis/profile_fit.hpp"
 #include "render/chart.hpp"
 #include "render/offscreen_canvas.hpp"
@@ -59,6 +60,9 @@ Image render_profile(OffscreenCanvas& canvas, const FrameInput& input, const Vie
         }
     }
     spec.title = title;
+    // As a journal prints them: Greek letters and the degree sign (render/math_text.hpp).
+    for (std::string* text : {&spec.title, &spec.x_title, &spec.y_title}) *text = math_text(*text);
+    for (ChartSeries& s : spec.series) s.name = math_text(s.name);
     const int caption_px = style.caption ? 2 * font : 0;
     draw_chart(renderer, spec, style.width_px, style.height_px, font, caption_px);
     if (style.caption)

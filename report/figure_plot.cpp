@@ -4,6 +4,7 @@
 
 #include "render/chart_file.hpp"
 #include "render/offscreen_canvas.hpp"
+#include "render/math_text.hpp"
 
 namespace repose {
 
@@ -20,19 +21,20 @@ std::size_t legend_entries(const ChartSpec& spec) {
 
 }  // namespace
 
-ChartSpec figure_chart(const FigureData& f) {
+ChartSpec figure_chart(const FigureData& f, bool math) {
+    auto text = [math](const std::string& ascii) { return math ? math_text(ascii) : ascii; };
     ChartSpec spec;
-    spec.title = f.empty ? "NO SIMULATED DATA (see the report): " + f.title : f.title;
-    spec.x_title = f.x_title;
+    spec.title = text(f.empty ? "NO SIMULATED DATA (see the report): " + f.title : f.title);
+    spec.x_title = text(f.x_title);
     spec.x_log = f.x_log;
     // Angles and ranges mostly rise with x: the legend goes top left, with room above the
     // data that grows with its entries (about 8 % of the plot per line).
     spec.legend_left = true;
     spec.marker_scale = 0.7;
-    spec.y_title = f.y_title;
+    spec.y_title = text(f.y_title);
     for (const FigureSeries& s : f.series) {
         ChartSeries c;
-        c.name = s.name;
+        c.name = text(s.name);
         c.line = s.line;
         c.colour = {s.colour[0], s.colour[1], s.colour[2]};
         c.width_px = s.role == "paper" ? 1.5 : s.role == "simulation" ? 2.5 : 2.0;
@@ -41,7 +43,7 @@ ChartSpec figure_chart(const FigureData& f) {
         // slipping) are drawn apart, paler and as diamonds, with their own legend entry, so
         // that the figure does not pass them off as the series' data.
         ChartSeries left_out = c;
-        left_out.name = s.name + ": no dynamic angle, left out of fits";
+        left_out.name = c.name + ": no dynamic angle, left out of fits";
         left_out.colour = {0.4 * c.colour[0] + 0.6, 0.4 * c.colour[1] + 0.6, 0.4 * c.colour[2] + 0.6};
         left_out.diamond = true;
         for (std::size_t k = 0; k < s.x.size(); ++k) {
@@ -74,8 +76,12 @@ int fit_legend(ChartSpec& spec, int height_px) {
 std::vector<std::string> write_figure_files(const FigureData& f, int width_px, int height_px, const std::string& dir) {
     ChartSpec spec = figure_chart(f);
     OffscreenCanvas canvas(width_px, fit_legend(spec, height_px));
-    write_png(render_chart(canvas, spec, dir + "/" + f.id + ".svg", dir + "/" + f.id + ".pdf"),
-              dir + "/" + f.id + ".png");
+    write_png(render_chart(canvas, spec, dir + "/" + f.id + ".svg"), dir + "/" + f.id + ".png");
+    // VTK 9.1's PDF exporter writes text in the PDF standard encoding, which has no Greek: the
+    // PDF keeps the ASCII names (its text stays text, searchable and selectable).
+    ChartSpec ascii = figure_chart(f, false);
+    fit_legend(ascii, height_px);
+    render_chart(canvas, ascii, "", dir + "/" + f.id + ".pdf");
     return {f.id + ".png", f.id + ".svg", f.id + ".pdf"};
 }
 

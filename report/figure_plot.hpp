@@ -9,7 +9,8 @@
 namespace repose {
 
 // The chart of a figure. A figure with nothing simulated says so in its title.
-ChartSpec figure_chart(const FigureData& figure);
+// math: the names as a journal prints them (report/math_text.hpp); false keeps the ASCII.
+ChartSpec figure_chart(const FigureData& figure, bool math = true);
 // The canvas height for a chart of `height_px`: a legend under the plot (a long one) adds
 // its lines, and the chart keeps the text size of `height_px`, so that the plot itself is
 // the size of a chart with its legend inside.

@@ -92,8 +92,13 @@ void print_adoption_check(const RunJob& job, const std::string& set_path, const 
 
 // The figures' numbers, their charts (or copied images) in report_dir/figures; false, with the
 // error said, when a chart cannot be drawn.
+// A chart's pixels at the asked resolution (the set's size is at 150 dpi; 0 keeps it).
+int png_size(int px_at_150_dpi, double dpi) {
+    return dpi > 0 ? int(std::lround(px_at_150_dpi * dpi / 150.0)) : px_at_150_dpi;
+}
+
 bool draw_figures(const FigureSet& set, const Plan& plan, const std::vector<PointOutcome>& points,
-                  const std::string& report_dir, ReportInput& in) {
+                  const std::string& report_dir, double png_dpi, ReportInput& in) {
     try {
         for (const FigureSpec& f : set.figures) {
             FigureData d = figure_data(f, plan, points);
@@ -113,7 +118,8 @@ bool draw_figures(const FigureSet& set, const Plan& plan, const std::vector<Poin
                 }
             } else {
                 for (const auto& file :
-                     write_figure_files(d, set.chart_width_px, set.chart_height_px, report_dir + "/figures"))
+                     write_figure_files(d, png_size(set.chart_width_px, png_dpi),
+                                        png_size(set.chart_height_px, png_dpi), report_dir + "/figures"))
                     files.charts.push_back("figures/" + file);
             }
             in.figures.push_back(std::move(d));
@@ -432,7 +438,7 @@ int run_figure_set(const FigureSetSessionOptions& o, const MpiWorld& world) {
     in.so_far = so_far;
     in.shortcuts = shortcut_biases(set, plan, points);
     in.repeats = repeat_scatters(set, plan, points);
-    if (!draw_figures(set, plan, points, report_dir, in)) return 1;
+    if (!draw_figures(set, plan, points, report_dir, o.png_dpi, in)) return 1;
     in.session_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     write_report(in, report_dir);
     if (!so_far) {

@@ -16,6 +16,9 @@ struct FigureSetSessionOptions : CachedSessionOptions {
     // Draw the report from the runs finished so far, into OUT/so_far: runs nothing, checks nothing;
     // the points not finished are listed (how far each is) and left out of figures and fits.
     bool so_far = false;
+    // The PNG figures' resolution: the set's chart size (default 960 x 640 px) is 6.4 x 4.27
+    // inches at 150 dpi; 300 doubles their pixels and text size (print), 0 keeps it.
+    double png_dpi = 0;
     // Set by run_figure_sets for each set of a campaign under --adopt-revision: the adoption was
     // verified once over all the sets (the message says how), so the set does not verify again
     // (a set with no cached point of its own may then add runs under the adopted revision).

@@ -165,6 +165,7 @@ struct RunSession::Observers {
     std::unique_ptr<SnapshotWriter> writer;
     std::unique_ptr<AngleMeter> meter;
     std::unique_ptr<AngleMeter> transient_meter;  // an accuracy-driven run's transient (its stationarity)
+    MeasureRule measure_rule;                     // and its measurement's rule
     std::vector<std::unique_ptr<WindowMeter>> windows;
     std::unique_ptr<RenderObserver> renderer;
     std::vector<SnapshotObserver*> all;
@@ -450,13 +451,14 @@ void RunSession::add_run_length_hooks(RunHooks& hooks, Observers& o) const {
         !scene_.drum.periodic_axis && (an.needs_theta_endcap || an.needs_profile || an.needs_both_caps);
     AngleMeter* transient = o.transient_meter.get();
     AngleMeter* meter = o.meter.get();
+    MeasureRule* rule = &o.measure_rule;
     hooks.on_transient_snapshot = [transient](const Snapshot& s) { transient->on_snapshot(s); };
-    hooks.phase_done = [transient, meter, targets](int phase, std::string& why) {
+    hooks.phase_done = [transient, meter, rule, targets](int phase, std::string& why) {
         PhaseDecision d;
         if (phase == RunCursor::transient)
             d = transient_decision(*transient, targets);
         else if (worth_asking(meter->snapshots()))
-            d = measure_decision(*meter, targets);
+            d = rule->decide(*meter, targets);
         if (!d.why.empty()) why = d.why;
         return d.done;
     };
@@ -533,7 +535,10 @@ nlohmann::json RunSession::checkpoint_header(const RunCursor& c, const Observers
         nlohmann::json w_state = nlohmann::json::array();
         for (const auto& w : o.windows) w_state.push_back(w->state());
         header["observers"] = {{"angle_meter", o.meter->state()}, {"windows", w_state}};
-        if (o.transient_meter) header["observers"]["transient_meter"] = o.transient_meter->state();
+        if (o.transient_meter) {
+            header["observers"]["transient_meter"] = o.transient_meter->state();
+            header["observers"]["measure_rule"] = {{"passing_since", o.measure_rule.passing_since}};
+        }
     }
     return header;
 }
@@ -545,6 +550,7 @@ std::string RunSession::restore_meters(Observers& o, const nlohmann::json& saved
         if (o.transient_meter) {
             if (!saved.contains("transient_meter")) throw std::runtime_error("it saved no transient meter");
             o.transient_meter->restore(saved["transient_meter"]);
+            o.measure_rule.passing_since = saved.at("measure_rule").at("passing_since").get<std::size_t>();
         }
         const auto& w_saved = saved.value("windows", nlohmann::json::array());
         if (w_saved.size() != o.windows.size()) throw std::runtime_error("it saved another number of windows");

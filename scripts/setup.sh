@@ -9,6 +9,7 @@ PACKAGES=(
   python3 python3-vtk9   # examples/read_snapshots.py (Python VTK reads the snapshots)
   python3-dev pybind11-dev python3-numpy python3-matplotlib   # `import repose` (python/), examples/paper_point.py
   libvtk9-dev libosmesa6-dev libglew-dev
+  fonts-dejavu-core   # the plots' text: Greek letters (VTK's embedded Arial has none)
   mpi-default-dev mpi-default-bin   # OpenMPI: figure sets over ranks (mpirun)
   ffmpeg
   clang libclang-rt-14-dev   # libFuzzer, for scripts/fuzz.sh

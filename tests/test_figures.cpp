@@ -17,6 +17,7 @@
 #include "report/campaign_summary.hpp"
 #include "figures/figure_data.hpp"
 #include "report/figure_plot.hpp"
+#include "render/math_text.hpp"
 #include "figures/figure_set.hpp"
 #include "report/measured_presets.hpp"
 #include "figures/paper_data.hpp"
@@ -1600,4 +1601,14 @@ TEST_CASE("every fit is checked for degeneracy the same way, whatever its model"
     REQUIRE(label.has_value());
     CHECK_THAT(*label, Contains("poor: chi^2/dof = 23.5 on 1 dof, p = 1.2e-06"));
     CHECK(d.fits.back().value("poor_fit", false));
+}
+
+TEST_CASE("plots print Greek names and symbols, whole words only", "[unit][figures]") {
+    CHECK(math_text("Theta_middle(Omega) (deg)") == "Θ middle(Ω) (°)");
+    CHECK(math_text("fit: Theta_c + alpha Omega^2, middle") == "fit: Θc + α Ω², middle");
+    CHECK(math_text("zeta / R against d / R") == "ζ / R against d / R");
+    CHECK(math_text("dTheta = 4.1 +- 0.3 deg") == "ΔΘ = 4.1 ± 0.3°");
+    CHECK(math_text("Theta_inf and mu_w") == "Θ∞ and μw");
+    CHECK(math_text("mustard seeds, the paper's c and mu, Thetas") == "mustard seeds, the paper's c and μ, Thetas");
+    CHECK(math_text("degrees of freedom, 3 degrees") == "degrees of freedom, 3 degrees");
 }
