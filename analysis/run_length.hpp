@@ -33,9 +33,9 @@ PhaseDecision errors_reached(const AngleMeter& meter, const RunLengthTargets& ta
 
 // The measurement's rule: the errors must have stayed at their targets over the last fifth of
 // the snapshots (every check since the series was 4/5 of its length passed). Stopping at the
-// first check that passes would stop on an error estimate at a low fluctuation, and report it:
-// the stopping-rule study measured 40 % coverage that way (data/studies/run_length/). Its
-// state (since when the checks pass) is a checkpoint's, so a resumed run decides alike.
+// first check that passes would stop on an error estimate at a low fluctuation, and report it
+// (the stopping-rule study, data/studies/run_length/, measures the coverage this rule gives).
+// Its state (since when the checks pass) is a checkpoint's, so a resumed run decides alike.
 struct MeasureRule {
     std::size_t passing_since = 0;  // snapshots when the current run of passing checks began; 0: none
     PhaseDecision decide(const AngleMeter& meter, const RunLengthTargets& targets);

@@ -8,6 +8,7 @@ PACKAGES=(
   libeigen3-dev nlohmann-json3-dev catch2 libcli11-dev zlib1g-dev
   python3 python3-vtk9   # examples/read_snapshots.py (Python VTK reads the snapshots)
   python3-dev pybind11-dev python3-numpy python3-matplotlib   # `import repose` (python/), examples/paper_point.py
+  python3-jsonschema   # tests/python/test_schemas.py: the schemas as editors and validators read them
   libvtk9-dev libosmesa6-dev libglew-dev
   fonts-dejavu-core   # the plots' text: Greek letters (VTK's embedded Arial has none)
   mpi-default-dev mpi-default-bin   # OpenMPI: figure sets over ranks (mpirun)

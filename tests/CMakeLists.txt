@@ -78,3 +78,7 @@ set_tests_properties(smoke_interop PROPERTIES LABELS smoke)
 # `import repose` (python/repose_module.cpp) from the build tree, with Debian's Python.
 add_test(NAME smoke_python COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_module.py)
 set_tests_properties(smoke_python PROPERTIES LABELS "smoke;python" ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+# The schemas as jsonschema reads them: shipped configs valid offline, cross-key rules as the parser's.
+add_test(NAME unit_schemas_jsonschema COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python/test_schemas.py
+         $<TARGET_FILE:repose> ${CMAKE_SOURCE_DIR})
+set_tests_properties(unit_schemas_jsonschema PROPERTIES LABELS "unit;python")
