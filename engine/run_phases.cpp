@@ -39,7 +39,7 @@ struct PhaseTimer {
     }
     // `phase_start_s`: when the phase began, before any resume; the rate is this session's.
     void report(const Engine& e, double phase_start_s, double duration,
-                const std::function<void(const Progress&)>& progress) {
+                const std::function<void(const Progress&)>& progress, bool at_most = false) {
         if (!progress) return;
         auto now = Clock::now();
         if (std::chrono::duration<double>(now - last_report).count() < 0.5) return;
@@ -48,7 +48,7 @@ struct PhaseTimer {
         const double done = e.time_s() - phase_start_s, done_here = e.time_s() - sim0;
         const double sps = wall > 0 ? double(e.steps() - step0) / wall : 0.0;
         const double eta = done_here > 0 ? wall * (duration - done) / done_here : 0.0;
-        progress({cost.name.c_str(), done, duration, sps, eta});
+        progress({cost.name.c_str(), done, duration, sps, eta, at_most});
     }
     PhaseCost finish(const Engine& e) {
         cost.wall_seconds = seconds_since(t0);
@@ -218,7 +218,8 @@ bool spin(PhaseSteps& phase, const char* name, const PhaseLength& length, const 
         }
         if (cur.phase_step == steps) break;
         engine.step();
-        if ((cur.phase_step & 255) == 0) timer.report(engine, cur.phase_start_s, length.ceiling_s, hooks.progress);
+        if ((cur.phase_step & 255) == 0)
+            timer.report(engine, cur.phase_start_s, length.ceiling_s, hooks.progress, length.driven);
     }
     phase.finish(timer);
     cur.report.phases.back().ended = ended;
@@ -255,10 +256,13 @@ RunReport run_phases(Engine& engine, const std::vector<SnapshotObserver*>& obser
     engine.set_omega(omega);
     if (cur.phase == RunCursor::transient && cur.phase_step == 0) cur.next_snapshot_s = engine.time_s();
     if (cur.phase == RunCursor::transient) {
+        // At least 50 snapshots a revolution: the stationarity rule decides on 16 or more, so a
+        // coarse measurement interval does not hold the transient for most of a revolution.
+        const double interval = std::min(snapshot_interval_s, rev / 50);
         auto publish = [&] {
             if (!hooks.on_transient_snapshot || engine.time_s() < cur.next_snapshot_s - 0.5 * dt) return false;
             hooks.on_transient_snapshot(engine.snapshot("transient"));
-            cur.next_snapshot_s += snapshot_interval_s;
+            cur.next_snapshot_s += interval;
             return true;
         };
         const PhaseLength length = phase_length(scene.phases.transient_rev, scene.phases.transient_max_rev, rev);

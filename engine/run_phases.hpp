@@ -58,9 +58,10 @@ struct RunCursor {
 
 struct Progress {
     const char* phase;
-    double phase_time_s, phase_duration_s;
+    double phase_time_s, phase_duration_s;  // an accuracy-driven phase's duration is its ceiling
     double steps_per_second;
     double eta_s;
+    bool at_most = false;  // accuracy-driven: the phase ends when its rule holds, by the ceiling at the latest
 };
 
 // The wall seconds the current phase has used so far, across resumes: what a checkpoint saves.
@@ -86,7 +87,7 @@ struct RunHooks {
     // Called between steps, before the step is taken; true stops the run there.
     std::function<bool(const RunCursor&)> at_boundary;
     // An accuracy-driven run (PhaseSpec::accuracy_driven): the transient's snapshots, published
-    // at the snapshot interval as the measurement's are; and, after each snapshot of a phase
+    // at the snapshot interval or 50 a revolution, whichever is finer; and, after each snapshot of a phase
     // past its floor, whether the phase is done (with why, in words).
     std::function<void(const Snapshot&)> on_transient_snapshot;
     std::function<bool(int phase, std::string& why)> phase_done;

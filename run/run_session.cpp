@@ -147,11 +147,11 @@ std::string duration_text(double seconds) {
 }
 
 std::string progress_text(const Progress& p) {
-    char buf[200];
-    std::snprintf(buf, sizeof buf, "[%s] %.4g / %.4g s simulated (%.1f %%), %.0f steps/s, phase ETA %s", p.phase,
-                  p.phase_time_s, p.phase_duration_s,
+    char buf[240];
+    std::snprintf(buf, sizeof buf, "[%s] %.4g / %s%.4g s simulated (%.1f %%), %.0f steps/s, phase ETA %s%s", p.phase,
+                  p.phase_time_s, p.at_most ? "at most " : "", p.phase_duration_s,
                   p.phase_duration_s > 0 ? 100 * p.phase_time_s / p.phase_duration_s : 0.0, p.steps_per_second,
-                  duration_text(p.eta_s).c_str());
+                  p.at_most ? "at most " : "", duration_text(p.eta_s).c_str());
     return buf;
 }
 
