@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the packages, builds, and runs the main job: the quick figure set (the paper's three
-# main plots: Theta(Omega) of the calibrated seeds in the paper's drum, Theta(d) and zeta/R at a small scale; about 10 minutes on 2 cores).
+# main plots: Theta(Omega) of the calibrated seeds in the paper's drum, Theta(d) and zeta/R at a small scale; the figure set about 4 minutes on 2 cores, the install and build about 5 more).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
