@@ -18,7 +18,8 @@ std::string truncation_text(const char* what, const Truncation& t) {
     return buf;
 }
 
-// An estimate {"value", "err"} of the meter's results, NaN where null or absent.
+// A number of an object among the meter's results (theta_middle_deg's "err", fit's "zeta_m"),
+// NaN where null or absent.
 double number_in(const nlohmann::json& parent, const char* key, const char* field) {
     const auto it = parent.find(key);
     if (it == parent.end() || !it->is_object()) return NAN;
@@ -69,18 +70,17 @@ PhaseDecision errors_reached(const AngleMeter& meter, const RunLengthTargets& ta
         check("theta_endcap", number_in(r, "theta_endcap_deg", "err"),
               targets.endcap_error_deg > 0 ? targets.endcap_error_deg : targets.error_deg, "deg");
     if (targets.profile && targets.zeta_rel > 0) {
-        const auto& fit = r.value("fit", nlohmann::json::object());
-        const double zeta = fit.value("zeta_m", nlohmann::json()).is_number() ? fit["zeta_m"].get<double>() : NAN;
-        const double err =
-            fit.value("zeta_err_m", nlohmann::json()).is_number() ? fit["zeta_err_m"].get<double>() : NAN;
+        const double zeta = number_in(r, "fit", "zeta_m"), err = number_in(r, "fit", "zeta_err_m");
         check("zeta / its value", zeta > 0 ? err / zeta : NAN, targets.zeta_rel, "");
     }
     return d;
 }
 
 PhaseDecision MeasureRule::decide(const AngleMeter& meter, const RunLengthTargets& targets) {
-    PhaseDecision d = errors_reached(meter, targets);
-    const std::size_t n = meter.snapshots();
+    return hold(errors_reached(meter, targets), meter.snapshots());
+}
+
+PhaseDecision MeasureRule::hold(PhaseDecision d, std::size_t n) {
     if (!d.done) {
         passing_since = 0;
         return d;

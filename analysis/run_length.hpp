@@ -39,6 +39,8 @@ PhaseDecision errors_reached(const AngleMeter& meter, const RunLengthTargets& ta
 struct MeasureRule {
     std::size_t passing_since = 0;  // snapshots when the current run of passing checks began; 0: none
     PhaseDecision decide(const AngleMeter& meter, const RunLengthTargets& targets);
+    // The rule on one check: `now` (errors_reached after the n-th snapshot) held long enough.
+    PhaseDecision hold(PhaseDecision now, std::size_t snapshots);
 };
 
 // Whether the measure rule should be asked after the n-th snapshot: at every snapshot while

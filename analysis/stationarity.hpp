@@ -1,5 +1,5 @@
-// When a measured series has become stationary, and when it has been averaged long enough:
-// the two rules of an accuracy-driven run length (phases.length "accuracy").
+// When a measured series has become stationary: the transient's rule of an accuracy-driven
+// run length (phases.length "accuracy"; analysis/run_length.hpp holds both rules).
 #pragma once
 #include <cstddef>
 #include <vector>

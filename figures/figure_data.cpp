@@ -171,10 +171,9 @@ nlohmann::json point_values(const PlannedPoint& point, const PointOutcome& o) {
                      {"axial_boundary", axial_boundary_name(point.scene.drum)}};
     // An accuracy-driven point: the revolutions it ran, why each phase ended, its target.
     if (r.run_length && r.run_length->mode == "accuracy") {
-        for (const auto& p : r.run_length->phases) {
-            const std::string name = p.name == "transient" ? "transient" : "measure";
-            v["settings"][name + "_rev"] = json_number(p.rev);
-            v["settings"][name + "_ended"] = p.ended;
+        for (const auto& p : r.run_length->phases) {  // "transient", "measure"
+            v["settings"][p.name + "_rev"] = json_number(p.rev);
+            v["settings"][p.name + "_ended"] = p.ended;
         }
         v["settings"]["target_error_deg"] = json_number(r.run_length->target_error_deg);
     }

@@ -1,10 +1,11 @@
 // The run-length rules on synthetic series with known answers: MSER's truncation point
-// (analysis/stationarity.hpp) and the measure rule's stop on block errors (run_length.hpp).
+// (analysis/stationarity.hpp) and the measure rule's hold of its targets (run_length.hpp).
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <random>
 
+#include "analysis/run_length.hpp"
 #include "analysis/stationarity.hpp"
 
 using namespace repose;
@@ -54,4 +55,17 @@ TEST_CASE("MSER calls a drifting series not yet stationary", "[unit][run_length]
     }
     CHECK(drifting == 20);
     CHECK_FALSE(mser_truncation({1.0, 2.0, 3.0}).stationary);  // too short to decide
+}
+
+TEST_CASE("the measure rule stops only on targets held over the last fifth", "[unit][run_length]") {
+    MeasureRule rule;
+    auto check = [&](bool reached, std::size_t n) { return rule.hold({reached, "errors"}, n).done; };
+    CHECK_FALSE(check(true, 40));   // the first passing check: held over nothing yet
+    CHECK_FALSE(check(true, 45));   // since 40 of 45: not a fifth
+    CHECK(check(true, 50));         // since 40 of 50: the last fifth
+    CHECK_FALSE(check(false, 51));  // a failing check starts again
+    CHECK_FALSE(check(true, 60));
+    CHECK_FALSE(check(true, 74));
+    CHECK(check(true, 75));  // since 60 of 75
+    CHECK(rule.passing_since == 60);
 }
